@@ -1,0 +1,55 @@
+# turboshaft: the two set-up commands are `make demo` and `make test`.
+# Each bootstraps .venv when it is missing or older than what it was built from.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.turboshaft-stamp
+IFACE  := ros_ws/src/turboshaft_interfaces
+IFACE_SOURCES := $(wildcard $(IFACE)/msg/*.msg) $(IFACE)/CMakeLists.txt $(IFACE)/package.xml scripts/build_interfaces.py
+PYTEST_ARGS ?=
+# Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.
+export ROS_LOG_DIR ?= $(CURDIR)/build/ros_log
+
+.PHONY: all venv test test-fast demo bench lock clean distclean
+
+all: venv
+
+venv: $(STAMP)
+
+# Package with its ROS, test and baseline extras, pinned by constraints.txt; then the
+# interface package, built with CMake and installed into the venv.
+$(STAMP): pyproject.toml constraints.txt $(IFACE_SOURCES)
+	@test -x $(PY) || { echo "creating $(VENV) with $$($(PYTHON) --version)"; $(PYTHON) -m venv $(VENV); }
+	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[ros,test,baselines]'
+	$(PY) scripts/build_interfaces.py
+	@touch $@
+
+test: $(STAMP)
+	@mkdir -p "$(ROS_LOG_DIR)"
+	$(PY) -m pytest $(PYTEST_ARGS)
+
+test-fast: $(STAMP)
+	@mkdir -p "$(ROS_LOG_DIR)"
+	$(PY) -m pytest -m "not slow" $(PYTEST_ARGS)
+
+demo: $(STAMP)
+	@mkdir -p "$(ROS_LOG_DIR)"
+	$(VENV)/bin/turboshaft doctor
+
+bench: $(STAMP)
+	$(VENV)/bin/turboshaft bench learning
+
+# Re-resolve the pins from scratch in a throw-away venv (review the diff before committing).
+lock:
+	rm -rf build/lock-venv && $(PYTHON) -m venv build/lock-venv
+	build/lock-venv/bin/pip install --quiet -e '.[ros,test,baselines]'
+	{ head -n 2 constraints.txt; build/lock-venv/bin/pip freeze --exclude-editable | grep -v -iE '^(pip|setuptools|wheel)=='; } > constraints.txt.new
+	mv constraints.txt.new constraints.txt
+	rm -rf build/lock-venv
+
+clean:
+	rm -rf build .pytest_cache
+
+distclean: clean
+	rm -rf $(VENV)

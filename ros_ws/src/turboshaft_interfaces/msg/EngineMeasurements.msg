@@ -1,0 +1,12 @@
+# One frame of the eight sensor signals the health estimator uses
+# (the paper's parameter selection: H, Vx, Ng, Np, p3, p44, T44, T45).
+# Published by the host (engine_plant) on /engine/measurements every 50 ms frame.
+std_msgs/Header header
+float64 altitude        # H, flight altitude above sea level [m]
+float64 forward_speed   # Vx, helicopter forward speed [m/s]
+float64 ng_pct          # Ng, gas-generator rotor speed [% of rated]
+float64 np_pct          # Np, power-turbine rotor speed [% of rated]
+float64 p3              # compressor outlet total pressure [Pa]
+float64 p44             # power-turbine inlet total pressure [Pa]
+float64 t44             # power-turbine inlet total temperature [K]
+float64 t45             # power-turbine outlet total temperature [K]

@@ -1,0 +1,51 @@
+"""Environments for child processes that run rclpy from this virtual environment.
+
+The ROS 2 wheels re-execute Python once with ``LD_LIBRARY_PATH`` set, guarded by the
+variable ``_ROS_WHEELS_BOOTSTRAP_COMPLETE``. A child that inherits the guard but not the
+library path cannot import rclpy, so children get a clean copy of the environment without
+the guard and let the bootstrapper run again. No rclpy import here.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping
+
+_BOOTSTRAP_GUARD = "_ROS_WHEELS_BOOTSTRAP_COMPLETE"
+# Variables a ROS child process may take from its parent. Everything else is dropped.
+_KEPT = (
+    "HOME", "USER", "LOGNAME", "PATH", "LANG", "LC_ALL", "TMPDIR", "TERM",
+    "ROS_LOG_DIR", "ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_STATIC_PEERS",
+    "RMW_IMPLEMENTATION", "FASTRTPS_DEFAULT_PROFILES_FILE", "RCUTILS_LOGGING_BUFFERED_STREAM",
+    "RCUTILS_CONSOLE_OUTPUT_FORMAT", "PYTHONPATH", "PYTHONUNBUFFERED", "COVERAGE_PROCESS_START",
+)
+
+
+def ros_child_env(
+    domain_id: int | None = None,
+    *,
+    localhost_only: bool = True,
+    extra: Mapping[str, str] | None = None,
+    base: Mapping[str, str] | None = None,
+) -> dict[str, str]:
+    """Return a clean environment for a child process that will use rclpy.
+
+    ``domain_id`` sets ``ROS_DOMAIN_ID`` (0–101 on Linux with Fast DDS's default ports);
+    ``localhost_only`` keeps discovery on this host; ``extra`` overrides anything.
+    """
+    source = os.environ if base is None else base
+    env = {k: source[k] for k in _KEPT if k in source}
+    env.setdefault("HOME", tempfile.gettempdir())  # rcutils needs a logging directory
+    env.setdefault("PATH", "/usr/bin:/bin")
+    env["PYTHONUNBUFFERED"] = "1"
+    if domain_id is not None:
+        if not 0 <= int(domain_id) <= 101:
+            raise ValueError(f"ROS_DOMAIN_ID must be in 0..101, got {domain_id}")
+        env["ROS_DOMAIN_ID"] = str(int(domain_id))
+    if localhost_only:
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    if extra:
+        env.update(extra)
+    env.pop(_BOOTSTRAP_GUARD, None)
+    return env

@@ -1,0 +1,81 @@
+"""Every message of turboshaft_interfaces round-trips through rclpy.serialization, and every
+field of every .msg file says its unit."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.ros
+
+MSG_DIR = Path(__file__).resolve().parents[2] / "ros_ws" / "src" / "turboshaft_interfaces" / "msg"
+TYPES = ("HealthParameters", "EngineMeasurements", "EngineState", "HealthEstimate", "AdaptiveOutput")
+
+
+def _fill(msg, counter=[0]):
+    """Give every field a distinct non-default value (recursing into nested messages)."""
+    for name, typ in msg.get_fields_and_field_types().items():
+        counter[0] += 1
+        value = getattr(msg, name)
+        if typ == "double":
+            setattr(msg, name, 1000.0 * counter[0] + 0.25)
+        elif typ in ("int32", "uint32"):
+            setattr(msg, name, counter[0])
+        elif typ == "boolean":
+            setattr(msg, name, True)
+        elif typ == "string":
+            setattr(msg, name, f"value-{counter[0]}")
+        elif typ == "sequence<string>":
+            setattr(msg, name, ["d_com", "d_gas", "d_pow"])
+        elif hasattr(value, "get_fields_and_field_types"):
+            _fill(value)
+        else:
+            raise AssertionError(f"test does not know how to fill {name}: {typ}")
+    return msg
+
+
+@pytest.mark.parametrize("type_name", TYPES)
+def test_round_trip(type_name):
+    from rclpy.serialization import deserialize_message, serialize_message
+    import turboshaft_interfaces.msg as msgs
+
+    cls = getattr(msgs, type_name)
+    msg = _fill(cls())
+    if hasattr(msg, "header"):
+        msg.header.stamp.sec = 1234
+        msg.header.stamp.nanosec = 500_000_000
+        msg.header.frame_id = "engine"
+    data = serialize_message(msg)
+    assert isinstance(data, bytes) and len(data) > 8
+    back = deserialize_message(data, cls)
+    assert back == msg
+    assert back is not msg
+    # A different value must break equality: the comparison above is not vacuous.
+    first_double = next(n for n, t in cls.get_fields_and_field_types().items() if t == "double")
+    setattr(back, first_double, math.pi)
+    assert back != msg
+
+
+@pytest.mark.parametrize("type_name", TYPES)
+def test_every_field_documents_its_unit(type_name):
+    text = (MSG_DIR / f"{type_name}.msg").read_text()
+    for line in text.splitlines():
+        code = line.split("#", 1)[0].strip()
+        if not code or code.startswith("std_msgs/Header"):
+            continue
+        comment = line.split("#", 1)[1] if "#" in line else ""
+        typ, name = code.split()[:2]
+        assert re.fullmatch(r"[a-z][a-z0-9_]*", name), f"{type_name}.{name} is not snake_case"
+        if typ.startswith(("float", "int", "uint")):
+            assert re.search(r"\[[^\]]+\]", comment), f"{type_name}.{name} has no [unit] in its comment"
+
+
+def test_messages_with_header_put_it_first():
+    for type_name in TYPES:
+        fields = [l.split("#")[0].split() for l in (MSG_DIR / f"{type_name}.msg").read_text().splitlines()]
+        fields = [f for f in fields if f]
+        if any(f[0] == "std_msgs/Header" for f in fields):
+            assert fields[0] == ["std_msgs/Header", "header"], type_name

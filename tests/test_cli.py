@@ -1,0 +1,38 @@
+"""The turboshaft command lists what exists, and every listed command answers --help."""
+
+import re
+import subprocess
+import sys
+
+import pytest
+
+from turboshaft.cli import build_parser
+
+
+def _commands() -> list[str]:
+    parser = build_parser()
+    for action in parser._actions:
+        if action.dest == "command":
+            return sorted(action.choices)
+    return []
+
+
+def test_help_lists_the_subcommands():
+    out = subprocess.run([sys.executable, "-m", "turboshaft.cli", "--help"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0
+    for name in _commands():
+        assert re.search(rf"^\s+{name}\s", out.stdout, re.M), f"{name} missing from --help"
+
+
+@pytest.mark.parametrize("name", _commands())
+def test_each_subcommand_has_help(name):
+    out = subprocess.run([sys.executable, "-m", "turboshaft.cli", name, "--help"], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "usage:" in out.stdout
+
+
+def test_version():
+    import turboshaft
+
+    out = subprocess.run([sys.executable, "-m", "turboshaft.cli", "--version"], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == f"turboshaft {turboshaft.__version__}"
