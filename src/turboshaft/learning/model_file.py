@@ -1,0 +1,194 @@
+"""Model files: a versioned, pickle-free format for every estimator of this package.
+
+Layout (format ``turboshaft-model``, version 1)
+-----------------------------------------------
+One ``.npz`` archive (a zip of ``.npy`` arrays, read with ``allow_pickle=False``):
+
+* ``metadata`` — UTF-8 JSON as a uint8 array:
+  ``format``, ``format_version``, ``library_version``, ``estimator`` (class name),
+  ``params`` (the hyperparameters, as ``get_params()``), ``input_names``, ``input_units``,
+  ``output_names``, ``output_units``, ``scaling`` (input/output method), ``training_envelope``
+  (each input's training min and max), ``extra`` (free-form facts of the caller, e.g. how the
+  training data were made), and ``arrays``: for every other member its ``shape``, ``dtype``
+  and ``sha256`` of its bytes.
+* the learned arrays, all float64 or int64: ``x_offset``, ``x_scale``, ``y_offset``,
+  ``y_scale``, ``input_min``, ``input_max``, and the estimator's own (``support_vectors``,
+  ``dual_coef``, ``intercept``, ``support_indices``, ...).
+
+:func:`load_model` checks the format and version, that every listed array is present with
+the listed shape and dtype and checksum, that no array holds NaN or inf, and that shapes
+agree with the names; anything else raises :class:`~turboshaft.errors.ModelFileError`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from turboshaft._version import __version__
+from turboshaft.errors import ModelFileError
+
+FORMAT = "turboshaft-model"
+FORMAT_VERSION = 1
+_ALLOWED_DTYPES = ("float64", "int64")
+
+
+def _sha256(a: np.ndarray) -> str:
+    return hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest()
+
+
+def _estimator_classes() -> dict[str, type]:
+    from turboshaft.learning.lssvr import LSSVR
+    from turboshaft.learning.neural import BPNN
+    from turboshaft.learning.reduced import MRRLSSVR, RRLSSVR
+
+    return {c.__name__: c for c in (LSSVR, MRRLSSVR, RRLSSVR, BPNN)}
+
+
+def _jsonable(value):
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    return value
+
+
+def save_model(model, path: str | Path, extra: dict | None = None) -> Path:
+    """Write a fitted estimator to ``path`` (``.npz`` is appended if missing)."""
+    model._check_fitted()
+    path = Path(path)
+    if path.suffix != ".npz":
+        path = path.with_name(path.name + ".npz")
+    arrays = {
+        "x_offset": model.x_scaler_.offset, "x_scale": model.x_scaler_.scale,
+        "y_offset": model.y_scaler_.offset, "y_scale": model.y_scaler_.scale,
+        "input_min": model.input_min_, "input_max": model.input_max_,
+    }
+    arrays.update(model._model_arrays())
+    arrays = {k: np.ascontiguousarray(v) for k, v in arrays.items()}
+    for k, v in arrays.items():
+        if v.dtype.name not in _ALLOWED_DTYPES:
+            arrays[k] = v.astype(np.float64 if v.dtype.kind == "f" else np.int64)
+    meta = {
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "library_version": __version__,
+        "estimator": type(model).__name__,
+        "params": _jsonable(model.get_params()),
+        "input_names": list(model.input_names_), "input_units": list(model.input_units_),
+        "output_names": list(model.output_names_), "output_units": list(model.output_units_),
+        "y_was_1d": bool(getattr(model, "_y_was_1d", False)),
+        "scaling": {"input": model.x_scaler_.method, "output": model.y_scaler_.method},
+        "training_envelope": {
+            name: [float(lo), float(hi)]
+            for name, lo, hi in zip(model.input_names_, model.input_min_, model.input_max_)
+        },
+        "extra": _jsonable(extra or {}),
+        "arrays": {k: {"shape": list(v.shape), "dtype": v.dtype.name, "sha256": _sha256(v)} for k, v in arrays.items()},
+    }
+    blob = np.frombuffer(json.dumps(meta, indent=1, sort_keys=True).encode("utf-8"), dtype=np.uint8)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        np.savez_compressed(f, metadata=blob, **arrays)
+    tmp.replace(path)  # never leave a half-written model under the real name
+    return path
+
+
+def read_metadata(path: str | Path) -> dict:
+    """The JSON metadata of a model file, after the format and version checks."""
+    meta, _ = _read(Path(path))
+    return meta
+
+
+def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
+    if not path.is_file():
+        raise ModelFileError(f"{path}: no such model file")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            members = {k: z[k] for k in z.files}
+    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError) as exc:
+        raise ModelFileError(f"{path}: not a readable model file (damaged or truncated?): {exc}") from exc
+    if "metadata" not in members:
+        raise ModelFileError(f"{path}: has no 'metadata' member; not a {FORMAT} file")
+    try:
+        meta = json.loads(members.pop("metadata").tobytes().decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ModelFileError(f"{path}: metadata is not valid JSON: {exc}") from exc
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise ModelFileError(f"{path}: format is {meta.get('format') if isinstance(meta, dict) else None!r}, expected {FORMAT!r}")
+    if meta.get("format_version") != FORMAT_VERSION:
+        raise ModelFileError(
+            f"{path}: format version {meta.get('format_version')!r} is not supported "
+            f"(this turboshaft {__version__} reads version {FORMAT_VERSION})"
+        )
+    listed = meta.get("arrays")
+    if not isinstance(listed, dict):
+        raise ModelFileError(f"{path}: metadata lists no arrays")
+    for name, spec in listed.items():
+        if name not in members:
+            raise ModelFileError(f"{path}: array {name!r} listed in the metadata is missing")
+        a = members[name]
+        if a.dtype.name != spec.get("dtype") or a.dtype.name not in _ALLOWED_DTYPES:
+            raise ModelFileError(f"{path}: array {name!r} has dtype {a.dtype.name}, expected {spec.get('dtype')}")
+        if list(a.shape) != spec.get("shape"):
+            raise ModelFileError(f"{path}: array {name!r} has shape {list(a.shape)}, expected {spec.get('shape')}")
+        if _sha256(a) != spec.get("sha256"):
+            raise ModelFileError(f"{path}: array {name!r} fails its checksum (the file was altered or damaged)")
+        if a.dtype.kind == "f" and not np.isfinite(a).all():
+            raise ModelFileError(f"{path}: array {name!r} holds {int((~np.isfinite(a)).sum())} non-finite values")
+    extra = set(members) - set(listed)
+    if extra:
+        raise ModelFileError(f"{path}: unexpected members {sorted(extra)}")
+    return meta, members
+
+
+def load_model(path: str | Path, expected: type | str | None = None):
+    """Read a model written by :func:`save_model` and return the fitted estimator.
+
+    ``expected`` (a class or class name) refuses a file holding another estimator.
+    """
+    from turboshaft.learning.scaling import AffineScaler
+
+    path = Path(path)
+    meta, arrays = _read(path)
+    classes = _estimator_classes()
+    name = meta.get("estimator")
+    if name not in classes:
+        raise ModelFileError(f"{path}: unknown estimator {name!r}; known: {sorted(classes)}")
+    if expected is not None:
+        want = expected if isinstance(expected, str) else expected.__name__
+        if name != want:
+            raise ModelFileError(f"{path}: holds a {name}, expected a {want}")
+    cls = classes[name]
+    try:
+        model = cls(**meta["params"])
+        d, m = len(meta["input_names"]), len(meta["output_names"])
+        for key, size in (("x_offset", d), ("x_scale", d), ("input_min", d), ("input_max", d),
+                          ("y_offset", m), ("y_scale", m)):
+            if arrays[key].shape != (size,):
+                raise ModelFileError(f"{path}: {key} has shape {arrays[key].shape}, expected ({size},) from the names")
+        if not (arrays["x_scale"] > 0).all() or not (arrays["y_scale"] > 0).all():
+            raise ModelFileError(f"{path}: scaling factors must be positive")
+        model.n_features_in_, model.n_outputs_ = d, m
+        model.input_names_, model.output_names_ = list(meta["input_names"]), list(meta["output_names"])
+        model.input_units_, model.output_units_ = list(meta["input_units"]), list(meta["output_units"])
+        model.input_min_, model.input_max_ = arrays["input_min"], arrays["input_max"]
+        model._y_was_1d = bool(meta.get("y_was_1d", False))
+        xs = AffineScaler(arrays["x_offset"], arrays["x_scale"], meta["scaling"]["input"])
+        ys = AffineScaler(arrays["y_offset"], arrays["y_scale"], meta["scaling"]["output"])
+        model._load_arrays(arrays, xs, ys, path)
+    except ModelFileError:
+        raise
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        raise ModelFileError(f"{path}: inconsistent model file: {type(exc).__name__}: {exc}") from exc
+    model.metadata_ = meta
+    return model
