@@ -102,7 +102,8 @@ def iter_recursive_reduced(
                 break
             available[q] = False
             c_q = C[: n + 1, q]
-            beta = U @ c_q                          # Eq. (16)
+            beta = U @ c_q                          # Eq. (16): beta = U^n [1^T k̂_q; K̂ k̂_q + k_q / gamma]
+            beta += U @ (c_q - A @ beta)            # one step of iterative refinement against A_S
             schur = d[q] - c_q @ beta
             if schur > _DEPENDENT * d[q]:
                 break
