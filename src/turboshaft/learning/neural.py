@@ -91,6 +91,7 @@ class BPNN(Estimator):
     def _load_arrays(self, arrays, xs, ys, path) -> None:
         if self.activation not in _ACTIVATIONS:
             raise ModelFileError(f"{path}: unknown activation {self.activation!r}")
+        self.hidden_layer_sizes = tuple(self.hidden_layer_sizes)  # JSON gave a list
         layers = len([k for k in arrays if k.startswith("weight_")])
         coefs = [arrays[f"weight_{k}"] for k in range(layers)]
         intercepts = [arrays[f"bias_{k}"] for k in range(layers)]
