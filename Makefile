@@ -35,7 +35,7 @@ test-fast: $(STAMP)
 
 demo: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
-	$(VENV)/bin/turboshaft doctor
+	$(VENV)/bin/turboshaft demo
 
 bench: $(STAMP)
 	$(VENV)/bin/turboshaft bench learning

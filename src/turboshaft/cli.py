@@ -22,6 +22,49 @@ def _add_doctor(sub) -> None:
     p.set_defaults(func=lambda args: __import__("turboshaft.ros.doctor", fromlist=["run"]).run(args))
 
 
+def _add_bench(sub) -> None:
+    p = sub.add_parser("bench", help="benchmarks that measure and print figures (never pass/fail)",
+                       description="Benchmarks. They print figures and same-run ratios; they assert nothing.")
+    which = p.add_subparsers(dest="bench", metavar="WHAT", required=True)
+    lp = which.add_parser("learning", help="MRR-LSSVR, RR-LSSVR, LSSVR and BP-NN at the paper's size",
+                          description="Training time, predict latency, throughput and support-vector counts "
+                          "at N=2160, 8 inputs, 3 outputs, Q=300 (synthetic data).")
+    lp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    lp.add_argument("--samples", type=int, default=2160, help="training samples N (default 2160)")
+    lp.add_argument("-q", "--q", type=int, default=300, help="support vectors Q (default 300)")
+    lp.add_argument("--repeats", type=int, default=2000, help="calls per latency figure (default 2000)")
+    lp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_learning", fromlist=["main"]).main(args))
+
+
+def _demo(args) -> int:
+    """What the project can do end to end today: the ROS 2 transport of the sensor frames
+    between two processes, and the paper's estimator against its baselines at the paper's size."""
+    from turboshaft.experiments import bench_learning
+    from turboshaft.ros.doctor import exchange
+
+    print("== 1. ROS 2: EngineMeasurements from a host process to a slave process ==", flush=True)
+    rep = exchange(count=5, timeout=30.0)
+    for row in rep["frames"]:
+        print(f"  frame {row['stamp_sec']}: H={row['altitude']:.3f} m  Vx={row['forward_speed']:.3f} m/s  "
+              f"Ng={row['ng_pct']:.3f} %  Np={row['np_pct']:.3f} %  p3={row['p3']:.1f} Pa  "
+              f"p44={row['p44']:.1f} Pa  T44={row['t44']:.3f} K  T45={row['t45']:.3f} K")
+    print(f"  {len(rep['frames'])} frames, values {'equal' if rep['match'] else 'DIFFERENT'} to those sent, "
+          f"{rep['seconds']:.1f} s on ROS_DOMAIN_ID={rep['domain_id']}\n", flush=True)
+    print("== 2. MRR-LSSVR against RR-LSSVR, full LSSVR and BP-NN (paper's sizes, synthetic data) ==", flush=True)
+    r = bench_learning.run(repeats=args.repeats, log=lambda m: print("  " + m, flush=True))
+    print()
+    print(bench_learning.format_table(r))
+    return 0 if rep["match"] else 1
+
+
+def _add_demo(sub) -> None:
+    p = sub.add_parser("demo", help="the main job as far as it exists (what make demo runs)",
+                       description="Runs the most complete job the project can do now: a two-process ROS 2 "
+                       "exchange of sensor frames, then the estimator comparison at the paper's size.")
+    p.add_argument("--repeats", type=int, default=1000, help="calls per latency figure")
+    p.set_defaults(func=_demo)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="turboshaft",
@@ -29,6 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"turboshaft {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    _add_bench(sub)
+    _add_demo(sub)
     _add_doctor(sub)
     return parser
 

@@ -178,6 +178,14 @@ class KernelExpansion(Estimator):
 
     def predict(self, X) -> np.ndarray:
         """Predict outputs for one sample (shape (d,) -> (m,) or scalar) or a batch ((n, d) -> (n, m))."""
+        if (type(X) is np.ndarray and X.ndim == 1 and X.dtype == np.float64
+                and X.shape[0] == getattr(self, "n_features_in_", -1)):
+            # Fast path for the one-frame-at-a-time use of the onboard model: a non-finite input
+            # makes the output non-finite, so one check of the result replaces a check of x.
+            out = self._predict_one(X)
+            if not math.isfinite(out.sum()):
+                self._check_X(X)  # raises, naming the offending input
+            return float(out[0]) if self._y_was_1d else out
         X, single = self._check_X(X)
         if single:
             out = self._predict_one(X[0])

@@ -1,0 +1,1 @@
+"""Experiments: benchmarks, training data, case studies, reports (may use matplotlib)."""
