@@ -1,0 +1,159 @@
+"""Gas properties of air and of lean kerosene-combustion products, behind one interface.
+
+Every component calls these functions; none computes cp or enthalpy itself. The working
+fluid at fuel-air ratio ``far`` (kg fuel / kg air, 0 for air) is the complete-combustion
+product of 1 kg of dry air and ``far`` kg of C12H23: CO2 and H2O formed, O2 consumed. Its
+mass-specific properties are linear in the moles per kg of mixture, so each property is
+
+    p(T, far) = (p_air(T) + far * p_fuel(T)) / (1 + far),
+
+with ``p_air`` per kg of air and ``p_fuel`` the change per kg of fuel burnt; both are NASA
+polynomials summed once at import. Valid 200-2200 K (the polynomials reach 6000 K; the range
+is what the engine needs and what was checked) and 0 <= far <= stoichiometric.
+
+Enthalpy ``h`` is sensible enthalpy relative to 298.15 K (J/kg): heat release enters through
+the fuel's heating value in the combustor. ``phi`` is the entropy function
+integral cp/T dT (J/(kg K)), so that an isentropic change obeys
+phi(T2) - phi(T1) = R ln(p2 / p1).
+"""
+
+from __future__ import annotations
+
+import math
+
+from turboshaft.errors import EnvelopeError
+from turboshaft.thermo.species_data import (
+    AIR_MOLE_FRACTIONS, FUEL_C, FUEL_H, R_UNIVERSAL, SPECIES, T_MID,
+)
+
+T_MIN, T_MAX = 200.0, 2200.0   # K, range of validity
+T_REF = 298.15                 # K, zero of the sensible enthalpy
+
+_M_C, _M_H = 12.011e-3, 1.008e-3
+FUEL_MOLAR_MASS = FUEL_C * _M_C + FUEL_H * _M_H  # kg/mol
+
+
+def _moles_per_kg() -> tuple[dict[str, float], dict[str, float]]:
+    """Moles of each species per kg of air, and their change per kg of fuel burnt."""
+    total = sum(AIR_MOLE_FRACTIONS.values())
+    x = {k: v / total for k, v in AIR_MOLE_FRACTIONS.items()}
+    m_air = sum(x[k] * SPECIES[k][0] for k in x)
+    air = {k: x.get(k, 0.0) / m_air for k in SPECIES}
+    n_fuel = 1.0 / FUEL_MOLAR_MASS
+    fuel = {k: 0.0 for k in SPECIES}
+    fuel["CO2"] = FUEL_C * n_fuel
+    fuel["H2O"] = FUEL_H / 2.0 * n_fuel
+    fuel["O2"] = -(FUEL_C + FUEL_H / 4.0) * n_fuel
+    return air, fuel
+
+
+def _summed_coefficients(moles: dict[str, float]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """R * sum_i n_i a_i for both ranges: coefficients of the mass-specific property."""
+    lo = [0.0] * 7
+    hi = [0.0] * 7
+    for name, n in moles.items():
+        for j in range(7):
+            lo[j] += R_UNIVERSAL * n * SPECIES[name][1][j]
+            hi[j] += R_UNIVERSAL * n * SPECIES[name][2][j]
+    return tuple(lo), tuple(hi)
+
+
+_N_AIR, _N_FUEL = _moles_per_kg()
+_C_AIR = _summed_coefficients(_N_AIR)
+_C_FUEL = _summed_coefficients(_N_FUEL)
+#: stoichiometric fuel-air ratio: all O2 consumed
+FAR_STOICH = _N_AIR["O2"] / -_N_FUEL["O2"]
+R_AIR = R_UNIVERSAL * sum(_N_AIR.values())       # J/(kg K)
+_R_FUEL = R_UNIVERSAL * sum(_N_FUEL.values())
+
+
+def _cp_poly(c, T):
+    return c[0] + T * (c[1] + T * (c[2] + T * (c[3] + T * c[4])))
+
+
+def _h_poly(c, T):
+    return T * (c[0] + T * (c[1] / 2 + T * (c[2] / 3 + T * (c[3] / 4 + T * c[4] / 5)))) + c[5]
+
+
+def _s_poly(c, T):
+    return c[0] * math.log(T) + T * (c[1] + T * (c[2] / 2 + T * (c[3] / 3 + T * c[4] / 4))) + c[6]
+
+
+def _range(coeffs, T):
+    return coeffs[0] if T < T_MID else coeffs[1]
+
+
+_H_REF_AIR = _h_poly(_C_AIR[0], T_REF)
+_H_REF_FUEL = _h_poly(_C_FUEL[0], T_REF)
+
+
+def check_state(T: float, far: float) -> None:
+    """Raise :class:`EnvelopeError` unless 200 K <= T <= 2200 K and 0 <= far <= stoichiometric."""
+    if not (T_MIN <= T <= T_MAX):
+        raise EnvelopeError(f"gas temperature {T!r} K is outside the property range {T_MIN:.0f}-{T_MAX:.0f} K")
+    if not (0.0 <= far <= FAR_STOICH):
+        raise EnvelopeError(f"fuel-air ratio {far!r} is outside 0-{FAR_STOICH:.4f} (lean products only)")
+
+
+def R(far: float = 0.0) -> float:
+    """Specific gas constant [J/(kg K)] at fuel-air ratio ``far`` [1]."""
+    return (R_AIR + far * _R_FUEL) / (1.0 + far)
+
+
+def cp(T: float, far: float = 0.0) -> float:
+    """Specific heat at constant pressure [J/(kg K)] at temperature ``T`` [K]."""
+    check_state(T, far)
+    return (_cp_poly(_range(_C_AIR, T), T) + far * _cp_poly(_range(_C_FUEL, T), T)) / (1.0 + far)
+
+
+def h(T: float, far: float = 0.0) -> float:
+    """Sensible specific enthalpy [J/kg] relative to 298.15 K, at ``T`` [K]."""
+    check_state(T, far)
+    ha = _h_poly(_range(_C_AIR, T), T) - _H_REF_AIR
+    hf = _h_poly(_range(_C_FUEL, T), T) - _H_REF_FUEL
+    return (ha + far * hf) / (1.0 + far)
+
+
+def phi(T: float, far: float = 0.0) -> float:
+    """Entropy function integral(cp/T dT) [J/(kg K)] at ``T`` [K] (arbitrary fixed zero)."""
+    check_state(T, far)
+    return (_s_poly(_range(_C_AIR, T), T) + far * _s_poly(_range(_C_FUEL, T), T)) / (1.0 + far)
+
+
+def gamma(T: float, far: float = 0.0) -> float:
+    """Ratio of specific heats cp/cv [1] at ``T`` [K]."""
+    c = cp(T, far)
+    return c / (c - R(far))
+
+
+def _invert(fn, target: float, far: float, T_guess: float, what: str) -> float:
+    """Newton on fn(T) = target, with d fn/dT = cp (for h) or cp/T (for phi)."""
+    T = min(max(T_guess, T_MIN), T_MAX)
+    for _ in range(30):
+        f = fn(T, far) - target
+        slope = cp(T, far) if fn is h else cp(T, far) / T
+        T_free = T - f / slope
+        T_new = min(max(T_free, T_MIN), T_MAX)
+        if T_new != T_free and T_new == T:  # pinned at a bound: the target lies outside the range
+            break
+        if abs(T_new - T) < 1e-9 * T:
+            return T_new
+        T = T_new
+    raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {what} = {target!r} at far = {far!r}")
+
+
+def T_from_h(h_target: float, far: float = 0.0, T_guess: float = 1000.0) -> float:
+    """Temperature [K] whose sensible enthalpy is ``h_target`` [J/kg]."""
+    return _invert(h, h_target, far, T_guess, "h")
+
+
+def T_from_phi(phi_target: float, far: float = 0.0, T_guess: float = 1000.0) -> float:
+    """Temperature [K] whose entropy function is ``phi_target`` [J/(kg K)]."""
+    return _invert(phi, phi_target, far, T_guess, "phi")
+
+
+def mass_fractions(far: float = 0.0) -> dict[str, float]:
+    """Mass fractions of N2, O2, Ar, CO2, H2O in the mixture at ``far`` (for cross-checks)."""
+    if not 0.0 <= far <= FAR_STOICH:
+        raise EnvelopeError(f"fuel-air ratio {far!r} is outside 0-{FAR_STOICH:.4f}")
+    return {k: (_N_AIR[k] + far * _N_FUEL[k]) * SPECIES[k][0] / (1.0 + far) for k in SPECIES}
