@@ -1,0 +1,43 @@
+"""Combustor, stations 3 to 4 (NASA TM-100991 Eqs. 18-22; Figure A6).
+
+Energy: (1 + FAR) h(T4, FAR) = h(T3) + eta FAR LHV, Eq. (21) with real-gas sensible
+enthalpies (fuel enters at 298.15 K); eta = f6(FAR) times a calibrated scale
+(``constants.COMBUSTOR_EFFICIENCY_SCALE``). Pressure loss: the report's
+flow-pressure relation Eq. (18), WA31^2 = P3 (P3 - P41) / (Kd T3), solved for P41.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from turboshaft.engine import constants as k
+from turboshaft.engine.maps import T700Maps
+from turboshaft.errors import EnvelopeError
+from turboshaft.thermo import gas
+from turboshaft.thermo.species_data import FUEL_LHV
+
+
+@dataclass
+class CombustorResult:
+    far: float     # fuel-air ratio [1]
+    eta: float     # combustion efficiency [1]
+    T4: float      # outlet total temperature [K]
+    p4: float      # outlet total pressure [Pa]
+    W4: float      # outlet mass flow [kg/s]
+
+
+def combustor(W31: float, T3: float, p3: float, h3: float, Wf: float, maps: T700Maps,
+              T4_guess: float = 1200.0) -> CombustorResult:
+    """Burn fuel flow ``Wf`` [kg/s] in air flow ``W31`` [kg/s] at ``T3`` [K], ``p3`` [Pa]."""
+    if W31 <= 0.0:
+        raise EnvelopeError(f"combustor air flow {W31!r} kg/s is not positive")
+    far = Wf / W31                                                     # Eq. (19)
+    if not 0.0 <= far <= gas.FAR_STOICH:
+        raise EnvelopeError(f"fuel-air ratio {far:.4f} is outside 0-{gas.FAR_STOICH:.4f}")
+    eta = maps.combustor_efficiency(far) * k.COMBUSTOR_EFFICIENCY_SCALE  # Eq. (20), calibrated
+    h4 = (h3 + eta * far * FUEL_LHV) / (1.0 + far)                     # Eq. (21)
+    T4 = gas.T_from_h(h4, far, T_guess=T4_guess)
+    p4 = p3 - k.K_D * T3 * W31 * W31 / p3                              # Eq. (18)
+    if p4 <= 0.0:
+        raise EnvelopeError(f"combustor pressure loss exceeds the inlet pressure (flow {W31:.3f} kg/s)")
+    return CombustorResult(far, eta, T4, p4, W31 + Wf)

@@ -1,0 +1,67 @@
+"""T700-GE-700 engine constants, from NASA TM-100991 Table A.1 (pdf p.55), in SI.
+
+Each value is the report's, converted once here; the report's symbol is kept in the name.
+Where the model departs from the report (real gas properties instead of its linear
+enthalpy fits KH*, KT*), the report constant that is no longer needed is not carried.
+"""
+
+from turboshaft.engine import units as u
+
+# Rotor speeds that define 100 % (Table A.1: NG* = 44700 rpm, NP* = 20900 rpm)
+NG_RATED = 44700.0 * u.RPM        # rad/s
+NP_RATED = 20900.0 * u.RPM        # rad/s
+
+# Rotor inertias (Table A.1: JGT = 0.0445, JPT = 0.062 ft lbf s^2)
+J_GG = 0.0445 * u.SLUG_FT2        # kg m^2, gas-generator spool
+J_PT = 0.062 * u.SLUG_FT2         # kg m^2, power-turbine spool alone (rotor reflected comes from the helicopter)
+
+# Power-turbine damping of Eq. (41) (Table A.1: Kdamp = 0.06854 ft lbf s/rad)
+K_DAMP = 0.06854 * u.FT_LBF       # N m s/rad
+
+# Bleeds (Table A.1, Eqs. 16 and 44): Kb1 fraction of the cooling bleed B3 that re-enters at
+# station 4.5; Kb3 station-3 bleed coefficient.
+K_B1 = 0.7826                     # 1
+K_B3 = 0.0025                     # 1
+
+# Compressor static/total pressure ratio at station 3, Eq. (4) (Table A.1: KPS3 = 0.956)
+K_PS3 = 0.956                     # 1
+
+# Interstage-bleed torque split of Eq. (39) (Table A.1: KQC1 = 0.71, KQC2 = 0.29), with the
+# report's station enthalpy fits H2 = KH2 T2 and H3 = KH31 T3 + KH32 (Table A.1), used only to
+# place the stage-4 bleed enthalpy (see compressor.stage4_bleed_temperature).
+K_QC1 = 0.71                      # 1
+K_H31 = 0.2496 * u.BTU_PER_LBM / u.RANKINE   # J/(kg K)
+K_H32 = -8.4 * u.BTU_PER_LBM                 # J/kg
+
+# Combustor pressure-loss constant of Eq. (18): WA31^2 = P3 (P3 - P41) / (Kd T3)
+# (Table A.1: Kd = 0.03045 lbf s^2 / (lbm in^4 degR) in the report's units lbm/s, psia, degR).
+# In SI: P3 - P41 = K_D * T3 * WA31^2 / P3 with T3 in K, WA31 in kg/s, pressures in Pa.
+K_D = 0.03045 * (1.0 / u.RANKINE) * u.PSI**2 / u.LBM**2   # Pa^2 s^2 / (kg^2 K)
+
+# Turbine "critical velocity" temperature parameters of Eqs. (25) and (31):
+# theta = KTH1 T + KTH2 (Table A.1: KTH411 = KTH451 = 0.0018326 1/degR, KTH412 = KTH452 = 0.0856)
+K_TH1 = 0.0018326 / u.RANKINE     # 1/K
+K_TH2 = 0.0856                    # 1
+
+# Gas-generator turbine flow constant of Eq. (28): W41 = KWGT P41 / sqrt(theta41)
+# (Table A.1: KWGT = 0.0876 lbm/(s psia)); the same psia -> Pa factor converts f9's W45c.
+K_WGT = 0.0876 * u.LBM / u.PSI    # kg/(s Pa)
+FLOW_PER_PSIA = u.LBM / u.PSI     # kg/(s Pa) per (lbm/s per psia), for the f9 map
+
+# Heating value of the fuel: thermo.species_data.FUEL_LHV (Table A.1 HVF = 18300 Btu/lbm).
+
+
+# --- Calibrated (not in the report) -------------------------------------------------------
+# The report's cycle uses linear enthalpy fits (KH*, KT*); this model uses real-gas
+# properties (turboshaft.thermo.gas) with the report's maps. Two constants absorb the
+# difference; both were fitted to NASA TM-100991 Table B.1 (pdf p.67), all three trims
+# (test: tests/engine/test_calibration.py):
+#
+# Enthalpy lost at the cooling re-entry ahead of the power turbine (paper's station 43), as a
+# fraction of the adiabatically mixed sensible enthalpy. It plays the part of the report's
+# Eq. (29) H45 = KH45 H44 (KH45 = 0.9623), which removes more enthalpy than mixing in its
+# Kb1 B3 cooling air alone would. Fitted to T45 (the report's power-turbine inlet).
+STATION43_ENTHALPY_LOSS = 0.02    # 1
+# Scale on the combustor efficiency map f6: with real-gas enthalpies the same T41 needs less
+# fuel than with the report's fits. Fitted to the fuel flows.
+COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1

@@ -1,0 +1,216 @@
+"""The matched T700-class turboshaft engine: steady state (trim) and transients.
+
+One gas-path pass (:meth:`TurboshaftEngine.gas_path`) runs compressor, bleeds, combustor,
+gas-generator turbine, cooling re-entry, power turbine, re-entry and exhaust for guessed
+values of the unknowns and returns the matching residuals:
+
+* r_gg_flow  — flow continuity at the gas-generator turbine: combustor outflow against its
+  choked-nozzle capacity (Eq. 28);
+* r_pt_flow  — flow continuity at the power turbine: inflow against its capacity (Eq. 34);
+* r_gg_power — gas-generator power balance: turbine power against compressor power (Eq. 45
+  at equilibrium);
+* r_pt_power — power-turbine output against the demanded load (Eq. 47 at equilibrium).
+
+Steady state solves all four (unknowns NGc, Ps3/P2, P44/P41, Wf) or, at a given fuel flow,
+the first three. A transient step holds the spool speeds as states and solves only the two
+flow residuals for the pressures (the paper's quasi-steady gas path; the report's real-time
+frame makes the same volume-dynamics approximation, pdf p.26), then integrates the rotor
+dynamics, Eqs. (45)-(47).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from turboshaft.engine import constants as k
+from turboshaft.engine.bleeds import bleeds
+from turboshaft.engine.combustor import combustor
+from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct, stage4_bleed_enthalpy
+from turboshaft.engine.health import Health
+from turboshaft.engine.maps import T700Maps, load_t700_maps
+from turboshaft.engine.mixer import mix
+from turboshaft.engine.solver import newton
+from turboshaft.engine.stations import EngineState
+from turboshaft.engine.turbines import gas_generator_turbine, power_turbine
+from turboshaft.engine.units import T_STD
+from turboshaft.errors import ConvergenceError, EnvelopeError
+from turboshaft.thermo.atmosphere import isa, ram_inlet
+
+STEADY_NAMES = ("gas-generator turbine flow continuity", "power-turbine flow continuity",
+                "gas-generator power balance", "power-turbine load power")
+#: Typical magnitudes of the unknowns (NGc %, Ps3/P2, P44/P41, Wf kg/s).
+TYPICAL = np.array([90.0, 10.0, 0.25, 0.05])
+#: A start point that converges at the report's hover trim (used for cold starts).
+DEFAULT_GUESS = np.array([93.0, 12.0, 0.215, 0.06])
+
+
+@dataclass(frozen=True)
+class FlightCondition:
+    """Ambient and inlet conditions for the engine.
+
+    ``altitude`` [m], ``speed`` [m/s] (forward speed Vx), ``delta_T`` [K] ISA offset,
+    ``ram_recovery`` [1]: fraction of the isentropic ram pressure rise recovered by the inlet
+    (1; the report's Table B.1 trims use 0, P2 = ambient).
+    """
+
+    altitude: float = 0.0
+    speed: float = 0.0
+    delta_T: float = 0.0
+    ram_recovery: float = 1.0
+    T0: float = field(init=False)
+    p0: float = field(init=False)
+    T2: float = field(init=False)
+    p2: float = field(init=False)
+
+    def __post_init__(self):
+        atm = isa(self.altitude, self.delta_T)
+        T2, p2 = ram_inlet(atm.T, atm.p, self.speed, self.ram_recovery)
+        object.__setattr__(self, "T0", atm.T)
+        object.__setattr__(self, "p0", atm.p)
+        object.__setattr__(self, "T2", T2)
+        object.__setattr__(self, "p2", p2)
+
+
+@dataclass
+class GasPath:
+    """Everything one gas-path pass computes (internal to the engine; see EngineState)."""
+
+    residual: np.ndarray
+    state: EngineState
+    gg_power: float
+    pt_power: float
+
+
+class TurboshaftEngine:
+    """A T700-GE-700-class engine built on the maps of NASA TM-100991.
+
+    ``health`` holds the six map modifiers in force; the same class serves the host (the
+    "real" engine) and the slave (the onboard model corrected with estimated health).
+    """
+
+    def __init__(self, health: Health | None = None, maps: T700Maps | None = None):
+        self.health = health or Health()
+        self.maps = maps or load_t700_maps()
+        self._last_x: np.ndarray | None = None
+
+    # ------------------------------------------------------------------ one pass
+    def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
+                 np_pct: float = 100.0, load_power: float | None = None) -> GasPath:
+        """One pass through the engine for guessed unknowns; residuals are scaled to ~1."""
+        hl, maps = self.health, self.maps
+        warn: list[str] = []
+        if not (pr > 1.0 and 0.0 < pr_gt < 1.0 and wf > 0.0 and ngc > 0.0):
+            raise EnvelopeError(f"unphysical trial point NGc={ngc:.3f} %, Ps3/P2={pr:.4f}, "
+                                f"P44/P41={pr_gt:.4f}, Wf={wf:.5f} kg/s")
+        T2, p2, ps9 = cond.T2, cond.p2, cond.p0
+        c = compressor(T2, p2, ngc, pr, hl, maps)
+        if not c.in_map:
+            warn.append(f"compressor outside the f1 map (NGc {ngc:.1f} %, Ps3/P2 {pr:.2f})")
+        b = bleeds(c.W2, c.wa2c, ngc, maps)
+        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps)
+        p44 = pr_gt * cb.p4
+        gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps)
+        if not gt.in_map:
+            warn.append(f"gas-generator turbine outside the f7 map (P44/P41 {pr_gt:.3f})")
+        W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS)
+        pt = power_turbine(T44, p44, far44, ps9, ngc, hl, maps)
+        if not pt.in_map:
+            warn.append(f"power turbine outside the f8/f9 maps (Ps9/P45 {ps9 / p44:.3f})")
+        W46, T46, _ = mix(W44, pt.T_out, far44, b.W_reentry_46, c.T3)
+
+        h24 = stage4_bleed_enthalpy(T2, c.T3, c.h2, c.h3)
+        P_c = compressor_power(c.W2, b.W24, c.h2, c.h3, h24)
+        P_gt = cb.W4 * gt.dh
+        w_g = ngc / 100.0 * k.NG_RATED * math.sqrt(T2 / T_STD)
+        w_p = np_pct / 100.0 * k.NP_RATED
+        P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping
+        r = [(cb.W4 - gt.flow_capacity) / gt.flow_capacity,
+             (W44 - pt.flow_capacity) / pt.flow_capacity,
+             (P_gt - P_c) / P_c]
+        if load_power is not None:
+            r.append((P_pt - load_power) / max(P_c, 1.0))
+        state = EngineState(
+            H=cond.altitude, Vx=cond.speed, Ng=100.0 * w_g / k.NG_RATED, Np=np_pct,
+            T2=T2, p2=p2, T3=c.T3, p3=c.p3, T4=cb.T4, p4=cb.p4, T41=cb.T4, p41=cb.p4,
+            T42=gt.T_out, p42=p44, T43=T44, p43=p44, T44=T44, p44=p44, T45=pt.T_out, p45=pt.p_out,
+            T46=T46, p46=pt.p_out, T8=T46, p8=ps9, Wf=wf, power=P_pt, torque=P_pt / w_p, SMC=c.smc,
+            ps3=c.ps3, NGc=ngc, W2=c.W2, WA2c=c.wa2c, W41=cb.W4, W44=W44, W8=W46, far=cb.far,
+            compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
+            warnings=warn, health=hl.as_dict(),
+        )
+        return GasPath(np.array(r), state, P_gt, P_pt)
+
+    # ------------------------------------------------------------------ steady state
+    def trim(self, cond: FlightCondition, power: float | None = None, wf: float | None = None,
+             np_pct: float = 100.0, guess: np.ndarray | None = None, tol: float = 1e-9) -> EngineState:
+        """Steady state at ``power`` [W] delivered by the power turbine, or at fuel flow ``wf``
+        [kg/s], with the power turbine at ``np_pct`` [%].
+
+        Starts from ``guess`` (NGc %, Ps3/P2, P44/P41, Wf), else the last solution of this
+        engine, else a cold start; a failed cold start continues from the report's hover trim
+        in steps. Raises :class:`ConvergenceError` naming the residual that failed.
+        """
+        if (power is None) == (wf is None):
+            raise ValueError("give exactly one of power [W] or wf [kg/s]")
+        if power is not None and (not math.isfinite(power) or power <= 0.0):
+            raise ValueError(f"load power must be a positive number of watts, got {power!r}")
+        if wf is not None and (not math.isfinite(wf) or wf <= 0.0):
+            raise ValueError(f"fuel flow must be a positive number of kg/s, got {wf!r}")
+        if not (math.isfinite(np_pct) and 50.0 <= np_pct <= 130.0):
+            raise EnvelopeError(f"power-turbine speed {np_pct!r} % is outside 50-130 %")
+        starts = [s for s in (guess, self._last_x) if s is not None] + [DEFAULT_GUESS]
+        last = None
+        for x0 in starts:
+            res = self._solve_steady(cond, power, wf, np_pct, np.asarray(x0, float), tol)
+            if res.success:
+                return self._finish(cond, res, power, wf, np_pct)
+            last = res
+        res = self._continuation(cond, power, wf, np_pct, tol)
+        if res is not None and res.success:
+            return self._finish(cond, res, power, wf, np_pct)
+        res = res or last
+        raise ConvergenceError(
+            f"engine trim did not converge at H={cond.altitude:.0f} m, Vx={cond.speed:.1f} m/s, "
+            + (f"power={power / 1e3:.1f} kW" if power is not None else f"Wf={wf:.5f} kg/s")
+            + f": {res.message} (max scaled residual {res.residual_norm:.2e}, tolerance {tol:.0e})")
+
+    def _solve_steady(self, cond, power, wf, np_pct, x0, tol):
+        if power is not None:
+            fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power).residual  # noqa: E731
+            return newton(fun, x0[:4], TYPICAL, tol=tol, names=STEADY_NAMES)
+        fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], wf, np_pct).residual  # noqa: E731
+        res = newton(fun, x0[:3], TYPICAL[:3], tol=tol, names=STEADY_NAMES[:3])
+        res.x = np.append(res.x, wf)
+        return res
+
+    def _continuation(self, cond, power, wf, np_pct, tol, steps: int = 8):
+        """March from the report's hover trim (sea level, static, 679.4 kW) to the target."""
+        anchor = FlightCondition(0.0, 0.0, 0.0, cond.ram_recovery)
+        res = self._solve_steady(anchor, 679.4e3, None, 100.0, DEFAULT_GUESS, tol)
+        if not res.success:
+            return res
+        x = res.x
+        p_target = power if power is not None else None
+        for i in range(1, steps + 1):
+            s = i / steps
+            ci = FlightCondition(s * cond.altitude, s * cond.speed, s * cond.delta_T, cond.ram_recovery)
+            npi = 100.0 + s * (np_pct - 100.0)
+            if p_target is not None:
+                res = self._solve_steady(ci, 679.4e3 + s * (p_target - 679.4e3), None, npi, x, tol)
+            else:
+                res = self._solve_steady(ci, None, x[3] + s * (wf - x[3]), npi, x, tol)
+            if not res.success:
+                return res
+            x = res.x
+        return res
+
+    def _finish(self, cond, res, power, wf, np_pct) -> EngineState:
+        x = res.x
+        self._last_x = x.copy()
+        gp = self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power)
+        st = gp.state
+        st.converged, st.iterations, st.residual_norm = True, res.n_iter, res.residual_norm
+        return st

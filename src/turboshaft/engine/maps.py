@@ -1,0 +1,130 @@
+"""The T700 component maps of NASA TM-100991 Appendix A (Figures A1-A11, pdf pp. 56-66),
+loaded once from ``turboshaft/data/t700/maps`` and converted to SI where they are loaded.
+
+Corrected quantities use the report's references T_std = 518.67 degR (288.15 K) and
+P_std = 14.696 psia (101325 Pa): theta2 = T2 / T_std, delta2 = P2 / P_std (Eqs. 5, 8).
+Corrected gas-generator speed NGc stays in percent of rated (44700 rpm), as the maps print it.
+
+Outside each table's digitized range the value continues linearly with the end slope (the
+fractions f3-f6 and f10 hold their end value instead); every evaluation that leaves a range is
+reported by the component through ``Stations.warnings``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+
+from turboshaft.engine import units as u
+from turboshaft.engine.tables import Table1D, hermite, pchip_slopes
+
+
+def _read_csv(name: str) -> list[dict[str, str]]:
+    text = resources.files("turboshaft.data.t700").joinpath("maps", name).read_text(encoding="utf-8")
+    lines = [ln for ln in text.replace("\r", "").splitlines() if ln.strip() and not ln.startswith("#")]
+    return list(csv.DictReader(io.StringIO("\n".join(lines))))
+
+
+def _xy(name: str, xscale: float = 1.0, yscale: float = 1.0) -> tuple[list[float], list[float]]:
+    rows = _read_csv(name)
+    return [float(r["x"]) * xscale for r in rows], [float(r["y"]) * yscale for r in rows]
+
+
+class CompressorMap:
+    """f1 (Figure A1): corrected flow WA2c [kg/s] against static pressure ratio Ps3/P2 and
+    corrected speed NGc [%], 11 speed lines of 7 printed points each.
+
+    Each speed line's 7 points are indexed k = 0..6: k = 0-1 the flat left extension (the flow
+    does not depend on pressure ratio there), k = 1 the knee, k = 6 the right end of the
+    printed line. Between speed lines every point k moves smoothly with speed (PCHIP across
+    the 11 lines, separately for its pressure ratio and its flow), so the speed line at any
+    NGc is built from 7 interpolated points and read by PCHIP in pressure ratio. Beyond k = 6
+    the line continues linearly with its end slope; below 65 % or above 100 % NGc the points
+    extrapolate linearly.
+
+    The **surge line** is the locus of the k = 6 ends: the report does not model surge (pdf
+    p.20), and the printed lines stop there. ``surge_pressure_ratio(WA2c)`` gives its pressure
+    ratio as a function of corrected flow.
+    """
+
+    def __init__(self):
+        rows = _read_csv("f1_compressor_mass_flow.csv")
+        lines: dict[float, list[tuple[int, float, float]]] = {}
+        for r in rows:
+            lines.setdefault(float(r["ngc_pct"]), []).append(
+                (int(r["k"]), float(r["ps3_p2"]), float(r["wa2c_lbm_per_s"]) * u.LBM))
+        self.speeds = sorted(lines)
+        pts = {s: sorted(lines[s]) for s in self.speeds}
+        if any(len(p) != 7 for p in pts.values()):
+            raise ValueError("f1: every speed line must have 7 points")
+        self._pr_k = [Table1D(self.speeds, [pts[s][k][1] for s in self.speeds], f"f1 PR k={k}", "%", "1")
+                      for k in range(7)]
+        self._w_k = [Table1D(self.speeds, [pts[s][k][2] for s in self.speeds], f"f1 W k={k}", "%", "kg/s")
+                     for k in range(7)]
+        self.lines = pts
+        self._surge = Table1D([pts[s][6][2] for s in self.speeds], [pts[s][6][1] for s in self.speeds],
+                              "surge line PR(WA2c)", "kg/s", "1")
+        self.ngc_range = (self.speeds[0], self.speeds[-1])
+
+    @lru_cache(maxsize=64)
+    def _line(self, ngc: float) -> tuple[list[float], list[float], list[float]]:
+        pr = [t(ngc) for t in self._pr_k]
+        w = [t(ngc) for t in self._w_k]
+        for k in range(1, 7):  # keep the line's abscissae increasing even far outside the map
+            if pr[k] <= pr[k - 1]:
+                pr[k] = pr[k - 1] + 1e-6
+        return pr, w, pchip_slopes(pr, w)
+
+    def flow(self, pr: float, ngc: float) -> tuple[float, float]:
+        """Corrected flow [kg/s] and its slope d WA2c / d(Ps3/P2) at (pr, ngc [%])."""
+        x, y, d = self._line(round(ngc, 12))
+        return hermite(x, y, d, pr)
+
+    def surge_pressure_ratio(self, wa2c: float) -> float:
+        """Ps3/P2 of the surge line at corrected flow ``wa2c`` [kg/s]."""
+        return self._surge(wa2c)
+
+    def in_map(self, pr: float, ngc: float) -> bool:
+        x, _, _ = self._line(round(ngc, 12))
+        return self.ngc_range[0] <= ngc <= self.ngc_range[1] and pr <= x[-1]
+
+
+@dataclass(frozen=True)
+class T700Maps:
+    """All component maps of the report, in SI (see each table's ``name`` and units)."""
+
+    compressor: CompressorMap
+    temperature_ratio: Table1D      # f2: T3/T2 [1] vs Ps3/P2 [1]
+    seal_bleed: Table1D             # f3: B1 [1] vs NGc [%]
+    balance_bleed: Table1D          # f4: B2 [1] vs WA2c [kg/s]
+    cooling_bleed: Table1D          # f5: B3 [1] vs WA2c [kg/s]
+    combustor_efficiency: Table1D   # f6: eta [1] vs FAR [1]
+    gg_turbine_energy: Table1D      # f7: dH_GT / theta41 [J/kg] vs P45/P41 [1]
+    pt_energy: Table1D              # f8: dH_PT / theta45 [J/kg] vs P49/P45 [1]
+    pt_flow: Table1D                # f9: W45c [kg/(s Pa)] vs Ps9/P45 [1]; W45 = W45c P45 / sqrt(theta45)
+    exhaust_loss: Table1D           # f10: P49/Ps9 [1] vs NGc [%]
+    heat_sink: Table1D              # f_hs: T41sgn [1] vs NGc [%]
+
+
+@lru_cache(maxsize=1)
+def load_t700_maps() -> T700Maps:
+    """Read and convert every map once (cached)."""
+    return T700Maps(
+        compressor=CompressorMap(),
+        temperature_ratio=Table1D(*_xy("f2_compressor_temperature.csv"), "f2 T3/T2", "1", "1"),
+        seal_bleed=Table1D(*_xy("f3_seal_bleed_fraction.csv"), "f3 B1", "%", "1", extrapolate="hold"),
+        balance_bleed=Table1D(*_xy("f4_pt_balance_bleed_fraction.csv", xscale=u.LBM), "f4 B2", "kg/s", "1",
+                              extrapolate="hold"),
+        cooling_bleed=Table1D(*_xy("f5_tip_leak_cooling_bleed_fraction.csv", xscale=u.LBM), "f5 B3", "kg/s", "1",
+                              extrapolate="hold"),
+        combustor_efficiency=Table1D(*_xy("f6_combustor_efficiency.csv"), "f6 eta", "1", "1", extrapolate="hold"),
+        gg_turbine_energy=Table1D(*_xy("f7_gg_turbine_energy.csv", yscale=u.BTU_PER_LBM), "f7 dH_GT/theta41",
+                                  "1", "J/kg"),
+        pt_energy=Table1D(*_xy("f8_pt_energy.csv", yscale=u.BTU_PER_LBM), "f8 dH_PT/theta45", "1", "J/kg"),
+        pt_flow=Table1D(*_xy("f9_pt_mass_flow.csv", yscale=u.LBM / u.PSI), "f9 W45c", "1", "kg/(s Pa)"),
+        exhaust_loss=Table1D(*_xy("f10_exhaust_pressure_loss.csv"), "f10 P49/Ps9", "%", "1", extrapolate="hold"),
+        heat_sink=Table1D(*_xy("fhs_heat_sink_constant.csv"), "f_hs T41sgn", "%", "1", extrapolate="hold"),
+    )

@@ -1,0 +1,30 @@
+"""Mixing of a hot gas stream with bleed air at constant pressure: the cooling-air re-entry
+between the turbines (paper's station 43) and behind the power turbine (46).
+
+Behind the power turbine the mixing is adiabatic. Between the turbines the report's own
+relation, Eq. (29) H45 = KH45 H44, carries more enthalpy away than adiabatic mixing of its
+Kb1 B3 cooling flow would; there a calibrated fraction of the mixed enthalpy is lost
+(``constants.STATION43_ENTHALPY_LOSS``).
+
+Mass: W = W_gas + W_air; fuel-air ratio of the mixture = fuel / (all air);
+energy: W h(T, far_mix) = (1 - loss) [W_gas h(T_gas, far_gas) + W_air h(T_air, 0)].
+"""
+
+from __future__ import annotations
+
+from turboshaft.thermo import gas
+
+
+def mix(W_gas: float, T_gas: float, far_gas: float, W_air: float, T_air: float,
+        loss: float = 0.0) -> tuple[float, float, float]:
+    """Mix gas (``W_gas`` [kg/s], ``T_gas`` [K], ``far_gas`` [1]) with air (``W_air`` [kg/s],
+    ``T_air`` [K]), losing the fraction ``loss`` [1] of the sensible enthalpy; return
+    (W [kg/s], T [K], far [1]) of the mixed stream."""
+    if W_air <= 0.0:
+        return W_gas, T_gas, far_gas
+    air_gas = W_gas / (1.0 + far_gas)
+    far = far_gas * air_gas / (air_gas + W_air)
+    W = W_gas + W_air
+    h = (1.0 - loss) * (W_gas * gas.h(T_gas, far_gas) + W_air * gas.h(T_air)) / W
+    return W, gas.T_from_h(h, far, T_guess=(W_gas * T_gas + W_air * T_air) / W), far
+

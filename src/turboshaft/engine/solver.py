@@ -1,0 +1,110 @@
+"""Damped Newton-Raphson with a finite-difference Jacobian and a backtracking line search.
+
+The residual function may raise :class:`~turboshaft.errors.EnvelopeError` when a trial point
+leaves the physics' range (a negative pressure, a temperature beyond the gas tables); the
+line search treats that as "too far" and shortens the step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from turboshaft.errors import EnvelopeError
+
+
+@dataclass
+class NewtonResult:
+    """Outcome of :func:`newton` (x, success, n_iter, residual_norm as python-control's and
+    scipy's result objects)."""
+
+    x: np.ndarray
+    success: bool
+    n_iter: int
+    residual_norm: float          # max-norm of the scaled residuals
+    residual: np.ndarray
+    jacobian: np.ndarray | None
+    message: str
+    n_eval: int
+
+
+def fd_jacobian(fun, x, r0, steps) -> tuple[np.ndarray, int]:
+    n = len(x)
+    J = np.empty((len(r0), n))
+    for j in range(n):
+        xp = x.copy()
+        xp[j] += steps[j]
+        J[:, j] = (fun(xp) - r0) / steps[j]
+    return J, n
+
+
+def newton(fun: Callable[[np.ndarray], np.ndarray], x0: Sequence[float], typical: Sequence[float],
+           tol: float = 1e-9, max_iter: int = 40, jacobian: np.ndarray | None = None,
+           max_relative_step: float = 0.2, names: Sequence[str] | None = None) -> NewtonResult:
+    """Solve fun(x) = 0 (residuals already scaled to order 1).
+
+    ``typical`` gives each unknown's magnitude: it sets finite-difference steps (1e-6 of it)
+    and caps a Newton step at ``max_relative_step`` of it. ``jacobian`` is an optional start
+    Jacobian (a chord from a previous solve); it is recomputed whenever the step it gives
+    fails to reduce the residual.
+    """
+    x = np.array(x0, dtype=float)
+    typical = np.abs(np.asarray(typical, dtype=float))
+    fd = 1e-6 * typical
+    cap = max_relative_step * typical
+    n_eval = 0
+    try:
+        r = fun(x)
+        n_eval += 1
+    except EnvelopeError as exc:
+        return NewtonResult(x, False, 0, np.inf, np.full(len(x), np.nan), None, f"start point invalid: {exc}", n_eval)
+    norm = float(np.max(np.abs(r)))
+    J = jacobian
+    fresh = False
+    for it in range(1, max_iter + 1):
+        if norm < tol:
+            return NewtonResult(x, True, it - 1, norm, r, J, "converged", n_eval)
+        if J is None:
+            J, ne = fd_jacobian(fun, x, r, fd)
+            n_eval += ne
+            fresh = True
+        try:
+            dx = np.linalg.solve(J, -r)
+        except np.linalg.LinAlgError:
+            dx = np.linalg.lstsq(J, -r, rcond=None)[0]
+        big = np.max(np.abs(dx) / cap)
+        if big > 1.0:
+            dx /= big
+        alpha, accepted = 1.0, False
+        while alpha > 1e-3:
+            xt = x + alpha * dx
+            try:
+                rt = fun(xt)
+                n_eval += 1
+                nt = float(np.max(np.abs(rt)))
+            except EnvelopeError:
+                nt = np.inf
+            if np.isfinite(nt) and nt < (1.0 - 1e-4 * alpha) * norm:
+                accepted = True
+                break
+            alpha *= 0.5
+        if not accepted:
+            if not fresh:  # the chord Jacobian is stale: refresh it and retry this iteration
+                J = None
+                continue
+            worst = int(np.argmax(np.abs(r)))
+            label = names[worst] if names else f"residual {worst}"
+            return NewtonResult(x, False, it, norm, r, J,
+                                f"line search failed: {label} stuck at {r[worst]:.3e}", n_eval)
+        x, r, norm = xt, rt, nt
+        fresh = False
+        if alpha < 1.0:  # a damped step: the local model is poor, rebuild the Jacobian next time
+            J = None
+    ok = norm < tol
+    worst = int(np.argmax(np.abs(r)))
+    label = names[worst] if names else f"residual {worst}"
+    return NewtonResult(x, ok, max_iter, norm, r, J,
+                        "converged" if ok else f"no convergence in {max_iter} iterations: {label} = {r[worst]:.3e}",
+                        n_eval)

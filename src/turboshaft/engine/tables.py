@@ -1,0 +1,118 @@
+"""Smooth 1-D tables for component maps: monotone piecewise-cubic Hermite (PCHIP) fits of
+digitized points, evaluated in pure Python for scalar speed.
+
+PCHIP passes through every digitized point, keeps monotone data monotone (no overshoot
+between points) and is C1, so Newton's method sees no kinks. Outside the digitized range a
+table either continues linearly with its end slope (C1 across the end) or holds its end
+value; either way :meth:`Table1D.in_range` tells the caller, who reports it.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+
+class Table1D:
+    """y = f(x) through digitized points, with a stated extrapolation rule."""
+
+    def __init__(self, x: Sequence[float], y: Sequence[float], name: str, x_unit: str, y_unit: str,
+                 extrapolate: str = "linear"):
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        order = np.argsort(x)
+        x, y = x[order], y[order]
+        if len(x) < 2 or np.any(np.diff(x) <= 0):
+            raise ValueError(f"table {name}: needs at least 2 points with distinct x")
+        if extrapolate not in ("linear", "hold"):
+            raise ValueError(f"table {name}: extrapolate must be 'linear' or 'hold'")
+        self.name, self.x_unit, self.y_unit, self.extrapolate = name, x_unit, y_unit, extrapolate
+        self.x = x
+        self.y = y
+        if len(x) == 2:
+            slope = (y[1] - y[0]) / (x[1] - x[0])
+            coeffs = [(0.0, 0.0, slope, y[0])]
+            d_lo = d_hi = slope
+        else:
+            p = PchipInterpolator(x, y, extrapolate=False)
+            coeffs = [tuple(map(float, p.c[:, i])) for i in range(len(x) - 1)]
+            dp = p.derivative()
+            d_lo, d_hi = float(dp(x[0])), float(dp(x[-1]))
+        self._xs = [float(v) for v in x]
+        self._c = coeffs
+        self._lo, self._hi = float(x[0]), float(x[-1])
+        self._ylo, self._yhi = float(y[0]), float(y[-1])
+        self._dlo, self._dhi = (d_lo, d_hi) if extrapolate == "linear" else (0.0, 0.0)
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        return self._lo, self._hi
+
+    def in_range(self, x: float) -> bool:
+        return self._lo <= x <= self._hi
+
+    def __call__(self, x: float) -> float:
+        if x <= self._lo:
+            return self._ylo + self._dlo * (x - self._lo)
+        if x >= self._hi:
+            return self._yhi + self._dhi * (x - self._hi)
+        i = bisect_right(self._xs, x) - 1
+        a, b, c, d = self._c[i]
+        t = x - self._xs[i]
+        return ((a * t + b) * t + c) * t + d
+
+    def derivative(self, x: float) -> float:
+        if x <= self._lo:
+            return self._dlo
+        if x >= self._hi:
+            return self._dhi
+        i = bisect_right(self._xs, x) - 1
+        a, b, c, _ = self._c[i]
+        t = x - self._xs[i]
+        return (3.0 * a * t + 2.0 * b) * t + c
+
+    def __repr__(self) -> str:
+        return (f"Table1D({self.name}: {len(self.x)} points, x in [{self._lo:g}, {self._hi:g}] {self.x_unit}, "
+                f"y in {self.y_unit}, extrapolate={self.extrapolate})")
+
+
+def pchip_slopes(x: Sequence[float], y: Sequence[float]) -> list[float]:
+    """Fritsch-Carlson (PCHIP) slopes at the points, in pure Python (small runtime lines)."""
+    n = len(x)
+    h = [x[i + 1] - x[i] for i in range(n - 1)]
+    delta = [(y[i + 1] - y[i]) / h[i] for i in range(n - 1)]
+    d = [0.0] * n
+    for i in range(1, n - 1):
+        if delta[i - 1] * delta[i] > 0.0:
+            w1 = 2.0 * h[i] + h[i - 1]
+            w2 = h[i] + 2.0 * h[i - 1]
+            d[i] = (w1 + w2) / (w1 / delta[i - 1] + w2 / delta[i])
+    for end, (hh0, hh1, d0, d1) in ((0, (h[0], h[1], delta[0], delta[1])),
+                                    (n - 1, (h[-1], h[-2], delta[-1], delta[-2]))):
+        s = ((2.0 * hh0 + hh1) * d0 - hh0 * d1) / (hh0 + hh1)
+        if s * d0 <= 0.0:
+            s = 0.0
+        elif d0 * d1 <= 0.0 and abs(s) > abs(3.0 * d0):
+            s = 3.0 * d0
+        d[end] = s
+    return d
+
+
+def hermite(x: Sequence[float], y: Sequence[float], d: Sequence[float], xq: float) -> tuple[float, float]:
+    """Value and slope of the cubic Hermite interpolant at ``xq`` (linear beyond the ends)."""
+    if xq <= x[0]:
+        return y[0] + d[0] * (xq - x[0]), d[0]
+    if xq >= x[-1]:
+        return y[-1] + d[-1] * (xq - x[-1]), d[-1]
+    i = bisect_right(x, xq) - 1
+    h = x[i + 1] - x[i]
+    t = (xq - x[i]) / h
+    t2, t3 = t * t, t * t * t
+    h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
+    val = h00 * y[i] + h10 * h * d[i] + h01 * y[i + 1] + h11 * h * d[i + 1]
+    dt = ((6 * t2 - 6 * t) * y[i] + (3 * t2 - 4 * t + 1) * h * d[i] + (-6 * t2 + 6 * t) * y[i + 1]
+          + (3 * t2 - 2 * t) * h * d[i + 1])
+    return val, dt / h
