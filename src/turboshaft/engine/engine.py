@@ -139,7 +139,7 @@ class TurboshaftEngine:
             T46=T46, p46=pt.p_out, T8=T46, p8=ps9, Wf=wf, power=P_pt, torque=P_pt / w_p, SMC=c.smc,
             ps3=c.ps3, NGc=ngc, W2=c.W2, WA2c=c.wa2c, W41=cb.W4, W44=W44, W8=W46, far=cb.far,
             compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
-            warnings=warn, health=hl.as_dict(),
+            warnings=warn,
         )
         return GasPath(np.array(r), state, P_gt, P_pt)
 
@@ -213,4 +213,5 @@ class TurboshaftEngine:
         gp = self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power)
         st = gp.state
         st.converged, st.iterations, st.residual_norm = True, res.n_iter, res.residual_norm
+        st.health = self.health.as_dict()
         return st

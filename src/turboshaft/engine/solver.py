@@ -42,13 +42,16 @@ def fd_jacobian(fun, x, r0, steps) -> tuple[np.ndarray, int]:
 
 def newton(fun: Callable[[np.ndarray], np.ndarray], x0: Sequence[float], typical: Sequence[float],
            tol: float = 1e-9, max_iter: int = 40, jacobian: np.ndarray | None = None,
-           max_relative_step: float = 0.2, names: Sequence[str] | None = None) -> NewtonResult:
+           max_relative_step: float = 0.5, names: Sequence[str] | None = None,
+           chord: bool = False) -> NewtonResult:
     """Solve fun(x) = 0 (residuals already scaled to order 1).
 
     ``typical`` gives each unknown's magnitude: it sets finite-difference steps (1e-6 of it)
     and caps a Newton step at ``max_relative_step`` of it. ``jacobian`` is an optional start
     Jacobian (a chord from a previous solve); it is recomputed whenever the step it gives
-    fails to reduce the residual.
+    fails to reduce the residual. With ``chord=True`` a Jacobian is kept across iterations
+    while its steps are accepted in full (cheap per iteration, linear convergence: for warm
+    transient steps); otherwise it is rebuilt every iteration (quadratic convergence).
     """
     x = np.array(x0, dtype=float)
     typical = np.abs(np.asarray(typical, dtype=float))
@@ -100,7 +103,7 @@ def newton(fun: Callable[[np.ndarray], np.ndarray], x0: Sequence[float], typical
                                 f"line search failed: {label} stuck at {r[worst]:.3e}", n_eval)
         x, r, norm = xt, rt, nt
         fresh = False
-        if alpha < 1.0:  # a damped step: the local model is poor, rebuild the Jacobian next time
+        if alpha < 1.0 or not chord:  # rebuild the Jacobian next time
             J = None
     ok = norm < tol
     worst = int(np.argmax(np.abs(r)))

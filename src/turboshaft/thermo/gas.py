@@ -20,6 +20,7 @@ phi(T2) - phi(T1) = R ln(p2 / p1).
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 from turboshaft.errors import EnvelopeError
 from turboshaft.thermo.species_data import (
@@ -79,12 +80,13 @@ def _s_poly(c, T):
     return c[0] * math.log(T) + T * (c[1] + T * (c[2] / 2 + T * (c[3] / 3 + T * c[4] / 4))) + c[6]
 
 
-def _range(coeffs, T):
-    return coeffs[0] if T < T_MID else coeffs[1]
-
-
-_H_REF_AIR = _h_poly(_C_AIR[0], T_REF)
-_H_REF_FUEL = _h_poly(_C_FUEL[0], T_REF)
+@lru_cache(maxsize=256)
+def _mixture(far: float) -> tuple[tuple[float, ...], tuple[float, ...], float]:
+    """Mass-specific coefficients of the mixture at ``far`` for both ranges, and its enthalpy
+    at T_REF (cached: a gas-path pass meets only a handful of fuel-air ratios)."""
+    lo = tuple((a + far * f) / (1.0 + far) for a, f in zip(_C_AIR[0], _C_FUEL[0]))
+    hi = tuple((a + far * f) / (1.0 + far) for a, f in zip(_C_AIR[1], _C_FUEL[1]))
+    return lo, hi, _h_poly(lo, T_REF)
 
 
 def check_state(T: float, far: float) -> None:
@@ -103,21 +105,22 @@ def R(far: float = 0.0) -> float:
 def cp(T: float, far: float = 0.0) -> float:
     """Specific heat at constant pressure [J/(kg K)] at temperature ``T`` [K]."""
     check_state(T, far)
-    return (_cp_poly(_range(_C_AIR, T), T) + far * _cp_poly(_range(_C_FUEL, T), T)) / (1.0 + far)
+    lo, hi, _ = _mixture(far)
+    return _cp_poly(lo if T < T_MID else hi, T)
 
 
 def h(T: float, far: float = 0.0) -> float:
     """Sensible specific enthalpy [J/kg] relative to 298.15 K, at ``T`` [K]."""
     check_state(T, far)
-    ha = _h_poly(_range(_C_AIR, T), T) - _H_REF_AIR
-    hf = _h_poly(_range(_C_FUEL, T), T) - _H_REF_FUEL
-    return (ha + far * hf) / (1.0 + far)
+    lo, hi, ref = _mixture(far)
+    return _h_poly(lo if T < T_MID else hi, T) - ref
 
 
 def phi(T: float, far: float = 0.0) -> float:
     """Entropy function integral(cp/T dT) [J/(kg K)] at ``T`` [K] (arbitrary fixed zero)."""
     check_state(T, far)
-    return (_s_poly(_range(_C_AIR, T), T) + far * _s_poly(_range(_C_FUEL, T), T)) / (1.0 + far)
+    lo, hi, _ = _mixture(far)
+    return _s_poly(lo if T < T_MID else hi, T)
 
 
 def gamma(T: float, far: float = 0.0) -> float:
@@ -126,30 +129,35 @@ def gamma(T: float, far: float = 0.0) -> float:
     return c / (c - R(far))
 
 
-def _invert(fn, target: float, far: float, T_guess: float, what: str) -> float:
-    """Newton on fn(T) = target, with d fn/dT = cp (for h) or cp/T (for phi)."""
+def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
+    """Newton on h(T) = target (slope cp) or phi(T) = target (slope cp/T)."""
+    check_state(T_MIN, far)
+    lo, hi, ref = _mixture(far)
     T = min(max(T_guess, T_MIN), T_MAX)
     for _ in range(30):
-        f = fn(T, far) - target
-        slope = cp(T, far) if fn is h else cp(T, far) / T
-        T_free = T - f / slope
+        c = lo if T < T_MID else hi
+        slope = _cp_poly(c, T)
+        if kind == "h":
+            T_free = T - (_h_poly(c, T) - ref - target) / slope
+        else:
+            T_free = T - (_s_poly(c, T) - target) * T / slope
         T_new = min(max(T_free, T_MIN), T_MAX)
         if T_new != T_free and T_new == T:  # pinned at a bound: the target lies outside the range
             break
-        if abs(T_new - T) < 1e-9 * T:
+        if abs(T_new - T) < 1e-10 * T:
             return T_new
         T = T_new
-    raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {what} = {target!r} at far = {far!r}")
+    raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {kind} = {target!r} at far = {far!r}")
 
 
 def T_from_h(h_target: float, far: float = 0.0, T_guess: float = 1000.0) -> float:
     """Temperature [K] whose sensible enthalpy is ``h_target`` [J/kg]."""
-    return _invert(h, h_target, far, T_guess, "h")
+    return _invert("h", h_target, far, T_guess)
 
 
 def T_from_phi(phi_target: float, far: float = 0.0, T_guess: float = 1000.0) -> float:
     """Temperature [K] whose entropy function is ``phi_target`` [J/(kg K)]."""
-    return _invert(phi, phi_target, far, T_guess, "phi")
+    return _invert("phi", phi_target, far, T_guess)
 
 
 def mass_fractions(far: float = 0.0) -> dict[str, float]:
