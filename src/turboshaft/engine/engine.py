@@ -79,9 +79,10 @@ class GasPath:
     """Everything one gas-path pass computes (internal to the engine; see EngineState)."""
 
     residual: np.ndarray
-    state: EngineState
-    gg_power: float
-    pt_power: float
+    state: EngineState | None
+    gg_power: float          # gas-generator turbine power [W]
+    pt_power: float          # power-turbine shaft power, damping included [W]
+    compressor_power: float  # [W]
 
 
 class TurboshaftEngine:
@@ -98,33 +99,28 @@ class TurboshaftEngine:
 
     # ------------------------------------------------------------------ one pass
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
-                 np_pct: float = 100.0, load_power: float | None = None) -> GasPath:
-        """One pass through the engine for guessed unknowns; residuals are scaled to ~1."""
+                 np_pct: float = 100.0, load_power: float | None = None, full: bool = True) -> GasPath:
+        """One pass through the engine for guessed unknowns; residuals are scaled to ~1.
+
+        With ``full=False`` (inside solver iterations) the stations behind the power turbine
+        and the state record are skipped; ``state`` is then None.
+        """
         hl, maps = self.health, self.maps
-        warn: list[str] = []
         if not (pr > 1.0 and 0.0 < pr_gt < 1.0 and wf > 0.0 and ngc > 0.0):
             raise EnvelopeError(f"unphysical trial point NGc={ngc:.3f} %, Ps3/P2={pr:.4f}, "
                                 f"P44/P41={pr_gt:.4f}, Wf={wf:.5f} kg/s")
         T2, p2, ps9 = cond.T2, cond.p2, cond.p0
         c = compressor(T2, p2, ngc, pr, hl, maps)
-        if not c.in_map:
-            warn.append(f"compressor outside the f1 map (NGc {ngc:.1f} %, Ps3/P2 {pr:.2f})")
         b = bleeds(c.W2, c.wa2c, ngc, maps)
         cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps)
         p44 = pr_gt * cb.p4
         gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps)
-        if not gt.in_map:
-            warn.append(f"gas-generator turbine outside the f7 map (P44/P41 {pr_gt:.3f})")
         W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS)
         pt = power_turbine(T44, p44, far44, ps9, ngc, hl, maps)
-        if not pt.in_map:
-            warn.append(f"power turbine outside the f8/f9 maps (Ps9/P45 {ps9 / p44:.3f})")
-        W46, T46, _ = mix(W44, pt.T_out, far44, b.W_reentry_46, c.T3)
 
         h24 = stage4_bleed_enthalpy(T2, c.T3, c.h2, c.h3)
         P_c = compressor_power(c.W2, b.W24, c.h2, c.h3, h24)
         P_gt = cb.W4 * gt.dh
-        w_g = ngc / 100.0 * k.NG_RATED * math.sqrt(T2 / T_STD)
         w_p = np_pct / 100.0 * k.NP_RATED
         P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping
         r = [(cb.W4 - gt.flow_capacity) / gt.flow_capacity,
@@ -132,6 +128,18 @@ class TurboshaftEngine:
              (P_gt - P_c) / P_c]
         if load_power is not None:
             r.append((P_pt - load_power) / max(P_c, 1.0))
+        if not full:
+            return GasPath(np.array(r), None, P_gt, P_pt, P_c)
+
+        warn: list[str] = []
+        if not c.in_map:
+            warn.append(f"compressor outside the f1 map (NGc {ngc:.1f} %, Ps3/P2 {pr:.2f})")
+        if not gt.in_map:
+            warn.append(f"gas-generator turbine outside the f7 map (P44/P41 {pr_gt:.3f})")
+        if not pt.in_map:
+            warn.append(f"power turbine outside the f8/f9 maps (Ps9/P45 {ps9 / p44:.3f})")
+        W46, T46, _ = mix(W44, pt.T_out, far44, b.W_reentry_46, c.T3)
+        w_g = ngc / 100.0 * k.NG_RATED * math.sqrt(T2 / T_STD)
         state = EngineState(
             H=cond.altitude, Vx=cond.speed, Ng=100.0 * w_g / k.NG_RATED, Np=np_pct,
             T2=T2, p2=p2, T3=c.T3, p3=c.p3, T4=cb.T4, p4=cb.p4, T41=cb.T4, p41=cb.p4,
@@ -141,7 +149,7 @@ class TurboshaftEngine:
             compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
             warnings=warn,
         )
-        return GasPath(np.array(r), state, P_gt, P_pt)
+        return GasPath(np.array(r), state, P_gt, P_pt, P_c)
 
     # ------------------------------------------------------------------ steady state
     def trim(self, cond: FlightCondition, power: float | None = None, wf: float | None = None,
@@ -179,9 +187,9 @@ class TurboshaftEngine:
 
     def _solve_steady(self, cond, power, wf, np_pct, x0, tol):
         if power is not None:
-            fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power).residual  # noqa: E731
+            fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, full=False).residual  # noqa: E731
             return newton(fun, x0[:4], TYPICAL, tol=tol, names=STEADY_NAMES)
-        fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], wf, np_pct).residual  # noqa: E731
+        fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], wf, np_pct, full=False).residual  # noqa: E731
         res = newton(fun, x0[:3], TYPICAL[:3], tol=tol, names=STEADY_NAMES[:3])
         res.x = np.append(res.x, wf)
         return res

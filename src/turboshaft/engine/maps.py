@@ -19,7 +19,7 @@ from functools import lru_cache
 from importlib import resources
 
 from turboshaft.engine import units as u
-from turboshaft.engine.tables import Table1D, hermite, pchip_slopes
+from turboshaft.engine.tables import MultiTable1D, Table1D, hermite, pchip_slopes
 
 
 def _read_csv(name: str) -> list[dict[str, str]]:
@@ -60,10 +60,12 @@ class CompressorMap:
         pts = {s: sorted(lines[s]) for s in self.speeds}
         if any(len(p) != 7 for p in pts.values()):
             raise ValueError("f1: every speed line must have 7 points")
-        self._pr_k = [Table1D(self.speeds, [pts[s][k][1] for s in self.speeds], f"f1 PR k={k}", "%", "1")
-                      for k in range(7)]
-        self._w_k = [Table1D(self.speeds, [pts[s][k][2] for s in self.speeds], f"f1 W k={k}", "%", "kg/s")
-                     for k in range(7)]
+        # columns 0-6: Ps3/P2 of points k = 0..6; columns 7-13: their WA2c [kg/s]
+        self._points = MultiTable1D(
+            self.speeds,
+            [[pts[s][k][1] for s in self.speeds] for k in range(7)]
+            + [[pts[s][k][2] for s in self.speeds] for k in range(7)],
+            "f1 speed-line points")
         self.lines = pts
         self._surge = Table1D([pts[s][6][2] for s in self.speeds], [pts[s][6][1] for s in self.speeds],
                               "surge line PR(WA2c)", "kg/s", "1")
@@ -71,8 +73,8 @@ class CompressorMap:
 
     @lru_cache(maxsize=64)
     def _line(self, ngc: float) -> tuple[list[float], list[float], list[float]]:
-        pr = [t(ngc) for t in self._pr_k]
-        w = [t(ngc) for t in self._w_k]
+        v = self._points(ngc)
+        pr, w = v[:7], v[7:]
         for k in range(1, 7):  # keep the line's abscissae increasing even far outside the map
             if pr[k] <= pr[k - 1]:
                 pr[k] = pr[k - 1] + 1e-6
@@ -80,7 +82,7 @@ class CompressorMap:
 
     def flow(self, pr: float, ngc: float) -> tuple[float, float]:
         """Corrected flow [kg/s] and its slope d WA2c / d(Ps3/P2) at (pr, ngc [%])."""
-        x, y, d = self._line(round(ngc, 12))
+        x, y, d = self._line(ngc)
         return hermite(x, y, d, pr)
 
     def surge_pressure_ratio(self, wa2c: float) -> float:
@@ -88,7 +90,7 @@ class CompressorMap:
         return self._surge(wa2c)
 
     def in_map(self, pr: float, ngc: float) -> bool:
-        x, _, _ = self._line(round(ngc, 12))
+        x, _, _ = self._line(ngc)
         return self.ngc_range[0] <= ngc <= self.ngc_range[1] and pr <= x[-1]
 
 

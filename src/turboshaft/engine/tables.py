@@ -79,6 +79,28 @@ class Table1D:
                 f"y in {self.y_unit}, extrapolate={self.extrapolate})")
 
 
+class MultiTable1D:
+    """Several PCHIP tables sharing one set of breakpoints, evaluated together (one bisection),
+    linear beyond the ends."""
+
+    def __init__(self, x: Sequence[float], columns: Sequence[Sequence[float]], name: str):
+        self.tables = [Table1D(x, col, f"{name}[{j}]", "", "") for j, col in enumerate(columns)]
+        self._xs = self.tables[0]._xs
+        self._c = list(zip(*[t._c for t in self.tables]))     # per segment: one tuple per column
+        self._lo, self._hi = self._xs[0], self._xs[-1]
+        self._ends_lo = [(t._ylo, t._dlo) for t in self.tables]
+        self._ends_hi = [(t._yhi, t._dhi) for t in self.tables]
+
+    def __call__(self, x: float) -> list[float]:
+        if x <= self._lo:
+            return [y + d * (x - self._lo) for y, d in self._ends_lo]
+        if x >= self._hi:
+            return [y + d * (x - self._hi) for y, d in self._ends_hi]
+        i = bisect_right(self._xs, x) - 1
+        t = x - self._xs[i]
+        return [((a * t + b) * t + c) * t + d for a, b, c, d in self._c[i]]
+
+
 def pchip_slopes(x: Sequence[float], y: Sequence[float]) -> list[float]:
     """Fritsch-Carlson (PCHIP) slopes at the points, in pure Python (small runtime lines)."""
     n = len(x)
