@@ -70,7 +70,10 @@ def newton(fun: Callable[[np.ndarray], np.ndarray], x0: Sequence[float], typical
         if norm < tol:
             return NewtonResult(x, True, it - 1, norm, r, J, "converged", n_eval)
         if J is None:
-            J, ne = fd_jacobian(fun, x, r, fd)
+            try:
+                J, ne = fd_jacobian(fun, x, r, fd)
+            except EnvelopeError as exc:
+                return NewtonResult(x, False, it, norm, r, None, f"left the valid range: {exc}", n_eval)
             n_eval += ne
             fresh = True
         try:

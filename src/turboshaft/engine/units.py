@@ -10,5 +10,5 @@ SLUG_FT2 = 1.3558179483314  # kg m^2 per slug ft^2 (= ft lbf s^2)
 HP = 745.69987158227        # W per mechanical horsepower
 LB_PER_HR = LBM / 3600.0    # kg/s per lbm/hr
 RPM = 2.0 * 3.141592653589793 / 60.0  # rad/s per rpm
-T_STD = 518.67 * RANKINE    # K, the report's reference temperature (288.15 K)
-P_STD = 14.696 * PSI        # Pa, the report's reference pressure (101325 Pa to 0.001 %)
+T_STD = 288.15              # K, the report's reference temperature 518.67 degR
+P_STD = 101325.0            # Pa, the report's reference pressure 14.696 psia (1 atm, rounded in print)

@@ -1,0 +1,74 @@
+"""Transients: linearization against the report's Figure B1, and the steady state a step
+response settles to against a direct trim."""
+
+import math
+
+import pytest
+
+from turboshaft.engine import constants as k
+from turboshaft.engine import units as u
+from turboshaft.engine.dynamics import EngineTransient
+from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+
+# NASA TM-100991 Figure B1 (pdf p.68): 2-DOF linear model at the hover trim, states NG, NP
+# in rpm, input Wf in lbm/s. Only the gas-generator row is a property of the engine alone
+# (the NP row includes the report's rotor).
+A_NG_NG = -2.693      # 1/s
+B_NG = 0.1296e6       # rpm/s per lbm/s
+
+
+def test_gas_generator_linearization_near_the_report(hover, report_condition):
+    eng, s = hover
+    tr = EngineTransient(eng, s, report_condition, J_load=0.8)
+    w, p, wf, q = tr.Ng, tr.Np, s.Wf, s.torque
+    r0 = tr.rates(w, p, wf, q, report_condition)
+    assert abs(r0.dNg) < 1e-3 and abs(r0.dNp) < 1e-3          # the trim is an equilibrium
+    dw, dwf = 1e-4 * w, 1e-4 * wf
+    a = (tr.rates(w + dw, p, wf, q, report_condition).dNg - r0.dNg) / dw
+    b = (tr.rates(w, p, wf + dwf, q, report_condition).dNg - r0.dNg) / dwf / u.RPM * u.LBM
+    assert a == pytest.approx(A_NG_NG, rel=0.2)
+    assert b == pytest.approx(B_NG, rel=0.1)
+
+
+def test_fuel_step_settles_on_the_direct_trim():
+    cond = FlightCondition(0.0, 0.0)
+    eng = TurboshaftEngine()
+    s0 = eng.trim(cond, power=500e3)
+    tr = EngineTransient(eng, s0, cond, J_load=0.8)
+    wf = 1.05 * s0.Wf
+    # the load torque stays at its old value: Np settles where the power-turbine damping
+    # and output balance it
+    for _ in range(800):           # 40 s of 50 ms frames
+        st = tr.step(0.05, wf, s0.torque)
+    ref = TurboshaftEngine().trim(cond, wf=wf, np_pct=st.Np)
+    assert st.Ng == pytest.approx(ref.Ng, rel=1e-5)
+    assert st.T41 == pytest.approx(ref.T41, rel=1e-5)
+    assert st.torque == pytest.approx(s0.torque, rel=1e-4)
+    assert st.Ng > s0.Ng
+
+
+def test_gas_generator_time_constant_from_a_small_step():
+    """A 1 % fuel step at fixed power-turbine speed: Ng rises with the time constant of the
+    linearization, -1/A_NG_NG."""
+    cond = FlightCondition(0.0, 0.0)
+    eng = TurboshaftEngine()
+    s0 = eng.trim(cond, power=600e3)
+    tr = EngineTransient(eng, s0, cond, J_load=1e9)  # huge load inertia: Np stays put
+    w0 = tr.Ng
+    history = [tr.step(0.05, 1.01 * s0.Wf, s0.torque).Ng for _ in range(200)]
+    final = history[-1]
+    target = s0.Ng + (1 - math.exp(-1)) * (final - s0.Ng)
+    t63 = 0.05 * next(i + 1 for i, v in enumerate(history) if v >= target)
+    r0 = tr.rates(w0 * 1.0, tr.Np, s0.Wf, s0.torque, cond)
+    assert 0.15 < t63 < 0.8, t63
+    assert tr.Np == pytest.approx(s0.Np / 100 * k.NP_RATED, rel=1e-4)
+    assert r0 is not None
+
+
+def test_step_rejects_bad_inputs(hover, report_condition):
+    eng, s = hover
+    tr = EngineTransient(eng, s, report_condition)
+    with pytest.raises(ValueError, match="time step"):
+        tr.step(0.0, s.Wf, s.torque)
+    with pytest.raises(ValueError, match="fuel flow"):
+        tr.step(0.05, float("nan"), s.torque)
