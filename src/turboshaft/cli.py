@@ -75,6 +75,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bench(sub)
     _add_demo(sub)
     _add_doctor(sub)
+    from turboshaft.engine import cli_trim
+
+    cli_trim.add_parser(sub)
     return parser
 
 

@@ -147,7 +147,8 @@ def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
         if abs(T_new - T) < 1e-10 * T:
             return T_new
         T = T_new
-    raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {kind} = {target!r} at far = {far!r}")
+    raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {kind} = {float(target):.6g} "
+                        f"at fuel-air ratio {float(far):.5f}")
 
 
 def T_from_h(h_target: float, far: float = 0.0, T_guess: float = 1000.0) -> float:

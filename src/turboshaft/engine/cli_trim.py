@@ -1,0 +1,72 @@
+"""``turboshaft trim``: one steady state of the engine, printed as JSON or a table."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.health import NAMES, Health
+from turboshaft.engine.stations import TABLE1
+from turboshaft.errors import TurboshaftError
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "trim", help="steady state of the engine at a flight condition and load",
+        description="Solve the engine's steady state (Newton-Raphson) at a flight condition, power-turbine "
+        "speed and delivered power. SI units; Ng and Np in percent of rated.")
+    p.add_argument("--altitude", type=float, required=True, metavar="M", help="altitude H [m]")
+    p.add_argument("--speed", type=float, required=True, metavar="MPS", help="forward speed Vx [m/s]")
+    p.add_argument("--power", type=float, required=True, metavar="W", help="power-turbine shaft power [W]")
+    p.add_argument("--np", type=float, default=100.0, metavar="PCT", dest="np_pct",
+                   help="power-turbine speed [%% of 20900 rpm] (default 100)")
+    p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE",
+                   help=f"health parameters, fractions (-0.01 = 1 %%); names: {', '.join(NAMES)}")
+    p.add_argument("--ram-recovery", type=float, default=1.0, metavar="R",
+                   help="fraction of the isentropic ram pressure rise recovered (default 1)")
+    p.add_argument("--delta-t", type=float, default=0.0, metavar="K", help="ISA temperature offset [K]")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def parse_health(items: list[str]) -> Health:
+    values = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"health item {item!r} is not NAME=VALUE")
+        try:
+            values[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"health value of {name!r} is not a number: {value!r}") from None
+    return Health.from_mapping(values)
+
+
+def run(args) -> int:
+    try:
+        for name in ("altitude", "speed", "power", "np_pct", "ram_recovery", "delta_t"):
+            v = getattr(args, name)
+            if not math.isfinite(v):
+                raise ValueError(f"--{name.replace('_pct', '').replace('_', '-')} must be a finite number, got {v}")
+        if args.power <= 0:
+            raise ValueError(f"--power must be positive (watts delivered by the power turbine), got {args.power}")
+        health = parse_health(args.health)
+        cond = FlightCondition(args.altitude, args.speed, args.delta_t, args.ram_recovery)
+        state = TurboshaftEngine(health).trim(cond, power=args.power, np_pct=args.np_pct)
+    except (ValueError, TurboshaftError) as exc:
+        print(f"turboshaft trim: {exc}", file=sys.stderr)
+        return 3 if isinstance(exc, RuntimeError) else 2
+    out = {name: float(getattr(state, name)) for name in TABLE1}
+    out.update(Wf=float(state.Wf), power=float(state.power), torque=float(state.torque), SMC=float(state.SMC),
+               converged=bool(state.converged), iterations=int(state.iterations),
+               residual_norm=float(state.residual_norm), warnings=state.warnings, health=state.health)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for key in list(TABLE1) + ["Wf", "power", "torque", "SMC", "iterations"]:
+            print(f"{key:>10} = {out[key]:.6g}")
+        for w in state.warnings:
+            print(f"warning: {w}")
+    return 0
