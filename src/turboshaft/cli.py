@@ -34,6 +34,13 @@ def _add_bench(sub) -> None:
     lp.add_argument("-q", "--q", type=int, default=300, help="support vectors Q (default 300)")
     lp.add_argument("--repeats", type=int, default=2000, help="calls per latency figure (default 2000)")
     lp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_learning", fromlist=["main"]).main(args))
+    ep = which.add_parser("engine", help="trim and transient-step timing, and the 121 x 64 envelope/health grid",
+                          description="Median and p99 of warm and cold trims and of a 50 ms transient step; wall "
+                          "time of the 121 x 64 grid on all cores.")
+    ep.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    ep.add_argument("--repeats", type=int, default=300, help="timed calls per figure (default 300)")
+    ep.add_argument("--no-grid", action="store_true", help="skip the grid")
+    ep.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_engine", fromlist=["main"]).main(args))
 
 
 def _demo(args) -> int:

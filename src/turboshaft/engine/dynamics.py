@@ -12,7 +12,8 @@ Jacobian as a chord. Then
 
 with Q_PT including the report's damping term. ``J_load`` is the rotor inertia reflected to
 the power-turbine shaft (from the helicopter's drive train). Integration is Heun's method
-(second order), with sub-steps of at most ``max_substep``.
+(second order; ``method="euler"`` for the first-order, one-solve-per-step variant), with
+sub-steps of at most ``max_substep``; the flow residuals are solved to ``tol`` (1e-7).
 
 Not modelled yet: the station-4.1 heat-sink lag (Eqs. 48-53), so T41 responds instantly.
 """
@@ -51,9 +52,13 @@ class EngineTransient:
     """
 
     def __init__(self, engine: TurboshaftEngine, trimmed: EngineState, cond: FlightCondition,
-                 J_load: float = 0.0, max_substep: float = 0.05, tol: float = 1e-9):
+                 J_load: float = 0.0, max_substep: float = 0.05, tol: float = 1e-7,
+                 method: str = "heun"):
         if J_load < 0 or not math.isfinite(J_load):
             raise ValueError(f"J_load must be a finite non-negative inertia in kg m^2, got {J_load!r}")
+        if method not in ("heun", "euler"):
+            raise ValueError(f"method must be 'heun' or 'euler', got {method!r}")
+        self.method = method
         self.engine = engine
         self.cond = cond
         self.J_load = float(J_load)
@@ -112,10 +117,13 @@ class EngineTransient:
         h = dt / n
         for _ in range(n):
             r1 = self.rates(self.Ng, self.Np, wf, load_torque, cond)
-            Ng_p, Np_p = self.Ng + h * r1.dNg, self.Np + h * r1.dNp
-            r2 = self.rates(Ng_p, Np_p, wf, load_torque, cond)
-            self.Ng += 0.5 * h * (r1.dNg + r2.dNg)
-            self.Np += 0.5 * h * (r1.dNp + r2.dNp)
+            if self.method == "euler":
+                self.Ng += h * r1.dNg
+                self.Np += h * r1.dNp
+            else:
+                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + h * r1.dNp, wf, load_torque, cond)
+                self.Ng += 0.5 * h * (r1.dNg + r2.dNg)
+                self.Np += 0.5 * h * (r1.dNp + r2.dNp)
             self.time += h
         self.Wf = wf
         # the state reported at the end of the step: one more solve at the new speeds
