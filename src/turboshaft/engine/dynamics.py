@@ -72,10 +72,16 @@ class EngineTransient:
         self._jac: np.ndarray | None = None
         self.state = trimmed
         self.n_eval = 0  # gas-path passes so far (for benchmarks)
+        self._history: dict[int, tuple] = {}
 
-    def rates(self, Ng: float, Np: float, wf: float, load_torque: float, cond: FlightCondition) -> SpoolRates:
+    def rates(self, Ng: float, Np: float, wf: float, load_torque: float, cond: FlightCondition,
+              slot: int | None = None) -> SpoolRates:
         """Spool accelerations at speeds ``Ng``, ``Np`` [rad/s], fuel flow ``wf`` [kg/s] and load
-        torque ``load_torque`` [N m] on the power-turbine shaft."""
+        torque ``load_torque`` [N m] on the power-turbine shaft.
+
+        ``slot`` names the place of this evaluation within a step (start, predictor, end): the
+        start guess extrapolates linearly from that slot's last two solutions, which in a
+        smooth transient leaves one chord iteration to do."""
         eng = self.engine
         ngc = corrected_speed_pct(Ng, cond.T2)
         np_pct = 100.0 * Np / k.NP_RATED
@@ -87,7 +93,11 @@ class EngineTransient:
             last[:] = [gp]
             return gp.residual[:2]
 
-        res = newton(fun, self._x, (10.0, 0.25), tol=self.tol, jacobian=self._jac, chord=True,
+        x0 = self._x
+        hist = self._history.get(slot) if slot is not None else None
+        if hist is not None and len(hist) == 2:
+            x0 = 2.0 * hist[1] - hist[0]
+        res = newton(fun, x0, (10.0, 0.25), tol=self.tol, jacobian=self._jac, chord=True,
                      names=_FLOW_NAMES, max_iter=30)
         if not res.success:
             res = newton(fun, self._x, (10.0, 0.25), tol=self.tol, names=_FLOW_NAMES, max_iter=50)
@@ -96,6 +106,8 @@ class EngineTransient:
                 f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, Wf {wf:.5f} kg/s): {res.message}")
         self._x, self._jac = res.x, res.jacobian
         self.n_eval += res.n_eval
+        if slot is not None:
+            self._history[slot] = (self._history.get(slot, (res.x,))[-1], res.x)
         gp = last[0] if last and np.array_equal(last[0].residual[:2], res.residual) else \
             eng.gas_path(cond, ngc, res.x[0], res.x[1], wf, np_pct, full=False)
         dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
@@ -116,18 +128,18 @@ class EngineTransient:
         n = max(1, math.ceil(dt / self.max_substep - 1e-9))
         h = dt / n
         for _ in range(n):
-            r1 = self.rates(self.Ng, self.Np, wf, load_torque, cond)
+            r1 = self.rates(self.Ng, self.Np, wf, load_torque, cond, slot=0)
             if self.method == "euler":
                 self.Ng += h * r1.dNg
                 self.Np += h * r1.dNp
             else:
-                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + h * r1.dNp, wf, load_torque, cond)
+                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + h * r1.dNp, wf, load_torque, cond, slot=1)
                 self.Ng += 0.5 * h * (r1.dNg + r2.dNg)
                 self.Np += 0.5 * h * (r1.dNp + r2.dNp)
             self.time += h
         self.Wf = wf
         # the state reported at the end of the step: one more solve at the new speeds
-        self.rates(self.Ng, self.Np, wf, load_torque, cond)
+        self.rates(self.Ng, self.Np, wf, load_torque, cond, slot=2)
         ngc = corrected_speed_pct(self.Ng, cond.T2)
         st = self.engine.gas_path(cond, ngc, self._x[0], self._x[1], wf, 100.0 * self.Np / k.NP_RATED).state
         st = replace(st, health=self.engine.health.as_dict())
