@@ -21,16 +21,16 @@ Not modelled yet: the station-4.1 heat-sink lag (Eqs. 48-53), so T41 responds in
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from turboshaft.engine import constants as k
 from turboshaft.engine.compressor import corrected_speed_pct
 from turboshaft.engine.engine import FlightCondition, GasPath, TurboshaftEngine
-from turboshaft.engine.solver import newton
+from turboshaft.engine.solver import secant
 from turboshaft.engine.stations import EngineState
-from turboshaft.errors import ConvergenceError
+from turboshaft.errors import ConvergenceError, EnvelopeError
 
 _FLOW_NAMES = ("gas-generator turbine flow continuity", "power-turbine flow continuity")
 
@@ -69,7 +69,7 @@ class EngineTransient:
         self.Wf = trimmed.Wf
         self.time = 0.0
         self._x = np.array([trimmed.ps3 / trimmed.p2, trimmed.p44 / trimmed.p41])
-        self._jac: np.ndarray | None = None
+        self._slopes: list[float | None] = [None, None]
         self.state = trimmed
         self.n_eval = 0  # gas-path passes so far (for benchmarks)
         self._history: dict[int, tuple] = {}
@@ -85,34 +85,46 @@ class EngineTransient:
         eng = self.engine
         ngc = corrected_speed_pct(Ng, cond.T2)
         np_pct = 100.0 * Np / k.NP_RATED
-
-        last: list[GasPath] = []
-
-        def fun(x):
-            gp = eng.gas_path(cond, ngc, x[0], x[1], wf, np_pct, full=False)
-            last[:] = [gp]
-            return gp.residual[:2]
-
         x0 = self._x
         hist = self._history.get(slot) if slot is not None else None
         if hist is not None and len(hist) == 2:
             x0 = 2.0 * hist[1] - hist[0]
-        res = newton(fun, x0, (10.0, 0.25), tol=self.tol, jacobian=self._jac, chord=True,
-                     names=_FLOW_NAMES, max_iter=30)
-        if not res.success:
-            res = newton(fun, self._x, (10.0, 0.25), tol=self.tol, names=_FLOW_NAMES, max_iter=50)
-        if not res.success:
-            raise ConvergenceError(
-                f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, Wf {wf:.5f} kg/s): {res.message}")
-        self._x, self._jac = res.x, res.jacobian
-        self.n_eval += res.n_eval
+        # The gas-generator nozzle is choked: its flow residual depends on Ps3/P2 alone, so the
+        # two flow residuals are solved one after the other, each in one unknown.
+        fronts = {}
+
+        def r_front(pr):
+            fronts[pr] = eng.front(cond, ngc, pr, wf)
+            return fronts[pr].r_gg_flow
+
+        a = secant(r_front, float(x0[0]), self._slopes[0], 10.0, self.tol)
+        if not a.success:
+            raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
+                                   f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[0]}: {a.message}")
+        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf)
+        backs = {}
+
+        def r_back(pr_gt):
+            if not 0.0 < pr_gt < 1.0:
+                raise EnvelopeError(f"P44/P41 = {pr_gt:.4f} outside (0, 1)")
+            backs[pr_gt] = eng.back(cond, front, ngc, pr_gt, np_pct)
+            return backs[pr_gt].r_pt_flow
+
+        bres = secant(r_back, float(x0[1]), self._slopes[1], 0.25, self.tol)
+        if not bres.success:
+            raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
+                                   f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[1]}: {bres.message}")
+        back = backs[bres.x] if bres.x in backs else eng.back(cond, front, ngc, bres.x, np_pct)
+        self.n_eval += a.n_eval + bres.n_eval
+        self._slopes = [a.slope, bres.slope]
+        self._x = np.array([a.x, bres.x])
         if slot is not None:
-            self._history[slot] = (self._history.get(slot, (res.x,))[-1], res.x)
-        gp = last[0] if last and np.array_equal(last[0].residual[:2], res.residual) else \
-            eng.gas_path(cond, ngc, res.x[0], res.x[1], wf, np_pct, full=False)
+            self._history[slot] = (self._history.get(slot, (self._x,))[-1], self._x)
+        gp = GasPath(np.array([a.fx, bres.fx]), None, back.gg_power, back.pt_power, front.compressor_power)
+        self._last = (cond, ngc, a.x, bres.x, wf, np_pct, front, back)
         dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
         dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
-        return SpoolRates(dNg, dNp, gp, res.x)
+        return SpoolRates(dNg, dNp, gp, self._x)
 
     def step(self, dt: float, wf: float, load_torque: float, cond: FlightCondition | None = None) -> EngineState:
         """Advance by ``dt`` [s] with fuel flow ``wf`` [kg/s] and load torque ``load_torque`` [N m]
@@ -140,8 +152,7 @@ class EngineTransient:
         self.Wf = wf
         # the state reported at the end of the step: one more solve at the new speeds
         self.rates(self.Ng, self.Np, wf, load_torque, cond, slot=2)
-        ngc = corrected_speed_pct(self.Ng, cond.T2)
-        st = self.engine.gas_path(cond, ngc, self._x[0], self._x[1], wf, 100.0 * self.Np / k.NP_RATED).state
-        st = replace(st, health=self.engine.health.as_dict())
+        st = self.engine.state_from(*self._last)
+        st.health = self.engine.health.as_dict()
         self.state = st
         return st

@@ -34,7 +34,7 @@ from turboshaft.engine.maps import T700Maps, load_t700_maps
 from turboshaft.engine.mixer import mix
 from turboshaft.engine.solver import newton
 from turboshaft.engine.stations import EngineState
-from turboshaft.engine.turbines import gas_generator_turbine, power_turbine
+from turboshaft.engine.turbines import gas_generator_turbine, gg_flow_capacity, power_turbine
 from turboshaft.engine.units import T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
 from turboshaft.thermo.atmosphere import isa, ram_inlet
@@ -75,6 +75,31 @@ class FlightCondition:
 
 
 @dataclass
+class Front:
+    """Stations 2 to 41 of one pass (see :meth:`TurboshaftEngine.front`)."""
+
+    compressor: object
+    bleeds: object
+    combustor: object
+    r_gg_flow: float          # gas-generator turbine flow residual [1]
+    compressor_power: float   # [W]
+
+
+@dataclass
+class Back:
+    """Stations 41 to 45 of one pass (see :meth:`TurboshaftEngine.back`)."""
+
+    gg_turbine: object
+    power_turbine: object
+    W44: float
+    T44: float
+    far44: float
+    r_pt_flow: float          # power-turbine flow residual [1]
+    gg_power: float           # [W]
+    pt_power: float           # damping included [W]
+
+
+@dataclass
 class GasPath:
     """Everything one gas-path pass computes (internal to the engine; see EngineState)."""
 
@@ -105,32 +130,28 @@ class TurboshaftEngine:
         With ``full=False`` (inside solver iterations) the stations behind the power turbine
         and the state record are skipped; ``state`` is then None.
         """
-        hl, maps = self.health, self.maps
         if not (pr > 1.0 and 0.0 < pr_gt < 1.0 and wf > 0.0 and ngc > 0.0):
             raise EnvelopeError(f"unphysical trial point NGc={ngc:.3f} %, Ps3/P2={pr:.4f}, "
                                 f"P44/P41={pr_gt:.4f}, Wf={wf:.5f} kg/s")
-        T2, p2, ps9 = cond.T2, cond.p2, cond.p0
-        c = compressor(T2, p2, ngc, pr, hl, maps)
-        b = bleeds(c.W2, c.wa2c, ngc, maps)
-        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps)
-        p44 = pr_gt * cb.p4
-        gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps)
-        W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS)
-        pt = power_turbine(T44, p44, far44, ps9, ngc, hl, maps)
-
-        h24 = stage4_bleed_enthalpy(T2, c.T3, c.h2, c.h3)
-        P_c = compressor_power(c.W2, b.W24, c.h2, c.h3, h24)
-        P_gt = cb.W4 * gt.dh
-        w_p = np_pct / 100.0 * k.NP_RATED
-        P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping
-        r = [(cb.W4 - gt.flow_capacity) / gt.flow_capacity,
-             (W44 - pt.flow_capacity) / pt.flow_capacity,
-             (P_gt - P_c) / P_c]
+        f = self.front(cond, ngc, pr, wf)
+        bk = self.back(cond, f, ngc, pr_gt, np_pct)
+        P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
+        r = [f.r_gg_flow, bk.r_pt_flow, (P_gt - P_c) / P_c]
         if load_power is not None:
             r.append((P_pt - load_power) / max(P_c, 1.0))
-        if not full:
-            return GasPath(np.array(r), None, P_gt, P_pt, P_c)
+        state = self.state_from(cond, ngc, pr, pr_gt, wf, np_pct, f, bk) if full else None
+        return GasPath(np.array(r), state, P_gt, P_pt, P_c)
 
+    def state_from(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float, np_pct: float,
+                   f: "Front", bk: "Back") -> EngineState:
+        """The full state record of a solved pass: adds the stations behind the power turbine
+        and reports every map left."""
+        c, b, cb = f.compressor, f.bleeds, f.combustor
+        gt, pt, W44, T44, far44 = bk.gg_turbine, bk.power_turbine, bk.W44, bk.T44, bk.far44
+        P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
+        T2, p2, ps9 = cond.T2, cond.p2, cond.p0
+        p44 = pr_gt * cb.p4
+        w_p = np_pct / 100.0 * k.NP_RATED
         warn: list[str] = []
         if not c.in_map:
             warn.append(f"compressor outside the f1 map (NGc {ngc:.1f} %, Ps3/P2 {pr:.2f})")
@@ -140,7 +161,7 @@ class TurboshaftEngine:
             warn.append(f"power turbine outside the f8/f9 maps (Ps9/P45 {ps9 / p44:.3f})")
         W46, T46, _ = mix(W44, pt.T_out, far44, b.W_reentry_46, c.T3)
         w_g = ngc / 100.0 * k.NG_RATED * math.sqrt(T2 / T_STD)
-        state = EngineState(
+        return EngineState(
             H=cond.altitude, Vx=cond.speed, Ng=100.0 * w_g / k.NG_RATED, Np=np_pct,
             T2=T2, p2=p2, T3=c.T3, p3=c.p3, T4=cb.T4, p4=cb.p4, T41=cb.T4, p41=cb.p4,
             T42=gt.T_out, p42=p44, T43=T44, p43=p44, T44=T44, p44=p44, T45=pt.T_out, p45=pt.p_out,
@@ -149,7 +170,31 @@ class TurboshaftEngine:
             compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
             warnings=warn,
         )
-        return GasPath(np.array(r), state, P_gt, P_pt, P_c)
+
+    def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float) -> "Front":
+        """Compressor, bleeds and combustor at corrected speed ``ngc`` [%], pressure ratio ``pr``
+        and fuel flow ``wf`` [kg/s], with the gas-generator turbine flow residual, which
+        depends on nothing behind station 41 (its nozzle is choked, Eq. 28)."""
+        hl, maps = self.health, self.maps
+        c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps)
+        b = bleeds(c.W2, c.wa2c, ngc, maps)
+        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps)
+        cap = gg_flow_capacity(cb.T4, cb.p4, hl)
+        h24 = stage4_bleed_enthalpy(cond.T2, c.T3, c.h2, c.h3)
+        return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24))
+
+    def back(self, cond: FlightCondition, f: "Front", ngc: float, pr_gt: float, np_pct: float) -> "Back":
+        """Gas-generator turbine, cooling re-entry and power turbine behind a :meth:`front`, at
+        turbine pressure ratio ``pr_gt`` = P44/P41, with the power-turbine flow residual."""
+        hl, maps = self.health, self.maps
+        cb, b, c = f.combustor, f.bleeds, f.compressor
+        p44 = pr_gt * cb.p4
+        gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps)
+        W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS)
+        pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps)
+        w_p = np_pct / 100.0 * k.NP_RATED
+        P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping
+        return Back(gt, pt, W44, T44, far44, (W44 - pt.flow_capacity) / pt.flow_capacity, cb.W4 * gt.dh, P_pt)
 
     # ------------------------------------------------------------------ steady state
     def trim(self, cond: FlightCondition, power: float | None = None, wf: float | None = None,

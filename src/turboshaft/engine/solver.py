@@ -7,6 +7,7 @@ line search treats that as "too far" and shortens the step.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -114,3 +115,66 @@ def newton(fun: Callable[[np.ndarray], np.ndarray], x0: Sequence[float], typical
     return NewtonResult(x, ok, max_iter, norm, r, J,
                         "converged" if ok else f"no convergence in {max_iter} iterations: {label} = {r[worst]:.3e}",
                         n_eval)
+
+
+@dataclass
+class ScalarResult:
+    x: float
+    fx: float
+    slope: float
+    success: bool
+    n_eval: int
+    message: str
+
+
+def secant(fun: Callable[[float], float], x0: float, slope: float | None, typical: float, tol: float,
+           max_iter: int = 30) -> ScalarResult:
+    """Solve fun(x) = 0 in one unknown: Newton steps with a secant-updated slope (``slope``: a
+    chord from an earlier solve, or None to difference one), steps capped at half ``typical``
+    and halved while they do not reduce |fun|. The residual may raise EnvelopeError on trial
+    points outside the physics' range; that shortens the step."""
+    n = 0
+    try:
+        fx = fun(x0)
+        n += 1
+    except EnvelopeError as exc:
+        return ScalarResult(x0, math.inf, slope or 0.0, False, n, f"start point invalid: {exc}")
+    x = x0
+    h = 1e-6 * typical
+    for _ in range(max_iter):
+        if abs(fx) < tol:
+            return ScalarResult(x, fx, slope, True, n, "converged")
+        if not slope:
+            try:
+                slope = (fun(x + h) - fx) / h
+                n += 1
+            except EnvelopeError:
+                slope = (fx - fun(x - h)) / h
+                n += 1
+            if slope == 0.0:
+                return ScalarResult(x, fx, 0.0, False, n, "zero slope")
+        dx = -fx / slope
+        cap = 0.5 * typical
+        if abs(dx) > cap:
+            dx = math.copysign(cap, dx)
+        for _half in range(12):
+            xt = x + dx
+            try:
+                ft = fun(xt)
+                n += 1
+            except EnvelopeError:
+                dx *= 0.5
+                continue
+            if abs(ft) < abs(fx):
+                break
+            dx *= 0.5
+        else:
+            if slope is not None:  # the chord was stale: difference a fresh slope and retry
+                slope = None
+                continue
+            return ScalarResult(x, fx, 0.0, False, n, f"no decrease of |residual| from {fx:.3e}")
+        if xt != x:
+            slope = (ft - fx) / (xt - x) or slope
+        x, fx = xt, ft
+    ok = abs(fx) < tol
+    return ScalarResult(x, fx, slope or 0.0, ok, n, "converged" if ok else f"residual {fx:.3e} after {max_iter} steps")

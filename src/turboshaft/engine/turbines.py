@@ -37,12 +37,17 @@ def theta(T: float) -> float:
     return k.K_TH1 * T + k.K_TH2
 
 
+def gg_flow_capacity(T41: float, p41: float, health: Health) -> float:
+    """Mass flow [kg/s] the choked gas-generator turbine nozzle passes at ``T41`` [K], ``p41`` [Pa] (Eq. 28)."""
+    return k.K_WGT * (1.0 + health.D_gas_flow) * p41 / math.sqrt(theta(T41))
+
+
 def gas_generator_turbine(T41: float, p41: float, far: float, p44: float, health: Health,
                           maps: T700Maps) -> TurbineResult:
     """Gas-generator turbine from inlet ``T41`` [K], ``p41`` [Pa] to exit pressure ``p44`` [Pa]
     (the report's P45: the cooling re-entry behind it has no pressure loss)."""
     th = theta(T41)
-    capacity = k.K_WGT * (1.0 + health.D_gas_flow) * p41 / math.sqrt(th)         # Eq. (28)
+    capacity = gg_flow_capacity(T41, p41, health)                                 # Eq. (28)
     pr = p44 / p41
     dh = th * maps.gg_turbine_energy(pr) * (1.0 + health.D_gas)                     # Eq. (26)
     T_out = gas.T_from_h(gas.h(T41, far) - dh, far, T_guess=T41 - dh / 1200.0)     # Eq. (27)

@@ -32,6 +32,14 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
     base = eng.trim(cond, power=400e3)
     rng = np.random.default_rng(0)
 
+    log(f"single gas-path passes ({repeats * 3}), the unit the other figures are compared with ...")
+    x0 = eng._last_x.copy()
+    passes = []
+    for i in range(repeats * 3):
+        t0 = time.perf_counter()
+        eng.gas_path(cond, x0[0] * (1 + 1e-9 * i), x0[1], x0[2], x0[3], 100.0, 400e3, full=False)
+        passes.append(time.perf_counter() - t0)
+
     log(f"warm trims ({repeats}) ...")
     warm = []
     for _ in range(repeats):
@@ -51,8 +59,10 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
         TurboshaftEngine().trim(c, power=float(rng.uniform(330e3, 600e3)))
         cold.append(time.perf_counter() - t0)
 
-    out = {"warm_trim": _stats(warm), "cold_trim": _stats(cold),
-           "ratio_cold_over_warm": float(np.median(cold) / np.median(warm))}
+    unit = float(np.median(passes))
+    out = {"gas_path_pass": _stats(passes), "warm_trim": _stats(warm), "cold_trim": _stats(cold),
+           "ratio_cold_over_warm": float(np.median(cold) / np.median(warm)),
+           "warm_trim_in_passes": float(np.median(warm)) / unit, "cold_trim_in_passes": float(np.median(cold)) / unit}
     for method in ("heun", "euler"):
         log(f"transient steps of 50 ms, {method} ({repeats * 2}) ...")
         tr = EngineTransient(eng, base, cond, J_load=0.8, method=method)
@@ -63,7 +73,8 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
             tr.step(0.05, wf, base.torque)
             steps.append(time.perf_counter() - t0)
         key = "transient_step_50ms" if method == "heun" else "transient_step_50ms_euler"
-        out[key] = {**_stats(steps), "gas_path_passes_per_step": tr.n_eval / len(steps)}
+        out[key] = {**_stats(steps), "gas_path_passes_per_step": tr.n_eval / len(steps),
+                    "time_in_passes": float(np.median(steps)) / unit}
     if grid:
         workers = os.cpu_count() or 1
         log(f"grid: {len(engine_grid.ALTITUDES) * len(engine_grid.SPEEDS)} conditions x "
@@ -79,7 +90,8 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
 
 
 def format_table(r: dict) -> str:
-    lines = ["engine benchmark (median / p99)",
+    lines = ["engine benchmark (median / p99; 'passes' = multiples of one gas-path pass timed in the same run)",
+             f"  one gas-path pass    {r['gas_path_pass']['median_ms'] * 1e3:8.1f} / {r['gas_path_pass']['p99_ms'] * 1e3:8.1f} us",
              f"  warm trim            {r['warm_trim']['median_ms']:8.3f} / {r['warm_trim']['p99_ms']:8.3f} ms   (target <= 2 ms)",
              f"  cold trim            {r['cold_trim']['median_ms']:8.3f} / {r['cold_trim']['p99_ms']:8.3f} ms",
              f"  50 ms transient step {r['transient_step_50ms']['median_ms']:8.3f} / {r['transient_step_50ms']['p99_ms']:8.3f} ms"
@@ -87,7 +99,9 @@ def format_table(r: dict) -> str:
              f"  ... Euler variant    {r['transient_step_50ms_euler']['median_ms']:8.3f} / "
              f"{r['transient_step_50ms_euler']['p99_ms']:8.3f} ms   "
              f"({r['transient_step_50ms_euler']['gas_path_passes_per_step']:.1f} gas-path passes)",
-             f"  cold / warm          {r['ratio_cold_over_warm']:.2f}"]
+             f"  cold / warm          {r['ratio_cold_over_warm']:.2f}; warm trim = {r['warm_trim_in_passes']:.1f} passes, "
+             f"Heun step = {r['transient_step_50ms']['time_in_passes']:.1f} passes, "
+             f"Euler step = {r['transient_step_50ms_euler']['time_in_passes']:.1f} passes"]
     if "grid" in r:
         g = r["grid"]
         lines.append(f"  grid {g['points']} points: {g['wall_s']:.1f} s on {g['workers']} processes (target <= 60 s), "
