@@ -43,13 +43,39 @@ def _add_bench(sub) -> None:
     ep.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_engine", fromlist=["main"]).main(args))
 
 
+#: The paper's Tables 2 and 3: (H m, Vx m/s, D_com, D_gas, D_pow, SMC_r, HPP_r kW)
+PAPER_POINTS = [
+    (100.0, 12.0, -0.01, -0.03, 0.02, 0.25987, 498.34822),
+    (300.0, 25.0, -0.02, -0.01, 0.03, 0.29188, 356.27485),
+    (700.0, 44.0, -0.03, -0.02, 0.01, 0.28130, 334.47487),
+    (1000.0, 50.0, -0.03, -0.03, 0.03, 0.27076, 357.22745),
+    (0.0, 0.0, -0.03, -0.03, 0.03, 0.26028, 584.77101),
+    (550.0, 33.0, -0.03, -0.03, 0.03, 0.28091, 328.55633),
+]
+
+
 def _demo(args) -> int:
-    """What the project can do end to end today: the ROS 2 transport of the sensor frames
-    between two processes, and the paper's estimator against its baselines at the paper's size."""
+    """What the project can do end to end today: the plant at the paper's operating points,
+    the ROS 2 transport of the sensor frames between two processes, and the paper's estimator
+    against its baselines at the paper's size."""
+    from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+    from turboshaft.engine.health import Health
     from turboshaft.experiments import bench_learning
+    from turboshaft.helicopter.rotor import required_power
     from turboshaft.ros.doctor import exchange
 
-    print("== 1. ROS 2: EngineMeasurements from a host process to a slave process ==", flush=True)
+    print("== 1. The plant at the paper's Table 2/3 points: rotor power -> engine trim (deteriorated) ==")
+    print(f"  {'H m':>6} {'Vx m/s':>7} {'D_com':>6} {'D_gas':>6} {'D_pow':>6} | {'HPP kW':>8} {'paper':>8} | "
+          f"{'Ng %':>6} {'T45 K':>7} {'Wf g/s':>7} | {'SMC':>6} {'paper':>6}")
+    for H, V, dc, dg, dp, smc_r, hpp_r in PAPER_POINTS:
+        hpp = required_power(H, V).per_engine
+        s = TurboshaftEngine(Health(D_com=dc, D_gas=dg, D_pow=dp)).trim(FlightCondition(H, V), power=hpp)
+        print(f"  {H:6.0f} {V:7.0f} {dc:6.2f} {dg:6.2f} {dp:6.2f} | {hpp / 1e3:8.2f} {hpp_r:8.2f} | "
+              f"{s.Ng:6.2f} {s.T45:7.1f} {s.Wf * 1e3:7.2f} | {s.SMC:6.3f} {smc_r:6.3f}")
+    print("  (HPP: calibrated rotor model, within 5 % of the paper's; SMC: this engine's surge line, not the "
+          "paper's model)\n", flush=True)
+
+    print("== 2. ROS 2: EngineMeasurements from a host process to a slave process ==", flush=True)
     rep = exchange(count=5, timeout=30.0)
     for row in rep["frames"]:
         print(f"  frame {row['stamp_sec']}: H={row['altitude']:.3f} m  Vx={row['forward_speed']:.3f} m/s  "
@@ -57,7 +83,7 @@ def _demo(args) -> int:
               f"p44={row['p44']:.1f} Pa  T44={row['t44']:.3f} K  T45={row['t45']:.3f} K")
     print(f"  {len(rep['frames'])} frames, values {'equal' if rep['match'] else 'DIFFERENT'} to those sent, "
           f"{rep['seconds']:.1f} s on ROS_DOMAIN_ID={rep['domain_id']}\n", flush=True)
-    print("== 2. MRR-LSSVR against RR-LSSVR, full LSSVR and BP-NN (paper's sizes, synthetic data) ==", flush=True)
+    print("== 3. MRR-LSSVR against RR-LSSVR, full LSSVR and BP-NN (paper's sizes, synthetic data) ==", flush=True)
     r = bench_learning.run(repeats=args.repeats, log=lambda m: print("  " + m, flush=True))
     print()
     print(bench_learning.format_table(r))
