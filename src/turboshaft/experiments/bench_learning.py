@@ -82,7 +82,12 @@ def run(N: int = PAPER["N"], Q: int = PAPER["Q"], repeats: int = 2000, seed: int
 
     log(f"single-sample predict latency ({repeats} calls each) ...")
     x0 = Xt[0].copy()
+    # same-run yardstick of this machine's speed at this moment: one small numpy call
+    z = np.linspace(-1.0, 0.0, 300)
+    out["numpy_call_us"] = latency_us(lambda: np.exp(z), repeats=repeats)
     out["predict_one_us"] = {k: latency_us(lambda m=m: m.predict(x0), repeats=repeats) for k, m in models.items()}
+    out["predict_one_in_numpy_calls"] = {
+        k: v["median_us"] / out["numpy_call_us"]["median_us"] for k, v in out["predict_one_us"].items()}
     out["predict_one_ratio_lssvr_over_mrr"] = (
         out["predict_one_us"]["lssvr"]["median_us"] / out["predict_one_us"]["mrr"]["median_us"])
     log("batch throughput (1000 samples per call) ...")
@@ -112,7 +117,9 @@ def format_table(r: dict) -> str:
               f"MRR-LSSVR {st['mrr']}, RR-LSSVR {st['rr_total']} ({' + '.join(map(str, st['rr_per_output']))})"
               + (f", ratio RR/MRR = {st['rr_total_over_mrr']:.2f}" if "rr_total_over_mrr" in st else ""),
               f"training time ratio RR/MRR = {r['train_ratio_rr_over_mrr']:.2f}; "
-              f"1-sample latency ratio LSSVR/MRR = {r['predict_one_ratio_lssvr_over_mrr']:.1f}"]
+              f"1-sample latency ratio LSSVR/MRR = {r['predict_one_ratio_lssvr_over_mrr']:.1f}; one MRR-LSSVR "
+              f"prediction = {r['predict_one_in_numpy_calls']['mrr']:.1f} x one np.exp(300) call "
+              f"({r['numpy_call_us']['median_us']:.2f} µs on this machine now)"]
     return "\n".join(lines)
 
 
