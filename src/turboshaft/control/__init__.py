@@ -1,0 +1,1 @@
+"""Engine controller (power-turbine speed governor with limits) and flight scenarios."""

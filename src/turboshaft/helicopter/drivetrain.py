@@ -1,0 +1,43 @@
+"""Drive train: both power turbines and the rotors on one shaft system through the gearbox.
+
+Np = 100 % is 20,900 rpm at the power turbine (NASA TM-100991 Table A.1, NP*) and the main
+rotor's nominal 27.0 rad/s (UH-60A), so the reduction ratio is 20,900 rpm / 27.0 rad/s = 81.06.
+Each of the ``engines`` identical engines carries an equal share of the rotor load and of its
+inertia (a symmetric twin: one engine is simulated, its partner is its mirror image).
+
+Rotor inertia reflected to one power-turbine shaft: ``J_LOAD_PER_ENGINE`` is calibrated against
+the report's linear model at hover (Figure B1, pdf p.68: dNP/dt per Wf, b = 0.2105e5 rpm/s per
+lbm/s, where the engine alone with JPT gives ~9.6 times more): 0.727 kg m^2, i.e. main and tail
+rotor together 2 x 0.727 x 81.06^2 = 9,550 kg m^2 at the rotor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from turboshaft.engine.constants import NP_RATED
+from turboshaft.helicopter.rotor import UH60A, RotorcraftParameters, required_power
+
+GEAR_RATIO = NP_RATED / UH60A.omega       # power-turbine speed / main-rotor speed [1]
+J_LOAD_PER_ENGINE = 0.727                 # kg m^2 at the power-turbine shaft (calibrated, see above)
+
+
+@dataclass(frozen=True)
+class DriveTrain:
+    """Rotor load as seen by one engine's power-turbine shaft."""
+
+    rotor: RotorcraftParameters = UH60A
+    gear_ratio: float = GEAR_RATIO
+    J_load: float = J_LOAD_PER_ENGINE     # kg m^2
+
+    def rotor_speed(self, w_pt: float) -> float:
+        """Main-rotor speed [rad/s] for power-turbine speed ``w_pt`` [rad/s]."""
+        return w_pt / self.gear_ratio
+
+    def load(self, altitude: float, speed: float, climb_rate: float, w_pt: float,
+             weight: float | None = None) -> tuple[float, float]:
+        """(torque [N m] on one power-turbine shaft, power [W] one engine must deliver) for the
+        flight condition and power-turbine speed ``w_pt`` [rad/s]: the rotor's aerodynamic
+        torque at the rotor speed the shaft turns it at (profile torque falls with speed)."""
+        p = required_power(altitude, speed, climb_rate, weight=weight, omega=self.rotor_speed(w_pt), p=self.rotor)
+        return p.per_engine / w_pt, p.per_engine

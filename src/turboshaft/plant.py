@@ -1,0 +1,111 @@
+"""The integrated host plant: scenario (flight controller) -> rotor load -> engine controller
+-> T700 engine -> sensors, advanced in 50 ms frames (the paper's Fig. 1 loop).
+
+One engine of a symmetric twin is simulated (see :mod:`turboshaft.helicopter.drivetrain`).
+Each frame: the scenario gives the flight condition and the health in force; the drive train
+turns it into the load torque on the power-turbine shaft at the current rotor speed; the
+governor sets the fuel flow from the previous frame's measurements; the engine advances; the
+sensors read the new state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from turboshaft.control.governor import Governor
+from turboshaft.control.scenario import Scenario
+from turboshaft.engine import constants as k
+from turboshaft.engine.dynamics import EngineTransient
+from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.health import Health
+from turboshaft.engine.stations import EngineState
+from turboshaft.helicopter.drivetrain import DriveTrain
+from turboshaft.sensors import SensorModel
+
+
+@dataclass
+class PlantFrame:
+    """One frame of the host plant's truth and its measurements."""
+
+    t: float                     # s
+    state: EngineState           # the engine's truth (stations, speeds, Wf, power, SMC)
+    HPP: float                   # rotor power one engine must deliver at the rotor speed now [W]
+    climb_rate: float            # m/s
+    limit: str                   # the governor limit active this frame ("none" if the speed loop rules)
+    measurements: dict[str, float]
+
+    def truth(self) -> dict[str, float]:
+        d = self.state.table1()
+        d.update(Wf=self.state.Wf, power=self.state.power, torque=self.state.torque, SMC=self.state.SMC,
+                 HPP=self.HPP, climb_rate=self.climb_rate)
+        d.update(self.state.health)
+        return d
+
+
+def coupled_trim(altitude: float, speed: float, health: Health | None = None, climb_rate: float = 0.0,
+                 drive: DriveTrain | None = None, engine: TurboshaftEngine | None = None) -> tuple[EngineState, float]:
+    """Steady state of the coupled system: the engine delivers the rotor's required power at
+    Np = 100 %. Returns (engine state, HPP [W])."""
+    drive = drive or DriveTrain()
+    engine = engine or TurboshaftEngine(health or Health())
+    _, P = drive.load(altitude, speed, climb_rate, k.NP_RATED)
+    return engine.trim(FlightCondition(altitude, speed), power=P), P
+
+
+class Plant:
+    """The host's "real" helicopter and engine, stepped in frames of ``dt`` [s]."""
+
+    def __init__(self, scenario: Scenario, sensors: SensorModel | None = None, drive: DriveTrain | None = None,
+                 dt: float = 0.05, method: str = "heun"):
+        if not (dt > 0 and math.isfinite(dt)):
+            raise ValueError(f"frame time must be positive, got {dt!r}")
+        self.scenario = scenario
+        self.sensors = sensors or SensorModel()
+        self.drive = drive or DriveTrain()
+        self.dt = dt
+        self.t = 0.0
+        H, V, climb = scenario.condition(0.0)
+        self.engine = TurboshaftEngine(scenario.health_at(0.0))
+        state, P = coupled_trim(H, V, climb_rate=climb, drive=self.drive, engine=self.engine)
+        # load anticipation from the engine's own fuel-power line at this condition
+        probe = TurboshaftEngine(self.engine.health).trim(FlightCondition(H, V), power=0.7 * P)
+        self.governor = Governor.from_trims(0.7 * P, probe.Wf, P, state.Wf)
+        self.governor.integral = 0.0
+        self.transient = EngineTransient(self.engine, state, FlightCondition(H, V), J_load=self.drive.J_load,
+                                         method=method)
+        self.frame = PlantFrame(0.0, state, P, climb, "none", self.sensors.measure(self._sensed(state)))
+
+    @staticmethod
+    def _sensed(s: EngineState) -> dict[str, float]:
+        # the paper's T45 is the power-turbine outlet, its T44 the inlet
+        return {"H": s.H, "Vx": s.Vx, "Ng": s.Ng, "Np": s.Np, "p3": s.p3, "p44": s.p44, "T44": s.T44, "T45": s.T45}
+
+    def set_health(self, **values: float) -> None:
+        """Change health parameters now (a deterioration event from outside the scenario)."""
+        self.engine.health = self.engine.health.replace(**values)
+
+    def step(self) -> PlantFrame:
+        """Advance one frame; returns the truth and measurements at its end."""
+        t1 = self.t + self.dt
+        H, V, climb = self.scenario.condition(t1)
+        for te, values in self.scenario.health_events:   # events due in this frame
+            if self.t < te <= t1:
+                self.engine.health = self.engine.health.replace(**values)
+        cond = FlightCondition(H, V)
+        s = self.frame.state
+        m = self.frame.measurements
+        w_pt = s.Np / 100.0 * k.NP_RATED
+        Q_load, P_dem = self.drive.load(H, V, climb, w_pt)
+        wf = self.governor.command(self.dt, m["Np"], m["Ng"], m["T44"], cond.T2, s.ps3, P_dem)
+        state = self.transient.step(self.dt, wf, Q_load, cond)
+        self.t = t1
+        _, hpp = self.drive.load(H, V, climb, state.Np / 100.0 * k.NP_RATED)
+        self.frame = PlantFrame(t1, state, hpp, climb, self.governor.last_limit, self.sensors.measure(self._sensed(state)))
+        return self.frame
+
+    def run(self, duration: float | None = None):
+        """Yield frames until the scenario's duration (or ``duration`` [s]) is reached."""
+        end = self.scenario.duration if duration is None else duration
+        while self.t < end - 1e-9:
+            yield self.step()

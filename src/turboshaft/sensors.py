@@ -1,0 +1,50 @@
+"""Sensor model: truth -> the eight measured signals, with Gaussian noise and bias.
+
+Channels (the paper's parameter selection): H [m], Vx [m/s], Ng [%], Np [%], p3 [Pa],
+p44 [Pa], T44 [K], T45 [K]. Default noise standard deviations are of the order of flight-test
+instrumentation (an assumption, not from the paper, which only says "white noise"):
+0.5 m, 0.1 m/s, 0.02 % for the speeds, 0.1 % of reading for pressures, 1.0 K for the
+gas-path temperatures. Biases default to zero. Same seed, same noise; ``noise=False`` gives
+the truth exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+CHANNELS = ("H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45")
+#: standard deviation per channel; pressures as a fraction of the reading
+DEFAULT_NOISE = {"H": 0.5, "Vx": 0.1, "Ng": 0.02, "Np": 0.02, "p3": 0.001, "p44": 0.001, "T44": 1.0, "T45": 1.0}
+RELATIVE = ("p3", "p44")
+
+
+@dataclass
+class SensorModel:
+    noise: dict[str, float] = field(default_factory=lambda: dict(DEFAULT_NOISE))
+    bias: dict[str, float] = field(default_factory=dict)
+    seed: int = 0
+    enabled: bool = True
+
+    def __post_init__(self):
+        for d, what in ((self.noise, "noise"), (self.bias, "bias")):
+            bad = set(d) - set(CHANNELS)
+            if bad:
+                raise ValueError(f"unknown sensor channel(s) in {what}: {sorted(bad)}; channels: {', '.join(CHANNELS)}")
+            for k, v in d.items():
+                if not np.isfinite(v) or (what == "noise" and v < 0):
+                    raise ValueError(f"sensor {what} of {k} must be a finite{' non-negative' if what == 'noise' else ''} number")
+        self._rng = np.random.default_rng(self.seed)
+
+    def measure(self, truth: dict[str, float]) -> dict[str, float]:
+        """The eight signals for one frame of truth (keys as CHANNELS)."""
+        z = self._rng.standard_normal(len(CHANNELS))  # drawn every frame, so runs stay aligned
+        out = {}
+        for i, ch in enumerate(CHANNELS):
+            v = float(truth[ch]) + self.bias.get(ch, 0.0)
+            if self.enabled:
+                sd = self.noise.get(ch, 0.0)
+                v += z[i] * (sd * abs(truth[ch]) if ch in RELATIVE else sd)
+            out[ch] = v
+        return out
