@@ -27,7 +27,7 @@ class CombustorResult:
 
 
 def combustor(W31: float, T3: float, p3: float, h3: float, Wf: float, maps: T700Maps,
-              T4_guess: float = 1200.0) -> CombustorResult:
+              T4_guess: float | None = None) -> CombustorResult:
     """Burn fuel flow ``Wf`` [kg/s] in air flow ``W31`` [kg/s] at ``T3`` [K], ``p3`` [Pa]."""
     if W31 <= 0.0:
         raise EnvelopeError(f"combustor air flow {W31!r} kg/s is not positive")
@@ -36,7 +36,7 @@ def combustor(W31: float, T3: float, p3: float, h3: float, Wf: float, maps: T700
         raise EnvelopeError(f"fuel-air ratio {far:.4f} is outside 0-{gas.FAR_STOICH:.4f}")
     eta = maps.combustor_efficiency(far) * k.COMBUSTOR_EFFICIENCY_SCALE  # Eq. (20), calibrated
     h4 = (h3 + eta * far * FUEL_LHV) / (1.0 + far)                     # Eq. (21)
-    T4 = gas.T_from_h(h4, far, T_guess=T4_guess)
+    T4 = gas.T_from_h(h4, far, T_guess=T4_guess or 1200.0)
     p4 = p3 - k.K_D * T3 * W31 * W31 / p3                              # Eq. (18)
     if p4 <= 0.0:
         raise EnvelopeError(f"combustor pressure loss exceeds the inlet pressure (flow {W31:.3f} kg/s)")

@@ -121,6 +121,9 @@ class TurboshaftEngine:
         self.health = health or Health()
         self.maps = maps or load_t700_maps()
         self._last_x: np.ndarray | None = None
+        # last temperatures found at stations 4, 42, 44, 45: start guesses for the next pass's
+        # enthalpy inversions (a cache only; results do not depend on it beyond 1e-10 K)
+        self._T_guess: list[float | None] = [None, None, None, None]
 
     # ------------------------------------------------------------------ one pass
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
@@ -178,7 +181,9 @@ class TurboshaftEngine:
         hl, maps = self.health, self.maps
         c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps)
         b = bleeds(c.W2, c.wa2c, ngc, maps)
-        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps)
+        g = self._T_guess
+        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0])
+        g[0] = cb.T4
         cap = gg_flow_capacity(cb.T4, cb.p4, hl)
         h24 = stage4_bleed_enthalpy(cond.T2, c.T3, c.h2, c.h3)
         return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24))
@@ -189,9 +194,11 @@ class TurboshaftEngine:
         hl, maps = self.health, self.maps
         cb, b, c = f.combustor, f.bleeds, f.compressor
         p44 = pr_gt * cb.p4
-        gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps)
-        W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS)
-        pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps)
+        g = self._T_guess
+        gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps, T_guess=g[1])
+        W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS, T_guess=g[2])
+        pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps, T_guess=g[3])
+        g[1], g[2], g[3] = gt.T_out, T44, pt.T_out
         w_p = np_pct / 100.0 * k.NP_RATED
         P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping
         return Back(gt, pt, W44, T44, far44, (W44 - pt.flow_capacity) / pt.flow_capacity, cb.W4 * gt.dh, P_pt)

@@ -16,7 +16,7 @@ from turboshaft.thermo import gas
 
 
 def mix(W_gas: float, T_gas: float, far_gas: float, W_air: float, T_air: float,
-        loss: float = 0.0) -> tuple[float, float, float]:
+        loss: float = 0.0, T_guess: float | None = None) -> tuple[float, float, float]:
     """Mix gas (``W_gas`` [kg/s], ``T_gas`` [K], ``far_gas`` [1]) with air (``W_air`` [kg/s],
     ``T_air`` [K]), losing the fraction ``loss`` [1] of the sensible enthalpy; return
     (W [kg/s], T [K], far [1]) of the mixed stream."""
@@ -26,5 +26,5 @@ def mix(W_gas: float, T_gas: float, far_gas: float, W_air: float, T_air: float,
     far = far_gas * air_gas / (air_gas + W_air)
     W = W_gas + W_air
     h = (1.0 - loss) * (W_gas * gas.h(T_gas, far_gas) + W_air * gas.h(T_air)) / W
-    return W, gas.T_from_h(h, far, T_guess=(W_gas * T_gas + W_air * T_air) / W), far
+    return W, gas.T_from_h(h, far, T_guess=T_guess or (W_gas * T_gas + W_air * T_air) / W), far
 
