@@ -41,6 +41,10 @@ def _add_bench(sub) -> None:
     ep.add_argument("--repeats", type=int, default=300, help="timed calls per figure (default 300)")
     ep.add_argument("--no-grid", action="store_true", help="skip the grid")
     ep.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_engine", fromlist=["main"]).main(args))
+    pp = which.add_parser("plant", help="real-time factor of the host plant on one core",
+                          description="Simulated seconds per wall second of the integrated plant (Heun and Euler).")
+    pp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    pp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_plant", fromlist=["main"]).main(args))
 
 
 #: The paper's Tables 2 and 3: (H m, Vx m/s, D_com, D_gas, D_pow, SMC_r, HPP_r kW)
@@ -108,9 +112,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bench(sub)
     _add_demo(sub)
     _add_doctor(sub)
-    from turboshaft.engine import cli_trim
+    from turboshaft.commands import simulate, trim
 
-    cli_trim.add_parser(sub)
+    simulate.add_parser(sub)
+    trim.add_parser(sub)
     return parser
 
 

@@ -65,6 +65,7 @@ class Plant:
         self.drive = drive or DriveTrain()
         self.dt = dt
         self.t = 0.0
+        self.n = 0
         H, V, climb = scenario.condition(0.0)
         self.engine = TurboshaftEngine(scenario.health_at(0.0))
         state, P = coupled_trim(H, V, climb_rate=climb, drive=self.drive, engine=self.engine)
@@ -87,10 +88,11 @@ class Plant:
 
     def step(self) -> PlantFrame:
         """Advance one frame; returns the truth and measurements at its end."""
-        t1 = self.t + self.dt
+        self.n += 1
+        t1 = self.n * self.dt  # counted in frames: no drift of the clock
         H, V, climb = self.scenario.condition(t1)
         for te, values in self.scenario.health_events:   # events due in this frame
-            if self.t < te <= t1:
+            if self.t + 1e-9 < te <= t1 + 1e-9:
                 self.engine.health = self.engine.health.replace(**values)
         cond = FlightCondition(H, V)
         s = self.frame.state

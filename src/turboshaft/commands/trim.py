@@ -1,4 +1,6 @@
-"""``turboshaft trim``: one steady state of the engine, printed as JSON or a table."""
+"""``turboshaft trim``: one steady state of the engine (at a given power) or of the coupled
+helicopter and engine (without ``--power``: the engine delivers the rotor's required power at
+Np = 100 %), printed as JSON or a table."""
 
 from __future__ import annotations
 
@@ -19,7 +21,10 @@ def add_parser(sub) -> None:
         "speed and delivered power. SI units; Ng and Np in percent of rated.")
     p.add_argument("--altitude", type=float, required=True, metavar="M", help="altitude H [m]")
     p.add_argument("--speed", type=float, required=True, metavar="MPS", help="forward speed Vx [m/s]")
-    p.add_argument("--power", type=float, required=True, metavar="W", help="power-turbine shaft power [W]")
+    p.add_argument("--power", type=float, default=None, metavar="W",
+                   help="power-turbine shaft power [W]; without it, the rotor's required power (coupled trim)")
+    p.add_argument("--climb-rate", type=float, default=0.0, metavar="MPS",
+                   help="climb rate for the coupled trim [m/s] (default 0)")
     p.add_argument("--np", type=float, default=100.0, metavar="PCT", dest="np_pct",
                    help="power-turbine speed [%% of 20900 rpm] (default 100)")
     p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE",
@@ -46,15 +51,23 @@ def parse_health(items: list[str]) -> Health:
 
 def run(args) -> int:
     try:
-        for name in ("altitude", "speed", "power", "np_pct", "ram_recovery", "delta_t"):
+        for name in ("altitude", "speed", "power", "np_pct", "ram_recovery", "delta_t", "climb_rate"):
             v = getattr(args, name)
-            if not math.isfinite(v):
+            if v is not None and not math.isfinite(v):
                 raise ValueError(f"--{name.replace('_pct', '').replace('_', '-')} must be a finite number, got {v}")
-        if args.power <= 0:
+        if args.power is not None and args.power <= 0:
             raise ValueError(f"--power must be positive (watts delivered by the power turbine), got {args.power}")
         health = parse_health(args.health)
-        cond = FlightCondition(args.altitude, args.speed, args.delta_t, args.ram_recovery)
-        state = TurboshaftEngine(health).trim(cond, power=args.power, np_pct=args.np_pct)
+        hpp = None
+        if args.power is None:
+            from turboshaft.plant import coupled_trim
+
+            if args.np_pct != 100.0 or args.ram_recovery != 1.0 or args.delta_t != 0.0:
+                raise ValueError("the coupled trim (no --power) runs at Np = 100 %, ISA, full ram recovery")
+            state, hpp = coupled_trim(args.altitude, args.speed, health, climb_rate=args.climb_rate)
+        else:
+            cond = FlightCondition(args.altitude, args.speed, args.delta_t, args.ram_recovery)
+            state = TurboshaftEngine(health).trim(cond, power=args.power, np_pct=args.np_pct)
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft trim: {exc}", file=sys.stderr)
         return 3 if isinstance(exc, RuntimeError) else 2
@@ -62,10 +75,12 @@ def run(args) -> int:
     out.update(Wf=float(state.Wf), power=float(state.power), torque=float(state.torque), SMC=float(state.SMC),
                converged=bool(state.converged), iterations=int(state.iterations),
                residual_norm=float(state.residual_norm), warnings=state.warnings, health=state.health)
+    if hpp is not None:
+        out["HPP"] = float(hpp)
     if args.json:
         print(json.dumps(out))
     else:
-        for key in list(TABLE1) + ["Wf", "power", "torque", "SMC", "iterations"]:
+        for key in list(TABLE1) + ["Wf", "power", "torque", "SMC", "iterations"] + (["HPP"] if hpp else []):
             print(f"{key:>10} = {out[key]:.6g}")
         for w in state.warnings:
             print(f"warning: {w}")

@@ -1,0 +1,1 @@
+"""Implementations of the ``turboshaft`` subcommands (argument parsing and output only)."""

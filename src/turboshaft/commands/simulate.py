@@ -1,0 +1,116 @@
+"""``turboshaft simulate``: run a scenario on the host plant; write every truth and sensor
+channel per frame to CSV and, optionally, a figure of the main channels."""
+
+from __future__ import annotations
+
+import csv
+import sys
+import time
+from pathlib import Path
+
+from turboshaft.errors import TurboshaftError
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("simulate", help="run a scenario on the host plant (helicopter, controllers, engine, sensors)",
+                       description="Run a built-in scenario (fig6, fig7, fig8, table2_1..4, table3_1..2, accel, climb) "
+                       "or a TOML scenario file in 50 ms frames; write truth and sensor channels per frame.")
+    p.add_argument("--scenario", required=True, metavar="NAME|FILE")
+    p.add_argument("--out", required=True, metavar="run.csv", help="CSV file to write")
+    p.add_argument("--plot", metavar="run.png", help="also draw the main channels to this image")
+    p.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
+    p.add_argument("--no-noise", action="store_true", help="measurements equal the truth")
+    p.add_argument("--dt", type=float, default=0.05, help="frame time [s] (default 0.05)")
+    p.add_argument("--method", choices=("heun", "euler"), default="heun", help="engine integrator")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from turboshaft.control.scenario import get
+    from turboshaft.plant import Plant
+    from turboshaft.sensors import CHANNELS, SensorModel
+
+    try:
+        scenario = get(args.scenario)
+        plant = Plant(scenario, SensorModel(seed=args.seed, enabled=not args.no_noise), dt=args.dt, method=args.method)
+    except (ValueError, TurboshaftError) as exc:
+        print(f"turboshaft simulate: {exc}", file=sys.stderr)
+        return 2
+    rows = [_row(plant.frame, CHANNELS)]
+    t0 = time.perf_counter()
+    n_total = round(scenario.duration / args.dt)
+    try:
+        for i, frame in enumerate(plant.run(), start=1):
+            rows.append(_row(frame, CHANNELS))
+            if i % 200 == 0 or i == n_total:
+                print(f"  t = {frame.t:6.2f} s / {scenario.duration:.0f} s  Np {frame.state.Np:7.3f} %  "
+                      f"Ng {frame.state.Ng:7.3f} %", file=sys.stderr, flush=True)
+    except TurboshaftError as exc:
+        print(f"turboshaft simulate: stopped at t = {plant.t:.2f} s: {exc}", file=sys.stderr)
+        _write(args.out, rows)
+        return 3
+    wall = time.perf_counter() - t0
+    _write(args.out, rows)
+    print(f"{scenario.name}: {len(rows) - 1} frames of {args.dt * 1e3:.0f} ms in {wall:.2f} s "
+          f"(real-time factor {scenario.duration / wall:.0f}); wrote {args.out}")
+    if args.plot:
+        plot(rows, args.plot, title=f"{scenario.name}: {scenario.description}")
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _row(frame, channels) -> dict:
+    r = {"t": frame.t}
+    r.update(frame.truth())
+    r["limit"] = frame.limit
+    r.update({f"meas_{k}": v for k, v in frame.measurements.items()})
+    return r
+
+
+def _write(path: str, rows: list[dict]) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def plot(rows: list[dict], path: str, title: str = "") -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = [r["t"] for r in rows]
+    fig, ax = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    ax[0, 0].plot(t, [r["Np"] for r in rows], label="Np")
+    ax[0, 0].plot(t, [r["meas_Np"] for r in rows], lw=0.5, alpha=0.6, label="Np measured")
+    ax[0, 0].axhspan(99, 101, color="g", alpha=0.08, label="±1 %")
+    ax[0, 0].set_ylabel("Np [%]")
+    ax[0, 1].plot(t, [r["Ng"] for r in rows], color="C1")
+    ax[0, 1].set_ylabel("Ng [%]")
+    ax[1, 0].plot(t, [r["Wf"] * 1e3 for r in rows], color="C2")
+    ax[1, 0].set_ylabel("Wf [g/s]")
+    ax[1, 1].plot(t, [r["T44"] for r in rows], label="T44 (PT inlet)")
+    ax[1, 1].plot(t, [r["T45"] for r in rows], label="T45 (PT outlet)")
+    ax[1, 1].set_ylabel("T [K]")
+    ax[2, 0].plot(t, [r["power"] / 1e3 for r in rows], label="shaft power")
+    ax[2, 0].plot(t, [r["HPP"] / 1e3 for r in rows], "--", label="HPP (rotor demand)")
+    ax[2, 0].set_ylabel("power [kW]")
+    ax[2, 1].plot(t, [r["SMC"] for r in rows], color="C4", label="SMC")
+    ax2 = ax[2, 1].twinx()
+    for name, c in (("D_com", "C0"), ("D_gas", "C1"), ("D_pow", "C2")):
+        ax2.plot(t, [r[name] for r in rows], c, lw=1, ls=":", label=name)
+    ax2.set_ylabel("health [1]")
+    ax[2, 1].set_ylabel("SMC [1]")
+    for a in ax.flat:
+        a.grid(alpha=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=7, loc="best")
+    ax2.legend(fontsize=7, loc="lower right")
+    for a in ax[2]:
+        a.set_xlabel("t [s]")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

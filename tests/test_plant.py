@@ -1,0 +1,54 @@
+"""The integrated host plant."""
+
+import numpy as np
+import pytest
+
+from turboshaft.control.governor import NGREF, T45REF
+from turboshaft.control.scenario import Scenario, get
+from turboshaft.engine.health import Health
+from turboshaft.plant import Plant, coupled_trim
+from turboshaft.sensors import CHANNELS, SensorModel
+
+
+@pytest.mark.slow
+def test_hover_to_50_mps_and_back_holds_np_within_1_percent():
+    p = Plant(get("accel"), SensorModel(enabled=False))
+    frames = list(p.run())
+    np_ = np.array([f.state.Np for f in frames])
+    assert np.all(np.abs(np_ - 100.0) <= 1.0), (np_.min(), np_.max())
+    assert max(f.state.Ng for f in frames) <= NGREF
+    assert max(f.state.T44 for f in frames) <= T45REF
+    assert max(f.state.Vx for f in frames) == pytest.approx(50.0)
+
+
+def test_simulated_steady_state_equals_the_coupled_trim():
+    sc = Scenario(name="hold", duration=40.0, altitude=550.0, speed=33.0,
+                  health_events=[(5.0, {"D_com": -0.03, "D_gas": -0.03, "D_pow": 0.03})])
+    p = Plant(sc, SensorModel(enabled=False))
+    last = list(p.run())[-1]
+    ref, hpp = coupled_trim(550.0, 33.0, Health(D_com=-0.03, D_gas=-0.03, D_pow=0.03))
+    for name in ("Ng", "Np", "T41", "T44", "p3", "p44", "Wf", "power"):
+        assert getattr(last.state, name) == pytest.approx(getattr(ref, name), rel=1e-3), name
+    assert last.HPP == pytest.approx(hpp, rel=1e-3)
+
+
+def test_same_seed_same_output_and_noise_can_be_switched_off():
+    def run(seed, enabled=True):
+        p = Plant(get("fig6"), SensorModel(seed=seed, enabled=enabled))
+        return [f.measurements for f in p.run(3.0)], p
+    a, _ = run(7)
+    b, _ = run(7)
+    c, _ = run(8)
+    assert a == b and a != c
+    quiet, p = run(7, enabled=False)
+    s = p.frame.state
+    assert quiet[-1] == {"H": s.H, "Vx": s.Vx, "Ng": s.Ng, "Np": s.Np, "p3": s.p3, "p44": s.p44,
+                         "T44": s.T44, "T45": s.T45}
+    assert set(quiet[-1]) == set(CHANNELS)
+
+
+def test_health_event_is_applied_at_its_time():
+    p = Plant(get("fig6"), SensorModel(enabled=False))
+    frames = list(p.run(6.0))
+    assert frames[98].state.health["D_com"] == 0.0      # t = 4.95 s
+    assert frames[99].state.health["D_com"] == -0.03    # t = 5.00 s
