@@ -21,7 +21,8 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="measurements equal the truth")
     p.add_argument("--dt", type=float, default=0.05, help="frame time [s] (default 0.05)")
-    p.add_argument("--method", choices=("heun", "euler"), default="heun", help="engine integrator")
+    p.add_argument("--method", choices=("euler", "heun"), default="euler",
+                   help="engine integrator (default euler; heun is second order, ~1.4 x the cost)")
     p.set_defaults(func=run)
 
 

@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
 from turboshaft.engine import units as u
 
@@ -40,8 +39,28 @@ T45REF = 2004.0 * u.RANKINE     # K, the report's station 4.5 (the paper's 44)
 RATIO_UNIT = u.LB_PER_HR / u.PSI
 
 
-def _accel_schedule() -> RegularGridInterpolator:
-    """F_HM7 on a regular (T2 degR, Ng %) grid: each T2 curve resampled on common Ng points."""
+class _Bilinear:
+    """Bilinear interpolation on a regular grid, pure Python for scalar speed; clamps to the
+    grid's edges (a schedule holds its end values)."""
+
+    def __init__(self, x: np.ndarray, y: np.ndarray, z: np.ndarray):
+        self.x0, self.dx, self.nx = float(x[0]), float(x[1] - x[0]), len(x)
+        self.y0, self.dy, self.ny = float(y[0]), float(y[1] - y[0]), len(y)
+        self.z = z.tolist()
+
+    def __call__(self, xq: float, yq: float) -> float:
+        fx = min(max((xq - self.x0) / self.dx, 0.0), self.nx - 1.000001)
+        fy = min(max((yq - self.y0) / self.dy, 0.0), self.ny - 1.000001)
+        i, j = int(fx), int(fy)
+        tx, ty = fx - i, fy - j
+        z = self.z
+        return ((1 - tx) * ((1 - ty) * z[i][j] + ty * z[i][j + 1])
+                + tx * ((1 - ty) * z[i + 1][j] + ty * z[i + 1][j + 1]))
+
+
+def _accel_schedule() -> _Bilinear:
+    """F_HM7 on a regular (T2 degR, Ng %) grid: each T2 curve resampled on common Ng points,
+    the T2 curves resampled on a regular T2 grid (linear between curves)."""
     text = resources.files("turboshaft.data.t700").joinpath("schedules", "fhm7_accel_limit.csv").read_text()
     rows = [r for r in csv.DictReader(io.StringIO("\n".join(l for l in text.splitlines() if l and not l.startswith("#"))))]
     curves: dict[float, list[tuple[float, float]]] = {}
@@ -50,7 +69,9 @@ def _accel_schedule() -> RegularGridInterpolator:
     t2s = sorted(curves)
     ng = np.linspace(56.0, 103.0, 95)
     table = np.array([np.interp(ng, *zip(*sorted(curves[t]))) for t in t2s])
-    return RegularGridInterpolator((np.array(t2s), ng), table, bounds_error=False, fill_value=None)
+    t2_grid = np.linspace(t2s[0], t2s[-1], 40)
+    regular = np.array([[np.interp(t, t2s, table[:, j]) for j in range(len(ng))] for t in t2_grid])
+    return _Bilinear(t2_grid, ng, regular)
 
 
 @dataclass
@@ -89,7 +110,7 @@ class Governor:
     def limits(self, ng_pct: float, T2: float, ps3: float) -> tuple[float, float]:
         """(min, max) fuel flow [kg/s] of the HMU at gas-generator speed ``ng_pct`` [%], inlet
         ``T2`` [K] and compressor static pressure ``ps3`` [Pa]."""
-        wfpac = float(self._accel((T2 / u.RANKINE, ng_pct)))
+        wfpac = self._accel(T2 / u.RANKINE, ng_pct)
         wfpdc = min(max(AWFP * ng_pct + BWFP, WFPDCL), WFPDCH)
         return max(WFMIN, wfpdc * RATIO_UNIT * ps3), min(WFMAX, wfpac * RATIO_UNIT * ps3)
 

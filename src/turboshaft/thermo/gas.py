@@ -81,12 +81,18 @@ def _s_poly(c, T):
 
 
 @lru_cache(maxsize=256)
-def _mixture(far: float) -> tuple[tuple[float, ...], tuple[float, ...], float]:
-    """Mass-specific coefficients of the mixture at ``far`` for both ranges, and its enthalpy
-    at T_REF (cached: a gas-path pass meets only a handful of fuel-air ratios)."""
+def _mixture(far: float) -> tuple[tuple[float, ...], tuple[float, ...], float, tuple[float, ...], tuple[float, ...]]:
+    """Mass-specific coefficients of the mixture at ``far`` for both ranges, its enthalpy at
+    T_REF, and for both ranges the enthalpy polynomial with its divisions done, (a1, a2/2,
+    a3/3, a4/4, a5/5, a6 - h_ref) (cached: a gas-path pass meets only a few fuel-air ratios)."""
     lo = tuple((a + far * f) / (1.0 + far) for a, f in zip(_C_AIR[0], _C_FUEL[0]))
     hi = tuple((a + far * f) / (1.0 + far) for a, f in zip(_C_AIR[1], _C_FUEL[1]))
-    return lo, hi, _h_poly(lo, T_REF)
+    ref = _h_poly(lo, T_REF)
+
+    def hcoef(c):
+        return (c[0], c[1] / 2, c[2] / 3, c[3] / 4, c[4] / 5, c[5] - ref)
+
+    return lo, hi, ref, hcoef(lo), hcoef(hi)
 
 
 def check_state(T: float, far: float) -> None:
@@ -105,21 +111,21 @@ def R(far: float = 0.0) -> float:
 def cp(T: float, far: float = 0.0) -> float:
     """Specific heat at constant pressure [J/(kg K)] at temperature ``T`` [K]."""
     check_state(T, far)
-    lo, hi, _ = _mixture(far)
+    lo, hi, *_ = _mixture(far)
     return _cp_poly(lo if T < T_MID else hi, T)
 
 
 def h(T: float, far: float = 0.0) -> float:
     """Sensible specific enthalpy [J/kg] relative to 298.15 K, at ``T`` [K]."""
     check_state(T, far)
-    lo, hi, ref = _mixture(far)
-    return _h_poly(lo if T < T_MID else hi, T) - ref
+    b = _mixture(far)[3 if T < T_MID else 4]
+    return T * (b[0] + T * (b[1] + T * (b[2] + T * (b[3] + T * b[4])))) + b[5]
 
 
 def phi(T: float, far: float = 0.0) -> float:
     """Entropy function integral(cp/T dT) [J/(kg K)] at ``T`` [K] (arbitrary fixed zero)."""
     check_state(T, far)
-    lo, hi, _ = _mixture(far)
+    lo, hi, *_ = _mixture(far)
     return _s_poly(lo if T < T_MID else hi, T)
 
 
@@ -131,14 +137,18 @@ def gamma(T: float, far: float = 0.0) -> float:
 
 def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
     """Newton on h(T) = target (slope cp) or phi(T) = target (slope cp/T)."""
-    check_state(T_MIN, far)
-    lo, hi, ref = _mixture(far)
+    if not 0.0 <= far <= FAR_STOICH:
+        check_state(T_MIN, far)
+    lo, hi, ref, hlo, hhi = _mixture(far)
     T = min(max(T_guess, T_MIN), T_MAX)
     for _ in range(30):
-        c = lo if T < T_MID else hi
-        slope = _cp_poly(c, T)
+        if T < T_MID:
+            c, b = lo, hlo
+        else:
+            c, b = hi, hhi
+        slope = c[0] + T * (c[1] + T * (c[2] + T * (c[3] + T * c[4])))
         if kind == "h":
-            T_free = T - (_h_poly(c, T) - ref - target) / slope
+            T_free = T - (T * (b[0] + T * (b[1] + T * (b[2] + T * (b[3] + T * b[4])))) + b[5] - target) / slope
         else:
             T_free = T - (_s_poly(c, T) - target) * T / slope
         T_new = min(max(T_free, T_MIN), T_MAX)
