@@ -237,6 +237,34 @@ class TurboshaftEngine:
             + (f"power={power / 1e3:.1f} kW" if power is not None else f"Wf={wf:.5f} kg/s")
             + f": {res.message} (max scaled residual {res.residual_norm:.2e}, tolerance {tol:.0e})")
 
+    def trim_at_speed(self, cond: FlightCondition, ng_pct: float, np_pct: float = 100.0,
+                      guess: np.ndarray | None = None, tol: float = 1e-9) -> EngineState:
+        """Steady state at a given gas-generator speed ``ng_pct`` [%] and power-turbine speed
+        ``np_pct`` [%]: unknowns Ps3/P2, P44/P41 and Wf; the delivered power is an output.
+        This is how the onboard model follows measured speeds."""
+        for name, v in (("Ng", ng_pct), ("Np", np_pct)):
+            if not (math.isfinite(v) and 30.0 <= v <= 130.0):
+                raise EnvelopeError(f"{name} = {v!r} % is outside 30-130 %")
+        ngc = corrected_speed_pct(ng_pct / 100.0 * k.NG_RATED, cond.T2)
+        start = guess if guess is not None else (self._last_x if self._last_x is not None else DEFAULT_GUESS)
+        x0 = np.array([start[1], start[2], start[3]], dtype=float)
+
+        def fun(x):
+            return self.gas_path(cond, ngc, x[0], x[1], x[2], np_pct, full=False).residual
+
+        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+        if not res.success and guess is None:
+            res = newton(fun, DEFAULT_GUESS[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+        if not res.success:
+            raise ConvergenceError(f"engine trim at Ng={ng_pct:.2f} % did not converge at H={cond.altitude:.0f} m, "
+                                   f"Vx={cond.speed:.1f} m/s: {res.message}")
+        pr, pr_gt, wf = res.x
+        self._last_x = np.array([ngc, pr, pr_gt, wf])
+        st = self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct).state
+        st.converged, st.iterations, st.residual_norm = True, res.n_iter, res.residual_norm
+        st.health = self.health.as_dict()
+        return st
+
     def _solve_steady(self, cond, power, wf, np_pct, x0, tol):
         if power is not None:
             fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, full=False).residual  # noqa: E731
