@@ -20,7 +20,7 @@ import scipy.linalg
 from turboshaft.errors import ConvergenceError
 from turboshaft.learning.base import KernelExpansion
 from turboshaft.learning.kernels import gaussian_kernel
-from turboshaft.learning.scaling import AffineScaler
+from turboshaft.learning.scaling import AffineScaler, input_scaler
 
 
 def solve_lssvr_dual(K: np.ndarray, Y: np.ndarray, gamma: float, fit_intercept: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -66,7 +66,8 @@ class LSSVR(KernelExpansion):
     """
 
     def __init__(self, gamma: float = 2.0**18, v: float = 1.2, fit_intercept: bool = True,
-                 input_scaling: str = "minmax", output_scaling: str = "standard"):
+                 input_scaling: str = "minmax", output_scaling: str = "standard", input_ranges=None):
+        self.input_ranges = input_ranges
         self.gamma = gamma
         self.v = v
         self.fit_intercept = fit_intercept
@@ -83,7 +84,7 @@ class LSSVR(KernelExpansion):
         self._validate_params()
         X, Y, self._y_was_1d = self._check_training_data(X, Y)
         self._record_names(X, Y, input_names, output_names, input_units, output_units)
-        xs = AffineScaler.fit(X, self.input_scaling)
+        xs = input_scaler(X, self)
         ys = AffineScaler.fit(Y, self.output_scaling)
         Z, T = xs.transform(X), ys.transform(Y)
         K = gaussian_kernel(Z, Z, self.v)

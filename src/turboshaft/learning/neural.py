@@ -11,7 +11,7 @@ import numpy as np
 
 from turboshaft.errors import ModelFileError
 from turboshaft.learning.base import Estimator
-from turboshaft.learning.scaling import AffineScaler
+from turboshaft.learning.scaling import AffineScaler, input_scaler
 
 _ACTIVATIONS = {
     "tanh": np.tanh,
@@ -35,7 +35,8 @@ class BPNN(Estimator):
 
     def __init__(self, hidden_layer_sizes=(20,), activation: str = "tanh", solver: str = "lbfgs",
                  alpha: float = 1e-6, max_iter: int = 5000, random_state: int = 0,
-                 input_scaling: str = "minmax", output_scaling: str = "standard"):
+                 input_scaling: str = "minmax", output_scaling: str = "standard", input_ranges=None):
+        self.input_ranges = input_ranges
         self.hidden_layer_sizes = hidden_layer_sizes
         self.activation = activation
         self.solver = solver
@@ -54,7 +55,7 @@ class BPNN(Estimator):
             raise ValueError(f"activation must be one of {sorted(_ACTIVATIONS)}, got {self.activation!r}")
         X, Y, self._y_was_1d = self._check_training_data(X, Y)
         self._record_names(X, Y, input_names, output_names, input_units, output_units)
-        xs = AffineScaler.fit(X, self.input_scaling)
+        xs = input_scaler(X, self)
         ys = AffineScaler.fit(Y, self.output_scaling)
         net = MLPRegressor(hidden_layer_sizes=tuple(self.hidden_layer_sizes), activation=self.activation,
                            solver=self.solver, alpha=self.alpha, max_iter=self.max_iter,

@@ -32,11 +32,11 @@ import numpy as np
 
 from turboshaft.learning.base import KernelExpansion
 from turboshaft.learning.kernels import gaussian_kernel
-from turboshaft.learning.scaling import AffineScaler
+from turboshaft.learning.scaling import AffineScaler, input_scaler
 
 #: A pattern whose Schur complement falls below this fraction of its diagonal is numerically
 #: dependent on the support set already chosen; it is skipped.
-_DEPENDENT = 1e-12
+_DEPENDENT = 1e-10
 
 
 @dataclass
@@ -117,7 +117,15 @@ def iter_recursive_reduced(
         U_next[: n + 1, : n + 1] = U
         U_next += zeta * np.outer(bvec, bvec)       # Eq. (16)
         dtheta = zeta * np.outer(bvec, r[q])        # Eq. (17): zeta r_q [beta; -1]
-        theta = np.vstack([theta, np.zeros((1, M))]) + dtheta
+        theta_next = np.vstack([theta, np.zeros((1, M))]) + dtheta
+        # Adding a coordinate can only lower the objective (-sum_m g_m^T theta_m). When it does
+        # not, the reduced system has reached the round-off floor (the remaining patterns are
+        # numerically dependent on S): stop with the last good state instead of amplifying noise.
+        obj_next = -float(np.einsum("im,im->", np.vstack([np.asarray(g), Yhat[q][None, :]]), theta_next))
+        obj_now = objective()
+        if not (np.isfinite(obj_next) and obj_next < obj_now - 1e-13 * abs(obj_now)):
+            return
+        theta = theta_next
         C[n + 1] = K @ K[:, q] + K[q] / gamma       # couplings of the new coordinate
         r += C[: n + 2].T @ dtheta                  # Eq. (19), updated for the new theta
         U = U_next
@@ -198,7 +206,7 @@ class MRRLSSVR(KernelExpansion):
 
     def __init__(self, Q: int = 300, epsilon: float = 0.0, gamma: float = 2.0**18, v: float = 1.2,
                  jitter: float = 1e-8, input_scaling: str = "minmax", output_scaling: str = "standard",
-                 record_path: bool = False):
+                 record_path: bool = False, input_ranges=None):
         self.Q = Q
         self.epsilon = epsilon
         self.gamma = gamma
@@ -207,6 +215,7 @@ class MRRLSSVR(KernelExpansion):
         self.input_scaling = input_scaling
         self.output_scaling = output_scaling
         self.record_path = record_path
+        self.input_ranges = input_ranges
 
     def fit(self, X, Y, *, input_names=None, output_names=None, input_units=None, output_units=None,
             progress: Callable[[str, int, int], None] | None = None) -> "MRRLSSVR":
@@ -217,7 +226,7 @@ class MRRLSSVR(KernelExpansion):
         if self.Q > len(X):
             raise ValueError(f"Q={self.Q} support vectors asked for, but only {len(X)} training samples")
         self._record_names(X, Y, input_names, output_names, input_units, output_units)
-        xs = AffineScaler.fit(X, self.input_scaling)
+        xs = input_scaler(X, self)
         ys = AffineScaler.fit(Y, self.output_scaling)
         Z, T = xs.transform(X), ys.transform(Y)
         K = gaussian_kernel(Z, Z, self.v)
@@ -250,7 +259,7 @@ class RRLSSVR(KernelExpansion):
 
     def __init__(self, Q: int = 300, epsilon: float = 0.0, gamma: float = 2.0**18, v: float = 1.2,
                  jitter: float = 1e-8, input_scaling: str = "minmax", output_scaling: str = "standard",
-                 record_path: bool = False):
+                 record_path: bool = False, input_ranges=None):
         self.Q = Q
         self.epsilon = epsilon
         self.gamma = gamma
@@ -259,6 +268,7 @@ class RRLSSVR(KernelExpansion):
         self.input_scaling = input_scaling
         self.output_scaling = output_scaling
         self.record_path = record_path
+        self.input_ranges = input_ranges
 
     def fit(self, X, Y, *, input_names=None, output_names=None, input_units=None, output_units=None,
             progress: Callable[[str, int, int], None] | None = None) -> "RRLSSVR":
@@ -267,7 +277,7 @@ class RRLSSVR(KernelExpansion):
         if self.Q > len(X):
             raise ValueError(f"Q={self.Q} support vectors asked for, but only {len(X)} training samples")
         self._record_names(X, Y, input_names, output_names, input_units, output_units)
-        xs = AffineScaler.fit(X, self.input_scaling)
+        xs = input_scaler(X, self)
         ys = AffineScaler.fit(Y, self.output_scaling)
         Z, T = xs.transform(X), ys.transform(Y)
         K = gaussian_kernel(Z, Z, self.v)

@@ -14,6 +14,17 @@ import numpy as np
 METHODS = ("minmax", "standard", "none")
 
 
+def fixed_ranges(ranges) -> "AffineScaler":
+    """A min-max scaler with the ranges given instead of taken from the data: ``ranges`` is a
+    sequence of (low, high) per column, in the column's units. Used where a column's spread in
+    the training data is not its physical range (Np is 100 % in every steady state)."""
+    lo = np.array([float(a) for a, _ in ranges])
+    hi = np.array([float(b) for _, b in ranges])
+    if np.any(~np.isfinite(lo)) or np.any(~np.isfinite(hi)) or np.any(hi <= lo):
+        raise ValueError(f"input ranges must be finite (low, high) pairs with high > low, got {list(ranges)}")
+    return AffineScaler(lo, hi - lo, "fixed")
+
+
 @dataclass(frozen=True)
 class AffineScaler:
     """z = (x - offset) / scale, column by column."""
@@ -43,3 +54,12 @@ class AffineScaler:
 
     def inverse(self, Z: np.ndarray) -> np.ndarray:
         return Z * self.scale + self.offset
+
+
+def input_scaler(X, est) -> AffineScaler:
+    """The estimator's input scaler: fixed ranges when given (``input_ranges``), else fitted."""
+    if getattr(est, "input_ranges", None) is not None:
+        if len(est.input_ranges) != X.shape[1]:
+            raise ValueError(f"input_ranges has {len(est.input_ranges)} pairs for {X.shape[1]} inputs")
+        return fixed_ranges(est.input_ranges)
+    return AffineScaler.fit(X, est.input_scaling)
