@@ -102,6 +102,16 @@ def _add_demo(sub) -> None:
     p.set_defaults(func=_demo)
 
 
+def _add_train(sub) -> None:
+    p = sub.add_parser("train", help="train the MRR-LSSVR health estimator on the plant's steady states",
+                       description="Generate (or reuse) the 121 x 64 training grid, rank the candidates by PS, fit "
+                       "MRR-LSSVR with the paper's settings, print held-out errors and write the model file.")
+    p.add_argument("--out", metavar="PATH", help="model file to write (default: the shipped one in the package)")
+    p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.set_defaults(func=lambda args: __import__("turboshaft.experiments.train", fromlist=["main"]).main(args))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="turboshaft",
@@ -112,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bench(sub)
     _add_demo(sub)
     _add_doctor(sub)
+    _add_train(sub)
     from turboshaft.commands import simulate, trim
 
     simulate.add_parser(sub)
