@@ -1,0 +1,131 @@
+"""The adaptive engine model: what the slave computer runs (the paper's Fig. 3).
+
+One measurement frame at a time: the eight signals (H, Vx, Ng, Np, p3, p44, T44, T45) go to
+the health estimator (MRR-LSSVR by default, any estimator of :mod:`turboshaft.learning` with
+the same inputs and outputs D_com, D_gas, D_pow); the onboard engine model (a second instance
+of :class:`~turboshaft.engine.engine.TurboshaftEngine`) takes the estimates as its health and
+is solved at the measured flight condition and spool speeds; it gives SMC and HPP (the power
+it delivers). Nothing here reads the host's truth.
+
+A malformed frame (missing or extra channel, NaN, not a number) raises
+:class:`MeasurementError` and leaves the last estimate in place. A frame outside the trained
+envelope is still estimated but flagged (``in_envelope`` False) — the estimator is then
+extrapolating.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.health import Health
+from turboshaft.errors import EnvelopeError, TurboshaftError
+from turboshaft.learning import load_model
+from turboshaft.sensors import CHANNELS
+
+ESTIMATED = ("D_com", "D_gas", "D_pow")
+#: the training envelope of the paper (section 3.4)
+ENVELOPE = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0)}
+
+
+class MeasurementError(TurboshaftError, ValueError):
+    """A measurement frame that cannot be used (wrong channels, non-finite values)."""
+
+
+@dataclass
+class AdaptiveResult:
+    """One frame's output of the adaptive model."""
+
+    health: dict[str, float]          # estimated D_com, D_gas, D_pow (the other three 0)
+    Ng: float                         # onboard model gas-generator speed [%]
+    Np: float                         # onboard model power-turbine speed [%]
+    SMC: float                        # onboard model stall margin [1]
+    HPP: float                        # onboard model delivered power [W]
+    compute_time: float               # estimator time for this frame [s]
+    model_time: float                 # onboard-model solve time for this frame [s]
+    in_envelope: bool
+    valid: bool = True                # False when the onboard model could not be solved
+    message: str = ""
+    warnings: list[str] = field(default_factory=list)
+
+
+def check_frame(frame: dict) -> np.ndarray:
+    """The frame's eight signals as an array in CHANNELS order, or a MeasurementError."""
+    if not isinstance(frame, dict):
+        raise MeasurementError(f"a measurement frame is a mapping of {', '.join(CHANNELS)}, got {type(frame).__name__}")
+    missing = [c for c in CHANNELS if c not in frame]
+    extra = [c for c in frame if c not in CHANNELS]
+    if missing or extra:
+        raise MeasurementError(f"measurement frame has missing {missing} / unexpected {extra} channels; "
+                               f"expected {', '.join(CHANNELS)}")
+    x = np.empty(len(CHANNELS))
+    for i, c in enumerate(CHANNELS):
+        v = frame[c]
+        try:
+            v = float(v)
+        except (TypeError, ValueError):
+            raise MeasurementError(f"measurement {c} is not a number: {v!r}") from None
+        if not math.isfinite(v):
+            raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
+        x[i] = v
+    return x
+
+
+class AdaptiveModel:
+    """Estimator + onboard engine model, fed one measurement frame at a time."""
+
+    def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05):
+        if estimator is None:
+            from turboshaft.experiments.train import shipped_model_path
+
+            estimator = load_model(shipped_model_path())
+        elif isinstance(estimator, (str, Path)):
+            estimator = load_model(estimator)
+        if list(getattr(estimator, "output_names_", ESTIMATED)) != list(ESTIMATED) and \
+                getattr(estimator, "n_outputs_", 3) != 3:
+            raise ValueError("the estimator must give D_com, D_gas, D_pow")
+        self.estimator = estimator
+        self.method = method
+        self.envelope_margin = envelope_margin
+        self.engine = TurboshaftEngine()
+        self.last: AdaptiveResult | None = None
+        self._cond_key = None
+        self._cond = None
+
+    def estimate(self, x: np.ndarray) -> tuple[dict[str, float], float]:
+        t0 = time.perf_counter()
+        y = self.estimator.predict(x)
+        dt = time.perf_counter() - t0
+        return {n: float(v) for n, v in zip(ESTIMATED, y)}, dt
+
+    def update(self, frame: dict) -> AdaptiveResult:
+        """Process one frame; returns (and keeps) its result."""
+        x = check_frame(frame)
+        d, dt_est = self.estimate(x)
+        H, Vx, Ng, Np = x[0], x[1], x[2], x[3]
+        inside = (ENVELOPE["H"][0] - 50.0 <= H <= ENVELOPE["H"][1] + 50.0 and
+                  ENVELOPE["Vx"][0] - 2.5 <= Vx <= ENVELOPE["Vx"][1] + 2.5 and
+                  bool(self.estimator.in_envelope(x, margin=self.envelope_margin)))
+        # keep the onboard model's health physical even when the estimator extrapolates
+        clipped = {k: min(max(v, -0.15), 0.15) for k, v in d.items()}
+        self.engine.health = Health(**clipped)
+        t0 = time.perf_counter()
+        try:
+            key = (round(H, 1), round(max(Vx, 0.0), 2))
+            if key != self._cond_key:
+                self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0)), key
+            st = self.engine.trim_at_speed(self._cond, Ng, Np)
+            result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, st.Ng, st.Np, st.SMC, st.power,
+                                    dt_est, time.perf_counter() - t0, inside, warnings=st.warnings)
+        except (EnvelopeError, TurboshaftError) as exc:
+            prev = self.last
+            result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, Ng, Np,
+                                    prev.SMC if prev else math.nan, prev.HPP if prev else math.nan,
+                                    dt_est, time.perf_counter() - t0, inside, valid=False, message=str(exc))
+        self.last = result
+        return result
