@@ -123,8 +123,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_demo(sub)
     _add_doctor(sub)
     _add_train(sub)
-    from turboshaft.commands import simulate, trim
+    from turboshaft.commands import case, simulate, trim
 
+    case.add_parser(sub)
     simulate.add_parser(sub)
     trim.add_parser(sub)
     return parser

@@ -105,16 +105,17 @@ class TrainingSet:
     settings: dict
 
 
-def add_noise(values: np.ndarray, names, rng: np.random.Generator) -> np.ndarray:
+def add_noise(values: np.ndarray, names, rng: np.random.Generator, scale: float = 1.0) -> np.ndarray:
+    """White noise on each column at ``scale`` times the sensor model's level."""
     out = values.copy()
     for j, n in enumerate(names):
         sd, rel = candidate_noise(n)
-        out[:, j] += rng.standard_normal(len(out)) * (sd * np.abs(values[:, j]) if rel else sd)
+        out[:, j] += scale * rng.standard_normal(len(out)) * (sd * np.abs(values[:, j]) if rel else sd)
     return out
 
 
 def training_set(n_train: int = 2160, n_test: int = 1000, seed: int = 0, names=CHANNELS, noise: bool = True,
-                 grid: GridData | None = None, progress=None) -> TrainingSet:
+                 grid: GridData | None = None, progress=None, noise_scale: float = 1.0) -> TrainingSet:
     """Draw the training and test sets from the grid (see the module docstring)."""
     grid = grid or grid_data(progress=progress)
     total = len(grid.health)
@@ -126,7 +127,8 @@ def training_set(n_train: int = 2160, n_test: int = 1000, seed: int = 0, names=C
     X_all = np.column_stack([grid.variables[n] for n in names])
     X, Xt = X_all[tr], X_all[te]
     if noise:
-        X, Xt = add_noise(X, names, rng), add_noise(Xt, names, rng)
-    settings = {"n_train": n_train, "n_test": n_test, "seed": seed, "noise": noise, "grid_key": grid.key,
+        X, Xt = add_noise(X, names, rng, noise_scale), add_noise(Xt, names, rng)
+    settings = {"n_train": n_train, "n_test": n_test, "seed": seed, "noise": noise, "noise_scale": noise_scale,
+                "grid_key": grid.key,
                 "names": list(names), "drawn": "uniformly without replacement from the 121 x 64 grid"}
     return TrainingSet(X, grid.health[tr], Xt, grid.health[te], tuple(names), settings)
