@@ -108,7 +108,7 @@ class AdaptiveModel:
         x = check_frame(frame)
         d, dt_est = self.estimate(x)
         H, Vx, Ng, Np = x[0], x[1], x[2], x[3]
-        inside = (ENVELOPE["H"][0] - 50.0 <= H <= ENVELOPE["H"][1] + 50.0 and
+        inside = bool(ENVELOPE["H"][0] - 50.0 <= H <= ENVELOPE["H"][1] + 50.0 and
                   ENVELOPE["Vx"][0] - 2.5 <= Vx <= ENVELOPE["Vx"][1] + 2.5 and
                   bool(self.estimator.in_envelope(x, margin=self.envelope_margin)))
         # keep the onboard model's health physical even when the estimator extrapolates

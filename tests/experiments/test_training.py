@@ -1,0 +1,57 @@
+"""Training data, the shipped estimator and its regeneration."""
+
+import numpy as np
+import pytest
+
+from turboshaft.experiments import train
+from turboshaft.experiments.training_data import CANDIDATES, grid_data, training_set
+from turboshaft.learning import load_model
+from turboshaft.sensors import CHANNELS
+
+
+@pytest.mark.slow
+def test_training_data_is_reproducible_and_drawn_without_replacement(grid):
+    a = training_set(grid=grid, seed=4)
+    b = training_set(grid=grid, seed=4)
+    c = training_set(grid=grid, seed=5)
+    np.testing.assert_array_equal(a.X, b.X)
+    np.testing.assert_array_equal(a.Y, b.Y)
+    assert not np.array_equal(a.X, c.X)
+    assert a.X.shape == (2160, 8) and a.X_test.shape == (1000, 8)
+    assert set(map(tuple, np.unique(a.Y, axis=0))) <= set(map(tuple, grid.health))
+    assert grid_data().key == grid.key                      # the second call hits the cache
+    assert set(CANDIDATES) >= {"H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45"}
+
+
+def test_shipped_estimator_is_the_papers_mrr_lssvr():
+    m = load_model(train.shipped_model_path())
+    assert type(m).__name__ == "MRRLSSVR"
+    assert m.input_names_ == list(CHANNELS) and m.output_names_ == ["D_com", "D_gas", "D_pow"]
+    p = m.get_params()
+    assert (p["Q"], p["epsilon"], p["gamma"], p["v"]) == (300, 0.0, 2.0**18, 1.2)
+    assert m.metadata_["extra"]["training"]["n_train"] == 2160
+
+
+@pytest.mark.slow
+def test_train_regenerates_the_shipped_model(grid, tmp_path):
+    report = train.run(out=tmp_path / "m.npz", ps=False, log=lambda *a: None)
+    new, shipped = load_model(tmp_path / "m.npz"), load_model(train.shipped_model_path())
+    np.testing.assert_array_equal(new.support_indices_, shipped.support_indices_)
+    np.testing.assert_allclose(new.dual_coef_, shipped.dual_coef_, rtol=1e-6, atol=1e-9)
+    # the paper's Fig. 4 test, noise-free held-out samples: mean error below 3 % of full scale
+    for name, e in report["held_out_noise_free"].items():
+        assert e["mean"] < 0.03, name
+
+
+@pytest.mark.slow
+def test_ps_ranks_the_candidates(grid):
+    from turboshaft.experiments.training_data import add_noise
+    from turboshaft.learning import select_parameters
+
+    rng = np.random.default_rng(1)
+    X = np.column_stack([grid.variables[n] for n in CANDIDATES])
+    idx = rng.choice(len(X), size=400, replace=False)
+    res = select_parameters(add_noise(X[idx], CANDIDATES, rng), grid.health[idx], CANDIDATES, n_keep=8)
+    assert sorted(res.ranking) == sorted(CANDIDATES)
+    # the flight condition and the gas-generator speed carry the most information
+    assert {"H", "Vx", "Ng", "p3"} <= set(res.ranking[:8])

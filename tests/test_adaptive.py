@@ -1,0 +1,57 @@
+"""The adaptive model: estimates on clean frames, refuses malformed ones and keeps the last."""
+
+import math
+
+import pytest
+
+from turboshaft.adaptive import AdaptiveModel, MeasurementError
+from turboshaft.engine.health import Health
+from turboshaft.plant import coupled_trim
+
+
+def _frame(state):
+    return {"H": state.H, "Vx": state.Vx, "Ng": state.Ng, "Np": state.Np, "p3": state.p3, "p44": state.p44,
+            "T44": state.T44, "T45": state.T45}
+
+
+@pytest.fixture(scope="module")
+def point():
+    s, hpp = coupled_trim(300.0, 25.0, Health(D_com=-0.02, D_gas=-0.01, D_pow=0.03))
+    return s, hpp
+
+
+def test_clean_frame_recovers_the_health_and_the_outputs(point):
+    s, hpp = point
+    am = AdaptiveModel()
+    r = am.update(_frame(s))
+    assert r.valid and r.in_envelope
+    assert r.health["D_com"] == pytest.approx(-0.02, abs=0.002)
+    assert r.health["D_gas"] == pytest.approx(-0.01, abs=0.002)
+    assert r.health["D_pow"] == pytest.approx(0.03, abs=0.002)
+    assert r.SMC == pytest.approx(s.SMC, rel=0.01) and r.HPP == pytest.approx(hpp, rel=0.01)
+    assert r.Ng == pytest.approx(s.Ng) and r.compute_time > 0
+
+
+@pytest.mark.parametrize("change,message", [
+    ({"T45": math.nan}, "T45 is not finite"),
+    ({"p3": "high"}, "p3 is not a number"),
+    ({"extra": 1.0}, "unexpected \\['extra'\\]"),
+])
+def test_malformed_frames_are_refused_and_the_last_estimate_kept(point, change, message):
+    s, _ = point
+    am = AdaptiveModel()
+    good = am.update(_frame(s))
+    with pytest.raises(MeasurementError, match=message):
+        am.update({**_frame(s), **change})
+    assert am.last is good
+    frame = _frame(s)
+    del frame["Ng"]
+    with pytest.raises(MeasurementError, match="missing \\['Ng'\\]"):
+        am.update(frame)
+    assert am.last is good
+
+
+def test_outside_the_envelope_is_flagged(point):
+    s, _ = point
+    r = AdaptiveModel().update({**_frame(s), "H": 3000.0})
+    assert r.in_envelope is False
