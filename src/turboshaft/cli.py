@@ -47,37 +47,33 @@ def _add_bench(sub) -> None:
     pp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_plant", fromlist=["main"]).main(args))
 
 
-#: The paper's Tables 2 and 3: (H m, Vx m/s, D_com, D_gas, D_pow, SMC_r, HPP_r kW)
-PAPER_POINTS = [
-    (100.0, 12.0, -0.01, -0.03, 0.02, 0.25987, 498.34822),
-    (300.0, 25.0, -0.02, -0.01, 0.03, 0.29188, 356.27485),
-    (700.0, 44.0, -0.03, -0.02, 0.01, 0.28130, 334.47487),
-    (1000.0, 50.0, -0.03, -0.03, 0.03, 0.27076, 357.22745),
-    (0.0, 0.0, -0.03, -0.03, 0.03, 0.26028, 584.77101),
-    (550.0, 33.0, -0.03, -0.03, 0.03, 0.28091, 328.55633),
-]
+#: The paper's published E1_max (%) of MRR-LSSVR, Tables 2 and 3
+PAPER_E1 = {"table2_1": 1.25, "table2_2": 0.63, "table2_3": 1.70, "table2_4": 0.77, "table3_1": 1.4, "table3_2": 0.7}
 
 
 def _demo(args) -> int:
-    """What the project can do end to end today: the plant at the paper's operating points,
-    the ROS 2 transport of the sensor frames between two processes, and the paper's estimator
-    against its baselines at the paper's size."""
-    from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
-    from turboshaft.engine.health import Health
-    from turboshaft.experiments import bench_learning
-    from turboshaft.helicopter.rotor import required_power
+    """The main job as far as it exists: the paper's case studies on the host plant with the
+    adaptive model following it (in one process until the node graph lands), then the ROS 2
+    transport of the sensor frames between two processes."""
+    from turboshaft.control.scenario import get
+    from turboshaft.experiments import cases
     from turboshaft.ros.doctor import exchange
 
-    print("== 1. The plant at the paper's Table 2/3 points: rotor power -> engine trim (deteriorated) ==")
-    print(f"  {'H m':>6} {'Vx m/s':>7} {'D_com':>6} {'D_gas':>6} {'D_pow':>6} | {'HPP kW':>8} {'paper':>8} | "
-          f"{'Ng %':>6} {'T45 K':>7} {'Wf g/s':>7} | {'SMC':>6} {'paper':>6}")
-    for H, V, dc, dg, dp, smc_r, hpp_r in PAPER_POINTS:
-        hpp = required_power(H, V).per_engine
-        s = TurboshaftEngine(Health(D_com=dc, D_gas=dg, D_pow=dp)).trim(FlightCondition(H, V), power=hpp)
-        print(f"  {H:6.0f} {V:7.0f} {dc:6.2f} {dg:6.2f} {dp:6.2f} | {hpp / 1e3:8.2f} {hpp_r:8.2f} | "
-              f"{s.Ng:6.2f} {s.T45:7.1f} {s.Wf * 1e3:7.2f} | {s.SMC:6.3f} {smc_r:6.3f}")
-    print("  (HPP: calibrated rotor model, within 5 % of the paper's; SMC: this engine's surge line, not the "
-          "paper's model)\n", flush=True)
+    print("== 1. Case studies: host plant (deterioration at t = 5 s) -> 8 noisy sensors -> MRR-LSSVR -> "
+          "onboard model ==", flush=True)
+    model = cases.estimator("mrr")
+    names = ["fig6", "fig7", "fig8", "table2_1", "table2_2", "table2_3", "table2_4", "table3_1", "table3_2"]
+    print(f"  {'case':<9}{'H m':>6}{'Vx':>4} | {'D true':>20} | {'D estimated':>23} | {'E1 %':>5} {'paper':>5} | "
+          f"{'SMC_r':>6} {'SMC':>6} | {'HPP_r kW':>8} {'HPP kW':>8} | {'E2 %':>5} | {'est. us':>7}")
+    for n in names:
+        r = cases.run_case(get(n), "mrr", model=model)
+        dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
+        de = " ".join(f"{v:+.4f}" for v in r["D_est"].values())
+        paper = f"{PAPER_E1[n]:5.2f}" if n in PAPER_E1 else "    -"
+        print(f"  {n:<9}{r['H']:6.0f}{r['Vx']:4.0f} | {dt:>20} | {de:>23} | {r['E1_max_pct']:5.2f} {paper} | "
+              f"{r['SMC_r']:6.3f} {r['SMC']:6.3f} | {r['HPP_r'] / 1e3:8.2f} {r['HPP'] / 1e3:8.2f} | "
+              f"{r['E2_max_pct']:5.2f} | {r['compute_us_median']:7.1f}", flush=True)
+    print("  (E1: largest relative error of the three estimates, mean of the last 5 s; E2: of SMC and HPP)\n")
 
     print("== 2. ROS 2: EngineMeasurements from a host process to a slave process ==", flush=True)
     rep = exchange(count=5, timeout=30.0)
@@ -86,19 +82,15 @@ def _demo(args) -> int:
               f"Ng={row['ng_pct']:.3f} %  Np={row['np_pct']:.3f} %  p3={row['p3']:.1f} Pa  "
               f"p44={row['p44']:.1f} Pa  T44={row['t44']:.3f} K  T45={row['t45']:.3f} K")
     print(f"  {len(rep['frames'])} frames, values {'equal' if rep['match'] else 'DIFFERENT'} to those sent, "
-          f"{rep['seconds']:.1f} s on ROS_DOMAIN_ID={rep['domain_id']}\n", flush=True)
-    print("== 3. MRR-LSSVR against RR-LSSVR, full LSSVR and BP-NN (paper's sizes, synthetic data) ==", flush=True)
-    r = bench_learning.run(repeats=args.repeats, log=lambda m: print("  " + m, flush=True))
-    print()
-    print(bench_learning.format_table(r))
+          f"{rep['seconds']:.1f} s on ROS_DOMAIN_ID={rep['domain_id']}", flush=True)
     return 0 if rep["match"] else 1
 
 
 def _add_demo(sub) -> None:
     p = sub.add_parser("demo", help="the main job as far as it exists (what make demo runs)",
-                       description="Runs the most complete job the project can do now: a two-process ROS 2 "
-                       "exchange of sensor frames, then the estimator comparison at the paper's size.")
-    p.add_argument("--repeats", type=int, default=1000, help="calls per latency figure")
+                       description="Runs the most complete job the project can do now: the paper's case studies "
+                       "(host plant + adaptive model) as a table beside the paper's numbers, then a two-process ROS 2 "
+                       "exchange of sensor frames.")
     p.set_defaults(func=_demo)
 
 

@@ -23,8 +23,8 @@ def test_bench_learning_json_reports_every_figure():
 
 @pytest.mark.slow
 def test_demo_runs_end_to_end():
-    out = subprocess.run([sys.executable, "-m", "turboshaft.cli", "demo", "--repeats", "50"],
+    out = subprocess.run([sys.executable, "-m", "turboshaft.cli", "demo"],
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
     assert "values equal to those sent" in out.stdout
-    assert "support vectors to reach test rel. RMSE" in out.stdout
+    assert "table3_2" in out.stdout and "E1" in out.stdout
