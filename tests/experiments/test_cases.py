@@ -29,3 +29,13 @@ def test_short_case_runs_and_reports_every_key():
         assert key in r
     assert r["D_true"] == {"D_com": -0.03, "D_gas": -0.03, "D_pow": 0.03}
     assert r["E2_max_pct"] < 1.0
+
+
+def test_ekf_baseline_tracks_a_deterioration():
+    from turboshaft.control.scenario import Scenario
+
+    sc = Scenario(name="short", duration=12.0, altitude=300.0, speed=25.0,
+                  health_events=[(2.0, {"D_com": -0.02, "D_gas": -0.01, "D_pow": 0.03})])
+    r = run_case(sc, "ekf")
+    assert r["E1_max_pct"] < 10.0
+    assert r["compute_us_median"] > 10 * 20.0      # four engine solves per frame: far slower than MRR

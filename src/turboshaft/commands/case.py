@@ -15,8 +15,8 @@ def add_parser(sub) -> None:
                        description="fig6, fig7, fig8, table2 (4 points), table3 (2 points), or custom "
                        "(--altitude, --speed, --health). Deterioration at t = 5 s, 40 s in 50 ms frames.")
     p.add_argument("name", choices=NAMES)
-    p.add_argument("--method", default="mrr", choices=("mrr", "rr", "lssvr", "bpnn"),
-                   help="health estimator (default mrr, the paper's MRR-LSSVR)")
+    p.add_argument("--method", default="mrr", choices=("mrr", "rr", "lssvr", "bpnn", "ekf", "all"),
+                   help="health estimator (default mrr, the paper's MRR-LSSVR; all: every method in one run)")
     p.add_argument("--altitude", type=float, help="custom: altitude [m]")
     p.add_argument("--speed", type=float, help="custom: forward speed [m/s]")
     p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE", help="custom: D_com=.. D_gas=.. D_pow=..")
@@ -39,24 +39,26 @@ def run(args) -> int:
                                health_events=[(5.0, {k: h[k] for k in ("D_com", "D_gas", "D_pow")})])]
         else:
             points = cases.scenarios(args.name)
-        model = cases.estimator(args.method, log=lambda m: print(m, file=sys.stderr, flush=True))
+        methods = cases.METHODS if args.method == "all" else (args.method,)
         results = []
-        for sc in points:
-            print(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {args.method} ...",
-                  file=sys.stderr, flush=True)
-            results.append(cases.run_case(sc, args.method, model=model, seed=args.seed))
+        for method in methods:
+            model = cases.estimator(method, log=lambda m: print(m, file=sys.stderr, flush=True))
+            for sc in points:
+                print(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method} ...",
+                      file=sys.stderr, flush=True)
+                results.append(cases.run_case(sc, method, model=model, seed=args.seed))
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft case: {exc}", file=sys.stderr)
         return 2
     if args.json:
         print(json.dumps(results, indent=1))
         return 0
-    print(f"{'point':<10}{'H':>6}{'Vx':>5} | {'D_true':>23} | {'D_est':>26} | {'E1 %':>6} | {'SMC_r':>6} {'SMC':>6} "
+    print(f"{'method':<7}{'point':<10}{'H':>6}{'Vx':>5} | {'D_true':>23} | {'D_est':>26} | {'E1 %':>6} | {'SMC_r':>6} {'SMC':>6} "
           f"{'HPP_r kW':>9} {'HPP kW':>8} {'E2 %':>5} | {'us med/p99':>11} | {'t_resp s':>8}")
     for r in results:
         dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
         de = " ".join(f"{v:+.4f}" for v in r["D_est"].values())
-        print(f"{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>23} | {de:>26} | {r['E1_max_pct']:6.2f} | "
+        print(f"{r['method']:<7}{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>23} | {de:>26} | {r['E1_max_pct']:6.2f} | "
               f"{r['SMC_r']:6.3f} {r['SMC']:6.3f} {r['HPP_r'] / 1e3:9.2f} {r['HPP'] / 1e3:8.2f} {r['E2_max_pct']:5.2f} | "
               f"{r['compute_us_median']:5.1f}/{r['compute_us_p99']:5.1f} | {r['response_time_s']:8.2f}")
     return 0

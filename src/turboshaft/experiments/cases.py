@@ -10,7 +10,8 @@ which every estimate's 1 s moving mean stays within 0.002, 7 % of full scale, of
 value), plus ``model_us_median`` (onboard-model solve time per frame) and ``frames``.
 
 Estimators: ``mrr`` is the shipped model file; ``rr``, ``lssvr`` and ``bpnn`` are trained on the
-same training set with the same scaling (cached as model files in the cache folder).
+same training set with the same scaling (cached as model files in the cache folder); ``ekf`` is
+the extended Kalman filter on the onboard model (:mod:`turboshaft.estimation.ekf`).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from turboshaft.learning import BPNN, LSSVR, RRLSSVR, load_model
 from turboshaft.plant import Plant
 from turboshaft.sensors import CHANNELS, SensorModel
 
-METHODS = ("mrr", "rr", "lssvr", "bpnn")
+METHODS = ("mrr", "rr", "lssvr", "bpnn", "ekf")
 FULL_SCALE = 0.03
 EVENT_TIME = 5.0
 SETTLE_BAND = 0.002
@@ -35,6 +36,10 @@ def estimator(method: str, log=print):
     """The estimator for ``method`` (trained and cached on first use, except the shipped MRR)."""
     if method == "mrr":
         return load_model(shipped_model_path())
+    if method == "ekf":
+        from turboshaft.estimation import ExtendedKalmanFilter
+
+        return ExtendedKalmanFilter()
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     grid = grid_data()
@@ -59,6 +64,8 @@ def scenarios(name: str) -> list[Scenario]:
 def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0, record: bool = False) -> dict:
     """Run one point; returns the JSON object (and the time histories when ``record``)."""
     plant = Plant(scenario, SensorModel(seed=seed))
+    if method == "ekf":  # the filter has state: a fresh one per point
+        model = estimator("ekf")
     am = AdaptiveModel(model if model is not None else estimator(method), method=method)
     t, est, smc, hpp, smc_r, hpp_r, comp, mod = [], [], [], [], [], [], [], []
     hist = {k: [] for k in ("Ng_r", "Np_r", "Ng", "Np")}
