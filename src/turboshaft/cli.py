@@ -104,6 +104,14 @@ def _add_train(sub) -> None:
     p.set_defaults(func=lambda args: __import__("turboshaft.experiments.train", fromlist=["main"]).main(args))
 
 
+def _add_report(sub) -> None:
+    p = sub.add_parser("report", help="write reports/paper_reproduction.md: every case, every method, figures",
+                       description="Run every case study with every method and write the reproduction report with "
+                       "the paper's numbers beside ours and figures in the manner of Figs 4, 6, 7, 8.")
+    p.add_argument("--out-dir", default="reports", help="folder for the report and its figures (default reports)")
+    p.set_defaults(func=lambda args: __import__("turboshaft.experiments.report", fromlist=["main"]).main(args))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="turboshaft",
@@ -114,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bench(sub)
     _add_demo(sub)
     _add_doctor(sub)
+    _add_report(sub)
     _add_train(sub)
     from turboshaft.commands import case, simulate, trim
 

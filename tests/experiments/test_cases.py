@@ -39,3 +39,14 @@ def test_ekf_baseline_tracks_a_deterioration():
     r = run_case(sc, "ekf")
     assert r["E1_max_pct"] < 10.0
     assert r["compute_us_median"] > 10 * 20.0      # four engine solves per frame: far slower than MRR
+
+
+@pytest.mark.slow
+def test_report_writes_tables_and_figures(tmp_path):
+    from turboshaft.experiments.report import run
+
+    path = run(tmp_path, methods=("mrr", "bpnn"), log=lambda *a: None)
+    text = path.read_text()
+    assert "| *paper mrr* |" in text and "| *paper bpnn* |" in text and "## table3_2" in text
+    for fig in ("fig4_test_errors.png", "fig6.png", "fig7.png", "fig8.png"):
+        assert (tmp_path / fig).stat().st_size > 10_000
