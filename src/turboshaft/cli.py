@@ -124,9 +124,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_doctor(sub)
     _add_report(sub)
     _add_train(sub)
-    from turboshaft.commands import case, simulate, trim
+    from turboshaft.commands import case, launch, simulate, trim
 
     case.add_parser(sub)
+    launch.add_parser(sub)
     simulate.add_parser(sub)
     trim.add_parser(sub)
     return parser

@@ -1,0 +1,32 @@
+"""``turboshaft launch``: the node graph — host, slave and recorder as separate processes."""
+
+from __future__ import annotations
+
+import json
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("launch", help="run host (engine_plant), slave (adaptive_model) and recorder as processes",
+                       description="Start the host and slave nodes (and the MCAP recorder) as separate OS "
+                       "processes on a private ROS_DOMAIN_ID, run the scenario, stop them in order and print "
+                       "the result table from the bag.")
+    p.add_argument("--scenario", default="fig7", metavar="NAME|FILE")
+    p.add_argument("--record", metavar="bags/NAME.mcap", help="record every topic to this MCAP bag")
+    p.add_argument("--rtf", type=float, default=0.0, help="real-time factor (0 = lockstep, default)")
+    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: a random private one)")
+    p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
+    p.add_argument("--json", action="store_true", help="print the outcome as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from turboshaft.ros.launch import run as launch
+    from turboshaft.ros.results import format_results
+
+    out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed)
+    if args.json:
+        print(json.dumps(out, indent=1))
+    elif "results" in out:
+        print(format_results(out["results"]))
+    ok = all(c == 0 for c in out["exit_codes"].values())
+    return 0 if ok else 1

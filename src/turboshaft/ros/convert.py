@@ -1,0 +1,67 @@
+"""Conversions between the core's records and the project's messages (no logic here)."""
+
+from __future__ import annotations
+
+from builtin_interfaces.msg import Time
+from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, EngineState, HealthEstimate, HealthParameters
+
+_STATIONS = ("T2", "p2", "T3", "p3", "T4", "p4", "T41", "p41", "T42", "p42", "T43", "p43", "T44", "p44",
+             "T45", "p45", "T46", "p46", "T8", "p8")
+_HEALTH = {"D_com": "d_com", "D_com_eff": "d_com_eff", "D_gas_flow": "d_gas_flow", "D_gas": "d_gas",
+           "D_pow": "d_pow", "D_pow_eff": "d_pow_eff"}
+_MEAS = {"H": "altitude", "Vx": "forward_speed", "Ng": "ng_pct", "Np": "np_pct", "p3": "p3", "p44": "p44",
+         "T44": "t44", "T45": "t45"}
+
+
+def stamp(frame_index: int, dt: float) -> Time:
+    """Simulated time of frame ``frame_index`` (frames of ``dt`` seconds), exactly."""
+    ns = int(round(frame_index * dt * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def stamp_seconds(t: Time) -> float:
+    return t.sec + t.nanosec * 1e-9
+
+
+def health_msg(health: dict[str, float]) -> HealthParameters:
+    return HealthParameters(**{_HEALTH[k]: float(v) for k, v in health.items() if k in _HEALTH})
+
+
+def measurements_msg(m: dict[str, float], t: Time) -> EngineMeasurements:
+    msg = EngineMeasurements(**{_MEAS[k]: float(v) for k, v in m.items()})
+    msg.header.stamp = t
+    msg.header.frame_id = "engine"
+    return msg
+
+
+def measurements_dict(msg: EngineMeasurements) -> dict[str, float]:
+    return {k: getattr(msg, f) for k, f in _MEAS.items()}
+
+
+def state_msg(frame, t: Time) -> EngineState:
+    s = frame.state
+    msg = EngineState(altitude=float(s.H), forward_speed=float(s.Vx), climb_rate=float(frame.climb_rate),
+                      ng_pct=float(s.Ng), np_pct=float(s.Np), fuel_flow=float(s.Wf), shaft_power=float(s.power),
+                      shaft_torque=float(s.torque), smc=float(s.SMC), hpp=float(frame.HPP),
+                      health=health_msg(s.health))
+    for name in _STATIONS:
+        setattr(msg, name.lower(), float(getattr(s, name)))
+    msg.header.stamp = t
+    msg.header.frame_id = "engine"
+    return msg
+
+
+def health_estimate_msg(result, t: Time, method: str) -> HealthEstimate:
+    msg = HealthEstimate(health=health_msg(result.health), estimated=["d_com", "d_gas", "d_pow"], method=method,
+                         compute_time=float(result.compute_time), in_envelope=bool(result.in_envelope))
+    msg.header.stamp = t
+    msg.header.frame_id = "engine"
+    return msg
+
+
+def output_msg(result, t: Time) -> AdaptiveOutput:
+    msg = AdaptiveOutput(ng_pct=float(result.Ng), np_pct=float(result.Np), smc=float(result.SMC),
+                         hpp=float(result.HPP), valid=bool(result.valid))
+    msg.header.stamp = t
+    msg.header.frame_id = "engine"
+    return msg

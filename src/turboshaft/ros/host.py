@@ -1,0 +1,140 @@
+"""Host node ``engine_plant``: the "real" helicopter and engine, stepped in 50 ms frames.
+
+Publishes ``/clock`` (simulated time), ``/engine/measurements`` (the eight sensors) and
+``/engine/state`` (the truth). Parameters: ``scenario`` (built-in name or TOML file), ``rtf``
+(real-time factor; 1 = wall-clock pace, 0 = lockstep: the next frame waits for the slave's
+estimate of the last one), ``seed`` (sensor noise), ``noise`` (bool), ``wait_subscribers``
+(subscribers of /engine/measurements to wait for before the first frame) and
+``health.d_com``, ``health.d_gas``, ``health.d_pow`` (settable while running, validated).
+
+Run: ``python -m turboshaft.ros.host --ros-args -p scenario:=fig7 -p rtf:=0.0``
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
+
+from turboshaft.control.scenario import get
+from turboshaft.engine.health import LIMIT
+from turboshaft.plant import Plant
+from turboshaft.ros import convert, qos
+from turboshaft.sensors import SensorModel
+
+_HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
+
+
+class EnginePlantNode(Node):
+    def __init__(self):
+        super().__init__("engine_plant")
+        self.declare_parameter("scenario", "fig7", ParameterDescriptor(description="built-in scenario or TOML file"))
+        self.declare_parameter("rtf", 1.0, ParameterDescriptor(description="real-time factor; 0 = lockstep"))
+        self.declare_parameter("seed", 0, ParameterDescriptor(description="sensor-noise seed"))
+        self.declare_parameter("noise", True, ParameterDescriptor(description="sensor noise on"))
+        self.declare_parameter("wait_subscribers", 1,
+                               ParameterDescriptor(description="subscribers of /engine/measurements to wait for"))
+        self.declare_parameter("lockstep_timeout", 2.0,
+                               ParameterDescriptor(description="lockstep: seconds to wait for an estimate"))
+        for name in _HEALTH_PARAMS:
+            self.declare_parameter(name, 0.0, ParameterDescriptor(
+                description=f"{_HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}"))
+        self.add_on_set_parameters_callback(self._on_parameters)
+        p = self.get_parameter
+        self.scenario = get(p("scenario").value)
+        self.rtf = float(p("rtf").value)
+        self.plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)))
+        self.pub_clock = self.create_publisher(Clock, "/clock", qos.CLOCK)
+        self.pub_meas = self.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
+        self.pub_state = self.create_publisher(EngineState, "/engine/state", qos.FRAMES)
+        self.answered = -1
+        self.create_subscription(HealthEstimate, "/adaptive/health", self._on_estimate, qos.FRAMES)
+        self.finished = False
+        self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
+                               f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
+
+    def _on_parameters(self, params):
+        for prm in params:
+            if prm.name in _HEALTH_PARAMS:
+                v = prm.value
+                if not isinstance(v, float) or not (abs(v) <= LIMIT):
+                    return SetParametersResult(successful=False,
+                                               reason=f"{prm.name} must be a float with |value| <= {LIMIT}, got {v!r}")
+            elif prm.name == "rtf" and (not isinstance(prm.value, float) or prm.value < 0):
+                return SetParametersResult(successful=False, reason="rtf must be a float >= 0")
+        for prm in params:
+            if prm.name in _HEALTH_PARAMS and hasattr(self, "plant"):
+                self.plant.set_health(**{_HEALTH_PARAMS[prm.name]: prm.value})
+                self.get_logger().info(f"{_HEALTH_PARAMS[prm.name]} set to {prm.value}")
+            elif prm.name == "rtf":
+                self.rtf = prm.value
+        return SetParametersResult(successful=True)
+
+    def _on_estimate(self, msg: HealthEstimate) -> None:
+        n = round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt)
+        self.answered = max(self.answered, n)
+
+    def publish(self, frame, n: int) -> None:
+        t = convert.stamp(n, self.plant.dt)
+        self.pub_clock.publish(Clock(clock=t))
+        self.pub_state.publish(convert.state_msg(frame, t))
+        self.pub_meas.publish(convert.measurements_msg(frame.measurements, t))
+
+    def run(self) -> None:
+        want = int(self.get_parameter("wait_subscribers").value)
+        deadline = time.monotonic() + 30.0
+        while self.pub_meas.get_subscription_count() < want and time.monotonic() < deadline:
+            rclpy.spin_once(self, timeout_sec=0.05)
+        if self.pub_meas.get_subscription_count() < want:
+            self.get_logger().warn(f"only {self.pub_meas.get_subscription_count()} of {want} subscribers; starting")
+        time.sleep(0.3)  # let late discovery settle so that frame 0 is not lost
+        self.publish(self.plant.frame, 0)
+        n = 0
+        t_wall = time.monotonic()
+        timeout = float(self.get_parameter("lockstep_timeout").value)
+        while rclpy.ok() and self.plant.t < self.scenario.duration - 1e-9:
+            if self.rtf == 0.0:
+                wait_until = time.monotonic() + timeout
+                while self.answered < n and time.monotonic() < wait_until:
+                    rclpy.spin_once(self, timeout_sec=0.01)
+                if self.answered < n:
+                    self.get_logger().warn(f"no estimate for frame {n} within {timeout} s; going on")
+            else:
+                t_wall += self.plant.dt / self.rtf
+                while time.monotonic() < t_wall:
+                    rclpy.spin_once(self, timeout_sec=max(0.0, min(0.01, t_wall - time.monotonic())))
+            frame = self.plant.step()
+            n += 1
+            self.publish(frame, n)
+            rclpy.spin_once(self, timeout_sec=0.0)
+        # give the last estimate a moment to arrive before leaving
+        end = time.monotonic() + timeout
+        while self.answered < n and time.monotonic() < end:
+            rclpy.spin_once(self, timeout_sec=0.01)
+        self.get_logger().info(f"scenario done: {n} frames, {self.plant.t:.2f} s simulated")
+        self.finished = True
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = EnginePlantNode()
+        node.run()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,22 @@
+"""Quality-of-service profiles of every topic, in one place (README's topic table).
+
+Everything the estimator needs or produces is reliable with a deep queue, so a lockstep run
+loses no frame and a slow subscriber is not silently skipped; diagnostics are reliable with a
+short queue (only the latest matters); /clock keeps the last sample.
+"""
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+FRAMES = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                    durability=DurabilityPolicy.VOLATILE)
+DIAGNOSTICS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+CLOCK = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+
+TOPICS = {
+    "/clock": ("rosgraph_msgs/msg/Clock", CLOCK),
+    "/engine/measurements": ("turboshaft_interfaces/msg/EngineMeasurements", FRAMES),
+    "/engine/state": ("turboshaft_interfaces/msg/EngineState", FRAMES),
+    "/adaptive/health": ("turboshaft_interfaces/msg/HealthEstimate", FRAMES),
+    "/adaptive/output": ("turboshaft_interfaces/msg/AdaptiveOutput", FRAMES),
+    "/diagnostics": ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS),
+}

@@ -1,0 +1,91 @@
+"""Recorder: subscribes to the project's topics and writes the serialized messages, as they
+arrive, to an MCAP bag (see :mod:`.bag`). Chunks of 64 KiB: a recorder killed outright loses
+at most its last unfinished chunk; SIGINT/SIGTERM finalize the file (summary and footer).
+
+Run: ``python -m turboshaft.ros.recorder bags/run.mcap``
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from mcap.writer import CompressionType, Writer
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+import importlib
+
+from turboshaft.ros import qos
+from turboshaft.ros.bag import schema_text
+
+
+def get_message(type_name: str):
+    """The Python class of ``pkg/msg/Type``."""
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+
+
+class RecorderNode(Node):
+    def __init__(self, path: Path, topics=None):
+        super().__init__("recorder")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = open(path, "wb")
+        self.writer = Writer(self._file, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
+        self.writer.start(profile="ros2", library="turboshaft recorder")
+        self.counts: dict[str, int] = {}
+        self._channels = {}
+        for topic in topics or qos.TOPICS:
+            type_name, profile = qos.TOPICS[topic]
+            sid = self.writer.register_schema(name=type_name, encoding="ros2msg",
+                                              data=schema_text(type_name).encode("utf-8"))
+            cid = self.writer.register_channel(topic=topic, message_encoding="cdr", schema_id=sid,
+                                               metadata={"offered_qos_profiles": ""})
+            self._channels[topic] = cid
+            self.counts[topic] = 0
+            self.create_subscription(get_message(type_name), topic, self._make_callback(topic), profile, raw=True)
+        self.path = path
+        self.get_logger().info(f"recording {len(self._channels)} topics to {path}")
+
+    def _make_callback(self, topic: str):
+        cid = self._channels[topic]
+
+        def on_message(data: bytes) -> None:
+            now = time.time_ns()
+            self.writer.add_message(channel_id=cid, log_time=now, data=data, publish_time=now,
+                                    sequence=self.counts[topic])
+            self.counts[topic] += 1
+
+        return on_message
+
+    def close(self) -> None:
+        self.writer.finish()
+        self._file.close()
+        self.get_logger().info(f"closed {self.path}: " + ", ".join(f"{t} {n}" for t, n in self.counts.items()))
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m turboshaft.ros.recorder")
+    parser.add_argument("out")
+    args, ros_args = parser.parse_known_args(argv)
+    rclpy.init(args=ros_args)
+    signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
+    node = None
+    try:
+        node = RecorderNode(Path(args.out))
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,109 @@
+"""Slave node ``adaptive_model``: the MRR-LSSVR estimator and the onboard engine model.
+
+Subscribes ``/engine/measurements``; publishes ``/adaptive/health`` and ``/adaptive/output``
+for every frame (stamped like the frame) and ``/diagnostics`` once a second and on every
+fault: compute time, envelope status, input faults (NaN, infinite, malformed: ERROR, the last
+good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wall time: WARN).
+Parameters: ``model_file`` (default: the shipped estimator), ``method`` (label).
+
+Run: ``python -m turboshaft.ros.slave``
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
+
+from turboshaft.adaptive import AdaptiveModel, MeasurementError
+from turboshaft.ros import convert, qos
+
+STALE_AFTER = 1.0  # s of wall time without a frame
+
+
+class AdaptiveModelNode(Node):
+    def __init__(self):
+        super().__init__("adaptive_model")
+        self.declare_parameter("model_file", "", ParameterDescriptor(description="estimator model file ('' = shipped)"))
+        self.declare_parameter("method", "mrr", ParameterDescriptor(description="label of the estimator"))
+        path = self.get_parameter("model_file").value
+        self.model = AdaptiveModel(path or None)
+        self.method = self.get_parameter("method").value
+        self.pub_health = self.create_publisher(HealthEstimate, "/adaptive/health", qos.FRAMES)
+        self.pub_out = self.create_publisher(AdaptiveOutput, "/adaptive/output", qos.FRAMES)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.DIAGNOSTICS)
+        self.create_subscription(EngineMeasurements, "/engine/measurements", self._on_frame, qos.FRAMES)
+        self.create_timer(0.5, self._check_stale)
+        self.last_frame_wall = None
+        self.frames = 0
+        self.faults = 0
+        self.status = (DiagnosticStatus.OK, "waiting for measurements")
+        self.get_logger().info(f"estimator {type(self.model.estimator).__name__} ({self.method}) ready")
+
+    def _diag(self, level: bytes, message: str, **values) -> None:
+        st = DiagnosticStatus(level=level, name="adaptive_model", message=message, hardware_id="slave")
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+        self.status = (level, message)
+
+    def _on_frame(self, msg: EngineMeasurements) -> None:
+        self.last_frame_wall = time.monotonic()
+        try:
+            result = self.model.update(convert.measurements_dict(msg))
+        except MeasurementError as exc:
+            self.faults += 1
+            self.get_logger().error(f"frame refused: {exc}")
+            self._diag(DiagnosticStatus.ERROR, f"input fault: {exc}", frames=self.frames, faults=self.faults)
+            last = self.model.last
+            if last is not None:  # hold the last good estimate, stamped with this frame
+                self.pub_health.publish(convert.health_estimate_msg(last, msg.header.stamp, self.method))
+                self.pub_out.publish(convert.output_msg(last, msg.header.stamp))
+            return
+        except Exception as exc:  # never let a callback kill the node: report and go on
+            self.faults += 1
+            self.get_logger().error(f"estimation failed: {type(exc).__name__}: {exc}")
+            self._diag(DiagnosticStatus.ERROR, f"estimation failed: {exc}", frames=self.frames, faults=self.faults)
+            return
+        self.frames += 1
+        self.pub_health.publish(convert.health_estimate_msg(result, msg.header.stamp, self.method))
+        self.pub_out.publish(convert.output_msg(result, msg.header.stamp))
+        if not result.in_envelope:
+            self._diag(DiagnosticStatus.WARN, "operating point outside the trained envelope",
+                       altitude=msg.altitude, speed=msg.forward_speed)
+        elif not result.valid:
+            self._diag(DiagnosticStatus.WARN, f"onboard model not solved: {result.message}")
+        elif self.frames % 20 == 1 or self.status[0] != DiagnosticStatus.OK:
+            self._diag(DiagnosticStatus.OK, "estimating", frames=self.frames,
+                       compute_us=f"{result.compute_time * 1e6:.1f}", model_us=f"{result.model_time * 1e6:.0f}")
+
+    def _check_stale(self) -> None:
+        if self.last_frame_wall is not None and time.monotonic() - self.last_frame_wall > STALE_AFTER:
+            self._diag(DiagnosticStatus.WARN, "stale input: no measurement for "
+                       f"{time.monotonic() - self.last_frame_wall:.1f} s", frames=self.frames)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = AdaptiveModelNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
