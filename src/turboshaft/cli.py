@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from turboshaft._version import __version__
 
@@ -52,15 +53,25 @@ PAPER_E1 = {"table2_1": 1.25, "table2_2": 0.63, "table2_3": 1.70, "table2_4": 0.
 
 
 def _demo(args) -> int:
-    """The main job as far as it exists: the paper's case studies on the host plant with the
-    adaptive model following it (in one process until the node graph lands), then the ROS 2
-    transport of the sensor frames between two processes."""
+    """The main job: host and slave as two ROS 2 processes on the paper's Fig. 7 case, recorded
+    to an MCAP bag, the result table read back from the bag; then the paper's other case
+    studies (in one process) beside its published errors."""
     from turboshaft.control.scenario import get
     from turboshaft.experiments import cases
-    from turboshaft.ros.doctor import exchange
+    from turboshaft.ros.launch import run as launch
+    from turboshaft.ros.results import format_results
 
-    print("== 1. Case studies: host plant (deterioration at t = 5 s) -> 8 noisy sensors -> MRR-LSSVR -> "
-          "onboard model ==", flush=True)
+    bag = args.record
+    print(f"== 1. Node graph: engine_plant (host) + adaptive_model (slave) + recorder, paper Fig. 7, lockstep; "
+          f"bag {bag} ==", flush=True)
+    if Path(bag).exists():
+        Path(bag).unlink()
+    out = launch("fig7", bag, 0.0, log=lambda m: print("  " + m, flush=True))
+    if "results" in out:
+        print("  " + format_results(out["results"]).replace("\n", "\n  "))
+    ok = all(c == 0 for c in out["exit_codes"].values())
+
+    print("\n== 2. The paper's case studies (host plant + adaptive model in one process, MRR-LSSVR) ==", flush=True)
     model = cases.estimator("mrr")
     names = ["fig6", "fig7", "fig8", "table2_1", "table2_2", "table2_3", "table2_4", "table3_1", "table3_2"]
     print(f"  {'case':<9}{'H m':>6}{'Vx':>4} | {'D true':>20} | {'D estimated':>23} | {'E1 %':>5} {'paper':>5} | "
@@ -73,24 +84,17 @@ def _demo(args) -> int:
         print(f"  {n:<9}{r['H']:6.0f}{r['Vx']:4.0f} | {dt:>20} | {de:>23} | {r['E1_max_pct']:5.2f} {paper} | "
               f"{r['SMC_r']:6.3f} {r['SMC']:6.3f} | {r['HPP_r'] / 1e3:8.2f} {r['HPP'] / 1e3:8.2f} | "
               f"{r['E2_max_pct']:5.2f} | {r['compute_us_median']:7.1f}", flush=True)
-    print("  (E1: largest relative error of the three estimates, mean of the last 5 s; E2: of SMC and HPP)\n")
-
-    print("== 2. ROS 2: EngineMeasurements from a host process to a slave process ==", flush=True)
-    rep = exchange(count=5, timeout=30.0)
-    for row in rep["frames"]:
-        print(f"  frame {row['stamp_sec']}: H={row['altitude']:.3f} m  Vx={row['forward_speed']:.3f} m/s  "
-              f"Ng={row['ng_pct']:.3f} %  Np={row['np_pct']:.3f} %  p3={row['p3']:.1f} Pa  "
-              f"p44={row['p44']:.1f} Pa  T44={row['t44']:.3f} K  T45={row['t45']:.3f} K")
-    print(f"  {len(rep['frames'])} frames, values {'equal' if rep['match'] else 'DIFFERENT'} to those sent, "
-          f"{rep['seconds']:.1f} s on ROS_DOMAIN_ID={rep['domain_id']}", flush=True)
-    return 0 if rep["match"] else 1
+    print("  (E1: largest relative error of the three estimates, mean of the last 5 s; E2: of SMC and HPP;"
+          " full report: turboshaft report)")
+    return 0 if ok else 1
 
 
 def _add_demo(sub) -> None:
     p = sub.add_parser("demo", help="the main job as far as it exists (what make demo runs)",
-                       description="Runs the most complete job the project can do now: the paper's case studies "
-                       "(host plant + adaptive model) as a table beside the paper's numbers, then a two-process ROS 2 "
-                       "exchange of sensor frames.")
+                       description="Runs the node graph (host, slave, recorder as processes) on the paper's Fig. 7 "
+                       "case, prints the result table from the bag, then the paper's other case studies beside its "
+                       "published errors.")
+    p.add_argument("--record", default="bags/demo.mcap", help="bag to record (default bags/demo.mcap)")
     p.set_defaults(func=_demo)
 
 
