@@ -89,11 +89,23 @@ class EnginePlantNode(Node):
     def run(self) -> None:
         want = int(self.get_parameter("wait_subscribers").value)
         deadline = time.monotonic() + 30.0
-        while self.pub_meas.get_subscription_count() < want and time.monotonic() < deadline:
+
+        def ready() -> bool:
+            # every subscriber of the measurements matched, and the slave's answers have a
+            # publisher that this node (and, with a recorder, the recorder too) has discovered
+            return (self.pub_meas.get_subscription_count() >= want
+                    and self.pub_state.get_subscription_count() >= want - 1
+                    and self.count_publishers("/adaptive/health") >= 1
+                    and self.count_subscribers("/adaptive/health") >= want)
+
+        while not ready() and time.monotonic() < deadline:
             rclpy.spin_once(self, timeout_sec=0.05)
-        if self.pub_meas.get_subscription_count() < want:
-            self.get_logger().warn(f"only {self.pub_meas.get_subscription_count()} of {want} subscribers; starting")
-        time.sleep(0.3)  # let late discovery settle so that frame 0 is not lost
+        if not ready():
+            self.get_logger().warn(f"graph not complete after 30 s ({self.pub_meas.get_subscription_count()} of "
+                                   f"{want} measurement subscribers); starting anyway")
+        end = time.monotonic() + 0.5  # let the matching settle so that frame 0 is not lost
+        while time.monotonic() < end:
+            rclpy.spin_once(self, timeout_sec=0.05)
         self.publish(self.plant.frame, 0)
         n = 0
         t_wall = time.monotonic()

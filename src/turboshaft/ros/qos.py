@@ -1,16 +1,18 @@
 """Quality-of-service profiles of every topic, in one place (README's topic table).
 
-Everything the estimator needs or produces is reliable with a deep queue, so a lockstep run
-loses no frame and a slow subscriber is not silently skipped; diagnostics are reliable with a
-short queue (only the latest matters); /clock keeps the last sample.
+Everything the estimator needs or produces is reliable with a deep queue and transient-local
+durability (a subscriber that matches late, a recorder or a restarted slave, still receives the
+last 100 frames), so a lockstep run loses no frame; diagnostics are reliable with a short
+queue (only the latest matters); /clock likewise.
 """
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 FRAMES = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                    durability=DurabilityPolicy.VOLATILE)
+                    durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DIAGNOSTICS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
-CLOCK = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+CLOCK = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                   durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 TOPICS = {
     "/clock": ("rosgraph_msgs/msg/Clock", CLOCK),

@@ -1,0 +1,113 @@
+"""The node graph: host, slave and recorder in separate processes."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import time
+
+import pytest
+
+from turboshaft.ros.launch import run as launch
+from turboshaft.ros.results import results_from_bag
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.mark.slow
+def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_domain_id):
+    bag = tmp_path / "fig7.mcap"
+    out = launch("fig7", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
+                 timeout=300)
+    assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
+    r = out["results"]
+    assert r["frames_state"] == 801 and r["frames_estimate"] == 801 and r["missing_estimates"] == []
+    assert r["E1_max_pct"] <= 6.0 and r["E2_max_pct"] <= 1.0
+    assert r["D_true"] == {"d_com": -0.01, "d_gas": -0.02, "d_pow": 0.03}
+
+    # an independent reader with the schemas embedded in the bag: rosbags
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([bag]) as reader:
+        conns = {c.topic: c for c in reader.connections}
+        assert conns["/engine/measurements"].msgtype == "turboshaft_interfaces/msg/EngineMeasurements"
+        stamps = []
+        for conn, _t, raw in reader.messages(connections=[conns["/adaptive/health"]]):
+            msg = reader.deserialize(raw, conn.msgtype)
+            stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+        assert len(stamps) == 801 and stamps == sorted(stamps)
+        assert all(b - a == 50_000_000 for a, b in zip(stamps, stamps[1:]))   # no gaps, 50 ms apart
+    # and the mcap library itself, checking every chunk's CRC
+    from mcap.reader import make_reader
+
+    with open(bag, "rb") as f:
+        summary = make_reader(f, validate_crcs=True).get_summary()
+        assert summary.statistics.message_count > 4 * 801
+
+
+def _publish_frames(domain_id, frames, tmp_path):
+    """Run a publisher of EngineMeasurements and a listener in this process; returns what the
+    slave (another process) answered on /adaptive/health and /diagnostics."""
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
+
+    from turboshaft.ros import convert, qos
+
+    rclpy.init(domain_id=domain_id)
+    node = rclpy.create_node("fault_injector")
+    health, diags = [], []
+    node.create_subscription(HealthEstimate, "/adaptive/health", lambda m: health.append(m), qos.FRAMES)
+    node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diags.append((time.monotonic(), m)),
+                             qos.DIAGNOSTICS)
+    pub = node.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
+    try:
+        deadline = time.monotonic() + 30
+        while (pub.get_subscription_count() == 0 or node.count_publishers("/adaptive/health") == 0) \
+                and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        time.sleep(0.5)
+        for i, m in enumerate(frames):
+            pub.publish(convert.measurements_msg(m, convert.stamp(i, 0.05)))
+            end = time.monotonic() + 5
+            while len(health) <= i and time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=0.02)
+        t_stop = time.monotonic()
+        end = t_stop + 2.5
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return health, diags, t_stop
+
+
+@pytest.mark.slow
+def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_domain_id):
+    from turboshaft.engine.health import Health
+    from turboshaft.plant import coupled_trim
+    from turboshaft.ros.environment import ros_child_env
+
+    s, _ = coupled_trim(300.0, 25.0, Health(D_com=-0.02, D_gas=-0.01, D_pow=0.03))
+    good = {"H": s.H, "Vx": s.Vx, "Ng": s.Ng, "Np": s.Np, "p3": s.p3, "p44": s.p44, "T44": s.T44, "T45": s.T45}
+    frames = [good, {**good, "T45": math.nan}, {**good, "p3": math.inf}, {**good, "H": 3000.0}, good]
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave"], env=env,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        health, diags, t_stop = _publish_frames(ros_domain_id, frames, tmp_path)
+    finally:
+        slave.send_signal(2)
+        log, _ = slave.communicate(timeout=20)
+    assert slave.returncode == 0, log
+    assert len(health) == 5                                   # an answer for every frame, none lost
+    first, nan_frame, inf_frame = health[0].health, health[1].health, health[2].health
+    assert nan_frame.d_com == first.d_com and inf_frame.d_gas == first.d_gas   # last good estimate held
+    assert first.d_com == pytest.approx(-0.02, abs=0.003)
+    levels = [(t, st.level, st.message) for t, arr in diags for st in arr.status]
+    assert any(lv == b"\x02" and "not finite" in msg for _, lv, msg in levels)          # ERROR on NaN/inf
+    assert any(lv == b"\x01" and "outside the trained envelope" in msg for _, lv, msg in levels)
+    stale = [t for t, lv, msg in levels if "stale input" in msg]
+    assert stale and stale[0] - t_stop <= 1.6                  # stale within ~1 s of the last frame
+    assert "frame refused" in log
