@@ -79,3 +79,22 @@ def test_messages_with_header_put_it_first():
         fields = [f for f in fields if f]
         if any(f[0] == "std_msgs/Header" for f in fields):
             assert fields[0] == ["std_msgs/Header", "header"], type_name
+
+
+def test_echo_layout_matches_ros2_topic_echo():
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from turboshaft_interfaces.msg import HealthEstimate
+
+    from turboshaft.ros.echo import format_message
+
+    m = HealthEstimate(method="mrr", estimated=["d_com", "d_gas"], compute_time=1.5e-05, in_envelope=True)
+    m.header.stamp.sec = 5
+    m.header.frame_id = "engine"
+    m.health.d_com = -0.01
+    text = format_message(m)
+    assert text.startswith("header:\n  stamp:\n    sec: 5\n    nanosec: 0\n  frame_id: engine\nhealth:\n  d_com: -0.01")
+    assert "estimated:\n- d_com\n- d_gas\nmethod: mrr\ncompute_time: 1.5e-05\nin_envelope: true" in text
+    arr = DiagnosticArray(status=[DiagnosticStatus(level=b"\x01", name="a", message="m",
+                                                   values=[KeyValue(key="k", value="v")])])
+    t = format_message(arr)
+    assert "status:\n- level: 1\n  name: a\n  message: m" in t

@@ -30,3 +30,14 @@ def run(args) -> int:
         print(format_results(out["results"]))
     ok = all(c == 0 for c in out["exit_codes"].values())
     return 0 if ok else 1
+
+
+def add_echo_parser(sub) -> None:
+    p = sub.add_parser("echo", help="print a topic's messages like ros2 topic echo",
+                       description="Subscribe to one of the project's topics (QoS as the nodes use) and print each "
+                       "message in the layout of ros2 topic echo. Uses ROS_DOMAIN_ID from the environment.")
+    p.add_argument("topic")
+    p.add_argument("--count", type=int, help="stop after this many messages")
+    p.add_argument("--timeout", type=float, help="stop after this many seconds")
+    p.set_defaults(func=lambda args: __import__("turboshaft.ros.echo", fromlist=["run"]).run(
+        args.topic, args.count, args.timeout))
