@@ -133,6 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     case.add_parser(sub)
     launch.add_parser(sub)
     launch.add_echo_parser(sub)
+    launch.add_replay_parser(sub)
     simulate.add_parser(sub)
     trim.add_parser(sub)
     return parser

@@ -1,0 +1,119 @@
+"""``turboshaft replay BAG``: publish a bag's recorded /engine/measurements and /clock again (at
+the recorded pace times ``rtf``) so that a slave re-estimates live; with ``--offline --out NEW``,
+run the adaptive model on the bag directly, as fast as it goes, and write a new bag: the
+original host topics copied byte for byte, and fresh /adaptive/health and /adaptive/output."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import time
+from pathlib import Path
+
+from turboshaft.ros import qos
+from turboshaft.ros.bag import schema_text
+
+HOST_TOPICS = ("/clock", "/engine/measurements", "/engine/state")
+
+
+def _msg_class(type_name: str):
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+
+
+def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dict:
+    from mcap.reader import make_reader
+    from mcap.writer import CompressionType, Writer
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from turboshaft.adaptive import AdaptiveModel, MeasurementError
+    from turboshaft.ros import convert
+
+    model = AdaptiveModel(model_file)
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    counts = {"frames": 0, "refused": 0}
+    with open(bag, "rb") as fin, open(out, "wb") as fout:
+        reader = make_reader(fin)
+        w = Writer(fout, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
+        w.start(profile="ros2", library="turboshaft replay")
+        channels = {}
+        for topic, (type_name, _) in qos.TOPICS.items():
+            if topic == "/diagnostics":
+                continue
+            sid = w.register_schema(name=type_name, encoding="ros2msg", data=schema_text(type_name).encode())
+            channels[topic] = w.register_channel(topic=topic, message_encoding="cdr", schema_id=sid,
+                                                 metadata={"offered_qos_profiles": ""})
+        meas_cls = _msg_class(qos.TOPICS["/engine/measurements"][0])
+        seq = {t: 0 for t in channels}
+        for _schema, channel, message in reader.iter_messages(topics=list(HOST_TOPICS)):
+            w.add_message(channels[channel.topic], log_time=message.log_time, data=message.data,
+                          publish_time=message.publish_time, sequence=seq[channel.topic])
+            seq[channel.topic] += 1
+            if channel.topic != "/engine/measurements":
+                continue
+            msg = deserialize_message(message.data, meas_cls)
+            try:
+                r = model.update(convert.measurements_dict(msg))
+            except MeasurementError:
+                counts["refused"] += 1
+                r = model.last
+                if r is None:
+                    continue
+            counts["frames"] += 1
+            for topic, out_msg in (("/adaptive/health", convert.health_estimate_msg(r, msg.header.stamp, "mrr")),
+                                   ("/adaptive/output", convert.output_msg(r, msg.header.stamp))):
+                w.add_message(channels[topic], log_time=message.log_time, data=serialize_message(out_msg),
+                              publish_time=message.publish_time, sequence=seq[topic])
+                seq[topic] += 1
+        w.finish()
+    wall = time.perf_counter() - t0
+    counts.update(wall_s=wall, frames_per_s=counts["frames"] / wall if wall else 0.0)
+    log(f"replayed {counts['frames']} frames offline in {wall:.2f} s ({counts['frames_per_s']:.0f} frames/s); "
+        f"wrote {out}")
+    return counts
+
+
+def live(bag: str, rtf: float = 1.0, log=print) -> int:
+    """Publish the recorded host topics again, raw, keeping the recorded spacing / rtf."""
+    import rclpy
+    from mcap.reader import make_reader
+
+    rclpy.init()
+    node = rclpy.create_node("turboshaft_replay")
+    pubs = {t: node.create_publisher(_msg_class(qos.TOPICS[t][0]), t, qos.TOPICS[t][1])
+            for t in ("/clock", "/engine/measurements")}
+    n = 0
+    try:
+        deadline = time.monotonic() + 10
+        while pubs["/engine/measurements"].get_subscription_count() == 0 and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        with open(bag, "rb") as f:
+            first_log = None
+            t_start = time.monotonic()
+            for _s, channel, message in make_reader(f).iter_messages(topics=list(pubs)):
+                if first_log is None:
+                    first_log = message.log_time
+                if rtf > 0:
+                    due = t_start + (message.log_time - first_log) * 1e-9 / rtf
+                    while time.monotonic() < due:
+                        rclpy.spin_once(node, timeout_sec=max(0.0, min(0.01, due - time.monotonic())))
+                pubs[channel.topic].publish(message.data)   # the stored bytes, not re-serialized
+                n += channel.topic == "/engine/measurements"
+        log(f"published {n} measurement frames from {bag}")
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def main(args) -> int:
+    if args.offline:
+        if not args.out:
+            print("turboshaft replay: --offline needs --out NEW.mcap", file=sys.stderr)
+            return 2
+        offline(args.bag, args.out, args.model_file)
+        return 0
+    return live(args.bag, args.rtf)
