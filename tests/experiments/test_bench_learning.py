@@ -26,5 +26,5 @@ def test_demo_runs_end_to_end():
     out = subprocess.run([sys.executable, "-m", "turboshaft.cli", "demo"],
                          capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
-    assert "values equal to those sent" in out.stdout
-    assert "table3_2" in out.stdout and "E1" in out.stdout
+    assert "exit codes: slave 0, recorder 0, host 0" in out.stdout
+    assert "table3_2" in out.stdout and "0 frames without an estimate" in out.stdout

@@ -111,3 +111,56 @@ def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_dom
     stale = [t for t, lv, msg in levels if "stale input" in msg]
     assert stale and stale[0] - t_stop <= 1.6                  # stale within ~1 s of the last frame
     assert "frame refused" in log
+
+
+@pytest.mark.slow
+def test_bag_of_a_killed_recorder_is_still_readable(tmp_path, ros_domain_id):
+    import signal
+
+    from mcap_ros2.decoder import DecoderFactory
+
+    from turboshaft.ros.bag import read_partial
+    from turboshaft.ros.environment import ros_child_env
+
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    bag = tmp_path / "killed.mcap"
+    py = [sys.executable, "-m"]
+    rec = subprocess.Popen(py + ["turboshaft.ros.recorder", str(bag)], env=env)
+    slave = subprocess.Popen(py + ["turboshaft.ros.slave"], env=env)
+    host = subprocess.Popen(py + ["turboshaft.ros.host", "--ros-args", "-p", "scenario:=fig7", "-p", "rtf:=0.0",
+                                  "-p", "wait_subscribers:=2"], env=env)
+    try:
+        deadline = time.monotonic() + 60
+        while (not bag.exists() or bag.stat().st_size < 150_000) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        rec.send_signal(signal.SIGKILL)
+        rec.wait(timeout=10)
+    finally:
+        for p in (host, slave, rec):
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+                try:
+                    p.wait(timeout=15)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+    assert rec.returncode == -signal.SIGKILL
+    decoded = []
+    for topic, schema, record in read_partial(str(bag)):
+        if topic == "/engine/measurements":
+            decoded.append(DecoderFactory().decoder_for("cdr", schema)(record.data))
+    assert len(decoded) > 50
+    assert 80.0 < decoded[0].ng_pct < 100.0 and decoded[0].header.stamp.sec == 0
+
+
+@pytest.mark.slow
+def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id):
+    from turboshaft.ros.replay import offline
+
+    bag = tmp_path / "live.mcap"
+    out = launch("table3_2", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None)
+    live = out["results"]
+    counts = offline(str(bag), str(tmp_path / "offline.mcap"), log=lambda *a: None)
+    again = results_from_bag(str(tmp_path / "offline.mcap"))
+    assert counts["frames"] == 801 and again["frames_estimate"] == 801
+    for k in ("d_com", "d_gas", "d_pow"):
+        assert again["D_est"][k] == pytest.approx(live["D_est"][k], abs=1e-12)

@@ -57,3 +57,26 @@ def schema_text(type_name: str) -> str:
     for p, n in seen:
         parts.append(f"{SEPARATOR}\nMSG: {p}/{n}\n{msg_text(p, n).rstrip()}")
     return "\n".join(parts) + "\n"
+
+
+def read_partial(path: str):
+    """Yield (topic, schema name, message record) from a bag that may have been cut short (its
+    recorder killed): records are read in order up to the last complete chunk; the truncated
+    tail is ignored. Finalized bags read the same way."""
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+
+    schemas, channels = {}, {}
+    with open(path, "rb") as f:
+        try:
+            for rec in StreamReader(f, skip_magic=False, emit_chunks=False).records:
+                if isinstance(rec, Schema):
+                    schemas[rec.id] = rec
+                elif isinstance(rec, Channel):
+                    channels[rec.id] = rec
+                elif isinstance(rec, Message):
+                    ch = channels[rec.channel_id]
+                    yield ch.topic, schemas[ch.schema_id], rec
+        except (McapError, EOFError, ValueError):
+            return

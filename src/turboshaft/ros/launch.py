@@ -40,7 +40,8 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     t0 = time.monotonic()
     try:
-        procs["slave"] = _start("turboshaft.ros.slave", [], env, logs, "slave")
+        procs["slave"] = _start("turboshaft.ros.slave", ["--ros-args", "-p",
+                                                         f"wait_subscribers:={2 if record else 1}"], env, logs, "slave")
         waiters = 1
         if record:
             procs["recorder"] = _start("turboshaft.ros.recorder", [record], env, logs, "recorder")

@@ -29,11 +29,30 @@ def get_message(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
+class _FlushingFile:
+    """A binary file that hands every write to the OS at once (full writes, then flush), so each
+    finished chunk survives the recorder being killed."""
+
+    def __init__(self, f):
+        self._f = f
+
+    def write(self, data) -> int:
+        n = self._f.write(data)
+        self._f.flush()
+        return n
+
+    def tell(self) -> int:
+        return self._f.tell()
+
+    def close(self) -> None:
+        self._f.close()
+
+
 class RecorderNode(Node):
     def __init__(self, path: Path, topics=None):
         super().__init__("recorder")
         path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = open(path, "wb")
+        self._file = _FlushingFile(open(path, "wb"))
         self.writer = Writer(self._file, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
         self.writer.start(profile="ros2", library="turboshaft recorder")
         self.counts: dict[str, int] = {}

@@ -32,6 +32,8 @@ class AdaptiveModelNode(Node):
         super().__init__("adaptive_model")
         self.declare_parameter("model_file", "", ParameterDescriptor(description="estimator model file ('' = shipped)"))
         self.declare_parameter("method", "mrr", ParameterDescriptor(description="label of the estimator"))
+        self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
+            description="before the first estimate, wait (up to 10 s) for this many subscribers of /adaptive/health"))
         path = self.get_parameter("model_file").value
         self.model = AdaptiveModel(path or None)
         self.method = self.get_parameter("method").value
@@ -73,6 +75,8 @@ class AdaptiveModelNode(Node):
             self._diag(DiagnosticStatus.ERROR, f"estimation failed: {exc}", frames=self.frames, faults=self.faults)
             return
         self.frames += 1
+        if self.frames == 1:
+            self._wait_for_subscribers()
         self.pub_health.publish(convert.health_estimate_msg(result, msg.header.stamp, self.method))
         self.pub_out.publish(convert.output_msg(result, msg.header.stamp))
         if not result.in_envelope:
@@ -83,6 +87,14 @@ class AdaptiveModelNode(Node):
         elif self.frames % 20 == 1 or self.status[0] != DiagnosticStatus.OK:
             self._diag(DiagnosticStatus.OK, "estimating", frames=self.frames,
                        compute_us=f"{result.compute_time * 1e6:.1f}", model_us=f"{result.model_time * 1e6:.0f}")
+
+    def _wait_for_subscribers(self) -> None:
+        want = int(self.get_parameter("wait_subscribers").value)
+        deadline = time.monotonic() + 10.0
+        while (self.pub_health.get_subscription_count() < want or self.pub_out.get_subscription_count() < want - 1) \
+                and time.monotonic() < deadline:
+            time.sleep(0.01)  # matching happens in the middleware's threads
+        time.sleep(0.1)
 
     def _check_stale(self) -> None:
         if self.last_frame_wall is not None and time.monotonic() - self.last_frame_wall > STALE_AFTER:
