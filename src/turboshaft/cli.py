@@ -46,6 +46,11 @@ def _add_bench(sub) -> None:
                           description="Simulated seconds per wall second of the integrated plant (Heun and Euler).")
     pp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     pp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_plant", fromlist=["main"]).main(args))
+    rp = which.add_parser("ros", help="node graph: frame-to-estimate latency, lockstep rate, memory",
+                          description="Round-trip latency of a frame to its estimate, highest lockstep frame rate "
+                          "with no frame lost, resident memory of each node.")
+    rp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    rp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_ros", fromlist=["main"]).main(args))
 
 
 #: The paper's published E1_max (%) of MRR-LSSVR, Tables 2 and 3

@@ -164,3 +164,14 @@ def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id):
     assert counts["frames"] == 801 and again["frames_estimate"] == 801
     for k in ("d_com", "d_gas", "d_pow"):
         assert again["D_est"][k] == pytest.approx(live["D_est"][k], abs=1e-12)
+
+
+@pytest.mark.slow
+def test_bench_ros_reports_latency_rate_and_memory():
+    from turboshaft.experiments.bench_ros import run
+
+    r = run(n_frames=60, log=lambda *a: None)
+    assert r["frames_lost"] == 0 and r["latency_ms"]["frames"] == 60
+    assert 0 < r["latency_ms"]["median"] <= r["latency_ms"]["p99"]
+    assert r["lockstep_frames_per_s"] > 0
+    assert all(v > 10 for v in r["graph_peak_rss_mib"].values())

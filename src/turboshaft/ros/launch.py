@@ -17,6 +17,18 @@ from pathlib import Path
 from turboshaft.ros.environment import ros_child_env
 
 
+def rss_mib(pid: int) -> float:
+    """Resident memory of a process [MiB] from /proc (NaN where unavailable)."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float("nan")
+
+
 def _start(module: str, args: list[str], env: dict, log_dir: Path, name: str) -> subprocess.Popen:
     out = open(log_dir / f"{name}.log", "w")
     return subprocess.Popen([sys.executable, "-m", module, *args], env=env, stdout=out, stderr=subprocess.STDOUT)
@@ -50,9 +62,13 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
                                                        f"rtf:={float(rtf)}", "-p", f"seed:={seed}", "-p",
                                                        f"wait_subscribers:={waiters}"], env, logs, "host")
         log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")
-        try:
-            procs["host"].wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
+        peak = {n: 0.0 for n in procs}
+        end = time.monotonic() + timeout
+        while procs["host"].poll() is None and time.monotonic() < end:
+            for n, p in procs.items():
+                peak[n] = max(peak[n], rss_mib(p.pid) if p.poll() is None else 0.0)
+            time.sleep(0.2)
+        if procs["host"].poll() is None:
             log(f"host still running after {timeout:.0f} s: stopping everything")
             procs["host"].send_signal(signal.SIGINT)
         time.sleep(0.5)  # the last messages reach the recorder
@@ -75,7 +91,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     codes = {n: p.returncode for n, p in procs.items()}
     log("exit codes: " + ", ".join(f"{n} {c}" for n, c in codes.items()))
     out = {"domain_id": domain_id, "exit_codes": codes, "wall_s": time.monotonic() - t0, "logs": str(logs),
-           "interrupted": stopping["flag"]}
+           "interrupted": stopping["flag"], "peak_rss_mib": peak}
     if record and Path(record).is_file():
         from turboshaft.ros.results import results_from_bag
 

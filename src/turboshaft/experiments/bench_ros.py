@@ -1,0 +1,109 @@
+"""``turboshaft bench ros``: the node graph's timing and memory.
+
+* latency: a measurement frame published by this process to the slave (a separate process)
+  until its estimate arrives back here — a round trip, so an upper bound on publication of
+  the frame to publication of its estimate (target p99 <= 5 ms); the slave's own estimator
+  time is reported beside it;
+* lockstep frame rate: frames sent as fast as the answers come, none lost (target >= 500/s);
+* resident memory of host, slave and recorder during a lockstep Fig. 7 run.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def _frames(n: int) -> list[dict]:
+    from turboshaft.control.scenario import get
+    from turboshaft.plant import Plant
+
+    p = Plant(get("fig7"))
+    return [p.frame.measurements] + [f.measurements for f, _ in zip(p.run(), range(n - 1))]
+
+
+def run(n_frames: int = 600, log=print) -> dict:
+    import rclpy
+    from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
+
+    from turboshaft.ros import convert, qos
+    from turboshaft.ros.environment import ros_child_env
+    from turboshaft.ros.launch import rss_mib
+    from turboshaft.ros.launch import run as launch
+
+    domain = random.randint(10, 99)
+    log(f"computing {n_frames} frames of the Fig. 7 case ...")
+    frames = _frames(n_frames)
+    log(f"starting the slave on ROS_DOMAIN_ID={domain} ...")
+    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "wait_subscribers:=1"],
+                             env=ros_child_env(domain), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    rclpy.init(domain_id=domain)
+    node = rclpy.create_node("bench_ros")
+    got: dict[int, tuple[float, float]] = {}
+    node.create_subscription(HealthEstimate, "/adaptive/health",
+                             lambda m: got.setdefault(round(convert.stamp_seconds(m.header.stamp) * 20),
+                                                      (time.perf_counter(), m.compute_time)), qos.FRAMES)
+    pub = node.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
+    out: dict = {}
+    try:
+        deadline = time.monotonic() + 30
+        while (pub.get_subscription_count() == 0 or node.count_publishers("/adaptive/health") == 0) \
+                and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        time.sleep(0.5)
+        log("lockstep round trips ...")
+        sent = {}
+        t_all = time.perf_counter()
+        for i, m in enumerate(frames):
+            msg = convert.measurements_msg(m, convert.stamp(i, 0.05))
+            sent[i] = time.perf_counter()
+            pub.publish(msg)
+            end = time.monotonic() + 5
+            while i not in got and time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=0.001)
+        wall = time.perf_counter() - t_all
+        lat = np.array([(got[i][0] - sent[i]) * 1e3 for i in sent if i in got])
+        est = np.array([got[i][1] * 1e6 for i in got])
+        out["latency_ms"] = {"median": float(np.median(lat)), "p99": float(np.percentile(lat, 99)),
+                             "max": float(lat.max()), "frames": len(lat)}
+        out["slave_estimator_us"] = {"median": float(np.median(est)), "p99": float(np.percentile(est, 99))}
+        out["lockstep_frames_per_s"] = len(lat) / wall
+        out["frames_lost"] = len(sent) - len(lat)
+        out["slave_rss_mib"] = rss_mib(slave.pid)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        slave.send_signal(2)
+        slave.wait(timeout=20)
+    log("lockstep Fig. 7 run of the whole graph (memory) ...")
+    g = launch("fig7", "build/bench_ros.mcap", 0.0, log=lambda m: None)
+    out["graph_peak_rss_mib"] = g["peak_rss_mib"]
+    out["graph_fig7_wall_s"] = g["wall_s"]
+    out["graph_frames_per_s"] = 800 / g["wall_s"]
+    return out
+
+
+def format_table(r: dict) -> str:
+    lat = r["latency_ms"]
+    return "\n".join([
+        "ROS benchmark",
+        f"  frame -> estimate round trip: median {lat['median']:.2f} ms, p99 {lat['p99']:.2f} ms, max {lat['max']:.2f} ms "
+        f"over {lat['frames']} frames (target p99 <= 5 ms)",
+        f"  slave estimator per frame: median {r['slave_estimator_us']['median']:.1f} us, p99 "
+        f"{r['slave_estimator_us']['p99']:.1f} us",
+        f"  lockstep rate: {r['lockstep_frames_per_s']:.0f} frames/s, {r['frames_lost']} lost (target >= 500 frames/s)",
+        f"  whole graph, Fig. 7 lockstep incl. start-up: {r['graph_fig7_wall_s']:.1f} s "
+        f"({r['graph_frames_per_s']:.0f} frames/s overall)",
+        "  peak resident memory: " + ", ".join(f"{k} {v:.0f} MiB" for k, v in r["graph_peak_rss_mib"].items()),
+    ])
+
+
+def main(args) -> int:
+    r = run(log=lambda m: print(m, file=sys.stderr, flush=True))
+    print(json.dumps(r, indent=2) if args.json else format_table(r))
+    return 0
