@@ -175,3 +175,47 @@ def test_bench_ros_reports_latency_rate_and_memory():
     assert 0 < r["latency_ms"]["median"] <= r["latency_ms"]["p99"]
     assert r["lockstep_frames_per_s"] > 0
     assert all(v > 10 for v in r["graph_peak_rss_mib"].values())
+
+
+@pytest.mark.slow
+def test_slave_killed_and_restarted_resumes_estimating(tmp_path, ros_domain_id):
+    import signal
+
+    from turboshaft.ros.environment import ros_child_env
+    from turboshaft.ros.results import read_topics
+
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    py = [sys.executable, "-m"]
+    bag = tmp_path / "restart.mcap"
+    rec = subprocess.Popen(py + ["turboshaft.ros.recorder", str(bag)], env=env)
+    slave = subprocess.Popen(py + ["turboshaft.ros.slave"], env=env)
+    host = subprocess.Popen(py + ["turboshaft.ros.host", "--ros-args", "-p", "scenario:=table3_2", "-p", "rtf:=4.0",
+                                  "-p", "wait_subscribers:=2"], env=env)
+    procs = [rec, slave, host]
+    try:
+        time.sleep(6.0)                       # well into the run
+        slave.send_signal(signal.SIGKILL)
+        slave.wait(timeout=10)
+        time.sleep(1.0)
+        slave2 = subprocess.Popen(py + ["turboshaft.ros.slave"], env=env)
+        procs.append(slave2)
+        host.wait(timeout=120)
+        time.sleep(0.5)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+                try:
+                    p.wait(timeout=15)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+    assert host.returncode == 0
+    msgs = read_topics(str(bag), ["/adaptive/health", "/engine/state"])
+    stamps = sorted({m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in msgs["/adaptive/health"]})
+    t_end = max(m.header.stamp.sec for m in msgs["/engine/state"])
+    assert t_end >= 39
+    assert stamps and stamps[-1] >= 39.9            # the new slave estimated the last frames
+    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+    assert max(gaps) > 0.5                          # the outage is visible
+    late = [m for m in msgs["/adaptive/health"] if m.header.stamp.sec >= 35]
+    assert abs(sum(m.health.d_com for m in late) / len(late) + 0.03) < 0.002
