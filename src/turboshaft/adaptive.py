@@ -119,7 +119,7 @@ class AdaptiveModel:
             key = (round(H, 1), round(max(Vx, 0.0), 2))
             if key != self._cond_key:
                 self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0)), key
-            st = self.engine.trim_at_speed(self._cond, Ng, Np)
+            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7)
             result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, st.Ng, st.Np, st.SMC, st.power,
                                     dt_est, time.perf_counter() - t0, inside, warnings=st.warnings)
         except (EnvelopeError, TurboshaftError) as exc:

@@ -124,6 +124,7 @@ class TurboshaftEngine:
         # last temperatures found at stations 4, 42, 44, 45: start guesses for the next pass's
         # enthalpy inversions (a cache only; results do not depend on it beyond 1e-10 K)
         self._T_guess: list[float | None] = [None, None, None, None]
+        self._speed_jac: np.ndarray | None = None
 
     # ------------------------------------------------------------------ one pass
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
@@ -252,9 +253,13 @@ class TurboshaftEngine:
         def fun(x):
             return self.gas_path(cond, ngc, x[0], x[1], x[2], np_pct, full=False).residual
 
-        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+        # consecutive frames sit close together: keep the last Jacobian as a chord
+        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3], jacobian=self._speed_jac, chord=True)
+        if not res.success:
+            res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
         if not res.success and guess is None:
             res = newton(fun, DEFAULT_GUESS[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+        self._speed_jac = res.jacobian if res.success else None
         if not res.success:
             raise ConvergenceError(f"engine trim at Ng={ng_pct:.2f} % did not converge at H={cond.altitude:.0f} m, "
                                    f"Vx={cond.speed:.1f} m/s: {res.message}")
