@@ -72,6 +72,7 @@ class Plant:
         self.dt = dt
         self.t = 0.0
         self.n = 0
+        self.hold: tuple[float | None, float | None] = (None, None)
         H, V, climb = scenario.condition(0.0)
         self.engine = TurboshaftEngine(scenario.health_at(0.0))
         state, P = coupled_trim(H, V, climb_rate=climb, drive=self.drive, engine=self.engine)
@@ -88,6 +89,17 @@ class Plant:
         # the paper's T45 is the power-turbine outlet, its T44 the inlet
         return {"H": s.H, "Vx": s.Vx, "Ng": s.Ng, "Np": s.Np, "p3": s.p3, "p44": s.p44, "T44": s.T44, "T45": s.T45}
 
+    def set_condition(self, altitude: float | None = None, speed: float | None = None) -> None:
+        """Hold the altitude [m] and/or forward speed [m/s] from now on instead of following the
+        scenario (None: follow the scenario again). The rotor demand and the engine follow at
+        the next frame; the climb rate is zero while the altitude is held."""
+        from turboshaft.errors import EnvelopeError
+
+        for name, v, lo, hi in (("altitude", altitude, -500.0, 6000.0), ("speed", speed, 0.0, 90.0)):
+            if v is not None and not (lo <= v <= hi):
+                raise EnvelopeError(f"{name} {v} is outside {lo:g}..{hi:g}")
+        self.hold = (altitude, speed)
+
     def set_health(self, **values: float) -> None:
         """Change health parameters now (a deterioration event from outside the scenario)."""
         self.engine.health = self.engine.health.replace(**values)
@@ -97,6 +109,10 @@ class Plant:
         self.n += 1
         t1 = self.n * self.dt  # counted in frames: no drift of the clock
         H, V, climb = self.scenario.condition(t1)
+        if self.hold[0] is not None:
+            H, climb = self.hold[0], 0.0
+        if self.hold[1] is not None:
+            V = self.hold[1]
         for te, values in self.scenario.health_events:   # events due in this frame
             if self.t + 1e-9 < te <= t1 + 1e-9:
                 self.engine.health = self.engine.health.replace(**values)

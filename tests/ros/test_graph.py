@@ -219,3 +219,48 @@ def test_slave_killed_and_restarted_resumes_estimating(tmp_path, ros_domain_id):
     assert max(gaps) > 0.5                          # the outage is visible
     late = [m for m in msgs["/adaptive/health"] if m.header.stamp.sec >= 35]
     assert abs(sum(m.health.d_com for m in late) / len(late) + 0.03) < 0.002
+
+
+@pytest.mark.slow
+def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path, ros_domain_id):
+    import signal
+
+    import rclpy
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    from turboshaft_interfaces.msg import EngineState
+
+    from turboshaft.ros import qos
+    from turboshaft.ros.environment import ros_child_env
+
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    host = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.host", "--ros-args", "-p", "scenario:=fig6",
+                             "-p", "rtf:=2.0", "-p", "wait_subscribers:=0"], env=env)
+    rclpy.init(domain_id=ros_domain_id)
+    node = rclpy.create_node("param_tester")
+    states = []
+    node.create_subscription(EngineState, "/engine/state", lambda m: states.append(m), qos.FRAMES)
+    client = AsyncParameterClient(node, "engine_plant")
+    try:
+        assert client.wait_for_services(timeout_sec=30.0)
+
+        def set_(params):
+            fut = client.set_parameters(params)
+            rclpy.spin_until_future_complete(node, fut, timeout_sec=10.0)
+            return fut.result().results
+
+        bad = set_([Parameter("health.d_gas", value=-0.5)])
+        assert not bad[0].successful and "<= 0.2" in bad[0].reason
+        ok = set_([Parameter("health.d_gas", value=-0.02), Parameter("condition.speed", value=20.0)])
+        assert all(r.successful for r in ok)
+        end = time.monotonic() + 10
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.1)
+            if states and states[-1].health.d_gas == -0.02 and states[-1].forward_speed == 20.0:
+                break
+        assert states[-1].health.d_gas == -0.02 and states[-1].forward_speed == 20.0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        host.send_signal(signal.SIGINT)
+        host.wait(timeout=20)

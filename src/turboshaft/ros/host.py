@@ -5,7 +5,8 @@ Publishes ``/clock`` (simulated time), ``/engine/measurements`` (the eight senso
 (real-time factor; 1 = wall-clock pace, 0 = lockstep: the next frame waits for the slave's
 estimate of the last one), ``seed`` (sensor noise), ``noise`` (bool), ``wait_subscribers``
 (subscribers of /engine/measurements to wait for before the first frame) and
-``health.d_com``, ``health.d_gas``, ``health.d_pow`` (settable while running, validated).
+``health.d_com``, ``health.d_gas``, ``health.d_pow``, ``condition.altitude``, ``condition.speed``
+(settable while running, validated; a negative condition follows the scenario again).
 
 Run: ``python -m turboshaft.ros.host --ros-args -p scenario:=fig7 -p rtf:=0.0``
 """
@@ -42,6 +43,9 @@ class EnginePlantNode(Node):
                                ParameterDescriptor(description="subscribers of /engine/measurements to wait for"))
         self.declare_parameter("lockstep_timeout", 2.0,
                                ParameterDescriptor(description="lockstep: seconds to wait for an estimate"))
+        for name, what in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario"),
+                           ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario")):
+            self.declare_parameter(name, -1.0, ParameterDescriptor(description=what))
         for name in _HEALTH_PARAMS:
             self.declare_parameter(name, 0.0, ParameterDescriptor(
                 description=f"{_HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}"))
@@ -68,12 +72,22 @@ class EnginePlantNode(Node):
                                                reason=f"{prm.name} must be a float with |value| <= {LIMIT}, got {v!r}")
             elif prm.name == "rtf" and (not isinstance(prm.value, float) or prm.value < 0):
                 return SetParametersResult(successful=False, reason="rtf must be a float >= 0")
+            elif prm.name == "condition.altitude" and (not isinstance(prm.value, float) or prm.value > 6000.0):
+                return SetParametersResult(successful=False, reason="condition.altitude must be a float <= 6000 m")
+            elif prm.name == "condition.speed" and (not isinstance(prm.value, float) or prm.value > 90.0):
+                return SetParametersResult(successful=False, reason="condition.speed must be a float <= 90 m/s")
         for prm in params:
             if prm.name in _HEALTH_PARAMS and hasattr(self, "plant"):
                 self.plant.set_health(**{_HEALTH_PARAMS[prm.name]: prm.value})
                 self.get_logger().info(f"{_HEALTH_PARAMS[prm.name]} set to {prm.value}")
             elif prm.name == "rtf":
                 self.rtf = prm.value
+            elif prm.name.startswith("condition.") and hasattr(self, "plant"):
+                H, V = self.plant.hold
+                v = None if prm.value < 0 else prm.value
+                H, V = (v, V) if prm.name == "condition.altitude" else (H, v)
+                self.plant.set_condition(H, V)
+                self.get_logger().info(f"holding altitude {H} m, speed {V} m/s (None: scenario)")
         return SetParametersResult(successful=True)
 
     def _on_estimate(self, msg: HealthEstimate) -> None:
@@ -93,6 +107,8 @@ class EnginePlantNode(Node):
         def ready() -> bool:
             # every subscriber of the measurements matched, and the slave's answers have a
             # publisher that this node (and, with a recorder, the recorder too) has discovered
+            if want == 0:
+                return True
             return (self.pub_meas.get_subscription_count() >= want
                     and self.pub_state.get_subscription_count() >= want - 1
                     and self.count_publishers("/adaptive/health") >= 1
