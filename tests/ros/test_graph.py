@@ -114,7 +114,7 @@ def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_dom
 
 
 @pytest.mark.slow
-def test_bag_of_a_killed_recorder_is_still_readable(tmp_path, ros_domain_id):
+def test_bag_of_a_killed_recorder_is_still_readable(tmp_path, ros_domain_id, stop_all):
     import signal
 
     from mcap_ros2.decoder import DecoderFactory
@@ -136,13 +136,7 @@ def test_bag_of_a_killed_recorder_is_still_readable(tmp_path, ros_domain_id):
         rec.send_signal(signal.SIGKILL)
         rec.wait(timeout=10)
     finally:
-        for p in (host, slave, rec):
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-                try:
-                    p.wait(timeout=15)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+        stop_all((host, slave, rec))
     assert rec.returncode == -signal.SIGKILL
     decoded = []
     for topic, schema, record in read_partial(str(bag)):
@@ -178,7 +172,7 @@ def test_bench_ros_reports_latency_rate_and_memory():
 
 
 @pytest.mark.slow
-def test_slave_killed_and_restarted_resumes_estimating(tmp_path, ros_domain_id):
+def test_slave_killed_and_restarted_resumes_estimating(tmp_path, ros_domain_id, stop_all):
     import signal
 
     from turboshaft.ros.environment import ros_child_env
@@ -202,13 +196,7 @@ def test_slave_killed_and_restarted_resumes_estimating(tmp_path, ros_domain_id):
         host.wait(timeout=120)
         time.sleep(0.5)
     finally:
-        for p in procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-                try:
-                    p.wait(timeout=15)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+        stop_all(procs)
     assert host.returncode == 0
     msgs = read_topics(str(bag), ["/adaptive/health", "/engine/state"])
     stamps = sorted({m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in msgs["/adaptive/health"]})

@@ -57,7 +57,7 @@ def two_hosts():
             _ip("netns", "del", n)
 
 
-def test_fig7_across_a_veth_link(two_hosts, tmp_path, ros_domain_id):
+def test_fig7_across_a_veth_link(two_hosts, tmp_path, ros_domain_id, stop_all):
     (ns_a, ns_b), (ip_a, ip_b) = two_hosts
     base = ros_child_env(ros_domain_id, localhost_only=False, extra={"ROS_LOG_DIR": str(tmp_path)})
     env_a = {**base, "ROS_STATIC_PEERS": ip_b}
@@ -77,13 +77,7 @@ def test_fig7_across_a_veth_link(two_hosts, tmp_path, ros_domain_id):
         host.wait(timeout=240)
         time.sleep(0.5)
     finally:
-        for p in (rec, slave, host):
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-                try:
-                    p.wait(timeout=15)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+        stop_all((rec, slave, host))
     assert host.returncode == 0
     r = results_from_bag(str(bag))
     assert r["frames_state"] == 801 and r["frames_estimate"] == 801    # the estimates crossed the link

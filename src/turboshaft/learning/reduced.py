@@ -190,19 +190,8 @@ def _run(K, T, est, progress, label) -> tuple[list[ReducedStep], ReducedStep]:
     return path, last
 
 
-class MRRLSSVR(KernelExpansion):
-    """Multi-output recursive reduced LSSVR (the paper's section 3.3).
-
-    Parameters (the paper's values as defaults)
-    ----------
-    Q : the number of support vectors to select (300).
-    epsilon : stop early when max_P sum_m |r_i,m| falls below it (0: never).
-    gamma : regularization constant (2^18).
-    v : Gaussian kernel width in scaled input units (1.2).
-    jitter : added to the diagonal of the reduced system (1e-8, as the paper).
-    input_scaling, output_scaling : ``minmax`` | ``standard`` | ``none``.
-    record_path : keep the coefficients after every step, for :meth:`staged_predict`.
-    """
+class _RecursiveReduced(KernelExpansion):
+    """Hyperparameters and the fitting prologue shared by MRR-LSSVR and RR-LSSVR."""
 
     def __init__(self, Q: int = 300, epsilon: float = 0.0, gamma: float = 2.0**18, v: float = 1.2,
                  jitter: float = 1e-8, input_scaling: str = "minmax", output_scaling: str = "standard",
@@ -217,10 +206,8 @@ class MRRLSSVR(KernelExpansion):
         self.record_path = record_path
         self.input_ranges = input_ranges
 
-    def fit(self, X, Y, *, input_names=None, output_names=None, input_units=None, output_units=None,
-            progress: Callable[[str, int, int], None] | None = None) -> "MRRLSSVR":
-        """Select up to Q support vectors and fit all outputs on them. ``progress(label, n, Q)``
-        is called after every step."""
+    def _prepare(self, X, Y, input_names, output_names, input_units, output_units):
+        """Validate, record names and envelope, scale, and build the kernel matrix."""
         _validate_common(self)
         X, Y, self._y_was_1d = self._check_training_data(X, Y)
         if self.Q > len(X):
@@ -229,7 +216,28 @@ class MRRLSSVR(KernelExpansion):
         xs = input_scaler(X, self)
         ys = AffineScaler.fit(Y, self.output_scaling)
         Z, T = xs.transform(X), ys.transform(Y)
-        K = gaussian_kernel(Z, Z, self.v)
+        return Z, T, gaussian_kernel(Z, Z, self.v), xs, ys
+
+
+class MRRLSSVR(_RecursiveReduced):
+    """Multi-output recursive reduced LSSVR (the paper's section 3.3).
+
+    Parameters (the paper's values as defaults)
+    ----------
+    Q : the number of support vectors to select (300).
+    epsilon : stop early when max_P sum_m |r_i,m| falls below it (0: never).
+    gamma : regularization constant (2^18).
+    v : Gaussian kernel width in scaled input units (1.2).
+    jitter : added to the diagonal of the reduced system (1e-8, as the paper).
+    input_scaling, output_scaling : ``minmax`` | ``standard`` | ``none``.
+    record_path : keep the coefficients after every step, for :meth:`staged_predict`.
+    """
+
+    def fit(self, X, Y, *, input_names=None, output_names=None, input_units=None, output_units=None,
+            progress: Callable[[str, int, int], None] | None = None) -> "MRRLSSVR":
+        """Select up to Q support vectors and fit all outputs on them. ``progress(label, n, Q)``
+        is called after every step."""
+        Z, T, K, xs, ys = self._prepare(X, Y, input_names, output_names, input_units, output_units)
         path, last = _run(K, T, self, progress, "MRR-LSSVR")
         self.support_indices_ = last.support.copy()
         self.n_support_ = int(last.n)
@@ -251,36 +259,15 @@ class MRRLSSVR(KernelExpansion):
             yield self.y_scaler_.inverse(Kx[:, :n] @ theta[1:] + theta[0])
 
 
-class RRLSSVR(KernelExpansion):
+class RRLSSVR(_RecursiveReduced):
     """Recursive reduced LSSVR for one output (Ref. 10 of the paper), fitted separately per
     output when Y has several columns: the baseline MRR-LSSVR improves on. Each output gets its
     own support set of up to Q patterns (``support_indices_`` is a list, one array per output).
     The recursion is that of :func:`iter_recursive_reduced` with M = 1."""
 
-    def __init__(self, Q: int = 300, epsilon: float = 0.0, gamma: float = 2.0**18, v: float = 1.2,
-                 jitter: float = 1e-8, input_scaling: str = "minmax", output_scaling: str = "standard",
-                 record_path: bool = False, input_ranges=None):
-        self.Q = Q
-        self.epsilon = epsilon
-        self.gamma = gamma
-        self.v = v
-        self.jitter = jitter
-        self.input_scaling = input_scaling
-        self.output_scaling = output_scaling
-        self.record_path = record_path
-        self.input_ranges = input_ranges
-
     def fit(self, X, Y, *, input_names=None, output_names=None, input_units=None, output_units=None,
             progress: Callable[[str, int, int], None] | None = None) -> "RRLSSVR":
-        _validate_common(self)
-        X, Y, self._y_was_1d = self._check_training_data(X, Y)
-        if self.Q > len(X):
-            raise ValueError(f"Q={self.Q} support vectors asked for, but only {len(X)} training samples")
-        self._record_names(X, Y, input_names, output_names, input_units, output_units)
-        xs = input_scaler(X, self)
-        ys = AffineScaler.fit(Y, self.output_scaling)
-        Z, T = xs.transform(X), ys.transform(Y)
-        K = gaussian_kernel(Z, Z, self.v)
+        Z, T, K, xs, ys = self._prepare(X, Y, input_names, output_names, input_units, output_units)
         self.support_indices_, coefs = [], []
         self.path_coef_ = [] if self.record_path else None
         b = np.empty(Y.shape[1])
