@@ -43,7 +43,8 @@ def estimator(method: str, log=print):
     if method not in METHODS:
         raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     grid = grid_data()
-    path = cache_dir() / f"estimator-{method}-{grid.key}.npz"
+    # keyed by the grid and by every training setting, so a changed setting retrains
+    path = cache_dir() / f"estimator-{method}-{grid.key}-n2160-seed0-noise{TRAINING_NOISE_SCALE:g}.npz"
     if path.is_file():
         return load_model(path)
     log(f"training the {method} baseline on the same data (cached in {path.parent}) ...")
