@@ -119,7 +119,9 @@ class AdaptiveModel:
             key = (round(H, 1), round(max(Vx, 0.0), 2))
             if key != self._cond_key:
                 self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0)), key
-            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7)
+            # two chord iterations per frame from the last frame's solution; what is left of the
+            # correction (residual below 1e-4) is finished in the next frames
+            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4)
             result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, st.Ng, st.Np, st.SMC, st.power,
                                     dt_est, time.perf_counter() - t0, inside, warnings=st.warnings)
         except (EnvelopeError, TurboshaftError) as exc:

@@ -239,10 +239,16 @@ class TurboshaftEngine:
             + f": {res.message} (max scaled residual {res.residual_norm:.2e}, tolerance {tol:.0e})")
 
     def trim_at_speed(self, cond: FlightCondition, ng_pct: float, np_pct: float = 100.0,
-                      guess: np.ndarray | None = None, tol: float = 1e-9) -> EngineState:
+                      guess: np.ndarray | None = None, tol: float = 1e-9, max_iter: int | None = None,
+                      accept: float | None = None) -> EngineState:
         """Steady state at a given gas-generator speed ``ng_pct`` [%] and power-turbine speed
         ``np_pct`` [%]: unknowns Ps3/P2, P44/P41 and Wf; the delivered power is an output.
-        This is how the onboard model follows measured speeds."""
+        This is how the onboard model follows measured speeds.
+
+        ``max_iter`` and ``accept`` make it a frame-by-frame tracker: at most ``max_iter`` chord
+        iterations from the last solution, and a result whose scaled residual is below
+        ``accept`` is returned (``converged`` False, ``residual_norm`` set) — the rest of the
+        correction is done in the next frames, like the report's one-pass real-time schemes."""
         for name, v in (("Ng", ng_pct), ("Np", np_pct)):
             if not (math.isfinite(v) and 30.0 <= v <= 130.0):
                 raise EnvelopeError(f"{name} = {v!r} % is outside 30-130 %")
@@ -254,7 +260,11 @@ class TurboshaftEngine:
             return self.gas_path(cond, ngc, x[0], x[1], x[2], np_pct, full=False).residual
 
         # consecutive frames sit close together: keep the last Jacobian as a chord
-        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3], jacobian=self._speed_jac, chord=True)
+        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3], jacobian=self._speed_jac, chord=True,
+                     max_iter=max_iter or 40)
+        tracked = not res.success and accept is not None and res.residual_norm < accept
+        if tracked:
+            res.success = True
         if not res.success:
             res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
         if not res.success and guess is None:
@@ -266,7 +276,7 @@ class TurboshaftEngine:
         pr, pr_gt, wf = res.x
         self._last_x = np.array([ngc, pr, pr_gt, wf])
         st = self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct).state
-        st.converged, st.iterations, st.residual_norm = True, res.n_iter, res.residual_norm
+        st.converged, st.iterations, st.residual_norm = not tracked, res.n_iter, res.residual_norm
         st.health = self.health.as_dict()
         return st
 

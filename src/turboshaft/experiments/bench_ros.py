@@ -56,10 +56,12 @@ def run(n_frames: int = 600, log=print) -> dict:
                 and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
         time.sleep(0.5)
-        log("lockstep round trips ...")
+        log("lockstep round trips (the first 20 frames warm up and are not timed) ...")
         sent = {}
-        t_all = time.perf_counter()
+        warm = 20
         for i, m in enumerate(frames):
+            if i == warm:
+                t_all = time.perf_counter()
             msg = convert.measurements_msg(m, convert.stamp(i, 0.05))
             sent[i] = time.perf_counter()
             pub.publish(msg)
@@ -67,13 +69,14 @@ def run(n_frames: int = 600, log=print) -> dict:
             while i not in got and time.monotonic() < end:
                 rclpy.spin_once(node, timeout_sec=0.001)
         wall = time.perf_counter() - t_all
-        lat = np.array([(got[i][0] - sent[i]) * 1e3 for i in sent if i in got])
+        timed = [i for i in sent if i >= warm]
+        lat = np.array([(got[i][0] - sent[i]) * 1e3 for i in timed if i in got])
         est = np.array([got[i][1] * 1e6 for i in got])
         out["latency_ms"] = {"median": float(np.median(lat)), "p99": float(np.percentile(lat, 99)),
                              "max": float(lat.max()), "frames": len(lat)}
         out["slave_estimator_us"] = {"median": float(np.median(est)), "p99": float(np.percentile(est, 99))}
         out["lockstep_frames_per_s"] = len(lat) / wall
-        out["frames_lost"] = len(sent) - len(lat)
+        out["frames_lost"] = len(timed) - len(lat) + sum(1 for i in sent if i < warm and i not in got)
         out["slave_rss_mib"] = rss_mib(slave.pid)
     finally:
         node.destroy_node()
