@@ -252,3 +252,17 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
         rclpy.try_shutdown()
         host.send_signal(signal.SIGINT)
         host.wait(timeout=20)
+
+
+@pytest.mark.slow
+def test_rosbag2_directory_layout_reads_with_the_rosbag2_reader(tmp_path, ros_domain_id):
+    from rosbags.rosbag2 import Reader
+
+    bag_dir = tmp_path / "fig6bag"
+    out = launch("table3_2", str(bag_dir), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None)
+    assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
+    assert (bag_dir / "metadata.yaml").is_file() and (bag_dir / "fig6bag_0.mcap").is_file()
+    with Reader(bag_dir) as reader:        # reads metadata.yaml, then the MCAP storage
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        assert counts["/engine/measurements"] == 801 and counts["/adaptive/health"] == 801
+        assert reader.message_count == sum(counts.values())

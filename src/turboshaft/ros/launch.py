@@ -92,8 +92,12 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     log("exit codes: " + ", ".join(f"{n} {c}" for n, c in codes.items()))
     out = {"domain_id": domain_id, "exit_codes": codes, "wall_s": time.monotonic() - t0, "logs": str(logs),
            "interrupted": stopping["flag"], "peak_rss_mib": peak}
-    if record and Path(record).is_file():
+    if record:
         from turboshaft.ros.results import results_from_bag
 
-        out["results"] = results_from_bag(record)
+        path = Path(record)
+        if path.is_dir():                       # a rosbag2 bag directory
+            path = path / f"{path.name}_0.mcap"
+        if path.is_file():
+            out["results"] = results_from_bag(str(path))
     return out

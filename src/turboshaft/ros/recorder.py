@@ -2,7 +2,11 @@
 arrive, to an MCAP bag (see :mod:`.bag`). Chunks of 64 KiB: a recorder killed outright loses
 at most its last unfinished chunk; SIGINT/SIGTERM finalize the file (summary and footer).
 
-Run: ``python -m turboshaft.ros.recorder bags/run.mcap``
+``OUT`` ending in ``.mcap`` is one file. Any other ``OUT`` is a rosbag2 bag directory:
+``OUT/<name>_0.mcap`` and, when the recording is finalized, ``OUT/metadata.yaml`` as rosbag2
+writes it (what ``ros2 bag play OUT`` and rosbags' rosbag2 reader look for).
+
+Run: ``python -m turboshaft.ros.recorder bags/run.mcap`` or ``... bags/run``
 """
 
 from __future__ import annotations
@@ -51,7 +55,14 @@ class _FlushingFile:
 class RecorderNode(Node):
     def __init__(self, path: Path, topics=None):
         super().__init__("recorder")
+        self.bag_dir = None
+        if path.suffix != ".mcap":
+            self.bag_dir = path
+            path.mkdir(parents=True, exist_ok=True)
+            path = path / f"{path.name}_0.mcap"
         path.parent.mkdir(parents=True, exist_ok=True)
+        self._first_ns = None
+        self._last_ns = None
         self._file = _FlushingFile(open(path, "wb"))
         self.writer = Writer(self._file, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
         self.writer.start(profile="ros2", library="turboshaft recorder")
@@ -74,6 +85,9 @@ class RecorderNode(Node):
 
         def on_message(data: bytes) -> None:
             now = time.time_ns()
+            if self._first_ns is None:
+                self._first_ns = now
+            self._last_ns = now
             self.writer.add_message(channel_id=cid, log_time=now, data=data, publish_time=now,
                                     sequence=self.counts[topic])
             self.counts[topic] += 1
@@ -83,7 +97,51 @@ class RecorderNode(Node):
     def close(self) -> None:
         self.writer.finish()
         self._file.close()
+        if self.bag_dir is not None:
+            (self.bag_dir / "metadata.yaml").write_text(self.metadata_yaml())
         self.get_logger().info(f"closed {self.path}: " + ", ".join(f"{t} {n}" for t, n in self.counts.items()))
+
+
+    def metadata_yaml(self) -> str:
+        """rosbag2's metadata.yaml (format version 8) for the recorded file."""
+        t0 = self._first_ns or 0
+        dur = (self._last_ns or t0) - t0
+        total = sum(self.counts.values())
+        topics = []
+        for topic, n in self.counts.items():
+            type_name = qos.TOPICS[topic][0]
+            topics.append(f"""    - topic_metadata:
+        name: {topic}
+        type: {type_name}
+        serialization_format: cdr
+        offered_qos_profiles: ""
+        type_description_hash: ""
+      message_count: {n}""")
+        name = self.path.name
+        return f"""rosbag2_bagfile_information:
+  version: 8
+  storage_identifier: mcap
+  duration:
+    nanoseconds: {dur}
+  starting_time:
+    nanoseconds_since_epoch: {t0}
+  message_count: {total}
+  topics_with_message_count:
+{chr(10).join(topics)}
+  compression_format: ""
+  compression_mode: ""
+  relative_file_paths:
+    - {name}
+  files:
+    - path: {name}
+      starting_time:
+        nanoseconds_since_epoch: {t0}
+      duration:
+        nanoseconds: {dur}
+      message_count: {total}
+  custom_data: ~
+  ros_distro: jazzy
+"""
 
 
 def main(argv=None) -> int:
