@@ -54,6 +54,7 @@ def _publish_frames(domain_id, frames, tmp_path):
     from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
 
     from turboshaft.ros import convert, qos
+    from turboshaft.ros.graph import wait_for_slave
 
     rclpy.init(domain_id=domain_id)
     node = rclpy.create_node("fault_injector")
@@ -63,11 +64,8 @@ def _publish_frames(domain_id, frames, tmp_path):
                              qos.DIAGNOSTICS)
     pub = node.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
     try:
-        deadline = time.monotonic() + 30
-        while (pub.get_subscription_count() == 0 or node.count_publishers("/adaptive/health") == 0) \
-                and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.05)
-        time.sleep(0.5)
+        if not wait_for_slave(node, pub):
+            raise RuntimeError("no slave answered on /adaptive/health within 30 s")
         for i, m in enumerate(frames):
             pub.publish(convert.measurements_msg(m, convert.stamp(i, 0.05)))
             end = time.monotonic() + 5

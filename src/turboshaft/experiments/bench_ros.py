@@ -33,6 +33,7 @@ def run(n_frames: int = 600, log=print) -> dict:
 
     from turboshaft.ros import convert, qos
     from turboshaft.ros.environment import ros_child_env
+    from turboshaft.ros.graph import wait_for_slave
     from turboshaft.ros.launch import rss_mib
     from turboshaft.ros.launch import run as launch
 
@@ -51,11 +52,8 @@ def run(n_frames: int = 600, log=print) -> dict:
     pub = node.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
     out: dict = {}
     try:
-        deadline = time.monotonic() + 30
-        while (pub.get_subscription_count() == 0 or node.count_publishers("/adaptive/health") == 0) \
-                and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.05)
-        time.sleep(0.5)
+        if not wait_for_slave(node, pub):
+            raise RuntimeError("no slave answered on /adaptive/health within 30 s")
         log("lockstep round trips (the first 20 frames warm up and are not timed) ...")
         sent = {}
         warm = 20
