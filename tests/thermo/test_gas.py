@@ -25,7 +25,7 @@ def test_properties_match_cantera_within_0p3_percent(cantera_gas, far):
     g = cantera_gas
     Y = gas.mass_fractions(far)
     g.TPY = gas.T_REF, 101325.0, Y
-    h_ref, s_ref = g.h, g.s
+    h_ref = g.h
     g.TPY = 1000.0, 101325.0, Y
     s_1000 = g.s
     for T in TEMPS:

@@ -21,6 +21,7 @@ import csv
 import io
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from importlib import resources
 
 import numpy as np
@@ -58,6 +59,7 @@ class _Bilinear:
                 + tx * ((1 - ty) * z[i + 1][j] + ty * z[i + 1][j + 1]))
 
 
+@lru_cache(maxsize=1)
 def _accel_schedule() -> _Bilinear:
     """F_HM7 on a regular (T2 degR, Ng %) grid: each T2 curve resampled on common Ng points,
     the T2 curves resampled on a regular T2 grid (linear between curves)."""

@@ -20,14 +20,12 @@ def run(log=print) -> dict:
         for name in ("fig7", "accel"):
             log(f"{name} with {method} ...")
             p = Plant(get(name), SensorModel(seed=0), method=method)
-            eng_time = 0.0
-            step = p.transient.step
+            spent = [0.0]
 
-            def timed(*a, **kw):
-                nonlocal eng_time
+            def timed(*a, _step=p.transient.step, _spent=spent, **kw):
                 t0 = time.perf_counter()
-                r = step(*a, **kw)
-                eng_time += time.perf_counter() - t0
+                r = _step(*a, **kw)
+                _spent[0] += time.perf_counter() - t0
                 return r
 
             p.transient.step = timed
@@ -36,7 +34,7 @@ def run(log=print) -> dict:
             wall = time.perf_counter() - t0
             out[f"{name}_{method}"] = {"simulated_s": p.t, "wall_s": wall, "real_time_factor": p.t / wall,
                                        "frames": frames, "frame_ms": 1e3 * wall / frames,
-                                       "engine_share": eng_time / wall}
+                                       "engine_share": spent[0] / wall}
     return out
 
 

@@ -42,16 +42,13 @@ def format_message(msg, indent: int = 0) -> str:
 
 
 def run(topic: str, count: int | None = None, timeout: float | None = None, out=sys.stdout) -> int:
-    import importlib
-
     import rclpy
 
     if topic not in qos.TOPICS:
         print(f"turboshaft echo: unknown topic {topic}; the project's topics: {', '.join(qos.TOPICS)}", file=sys.stderr)
         return 2
     type_name, profile = qos.TOPICS[topic]
-    pkg, _, name = type_name.split("/")
-    cls = getattr(importlib.import_module(f"{pkg}.msg"), name)
+    cls = qos.message_class(type_name)
     rclpy.init()
     node = rclpy.create_node("turboshaft_echo")
     seen = [0]

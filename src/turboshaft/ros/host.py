@@ -18,7 +18,6 @@ import time
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
@@ -27,6 +26,7 @@ from turboshaft.control.scenario import get
 from turboshaft.engine.health import LIMIT
 from turboshaft.plant import Plant
 from turboshaft.ros import convert, qos
+from turboshaft.ros.lifecycle import run_node
 from turboshaft.sensors import SensorModel
 
 _HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
@@ -150,18 +150,7 @@ class EnginePlantNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = EnginePlantNode()
-        node.run()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(EnginePlantNode, work=lambda node: node.run(), args=args)
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@ last 100 frames), so a lockstep run loses no frame; diagnostics are reliable wit
 queue (only the latest matters); /clock likewise.
 """
 
+import importlib
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 FRAMES = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
@@ -22,3 +24,9 @@ TOPICS = {
     "/adaptive/output": ("turboshaft_interfaces/msg/AdaptiveOutput", FRAMES),
     "/diagnostics": ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS),
 }
+
+
+def message_class(type_name: str):
+    """The Python class of ``pkg/msg/Type`` (e.g. the entries of :data:`TOPICS`)."""
+    pkg, _, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)

@@ -19,18 +19,11 @@ from pathlib import Path
 
 import rclpy
 from mcap.writer import CompressionType, Writer
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-import importlib
 
 from turboshaft.ros import qos
 from turboshaft.ros.bag import schema_text
-
-
-def get_message(type_name: str):
-    """The Python class of ``pkg/msg/Type``."""
-    pkg, _, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+from turboshaft.ros.lifecycle import run_node
 
 
 class _FlushingFile:
@@ -76,7 +69,7 @@ class RecorderNode(Node):
                                                metadata={"offered_qos_profiles": ""})
             self._channels[topic] = cid
             self.counts[topic] = 0
-            self.create_subscription(get_message(type_name), topic, self._make_callback(topic), profile, raw=True)
+            self.create_subscription(qos.message_class(type_name), topic, self._make_callback(topic), profile, raw=True)
         self.path = path
         self.get_logger().info(f"recording {len(self._channels)} topics to {path}")
 
@@ -100,7 +93,6 @@ class RecorderNode(Node):
         if self.bag_dir is not None:
             (self.bag_dir / "metadata.yaml").write_text(self.metadata_yaml())
         self.get_logger().info(f"closed {self.path}: " + ", ".join(f"{t} {n}" for t, n in self.counts.items()))
-
 
     def metadata_yaml(self) -> str:
         """rosbag2's metadata.yaml (format version 8) for the recorded file."""
@@ -148,20 +140,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m turboshaft.ros.recorder")
     parser.add_argument("out")
     args, ros_args = parser.parse_known_args(argv)
-    rclpy.init(args=ros_args)
     signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
-    node = None
-    try:
-        node = RecorderNode(Path(args.out))
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(lambda: RecorderNode(Path(args.out)), args=ros_args, on_exit=lambda node: node.close())
 
 
 if __name__ == "__main__":

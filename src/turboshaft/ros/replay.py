@@ -5,7 +5,6 @@ original host topics copied byte for byte, and fresh /adaptive/health and /adapt
 
 from __future__ import annotations
 
-import importlib
 import sys
 import time
 from pathlib import Path
@@ -14,11 +13,6 @@ from turboshaft.ros import qos
 from turboshaft.ros.bag import schema_text
 
 HOST_TOPICS = ("/clock", "/engine/measurements", "/engine/state")
-
-
-def _msg_class(type_name: str):
-    pkg, _, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
 def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dict:
@@ -44,7 +38,7 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
             sid = w.register_schema(name=type_name, encoding="ros2msg", data=schema_text(type_name).encode())
             channels[topic] = w.register_channel(topic=topic, message_encoding="cdr", schema_id=sid,
                                                  metadata={"offered_qos_profiles": ""})
-        meas_cls = _msg_class(qos.TOPICS["/engine/measurements"][0])
+        meas_cls = qos.message_class(qos.TOPICS["/engine/measurements"][0])
         seq = {t: 0 for t in channels}
         for _schema, channel, message in reader.iter_messages(topics=list(HOST_TOPICS)):
             w.add_message(channels[channel.topic], log_time=message.log_time, data=message.data,
@@ -81,7 +75,7 @@ def live(bag: str, rtf: float = 1.0, log=print) -> int:
 
     rclpy.init()
     node = rclpy.create_node("turboshaft_replay")
-    pubs = {t: node.create_publisher(_msg_class(qos.TOPICS[t][0]), t, qos.TOPICS[t][1])
+    pubs = {t: node.create_publisher(qos.message_class(qos.TOPICS[t][0]), t, qos.TOPICS[t][1])
             for t in ("/clock", "/engine/measurements")}
     n = 0
     try:

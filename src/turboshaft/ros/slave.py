@@ -14,15 +14,14 @@ from __future__ import annotations
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 
 from turboshaft.adaptive import AdaptiveModel, MeasurementError
 from turboshaft.ros import convert, qos
+from turboshaft.ros.lifecycle import run_node
 
 STALE_AFTER = 1.0  # s of wall time without a frame
 
@@ -103,18 +102,7 @@ class AdaptiveModelNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = AdaptiveModelNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(AdaptiveModelNode, args=args)
 
 
 if __name__ == "__main__":

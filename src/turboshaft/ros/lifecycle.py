@@ -1,0 +1,29 @@
+"""The one place that holds the Jazzy ending of a node's ``main`` (ros2/demos style):
+init, make the node, run it, and on Ctrl-C or an external shutdown destroy it and shut down."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+
+
+def run_node(make: Callable[[], object], work: Callable[[object], None] = rclpy.spin, args=None,
+             on_exit: Callable[[object], None] | None = None) -> int:
+    """``make()`` builds the node after ``rclpy.init(args)``; ``work(node)`` runs it (spin by
+    default); ``on_exit(node)`` runs before the node is destroyed (e.g. to finalize a file)."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make()
+        work(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            if on_exit is not None:
+                on_exit(node)
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
