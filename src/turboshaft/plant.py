@@ -73,6 +73,8 @@ class Plant:
         self.t = 0.0
         self.n = 0
         self.hold: tuple[float | None, float | None] = (None, None)
+        self._cond_key = None
+        self._cond = None
         H, V, climb = scenario.condition(0.0)
         self.engine = TurboshaftEngine(scenario.health_at(0.0))
         state, P = coupled_trim(H, V, climb_rate=climb, drive=self.drive, engine=self.engine)
@@ -116,7 +118,9 @@ class Plant:
         for te, values in self.scenario.health_events:   # events due in this frame
             if self.t + 1e-9 < te <= t1 + 1e-9:
                 self.engine.health = self.engine.health.replace(**values)
-        cond = FlightCondition(H, V)
+        if (H, V) != self._cond_key:  # ISA and the ram rise only when the condition moves
+            self._cond, self._cond_key = FlightCondition(H, V), (H, V)
+        cond = self._cond
         s = self.frame.state
         m = self.frame.measurements
         w_pt = s.Np / 100.0 * k.NP_RATED
