@@ -1,8 +1,10 @@
 import numpy as np
 import pytest
+import scipy.linalg
 
 from turboshaft.learning import LSSVR, MRRLSSVR, RRLSSVR, iter_recursive_reduced
 from turboshaft.learning.kernels import gaussian_kernel
+from turboshaft.learning.reduced import stacked_system
 from turboshaft.learning.scaling import AffineScaler
 from turboshaft.learning.synthetic import smooth_problem
 
@@ -14,14 +16,14 @@ def _direct_eq12(K, T, S, gamma, jitter):
     R = np.zeros((len(S) + 1, len(S) + 1))
     R[1:, 1:] = K[np.ix_(S, S)] / gamma
     A = R + Zm @ Zm.T + jitter * np.eye(len(S) + 1)
-    return np.linalg.inv(A), np.linalg.solve(A, Zm @ T)
+    return np.linalg.solve(A, Zm @ T)
 
 
 def _scaled(X, Y):
     return AffineScaler.fit(X, "minmax").transform(X), AffineScaler.fit(Y, "standard").transform(Y)
 
 
-def test_first_20_steps_equal_a_direct_solve():
+def test_first_20_steps_equal_a_direct_solve_of_eq12():
     X, Y = smooth_problem(n=400, d=8, seed=3)  # the paper's 8 inputs
     Z, T = _scaled(X, Y)
     gamma, jitter = 2.0**18, 1e-8
@@ -30,8 +32,7 @@ def test_first_20_steps_equal_a_direct_solve():
     for step in iter_recursive_reduced(K, T, gamma, Q=20, jitter=jitter):
         if step.n == 0:
             continue
-        U, theta = _direct_eq12(K, T, step.support, gamma, jitter)
-        assert np.abs(step.U - U).max() <= 1e-8 * np.abs(U).max(), step.n
+        theta = _direct_eq12(K, T, step.support, gamma, jitter)
         assert np.abs(step.theta - theta).max() <= 1e-8 * np.abs(theta).max(), step.n
         # Eq. (19) residuals agree with their definition r = C^T theta - ŷ for the new theta
         Zm = np.vstack([np.ones(len(K)), K[step.support]])
@@ -41,6 +42,100 @@ def test_first_20_steps_equal_a_direct_solve():
         assert np.abs(step.residual - r).max() <= 1e-8 * np.abs(r).max()
         checked += 1
     assert checked == 20
+
+
+@pytest.mark.parametrize("jitter", [0.0, 1e-8])
+def test_paper_size_coefficients_equal_a_dense_svd_solve(jitter):
+    """N = 2160, 8 inputs, 3 outputs, gamma = 2^18, v = 1.2, Q = 300 (the paper's settings):
+    the updated QR gives the coefficients of an SVD least-squares solve (LAPACK gelsd) of the
+    same reduced problem within 1e-8 relative, and honours Q."""
+    X, Y = smooth_problem(n=2160, d=8, seed=5)
+    Z, T = _scaled(X, Y)
+    gamma = 2.0**18
+    K = gaussian_kernel(Z, Z, 1.2)
+    last = None
+    for last in iter_recursive_reduced(K, T, gamma, Q=300, jitter=jitter):
+        pass
+    assert last.n == 300 and len(set(last.support.tolist())) == 300
+    B, rhs = stacked_system(K, T, last.support, gamma, jitter)
+    theta = scipy.linalg.lstsq(B, rhs, lapack_driver="gelsd")[0]
+    assert np.linalg.norm(last.theta - theta) <= 1e-8 * np.linalg.norm(theta)
+    # and the normal equations of Eq. (12) hold for it (backward error of the solve)
+    Zm = np.vstack([np.ones(len(K)), K[last.support]])
+    A = Zm @ Zm.T + jitter * np.eye(301)
+    A[1:, 1:] += K[np.ix_(last.support, last.support)] / gamma
+    g = Zm @ T
+    assert np.abs(A @ last.theta - g).max() <= 1e-9 * np.abs(A).max() * np.abs(last.theta).max()
+
+
+def test_q_is_honoured_up_to_n():
+    """The printed recursion stopped at its round-off floor (103 of 300 vectors on one draw):
+    the stable one selects exactly Q, up to every pattern."""
+    X, Y = smooth_problem(n=500, d=8, seed=6, noise=0.01)
+    for Q in (100, 350, 500):
+        m = MRRLSSVR(Q=Q, jitter=0.0).fit(X, Y)
+        assert m.n_support_ == Q, (Q, m.n_support_)
+        assert len(np.unique(m.support_indices_)) == Q
+
+
+def test_selection_order_equals_the_criterion_in_arbitrary_precision():
+    """Eqs. (18)-(20) evaluated directly at 50 significant digits (mpmath): at each step the
+    dense normal equations of Eq. (12) are solved for the support set so far, r_i of Eq. (19)
+    and d_i of Eq. (18) are formed for every candidate, and the candidate with the lowest
+    L^{n+1} is taken. The float64 selection makes the same choices."""
+    mpmath = pytest.importorskip("mpmath")
+    mp = mpmath.mp
+    mp.dps = 50
+    rng = np.random.default_rng(21)
+    N, M, Q, gamma, v = 28, 2, 10, 2.0**10, 0.45
+    Z = rng.uniform(size=(N, 3))
+    T = np.column_stack([np.sin(3 * Z[:, 0]) + Z[:, 1], np.cos(2 * Z[:, 2]) * Z[:, 0]])
+    T = T - T.mean(axis=0)
+    Km = mpmath.matrix(N, N)
+    for i in range(N):
+        for j in range(N):
+            Km[i, j] = mpmath.exp(-sum((mpmath.mpf(Z[i, k]) - mpmath.mpf(Z[j, k])) ** 2 for k in range(3)) / (2 * mp.mpf(v) ** 2))
+    Tm = mpmath.matrix(T.tolist())
+    g_ = mp.mpf(gamma)
+    S: list[int] = []
+    for _ in range(Q):
+        n = len(S)
+        A = mpmath.matrix(n + 1, n + 1)
+        rhs = mpmath.matrix(n + 1, M)
+        A[0, 0] = N
+        for m in range(M):
+            rhs[0, m] = sum(Tm[i, m] for i in range(N))
+        for a, s in enumerate(S):
+            col = sum(Km[s, i] for i in range(N))
+            A[0, a + 1] = A[a + 1, 0] = col
+            for m in range(M):
+                rhs[a + 1, m] = sum(Km[s, i] * Tm[i, m] for i in range(N))
+            for b_, t in enumerate(S):
+                A[a + 1, b_ + 1] = sum(Km[s, i] * Km[t, i] for i in range(N)) + Km[s, t] / g_
+        theta = mpmath.matrix(n + 1, M)
+        for m in range(M):
+            col = mpmath.lu_solve(A, rhs.column(m))
+            for a in range(n + 1):
+                theta[a, m] = col[a]
+        f = [[theta[0, m] + sum(theta[a + 1, m] * Km[s, i] for a, s in enumerate(S)) for m in range(M)] for i in range(N)]
+        best, best_score = None, None
+        for i in range(N):
+            if i in S:
+                continue
+            d_i = Km[i, i] / g_ + sum(Km[j, i] ** 2 for j in range(N))
+            score = 0
+            for m in range(M):
+                r = sum(Km[j, i] * (f[j][m] - Tm[j, m]) for j in range(N)) + \
+                    sum(Km[s, i] * theta[a + 1, m] for a, s in enumerate(S)) / g_
+                score += r**2 / d_i
+            if best_score is None or score > best_score:
+                best, best_score = i, score
+        S.append(best)
+    K = gaussian_kernel(Z, Z, v)
+    last = None
+    for last in iter_recursive_reduced(K, T, gamma, Q=Q, jitter=0.0):
+        pass
+    assert last.support.tolist() == S
 
 
 def test_objective_falls_at_every_step():

@@ -2,169 +2,212 @@
 
 Notation (the paper's): N training patterns, M outputs, S the selected support set with
 |S| = n, P the rest. K is the full N x N kernel matrix; its column i is k̂_i. The reduced
-problem Eq. (11) has the normal equations of Eq. (12)/(15)
+problem Eq. (11), with the paper's small ``jitter`` delta on the diagonal of its normal matrix
+(Eq. 12: "R + Z Z^T + 1e-8 I"), is
 
-    A_S [b; alpha] = g,   A_S = [[N, 1^T K̂^T], [K̂ 1, K̂ K̂^T + K_SS / gamma]],
-                          g_m = [ô_m; Ŷ_S,m],  ô_m = sum_i y_i,m,  Ŷ_m = K Y_m,
+    min_theta  sum_m || Y_m - b_m 1 - K̂^T alpha_m ||^2 + alpha_m^T K_SS alpha_m / gamma
+               + delta (b_m^2 + ||alpha_m||^2),                 theta_m = [b_m; alpha_m],
 
-with K̂ = K[S, :]. U^n = A_S^-1 is grown one pattern at a time by Eq. (16), the coefficients
-by Eq. (17), and the next pattern is the one in P whose single-coordinate step lowers the
-summed objective most (Eqs. 18-20). Three remarks where the printed equations are terse:
+whose normal equations are Eqs. (12)/(15):  A_S theta = g,  A_S = R + Z Z^T + delta I,
+g_m = [ô_m; Ŷ_S,m]. The greedy selection (Eqs. 18-20) takes next the pattern i of P whose
+single-coordinate step, the others fixed, lowers the summed objective most:
+L^{n+1}(i) = -sum_m r_i,m^2 / (2 d_i), d_i = k_ii / gamma + k̂_i^T k̂_i + delta, with r^n the
+gradient of Eq. (19).
 
-* In Eq. (16), beta and zeta use the coupling k_S,q / gamma and the diagonal k_qq / gamma of
-  R = diag(0, K/gamma) — the /gamma that Eq. (19) shows is dropped there in print.
-* Eq. (17) ends with "gamma (beta^T g - ŷ_q)"; the factor is zeta. Since beta^T g equals the
-  residual r_q of Eq. (19), the update reads theta <- [theta; 0] + zeta r_q [beta; -1].
-* Like the paper (after Ref. 10), a small ``jitter`` (default 1e-8) is added to the diagonal
-  of A_S so that it stays invertible; the direct solve it replaces must add it too.
+Why the printed recursion is not used as printed
+-------------------------------------------------
+Eqs. (16)-(17) grow U^n = A_S^-1, the inverse of the *normal* matrix. A_S squares the
+conditioning of the reduced least-squares problem: with a Gaussian kernel at v = 1.2 on eight
+scaled inputs and gamma = 2^18 its condition number passes 1e11 within a hundred support
+vectors, so the rank-one updates of U lose every digit the coefficients need (measured on
+main: U off by 1e-3 at 100 vectors, blow-up by 200, and the round-off then looked like a
+converged objective, so Q was not honoured). The same quantities are computed here from the
+*stacked* least-squares form of the same problem,
 
-Before the first pattern, S is empty and the model is the bias alone, U^0 = 1/N,
-b^0 = ô / N. Eq. (19) writes r^0 = -ŷ, which is the same thing when the outputs are centred
-(the default output scaling standardizes them).
+    min || B theta_m - [Y_m; 0] ||,   B = [[1, K̂^T], [sqrt(delta), 0], [0, L^T / sqrt(gamma)]],
+
+where L L^T = K_SS + gamma delta I is grown by one row per step (the penalty
+alpha^T (K_SS/gamma + delta I) alpha written as a sum of squares; delta b^2 is the second
+block row). B gains one column per selected pattern (its kernel column above, the new row of
+L below; the old columns are zero in the new row), so a thin QR factorization B = V R is
+updated by one Gram-Schmidt step with re-orthogonalization ("twice is enough", Giraud et
+al. 2005), which is backward stable: errors scale with cond(B), not cond(B)^2. Then
+
+* theta = R^-1 z, z = V^T [Y; 0] (one new entry of z per step);
+* the residual of the stacked system shrinks by the new direction: rho <- rho - v z_new;
+* the gradient r_i = c_i^T (B theta - [Y; 0]) of every candidate column c_i, the quantity of
+  Eq. (19), is updated with r <- r + (c_i^T v) z_new, where c_i^T v needs the kernel matrix
+  times v and the rows G = L^-1 K[S, :] of every pattern's penalty block (an incomplete
+  Cholesky of K, one row per step);
+* d_i = ||c_i||^2 exactly, so Eqs. (18)-(20) select the same pattern the paper's recursion
+  would in exact arithmetic (test: the order equals an arbitrary-precision evaluation).
+
+The objective L^n of Eq. (14) at the optimum is -sum_m g_m^T theta_m = ||rho||^2 - ||Y||^2; it
+falls at every step. A pattern is skipped only if it is numerically dependent on S (its new
+direction is below ``dependent_tol`` of its norm), so Q is honoured up to N unless epsilon
+stops the selection. Cost per step: one N x N matrix-vector product plus O((N + n) n).
+
+Before the first pattern, S is empty and the model is the bias alone. Eq. (19) writes
+r^0 = -ŷ, which is the same thing when the outputs are centred (the default output scaling
+standardizes them).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import solve_triangular
 
 from turboshaft.learning.base import KernelExpansion
 from turboshaft.learning.kernels import gaussian_kernel
 from turboshaft.learning.scaling import AffineScaler, input_scaler
 
-#: A pattern whose Schur complement falls below this fraction of its diagonal is numerically
-#: dependent on the support set already chosen; it is skipped.
-_DEPENDENT = 1e-10
+#: A candidate whose new direction (the part of its stacked column orthogonal to the columns
+#: already chosen) is below this fraction of the column's norm is numerically dependent on S.
+DEPENDENT_TOL = 1e-10
 
 
-@dataclass
 class ReducedStep:
-    """The state after step n of the recursion (arrays are the live ones: copy to keep)."""
+    """The state after step n of the selection. ``residual`` is the live array (copy to keep);
+    ``theta`` = [b; alpha] (n+1, M) of Eq. (17) is solved from the QR factors when first read
+    (the factors' leading block never changes afterwards, so it may be read at any time)."""
 
-    n: int                    # support vectors selected so far
-    support: np.ndarray       # (n,) indices into the training set, in selection order
-    U: np.ndarray             # (n+1, n+1) inverse of A_S (Eq. 16)
-    theta: np.ndarray         # (n+1, M) [b; alpha] (Eq. 17)
-    residual: np.ndarray      # (N, M) r^n of Eq. (19) for every pattern
-    objective: float          # L^n of Eq. (14) at the optimum, = -sum_m g_m^T theta_m
-    max_residual: float       # max over P of sum_m |r_i,m| (the stopping test)
-    gain: float = field(default=np.nan)  # -L^{n+1} of Eq. (20) for the pattern just added
-    refreshes: int = 0        # times U was recomputed directly because the recursion drifted
+    __slots__ = ("n", "support", "residual", "objective", "max_residual", "gain", "skipped", "_R", "_z", "_theta")
+
+    def __init__(self, n, support, residual, objective, max_residual, gain, skipped, R, z):
+        self.n = n                          # support vectors selected so far
+        self.support = support              # (n,) indices into the training set, in selection order
+        self.residual = residual            # (N, M) r^n of Eq. (19) for every pattern
+        self.objective = objective          # L^n of Eq. (14) at the optimum, = -sum_m g_m^T theta_m
+        self.max_residual = max_residual    # max over P of sum_m |r_i,m| (the stopping test)
+        self.gain = gain                    # -L^{n+1} of Eq. (20) for the pattern just added
+        self.skipped = skipped              # candidates refused so far as numerically dependent on S
+        self._R, self._z, self._theta = R, z, None
+
+    @property
+    def theta(self) -> np.ndarray:
+        if self._theta is None:
+            k = self.n + 1
+            self._theta = solve_triangular(np.array(self._R[:k, :k], order="F"), self._z[:k], lower=False,
+                                           check_finite=False)
+        return self._theta
+
+
+def stacked_system(K: np.ndarray, T: np.ndarray, support, gamma: float, jitter: float = 1e-8):
+    """The stacked least-squares matrix B and right-hand side of the reduced problem on the
+    subset ``support`` (see the module docstring): theta = argmin ||B theta - rhs||. Dense,
+    for reference solves and tests."""
+    S = np.asarray(support, dtype=int)
+    N, M = T.shape
+    n = len(S)
+    L = np.linalg.cholesky(K[np.ix_(S, S)] + gamma * jitter * np.eye(n)) if n else np.zeros((0, 0))
+    B = np.zeros((N + 1 + n, n + 1))
+    B[:N, 0] = 1.0
+    B[:N, 1:] = K[:, S]
+    B[N, 0] = math.sqrt(jitter)
+    B[N + 1:, 1:] = L.T / math.sqrt(gamma)
+    rhs = np.zeros((N + 1 + n, M))
+    rhs[:N] = T
+    return B, rhs
 
 
 def iter_recursive_reduced(
     K: np.ndarray, T: np.ndarray, gamma: float, Q: int, epsilon: float = 0.0, jitter: float = 1e-8,
-    refresh_tol: float = 1e-11,
+    dependent_tol: float = DEPENDENT_TOL,
 ) -> Iterator[ReducedStep]:
-    """Run Eqs. (16)-(20) on kernel matrix ``K`` (N, N) and scaled targets ``T`` (N, M).
+    """Greedy selection of Eqs. (18)-(20) with the coefficients of Eq. (17), on kernel matrix
+    ``K`` (N, N) and scaled targets ``T`` (N, M), computed by an updated QR factorization of
+    the stacked reduced problem (module docstring).
 
-    Yields the state before the first selection (n = 0) and after every added pattern;
-    stops at ``Q`` support vectors, when max_P sum_m |r| < ``epsilon``, or when no pattern of
-    P is independent of S any more.
+    Yields the state before the first selection (n = 0) and after every added pattern; stops
+    at ``Q`` support vectors (at most N), when max_P sum_m |r| < ``epsilon``, or when every
+    remaining pattern is numerically dependent on S.
     """
     N, M = T.shape
-    Yhat = K @ T                                   # ŷ_i,m = k̂_i^T Y_m
-    o_hat = T.sum(axis=0)                          # ô_m = sum_i y_i,m
-    # diagonal of the augmented system for a candidate i: k_ii / gamma + k̂_i^T k̂_i (Eq. 18)
-    d = np.diag(K) / gamma + np.einsum("ij,ij->j", K, K) + jitter
-    # C[j] holds, for every pattern i, the coupling of coordinate j of theta with i:
-    # C[0] = 1^T k̂_i, C[1 + s] = k̂_s^T k̂_i + k_s,i / gamma for the s-th support vector.
-    C = np.empty((Q + 1, N))
-    C[0] = K.sum(axis=0)
-    U = np.array([[1.0 / (N + jitter)]])
-    A = np.array([[N + jitter]])                   # A_S itself, kept to check U against
-    theta = U @ o_hat[None, :]                      # b^0
-    r = np.outer(C[0], theta[0]) - Yhat             # Eq. (19)
-    g = [o_hat]                                     # rows of the right-hand side [ô; Ŷ_S]
+    Q = int(min(Q, N))
+    sg = math.sqrt(gamma)
+    shift = gamma * jitter                          # L L^T = K_SS + gamma delta I
+    rows = N + 1 + Q                                # data rows, the bias-jitter row, penalty rows
+    P0 = N + 1                                      # first penalty row
+    V = np.zeros((Q + 1, rows))                     # orthonormal basis of B's columns, one per row
+    R = np.zeros((Q + 1, Q + 1))                    # B = V^T R (upper triangular R)
+    z = np.zeros((Q + 1, M))                        # V [Y; 0]
+    G = np.zeros((Q, N))                            # L^-1 K[S, :]: penalty block of every column
+    kdiag = np.diag(K).copy()
+    d = np.einsum("ij,ij->j", K, K) + (kdiag + shift) / gamma   # ||c_i||^2 = d_i of Eq. (18)
+    T2 = float(np.einsum("im,im->", T, T))
+
+    c0 = np.zeros(rows)
+    c0[:N], c0[N] = 1.0, math.sqrt(jitter)
+    R[0, 0] = np.linalg.norm(c0)
+    V[0] = c0 / R[0, 0]
+    z[0] = V[0, :N] @ T
+    rho = np.zeros((rows, M))                       # residual of the stacked system
+    rho[:N] = T
+    rho -= np.outer(V[0], z[0])
+    r = -(K @ rho[:N])                              # Eq. (19): r_i = c_i^T (B theta - [Y; 0])
     support: list[int] = []
     available = np.ones(N, dtype=bool)
-    refreshes = 0
+    skipped = 0
 
-    def objective() -> float:
-        return -float(np.einsum("im,im->", np.asarray(g), theta))
+    def state(n: int, gain: float = np.nan) -> ReducedStep:
+        objective = float(np.einsum("im,im->", rho, rho)) - T2
+        max_res = float(np.abs(r[available]).sum(axis=1).max()) if available.any() else 0.0
+        return ReducedStep(n, np.array(support, dtype=int), r, objective, max_res, gain, skipped, R, z)
 
-    def max_res() -> float:
-        return float(np.abs(r[available]).sum(axis=1).max()) if available.any() else 0.0
-
-    yield ReducedStep(0, np.array(support, dtype=int), U, theta, r, objective(), max_res())
+    step = state(0)
+    yield step
     while len(support) < Q and available.any():
-        if max_res() < epsilon:
+        if step.max_residual < epsilon:
             return
-        # Eq. (20): L^{n+1}(i) = -sum_m r_i,m^2 / (2 d_i); choose the smallest. A candidate
-        # that is numerically dependent on S is dropped and the next best one is taken.
-        score = np.where(available, (r * r).sum(axis=1) / d, -np.inf)
         n = len(support)
-        for q in np.argsort(-score, kind="stable"):
-            q = int(q)
+        score = np.where(available, (r * r).sum(axis=1) / d, -np.inf)
+        w = None
+        while True:
+            q = int(np.argmax(score))
             if not available[q]:
                 break
-            available[q] = False
-            c_q = C[: n + 1, q]
-            beta = U @ c_q                          # Eq. (16): beta = U^n [1^T k̂_q; K̂ k̂_q + k_q / gamma]
-            beta += U @ (c_q - A @ beta)            # one step of iterative refinement against A_S
-            schur = d[q] - c_q @ beta
-            if schur > _DEPENDENT * d[q]:
+            gain = float(score[q])
+            score[q] = -np.inf                      # taken or refused: not offered again
+            l = G[:n, q]
+            lam2 = kdiag[q] + shift - float(l @ l)
+            if lam2 <= dependent_tol * (kdiag[q] + shift):
+                available[q] = False
+                skipped += 1
+                continue
+            c = np.zeros(rows)
+            c[:N] = K[:, q]
+            c[P0:P0 + n] = l / sg
+            c[P0 + n] = math.sqrt(lam2) / sg
+            Vn = V[: n + 1]
+            h = Vn @ c
+            w = c - h @ Vn
+            h2 = Vn @ w                              # re-orthogonalize once
+            w -= h2 @ Vn
+            h += h2
+            norm_w = float(np.linalg.norm(w))
+            if norm_w > dependent_tol * math.sqrt(d[q]):
                 break
-        else:
+            available[q] = False
+            skipped += 1
+            w = None
+        if w is None:
             return
-        if not schur > _DEPENDENT * d[q]:
-            return
-        zeta = 1.0 / schur
-        bvec = np.append(beta, -1.0)
-        U_next = np.zeros((n + 2, n + 2))
-        U_next[: n + 1, : n + 1] = U
-        U_next += zeta * np.outer(bvec, bvec)       # Eq. (16)
-        dtheta = zeta * np.outer(bvec, r[q])        # Eq. (17): zeta r_q [beta; -1]
-        theta_next = np.vstack([theta, np.zeros((1, M))]) + dtheta
-        # Adding a coordinate can only lower the objective (-sum_m g_m^T theta_m). When it does
-        # not, the reduced system has reached the round-off floor (the remaining patterns are
-        # numerically dependent on S): stop with the last good state instead of amplifying noise.
-        obj_next = -float(np.einsum("im,im->", np.vstack([np.asarray(g), Yhat[q][None, :]]), theta_next))
-        obj_now = objective()
-        if not (np.isfinite(obj_next) and obj_next < obj_now - 1e-13 * abs(obj_now)):
-            return
-        theta = theta_next
-        C[n + 1] = K @ K[:, q] + K[q] / gamma       # couplings of the new coordinate
-        r += C[: n + 2].T @ dtheta                  # Eq. (19), updated for the new theta
-        U = U_next
+        lam = math.sqrt(lam2)
+        V[n + 1] = w / norm_w
+        R[: n + 1, n + 1] = h
+        R[n + 1, n + 1] = norm_w
+        G[n] = (K[q] - l @ G[:n]) / lam              # new row of L^-1 K[S, :]
+        z[n + 1] = V[n + 1, :N] @ T
+        rho -= np.outer(V[n + 1], z[n + 1])
+        cv = K @ V[n + 1, :N] + (V[n + 1, P0:P0 + n + 1] @ G[: n + 1]) / sg
+        r += np.outer(cv, z[n + 1])
+        available[q] = False
         support.append(q)
-        g.append(Yhat[q])
-        cols = np.array(support)
-        A_next = np.empty((n + 2, n + 2))
-        A_next[: n + 1, : n + 1] = A
-        A_next[n + 1, 0] = A_next[0, n + 1] = C[0, q]
-        A_next[n + 1, 1:] = A_next[1:, n + 1] = C[1 : n + 2, q]
-        A_next[n + 1, n + 1] += jitter
-        A = A_next
-        # Numerical safeguard: with gamma = 2^18 the reduced system grows ill-conditioned and the
-        # rank-one recursion of Eq. (16) drifts. When A_S theta = g is no longer met to
-        # ``refresh_tol``, U, theta and r are recomputed directly from A_S (same algorithm, same
-        # selection; counted in ``refreshes``). The test is the normwise backward error of theta.
-        G = np.asarray(g)
-        backward_error = np.abs(A @ theta - G).max() / (
-            np.abs(A).sum(axis=1).max() * np.abs(theta).max() + np.abs(G).max())
-        if backward_error > refresh_tol:
-            U = _inverse_spd(A)
-            theta = U @ G
-            r = C[: n + 2].T @ theta - Yhat
-            refreshes += 1
-        yield ReducedStep(n + 1, cols, U, theta, r, objective(), max_res(),
-                          gain=float(score[q]) / 2.0, refreshes=refreshes)
-
-
-def _inverse_spd(A: np.ndarray) -> np.ndarray:
-    """Inverse of a symmetric positive definite matrix from its Cholesky factor (LAPACK
-    potrf + potri); a pseudo-inverse if round-off made it indefinite."""
-    from scipy.linalg import lapack
-
-    c, info = lapack.dpotrf(A, lower=1, clean=1)
-    if info == 0:
-        inv, info = lapack.dpotri(c, lower=1)
-        if info == 0:
-            return np.tril(inv) + np.tril(inv, -1).T
-    return np.linalg.pinv(A, hermitian=True)
+        step = state(n + 1, gain=gain / 2.0)
+        yield step
 
 
 def _validate_common(est) -> None:
@@ -178,8 +221,8 @@ def _validate_common(est) -> None:
         raise ValueError(f"v (kernel width) must be a positive number, got {est.v!r}")
 
 
-def _run(K, T, est, progress, label) -> tuple[list[ReducedStep], ReducedStep]:
-    path: list[tuple[np.ndarray, np.ndarray]] = []
+def _run(K, T, est, progress, label) -> tuple[list[np.ndarray], ReducedStep]:
+    path: list[np.ndarray] = []
     last = None
     for step in iter_recursive_reduced(K, T, float(est.gamma), int(est.Q), float(est.epsilon), float(est.jitter)):
         last = step
@@ -194,7 +237,7 @@ class _RecursiveReduced(KernelExpansion):
     """Hyperparameters and the fitting prologue shared by MRR-LSSVR and RR-LSSVR."""
 
     def __init__(self, Q: int = 300, epsilon: float = 0.0, gamma: float = 2.0**18, v: float = 1.2,
-                 jitter: float = 1e-8, input_scaling: str = "minmax", output_scaling: str = "standard",
+                 jitter: float = 0.0, input_scaling: str = "minmax", output_scaling: str = "standard",
                  record_path: bool = False, input_ranges=None):
         self.Q = Q
         self.epsilon = epsilon
@@ -228,7 +271,10 @@ class MRRLSSVR(_RecursiveReduced):
     epsilon : stop early when max_P sum_m |r_i,m| falls below it (0: never).
     gamma : regularization constant (2^18).
     v : Gaussian kernel width in scaled input units (1.2).
-    jitter : added to the diagonal of the reduced system (1e-8, as the paper).
+    jitter : delta added to the diagonal of the normal matrix (default 0). The paper adds 1e-8
+        "if R + Z Z^T is singular"; the stacked QR form never is, and on the training grid the
+        1e-8 (a ridge of gamma * 1e-8 = 2.6e-3 on K_SS at gamma = 2^18) doubles the held-out
+        error of D_com (17.2 against 9.0 per mille of full scale).
     input_scaling, output_scaling : ``minmax`` | ``standard`` | ``none``.
     record_path : keep the coefficients after every step, for :meth:`staged_predict`.
     """
