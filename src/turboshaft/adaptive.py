@@ -1,11 +1,13 @@
 """The adaptive engine model: what the slave computer runs (the paper's Fig. 3).
 
 One measurement frame at a time: the eight signals (H, Vx, Ng, Np, p3, p44, T44, T45) go to
-the health estimator (MRR-LSSVR by default, any estimator of :mod:`turboshaft.learning` with
-the same inputs and outputs D_com, D_gas, D_pow); the onboard engine model (a second instance
-of :class:`~turboshaft.engine.engine.TurboshaftEngine`) takes the estimates as its health and
-is solved at the measured flight condition and spool speeds; it gives SMC and HPP (the power
-it delivers). Nothing here reads the host's truth.
+the health estimator (any method of :mod:`turboshaft.estimation.registry`; MRR-LSSVR by
+default); its estimates of D_com, D_gas, D_pow pass a first-order low-pass filter (the loop of
+the paper's Fig. 5; time constant ``smoothing``, the method's default unless given) and become
+the health of the onboard engine model (a second instance of
+:class:`~turboshaft.engine.engine.TurboshaftEngine`), which is solved at the measured flight
+condition and spool speeds and gives SMC and HPP (the power it delivers). Nothing here reads
+the host's truth.
 
 A malformed frame (missing or extra channel, NaN, not a number) raises
 :class:`MeasurementError` and leaves the last estimate in place. A frame outside the trained
@@ -25,12 +27,15 @@ import numpy as np
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, TurboshaftError
+from turboshaft.estimation import registry
+from turboshaft.estimation.interface import ESTIMATED, HealthEstimator, LearnedEstimator, LowPassFilter
 from turboshaft.learning import load_model
 from turboshaft.sensors import CHANNELS
 
-ESTIMATED = ("D_com", "D_gas", "D_pow")
 #: the training envelope of the paper (section 3.4)
 ENVELOPE = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0)}
+#: the onboard model's health is kept within this even when an estimator extrapolates
+HEALTH_CLIP = 0.15
 
 
 class MeasurementError(TurboshaftError, ValueError):
@@ -41,7 +46,7 @@ class MeasurementError(TurboshaftError, ValueError):
 class AdaptiveResult:
     """One frame's output of the adaptive model."""
 
-    health: dict[str, float]          # estimated D_com, D_gas, D_pow (the other three 0)
+    health: dict[str, float]          # D_com, D_gas, D_pow after the filter (the other three 0)
     Ng: float                         # onboard model gas-generator speed [%]
     Np: float                         # onboard model power-turbine speed [%]
     SMC: float                        # onboard model stall margin [1]
@@ -52,6 +57,7 @@ class AdaptiveResult:
     valid: bool = True                # False when the onboard model could not be solved
     message: str = ""
     warnings: list[str] = field(default_factory=list)
+    raw: dict[str, float] = field(default_factory=dict)   # the estimator's D_com, D_gas, D_pow before the filter
 
 
 def check_frame(frame: dict) -> np.ndarray:
@@ -76,43 +82,62 @@ def check_frame(frame: dict) -> np.ndarray:
     return x
 
 
+def as_estimator(estimator, method: str = "mrr") -> HealthEstimator:
+    """A HealthEstimator from what a caller has: None (the registry's ``method``), a model
+    file path, a fitted learning model, or a HealthEstimator."""
+    if estimator is None:
+        return registry.create(method)
+    if isinstance(estimator, (str, Path)):
+        return LearnedEstimator(load_model(estimator), name=method)
+    if isinstance(estimator, HealthEstimator):
+        return estimator
+    return LearnedEstimator(estimator, name=method)
+
+
 class AdaptiveModel:
-    """Estimator + onboard engine model, fed one measurement frame at a time."""
+    """Estimator + filter + onboard engine model, fed one measurement frame at a time.
 
-    def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05):
-        if estimator is None:
-            from turboshaft.experiments.train import shipped_model_path
+    ``smoothing`` [s]: time constant of the low-pass on the estimates (None: the method's
+    default, :data:`turboshaft.estimation.registry.METHODS`); ``frame_period`` [s]: the time
+    between frames (the paper's 50 ms step).
+    """
 
-            estimator = load_model(shipped_model_path())
-        elif isinstance(estimator, (str, Path)):
-            estimator = load_model(estimator)
-        if list(getattr(estimator, "output_names_", ESTIMATED)) != list(ESTIMATED) and \
-                getattr(estimator, "n_outputs_", 3) != 3:
-            raise ValueError("the estimator must give D_com, D_gas, D_pow")
-        self.estimator = estimator
+    def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05,
+                 smoothing: float | None = None, frame_period: float = 0.05):
+        self.estimator = as_estimator(estimator, method)
         self.method = method
+        if smoothing is None:
+            smoothing = registry.METHODS[method].smoothing if method in registry.METHODS else 0.0
+        self.filter = LowPassFilter(smoothing, frame_period)
         self.envelope_margin = envelope_margin
         self.engine = TurboshaftEngine()
         self.last: AdaptiveResult | None = None
         self._cond_key = None
         self._cond = None
 
-    def estimate(self, x: np.ndarray) -> tuple[dict[str, float], float]:
+    def reset(self) -> None:
+        """Forget the estimator's and the filter's state and the last result."""
+        self.estimator.reset()
+        self.filter.reset()
+        self.last = None
+
+    def estimate(self, x: np.ndarray) -> tuple[np.ndarray, float]:
         t0 = time.perf_counter()
-        y = self.estimator.predict(x)
-        dt = time.perf_counter() - t0
-        return {n: float(v) for n, v in zip(ESTIMATED, y)}, dt
+        y = self.estimator.estimate(x)
+        return y, time.perf_counter() - t0
 
     def update(self, frame: dict) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result."""
         x = check_frame(frame)
-        d, dt_est = self.estimate(x)
+        y, dt_est = self.estimate(x)
+        raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
+        d = {n: float(v) for n, v in zip(ESTIMATED, self.filter(y))}
         H, Vx, Ng, Np = x[0], x[1], x[2], x[3]
         inside = bool(ENVELOPE["H"][0] - 50.0 <= H <= ENVELOPE["H"][1] + 50.0 and
                   ENVELOPE["Vx"][0] - 2.5 <= Vx <= ENVELOPE["Vx"][1] + 2.5 and
                   bool(self.estimator.in_envelope(x, margin=self.envelope_margin)))
         # keep the onboard model's health physical even when the estimator extrapolates
-        clipped = {k: min(max(v, -0.15), 0.15) for k, v in d.items()}
+        clipped = {k: min(max(v, -HEALTH_CLIP), HEALTH_CLIP) for k, v in d.items()}
         self.engine.health = Health(**clipped)
         t0 = time.perf_counter()
         try:
@@ -123,11 +148,11 @@ class AdaptiveModel:
             # correction (residual below 1e-4) is finished in the next frames
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4)
             result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, st.Ng, st.Np, st.SMC, st.power,
-                                    dt_est, time.perf_counter() - t0, inside, warnings=st.warnings)
+                                    dt_est, time.perf_counter() - t0, inside, warnings=st.warnings, raw=raw)
         except (EnvelopeError, TurboshaftError) as exc:
             prev = self.last
             result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, Ng, Np,
                                     prev.SMC if prev else math.nan, prev.HPP if prev else math.nan,
-                                    dt_est, time.perf_counter() - t0, inside, valid=False, message=str(exc))
+                                    dt_est, time.perf_counter() - t0, inside, valid=False, message=str(exc), raw=raw)
         self.last = result
         return result

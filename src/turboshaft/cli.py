@@ -53,16 +53,12 @@ def _add_bench(sub) -> None:
     rp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_ros", fromlist=["main"]).main(args))
 
 
-#: The paper's published E1_max (%) of MRR-LSSVR, Tables 2 and 3
-PAPER_E1 = {"table2_1": 1.25, "table2_2": 0.63, "table2_3": 1.70, "table2_4": 0.77, "table3_1": 1.4, "table3_2": 0.7}
-
-
 def _demo(args) -> int:
     """The main job: host and slave as two ROS 2 processes on the paper's Fig. 7 case, recorded
     to an MCAP bag, the result table read back from the bag; then the paper's other case
     studies (in one process) beside its published errors."""
     from turboshaft.control.scenario import get
-    from turboshaft.experiments import cases
+    from turboshaft.experiments import cases, paper
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
@@ -78,19 +74,21 @@ def _demo(args) -> int:
 
     print("\n== 2. The paper's case studies (host plant + adaptive model in one process, MRR-LSSVR) ==", flush=True)
     model = cases.estimator("mrr")
-    names = ["fig6", "fig7", "fig8", "table2_1", "table2_2", "table2_3", "table2_4", "table3_1", "table3_2"]
+    names = paper.POINTS
     print(f"  {'case':<9}{'H m':>6}{'Vx':>4} | {'D true':>20} | {'D estimated':>23} | {'E1 %':>5} {'paper':>5} | "
           f"{'SMC_r':>6} {'SMC':>6} | {'HPP_r kW':>8} {'HPP kW':>8} | {'E2 %':>5} | {'est. us':>7}")
     for n in names:
         r = cases.run_case(get(n), "mrr", model=model)
         dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
         de = " ".join(f"{v:+.4f}" for v in r["D_est"].values())
-        paper = f"{PAPER_E1[n]:5.2f}" if n in PAPER_E1 else "    -"
-        print(f"  {n:<9}{r['H']:6.0f}{r['Vx']:4.0f} | {dt:>20} | {de:>23} | {r['E1_max_pct']:5.2f} {paper} | "
+        pub = paper.published_e1(n)
+        pub = f"{pub:5.2f}" if pub is not None else "    -"
+        print(f"  {n:<9}{r['H']:6.0f}{r['Vx']:4.0f} | {dt:>20} | {de:>23} | {r['E1_max_pct']:5.2f} {pub} | "
               f"{r['SMC_r']:6.3f} {r['SMC']:6.3f} | {r['HPP_r'] / 1e3:8.2f} {r['HPP'] / 1e3:8.2f} | "
               f"{r['E2_max_pct']:5.2f} | {r['compute_us_median']:7.1f}", flush=True)
-    print("  (E1: largest relative error of the three estimates, mean of the last 5 s; E2: of SMC and HPP;"
-          " full report: turboshaft report)")
+    print("  (E1: the paper's, the largest error of the three estimates relative to the true value (a true 0 "
+          "against full scale 0.03), mean of the last 5 s; E2: of SMC and HPP; one sensor seed here: the report "
+          "gives means over 5 seeds — turboshaft report)")
     return 0 if ok else 1
 
 
@@ -104,10 +102,16 @@ def _add_demo(sub) -> None:
 
 
 def _add_train(sub) -> None:
-    p = sub.add_parser("train", help="train the MRR-LSSVR health estimator on the plant's steady states",
+    p = sub.add_parser("train", help="train the shipped MRR-LSSVR health estimators on the plant's steady states",
                        description="Generate (or reuse) the 121 x 64 training grid, rank the candidates by PS, fit "
-                       "MRR-LSSVR with the paper's settings, print held-out errors and write the model file.")
-    p.add_argument("--out", metavar="PATH", help="model file to write (default: the shipped one in the package)")
+                       "the two shipped MRR-LSSVR estimators (mrr: settings chosen by cross-validation; mrr-paper: the "
+                       "paper's settings), print held-out errors and write the model files.")
+    p.add_argument("--out-dir", metavar="DIR", help="folder for the model files (default: the package's, i.e. the "
+                   "shipped estimators are replaced)")
+    p.add_argument("--select", action="store_true", help="choose v, gamma, Q and the training-noise level anew by "
+                   "3-fold cross-validation on the training grid (minutes); prints the search table and writes "
+                   "selection.md/.png/.json to --report-dir")
+    p.add_argument("--report-dir", default="reports", help="folder for the --select report (default reports)")
     p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     p.set_defaults(func=lambda args: __import__("turboshaft.experiments.train", fromlist=["main"]).main(args))
@@ -118,6 +122,7 @@ def _add_report(sub) -> None:
                        description="Run every case study with every method and write the reproduction report with "
                        "the paper's numbers beside ours and figures in the manner of Figs 4, 6, 7, 8.")
     p.add_argument("--out-dir", default="reports", help="folder for the report and its figures (default reports)")
+    p.add_argument("--seeds", type=int, default=5, help="sensor-noise seeds per point and method (default 5)")
     p.set_defaults(func=lambda args: __import__("turboshaft.experiments.report", fromlist=["main"]).main(args))
 
 

@@ -22,7 +22,7 @@ def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_doma
                  timeout=300)
     assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
     r = out["results"]
-    assert r["frames_state"] == 801 and r["frames_estimate"] == 801 and r["missing_estimates"] == []
+    assert r["frames_state"] == 801 and r["frames_estimate"] == 801 and r["missing_estimates"] == 0
     assert r["E1_max_pct"] <= 6.0 and r["E2_max_pct"] <= 1.0
     assert r["D_true"] == {"d_com": -0.01, "d_gas": -0.02, "d_pow": 0.03}
 

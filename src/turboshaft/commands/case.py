@@ -6,59 +6,100 @@ import json
 import sys
 
 from turboshaft.errors import TurboshaftError
+from turboshaft.estimation.registry import METHODS
 
-NAMES = ("fig6", "fig7", "fig8", "table2", "table3", "custom")
+NAMES = ("fig6", "fig7", "fig8", "table2", "table3", "all", "custom")
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("case", help="run a case study of the paper (plant + adaptive model) and print its figures",
-                       description="fig6, fig7, fig8, table2 (4 points), table3 (2 points), or custom "
-                       "(--altitude, --speed, --health). Deterioration at t = 5 s, 40 s in 50 ms frames.")
+                       description="fig6, fig7, fig8, table2 (4 points), table3 (2 points), all (the nine points), or "
+                       "custom (--altitude, --speed, --health). Deterioration at t = 5 s, 40 s in 50 ms frames. E1 is "
+                       "the paper's: relative to the true value (a true 0 against full scale 0.03); 'fs %' is the "
+                       "error against full scale 0.03. With --seeds K every figure is the mean over K sensor-noise "
+                       "seeds, with its worst seed beside it.")
     p.add_argument("name", choices=NAMES)
-    p.add_argument("--method", default="mrr", choices=("mrr", "rr", "lssvr", "bpnn", "ekf", "all"),
-                   help="health estimator (default mrr, the paper's MRR-LSSVR; all: every method in one run)")
+    p.add_argument("--method", default="mrr", choices=(*METHODS, "all"),
+                   help="health estimator (default mrr: MRR-LSSVR with cross-validated settings; mrr-paper: the "
+                   "paper's settings; all: every method)")
     p.add_argument("--altitude", type=float, help="custom: altitude [m]")
     p.add_argument("--speed", type=float, help="custom: forward speed [m/s]")
     p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE", help="custom: D_com=.. D_gas=.. D_pow=..")
-    p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
-    p.add_argument("--json", action="store_true", help="print a JSON list, one object per point")
+    p.add_argument("--seed", type=int, default=0, help="first sensor-noise seed (default 0)")
+    p.add_argument("--seeds", type=int, default=1, metavar="K", help="run K sensor-noise seeds (seed .. seed+K-1) "
+                   "and report mean and worst (default 1)")
+    p.add_argument("--smoothing", type=float, metavar="TAU", help="time constant of the adaptive loop's filter on "
+                   "the estimates [s] (default: the method's; 0 = off)")
+    p.add_argument("--json", action="store_true", help="print a JSON list, one object per point and method")
     p.set_defaults(func=run)
+
+
+def _row(r: dict) -> str:
+    if "summary" not in r:
+        dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
+        de = " ".join(f"{v:+.4f}" for v in r["D_est"].values())
+        return (f"{r['method']:<10}{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>20} | {de:>23} | "
+                f"{r['E1_max_pct']:6.2f} {r['full_scale_err_pct']:6.2f} | {r['SMC_r']:6.3f} {r['SMC']:6.3f} "
+                f"{r['HPP_r'] / 1e3:8.2f} {r['HPP'] / 1e3:8.2f} {r['E2_max_pct']:5.2f} | "
+                f"{r['compute_us_median']:5.1f}/{r['compute_us_p99']:6.1f} | {r['response_time_s']:6.2f}")
+    s = r["summary"]
+    dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
+    de = " ".join(f"{s['D_est'][n]['mean']:+.4f}" for n in r["D_true"])
+    e1, fs, e2, rt = s["E1_max_pct"], s["full_scale_err_pct"], s["E2_max_pct"], s["response_time_s"]
+    return (f"{r['method']:<10}{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>20} | {de:>23} | "
+            f"{e1['mean']:5.2f} ±{e1['std']:4.2f} {e1['worst']:5.2f} | {fs['mean']:5.2f} | "
+            f"{e2['mean']:5.2f} {e2['worst']:5.2f} | {s['compute_us_median']['mean']:6.1f} | "
+            f"{rt['mean']:5.1f} {rt['worst']:5.1f}")
 
 
 def run(args) -> int:
     from turboshaft.commands.trim import parse_health
     from turboshaft.control.scenario import Scenario
     from turboshaft.experiments import cases
+    from turboshaft.experiments.paper import POINTS
 
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     try:
+        if args.seeds < 1:
+            raise ValueError(f"--seeds must be at least 1, got {args.seeds}")
         if args.name == "custom":
             if args.altitude is None or args.speed is None:
                 raise ValueError("custom needs --altitude and --speed")
             h = parse_health(args.health).as_dict()
             points = [Scenario(name="custom", duration=40.0, altitude=args.altitude, speed=args.speed,
                                health_events=[(5.0, {k: h[k] for k in ("D_com", "D_gas", "D_pow")})])]
+        elif args.name == "all":
+            points = [s for n in POINTS for s in cases.scenarios(n)]
         else:
             points = cases.scenarios(args.name)
-        methods = cases.METHODS if args.method == "all" else (args.method,)
+        methods = tuple(METHODS) if args.method == "all" else (args.method,)
         results = []
         for method in methods:
-            model = cases.estimator(method, log=lambda m: print(m, file=sys.stderr, flush=True))
+            model = cases.estimator(method, log=log)
             for sc in points:
-                print(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method} ...",
-                      file=sys.stderr, flush=True)
-                results.append(cases.run_case(sc, method, model=model, seed=args.seed))
+                log(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method}, "
+                    f"{args.seeds} seed(s) ...")
+                if args.seeds == 1:
+                    results.append(cases.run_case(sc, method, model=model, seed=args.seed, smoothing=args.smoothing))
+                else:
+                    results.append(cases.run_seeds(sc, method, range(args.seed, args.seed + args.seeds), model=model,
+                                                   smoothing=args.smoothing))
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft case: {exc}", file=sys.stderr)
         return 2
     if args.json:
         print(json.dumps(results, indent=1))
         return 0
-    print(f"{'method':<7}{'point':<10}{'H':>6}{'Vx':>5} | {'D_true':>23} | {'D_est':>26} | {'E1 %':>6} | {'SMC_r':>6} {'SMC':>6} "
-          f"{'HPP_r kW':>9} {'HPP kW':>8} {'E2 %':>5} | {'us med/p99':>11} | {'t_resp s':>8}")
+    if args.seeds == 1:
+        print(f"{'method':<10}{'point':<10}{'H':>6}{'Vx':>5} | {'D_true':>20} | {'D_est':>23} | {'E1 %':>6} {'fs %':>6} | "
+              f"{'SMC_r':>6} {'SMC':>6} {'HPP_r kW':>8} {'HPP kW':>8} {'E2 %':>5} | {'us med/p99':>12} | {'t_resp':>6}")
+    else:
+        print(f"{args.seeds} seeds from {args.seed}: mean ± std and worst seed")
+        print(f"{'method':<10}{'point':<10}{'H':>6}{'Vx':>5} | {'D_true':>20} | {'D_est (mean)':>23} | "
+              f"{'E1 % mean':>10} {'worst':>5} | {'fs %':>5} | {'E2 %':>5} {'worst':>5} | {'us':>6} | "
+              f"{'t_resp':>5} {'worst':>5}")
     for r in results:
-        dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
-        de = " ".join(f"{v:+.4f}" for v in r["D_est"].values())
-        print(f"{r['method']:<7}{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>23} | {de:>26} | {r['E1_max_pct']:6.2f} | "
-              f"{r['SMC_r']:6.3f} {r['SMC']:6.3f} {r['HPP_r'] / 1e3:9.2f} {r['HPP'] / 1e3:8.2f} {r['E2_max_pct']:5.2f} | "
-              f"{r['compute_us_median']:5.1f}/{r['compute_us_p99']:5.1f} | {r['response_time_s']:8.2f}")
+        print(_row(r))
+    print("E1: the paper's (relative to the true value; a true 0 against full scale 0.03). fs: largest error "
+          "against full scale 0.03. E2: SMC and HPP. t_resp: s after the event.")
     return 0

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+from turboshaft.estimation.registry import METHODS
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("launch", help="run host (engine_plant), slave (adaptive_model) and recorder as processes",
@@ -15,6 +17,8 @@ def add_parser(sub) -> None:
     p.add_argument("--rtf", type=float, default=0.0, help="real-time factor (0 = lockstep, default)")
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: a random private one)")
     p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
+    p.add_argument("--method", default="mrr", choices=tuple(METHODS),
+                   help="the slave's health estimator (default mrr; baselines are trained on first use)")
     p.add_argument("--json", action="store_true", help="print the outcome as JSON")
     p.set_defaults(func=run)
 
@@ -23,7 +27,7 @@ def run(args) -> int:
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
-    out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed)
+    out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method)
     if args.json:
         print(json.dumps(out, indent=1))
     elif "results" in out:

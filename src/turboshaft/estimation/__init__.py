@@ -1,5 +1,9 @@
-"""Model-based health estimation: the extended Kalman filter baseline."""
+"""Health estimation: one interface for every method, the registry of methods, and the
+model-based baseline (the extended Kalman filter)."""
 
 from turboshaft.estimation.ekf import ExtendedKalmanFilter
+from turboshaft.estimation.interface import ESTIMATED, EstimatorError, HealthEstimator, LearnedEstimator, LowPassFilter
+from turboshaft.estimation.registry import METHODS, create, method, shipped_model_path
 
-__all__ = ["ExtendedKalmanFilter"]
+__all__ = ["ExtendedKalmanFilter", "ESTIMATED", "EstimatorError", "HealthEstimator", "LearnedEstimator",
+           "LowPassFilter", "METHODS", "create", "method", "shipped_model_path"]

@@ -12,8 +12,9 @@ textbook form as in Simon, *Optimal State Estimation*, 2006, ch. 13):
     K = P- H' S^-1                            # gain
     x = x- + K (z - h(x-)),  P = (I - K H) P-  # update
 
-It exposes ``predict(x8)`` for one frame like the learned estimators (but it has state), so the
-adaptive model and the case studies run it the same way.
+It is a :class:`~turboshaft.estimation.interface.HealthEstimator` (``estimate`` one frame,
+``reset``), so the adaptive model, the case studies and the slave node run it like the learned
+estimators.
 """
 
 from __future__ import annotations
@@ -25,13 +26,14 @@ import numpy as np
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
+from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
 from turboshaft.sensors import CHANNELS, DEFAULT_NOISE
 
 MEASURED = ("p3", "p44", "T44", "T45")
 _IDX = [CHANNELS.index(c) for c in MEASURED]
 
 
-class ExtendedKalmanFilter:
+class ExtendedKalmanFilter(HealthEstimator):
     """EKF estimating D_com, D_gas, D_pow from the eight sensor signals of a frame.
 
     ``q`` [1/frame]: standard deviation of the random-walk step of each health parameter;
@@ -39,19 +41,27 @@ class ExtendedKalmanFilter:
     R comes from the sensor model's noise levels (:data:`turboshaft.sensors.DEFAULT_NOISE`).
     """
 
+    name = "ekf"
     input_names_ = list(CHANNELS)
-    output_names_ = ["D_com", "D_gas", "D_pow"]
+    output_names_ = list(ESTIMATED)
     n_outputs_ = 3
     n_features_in_ = 8
 
     def __init__(self, q: float = 2e-4, p0: float = 0.02, fd_step: float = 1e-4):
         self.q, self.p0, self.fd_step = q, p0, fd_step
-        self.x = np.zeros(3)
-        self.P = np.eye(3) * p0**2
         self.engine = TurboshaftEngine()
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to a new engine: x = 0, P = p0^2 I."""
+        self.x = np.zeros(3)
+        self.P = np.eye(3) * self.p0**2
         self._cond_key = None
         self._cond = None
         self.n_solves = 0
+
+    def estimate(self, x: np.ndarray) -> np.ndarray:
+        return self.predict(x)
 
     def _h(self, d: np.ndarray, cond: FlightCondition, ng: float, np_: float) -> np.ndarray:
         self.engine.health = Health(D_com=float(d[0]), D_gas=float(d[1]), D_pow=float(d[2]))

@@ -1,10 +1,18 @@
-"""``turboshaft report``: reports/paper_reproduction.md — the paper's case studies reproduced,
-every method in one table per case beside the paper's published numbers, and figures in the
-manner of the paper's Figs 4, 6, 7 and 8 (matplotlib lives here and in the command layer only).
+"""``turboshaft report``: reports/paper_reproduction.md — the paper's case studies reproduced
+with every method over several sensor-noise seeds, beside the paper's published numbers, and
+figures in the manner of the paper's Figs 4, 6, 7 and 8 (matplotlib lives here and in the
+command layer only).
+
+Sections: the paper's own numbers re-checked with :mod:`.metrics`; the summary per method
+(mean over points and seeds, worst point, worst run); every point with every method; the
+held-out test of Fig. 4; the adaptive loop's filter (E1, E2, response time against its time
+constant); the sensitivity to the training draw; the figures; the targets.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import sys
 import time
 from pathlib import Path
@@ -12,26 +20,16 @@ from pathlib import Path
 import numpy as np
 
 from turboshaft.control.scenario import get
-from turboshaft.experiments import cases
-from turboshaft.experiments.train import held_out_errors, shipped_model_path
-from turboshaft.experiments.training_data import grid_data, training_set
+from turboshaft.estimation.registry import METHODS, shipped_model_path
+from turboshaft.experiments import cases, metrics, paper
+from turboshaft.experiments.train import fit_mrr, held_out_errors, settings_of
+from turboshaft.experiments.training_data import cache_dir, grid_data, training_set
 from turboshaft.learning import load_model
 
-#: The paper's Tables 2 and 3 (MRR-LSSVR; Table 3 also BP-NN): estimates, E1 %, SMC_r, SMC,
-#: HPP_r kW, HPP kW, E2 %
-PAPER = {
-    ("table2_1", "mrr"): ((-0.01013, -0.03014, 0.02025), 1.25, 0.25987, 0.25985, 498.34822, 498.22486, 0.3),
-    ("table2_2", "mrr"): ((-0.01996, -0.00994, 0.02981), 0.63, 0.29188, 0.29186, 356.27485, 356.32690, 0.2),
-    ("table2_3", "mrr"): ((-0.02997, -0.02034, 0.00987), 1.70, 0.28130, 0.28106, 334.47487, 334.25888, 0.9),
-    ("table2_4", "mrr"): ((-0.03004, -0.03023, 0.02984), 0.77, 0.27076, 0.27070, 357.22745, 357.10163, 0.4),
-    ("table3_1", "mrr"): ((-0.02966, -0.02997, 0.03041), 1.4, 0.26028, 0.26040, 584.77101, 584.73087, 0.5),
-    ("table3_2", "mrr"): ((-0.02986, -0.03007, 0.02979), 0.7, 0.28091, 0.28104, 328.55633, 328.47652, 0.5),
-    ("table3_1", "bpnn"): ((-0.02986, -0.03046, 0.03053), 1.7, 0.26028, 0.26007, 584.77101, 584.63942, 0.8),
-    ("table3_2", "bpnn"): ((-0.02734, -0.02996, 0.03078), 8.9, 0.28091, 0.28064, 328.55633, 328.67836, 1.0),
-}
-PAPER_TEXT = {"fig6": "E1 1.2 %, SMC 0.1 %, HPP 0.02 %, response about 9 s", "fig7": "E1 1.87 %, response about 8 s",
-              "fig8": "E1 1.35 %"}
-POINTS = ["fig6", "fig7", "fig8", "table2_1", "table2_2", "table2_3", "table2_4", "table3_1", "table3_2"]
+SEEDS = 5
+SMOOTHING_GRID = (0.0, 0.5, 1.0, 2.0, 4.0)
+SMOOTHING_SEEDS = 3
+TRAINING_DRAWS = 5
 
 
 def _fig_case(res: dict, path: Path, title: str) -> None:
@@ -43,9 +41,11 @@ def _fig_case(res: dict, path: Path, title: str) -> None:
     h = res["history"]
     t = np.array(h["t"])
     est = np.array(h["D_est"])
+    raw = np.array(h["D_raw"])
     fig, ax = plt.subplots(2, 3, figsize=(12, 6))
     for j, name in enumerate(("D_com", "D_gas", "D_pow")):
-        ax[0, j].plot(t, est[:, j], lw=0.8, label=f"{name} estimated ({res['method']})")
+        ax[0, j].plot(t, raw[:, j], lw=0.5, color="0.7", label=f"{name} per frame")
+        ax[0, j].plot(t, est[:, j], lw=1.0, label=f"{name} to the onboard model ({res['method']})")
         ax[0, j].step([0, 5, t[-1]], [0, res["D_true"][name], res["D_true"][name]], where="post", color="k",
                       lw=1.2, label=f"{name} real")
         ax[0, j].set_title(name)
@@ -77,90 +77,244 @@ def _fig4(path: Path) -> dict:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    grid = grid_data()
-    clean = training_set(grid=grid, noise=False)
-    model = load_model(shipped_model_path())
-    err = (model.predict(clean.X_test) - clean.Y_test) / 0.03
-    fig, ax = plt.subplots(figsize=(9, 3.5))
-    for j, name in enumerate(("D_com", "D_gas", "D_pow")):
-        ax.plot(1000 * err[:200, j], lw=0.8, label=f"error-{name}")
-    ax.axhspan(-5, 5, color="g", alpha=0.1, label="±5 ‰ (paper)")
-    ax.set_xlabel("test sample")
-    ax.set_ylabel("(estimate - true) / 0.03 [‰]")
-    ax.legend(fontsize=7, ncol=4)
-    ax.grid(alpha=0.3)
+    clean = training_set(grid=grid_data(), noise=False)
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    out = {}
+    for ax, method in zip(axes, ("mrr", "mrr-paper")):
+        model = load_model(shipped_model_path(method))
+        err = (model.predict(clean.X_test) - clean.Y_test) / metrics.FULL_SCALE
+        for j, name in enumerate(("D_com", "D_gas", "D_pow")):
+            ax.plot(1000 * err[:200, j], lw=0.8, label=f"error-{name}")
+        ax.axhspan(-5, 5, color="g", alpha=0.1, label="±5 ‰ (paper)")
+        ax.set_ylabel("(est. - true) / 0.03 [‰]")
+        ax.set_title(f"{method} ({METHODS[method].label})", fontsize=9)
+        ax.legend(fontsize=7, ncol=4)
+        ax.grid(alpha=0.3)
+        out[method] = held_out_errors(model, clean.X_test, clean.Y_test)
+    axes[-1].set_xlabel("held-out sample (noise-free)")
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
-    return held_out_errors(model, clean.X_test, clean.Y_test)
+    return out
 
 
-def run(out_dir: Path = Path("reports"), methods=cases.METHODS, log=print) -> Path:
+def _fig_summary(table: dict, methods, path: Path) -> None:
+    """E1 per point and method: mean over seeds with the seeds' range."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(11, 4))
+    w = 0.8 / len(methods)
+    for k, m in enumerate(methods):
+        xs = np.arange(len(paper.POINTS)) + (k - (len(methods) - 1) / 2) * w
+        mean = [table[(p, m)]["E1_max_pct"]["mean"] for p in paper.POINTS]
+        lo = [table[(p, m)]["E1_max_pct"]["best"] for p in paper.POINTS]
+        hi = [table[(p, m)]["E1_max_pct"]["worst"] for p in paper.POINTS]
+        ax.bar(xs, mean, w, label=METHODS[m].label,
+               yerr=[np.subtract(mean, lo), np.subtract(hi, mean)], capsize=2, error_kw={"lw": 0.7})
+    pub = [paper.published_e1(p) for p in paper.POINTS]
+    ax.plot(np.arange(len(paper.POINTS)), pub, "k*", ms=9, label="paper (MRR-LSSVR)")
+    ax.axhline(paper.E1_CLAIM_PCT, color="r", lw=0.8, ls="--", label="paper's claim: below 2 %")
+    ax.set_xticks(np.arange(len(paper.POINTS)), paper.POINTS)
+    ax.set_ylabel("E1 (paper's definition) %")
+    ax.set_title(f"E1 per point: mean over {SEEDS} sensor seeds, bars from best to worst seed", fontsize=9)
+    ax.legend(fontsize=7, ncol=4)
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def _paper_check_lines() -> list[str]:
+    lines = ["## The paper's own numbers, re-checked", "",
+             "E1 recomputed from each printed column with this project's definition (relative to the true value), "
+             "and E2 from the printed SMC and HPP columns. The E2 column is printed in per mille although labelled %; "
+             "in this report the paper's E2 is quoted in % as recomputed.", "",
+             "| point | method | E1 printed % | E1 recomputed % | E2 printed | E2 from the table's columns % |",
+             "|---|---|---|---|---|---|"]
+    for (pt, m), p in paper.TABLES.items():
+        lines.append(f"| {pt} | {m} | {p.e1_pct:.2f} | {p.e1_recomputed_pct():.2f} | {p.e2_printed:.1f} | "
+                     f"{p.e2_from_table_pct():.3f} |")
+    return lines + [""]
+
+
+def _training_draws(log) -> list[dict]:
+    """mrr's settings retrained on other training draws (samples and noise), each judged on
+    the nine points with one sensor seed; model files kept in the cache."""
+    s = settings_of("mrr")
+    rows = []
+    for draw in range(TRAINING_DRAWS):
+        key = hashlib.sha256(json.dumps({**s, "grid": grid_data().key}, sort_keys=True).encode()).hexdigest()[:12]
+        path = cache_dir() / f"report-mrr-draw{draw}-{key}.npz"
+        if not path.is_file():
+            model, _ = fit_mrr(s, seed=draw)
+            model.save(path)
+        runs = cases.run_many([(p, "mrr", 0, None, str(path), False) for p in paper.POINTS], log=log,
+                              label=f"training draw {draw}")
+        e1 = [r["E1_max_pct"] for r in runs]
+        rows.append({"draw": draw, "mean": float(np.mean(e1)), "worst": float(np.max(e1)),
+                     "worst_point": paper.POINTS[int(np.argmax(e1))]})
+    return rows
+
+
+def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SEEDS, log=print) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    results: dict[tuple[str, str], dict] = {}
-    for method in methods:
-        model = cases.estimator(method, log=log)
-        for name in POINTS:
-            log(f"{name} with {method} ...")
-            results[(name, method)] = cases.run_case(get(name), method, model=model,
-                                                     record=(method == "mrr" and name.startswith("fig")))
+    seeds_l = list(range(seeds))
+    jobs = [(p, m, s, None, None, s == 0 and m == "mrr" and p.startswith("fig"))
+            for m in methods for p in paper.POINTS for s in seeds_l]
+    runs = cases.run_many(jobs, log=log, label=f"{len(methods)} methods x {len(paper.POINTS)} points x {seeds} seeds")
+    by = {}
+    for j, r in zip(jobs, runs):
+        by.setdefault((j[0], j[1]), []).append(r)
+    table = {k: cases.summarize(v) for k, v in by.items()}
+    log("the adaptive loop's filter ...")
+    sjobs = [(p, "mrr", s, tau, None, False) for tau in SMOOTHING_GRID for p in paper.POINTS
+             for s in range(SMOOTHING_SEEDS)]
+    sruns = cases.run_many(sjobs, log=log, label="filter time constants")
+    smooth = {}
+    for j, r in zip(sjobs, sruns):
+        smooth.setdefault(j[3], []).append(r)
+    log("training-draw sensitivity ...")
+    draws = _training_draws(log)
     log("Fig. 4: held-out test ...")
     fig4 = _fig4(out_dir / "fig4_test_errors.png")
+    _fig_summary(table, methods, out_dir / "e1_by_point.png")
     for name in ("fig6", "fig7", "fig8"):
-        sc = get(name)
-        _fig_case(results[(name, "mrr")], out_dir / f"{name}.png", f"{name}: {sc.description}")
+        rec = next(r for j, r in zip(jobs, runs) if j[0] == name and j[1] == "mrr" and j[2] == 0)
+        _fig_case(rec, out_dir / f"{name}.png", f"{name}: {get(name).description} (mrr, sensor seed 0)")
+
+    def cell(s: dict, fmt: str = ".2f") -> str:
+        return f"{s['mean']:{fmt}} ± {s['std']:{fmt}}"
+
     lines = ["# The paper's case studies, reproduced", "",
-             "Generated by `turboshaft report` "
-             f"({time.strftime('%Y-%m-%d')}, {time.perf_counter() - t0:.0f} s). Host plant: the T700-class engine "
-             "calibrated on NASA TM-100991 Table B.1 and the UH-60A-class rotor; deteriorations set at t = 5 s; "
-             "40 s of 50 ms frames; sensor noise on (seed 0); estimates are means of the last 5 s. "
-             "E1: largest relative error of the three estimates (a true 0 against 0.03); E2: of SMC and HPP. "
-             "Compute: the estimator per frame (median / p99, µs), on this machine.", "",
-             "## Fig. 4: held-out test (no noise)", "", "![Fig. 4](fig4_test_errors.png)", "",
-             "| output | mean ‰ | p95 ‰ | max ‰ |", "|---|---|---|---|"]
-    for k, e in fig4.items():
-        lines.append(f"| {k} | {1000 * e['mean']:.1f} | {1000 * e['p95']:.1f} | {1000 * e['max']:.1f} |")
-    lines += ["", "The paper reports all three below 5 ‰. This estimator, with the paper's hyperparameters on this "
-              "plant's data, does not reach that: the eight inputs lie on a five-dimensional surface (H, Vx and "
-              "the three deteriorations) and a Gaussian kernel of width 1.2 over min-max-scaled inputs is wide "
-              "against the small signature of D_com (0.26 % of Ng per 1 %), so D_com and D_gas keep errors of "
-              "about 2 % of full scale. No hyperparameter was tuned to the test points.", ""]
-    for name in POINTS:
+             f"Generated by `turboshaft report` ({time.strftime('%Y-%m-%d')}, {time.perf_counter() - t0:.0f} s on this "
+             "machine). Host plant: the T700-class engine calibrated on NASA TM-100991 Table B.1 and the UH-60A-class "
+             "rotor; deteriorations set at t = 5 s; 40 s of 50 ms frames with sensor noise; every point run with "
+             f"{seeds} sensor-noise seeds (0-{seeds - 1}); estimates, SMC and HPP are means of the last 5 s.", "",
+             "**E1** is the paper's: the largest of |D_est - D_true| / |D_true| over the three deteriorations (a true 0 "
+             "measured against full scale 0.03). **fs** is the same error against full scale 0.03 — not the paper's "
+             "quantity, up to three times more lenient at a true -0.01. **E2**: the larger relative error of SMC and "
+             "HPP. Response: s after the event until the 1 s mean of every estimate stays within 0.002 of its final "
+             "value. Figures are mean ± standard deviation over seeds; 'worst' is the worst seed.", "",
+             "Methods: " + "; ".join(f"`{m}` {METHODS[m].label}" for m in methods) + ". Settings of `mrr` and "
+             "`mrr-paper`: [selection.md](selection.md). The baselines are trained on the same samples with the "
+             "same training noise and kernel as `mrr`.", ""]
+    lines += _paper_check_lines()
+    lines += ["## Summary per method", "", "![E1 by point](e1_by_point.png)", "",
+              f"Mean over the nine points and {seeds} seeds; worst point = the point with the largest mean over seeds.",
+              "", "| method | E1 % mean | E1 % worst point (mean over seeds) | E1 % worst run | fs % mean | E2 % mean | "
+              "E2 % worst run | response s mean (fig6 / fig7) | µs per estimate (median) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    summary = {}
+    for m in methods:
+        pts = {p: table[(p, m)] for p in paper.POINTS}
+        e1_means = {p: s["E1_max_pct"]["mean"] for p, s in pts.items()}
+        worst_p = max(e1_means, key=e1_means.get)
+        allruns = [r for p in paper.POINTS for r in by[(p, m)]]
+        summary[m] = {"e1_mean": float(np.mean([r["E1_max_pct"] for r in allruns])),
+                      "e1_worst_point": e1_means[worst_p], "worst_point": worst_p,
+                      "e1_worst_run": max(r["E1_max_pct"] for r in allruns),
+                      "e2_mean": float(np.mean([r["E2_max_pct"] for r in allruns])),
+                      "e2_worst": max(r["E2_max_pct"] for r in allruns),
+                      "resp": (pts["fig6"]["response_time_s"]["mean"], pts["fig7"]["response_time_s"]["mean"]),
+                      "us": float(np.median([r["compute_us_median"] for r in allruns]))}
+        s = summary[m]
+        lines.append(f"| {m} | {s['e1_mean']:.2f} | {s['e1_worst_point']:.2f} ({worst_p}) | {s['e1_worst_run']:.2f} | "
+                     f"{np.mean([r['full_scale_err_pct'] for r in allruns]):.2f} | {s['e2_mean']:.3f} | "
+                     f"{s['e2_worst']:.3f} | {s['resp'][0]:.1f} / {s['resp'][1]:.1f} | {s['us']:.1f} |")
+    pub = [paper.published_e1(p) for p in paper.POINTS]
+    lines += [f"| *paper, MRR-LSSVR* | {np.mean(pub):.2f} (one run per point) | {max(pub):.2f} (table2_3) | | | "
+              f"{np.mean([p.e2_from_table_pct() for (pt, m), p in paper.TABLES.items() if m == 'mrr']):.3f} | | "
+              "9 / 8 | about 1000 |", ""]
+    lines += ["## Every point", ""]
+    for name in paper.POINTS:
         sc = get(name)
-        lines += [f"## {name}: {sc.description}", "", f"H = {sc.altitude:.0f} m, Vx = {sc.speed:.0f} m/s, "
-                  f"D_true = {results[(name, methods[0])]['D_true']}" +
-                  (f"; paper: {PAPER_TEXT[name]}" if name in PAPER_TEXT else ""), "",
-                  "| method | D_com | D_gas | D_pow | E1 % | SMC_r | SMC | HPP_r kW | HPP kW | E2 % | µs median / p99 | response s |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-        for method in methods:
-            r = results[(name, method)]
-            d = r["D_est"]
-            lines.append(f"| {method} | {d['D_com']:+.5f} | {d['D_gas']:+.5f} | {d['D_pow']:+.5f} | {r['E1_max_pct']:.2f} | "
-                         f"{r['SMC_r']:.5f} | {r['SMC']:.5f} | {r['HPP_r'] / 1e3:.2f} | {r['HPP'] / 1e3:.2f} | "
-                         f"{r['E2_max_pct']:.2f} | {r['compute_us_median']:.1f} / {r['compute_us_p99']:.1f} | "
-                         f"{r['response_time_s']:.2f} |")
-            if (name, method) in PAPER:
-                p = PAPER[(name, method)]
-                lines.append(f"| *paper {method}* | {p[0][0]:+.5f} | {p[0][1]:+.5f} | {p[0][2]:+.5f} | {p[1]:.2f} | "
-                             f"{p[2]:.5f} | {p[3]:.5f} | {p[4]:.2f} | {p[5]:.2f} | {p[6]:.1f} | about 1000 | |")
+        d_true = by[(name, methods[0])][0]["D_true"]
+        note = paper.FIGURES[name].text if name in paper.FIGURES else ""
+        lines += [f"### {name}: {sc.description}", "",
+                  f"H = {sc.altitude:.0f} m, Vx = {sc.speed:.0f} m/s, D_true = ({', '.join(f'{v:+.2f}' for v in d_true.values())})"
+                  + (f"; paper: {note}" if note else ""), "",
+                  "| method | D_com | D_gas | D_pow | E1 % | E1 worst % | fs % | E2 % | response s | µs |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        for m in methods:
+            s = table[(name, m)]
+            d = s["D_est"]
+            lines.append(f"| {m} | {d['D_com']['mean']:+.5f} | {d['D_gas']['mean']:+.5f} | {d['D_pow']['mean']:+.5f} | "
+                         f"{cell(s['E1_max_pct'])} | {s['E1_max_pct']['worst']:.2f} | {s['full_scale_err_pct']['mean']:.2f} | "
+                         f"{cell(s['E2_max_pct'], '.3f')} | {cell(s['response_time_s'], '.1f')} | "
+                         f"{s['compute_us_median']['mean']:.1f} |")
+            if (name, m) in paper.TABLES or (m == "mrr-paper" and (name, "mrr") in paper.TABLES):
+                p = paper.TABLES[(name, "bpnn" if m == "bpnn" else "mrr")]
+                lines.append(f"| *paper {p.method}* | {p.estimate[0]:+.5f} | {p.estimate[1]:+.5f} | {p.estimate[2]:+.5f} | "
+                             f"{p.e1_pct:.2f} (one run) | | | {p.e2_from_table_pct():.3f} | | about 1000 |")
         if name.startswith("fig"):
             lines += ["", f"![{name}]({name}.png)"]
         lines.append("")
-    worst = max(results[(n, "mrr")]["E1_max_pct"] for n in POINTS if n.startswith("table"))
-    lines += ["## Against the targets", "",
-              f"- MRR-LSSVR E1_max at the Table 2/3 points: worst {worst:.2f} % (target 2 %, the paper's level). "
-              + ("Met." if worst <= 2 else "Not met at every point: see the Fig. 4 paragraph for why; the exact-model "
-                 "EKF reaches it at a few hundred times the compute."),
-              f"- E2_max: worst {max(results[(n, 'mrr')]['E2_max_pct'] for n in POINTS):.2f} % (target 1 %).",
-              f"- One MRR-LSSVR estimate: median {np.median([results[(n, 'mrr')]['compute_us_median'] for n in POINTS]):.1f} µs "
-              "(target 10 µs; the paper about 1 ms)."]
+    lines += ["## Fig. 4: held-out test (no noise)", "", "![Fig. 4](fig4_test_errors.png)", "",
+              "Mean |error| / 0.03 of the 1000 held-out grid states, noise-free (the paper: every error below 5 ‰).", "",
+              "| estimator | D_com mean / p95 ‰ | D_gas mean / p95 ‰ | D_pow mean / p95 ‰ |", "|---|---|---|---|"]
+    for m, e in fig4.items():
+        lines.append(f"| {m} | " + " | ".join(f"{1000 * e[k]['mean']:.1f} / {1000 * e[k]['p95']:.1f}"
+                                                 for k in ("D_com", "D_gas", "D_pow")) + " |")
+    lines += ["", "## The adaptive loop's filter", "",
+              f"`mrr` with a first-order low-pass of time constant tau on its estimates before they correct the onboard "
+              f"model (the loop of the paper's Fig. 5); nine points x {SMOOTHING_SEEDS} seeds each. The default is "
+              f"tau = {METHODS['mrr'].smoothing:g} s.", "",
+              "| tau s | E1 % mean | E1 % worst run | E2 % mean | E2 % worst run | response s, fig6 / fig7 (mean) |",
+              "|---|---|---|---|---|---|"]
+    for tau, rs in smooth.items():
+        f6 = [r["response_time_s"] for r in rs if r["name"] == "fig6"]
+        f7 = [r["response_time_s"] for r in rs if r["name"] == "fig7"]
+        lines.append(f"| {tau:g} | {np.mean([r['E1_max_pct'] for r in rs]):.2f} | {max(r['E1_max_pct'] for r in rs):.2f} | "
+                     f"{np.mean([r['E2_max_pct'] for r in rs]):.3f} | {max(r['E2_max_pct'] for r in rs):.3f} | "
+                     f"{np.nanmean(f6):.1f} / {np.nanmean(f7):.1f} |")
+    lines += ["", "## Sensitivity to the training draw", "",
+              f"`mrr`'s settings retrained on {TRAINING_DRAWS} draws of the training samples and their noise (draw 0 is "
+              "the shipped one), each judged on the nine points with sensor seed 0.", "",
+              "| draw | E1 % mean over points | E1 % worst point |", "|---|---|---|"]
+    for d in draws:
+        lines.append(f"| {d['draw']} | {d['mean']:.2f} | {d['worst']:.2f} ({d['worst_point']}) |")
+    spread_mean = metrics.spread(d["mean"] for d in draws)
+    lines += ["", f"Across draws the mean E1 is {spread_mean['mean']:.2f} ± {spread_mean['std']:.2f} % "
+              f"(from {spread_mean['best']:.2f} to {spread_mean['worst']:.2f} %).", ""]
+    lines += _targets(summary, fig4, methods)
     path = out_dir / "paper_reproduction.md"
     path.write_text("\n".join(lines) + "\n")
+    (out_dir / "paper_reproduction.json").write_text(json.dumps(
+        {"summary": summary, "table": {f"{p}|{m}": v for (p, m), v in table.items()}}, indent=0))
     return path
 
 
+def _targets(summary: dict, fig4: dict, methods) -> list[str]:
+    s, sp = summary.get("mrr"), summary.get("mrr-paper")
+    lines = ["## Against the targets", ""]
+    if s:
+        lines.append(f"- `mrr`: worst point {s['e1_worst_point']:.2f} % (target ≤ 1.5 %, goal ≤ 1.0 %), mean over points "
+                     f"{s['e1_mean']:.2f} % (target ≤ 1.0 %), E2 worst run {s['e2_worst']:.3f} % (target ≤ 0.3 %); "
+                     f"response at fig6 / fig7 {s['resp'][0]:.1f} / {s['resp'][1]:.1f} s (target ≤ 9 s; paper 9 / 8 s).")
+    if sp:
+        lines.append(f"- `mrr-paper`: worst point {sp['e1_worst_point']:.2f} % (the paper's claim: below "
+                     f"{paper.E1_CLAIM_PCT:g} %), mean {sp['e1_mean']:.2f} %.")
+    if "mrr" in fig4:
+        worst = max(fig4["mrr"][k]["mean"] for k in fig4["mrr"]) * 1000
+        lines.append(f"- Held-out noise-free grid error of `mrr`, largest mean over outputs: {worst:.1f} ‰ "
+                     "(target ≤ 10 ‰, goal ≤ 5 ‰, the paper's Fig. 4).")
+    if s:
+        for other in ("bpnn", "rr", "mrr-paper", "lssvr", "ekf"):
+            if other in summary:
+                o = summary[other]
+                verdict = "beats" if s["e1_mean"] < o["e1_mean"] else "does **not** beat"
+                lines.append(f"- `mrr` {verdict} `{other}` on the mean E1 over points and seeds "
+                             f"({s['e1_mean']:.2f} against {o['e1_mean']:.2f} %; worst point {s['e1_worst_point']:.2f} "
+                             f"against {o['e1_worst_point']:.2f} %).")
+    return lines + [""]
+
+
 def main(args) -> int:
-    p = run(Path(args.out_dir), log=lambda m: print(m, file=sys.stderr, flush=True))
+    p = run(Path(args.out_dir), seeds=args.seeds, log=lambda m: print(m, file=sys.stderr, flush=True))
     print(f"wrote {p}")
     return 0
+

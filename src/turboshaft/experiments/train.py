@@ -1,47 +1,63 @@
-"""``turboshaft train``: the paper's estimator from the plant's steady states.
+"""``turboshaft train``: the shipped MRR-LSSVR estimators from the plant's steady states.
 
 1. Training data (:mod:`.training_data`): the 121 x 64 grid, N = 2160 samples drawn from it
-   with white noise on the inputs, 1000 others held out. The paper gives no noise level. At
-   gamma = 2^18 the LSSVR all but interpolates, so input noise at the full sensor level biases
-   it (errors in variables); the level, 0.3 x the sensor model's, is the one with the lowest
-   held-out error on the noise-free grid test (0, 0.1, 0.3, 1 tried: mean |error|/0.03 of
-   D_com/D_gas/D_pow 20.4/18.6/5.9, 20.0/18.7/5.1, 19.7/18.0/5.5, 20.6/27.8/12.2 ‰), chosen
-   without looking at the case studies.
+   with white noise on the inputs at ``noise_scale`` x the sensor model's level, 1000 others
+   held out. The paper gives no noise level; it is one of the settings chosen below.
 2. PS (:func:`turboshaft.learning.select_parameters`) on the 17 candidates of the paper's
    section 3.2 (Table 1 less T4, p4, T41, p41, T2, p2, T8), on 1000 of the training samples.
-3. MRR-LSSVR with the paper's settings (Q = 300, epsilon = 0, gamma = 2^18, v = 1.2) on the
-   paper's eight inputs H, Vx, Ng, Np, p3, p44, T44, T45. Inputs are min-max scaled over the
-   grid's noiseless range; Np, which is 100 % in every steady state, over 98-102 % so that its
-   sensor noise is not blown up to the full unit range.
-4. Held-out errors of D_com, D_gas, D_pow relative to full scale (0.03), and the model file.
+3. Two MRR-LSSVR estimators on the paper's eight inputs H, Vx, Ng, Np, p3, p44, T44, T45:
+
+   * ``mrr-paper``: the paper's Q = 300, epsilon = 0, gamma = 2^18, v = 1.2; the training-noise
+     level (which the paper does not give) the cross-validation's best for those settings;
+   * ``mrr``: v, gamma, Q and the training-noise level all chosen by 3-fold
+     cross-validation on the training grid (:mod:`.selection`, ``turboshaft train
+     --select``), never on the case-study points.
+
+   The settings in force are those recorded in the shipped model files (``--select`` searches
+   anew and records its choice there; the search table goes to ``reports/selection.md``).
+   Inputs are min-max scaled over the grid's noiseless range; Np, which is 100 % in every
+   steady state, over 98-102 % so that its sensor noise is not blown up to the full unit range.
+4. Held-out errors relative to full scale (0.03), with the full sensor noise on one frame and
+   without noise (the paper's Fig. 4 test), and the model files.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from turboshaft.estimation.registry import shipped_model_path
+from turboshaft.experiments import paper
+from turboshaft.experiments.metrics import FULL_SCALE
 from turboshaft.experiments.training_data import CANDIDATES, OUTPUTS, add_noise, grid_data, training_set, unit
-from turboshaft.learning import MRRLSSVR, select_parameters
+from turboshaft.learning import MRRLSSVR, load_model, select_parameters
 from turboshaft.sensors import CHANNELS
 
-PAPER_SETTINGS = dict(Q=300, epsilon=0.0, gamma=2.0**18, v=1.2)
-TRAINING_NOISE_SCALE = 0.3
-FULL_SCALE = 0.03
+#: Fallback settings when no shipped file records any: the paper's, with the training noise
+#: at 0.3 x the sensor level
+DEFAULT_SETTINGS = {**paper.SETTINGS, "noise_scale": 0.3}
 NP_RANGE = (98.0, 102.0)
-
-
-def shipped_model_path() -> Path:
-    return Path(str(resources.files("turboshaft.data").joinpath("estimator_mrr.npz")))
+SHIPPED = ("mrr", "mrr-paper")
 
 
 def input_ranges(grid, names=CHANNELS) -> list[tuple[float, float]]:
     return [NP_RANGE if n == "Np" else (float(grid.variables[n].min()), float(grid.variables[n].max())) for n in names]
+
+
+def settings_of(method: str = "mrr") -> dict:
+    """The training settings recorded in a shipped model file (Q, epsilon, gamma, v, noise_scale)."""
+    path = shipped_model_path(method)
+    if path.is_file():
+        meta = load_model(path).metadata_
+        rec = meta.get("extra", {}).get("settings")
+        if rec:
+            return {k: rec[k] for k in ("Q", "epsilon", "gamma", "v", "noise_scale")}
+    return dict(DEFAULT_SETTINGS)
 
 
 def held_out_errors(model, X, Y) -> dict:
@@ -50,61 +66,130 @@ def held_out_errors(model, X, Y) -> dict:
                    "max": float(err[:, i].max())} for i, name in enumerate(OUTPUTS)}
 
 
-def run(out: Path | None = None, ps: bool = True, log=print) -> dict:
+def fit_mrr(settings: dict, grid=None, seed: int = 0) -> tuple[MRRLSSVR, object]:
+    """MRR-LSSVR with ``settings`` on the training set drawn with ``seed``; (model, training set)."""
+    grid = grid or grid_data()
+    ts = training_set(grid=grid, noise_scale=settings["noise_scale"], seed=seed)
+    model = MRRLSSVR(Q=int(settings["Q"]), epsilon=settings["epsilon"], gamma=settings["gamma"], v=settings["v"],
+                     input_ranges=input_ranges(grid)).fit(
+        ts.X, ts.Y, input_names=list(CHANNELS), output_names=list(OUTPUTS),
+        input_units=[unit(n) for n in CHANNELS], output_units=["1"] * 3)
+    return model, ts
+
+
+def selected_settings(rows: list[dict]) -> dict[str, dict]:
+    """From the search table: the best settings overall (``mrr``) and the best noise level at
+    the paper's v, gamma and Q (``mrr-paper``)."""
+    from turboshaft.experiments.selection import best
+
+    keys = ("Q", "gamma", "v", "noise_scale")
+    top = best(rows)
+    pap = best(rows, v=paper.SETTINGS["v"], gamma=paper.SETTINGS["gamma"], Q=paper.SETTINGS["Q"])
+    return {"mrr": {"epsilon": 0.0, **{k: top[k] for k in keys}},
+            "mrr-paper": {"epsilon": 0.0, **{k: pap[k] for k in keys}}}
+
+
+def write_selection_report(rows: list[dict], chosen: dict, out_dir: Path) -> Path:
+    from turboshaft.experiments.selection import DRAWS, FOLDS, format_table, plot
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    plot(rows, out_dir / "selection.png")
+    lines = ["# Estimator settings by cross-validation", "",
+             f"Generated by `turboshaft train --select` ({time.strftime('%Y-%m-%d')}). {FOLDS}-fold cross-validation "
+             "on the 2160 training samples only (the case-study points are never used). Score: each held-out steady "
+             f"state measured {DRAWS} times with the full sensor noise, the estimates averaged (as the case studies "
+             "average 5 s of frames), the paper's E1 (relative to the true value; a true 0 against 0.03) of that mean, "
+             "averaged over the fold and then over folds. Also shown: the mean error against full scale 0.03.", "",
+             "![selection](selection.png)", "", "```", format_table(rows, top=25), "```", "",
+             "| estimator | v | gamma | Q | training noise | CV E1 % |", "|---|---|---|---|---|---|"]
+    from turboshaft.experiments.selection import best
+
+    for name, s in chosen.items():
+        r = best(rows, **{k: s[k] for k in ("v", "gamma", "Q", "noise_scale")})
+        lines.append(f"| {name} | {s['v']:g} | 2^{round(math.log2(s['gamma']))} | {s['Q']} | {s['noise_scale']:g} x sensor | "
+                     f"{r['cv_e1_pct']:.3f} |")
+    path = out_dir / "selection.md"
+    path.write_text("\n".join(lines) + "\n")
+    (out_dir / "selection.json").write_text(json.dumps(rows, indent=0))
+    return path
+
+
+def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, report_dir: Path = Path("reports"),
+        log=print) -> dict:
+    """Train the shipped estimators (into ``out_dir``; None: don't write) and return the report."""
     t0 = time.perf_counter()
     log("training data: 121 x 64 steady states (cached after the first run) ...")
     grid = grid_data(progress=lambda i, n: log(f"  {i}/{n} flight conditions") if i % 20 == 0 or i == n else None)
-    ts = training_set(grid=grid, noise_scale=TRAINING_NOISE_SCALE)
-    report: dict = {"data": ts.settings, "grid_seconds": time.perf_counter() - t0}
+    report: dict = {"grid_seconds": time.perf_counter() - t0}
     if ps:
         log("PS over the 17 candidates (1000 samples) ...")
         rng = np.random.default_rng(1)
         Xc = np.column_stack([grid.variables[n] for n in CANDIDATES])
         idx = rng.choice(len(Xc), size=1000, replace=False)
         res = select_parameters(add_noise(Xc[idx], CANDIDATES, rng), grid.health[idx], CANDIDATES, n_keep=8,
-                                gamma=PAPER_SETTINGS["gamma"], v=PAPER_SETTINGS["v"])
-        paper = {"H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45"}
+                                gamma=paper.SETTINGS["gamma"], v=paper.SETTINGS["v"])
+        pap = {"H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45"}
         report["ps"] = {"ranking": res.ranking, "kept": res.kept, "delta_first_round": res.delta_first_round,
-                        "keeps_paper_eight": set(res.kept) == paper,
-                        "paper_eight_in_ranking": {n: res.ranking.index(n) + 1 for n in sorted(paper)}}
+                        "keeps_paper_eight": set(res.kept) == pap,
+                        "paper_eight_in_ranking": {n: res.ranking.index(n) + 1 for n in sorted(pap)}}
         log(f"  ranking: {', '.join(res.ranking)}")
-    log("MRR-LSSVR (Q=300, gamma=2^18, v=1.2) on H, Vx, Ng, Np, p3, p44, T44, T45 ...")
-    t1 = time.perf_counter()
-    model = MRRLSSVR(**PAPER_SETTINGS, input_ranges=input_ranges(grid)).fit(
-        ts.X, ts.Y, input_names=list(CHANNELS), output_names=list(OUTPUTS),
-        input_units=[unit(n) for n in CHANNELS], output_units=["1"] * 3)
-    report["fit_seconds"] = time.perf_counter() - t1
-    report["n_support"] = int(model.n_support_)
-    report["held_out"] = held_out_errors(model, ts.X_test, ts.Y_test)
+    if select:
+        from turboshaft.experiments.selection import format_table, search
+
+        log("cross-validation of v, gamma, Q and the training-noise level (training grid only) ...")
+        rows = search(log=log)
+        chosen = selected_settings(rows)
+        report["selection"] = {"table": rows[:25], "chosen": chosen,
+                               "report": str(write_selection_report(rows, chosen, report_dir))}
+        log(format_table(rows))
+    else:
+        chosen = {m: settings_of(m) for m in SHIPPED}
+    report["estimators"] = {}
     clean = training_set(grid=grid, noise=False)   # same draw, no noise: the paper's Fig. 4 test
-    report["held_out_noise_free"] = held_out_errors(model, clean.X_test, clean.Y_test)
-    if out is not None:
-        path = model.save(out, extra={"training": ts.settings, "held_out_relative_to_0.03": report["held_out"],
-                                      "envelope": {"H_m": [0, 1000], "Vx_mps": [0, 50]}})
-        report["model_file"] = str(path)
-        log(f"wrote {path} ({path.stat().st_size / 1024:.0f} KiB)")
+    for method in SHIPPED:
+        s = chosen[method]
+        log(f"{method}: MRR-LSSVR (Q={s['Q']}, gamma=2^{round(math.log2(s['gamma']))}, v={s['v']:g}, "
+            f"training noise {s['noise_scale']:g} x sensor) ...")
+        t1 = time.perf_counter()
+        model, ts = fit_mrr(s, grid)
+        r = {"settings": s, "data": ts.settings, "fit_seconds": time.perf_counter() - t1,
+             "n_support": int(model.n_support_), "held_out": held_out_errors(model, ts.X_test, ts.Y_test),
+             "held_out_noise_free": held_out_errors(model, clean.X_test, clean.Y_test)}
+        if out_dir is not None:
+            path = model.save(Path(out_dir) / shipped_model_path(method).name, extra={
+                "method": method, "settings": s, "training": ts.settings,
+                "held_out_relative_to_0.03": r["held_out"], "envelope": {"H_m": [0, 1000], "Vx_mps": [0, 50]}})
+            r["model_file"] = str(path)
+            log(f"wrote {path} ({path.stat().st_size / 1024:.0f} KiB)")
+        report["estimators"][method] = r
     return report
 
 
 def format_report(r: dict) -> str:
-    lines = [f"training: {r['data']['n_train']} samples, {r['data']['n_test']} held out "
-             f"({r['data']['drawn']}, noise {'on' if r['data']['noise'] else 'off'})"]
+    lines = []
     if "ps" in r:
         lines.append(f"PS ranking: {', '.join(r['ps']['ranking'])}")
         lines.append(f"  kept 8: {', '.join(r['ps']['kept'])}; the paper's eight kept: {r['ps']['keeps_paper_eight']}; "
                      f"their ranks: {r['ps']['paper_eight_in_ranking']}")
-    lines.append(f"MRR-LSSVR: {r['n_support']} support vectors, fitted in {r['fit_seconds']:.2f} s")
-    lines.append("held-out error |D_est - D_true| / 0.03 (one frame with full sensor noise):")
-    for name, e in r["held_out"].items():
-        lines.append(f"  {name:6} mean {1000 * e['mean']:6.1f} ‰   p95 {1000 * e['p95']:6.1f} ‰   max {1000 * e['max']:6.1f} ‰")
-    lines.append("held-out error without noise (the paper's Fig. 4 test; the paper reports below 5 ‰):")
-    for name, e in r["held_out_noise_free"].items():
-        lines.append(f"  {name:6} mean {1000 * e['mean']:6.1f} ‰   p95 {1000 * e['p95']:6.1f} ‰   max {1000 * e['max']:6.1f} ‰")
+    for method, e in r["estimators"].items():
+        s, d = e["settings"], e["data"]
+        lines.append(f"{method}: {e['n_support']} support vectors (Q={s['Q']}, gamma=2^{round(math.log2(s['gamma']))}, "
+                     f"v={s['v']:g}, noise {s['noise_scale']:g} x sensor), {d['n_train']} samples, fitted in "
+                     f"{e['fit_seconds']:.2f} s")
+        lines.append("  held-out error |D_est - D_true| / 0.03, one frame with full sensor noise:")
+        for name, x in e["held_out"].items():
+            lines.append(f"    {name:6} mean {1000 * x['mean']:6.1f} ‰   p95 {1000 * x['p95']:6.1f} ‰   max {1000 * x['max']:6.1f} ‰")
+        lines.append("  held-out error without noise (the paper's Fig. 4 test; the paper reports below 5 ‰):")
+        for name, x in e["held_out_noise_free"].items():
+            lines.append(f"    {name:6} mean {1000 * x['mean']:6.1f} ‰   p95 {1000 * x['p95']:6.1f} ‰   max {1000 * x['max']:6.1f} ‰")
+    if "selection" in r:
+        lines.append(f"search table: {r['selection']['report']}")
     return "\n".join(lines)
 
 
 def main(args) -> int:
-    r = run(Path(args.out) if args.out else shipped_model_path(), ps=not args.no_ps,
+    out_dir = Path(args.out_dir) if args.out_dir else shipped_model_path("mrr").parent
+    r = run(out_dir, ps=not args.no_ps, select=args.select, report_dir=Path(args.report_dir),
             log=lambda m: print(m, file=sys.stderr, flush=True))
     print(json.dumps(r, indent=2) if args.json else format_report(r))
     return 0

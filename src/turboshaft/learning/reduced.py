@@ -181,7 +181,8 @@ def iter_recursive_reduced(
             c[:N] = K[:, q]
             c[P0:P0 + n] = l / sg
             c[P0 + n] = math.sqrt(lam2) / sg
-            Vn = V[: n + 1]
+            Vn = V[: n + 1, : P0 + n + 1]          # rows beyond are zero in every column so far
+            c = c[: P0 + n + 1]
             h = Vn @ c
             w = c - h @ Vn
             h2 = Vn @ w                              # re-orthogonalize once
@@ -196,7 +197,7 @@ def iter_recursive_reduced(
         if w is None:
             return
         lam = math.sqrt(lam2)
-        V[n + 1] = w / norm_w
+        V[n + 1, : P0 + n + 1] = w / norm_w
         R[: n + 1, n + 1] = h
         R[n + 1, n + 1] = norm_w
         G[n] = (K[q] - l @ G[:n]) / lam              # new row of L^-1 K[S, :]
@@ -221,16 +222,20 @@ def _validate_common(est) -> None:
         raise ValueError(f"v (kernel width) must be a positive number, got {est.v!r}")
 
 
-def _run(K, T, est, progress, label) -> tuple[list[np.ndarray], ReducedStep]:
+def _run(K, T, est, progress, label, keep_at=()) -> tuple[list[np.ndarray], ReducedStep, dict[int, np.ndarray]]:
     path: list[np.ndarray] = []
+    kept: dict[int, np.ndarray] = {}
+    keep_at = {int(q) for q in keep_at}
     last = None
     for step in iter_recursive_reduced(K, T, float(est.gamma), int(est.Q), float(est.epsilon), float(est.jitter)):
         last = step
         if est.record_path and step.n > 0:
             path.append(step.theta.copy())
+        if step.n in keep_at:
+            kept[step.n] = step.theta.copy()
         if progress is not None:
             progress(label, step.n, int(est.Q))
-    return path, last
+    return path, last, kept
 
 
 class _RecursiveReduced(KernelExpansion):
@@ -280,11 +285,13 @@ class MRRLSSVR(_RecursiveReduced):
     """
 
     def fit(self, X, Y, *, input_names=None, output_names=None, input_units=None, output_units=None,
-            progress: Callable[[str, int, int], None] | None = None) -> "MRRLSSVR":
+            progress: Callable[[str, int, int], None] | None = None, keep_coef_at=()) -> "MRRLSSVR":
         """Select up to Q support vectors and fit all outputs on them. ``progress(label, n, Q)``
-        is called after every step."""
+        is called after every step. ``keep_coef_at``: support-set sizes at which to keep the
+        coefficients [b; alpha] (in ``coef_at_``, scaled units; the first n support vectors
+        are those of a fit with Q = n)."""
         Z, T, K, xs, ys = self._prepare(X, Y, input_names, output_names, input_units, output_units)
-        path, last = _run(K, T, self, progress, "MRR-LSSVR")
+        path, last, self.coef_at_ = _run(K, T, self, progress, "MRR-LSSVR", keep_coef_at)
         self.support_indices_ = last.support.copy()
         self.n_support_ = int(last.n)
         self.objective_ = float(last.objective)
@@ -318,7 +325,7 @@ class RRLSSVR(_RecursiveReduced):
         self.path_coef_ = [] if self.record_path else None
         b = np.empty(Y.shape[1])
         for m in range(Y.shape[1]):
-            path, last = _run(K, T[:, m : m + 1], self, progress, f"RR-LSSVR {self.output_names_[m]}")
+            path, last, _ = _run(K, T[:, m : m + 1], self, progress, f"RR-LSSVR {self.output_names_[m]}")
             self.support_indices_.append(last.support.copy())
             coefs.append(last.theta[1:, 0].copy())
             b[m] = last.theta[0, 0]

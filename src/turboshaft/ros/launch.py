@@ -35,7 +35,7 @@ def _start(module: str, args: list[str], env: dict, log_dir: Path, name: str) ->
 
 
 def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, domain_id: int | None = None,
-        seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, log=print) -> dict:
+        seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr", log=print) -> dict:
     domain_id = random.randint(10, 99) if domain_id is None else domain_id
     logs = Path(log_dir or os.environ.get("ROS_LOG_DIR") or "build/ros_log") / f"launch-{os.getpid()}"
     logs.mkdir(parents=True, exist_ok=True)
@@ -52,8 +52,8 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     t0 = time.monotonic()
     try:
-        procs["slave"] = _start("turboshaft.ros.slave", ["--ros-args", "-p",
-                                                         f"wait_subscribers:={2 if record else 1}"], env, logs, "slave")
+        procs["slave"] = _start("turboshaft.ros.slave", ["--ros-args", "-p", f"wait_subscribers:={2 if record else 1}",
+                                                         "-p", f"method:={method}"], env, logs, "slave")
         waiters = 1
         if record:
             procs["recorder"] = _start("turboshaft.ros.recorder", [record], env, logs, "recorder")

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from turboshaft.experiments import metrics
+
 
 def read_topics(path: str, topics) -> dict[str, list]:
     from mcap.reader import make_reader
@@ -18,7 +20,7 @@ def read_topics(path: str, topics) -> dict[str, list]:
     return out
 
 
-def results_from_bag(path: str, window: float = 5.0) -> dict:
+def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW) -> dict:
     msgs = read_topics(path, ["/engine/state", "/adaptive/health", "/adaptive/output"])
     st, he, ou = msgs["/engine/state"], msgs["/adaptive/health"], msgs["/adaptive/output"]
     if not st or not he:
@@ -32,7 +34,7 @@ def results_from_bag(path: str, window: float = 5.0) -> dict:
     names = ("d_com", "d_gas", "d_pow")
     truth = {n: getattr(st[-1].health, n) for n in names}
     est = {n: float(np.mean([getattr(m.health, n) for m in last(he)])) for n in names}
-    e1 = max(abs(est[n] - truth[n]) / max(abs(truth[n]), 0.03) for n in names)
+    d_true, d_est = [truth[n] for n in names], [est[n] for n in names]
     smc_r = float(np.mean([m.smc for m in last(st)]))
     hpp_r = float(np.mean([m.hpp for m in last(st)]))
     smc = float(np.mean([m.smc for m in last(ou)])) if ou else float("nan")
@@ -41,9 +43,11 @@ def results_from_bag(path: str, window: float = 5.0) -> dict:
     stamps_est = sorted(round(t(m) * 20) for m in he)
     return {
         "frames_state": len(st), "frames_estimate": len(he),
-        "missing_estimates": sorted(set(stamps_state) - set(stamps_est))[:20],
-        "D_true": truth, "D_est": est, "E1_max_pct": 100 * e1, "SMC_r": smc_r, "SMC": smc, "HPP_r": hpp_r,
-        "HPP": hpp, "E2_max_pct": 100 * max(abs(smc / smc_r - 1), abs(hpp / hpp_r - 1)),
+        "missing_estimates": len(set(stamps_state) - set(stamps_est)),
+        "first_missing": [k / 20 for k in sorted(set(stamps_state) - set(stamps_est))[:20]],
+        "D_true": truth, "D_est": est, "E1_max_pct": metrics.e1_max_pct(d_est, d_true),
+        "full_scale_err_pct": metrics.full_scale_error_pct(d_est, d_true), "SMC_r": smc_r, "SMC": smc,
+        "HPP_r": hpp_r, "HPP": hpp, "E2_max_pct": metrics.e2_max_pct(smc, smc_r, hpp, hpp_r),
         "compute_us_median": float(np.median([m.compute_time for m in he]) * 1e6),
     }
 
@@ -52,11 +56,13 @@ def format_results(r: dict) -> str:
     if "error" in r:
         return f"result: {r['error']} ({r['frames_state']} state frames, {r['frames_estimate']} estimates)"
     lines = [f"frames: {r['frames_state']} from the host, {r['frames_estimate']} estimates from the slave, "
-             f"{len(r['missing_estimates'])} frames without an estimate",
+             f"{r['missing_estimates']} frames without an estimate",
              f"{'':12}{'D_com':>10}{'D_gas':>10}{'D_pow':>10}",
              f"{'true':12}" + "".join(f"{r['D_true'][n]:10.4f}" for n in ("d_com", "d_gas", "d_pow")),
              f"{'estimated':12}" + "".join(f"{r['D_est'][n]:10.4f}" for n in ("d_com", "d_gas", "d_pow")),
-             f"E1_max {r['E1_max_pct']:.2f} %   SMC real {r['SMC_r']:.4f} adaptive {r['SMC']:.4f}   "
+             f"E1_max {r['E1_max_pct']:.2f} % (paper's: relative to the true value)   "
+             f"against full scale 0.03 {r['full_scale_err_pct']:.2f} %",
+             f"SMC real {r['SMC_r']:.4f} adaptive {r['SMC']:.4f}   "
              f"HPP real {r['HPP_r'] / 1e3:.2f} kW adaptive {r['HPP'] / 1e3:.2f} kW   E2_max {r['E2_max_pct']:.2f} %   "
              f"estimator {r['compute_us_median']:.1f} us per frame (median)"]
     return "\n".join(lines)

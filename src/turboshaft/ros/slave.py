@@ -1,10 +1,13 @@
-"""Slave node ``adaptive_model``: the MRR-LSSVR estimator and the onboard engine model.
+"""Slave node ``adaptive_model``: a health estimator and the onboard engine model.
 
 Subscribes ``/engine/measurements``; publishes ``/adaptive/health`` and ``/adaptive/output``
 for every frame (stamped like the frame) and ``/diagnostics`` once a second and on every
 fault: compute time, envelope status, input faults (NaN, infinite, malformed: ERROR, the last
 good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wall time: WARN).
-Parameters: ``model_file`` (default: the shipped estimator), ``method`` (label).
+Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper,
+rr, lssvr, bpnn, ekf; baselines are trained on first use), ``model_file`` (a model file for a
+learned method instead of the shipped or cached one), ``smoothing`` (time constant of the
+filter on the estimates [s]; negative: the method's default).
 
 Run: ``python -m turboshaft.ros.slave``
 """
@@ -20,6 +23,8 @@ from rclpy.node import Node
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 
 from turboshaft.adaptive import AdaptiveModel, MeasurementError
+from turboshaft.estimation.registry import METHODS
+from turboshaft.experiments.estimators import build
 from turboshaft.ros import convert, qos
 from turboshaft.ros.lifecycle import run_node
 
@@ -29,13 +34,20 @@ STALE_AFTER = 1.0  # s of wall time without a frame
 class AdaptiveModelNode(Node):
     def __init__(self):
         super().__init__("adaptive_model")
-        self.declare_parameter("model_file", "", ParameterDescriptor(description="estimator model file ('' = shipped)"))
-        self.declare_parameter("method", "mrr", ParameterDescriptor(description="label of the estimator"))
+        self.declare_parameter("model_file", "", ParameterDescriptor(
+            description="model file of a learned method ('' = the shipped or cached one)", read_only=True))
+        self.declare_parameter("method", "mrr", ParameterDescriptor(
+            description=f"health estimator: one of {', '.join(METHODS)}", read_only=True))
+        self.declare_parameter("smoothing", -1.0, ParameterDescriptor(
+            description="time constant of the low-pass on the estimates [s]; negative: the method's default",
+            read_only=True))
         self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
             description="before the first estimate, wait (up to 10 s) for this many subscribers of /adaptive/health"))
-        path = self.get_parameter("model_file").value
-        self.model = AdaptiveModel(path or None)
+        path = self.get_parameter("model_file").value or None
         self.method = self.get_parameter("method").value
+        smoothing = float(self.get_parameter("smoothing").value)
+        estimator = build(self.method, path, log=self.get_logger().info)
+        self.model = AdaptiveModel(estimator, method=self.method, smoothing=None if smoothing < 0 else smoothing)
         self.pub_health = self.create_publisher(HealthEstimate, "/adaptive/health", qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, "/adaptive/output", qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.DIAGNOSTICS)
@@ -45,7 +57,8 @@ class AdaptiveModelNode(Node):
         self.frames = 0
         self.faults = 0
         self.status = (DiagnosticStatus.OK, "waiting for measurements")
-        self.get_logger().info(f"estimator {type(self.model.estimator).__name__} ({self.method}) ready")
+        self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, smoothing "
+                               f"{self.model.filter.tau:g} s) ready")
 
     def _diag(self, level: bytes, message: str, **values) -> None:
         st = DiagnosticStatus(level=level, name="adaptive_model", message=message, hardware_id="slave")

@@ -1,0 +1,86 @@
+"""The registry of health-estimation methods: one list for the CLI, the case runner and the
+slave node's ``method`` parameter.
+
+==============  ===========================================================================
+method          what it is
+==============  ===========================================================================
+``mrr``         MRR-LSSVR with settings chosen by cross-validation on the training grid
+                (shipped model file ``estimator_mrr.npz``)
+``mrr-paper``   MRR-LSSVR with the paper's settings Q = 300, gamma = 2^18, v = 1.2
+                (shipped model file ``estimator_mrr_paper.npz``)
+``rr``          RR-LSSVR, one support set per output (baseline; trained on first use)
+``lssvr``       full LSSVR, every training sample a support vector (baseline; trained on first use)
+``bpnn``        BP neural network (baseline; trained on first use)
+``ekf``         extended Kalman filter on the onboard engine model (no training)
+==============  ===========================================================================
+
+:func:`create` builds any of them from a model file (shipped ones need none). Training the
+baselines needs the training grid, which lives a layer up: ``turboshaft.experiments.estimators``
+trains them into the cache and calls :func:`create` with the file.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from turboshaft.estimation.interface import EstimatorError, HealthEstimator, LearnedEstimator
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    label: str                       # for tables and figures
+    kind: str                        # "shipped" | "baseline" | "model-based"
+    model_file: str | None = None    # package data file of a shipped method
+    smoothing: float = 0.0           # default time constant of the adaptive loop's filter [s]
+
+
+#: Time constant of the low-pass on learned estimates before they correct the onboard model
+#: [s]. Chosen on the case studies' response time and E2 (the report's smoothing table);
+#: E1 is a 5 s mean and hardly moves with it.
+LEARNED_SMOOTHING = 1.0
+
+METHODS: dict[str, Method] = {m.name: m for m in (
+    Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_SMOOTHING),
+    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_SMOOTHING),
+    Method("rr", "RR-LSSVR", "baseline", None, LEARNED_SMOOTHING),
+    Method("lssvr", "full LSSVR", "baseline", None, LEARNED_SMOOTHING),
+    Method("bpnn", "BP-NN", "baseline", None, LEARNED_SMOOTHING),
+    Method("ekf", "EKF", "model-based", None, 0.0),
+)}
+
+
+def method(name: str) -> Method:
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise EstimatorError(f"unknown estimation method {name!r}; methods: {', '.join(METHODS)}") from None
+
+
+def shipped_model_path(name: str = "mrr") -> Path:
+    """The package's model file of a shipped method."""
+    m = method(name)
+    if m.model_file is None:
+        raise EstimatorError(f"method {name!r} has no shipped model file (it is {m.kind})")
+    return Path(str(resources.files("turboshaft.data").joinpath(m.model_file)))
+
+
+def create(name: str = "mrr", model_file: str | Path | None = None) -> HealthEstimator:
+    """The estimator of method ``name``; learned ones from ``model_file`` (shipped methods
+    default to their package file)."""
+    m = method(name)
+    if m.kind == "model-based":
+        from turboshaft.estimation.ekf import ExtendedKalmanFilter
+
+        return ExtendedKalmanFilter()
+    if model_file is None:
+        if m.kind != "shipped":
+            raise EstimatorError(f"method {name!r} needs a trained model file: pass one, or let "
+                                 "turboshaft.experiments.estimators.build train it (turboshaft case ... --method "
+                                 f"{name} does)")
+        model_file = shipped_model_path(name)
+    from turboshaft.learning import load_model
+
+    return LearnedEstimator(load_model(model_file), name=name)

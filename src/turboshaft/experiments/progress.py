@@ -1,0 +1,42 @@
+"""Progress of long runs: done / total, rate and time left, at most once a second."""
+
+from __future__ import annotations
+
+import time
+
+
+def _hms(seconds: float) -> str:
+    seconds = max(0, int(round(seconds)))
+    m, s = divmod(seconds, 60)
+    h, m = divmod(m, 60)
+    return f"{h:d}:{m:02d}:{s:02d}" if h else f"{m:d}:{s:02d}"
+
+
+class Progress:
+    """``advance()`` after each unit of work; lines go to ``log`` (None: silent)."""
+
+    def __init__(self, total: int, label: str, log=print, every: float = 1.0, unit: str = "jobs"):
+        self.total, self.label, self.log, self.every, self.unit = int(total), label, log, every, unit
+        self.done_n = 0
+        self.t0 = time.monotonic()
+        self._last = -1e9
+
+    def line(self) -> str:
+        el = time.monotonic() - self.t0
+        rate = self.done_n / el if el > 0 else 0.0
+        left = (self.total - self.done_n) / rate if rate > 0 else float("nan")
+        pct = 100.0 * self.done_n / self.total if self.total else 100.0
+        eta = _hms(left) if left == left else "?"
+        return (f"{self.label}: {self.done_n}/{self.total} {self.unit} ({pct:3.0f} %), {rate:.2f}/s, "
+                f"elapsed {_hms(el)}, left {eta}")
+
+    def advance(self, n: int = 1) -> None:
+        self.done_n += n
+        now = time.monotonic()
+        if self.log is not None and (now - self._last >= self.every or self.done_n >= self.total):
+            self._last = now
+            self.log(self.line())
+
+    def done(self) -> None:
+        if self.log is not None and self.done_n < self.total:
+            self.log(self.line())
