@@ -60,3 +60,39 @@ def test_low_pass_filter_is_the_discrete_first_order_lag():
     assert LowPassFilter(0.0)(np.array([3.0]))[0] == 3.0
     with pytest.raises(ValueError):
         LowPassFilter(-1.0)
+
+
+def test_change_detecting_mean_averages_since_the_last_change():
+    """White noise around a piecewise-constant level: no alarm in 2000 steady frames, an alarm
+    within a few frames of a 4-sigma step, and then the plain mean of the frames since it."""
+    from turboshaft.estimation.interface import ChangeDetectingMean
+
+    rng = np.random.default_rng(3)
+    sd = np.array([0.001, 0.003])
+    f = ChangeDetectingMean(dt=0.05)
+    for _ in range(2000):
+        y = f(rng.normal(0.0, sd))
+    assert f.alarms == 0
+    assert np.all(np.abs(y) < 3 * sd / np.sqrt(600))          # the memory is 30 s = 600 frames
+    level = np.array([-0.01, 0.012])                            # 10 and 4 standard deviations
+    frames = [rng.normal(level, sd) for _ in range(400)]
+    first_alarm = None
+    for i, x in enumerate(frames):
+        y = f(x)
+        if first_alarm is None and f.alarms:
+            first_alarm = i
+    assert first_alarm is not None and first_alarm <= 5
+    assert f.alarms == 1                                        # one change, one alarm
+    np.testing.assert_allclose(y, np.mean(frames[first_alarm:], axis=0), rtol=1e-9)
+    assert np.all(np.abs(y - level) < 4 * sd / np.sqrt(400 - first_alarm))
+    assert np.sqrt(f.var) == pytest.approx(sd, rel=0.3)        # the scatter it learned
+
+
+def test_filter_specs():
+    from turboshaft.estimation.interface import ChangeDetectingMean, make_filter
+
+    assert isinstance(make_filter("cusum"), ChangeDetectingMean) and make_filter("cusum:12").h == 12.0
+    assert make_filter("lowpass:2").tau == 2.0 and make_filter(0.5).tau == 0.5 and make_filter("none").tau == 0.0
+    for bad in ("kalman", "lowpass:x", "lowpass:-1", "cusum:0"):
+        with pytest.raises(EstimatorError):
+            make_filter(bad)

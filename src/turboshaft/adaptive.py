@@ -2,8 +2,8 @@
 
 One measurement frame at a time: the eight signals (H, Vx, Ng, Np, p3, p44, T44, T45) go to
 the health estimator (any method of :mod:`turboshaft.estimation.registry`; MRR-LSSVR by
-default); its estimates of D_com, D_gas, D_pow pass a first-order low-pass filter (the loop of
-the paper's Fig. 5; time constant ``smoothing``, the method's default unless given) and become
+default); its estimates of D_com, D_gas, D_pow pass a filter (the loop of the paper's Fig. 5;
+:func:`turboshaft.estimation.interface.make_filter`, the method's default unless given) and become
 the health of the onboard engine model (a second instance of
 :class:`~turboshaft.engine.engine.TurboshaftEngine`), which is solved at the measured flight
 condition and spool speeds and gives SMC and HPP (the power it delivers). Nothing here reads
@@ -28,7 +28,7 @@ from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, TurboshaftError
 from turboshaft.estimation import registry
-from turboshaft.estimation.interface import ESTIMATED, HealthEstimator, LearnedEstimator, LowPassFilter
+from turboshaft.estimation.interface import ESTIMATED, HealthEstimator, LearnedEstimator, make_filter
 from turboshaft.learning import load_model
 from turboshaft.sensors import CHANNELS
 
@@ -97,18 +97,20 @@ def as_estimator(estimator, method: str = "mrr") -> HealthEstimator:
 class AdaptiveModel:
     """Estimator + filter + onboard engine model, fed one measurement frame at a time.
 
-    ``smoothing`` [s]: time constant of the low-pass on the estimates (None: the method's
-    default, :data:`turboshaft.estimation.registry.METHODS`); ``frame_period`` [s]: the time
-    between frames (the paper's 50 ms step).
+    ``estimate_filter``: the filter on the estimates, a spec of
+    :func:`~turboshaft.estimation.interface.make_filter` ("none", "lowpass:TAU", "cusum"; None:
+    the method's default in :data:`turboshaft.estimation.registry.METHODS`); ``frame_period``
+    [s]: the time between frames (the paper's 50 ms step).
     """
 
     def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05,
-                 smoothing: float | None = None, frame_period: float = 0.05):
+                 estimate_filter: str | float | None = None, frame_period: float = 0.05):
         self.estimator = as_estimator(estimator, method)
         self.method = method
-        if smoothing is None:
-            smoothing = registry.METHODS[method].smoothing if method in registry.METHODS else 0.0
-        self.filter = LowPassFilter(smoothing, frame_period)
+        if estimate_filter is None:
+            estimate_filter = registry.METHODS[method].filter if method in registry.METHODS else "none"
+        self.filter_spec = str(estimate_filter)
+        self.filter = make_filter(estimate_filter, frame_period)
         self.envelope_margin = envelope_margin
         self.engine = TurboshaftEngine()
         self.last: AdaptiveResult | None = None

@@ -1,22 +1,50 @@
-"""The paper's case studies, each asserting the error bounds this implementation reaches
-(the paper's own level is E1 <= 2 %, E2 <= 1 %; see the report and the issue note)."""
+"""The paper's case studies: the figures of merit of every point, over several sensor seeds,
+against the accuracy the paper publishes (E1 below 2 %, Tables 2-3 and Figs 6-8)."""
 
+import numpy as np
 import pytest
 
-from turboshaft.control.scenario import GROUPS, get
-from turboshaft.experiments.cases import run_case
+from turboshaft.control.scenario import get
+from turboshaft.experiments import paper
+from turboshaft.experiments.cases import run_case, run_many, run_seeds, summarize
 
-POINTS = ["fig6", "fig7", "fig8", *GROUPS["table2"], *GROUPS["table3"]]
+SEEDS = 10
+
+
+@pytest.fixture(scope="module")
+def seed_runs():
+    """Every point, mrr and mrr-paper, sensor seeds 0-9 (180 closed-loop runs on all cores)."""
+    jobs = [(p, m, s, None, None, False) for m in ("mrr", "mrr-paper") for p in paper.POINTS for s in range(SEEDS)]
+    runs = run_many(jobs, log=lambda *a: None)
+    by = {}
+    for j, r in zip(jobs, runs):
+        by.setdefault((j[1], j[0]), []).append(r)
+    return by
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", POINTS)
-def test_case_error_bounds(name):
-    r = run_case(get(name), "mrr")
-    assert r["frames"] == 800
-    assert r["E1_max_pct"] <= 6.0, r
-    assert r["E2_max_pct"] <= 1.0, r
-    assert r["response_time_s"] <= 30.0
+def test_selected_mrr_reaches_the_papers_accuracy_over_ten_seeds(seed_runs):
+    """Selected settings: worst point (mean over 10 seeds) <= 1.5 %, mean over points <= 1.0 %,
+    E2 <= 0.3 % in every run, response at Figs 6 and 7 <= 9 s (the paper: about 9 and 8 s)."""
+    e1 = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr", p)]]) for p in paper.POINTS}
+    assert max(e1.values()) <= 1.5, e1
+    assert np.mean(list(e1.values())) <= 1.0, e1
+    assert max(r["E2_max_pct"] for p in paper.POINTS for r in seed_runs[("mrr", p)]) <= 0.3
+    for p in ("fig6", "fig7"):
+        assert np.mean([r["response_time_s"] for r in seed_runs[("mrr", p)]]) <= 9.0, p
+
+
+@pytest.mark.slow
+def test_papers_settings_fall_short_of_the_papers_claim_only_at_fig7(seed_runs):
+    """Q = 300, gamma = 2^18, v = 1.2: the worst point (mean over seeds) is below the paper's
+    2 % except Fig. 7 (D_com = -0.01), where the wide kernel's noise sensitivity — three times
+    the sensors' information bound for D_com — keeps it near 2.5 %, and the selected settings
+    are better on the mean over points."""
+    e1 = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr-paper", p)]]) for p in paper.POINTS}
+    assert max(v for p, v in e1.items() if p != "fig7") <= paper.E1_CLAIM_PCT, e1
+    assert e1["fig7"] <= 3.0, e1
+    sel = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr", p)]]) for p in paper.POINTS}
+    assert np.mean(list(sel.values())) < np.mean(list(e1.values()))
 
 
 def test_short_case_runs_and_reports_every_key():
@@ -24,11 +52,26 @@ def test_short_case_runs_and_reports_every_key():
     sc = type(sc)(name="short", duration=15.0, altitude=sc.altitude, speed=sc.speed,
                   health_events=sc.health_events)
     r = run_case(sc, "mrr")
-    for key in ("H", "Vx", "method", "D_true", "D_est", "E1_max_pct", "SMC_r", "SMC", "HPP_r", "HPP",
-                "E2_max_pct", "compute_us_median", "compute_us_p99", "response_time_s"):
+    for key in ("H", "Vx", "method", "seed", "D_true", "D_est", "E1_max_pct", "E1_pct", "full_scale_err_pct", "SMC_r",
+                "SMC", "HPP_r", "HPP", "E2_max_pct", "compute_us_median", "compute_us_p99", "response_time_s",
+                "filter"):
         assert key in r
     assert r["D_true"] == {"D_com": -0.03, "D_gas": -0.03, "D_pow": 0.03}
+    assert r["E1_max_pct"] == pytest.approx(max(r["E1_pct"].values()))
     assert r["E2_max_pct"] < 1.0
+
+
+def test_seeds_are_summarized_by_mean_spread_and_worst():
+    sc = get("table3_2")
+    sc = type(sc)(name="short", duration=10.0, altitude=sc.altitude, speed=sc.speed,
+                  health_events=sc.health_events)
+    out = run_seeds(sc, "mrr", seeds=[0, 1, 2])
+    e1 = [r["E1_max_pct"] for r in out["runs"]]
+    assert [r["seed"] for r in out["runs"]] == [0, 1, 2]
+    assert len(set(e1)) == 3                                   # the seeds differ
+    s = out["summary"]["E1_max_pct"]
+    assert s["mean"] == pytest.approx(np.mean(e1)) and s["worst"] == max(e1) and s["n"] == 3
+    assert summarize(out["runs"])["E1_max_pct"] == s
 
 
 def test_ekf_baseline_tracks_a_deterioration():
@@ -42,11 +85,15 @@ def test_ekf_baseline_tracks_a_deterioration():
 
 
 @pytest.mark.slow
-def test_report_writes_tables_and_figures(tmp_path):
-    from turboshaft.experiments.report import run
+def test_report_writes_tables_and_figures(tmp_path, monkeypatch):
+    from turboshaft.experiments import report
 
-    path = run(tmp_path, methods=("mrr", "bpnn"), log=lambda *a: None)
+    monkeypatch.setattr(report, "FILTER_GRID", ("none", "cusum"))
+    monkeypatch.setattr(report, "FILTER_SEEDS", 1)
+    monkeypatch.setattr(report, "TRAINING_DRAWS", 1)
+    path = report.run(tmp_path, methods=("mrr", "mrr-paper", "bpnn"), seeds=2, log=lambda *a: None)
     text = path.read_text()
-    assert "| *paper mrr* |" in text and "| *paper bpnn* |" in text and "## table3_2" in text
-    for fig in ("fig4_test_errors.png", "fig6.png", "fig7.png", "fig8.png"):
+    assert "| *paper mrr* |" in text and "| *paper bpnn* |" in text and "### table3_2" in text
+    assert "## The paper's own numbers, re-checked" in text and "## The adaptive loop's filter" in text
+    for fig in ("fig4_test_errors.png", "fig6.png", "fig7.png", "fig8.png", "e1_by_point.png"):
         assert (tmp_path / fig).stat().st_size > 10_000

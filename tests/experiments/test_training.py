@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from turboshaft.estimation.registry import shipped_model_path
 from turboshaft.experiments import train
 from turboshaft.experiments.training_data import CANDIDATES, grid_data, training_set
 from turboshaft.learning import load_model
@@ -23,24 +24,32 @@ def test_training_data_is_reproducible_and_drawn_without_replacement(grid):
     assert set(CANDIDATES) >= {"H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45"}
 
 
-def test_shipped_estimator_is_the_papers_mrr_lssvr():
-    m = load_model(train.shipped_model_path())
-    assert type(m).__name__ == "MRRLSSVR"
-    assert m.input_names_ == list(CHANNELS) and m.output_names_ == ["D_com", "D_gas", "D_pow"]
-    p = m.get_params()
+def test_shipped_estimators_record_their_settings():
+    """mrr-paper has the paper's Q, epsilon, gamma, v; mrr the cross-validated ones recorded in
+    its file; both are MRR-LSSVR on the eight channels with N = 2160."""
+    for method in ("mrr", "mrr-paper"):
+        m = load_model(shipped_model_path(method))
+        assert type(m).__name__ == "MRRLSSVR"
+        assert m.input_names_ == list(CHANNELS) and m.output_names_ == ["D_com", "D_gas", "D_pow"]
+        p, s = m.get_params(), m.metadata_["extra"]["settings"]
+        assert (p["Q"], p["epsilon"], p["gamma"], p["v"]) == (s["Q"], s["epsilon"], s["gamma"], s["v"])
+        assert m.n_support_ == s["Q"]                       # Q honoured
+        assert m.metadata_["extra"]["training"]["n_train"] == 2160
+        assert m.metadata_["extra"]["training"]["noise_scale"] == s["noise_scale"]
+    p = load_model(shipped_model_path("mrr-paper")).get_params()
     assert (p["Q"], p["epsilon"], p["gamma"], p["v"]) == (300, 0.0, 2.0**18, 1.2)
-    assert m.metadata_["extra"]["training"]["n_train"] == 2160
 
 
 @pytest.mark.slow
-def test_train_regenerates_the_shipped_model(grid, tmp_path):
-    report = train.run(out=tmp_path / "m.npz", ps=False, log=lambda *a: None)
-    new, shipped = load_model(tmp_path / "m.npz"), load_model(train.shipped_model_path())
-    np.testing.assert_array_equal(new.support_indices_, shipped.support_indices_)
-    np.testing.assert_allclose(new.dual_coef_, shipped.dual_coef_, rtol=1e-6, atol=1e-9)
-    # the paper's Fig. 4 test, noise-free held-out samples: mean error below 3 % of full scale
-    for name, e in report["held_out_noise_free"].items():
-        assert e["mean"] < 0.03, name
+def test_train_regenerates_the_shipped_models(grid, tmp_path):
+    report = train.run(out_dir=tmp_path, ps=False, log=lambda *a: None)
+    for method in ("mrr", "mrr-paper"):
+        new, shipped = load_model(tmp_path / shipped_model_path(method).name), load_model(shipped_model_path(method))
+        np.testing.assert_array_equal(new.support_indices_, shipped.support_indices_)
+        np.testing.assert_allclose(new.dual_coef_, shipped.dual_coef_, rtol=1e-6, atol=1e-9)
+        # the paper's Fig. 4 test, noise-free held-out samples: mean error at most 10 per mille of full scale
+        for name, e in report["estimators"][method]["held_out_noise_free"].items():
+            assert e["mean"] <= 0.010, (method, name, e)
 
 
 @pytest.mark.slow

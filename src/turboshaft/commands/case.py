@@ -28,8 +28,8 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="first sensor-noise seed (default 0)")
     p.add_argument("--seeds", type=int, default=1, metavar="K", help="run K sensor-noise seeds (seed .. seed+K-1) "
                    "and report mean and worst (default 1)")
-    p.add_argument("--smoothing", type=float, metavar="TAU", help="time constant of the adaptive loop's filter on "
-                   "the estimates [s] (default: the method's; 0 = off)")
+    p.add_argument("--filter", metavar="SPEC", help="the adaptive loop's filter on the estimates: none, "
+                   "lowpass:TAU (TAU in s) or cusum (mean since the last detected change; default: the method's)")
     p.add_argument("--json", action="store_true", help="print a JSON list, one object per point and method")
     p.set_defaults(func=run)
 
@@ -80,10 +80,11 @@ def run(args) -> int:
                 log(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method}, "
                     f"{args.seeds} seed(s) ...")
                 if args.seeds == 1:
-                    results.append(cases.run_case(sc, method, model=model, seed=args.seed, smoothing=args.smoothing))
+                    results.append(cases.run_case(sc, method, model=model, seed=args.seed,
+                                                  estimate_filter=args.filter))
                 else:
                     results.append(cases.run_seeds(sc, method, range(args.seed, args.seed + args.seeds), model=model,
-                                                   smoothing=args.smoothing))
+                                                   estimate_filter=args.filter))
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft case: {exc}", file=sys.stderr)
         return 2

@@ -113,9 +113,94 @@ class LowPassFilter:
         return self.y
 
 
-def check_vector(x, n: int = len(CHANNELS)) -> np.ndarray:
-    """A (n,) float array or a DimensionError."""
-    x = np.asarray(x, dtype=float)
-    if x.shape != (n,):
-        raise DimensionError(f"a frame is {n} values in the order {', '.join(CHANNELS)}, got shape {x.shape}")
-    return x
+class ChangeDetectingMean:
+    """Mean of the estimates since the last detected change (CUSUM), for deteriorations that
+    are piecewise constant or drift slowly.
+
+    Per output j, with m_j the mean so far and s_j a robust running estimate of the per-frame
+    scatter of the estimates, the two-sided CUSUM of the standardized innovations
+    e = (x_j - m_j) / s_j,
+
+        g+ = max(0, g+ + e - k),   g- = max(0, g- - e - k),
+
+    raises an alarm when either passes ``h`` (Page 1954; k = 0.5, h = 8: an in-control
+    average run length of tens of thousands of frames, a delay of h / (delta - k) frames for a
+    shift of delta standard deviations). An alarm on any output restarts every mean at the
+    current frame; otherwise m <- m + (x - m) / min(n, n_max), the plain mean since the
+    restart up to ``memory`` [s] of frames, an exponential memory of that length beyond, so a
+    slow drift is still followed. The scatter s_j is learned from innovations clipped at
+    3 s_j (an exponential mean over ``scatter_memory`` [s]), seeded from the first frames.
+    """
+
+    def __init__(self, dt: float = 0.05, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
+                 scatter_memory: float = 10.0, warmup: int = 20):
+        for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be > 0, got {v!r}")
+        if not (math.isfinite(k) and k >= 0):
+            raise ValueError(f"k must be >= 0, got {k!r}")
+        self.dt, self.h, self.k = float(dt), float(h), float(k)
+        self.n_max = max(1, int(round(memory / dt)))
+        self.b = dt / scatter_memory
+        self.warmup = int(warmup)
+        self.tau = memory                      # reported as the filter's time scale
+        self.reset()
+
+    def reset(self) -> None:
+        self.y: np.ndarray | None = None
+        self.n = 0
+        self.frames = 0
+        self.var: np.ndarray | None = None
+        self.gp = self.gm = None
+        self.alarms = 0
+        self._first: list[np.ndarray] = []
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        x = np.array(x, dtype=float)
+        self.frames += 1
+        if self.y is None:
+            self.y, self.n = x, 1
+            self.gp, self.gm = np.zeros_like(x), np.zeros_like(x)
+            self._first = [x]
+            return self.y
+        if self.var is None:                   # seed the scatter from the first frames
+            self._first.append(x)
+            self.n += 1
+            self.y = self.y + (x - self.y) / self.n
+            if len(self._first) >= self.warmup:
+                self.var = np.maximum(np.var(np.array(self._first), axis=0, ddof=1), 1e-30)
+                self._first = []
+            return self.y
+        s = np.sqrt(self.var)
+        e = (x - self.y) / s
+        self.gp = np.maximum(0.0, self.gp + e - self.k)
+        self.gm = np.maximum(0.0, self.gm - e - self.k)
+        if (self.gp > self.h).any() or (self.gm > self.h).any():
+            self.alarms += 1
+            self.y, self.n = x, 1
+            self.gp[:], self.gm[:] = 0.0, 0.0
+            return self.y
+        ec = np.clip(x - self.y, -3 * s, 3 * s)
+        self.var = self.var + self.b * (ec * ec - self.var)
+        self.n = min(self.n + 1, self.n_max)
+        self.y = self.y + (x - self.y) / self.n
+        return self.y
+
+
+def make_filter(spec: str | float | None, dt: float = 0.05):
+    """A filter from its spec: ``"none"``, ``"lowpass:TAU"`` (TAU [s]), a number (the same as
+    lowpass), or ``"cusum"`` (:class:`ChangeDetectingMean`; ``"cusum:H"`` sets its threshold)."""
+    if spec is None or spec == "none":
+        return LowPassFilter(0.0, dt)
+    if isinstance(spec, (int, float)):
+        return LowPassFilter(float(spec), dt)
+    name, _, arg = str(spec).partition(":")
+    try:
+        if name == "lowpass":
+            return LowPassFilter(float(arg or 1.0), dt)
+        if name == "cusum":
+            return ChangeDetectingMean(dt, h=float(arg)) if arg else ChangeDetectingMean(dt)
+    except ValueError as exc:
+        raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
+    raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")
+

@@ -34,21 +34,20 @@ class Method:
     label: str                       # for tables and figures
     kind: str                        # "shipped" | "baseline" | "model-based"
     model_file: str | None = None    # package data file of a shipped method
-    smoothing: float = 0.0           # default time constant of the adaptive loop's filter [s]
+    filter: str = "none"             # default filter of the adaptive loop (interface.make_filter)
 
 
-#: Time constant of the low-pass on learned estimates before they correct the onboard model
-#: [s]. Chosen on the case studies' response time and E2 (the report's smoothing table);
-#: E1 is a 5 s mean and hardly moves with it.
-LEARNED_SMOOTHING = 1.0
+#: The filter on learned estimates before they correct the onboard model, chosen on the case
+#: studies' E1, E2 and response time (the report's filter table).
+LEARNED_FILTER = "cusum"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
-    Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_SMOOTHING),
-    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_SMOOTHING),
-    Method("rr", "RR-LSSVR", "baseline", None, LEARNED_SMOOTHING),
-    Method("lssvr", "full LSSVR", "baseline", None, LEARNED_SMOOTHING),
-    Method("bpnn", "BP-NN", "baseline", None, LEARNED_SMOOTHING),
-    Method("ekf", "EKF", "model-based", None, 0.0),
+    Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_FILTER),
+    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
+    Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
+    Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER),
+    Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER),
+    Method("ekf", "EKF", "model-based", None, "none"),
 )}
 
 

@@ -41,12 +41,14 @@ def run(N: int = PAPER["N"], Q: int = PAPER["Q"], repeats: int = 2000, seed: int
                                   target_rel_rmse=target)}
     models = {}
 
+    # training is timed without record_path (which solves for the coefficients at every step);
+    # the recorded fits, identical otherwise, give the support-vector counts below
     log(f"training MRR-LSSVR (N={N}, Q={Q}) ...")
-    models["mrr"] = MRRLSSVR(Q=Q, gamma=gamma, v=v, record_path=True)
-    t_mrr = wall_s(lambda: models["mrr"].fit(X, Y), repeats=3)
+    t_mrr = wall_s(lambda: MRRLSSVR(Q=Q, gamma=gamma, v=v).fit(X, Y), repeats=3)
+    models["mrr"] = MRRLSSVR(Q=Q, gamma=gamma, v=v, record_path=True).fit(X, Y)
     log(f"training RR-LSSVR (3 outputs x Q={Q}) ...")
-    models["rr"] = RRLSSVR(Q=Q, gamma=gamma, v=v, record_path=True)
-    t_rr = wall_s(lambda: models["rr"].fit(X, Y), repeats=1)
+    t_rr = wall_s(lambda: RRLSSVR(Q=Q, gamma=gamma, v=v).fit(X, Y), repeats=1)
+    models["rr"] = RRLSSVR(Q=Q, gamma=gamma, v=v, record_path=True).fit(X, Y)
     log("training full LSSVR ...")
     models["lssvr"] = LSSVR(gamma=gamma, v=v)
     t_full = wall_s(lambda: models["lssvr"].fit(X, Y), repeats=1)

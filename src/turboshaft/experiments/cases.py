@@ -9,7 +9,7 @@ Per point and sensor seed (JSON keys): ``name``, ``H``, ``Vx``, ``method``, ``se
 paper's E1), ``SMC_r``, ``SMC``, ``HPP_r``, ``HPP`` (truth and adaptive model, means of the last
 5 s), ``E2_max_pct``, ``compute_us_median``, ``compute_us_p99`` (estimator time per frame),
 ``response_time_s`` (:func:`.metrics.response_time`), ``model_us_median`` (onboard-model solve
-per frame), ``frames`` and ``smoothing_s``.
+per frame), ``frames`` and ``filter`` (the adaptive loop's filter).
 
 :func:`run_seeds` runs one point with K sensor-noise seeds and summarizes each figure by its
 mean, spread and worst over the seeds: one seed cannot rank two methods.
@@ -42,12 +42,13 @@ def scenarios(name: str) -> list[Scenario]:
 
 
 def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0, record: bool = False,
-             smoothing: float | None = None) -> dict:
+             estimate_filter: str | None = None) -> dict:
     """Run one point with sensor seed ``seed``; returns the JSON object (and the time
     histories when ``record``). ``model``: an estimator to reuse (it is reset first);
-    ``smoothing`` [s]: the adaptive loop's filter (None: the method's default)."""
+    ``estimate_filter``: the adaptive loop's filter spec (None: the method's default)."""
     plant = Plant(scenario, SensorModel(seed=seed))
-    am = AdaptiveModel(model if model is not None else estimator(method), method=method, smoothing=smoothing)
+    am = AdaptiveModel(model if model is not None else estimator(method), method=method,
+                       estimate_filter=estimate_filter)
     am.reset()
     t, est, raw, smc, hpp, smc_r, hpp_r, comp, mod = [], [], [], [], [], [], [], [], []
     hist = {k: [] for k in ("Ng_r", "Np_r", "Ng", "Np")}
@@ -78,7 +79,7 @@ def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0,
         "E2_max_pct": metrics.e2_max_pct(SMC, SMC_r, HPP, HPP_r),
         "compute_us_median": float(np.median(comp_us)), "compute_us_p99": float(np.percentile(comp_us, 99)),
         "response_time_s": metrics.response_time(t, est, d_est, EVENT_TIME, plant.dt),
-        "model_us_median": float(np.median(mod) * 1e6), "frames": len(t), "smoothing_s": am.filter.tau,
+        "model_us_median": float(np.median(mod) * 1e6), "frames": len(t), "filter": am.filter_spec,
     }
     if record:
         out["history"] = {"t": t.tolist(), "D_est": est.tolist(), "D_raw": raw, "SMC": smc, "SMC_r": smc_r,
@@ -86,7 +87,7 @@ def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0,
     return out
 
 
-def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=None, smoothing: float | None = None,
+def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=None, estimate_filter: str | None = None,
               record_first: bool = False) -> dict:
     """One point with every sensor seed of ``seeds``: ``runs`` (one object per seed) and
     ``summary`` (mean, std, worst, best of each figure of :data:`SUMMARIZED` and of each
@@ -95,7 +96,8 @@ def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=Non
     if not seeds:
         raise ValueError("at least one seed is needed")
     model = model if model is not None else estimator(method)
-    runs = [run_case(scenario, method, model=model, seed=s, smoothing=smoothing, record=record_first and i == 0)
+    runs = [run_case(scenario, method, model=model, seed=s, estimate_filter=estimate_filter,
+                     record=record_first and i == 0)
             for i, s in enumerate(seeds)]
     summary = summarize(runs)
     return {"name": scenario.name, "H": scenario.altitude, "Vx": scenario.speed, "method": method, "seeds": seeds,
@@ -106,17 +108,17 @@ _WORKER_MODELS: dict = {}
 
 
 def _job(args) -> dict:
-    """One (point, method, seed[, smoothing, model file]) run in a worker process; estimators
+    """One (point, method, seed, filter spec, model file, record) run in a worker process; estimators
     are built once per process (the EKF is reset by run_case)."""
-    name, method, seed, smoothing, model_file, record = args
+    name, method, seed, filt, model_file, record = args
     key = (method, model_file)
     if key not in _WORKER_MODELS:
         _WORKER_MODELS[key] = build(method, model_file, log=lambda *_: None)
-    return run_case(get(name), method, model=_WORKER_MODELS[key], seed=seed, smoothing=smoothing, record=record)
+    return run_case(get(name), method, model=_WORKER_MODELS[key], seed=seed, estimate_filter=filt, record=record)
 
 
 def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: str = "case studies") -> list[dict]:
-    """Run ``jobs`` of (point name, method, seed, smoothing or None, model file or None, record)
+    """Run ``jobs`` of (point name, method, seed, filter spec or None, model file or None, record)
     on ``workers`` processes (default: every core), in order, with progress shown. Baselines
     are trained (or found in the cache) first, once."""
     import os

@@ -26,9 +26,12 @@ from turboshaft.experiments.train import fit_mrr, held_out_errors, settings_of
 from turboshaft.experiments.training_data import cache_dir, grid_data, training_set
 from turboshaft.learning import load_model
 
-SEEDS = 5
-SMOOTHING_GRID = (0.0, 0.5, 1.0, 2.0, 4.0)
-SMOOTHING_SEEDS = 3
+#: sensor seeds per point and method: the 5-seed mean of E1 at a -0.01 point still moves by
+#: about 0.4 points from one set of seeds to another (the estimates are at the sensors'
+#: information limit, see the report), so ten
+SEEDS = 10
+FILTER_GRID = ("none", "lowpass:1", "lowpass:4", "cusum")
+FILTER_SEEDS = 5
 TRAINING_DRAWS = 5
 
 
@@ -171,8 +174,8 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
         by.setdefault((j[0], j[1]), []).append(r)
     table = {k: cases.summarize(v) for k, v in by.items()}
     log("the adaptive loop's filter ...")
-    sjobs = [(p, "mrr", s, tau, None, False) for tau in SMOOTHING_GRID for p in paper.POINTS
-             for s in range(SMOOTHING_SEEDS)]
+    sjobs = [(p, "mrr", s, spec, None, False) for spec in FILTER_GRID for p in paper.POINTS
+             for s in range(FILTER_SEEDS)]
     sruns = cases.run_many(sjobs, log=log, label="filter time constants")
     smooth = {}
     for j, r in zip(sjobs, sruns):
@@ -260,15 +263,17 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
         lines.append(f"| {m} | " + " | ".join(f"{1000 * e[k]['mean']:.1f} / {1000 * e[k]['p95']:.1f}"
                                                  for k in ("D_com", "D_gas", "D_pow")) + " |")
     lines += ["", "## The adaptive loop's filter", "",
-              f"`mrr` with a first-order low-pass of time constant tau on its estimates before they correct the onboard "
-              f"model (the loop of the paper's Fig. 5); nine points x {SMOOTHING_SEEDS} seeds each. The default is "
-              f"tau = {METHODS['mrr'].smoothing:g} s.", "",
-              "| tau s | E1 % mean | E1 % worst run | E2 % mean | E2 % worst run | response s, fig6 / fig7 (mean) |",
+              "`mrr` with each filter on its estimates before they correct the onboard model (the loop of the paper's "
+              f"Fig. 5); nine points x {FILTER_SEEDS} seeds each. `none`: every frame's estimate as it is; `lowpass:TAU`: "
+              "a first-order lag of TAU s; `cusum`: the mean of the estimates since the last change detected by a "
+              "two-sided CUSUM (k = 0.5, h = 8 standard deviations of the per-frame scatter it learns; up to 30 s of "
+              f"memory). The default of the learned methods is `{METHODS['mrr'].filter}`.", "",
+              "| filter | E1 % mean | E1 % worst run | E2 % mean | E2 % worst run | response s, fig6 / fig7 (mean) |",
               "|---|---|---|---|---|---|"]
     for tau, rs in smooth.items():
         f6 = [r["response_time_s"] for r in rs if r["name"] == "fig6"]
         f7 = [r["response_time_s"] for r in rs if r["name"] == "fig7"]
-        lines.append(f"| {tau:g} | {np.mean([r['E1_max_pct'] for r in rs]):.2f} | {max(r['E1_max_pct'] for r in rs):.2f} | "
+        lines.append(f"| {tau} | {np.mean([r['E1_max_pct'] for r in rs]):.2f} | {max(r['E1_max_pct'] for r in rs):.2f} | "
                      f"{np.mean([r['E2_max_pct'] for r in rs]):.3f} | {max(r['E2_max_pct'] for r in rs):.3f} | "
                      f"{np.nanmean(f6):.1f} / {np.nanmean(f7):.1f} |")
     lines += ["", "## Sensitivity to the training draw", "",

@@ -6,8 +6,8 @@ fault: compute time, envelope status, input faults (NaN, infinite, malformed: ER
 good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wall time: WARN).
 Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper,
 rr, lssvr, bpnn, ekf; baselines are trained on first use), ``model_file`` (a model file for a
-learned method instead of the shipped or cached one), ``smoothing`` (time constant of the
-filter on the estimates [s]; negative: the method's default).
+learned method instead of the shipped or cached one), ``filter`` (the filter on the estimates:
+none, lowpass:TAU, cusum; '' = the method's default).
 
 Run: ``python -m turboshaft.ros.slave``
 """
@@ -38,16 +38,16 @@ class AdaptiveModelNode(Node):
             description="model file of a learned method ('' = the shipped or cached one)", read_only=True))
         self.declare_parameter("method", "mrr", ParameterDescriptor(
             description=f"health estimator: one of {', '.join(METHODS)}", read_only=True))
-        self.declare_parameter("smoothing", -1.0, ParameterDescriptor(
-            description="time constant of the low-pass on the estimates [s]; negative: the method's default",
+        self.declare_parameter("filter", "", ParameterDescriptor(
+            description="filter on the estimates: none, lowpass:TAU [s], cusum; '' = the method's default",
             read_only=True))
         self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
             description="before the first estimate, wait (up to 10 s) for this many subscribers of /adaptive/health"))
         path = self.get_parameter("model_file").value or None
         self.method = self.get_parameter("method").value
-        smoothing = float(self.get_parameter("smoothing").value)
+        spec = self.get_parameter("filter").value or None
         estimator = build(self.method, path, log=self.get_logger().info)
-        self.model = AdaptiveModel(estimator, method=self.method, smoothing=None if smoothing < 0 else smoothing)
+        self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec)
         self.pub_health = self.create_publisher(HealthEstimate, "/adaptive/health", qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, "/adaptive/output", qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.DIAGNOSTICS)
@@ -57,8 +57,8 @@ class AdaptiveModelNode(Node):
         self.frames = 0
         self.faults = 0
         self.status = (DiagnosticStatus.OK, "waiting for measurements")
-        self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, smoothing "
-                               f"{self.model.filter.tau:g} s) ready")
+        self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
+                               f"{self.model.filter_spec}) ready")
 
     def _diag(self, level: bytes, message: str, **values) -> None:
         st = DiagnosticStatus(level=level, name="adaptive_model", message=message, hardware_id="slave")
