@@ -56,3 +56,23 @@ def test_spread_over_seeds():
     assert s == {"mean": 2.0, "std": 1.0, "worst": 3.0, "best": 1.0, "n": 3}
     with pytest.raises(ValueError):
         metrics.spread([])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("point", ["table2_2", "fig8"])
+def test_selected_mrr_is_at_the_sensors_information_bound(point):
+    """The shipped mrr's per-frame noise on every deterioration is within 15 % of the
+    Cramér-Rao bound computed independently from the engine model's Fisher information."""
+    from turboshaft.control.scenario import get
+    from turboshaft.estimation import create
+    from turboshaft.experiments import information as inf
+
+    sc = get(point)
+    h = sc.health_events[0][1]
+    bound = inf.information_bound(sc.altitude, sc.speed, h)
+    _, x0 = inf.operating_point(sc.altitude, sc.speed, h)
+    own = inf.estimator_noise(create("mrr"), x0)
+    assert np.all(own <= 1.15 * bound), (own, bound)
+    assert np.all(own >= 0.85 * bound), (own, bound)   # not a biased, over-smoothed estimator either
+    paper_own = inf.estimator_noise(create("mrr-paper"), x0)
+    assert paper_own[0] > 1.3 * bound[0]                # the paper's wide kernel is not efficient on D_com

@@ -143,6 +143,33 @@ def _paper_check_lines() -> list[str]:
     return lines + [""]
 
 
+def _information_lines(table: dict, methods) -> list[str]:
+    from turboshaft.experiments import information as inf
+
+    learned = [m for m in ("mrr", "mrr-paper", "rr", "lssvr", "bpnn") if m in methods]
+    ests = {m: cases.estimator(m, log=lambda *a: None) for m in learned}
+    lines = ["", "## The sensors' information limit", "",
+             "Per-frame standard deviation (x 1e-4) of D_com / D_gas / D_pow: the Cramér-Rao bound of one frame (the "
+             "engine model linearized at the point, p3, p44, T44, T45, Ng, Np, H, Vx measured with the sensor model's "
+             "noise; `turboshaft.experiments.information`) against each learned estimator's own (its Jacobian times the "
+             "same noise). An estimate averaged over n frames cannot beat the bound / sqrt(n); 'E1 floor' is the E1 an "
+             "unbiased estimator at the bound would show on average for a 25 s mean (500 frames, about what the cusum "
+             "filter averages by the end of a case).", "",
+             "| point | bound | " + " | ".join(learned) + " | E1 floor, 25 s % | mrr E1 % (mean over seeds) |",
+             "|---|---|" + "---|" * len(learned) + "---|---|"]
+    for p in paper.POINTS:
+        sc = get(p)
+        h = sc.health_events[0][1]
+        b = inf.information_bound(sc.altitude, sc.speed, h)
+        _, x0 = inf.operating_point(sc.altitude, sc.speed, h)
+        own = [" / ".join(f"{1e4 * v:.1f}" for v in inf.estimator_noise(ests[m], x0)) for m in learned]
+        truth = [h.get(k, 0.0) for k in ("D_com", "D_gas", "D_pow")]
+        e1 = table[(p, "mrr")]["E1_max_pct"]["mean"] if (p, "mrr") in table else float("nan")
+        lines.append(f"| {p} | {' / '.join(f'{1e4 * v:.1f}' for v in b)} | " + " | ".join(own) +
+                     f" | {inf.e1_floor(b, truth, 500):.2f} | {e1:.2f} |")
+    return lines
+
+
 def _training_draws(log) -> list[dict]:
     """mrr's settings retrained on other training draws (samples and noise), each judged on
     the nine points with one sensor seed; model files kept in the cache."""
@@ -276,6 +303,7 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
         lines.append(f"| {tau} | {np.mean([r['E1_max_pct'] for r in rs]):.2f} | {max(r['E1_max_pct'] for r in rs):.2f} | "
                      f"{np.mean([r['E2_max_pct'] for r in rs]):.3f} | {max(r['E2_max_pct'] for r in rs):.3f} | "
                      f"{np.nanmean(f6):.1f} / {np.nanmean(f7):.1f} |")
+    lines += _information_lines(table, methods)
     lines += ["", "## Sensitivity to the training draw", "",
               f"`mrr`'s settings retrained on {TRAINING_DRAWS} draws of the training samples and their noise (draw 0 is "
               "the shipped one), each judged on the nine points with sensor seed 0.", "",
