@@ -122,7 +122,7 @@ def _add_report(sub) -> None:
                        description="Run every case study with every method and write the reproduction report with "
                        "the paper's numbers beside ours and figures in the manner of Figs 4, 6, 7, 8.")
     p.add_argument("--out-dir", default="reports", help="folder for the report and its figures (default reports)")
-    p.add_argument("--seeds", type=int, default=5, help="sensor-noise seeds per point and method (default 5)")
+    p.add_argument("--seeds", type=int, default=10, help="sensor-noise seeds per point and method (default 10)")
     p.set_defaults(func=lambda args: __import__("turboshaft.experiments.report", fromlist=["main"]).main(args))
 
 

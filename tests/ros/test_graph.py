@@ -23,7 +23,7 @@ def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_doma
     assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
     r = out["results"]
     assert r["frames_state"] == 801 and r["frames_estimate"] == 801 and r["missing_estimates"] == 0
-    assert r["E1_max_pct"] <= 6.0 and r["E2_max_pct"] <= 1.0
+    assert r["E1_max_pct"] <= 2.0 and r["E2_max_pct"] <= 0.3        # the paper's E1 claim, seed 0
     assert r["D_true"] == {"d_com": -0.01, "d_gas": -0.02, "d_pow": 0.03}
 
     # an independent reader with the schemas embedded in the bag: rosbags
@@ -44,6 +44,24 @@ def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_doma
     with open(bag, "rb") as f:
         summary = make_reader(f, validate_crcs=True).get_summary()
         assert summary.statistics.message_count > 4 * 801
+
+
+@pytest.mark.slow
+def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id):
+    """method:=ekf — the model-based baseline — in the node graph, lockstep Fig. 7: every frame
+    estimated, the estimates labelled with the method, the paper's E1 level reached."""
+    from turboshaft.ros.results import read_topics
+
+    bag = tmp_path / "ekf.mcap"
+    out = launch("fig7", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
+                 timeout=300, method="ekf")
+    assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
+    r = out["results"]
+    assert r["frames_estimate"] == 801 and r["missing_estimates"] == 0
+    assert r["E1_max_pct"] <= 2.0
+    health = read_topics(str(bag), ["/adaptive/health"])["/adaptive/health"]
+    assert {m.method for m in health} == {"ekf"}
+    assert min(m.compute_time for m in health) > 1e-3          # four engine solves a frame, not a kernel sum
 
 
 def _publish_frames(domain_id, frames, tmp_path):

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from turboshaft.engine.health import PAPER_NAMES
-from turboshaft.errors import DimensionError, TurboshaftError
+from turboshaft.errors import TurboshaftError
 from turboshaft.sensors import CHANNELS
 
 #: The estimated deteriorations, in this order everywhere (the paper's y = [D_com D_gas D_pow])

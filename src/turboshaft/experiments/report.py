@@ -313,7 +313,7 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
     spread_mean = metrics.spread(d["mean"] for d in draws)
     lines += ["", f"Across draws the mean E1 is {spread_mean['mean']:.2f} ± {spread_mean['std']:.2f} % "
               f"(from {spread_mean['best']:.2f} to {spread_mean['worst']:.2f} %).", ""]
-    lines += _targets(summary, fig4, methods)
+    lines += _targets(summary, fig4, methods, by)
     path = out_dir / "paper_reproduction.md"
     path.write_text("\n".join(lines) + "\n")
     (out_dir / "paper_reproduction.json").write_text(json.dumps(
@@ -321,7 +321,15 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
     return path
 
 
-def _targets(summary: dict, fig4: dict, methods) -> list[str]:
+def paired_difference(by: dict, a: str, b: str) -> dict:
+    """E1 of ``a`` minus E1 of ``b`` over the same points and seeds (the same sensor noise):
+    mean, standard error and the count."""
+    d = np.array([ra["E1_max_pct"] - rb["E1_max_pct"] for p in paper.POINTS
+                  for ra, rb in zip(by[(p, a)], by[(p, b)])])
+    return {"mean": float(d.mean()), "se": float(d.std(ddof=1) / np.sqrt(len(d))), "n": int(len(d))}
+
+
+def _targets(summary: dict, fig4: dict, methods, by: dict) -> list[str]:
     s, sp = summary.get("mrr"), summary.get("mrr-paper")
     lines = ["## Against the targets", ""]
     if s:
@@ -336,13 +344,21 @@ def _targets(summary: dict, fig4: dict, methods) -> list[str]:
         lines.append(f"- Held-out noise-free grid error of `mrr`, largest mean over outputs: {worst:.1f} ‰ "
                      "(target ≤ 10 ‰, goal ≤ 5 ‰, the paper's Fig. 4).")
     if s:
+        lines.append("- `mrr` against each other method, paired over the same points and sensor seeds (mean difference "
+                     "of E1 ± its standard error; 'beats' where it is more than two standard errors below 0):")
         for other in ("bpnn", "rr", "mrr-paper", "lssvr", "ekf"):
             if other in summary:
                 o = summary[other]
-                verdict = "beats" if s["e1_mean"] < o["e1_mean"] else "does **not** beat"
-                lines.append(f"- `mrr` {verdict} `{other}` on the mean E1 over points and seeds "
-                             f"({s['e1_mean']:.2f} against {o['e1_mean']:.2f} %; worst point {s['e1_worst_point']:.2f} "
-                             f"against {o['e1_worst_point']:.2f} %).")
+                d = paired_difference(by, "mrr", other)
+                if d["mean"] < -2 * d["se"]:
+                    verdict = "beats"
+                elif d["mean"] > 2 * d["se"]:
+                    verdict = "is **beaten by**"
+                else:
+                    verdict = "**ties** with (the difference is within the seeds' spread)"
+                lines.append(f"  - `mrr` {verdict} `{other}`: {d['mean']:+.3f} ± {d['se']:.3f} points over {d['n']} runs "
+                             f"(means {s['e1_mean']:.2f} against {o['e1_mean']:.2f} %; worst point "
+                             f"{s['e1_worst_point']:.2f} against {o['e1_worst_point']:.2f} %).")
     return lines + [""]
 
 

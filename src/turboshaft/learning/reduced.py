@@ -171,15 +171,15 @@ def iter_recursive_reduced(
                 break
             gain = float(score[q])
             score[q] = -np.inf                      # taken or refused: not offered again
-            l = G[:n, q]
-            lam2 = kdiag[q] + shift - float(l @ l)
+            lq = G[:n, q]
+            lam2 = kdiag[q] + shift - float(lq @ lq)
             if lam2 <= dependent_tol * (kdiag[q] + shift):
                 available[q] = False
                 skipped += 1
                 continue
             c = np.zeros(rows)
             c[:N] = K[:, q]
-            c[P0:P0 + n] = l / sg
+            c[P0:P0 + n] = lq / sg
             c[P0 + n] = math.sqrt(lam2) / sg
             Vn = V[: n + 1, : P0 + n + 1]          # rows beyond are zero in every column so far
             c = c[: P0 + n + 1]
@@ -200,7 +200,7 @@ def iter_recursive_reduced(
         V[n + 1, : P0 + n + 1] = w / norm_w
         R[: n + 1, n + 1] = h
         R[n + 1, n + 1] = norm_w
-        G[n] = (K[q] - l @ G[:n]) / lam              # new row of L^-1 K[S, :]
+        G[n] = (K[q] - lq @ G[:n]) / lam              # new row of L^-1 K[S, :]
         z[n + 1] = V[n + 1, :N] @ T
         rho -= np.outer(V[n + 1], z[n + 1])
         cv = K @ V[n + 1, :N] + (V[n + 1, P0:P0 + n + 1] @ G[: n + 1]) / sg
