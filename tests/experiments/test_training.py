@@ -64,3 +64,28 @@ def test_ps_ranks_the_candidates(grid):
     assert sorted(res.ranking) == sorted(CANDIDATES)
     # the flight condition and the gas-generator speed carry the most information
     assert {"H", "Vx", "Ng", "p3"} <= set(res.ranking[:8])
+
+
+@pytest.mark.slow
+def test_cross_validation_reads_every_q_off_one_path(grid):
+    """The search scores smaller Q from the coefficients kept along the largest fit's path:
+    they equal a fit made with that Q (the selection is greedy), so the table is exact."""
+    from turboshaft.experiments import selection
+    from turboshaft.learning import MRRLSSVR
+
+    clean = training_set(grid=grid, noise=False)
+    ranges = train.input_ranges(grid)
+    long = MRRLSSVR(Q=120, v=0.6, input_ranges=ranges).fit(clean.X[:600], clean.Y[:600], keep_coef_at=(60,))
+    short = MRRLSSVR(Q=60, v=0.6, input_ranges=ranges).fit(clean.X[:600], clean.Y[:600])
+    np.testing.assert_array_equal(long.support_indices_[:60], short.support_indices_)
+    theta = long.coef_at_[60]
+    np.testing.assert_allclose(theta[1:], short.dual_coef_, rtol=1e-7, atol=1e-9 * np.abs(theta).max())
+    np.testing.assert_allclose(theta[0], short.intercept_, rtol=1e-7, atol=1e-9)
+
+    rows = selection.search(v_grid=(0.6, 1.2), gamma_grid=(2.0**18,), noise_grid=(0.0,), q_grid=(60, 120),
+                            folds=2, draws=5, workers=1, log=lambda *a: None)
+    assert len(rows) == 4 and [r["cv_e1_pct"] for r in rows] == sorted(r["cv_e1_pct"] for r in rows)
+    assert all(np.isfinite(r["cv_e1_pct"]) and r["cv_e1_pct"] > 0 for r in rows)
+    chosen = train.selected_settings(rows + [dict(rows[-1], v=1.2, Q=300, cv_e1_pct=99.0)])
+    assert chosen["mrr"]["v"] == rows[0]["v"] and chosen["mrr"]["Q"] == rows[0]["Q"]
+    assert (chosen["mrr-paper"]["v"], chosen["mrr-paper"]["Q"]) == (1.2, 300)
