@@ -88,7 +88,7 @@ def _demo(args) -> int:
               f"{r['E2_max_pct']:5.2f} | {r['compute_us_median']:7.1f}", flush=True)
     print("  (E1: the paper's, the largest error of the three estimates relative to the true value (a true 0 "
           "against full scale 0.03), mean of the last 5 s; E2: of SMC and HPP; one sensor seed here: the report "
-          "gives means over 5 seeds — turboshaft report)")
+          "gives means over 10 seeds — turboshaft report)")
     return 0 if ok else 1
 
 
