@@ -55,3 +55,28 @@ def test_outside_the_envelope_is_flagged(point):
     s, _ = point
     r = AdaptiveModel().update({**_frame(s), "H": 3000.0})
     assert r.in_envelope is False
+
+
+@pytest.mark.parametrize("change", [{"p3": -1.0}, {"Ng": 0.0}, {"T44": 0.0}, {"H": 1e6}, {"p44": 3e7}, {"Vx": -60.0}])
+def test_physically_impossible_frames_are_input_faults(point, change):
+    """A reading no working sensor gives is refused (and the last estimate kept), not estimated
+    as an operating point outside the envelope."""
+    s, _ = point
+    am = AdaptiveModel()
+    good = am.update(_frame(s))
+    with pytest.raises(MeasurementError, match="physically impossible measurement: " + list(change)[0]):
+        am.update({**_frame(s), **change})
+    assert am.last is good
+
+
+def test_ordinary_sensor_noise_is_inside_the_envelope(point):
+    """The training held Np at 100 % exactly; its sensor noise (0.02 %) must not make every
+    frame 'outside the trained envelope' (it did on 30-70 % of normal frames)."""
+    from turboshaft.sensors import SensorModel
+
+    s, _ = point
+    sensors = SensorModel(seed=7)
+    am = AdaptiveModel()
+    inside = [am.update(sensors.measure(_frame(s))).in_envelope for _ in range(300)]
+    assert all(inside)
+    assert am.update({**_frame(s), "Np": 101.0}).in_envelope is False     # 50 noise deviations off

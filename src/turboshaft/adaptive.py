@@ -9,10 +9,13 @@ the health of the onboard engine model (a second instance of
 condition and spool speeds and gives SMC and HPP (the power it delivers). Nothing here reads
 the host's truth.
 
-A malformed frame (missing or extra channel, NaN, not a number) raises
-:class:`MeasurementError` and leaves the last estimate in place. A frame outside the trained
-envelope is still estimated but flagged (``in_envelope`` False) — the estimator is then
-extrapolating.
+A malformed frame (missing or extra channel, NaN, not a number) or a physically impossible
+one (a reading no working sensor gives: p3 = -1 Pa, Ng = 0, T44 = 0 K, H = 1e6 m;
+:data:`turboshaft.sensors.PHYSICAL_RANGE`) raises :class:`MeasurementError` and leaves the last
+estimate in place. A frame outside the trained envelope (the flight condition outside the
+paper's H <= 1000 m, Vx <= 50 m/s with 50 m and 2.5 m/s of margin, or a channel outside its
+training range by more than 5 % of the range and four standard deviations of its sensor noise)
+is still estimated but flagged (``in_envelope`` False) — the estimator is then extrapolating.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from turboshaft.errors import EnvelopeError, TurboshaftError
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator, LearnedEstimator, make_filter
 from turboshaft.learning import load_model
-from turboshaft.sensors import CHANNELS
+from turboshaft.sensors import CHANNELS, physical_fault
 
 #: the training envelope of the paper (section 3.4)
 ENVELOPE = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0)}
@@ -79,6 +82,9 @@ def check_frame(frame: dict) -> np.ndarray:
         if not math.isfinite(v):
             raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
         x[i] = v
+    fault = physical_fault(x)
+    if fault:
+        raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
     return x
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from turboshaft.engine.health import PAPER_NAMES
 from turboshaft.errors import TurboshaftError
-from turboshaft.sensors import CHANNELS
+from turboshaft.sensors import CHANNELS, noise_sd
 
 #: The estimated deteriorations, in this order everywhere (the paper's y = [D_com D_gas D_pow])
 ESTIMATED = PAPER_NAMES
@@ -82,10 +82,17 @@ class LearnedEstimator(HealthEstimator):
         y = self.model.predict(x)
         return y if self._out_idx is None else y[self._out_idx]
 
-    def in_envelope(self, x: np.ndarray, margin: float = 0.0) -> bool:
-        if self._in_idx is not None:
-            x = x[self._in_idx]
-        return bool(self.model.in_envelope(x, margin=margin))
+    def in_envelope(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> bool:
+        """Every channel within its training range widened by the larger of ``margin`` x its
+        span and ``noise_margin`` standard deviations of its sensor noise (so that ordinary
+        noise on a channel the training held constant, Np at 100 %, is not 'outside')."""
+        m = self.model
+        lo_t, hi_t = np.asarray(m.input_min_), np.asarray(m.input_max_)
+        xm = x if self._in_idx is None else x[self._in_idx]
+        names = getattr(m, "input_names_", CHANNELS)
+        widen = np.array([max(margin * (h - lo), noise_margin * noise_sd(n, v))
+                          for n, v, lo, h in zip(names, xm, lo_t, hi_t)])
+        return bool(np.all((xm >= lo_t - widen) & (xm <= hi_t + widen)))
 
 
 class LowPassFilter:

@@ -1,8 +1,8 @@
 """Slave node ``adaptive_model``: a health estimator and the onboard engine model.
 
 Subscribes ``/engine/measurements``; publishes ``/adaptive/health`` and ``/adaptive/output``
-for every frame (stamped like the frame) and ``/diagnostics`` once a second and on every
-fault: compute time, envelope status, input faults (NaN, infinite, malformed: ERROR, the last
+for every frame (stamped like the frame) and ``/diagnostics`` when the status changes and at
+most once a second otherwise (wall time; every fault is counted in its values): compute time, envelope status, input faults (NaN, infinite, malformed: ERROR, the last
 good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wall time: WARN).
 Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper,
 rr, lssvr, bpnn, ekf; baselines are trained on first use), ``model_file`` (a model file for a
@@ -29,6 +29,7 @@ from turboshaft.ros import convert, qos
 from turboshaft.ros.lifecycle import run_node
 
 STALE_AFTER = 1.0  # s of wall time without a frame
+DIAG_PERIOD = 1.0  # s of wall time between diagnostics of an unchanged status
 
 
 class AdaptiveModelNode(Node):
@@ -57,10 +58,18 @@ class AdaptiveModelNode(Node):
         self.frames = 0
         self.faults = 0
         self.status = (DiagnosticStatus.OK, "waiting for measurements")
+        self._last_diag, self._diag_key = -1e9, None
         self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
                                f"{self.model.filter_spec}) ready")
 
     def _diag(self, level: bytes, message: str, **values) -> None:
+        """Publish a status if it differs from the last one published (level and the kind of
+        message, the text before its first colon) or the last one is DIAG_PERIOD old."""
+        now = time.monotonic()
+        key = (level, message.split(":", 1)[0])
+        if key == self._diag_key and now - self._last_diag < DIAG_PERIOD:
+            return
+        self._last_diag, self._diag_key = now, key
         st = DiagnosticStatus(level=level, name="adaptive_model", message=message, hardware_id="slave")
         st.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
         arr = DiagnosticArray(status=[st])
@@ -93,11 +102,11 @@ class AdaptiveModelNode(Node):
         self.pub_out.publish(convert.output_msg(result, msg.header.stamp))
         if not result.in_envelope:
             self._diag(DiagnosticStatus.WARN, "operating point outside the trained envelope",
-                       altitude=msg.altitude, speed=msg.forward_speed)
+                       altitude=msg.altitude, speed=msg.forward_speed, frames=self.frames)
         elif not result.valid:
             self._diag(DiagnosticStatus.WARN, f"onboard model not solved: {result.message}")
-        elif self.frames % 20 == 1 or self.status[0] != DiagnosticStatus.OK:
-            self._diag(DiagnosticStatus.OK, "estimating", frames=self.frames,
+        else:
+            self._diag(DiagnosticStatus.OK, "estimating", frames=self.frames, faults=self.faults,
                        compute_us=f"{result.compute_time * 1e6:.1f}", model_us=f"{result.model_time * 1e6:.0f}")
 
     def _wait_for_subscribers(self) -> None:
