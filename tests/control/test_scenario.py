@@ -39,8 +39,8 @@ health = { D_gas = -0.02 }
     ('duration = 10\n[[events]]\nt = 1\nhealth = { D_x = 0.1 }', "unknown health parameter"),
     ('duration = 10\n[[events]]\nt = 1\nramp = { speed = 5, duration = 4 }\n[[events]]\nt = 2\nramp = { speed = 9, duration = 4 }', "overlap"),
     ('[[events]]\nt = 1\nhealth = {}', "missing key 'duration'"),
-    ('duration = 10\n[[events]]\nt = 1\nramp = { torque = 5, duration = 4 }', "not speed or altitude"),
-    ('duration = 10\n[[events]]\nt = 1\nwind = 3', "neither"),
+    ('duration = 10\n[[events]]\nt = 1\nramp = { torque = 5, duration = 4 }', "unknown key 'torque' in the ramp"),
+    ('duration = 10\n[[events]]\nt = 1\nwind = 3', "unknown key 'wind' in an event"),
     ('duration = [', "cannot read scenario"),
 ])
 def test_bad_files_are_refused(tmp_path, text, message):
@@ -54,3 +54,23 @@ def test_unknown_name():
     with pytest.raises(ValueError, match="unknown scenario 'nope'"):
         get("nope")
     assert "accel" in BUILTIN and "climb" in BUILTIN
+
+
+@pytest.mark.parametrize("text,message", [
+    ('duration = 30.0\n[initial]\nspeeed = 10.0\n', "unknown key 'speeed' in \\[initial\\]; did you mean 'speed'"),
+    ('duration = 30.0\ndurration = 4\n', "unknown key 'durration' in the file; did you mean 'duration'"),
+    ('duration = 30.0\n[[events]]\nt = nan\nhealth = { D_com = -0.01 }\n', "event time t must be finite"),
+    ('duration = 30.0\n[[events]]\nt = 5.0\nhealth = 5\n', "health at t=5.0 must be a table"),
+    ('duration = 30.0\n[[events]]\nt = 5.0\nhealth = { D_com = "-0.01" }\n', "health D_com at t=5.0 must be a number"),
+    ('duration = 30.0\n[[events]]\nt = 5.0\nramp = { speed = 30.0, duration = 5.0, rate = 1 }\n',
+     "unknown key 'rate' in the ramp at t=5.0"),
+    ('duration = inf\n', "duration must be finite"),
+    ('duration = 30.0\n[initial]\naltitude = true\n', "initial altitude must be a number"),
+])
+def test_scenario_files_are_checked_key_by_key(tmp_path, text, message):
+    """A typo or a non-number in a scenario file is refused with what and where, never run
+    silently without it."""
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        get(str(p))

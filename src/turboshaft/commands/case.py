@@ -34,6 +34,10 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _flag(r: dict) -> str:
+    return "  << outside the training envelope: " + "; ".join(r["outside"]) if r.get("outside") else ""
+
+
 def _row(r: dict) -> str:
     if "summary" not in r:
         dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
@@ -41,7 +45,7 @@ def _row(r: dict) -> str:
         return (f"{r['method']:<10}{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>20} | {de:>23} | "
                 f"{r['E1_max_pct']:6.2f} {r['full_scale_err_pct']:6.2f} | {r['SMC_r']:6.3f} {r['SMC']:6.3f} "
                 f"{r['HPP_r'] / 1e3:8.2f} {r['HPP'] / 1e3:8.2f} {r['E2_max_pct']:5.2f} | "
-                f"{r['compute_us_median']:5.1f}/{r['compute_us_p99']:6.1f} | {r['response_time_s']:6.2f}")
+                f"{r['compute_us_median']:5.1f}/{r['compute_us_p99']:6.1f} | {r['response_time_s']:6.2f}{_flag(r)}")
     s = r["summary"]
     dt = " ".join(f"{v:+.3f}" for v in r["D_true"].values())
     de = " ".join(f"{s['D_est'][n]['mean']:+.4f}" for n in r["D_true"])
@@ -49,7 +53,7 @@ def _row(r: dict) -> str:
     return (f"{r['method']:<10}{r['name']:<10}{r['H']:6.0f}{r['Vx']:5.0f} | {dt:>20} | {de:>23} | "
             f"{e1['mean']:5.2f} ±{e1['std']:4.2f} {e1['worst']:5.2f} | {fs['mean']:5.2f} | "
             f"{e2['mean']:5.2f} {e2['worst']:5.2f} | {s['compute_us_median']['mean']:6.1f} | "
-            f"{rt['mean']:5.1f} {rt['worst']:5.1f}")
+            f"{rt['mean']:5.1f} {rt['worst']:5.1f}{_flag(r['runs'][0])}")
 
 
 def run(args) -> int:
@@ -65,9 +69,13 @@ def run(args) -> int:
         if args.name == "custom":
             if args.altitude is None or args.speed is None:
                 raise ValueError("custom needs --altitude and --speed")
-            h = parse_health(args.health).as_dict()
+            given = parse_health(args.health).as_dict()
+            # every parameter given deteriorates the host's engine; the estimators see only three
+            h = {k: v for k, v in given.items() if v != 0.0 or k in ("D_com", "D_gas", "D_pow")}
             points = [Scenario(name="custom", duration=40.0, altitude=args.altitude, speed=args.speed,
-                               health_events=[(5.0, {k: h[k] for k in ("D_com", "D_gas", "D_pow")})])]
+                               health_events=[(5.0, h)])]
+            for w in cases.outside_paper_ranges(args.altitude, args.speed, h):
+                log(f"note: {w}")
         elif args.name == "all":
             points = [s for n in POINTS for s in cases.scenarios(n)]
         else:

@@ -95,27 +95,39 @@ class Scenario:
     @classmethod
     def from_dict(cls, d: dict, origin: str = "scenario") -> "Scenario":
         try:
-            ini = d.get("initial", {})
+            _check_keys(d, _TOP_KEYS, "the file")
+            ini = _table(d.get("initial", {}), "initial")
+            _check_keys(ini, _INITIAL_KEYS, "[initial]")
             ramps, events = [], []
+            if not isinstance(d.get("events", []), list):
+                raise ValueError("events must be an array of tables ([[events]])")
             for ev in d.get("events", []):
-                t = float(ev["t"])
+                ev = _table(ev, "an event")
+                _check_keys(ev, _EVENT_KEYS, "an event")
+                t = _number(ev["t"], "event time t")
+                if t < 0:
+                    raise ValueError(f"event time t must be >= 0 s, got {t}")
                 if "health" in ev:
-                    events.append((t, {k: float(v) for k, v in ev["health"].items()}))
+                    events.append((t, {k: _number(v, f"health {k} at t={t}")
+                                       for k, v in _table(ev["health"], f"health at t={t}").items()}))
                 if "ramp" in ev:
-                    rp = dict(ev["ramp"])
-                    dur = float(rp.pop("duration"))
+                    rp = dict(_table(ev["ramp"], f"ramp at t={t}"))
+                    _check_keys(rp, _RAMP_KEYS, f"the ramp at t={t}")
+                    dur = _number(rp.pop("duration"), f"ramp duration at t={t}")
                     if dur <= 0:
                         raise ValueError(f"ramp at t={t} needs a positive duration")
                     for q, target in rp.items():
                         if q not in ("speed", "altitude"):
                             raise ValueError(f"ramp quantity {q!r} is not speed or altitude")
-                        ramps.append(Ramp(t, dur, q, float(target)))
+                        ramps.append(Ramp(t, dur, q, _number(target, f"ramp {q} at t={t}")))
                 if not ({"health", "ramp"} & set(ev)):
                     raise ValueError(f"event at t={t} has neither 'health' nor 'ramp'")
-            return cls(name=str(d.get("name", origin)), duration=float(d["duration"]),
-                       altitude=float(ini.get("altitude", 0.0)), speed=float(ini.get("speed", 0.0)),
+            return cls(name=str(d.get("name", origin)), duration=_number(d["duration"], "duration"),
+                       altitude=_number(ini.get("altitude", 0.0), "initial altitude"),
+                       speed=_number(ini.get("speed", 0.0), "initial speed"),
                        description=str(d.get("description", "")), ramps=ramps, health_events=events,
-                       initial_health={k: float(v) for k, v in ini.get("health", {}).items()})
+                       initial_health={k: _number(v, f"initial health {k}")
+                                       for k, v in _table(ini.get("health", {}), "initial health").items()})
         except KeyError as exc:
             raise ValueError(f"{origin}: missing key {exc}") from None
         except (TypeError, ValueError) as exc:
@@ -129,6 +141,39 @@ class Scenario:
         except (OSError, tomllib.TOMLDecodeError) as exc:
             raise ValueError(f"cannot read scenario {path}: {exc}") from None
         return cls.from_dict(data, origin=str(path))
+
+
+_TOP_KEYS = ("name", "description", "duration", "initial", "events")
+_INITIAL_KEYS = ("altitude", "speed", "health")
+_EVENT_KEYS = ("t", "health", "ramp")
+_RAMP_KEYS = ("duration", "speed", "altitude")
+
+
+def _check_keys(d: dict, allowed, where: str) -> None:
+    """Refuse a key that is not ``allowed``, naming the closest valid one."""
+    import difflib
+
+    for k in d:
+        if k not in allowed:
+            near = difflib.get_close_matches(str(k), allowed, n=1)
+            raise ValueError(f"unknown key {k!r} in {where}" + (f"; did you mean {near[0]!r}?" if near else "")
+                             + f" (valid: {', '.join(allowed)})")
+
+
+def _table(v, what: str) -> dict:
+    if not isinstance(v, dict):
+        raise ValueError(f"{what} must be a table of names and values, got {v!r}")
+    return v
+
+
+def _number(v, what: str) -> float:
+    """A finite number (not a bool, not a string)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"{what} must be a number, got {v!r}")
+    v = float(v)
+    if not math.isfinite(v):
+        raise ValueError(f"{what} must be finite, got {v}")
+    return v
 
 
 def _case(name, H, V, dc, dg, dp, description, duration=40.0) -> Scenario:

@@ -28,6 +28,26 @@ from turboshaft.plant import Plant
 from turboshaft.sensors import SensorModel
 
 EVENT_TIME = 5.0
+#: the deteriorations of the training grid (section 3.4): D_com, D_gas in [-0.03, 0], D_pow in [0, 0.03]
+TRAINED_HEALTH = {"D_com": (-0.03, 0.0), "D_gas": (-0.03, 0.0), "D_pow": (0.0, 0.03)}
+
+
+def outside_paper_ranges(H: float, Vx: float, health: dict) -> list[str]:
+    """What of a case lies outside the estimators' training (flight envelope, the three
+    trained deteriorations, any other deterioration): the estimates there are extrapolations."""
+    from turboshaft.experiments.paper import ENVELOPE
+
+    out = []
+    if not ENVELOPE["H"][0] <= H <= ENVELOPE["H"][1]:
+        out.append(f"H = {H:g} m (trained {ENVELOPE['H'][0]:g}..{ENVELOPE['H'][1]:g} m)")
+    if not ENVELOPE["Vx"][0] <= Vx <= ENVELOPE["Vx"][1]:
+        out.append(f"Vx = {Vx:g} m/s (trained {ENVELOPE['Vx'][0]:g}..{ENVELOPE['Vx'][1]:g} m/s)")
+    for k, v in health.items():
+        lo, hi = TRAINED_HEALTH.get(k, (0.0, 0.0))
+        if not lo - 1e-12 <= v <= hi + 1e-12:
+            out.append(f"{k} = {v:g} (trained {lo:g}..{hi:g}" + (")" if k in TRAINED_HEALTH else
+                                                                     "; not estimated at all)"))
+    return out
 #: the figures summarized over seeds
 SUMMARIZED = ("E1_max_pct", "full_scale_err_pct", "E2_max_pct", "response_time_s", "compute_us_median")
 
@@ -80,6 +100,8 @@ def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0,
         "compute_us_median": float(np.median(comp_us)), "compute_us_p99": float(np.percentile(comp_us, 99)),
         "response_time_s": metrics.response_time(t, est, d_est, EVENT_TIME, plant.dt),
         "model_us_median": float(np.median(mod) * 1e6), "frames": len(t), "filter": am.filter_spec,
+        "outside": outside_paper_ranges(scenario.altitude, scenario.speed,
+                                        {k: v for _, h in scenario.health_events for k, v in h.items()}),
     }
     if record:
         out["history"] = {"t": t.tolist(), "D_est": est.tolist(), "D_raw": raw, "SMC": smc, "SMC_r": smc_r,
