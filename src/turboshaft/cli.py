@@ -65,12 +65,20 @@ def _demo(args) -> int:
     bag = args.record
     print(f"== 1. Node graph: engine_plant (host) + adaptive_model (slave) + recorder, paper Fig. 7, lockstep; "
           f"bag {bag} ==", flush=True)
+    from turboshaft.errors import TurboshaftError
+
     if Path(bag).exists():
         Path(bag).unlink()
-    out = launch("fig7", bag, 0.0, log=lambda m: print("  " + m, flush=True))
+    try:
+        out = launch("fig7", bag, 0.0, domain_id=args.domain_id, log=lambda m: print("  " + m, flush=True))
+    except TurboshaftError as exc:
+        print(f"turboshaft demo: {exc}", file=sys.stderr)
+        return 6
     if "results" in out:
         print("  " + format_results(out["results"]).replace("\n", "\n  "))
-    ok = all(c == 0 for c in out["exit_codes"].values())
+    if out["status"] != "ok":
+        print(f"  the node graph: {out['status']}: {out['reason']}", flush=True)
+    ok = out["status"] == "ok"
 
     print("\n== 2. The paper's case studies (host plant + adaptive model in one process, MRR-LSSVR) ==", flush=True)
     model = cases.estimator("mrr")
@@ -89,7 +97,7 @@ def _demo(args) -> int:
     print("  (E1: the paper's, the largest error of the three estimates relative to the true value (a true 0 "
           "against full scale 0.03), mean of the last 5 s; E2: of SMC and HPP; one sensor seed here: the report "
           "gives means over 10 seeds — turboshaft report)")
-    return 0 if ok else 1
+    return 0 if ok else out["exit_code"]
 
 
 def _add_demo(sub) -> None:
@@ -98,6 +106,7 @@ def _add_demo(sub) -> None:
                        "case, prints the result table from the bag, then the paper's other case studies beside its "
                        "published errors.")
     p.add_argument("--record", default="bags/demo.mcap", help="bag to record (default bags/demo.mcap)")
+    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID 0-101 (default: $ROS_DOMAIN_ID, else a random free one)")
     p.set_defaults(func=_demo)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 
 from turboshaft.estimation.registry import METHODS
 
@@ -15,7 +16,7 @@ def add_parser(sub) -> None:
     p.add_argument("--scenario", default="fig7", metavar="NAME|FILE")
     p.add_argument("--record", metavar="bags/NAME.mcap", help="record every topic to this MCAP bag")
     p.add_argument("--rtf", type=float, default=0.0, help="real-time factor (0 = lockstep, default)")
-    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: a random private one)")
+    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID 0-101 (default: $ROS_DOMAIN_ID, else a random free one); a domain with any node on it is refused")
     p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
     p.add_argument("--method", default="mrr", choices=tuple(METHODS),
                    help="the slave's health estimator (default mrr; baselines are trained on first use)")
@@ -27,13 +28,24 @@ def run(args) -> int:
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
-    out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method)
+    from turboshaft.errors import TurboshaftError
+    from turboshaft.ros.launch import EXIT_CODES
+
+    try:
+        out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method)
+    except TurboshaftError as exc:
+        print(f"turboshaft launch: {exc}", file=sys.stderr)
+        return EXIT_CODES["domain"] if type(exc).__name__ == "DomainError" else EXIT_CODES["bad-input"]
+    except ValueError as exc:
+        print(f"turboshaft launch: {exc}", file=sys.stderr)
+        return EXIT_CODES["bad-input"]
     if args.json:
         print(json.dumps(out, indent=1))
     elif "results" in out:
         print(format_results(out["results"]))
-    ok = all(c == 0 for c in out["exit_codes"].values())
-    return 0 if ok else 1
+    if out["status"] != "ok":
+        print(f"turboshaft launch: {out['status']}: {out['reason']}", file=sys.stderr)
+    return out["exit_code"]
 
 
 def add_echo_parser(sub) -> None:

@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import json
-import random
 import subprocess
 import sys
 import time
@@ -37,7 +36,9 @@ def run(n_frames: int = 600, log=print) -> dict:
     from turboshaft.ros.launch import rss_mib
     from turboshaft.ros.launch import run as launch
 
-    domain = random.randint(10, 99)
+    from turboshaft.ros.domain import choose_domain
+
+    domain = choose_domain(None, log=log)
     log(f"computing {n_frames} frames of the Fig. 7 case ...")
     frames = _frames(n_frames)
     log(f"starting the slave on ROS_DOMAIN_ID={domain} ...")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import random
 import subprocess
 import sys
 import time
@@ -18,8 +17,9 @@ def exchange(count: int = 5, timeout: float = 30.0, domain_id: int | None = None
     Returns a report with the frames received, whether they equal what was sent, and the
     wall time. Raises ``RuntimeError`` with both processes' output when a side fails.
     """
-    if domain_id is None:
-        domain_id = random.randint(60, 99)
+    from turboshaft.ros.domain import choose_domain
+
+    domain_id = choose_domain(domain_id, log=lambda *a: None)
     env = ros_child_env(domain_id)
     cmd = [sys.executable, "-m", "turboshaft.ros.smoke"]
     opts = ["--count", str(count), "--timeout", str(timeout)]

@@ -7,13 +7,13 @@ result table (true against estimated health, SMC, HPP over the last 5 s) printed
 from __future__ import annotations
 
 import os
-import random
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+from turboshaft.ros.domain import choose_domain
 from turboshaft.ros.environment import ros_child_env
 
 
@@ -29,14 +29,50 @@ def rss_mib(pid: int) -> float:
     return float("nan")
 
 
+#: exit codes of ``turboshaft launch`` (and ``demo``) by outcome
+EXIT_CODES = {"ok": 0, "child-failed": 3, "truncated": 4, "lost-frames": 5, "domain": 6, "bad-input": 2,
+              "interrupted": 130}
+
+
+def _die_with_parent() -> None:
+    """In the child before exec: get SIGINT when the launcher dies (even by SIGKILL), so no
+    node outlives it and the recorder finalizes its bag (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)
+    except (OSError, AttributeError):
+        pass
+
+
 def _start(module: str, args: list[str], env: dict, log_dir: Path, name: str) -> subprocess.Popen:
     out = open(log_dir / f"{name}.log", "w")
-    return subprocess.Popen([sys.executable, "-m", module, *args], env=env, stdout=out, stderr=subprocess.STDOUT)
+    return subprocess.Popen([sys.executable, "-m", module, *args], env=env, stdout=out, stderr=subprocess.STDOUT,
+                            preexec_fn=_die_with_parent)
+
+
+def _expected_frames(scenario: str) -> int | None:
+    try:
+        from turboshaft.control.scenario import get
+
+        return int(round(get(scenario).duration / 0.05)) + 1
+    except (ValueError, OSError):
+        return None
 
 
 def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, domain_id: int | None = None,
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr", log=print) -> dict:
-    domain_id = random.randint(10, 99) if domain_id is None else domain_id
+    """Run the graph; returns its outcome (``status``: ok, child-failed, truncated,
+    lost-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
+    exit codes and, with ``record``, the result table from the bag. An invalid or busy domain
+    raises :class:`~turboshaft.ros.domain.DomainError`; an invalid ``rtf`` a ValueError."""
+    import math
+
+    if not (isinstance(rtf, (int, float)) and math.isfinite(rtf) and rtf >= 0):
+        raise ValueError(f"rtf must be 0 (lockstep) or a positive real-time factor, got {rtf!r}")
+    if not (math.isfinite(timeout) and timeout > 0):
+        raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
+    domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
     logs = Path(log_dir or os.environ.get("ROS_LOG_DIR") or "build/ros_log") / f"launch-{os.getpid()}"
     logs.mkdir(parents=True, exist_ok=True)
     env = ros_child_env(domain_id, extra={"ROS_LOG_DIR": str(logs)})
@@ -51,6 +87,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
 
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     t0 = time.monotonic()
+    status, reason = "ok", ""
     try:
         procs["slave"] = _start("turboshaft.ros.slave", ["--ros-args", "-p", f"wait_subscribers:={2 if record else 1}",
                                                          "-p", f"method:={method}"], env, logs, "slave")
@@ -64,32 +101,49 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")
         peak = {n: 0.0 for n in procs}
         end = time.monotonic() + timeout
-        while procs["host"].poll() is None and time.monotonic() < end:
+        while procs["host"].poll() is None:
             for n, p in procs.items():
                 peak[n] = max(peak[n], rss_mib(p.pid) if p.poll() is None else 0.0)
-            time.sleep(0.2)
+            dead = [n for n, p in procs.items() if n != "host" and p.poll() is not None]
+            if dead and not stopping["flag"]:
+                status = "child-failed"
+                reason = f"{dead[0]} exited with code {procs[dead[0]].returncode} while the host was running " \
+                         f"(its log: {logs / (dead[0] + '.log')}); the graph was stopped"
+                log(reason)
+                break
+            if time.monotonic() > end:
+                status, reason = "truncated", f"host still running after {timeout:.0f} s: the run was cut short"
+                log(reason)
+                break
+            time.sleep(0.1)
         if procs["host"].poll() is None:
-            log(f"host still running after {timeout:.0f} s: stopping everything")
             procs["host"].send_signal(signal.SIGINT)
-        time.sleep(0.5)  # the last messages reach the recorder
-        for name in ("recorder", "slave", "host"):
+        elif status == "ok":
+            time.sleep(0.5)  # the last messages reach the recorder
+        for name in ("host", "recorder", "slave"):
             p = procs.get(name)
             if p is not None and p.poll() is None:
-                p.send_signal(signal.SIGINT)
+                if name != "host":
+                    p.send_signal(signal.SIGINT)
                 try:
                     p.wait(timeout=10)
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait()
     finally:
-        for s, h in old.items():
-            signal.signal(s, h)
+        for s_, h in old.items():
+            signal.signal(s_, h)
         for p in procs.values():
             if p.poll() is None:
                 p.kill()
                 p.wait()
     codes = {n: p.returncode for n, p in procs.items()}
     log("exit codes: " + ", ".join(f"{n} {c}" for n, c in codes.items()))
+    if stopping["flag"]:
+        status, reason = "interrupted", "interrupted by a signal"
+    elif status == "ok" and any(c != 0 for c in codes.values()):
+        bad = [n for n, c in codes.items() if c != 0]
+        status, reason = "child-failed", f"{', '.join(bad)} exited with code {codes[bad[0]]}"
     out = {"domain_id": domain_id, "exit_codes": codes, "wall_s": time.monotonic() - t0, "logs": str(logs),
            "interrupted": stopping["flag"], "peak_rss_mib": peak}
     if record:
@@ -99,5 +153,20 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         if path.is_dir():                       # a rosbag2 bag directory
             path = path / f"{path.name}_0.mcap"
         if path.is_file():
-            out["results"] = results_from_bag(str(path))
+            try:
+                out["results"] = r = results_from_bag(str(path))
+            except Exception as exc:  # a damaged bag must not hide the outcome
+                status = status if status != "ok" else "child-failed"
+                reason = reason or f"the bag {path} cannot be read: {type(exc).__name__}: {exc}"
+            else:
+                expected = _expected_frames(scenario)
+                lost = r.get("missing_estimates", 0)
+                short = expected is not None and r.get("frames_state", 0) < expected
+                if status == "ok" and (lost or short or "error" in r):
+                    status = "lost-frames"
+                    reason = (f"{lost} frame(s) without an estimate; " if lost else "") + \
+                             (f"{r.get('frames_state', 0)} of {expected} frames recorded" if short else "")
+        elif status == "ok":
+            status, reason = "lost-frames", f"no bag was written at {path}"
+    out.update(status=status, reason=reason, exit_code=EXIT_CODES[status])
     return out

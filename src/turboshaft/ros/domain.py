@@ -1,0 +1,133 @@
+"""Choosing a ROS_DOMAIN_ID nobody else uses.
+
+Two graphs on one domain mix their data silently (the slave of one estimates the other's
+frames; both exit 0). Before anything is started, :func:`choose_domain` therefore checks the
+domain: a probe process (rclpy in a clean environment, :mod:`turboshaft.ros.environment`)
+joins it, waits for discovery and lists the nodes it sees. A domain with any node is refused
+with their names; an automatic pick takes random domains until one is free.
+
+The domain is the one asked for, else ``ROS_DOMAIN_ID`` from the environment, else an
+automatic pick in 10-99. Valid ids are 0-101 (Fast DDS's default port mapping on Linux:
+7400 + 250 x id must stay below the ephemeral port range).
+
+Run as a program (``python -m turboshaft.ros.domain probe ID SECONDS``) it is the probe and
+prints the node names as JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import subprocess
+import sys
+
+from turboshaft.errors import TurboshaftError
+from turboshaft.ros.environment import ros_child_env
+
+DOMAIN_MAX = 101
+AUTO_RANGE = (10, 99)
+PROBE_SECONDS = 1.5
+#: probes of a domain asked for by id (where a second graph is likely): each misses one time in four
+EXPLICIT_PROBES = 3
+
+
+class DomainError(TurboshaftError, ValueError):
+    """A ROS_DOMAIN_ID that is invalid or already in use."""
+
+
+def validate(domain_id) -> int:
+    """The domain id as an int, or a DomainError saying what is valid."""
+    if isinstance(domain_id, str) and domain_id.strip().isdigit():
+        d = int(domain_id.strip())
+    elif isinstance(domain_id, int) and not isinstance(domain_id, bool):
+        d = domain_id
+    else:
+        raise DomainError(f"ROS_DOMAIN_ID must be an integer 0-{DOMAIN_MAX}, got {domain_id!r}")
+    if not 0 <= d <= DOMAIN_MAX:
+        raise DomainError(f"ROS_DOMAIN_ID must be 0-{DOMAIN_MAX} (Fast DDS's ports on Linux), got {d}")
+    return d
+
+
+def nodes_on(domain_id: int, seconds: float = PROBE_SECONDS, probes: int = 1) -> list[str]:
+    """Names of the ROS 2 nodes (or, failing their names, the topics) seen on ``domain_id``
+    within ``seconds`` of discovery, by up to ``probes`` fresh probe processes: on this
+    machine one probe misses an existing participant about one time in four (Fast DDS on
+    localhost), so a domain is called free only when every probe found it empty."""
+    env = ros_child_env(validate(domain_id))
+    for _ in range(probes):
+        proc = subprocess.run([sys.executable, "-m", "turboshaft.ros.domain", "probe", str(domain_id), str(seconds)],
+                              env=env, capture_output=True, text=True, timeout=seconds + 60)
+        if proc.returncode != 0:
+            raise DomainError(f"could not probe ROS_DOMAIN_ID={domain_id}: {proc.stderr.strip()[-400:]}")
+        seen = json.loads(proc.stdout.strip().splitlines()[-1])
+        if seen:
+            return seen
+    return []
+
+
+def choose_domain(requested: int | None = None, log=print, seconds: float = PROBE_SECONDS, tries: int = 8) -> int:
+    """A free domain: ``requested``, else $ROS_DOMAIN_ID, else a random free one. Raises
+    DomainError when the one asked for is in use (naming its nodes) or none is found."""
+    if requested is None and os.environ.get("ROS_DOMAIN_ID", "").strip():
+        requested = os.environ["ROS_DOMAIN_ID"].strip()
+        origin = "ROS_DOMAIN_ID from the environment"
+    else:
+        origin = "--domain-id"
+    if requested is not None:
+        d = validate(requested)
+        busy = nodes_on(d, seconds, probes=EXPLICIT_PROBES)
+        if busy:
+            raise DomainError(f"ROS_DOMAIN_ID={d} ({origin}) is in use: {', '.join(busy)}; "
+                              "another graph there would mix its data with this one — choose another id")
+        return d
+    rng = random.Random()
+    for _ in range(tries):
+        d = rng.randint(*AUTO_RANGE)
+        if not nodes_on(d, seconds):
+            return d
+        log(f"ROS_DOMAIN_ID={d} is in use; trying another")
+    raise DomainError(f"no free ROS_DOMAIN_ID found in {tries} tries in {AUTO_RANGE[0]}-{AUTO_RANGE[1]}")
+
+
+def _probe(domain_id: int, seconds: float) -> None:
+    import time
+
+    import rclpy
+
+    rclpy.init(domain_id=domain_id)
+    node = rclpy.create_node(f"turboshaft_domain_probe_{os.getpid()}")
+    try:
+        end = time.monotonic() + seconds
+        seen: set[str] = set()
+        topics: set[str] = set()
+        while time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.1)
+            for name, ns in node.get_node_names_and_namespaces():
+                if name != node.get_name():
+                    seen.add(f"{ns.rstrip('/')}/{name}")
+            # node announcements can come late; the endpoints (discovered by DDS itself) do not:
+            # every node publishes /rosout
+            for info in node.get_publishers_info_by_topic("/rosout"):
+                if info.node_name != node.get_name() and "_UNKNOWN_" not in info.node_name:
+                    seen.add(f"{info.node_namespace.rstrip('/')}/{info.node_name}")
+            for topic, _types in node.get_topic_names_and_types():
+                if topic not in ("/rosout", "/parameter_events"):
+                    topics.add(topic)
+        if not seen and node.get_publishers_info_by_topic("/rosout"):
+            others = [i for i in node.get_publishers_info_by_topic("/rosout") if i.node_name != node.get_name()]
+            if others:
+                seen.add(f"{len(others)} node(s) whose names were not announced yet")
+        found = sorted(seen) or ([f"unnamed participants on {', '.join(sorted(topics))}"] if topics else [])
+        print(json.dumps(found))
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 4 and sys.argv[1] == "probe":
+        _probe(int(sys.argv[2]), float(sys.argv[3]))
+    else:
+        print("usage: python -m turboshaft.ros.domain probe DOMAIN_ID SECONDS", file=sys.stderr)
+        sys.exit(2)

@@ -1,0 +1,107 @@
+"""A graph never shares its domain, and the launcher notices a dead node."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from turboshaft.ros.domain import DomainError, choose_domain, nodes_on, validate
+from turboshaft.ros.environment import ros_child_env
+
+pytestmark = pytest.mark.ros
+
+
+def test_domain_ids_are_validated():
+    assert validate(5) == 5 and validate(" 42 ") == 42
+    for bad in (150, -1, "abc", 3.5, True, None):
+        with pytest.raises(DomainError, match="ROS_DOMAIN_ID must be"):
+            validate(bad)
+
+
+def _pids_on_domain(domain_id: int, module: str) -> list[int]:
+    pids = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            cmd = (d / "cmdline").read_bytes().split(b"\0")
+            env = (d / "environ").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if module.encode() in cmd and f"ROS_DOMAIN_ID={domain_id}".encode() in env:
+            pids.append(int(d.name))
+    return pids
+
+
+@pytest.fixture
+def occupied(ros_domain_id, tmp_path):
+    """A slave node of this project running alone on the test's domain."""
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    p = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave"], env=env, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 30
+        while not nodes_on(ros_domain_id, 1.0, probes=3):
+            assert time.monotonic() < deadline, "the slave did not come up"
+        yield ros_domain_id
+    finally:
+        p.send_signal(signal.SIGINT)
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
+@pytest.mark.slow
+def test_a_domain_in_use_is_refused_and_named(occupied, tmp_path, monkeypatch):
+    """Two launches on one domain mixed their data silently (E1 45 %, both exit 0): now the
+    second is refused before it starts anything — asked for, or from ROS_DOMAIN_ID — with the
+    nodes it found, and the command exits non-zero."""
+    with pytest.raises(DomainError, match=f"ROS_DOMAIN_ID={occupied} .*is in use: /adaptive_model;"):
+        choose_domain(occupied)
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(occupied))
+    with pytest.raises(DomainError, match="ROS_DOMAIN_ID from the environment"):
+        choose_domain(None)
+    env = {**os.environ, "ROS_LOG_DIR": str(tmp_path)}
+    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "launch", "--scenario", "table3_2"], env=env,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 6 and "in use" in r.stderr and "adaptive_model" in r.stderr
+    monkeypatch.delenv("ROS_DOMAIN_ID")
+    free = choose_domain(None)                                  # an automatic pick is verified free
+    assert free != occupied
+
+
+@pytest.mark.slow
+def test_a_killed_slave_stops_the_graph_with_a_named_failure(ros_domain_id, tmp_path):
+    """SIGKILL the slave in the middle of a wall-clock run: the launcher stops host and
+    recorder within seconds (the host crawled for 600 s before) and exits 3, naming it."""
+    env = {**os.environ, "ROS_LOG_DIR": str(tmp_path)}
+    env.pop("ROS_DOMAIN_ID", None)
+    bag = tmp_path / "cut.mcap"
+    launcher = subprocess.Popen([sys.executable, "-m", "turboshaft.cli", "launch", "--scenario", "fig7", "--rtf", "1",
+                                 "--domain-id", str(ros_domain_id), "--record", str(bag)], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not (bag.exists() and bag.stat().st_size > 20_000):   # the run is under way
+            assert time.monotonic() < deadline and launcher.poll() is None, launcher.communicate()
+            time.sleep(0.2)
+        slaves = _pids_on_domain(ros_domain_id, "turboshaft.ros.slave")
+        assert len(slaves) == 1
+        os.kill(slaves[0], signal.SIGKILL)
+        t_kill = time.monotonic()
+        out, err = launcher.communicate(timeout=60)
+        stopped_after = time.monotonic() - t_kill
+    finally:
+        if launcher.poll() is None:
+            launcher.kill()
+    assert launcher.returncode == 3, (out, err)
+    assert "slave exited with code -9" in err
+    assert stopped_after < 15.0                               # not the 40 s run, not the 600 s cap
+    assert not _pids_on_domain(ros_domain_id, "turboshaft.ros.host")
