@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import sys
 import time
-from pathlib import Path
 
 from turboshaft.errors import TurboshaftError
 
@@ -26,33 +25,66 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
+#: frame times the plant is run with [s]: below 1 ms a scenario takes millions of frames; above
+#: 100 ms the explicit integration of the spool and governor dynamics is no longer accurate (at
+#: 5 s Np ran to 108 %)
+DT_RANGE = (1e-3, 0.1)
+#: rows kept in memory for --plot (every k-th frame beyond that); the CSV gets every frame
+PLOT_ROWS = 20000
+
+
 def run(args) -> int:
+    import math
+
     from turboshaft.control.scenario import get
+    from turboshaft.fileio import OutputError, atomic_output
     from turboshaft.plant import Plant
     from turboshaft.sensors import CHANNELS, SensorModel
 
     try:
+        if not (math.isfinite(args.dt) and DT_RANGE[0] <= args.dt <= DT_RANGE[1]):
+            raise ValueError(f"--dt must be between {DT_RANGE[0]:g} and {DT_RANGE[1]:g} s, got {args.dt}")
         scenario = get(args.scenario)
         plant = Plant(scenario, SensorModel(seed=args.seed, enabled=not args.no_noise), dt=args.dt, method=args.method)
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft simulate: {exc}", file=sys.stderr)
         return 2
-    rows = [_row(plant.frame, CHANNELS)]
-    t0 = time.perf_counter()
+    first = _row(plant.frame, CHANNELS)
     n_total = round(scenario.duration / args.dt)
+    keep_every = max(1, math.ceil((n_total + 1) / PLOT_ROWS))
+    rows = [first] if args.plot else None
+    t0 = time.perf_counter()
+    code, frames, note = 0, 0, ""
     try:
-        for i, frame in enumerate(plant.run(), start=1):
-            rows.append(_row(frame, CHANNELS))
-            if i % 200 == 0 or i == n_total:
-                print(f"  t = {frame.t:6.2f} s / {scenario.duration:.0f} s  Np {frame.state.Np:7.3f} %  "
-                      f"Ng {frame.state.Ng:7.3f} %", file=sys.stderr, flush=True)
-    except TurboshaftError as exc:
-        print(f"turboshaft simulate: stopped at t = {plant.t:.2f} s: {exc}", file=sys.stderr)
-        _write(args.out, rows)
-        return 3
+        with atomic_output(args.out, "w", newline="") as f:
+            # rows stream to the file as they are computed: memory stays flat, and an interrupted
+            # or failed run still leaves every frame it computed (the file is renamed into place
+            # when the block ends, also on Ctrl-C and on a solver failure)
+            w = csv.DictWriter(f, fieldnames=list(first))
+            w.writeheader()
+            w.writerow(first)
+            try:
+                for i, frame in enumerate(plant.run(), start=1):
+                    r = _row(frame, CHANNELS)
+                    w.writerow(r)
+                    frames = i
+                    if rows is not None and i % keep_every == 0:
+                        rows.append(r)
+                    if i % 200 == 0 or i == n_total:
+                        print(f"  t = {frame.t:6.2f} s / {scenario.duration:.0f} s  Np {frame.state.Np:7.3f} %  "
+                              f"Ng {frame.state.Ng:7.3f} %", file=sys.stderr, flush=True)
+            except TurboshaftError as exc:
+                code, note = 3, f"stopped at t = {plant.t:.2f} s: {exc}"
+            except KeyboardInterrupt:
+                code, note = 130, f"interrupted at t = {plant.t:.2f} s"
+    except OutputError as exc:
+        print(f"turboshaft simulate: {exc}", file=sys.stderr)
+        return 2
     wall = time.perf_counter() - t0
-    _write(args.out, rows)
-    print(f"{scenario.name}: {len(rows) - 1} frames of {args.dt * 1e3:.0f} ms in {wall:.2f} s "
+    if code:
+        print(f"turboshaft simulate: {note}; the {frames} frames computed are in {args.out}", file=sys.stderr)
+        return code
+    print(f"{scenario.name}: {frames} frames of {args.dt * 1e3:.0f} ms in {wall:.2f} s "
           f"(real-time factor {scenario.duration / wall:.0f}); wrote {args.out}")
     if args.plot:
         plot(rows, args.plot, title=f"{scenario.name}: {scenario.description}")
@@ -66,14 +98,6 @@ def _row(frame, channels) -> dict:
     r["limit"] = frame.limit
     r.update({f"meas_{k}": v for k, v in frame.measurements.items()})
     return r
-
-
-def _write(path: str, rows: list[dict]) -> None:
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
 
 
 def plot(rows: list[dict], path: str, title: str = "") -> None:

@@ -23,11 +23,14 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     from turboshaft.adaptive import AdaptiveModel, MeasurementError
     from turboshaft.ros import convert
 
+    from turboshaft.fileio import atomic_output
+
+    if not Path(bag).is_file():
+        raise FileNotFoundError(f"no bag at {bag}")
     model = AdaptiveModel(model_file)
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     counts = {"frames": 0, "refused": 0}
-    with open(bag, "rb") as fin, open(out, "wb") as fout:
+    with open(bag, "rb") as fin, atomic_output(out, "wb", inputs=[bag]) as fout:
         reader = make_reader(fin)
         w = Writer(fout, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
         w.start(profile="ros2", library="turboshaft replay")
@@ -108,6 +111,18 @@ def main(args) -> int:
         if not args.out:
             print("turboshaft replay: --offline needs --out NEW.mcap", file=sys.stderr)
             return 2
-        offline(args.bag, args.out, args.model_file)
+        from turboshaft.errors import TurboshaftError
+
+        try:
+            offline(args.bag, args.out, args.model_file)
+        except (TurboshaftError, OSError) as exc:
+            print(f"turboshaft replay: {exc}", file=sys.stderr)
+            return 2
+        except Exception as exc:  # a bag the MCAP reader cannot read
+            print(f"turboshaft replay: cannot read {args.bag}: {type(exc).__name__}: {exc}", file=sys.stderr)
+            return 2
         return 0
+    if not Path(args.bag).is_file():
+        print(f"turboshaft replay: no bag at {args.bag}", file=sys.stderr)
+        return 2
     return live(args.bag, args.rtf)
