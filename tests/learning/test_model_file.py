@@ -139,3 +139,52 @@ def test_pickled_members_are_refused(saved, tmp_path):
     np.savez(tmp_path / "pickle2.npz", **members)
     with pytest.raises(ModelFileError):
         load_model(tmp_path / "pickle2.npz")
+
+
+def test_an_array_header_claiming_huge_shapes_is_refused_before_allocation(saved, tmp_path):
+    """A .npy header that says 1e12 elements in a small member: refused from the header."""
+    bad = tmp_path / "huge.npz"
+    with zipfile.ZipFile(saved) as zin, zipfile.ZipFile(bad, "w") as zout:
+        for info in zin.infolist():
+            data = zin.read(info)
+            if info.filename == "dual_coef.npy":
+                header = "{'descr': '<f8', 'fortran_order': False, 'shape': (1000000, 1000000), }"
+                header = header + " " * (118 - len(header)) + "\n"
+                data = b"\x93NUMPY\x01\x00" + len(header).to_bytes(2, "little") + header.encode() + b"\0" * 64
+            zout.writestr(info.filename, data)
+    with pytest.raises(ModelFileError, match="claims shape \\(1000000, 1000000\\)"):
+        load_model(bad)
+
+
+def test_a_member_that_inflates_to_gigabytes_is_refused_unread(saved, tmp_path):
+    """A small compressed member that would inflate past the per-member bound."""
+    bomb = tmp_path / "bomb.npz"
+    with zipfile.ZipFile(saved) as zin, zipfile.ZipFile(bomb, "w", compression=zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            zout.writestr(info.filename, zin.read(info))
+        with zout.open("padding.npy", "w", force_zip64=True) as f:
+            chunk = b"\0" * (16 * 2**20)
+            for _ in range(17):                       # 272 MiB of zeros, a few hundred KiB compressed
+                f.write(chunk)
+    assert bomb.stat().st_size < 2 * 2**20
+    with pytest.raises(ModelFileError, match="would inflate to"):
+        load_model(bomb)
+
+
+def test_deep_json_and_bad_parameters_are_model_file_errors(saved, tmp_path):
+    deep = tmp_path / "deep.npz"
+    with np.load(saved, allow_pickle=False) as z:
+        members = {k: z[k] for k in z.files}
+    members["metadata"] = np.frombuffer(b"[" * 100000 + b"]" * 100000, dtype=np.uint8)
+    np.savez(deep, **members)
+    with pytest.raises(ModelFileError, match="not valid JSON"):
+        load_model(deep)
+    for key, value, message in (("gamma", 0.0, "gamma must be a positive finite"),
+                                ("v", float("nan"), "v must be a positive finite"),
+                                ("v", "wide", "v must be a positive finite"),
+                                ("Q", 0, "Q must be a positive integer"),
+                                ("jitter", -1.0, "jitter must be a non-negative"),
+                                ("nonsense", 1.0, "inconsistent model file")):
+        bad = _rewrite(saved, tmp_path / f"p-{key}.npz", change_meta=lambda m: m["params"].update({key: value}))
+        with pytest.raises(ModelFileError, match=message):
+            load_model(bad)

@@ -35,6 +35,12 @@ from turboshaft.errors import ModelFileError
 FORMAT = "turboshaft-model"
 FORMAT_VERSION = 1
 _ALLOWED_DTYPES = ("float64", "int64")
+#: Bounds checked before anything is decompressed or allocated: a model file is a few hundred
+#: KiB; these refuse a crafted one that claims (or inflates to) gigabytes
+MAX_MEMBERS = 64
+MAX_MEMBER_BYTES = 256 * 2**20
+MAX_TOTAL_BYTES = 512 * 2**20
+MAX_METADATA_BYTES = 2**20
 
 
 def _sha256(a: np.ndarray) -> str:
@@ -109,20 +115,55 @@ def read_metadata(path: str | Path) -> dict:
     return meta
 
 
+def _check_sizes(path: Path) -> None:
+    """Member count, declared sizes and every array header's shape, before any data is read."""
+    from numpy.lib import format as npy
+
+    with zipfile.ZipFile(path) as zf:
+        infos = zf.infolist()
+        if len(infos) > MAX_MEMBERS:
+            raise ModelFileError(f"{path}: {len(infos)} members (a model file has at most {MAX_MEMBERS})")
+        total = 0
+        for info in infos:
+            total += info.file_size
+            if info.file_size > MAX_MEMBER_BYTES or total > MAX_TOTAL_BYTES:
+                raise ModelFileError(f"{path}: member {info.filename} would inflate to {info.file_size} bytes "
+                                     f"(limit {MAX_MEMBER_BYTES} per member, {MAX_TOTAL_BYTES} in all)")
+            with zf.open(info) as f:
+                version = npy.read_magic(f)
+                reader = {(1, 0): npy.read_array_header_1_0, (2, 0): npy.read_array_header_2_0}.get(version)
+                if reader is None:
+                    raise ModelFileError(f"{path}: member {info.filename} has .npy version {version}")
+                shape, _fortran, dtype = reader(f, max_header_size=10000)
+                need = int(np.prod(shape, dtype=np.float64)) * dtype.itemsize
+                if need > info.file_size:
+                    raise ModelFileError(f"{path}: member {info.filename} claims shape {shape} ({need} bytes) in "
+                                         f"{info.file_size} bytes")
+                if info.filename == "metadata.npy" and need > MAX_METADATA_BYTES:
+                    raise ModelFileError(f"{path}: metadata of {need} bytes (limit {MAX_METADATA_BYTES})")
+
+
 def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
+    import zlib
+
     if not path.is_file():
         raise ModelFileError(f"{path}: no such model file")
     try:
+        _check_sizes(path)
         with np.load(path, allow_pickle=False) as z:
             members = {k: z[k] for k in z.files}
-    except (zipfile.BadZipFile, EOFError, OSError, ValueError, KeyError) as exc:
-        raise ModelFileError(f"{path}: not a readable model file (damaged or truncated?): {exc}") from exc
+    except ModelFileError:
+        raise
+    except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError, KeyError, MemoryError,
+            AttributeError, TypeError, IndexError) as exc:
+        raise ModelFileError(f"{path}: not a readable model file (damaged or truncated?): "
+                             f"{type(exc).__name__}: {exc}") from None
     if "metadata" not in members:
         raise ModelFileError(f"{path}: has no 'metadata' member; not a {FORMAT} file")
     try:
         meta = json.loads(members.pop("metadata").tobytes().decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ModelFileError(f"{path}: metadata is not valid JSON: {exc}") from exc
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
+        raise ModelFileError(f"{path}: metadata is not valid JSON: {type(exc).__name__}: {exc}") from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise ModelFileError(f"{path}: format is {meta.get('format') if isinstance(meta, dict) else None!r}, expected {FORMAT!r}")
     if meta.get("format_version") != FORMAT_VERSION:
@@ -151,6 +192,27 @@ def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
     return meta, members
 
 
+def _check_params(params, path) -> None:
+    """Hyperparameters of the kinds the estimators use: positive finite gamma and v, a
+    positive integer Q, non-negative finite epsilon and jitter."""
+    import math
+
+    if not isinstance(params, dict):
+        raise ModelFileError(f"{path}: params must be a mapping, got {type(params).__name__}")
+    for k in ("gamma", "v"):
+        if k in params:
+            v = params[k]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+                raise ModelFileError(f"{path}: parameter {k} must be a positive finite number, got {v!r}")
+    for k in ("epsilon", "jitter"):
+        if k in params:
+            v = params[k]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0):
+                raise ModelFileError(f"{path}: parameter {k} must be a non-negative finite number, got {v!r}")
+    if "Q" in params and (isinstance(params["Q"], bool) or not isinstance(params["Q"], int) or params["Q"] < 1):
+        raise ModelFileError(f"{path}: parameter Q must be a positive integer, got {params['Q']!r}")
+
+
 def load_model(path: str | Path, expected: type | str | None = None):
     """Read a model written by :func:`save_model` and return the fitted estimator.
 
@@ -170,6 +232,7 @@ def load_model(path: str | Path, expected: type | str | None = None):
             raise ModelFileError(f"{path}: holds a {name}, expected a {want}")
     cls = classes[name]
     try:
+        _check_params(meta["params"], path)
         model = cls(**meta["params"])
         d, m = len(meta["input_names"]), len(meta["output_names"])
         for key, size in (("x_offset", d), ("x_scale", d), ("input_min", d), ("input_max", d),
@@ -188,7 +251,7 @@ def load_model(path: str | Path, expected: type | str | None = None):
         model._load_arrays(arrays, xs, ys, path)
     except ModelFileError:
         raise
-    except (KeyError, TypeError, ValueError, IndexError) as exc:
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError, ZeroDivisionError) as exc:
         raise ModelFileError(f"{path}: inconsistent model file: {type(exc).__name__}: {exc}") from exc
     model.metadata_ = meta
     return model
