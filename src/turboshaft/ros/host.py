@@ -13,11 +13,12 @@ Run: ``python -m turboshaft.ros.host --ros-args -p scenario:=fig7 -p rtf:=0.0``
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
@@ -32,28 +33,71 @@ from turboshaft.sensors import SensorModel
 _HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
 
 
+#: (what is valid, the test) of every parameter that changes the run
+_RULES = {
+    "rtf": ("a finite float >= 0 (0 = lockstep)", lambda v: v >= 0),
+    "lockstep_timeout": ("a finite float > 0 [s]", lambda v: v > 0),
+    "condition.altitude": ("a finite float <= 6000 m (negative: follow the scenario)", lambda v: v <= 6000.0),
+    "condition.speed": ("a finite float <= 90 m/s (negative: follow the scenario)", lambda v: v <= 90.0),
+    **{n: (f"a finite float with |value| <= {LIMIT}", lambda v: abs(v) <= LIMIT) for n in _HEALTH_PARAMS},
+}
+
+
+def _check(name: str, value) -> str | None:
+    """None, or why ``value`` is not valid for parameter ``name``."""
+    if name not in _RULES:
+        return None
+    what, ok = _RULES[name]
+    if not isinstance(value, float) or not math.isfinite(value) or not ok(value):
+        return f"must be {what}, got {value!r}"
+    return None
+
+
 class EnginePlantNode(Node):
     def __init__(self):
         super().__init__("engine_plant")
-        self.declare_parameter("scenario", "fig7", ParameterDescriptor(description="built-in scenario or TOML file"))
-        self.declare_parameter("rtf", 1.0, ParameterDescriptor(description="real-time factor; 0 = lockstep"))
-        self.declare_parameter("seed", 0, ParameterDescriptor(description="sensor-noise seed"))
-        self.declare_parameter("noise", True, ParameterDescriptor(description="sensor noise on"))
-        self.declare_parameter("wait_subscribers", 1,
-                               ParameterDescriptor(description="subscribers of /engine/measurements to wait for"))
-        self.declare_parameter("lockstep_timeout", 2.0,
-                               ParameterDescriptor(description="lockstep: seconds to wait for an estimate"))
-        for name, what in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario"),
-                           ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario")):
-            self.declare_parameter(name, -1.0, ParameterDescriptor(description=what))
+        def fr(lo, hi):
+            return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
+
+        self.declare_parameter("scenario", "fig7", ParameterDescriptor(
+            description="built-in scenario or TOML file", read_only=True))
+        self.declare_parameter("rtf", 1.0, ParameterDescriptor(
+            description="real-time factor; 0 = lockstep", floating_point_range=fr(0.0, 1000.0)))
+        self.declare_parameter("seed", 0, ParameterDescriptor(
+            description="sensor-noise seed", read_only=True,
+            integer_range=[IntegerRange(from_value=0, to_value=2**31 - 1, step=1)]))
+        self.declare_parameter("noise", True, ParameterDescriptor(description="sensor noise on", read_only=True))
+        self.declare_parameter("wait_subscribers", 1, ParameterDescriptor(
+            description="subscribers of /engine/measurements to wait for", read_only=True,
+            integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
+        self.declare_parameter("lockstep_timeout", 2.0, ParameterDescriptor(
+            description="lockstep: seconds to wait for an estimate", floating_point_range=fr(0.01, 600.0)))
+        for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", 6000.0),
+                               ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario", 90.0)):
+            self.declare_parameter(name, -1.0, ParameterDescriptor(description=what, floating_point_range=fr(-1.0, hi)))
         for name in _HEALTH_PARAMS:
             self.declare_parameter(name, 0.0, ParameterDescriptor(
-                description=f"{_HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}"))
-        self.add_on_set_parameters_callback(self._on_parameters)
+                description=f"{_HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}",
+                floating_point_range=fr(-LIMIT, LIMIT)))
         p = self.get_parameter
+        # start-up values (-p name:=value) pass the same checks as later changes, then apply
+        for name in ("rtf", "lockstep_timeout", "condition.altitude", "condition.speed", *_HEALTH_PARAMS):
+            err = _check(name, p(name).value)
+            if err:
+                raise ValueError(f"parameter {name}: {err}")
         self.scenario = get(p("scenario").value)
         self.rtf = float(p("rtf").value)
         self.plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)))
+        initial = {_HEALTH_PARAMS[n]: float(p(n).value) for n in _HEALTH_PARAMS if p(n).value != 0.0}
+        if initial:
+            self.plant.set_health(**initial)
+        H, V = (float(p(n).value) for n in ("condition.altitude", "condition.speed"))
+        if H >= 0 or V >= 0:
+            self.plant.set_condition(H if H >= 0 else None, V if V >= 0 else None)
+        if initial or H >= 0 or V >= 0:
+            self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; altitude "
+                                   f"{H if H >= 0 else 'scenario'}, speed {V if V >= 0 else 'scenario'}")
+        self.add_on_set_parameters_callback(self._on_parameters)
         self.pub_clock = self.create_publisher(Clock, "/clock", qos.CLOCK)
         self.pub_meas = self.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
         self.pub_state = self.create_publisher(EngineState, "/engine/state", qos.FRAMES)
@@ -65,17 +109,9 @@ class EnginePlantNode(Node):
 
     def _on_parameters(self, params):
         for prm in params:
-            if prm.name in _HEALTH_PARAMS:
-                v = prm.value
-                if not isinstance(v, float) or not (abs(v) <= LIMIT):
-                    return SetParametersResult(successful=False,
-                                               reason=f"{prm.name} must be a float with |value| <= {LIMIT}, got {v!r}")
-            elif prm.name == "rtf" and (not isinstance(prm.value, float) or prm.value < 0):
-                return SetParametersResult(successful=False, reason="rtf must be a float >= 0")
-            elif prm.name == "condition.altitude" and (not isinstance(prm.value, float) or prm.value > 6000.0):
-                return SetParametersResult(successful=False, reason="condition.altitude must be a float <= 6000 m")
-            elif prm.name == "condition.speed" and (not isinstance(prm.value, float) or prm.value > 90.0):
-                return SetParametersResult(successful=False, reason="condition.speed must be a float <= 90 m/s")
+            err = _check(prm.name, prm.value)
+            if err:
+                return SetParametersResult(successful=False, reason=f"{prm.name}: {err}")
         for prm in params:
             if prm.name in _HEALTH_PARAMS and hasattr(self, "plant"):
                 self.plant.set_health(**{_HEALTH_PARAMS[prm.name]: prm.value})

@@ -13,17 +13,25 @@ def run_node(make: Callable[[], object], work: Callable[[object], None] = rclpy.
              on_exit: Callable[[object], None] | None = None) -> int:
     """``make()`` builds the node after ``rclpy.init(args)``; ``work(node)`` runs it (spin by
     default); ``on_exit(node)`` runs before the node is destroyed (e.g. to finalize a file)."""
+    import sys
+
+    from rclpy.exceptions import ParameterException
+
     rclpy.init(args=args)
     node = None
+    code = 0
     try:
         node = make()
         work(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except (ValueError, ParameterException) as exc:   # bad parameters or inputs at start-up: say so, no traceback
+        print(f"{sys.argv[0]}: cannot start: {exc}", file=sys.stderr, flush=True)
+        code = 2
     finally:
         if node is not None:
             if on_exit is not None:
                 on_exit(node)
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return code
