@@ -115,8 +115,9 @@ def _add_train(sub) -> None:
                        description="Generate (or reuse) the 121 x 64 training grid, rank the candidates by PS, fit "
                        "the two shipped MRR-LSSVR estimators (mrr: settings chosen by cross-validation; mrr-paper: the "
                        "paper's settings), print held-out errors and write the model files.")
-    p.add_argument("--out-dir", metavar="DIR", help="folder for the model files (default: the package's, i.e. the "
-                   "shipped estimators are replaced)")
+    p.add_argument("--out-dir", metavar="DIR", default="build/estimators",
+                   help="folder for the model files (default build/estimators; the shipped ones are left alone)")
+    p.add_argument("--ship", action="store_true", help="replace the shipped estimators in the package instead")
     p.add_argument("--select", action="store_true", help="choose v, gamma, Q and the training-noise level anew by "
                    "3-fold cross-validation on the training grid (minutes); prints the search table and writes "
                    "selection.md/.png/.json to --report-dir")

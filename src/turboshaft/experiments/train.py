@@ -188,7 +188,26 @@ def format_report(r: dict) -> str:
 
 
 def main(args) -> int:
-    out_dir = Path(args.out_dir) if args.out_dir else shipped_model_path("mrr").parent
+    from turboshaft.errors import TurboshaftError
+
+    try:
+        return _main(args)
+    except TurboshaftError as exc:
+        print(f"turboshaft train: {exc}", file=sys.stderr)
+        return 2
+
+
+def _main(args) -> int:
+    from turboshaft.fileio import OutputError
+
+    out_dir = shipped_model_path("mrr").parent if args.ship else Path(args.out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / f".write-test-{__import__('os').getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise OutputError(f"cannot write model files into {out_dir}: {exc.strerror or exc}") from None
     r = run(out_dir, ps=not args.no_ps, select=args.select, report_dir=Path(args.report_dir),
             log=lambda m: print(m, file=sys.stderr, flush=True))
     print(json.dumps(r, indent=2) if args.json else format_report(r))
