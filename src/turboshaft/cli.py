@@ -23,6 +23,17 @@ def _add_doctor(sub) -> None:
     p.set_defaults(func=lambda args: __import__("turboshaft.ros.doctor", fromlist=["run"]).run(args))
 
 
+def _positive_int(text: str) -> int:
+    """argparse type: an integer >= 1 (argparse turns the ValueError into a usage error)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return v
+
+
 def _add_bench(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks that measure and print figures (never pass/fail)",
                        description="Benchmarks. They print figures and same-run ratios; they assert nothing.")
@@ -31,15 +42,15 @@ def _add_bench(sub) -> None:
                           description="Training time, predict latency, throughput and support-vector counts "
                           "at N=2160, 8 inputs, 3 outputs, Q=300 (synthetic data).")
     lp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    lp.add_argument("--samples", type=int, default=2160, help="training samples N (default 2160)")
-    lp.add_argument("-q", "--q", type=int, default=300, help="support vectors Q (default 300)")
-    lp.add_argument("--repeats", type=int, default=2000, help="calls per latency figure (default 2000)")
+    lp.add_argument("--samples", type=_positive_int, default=2160, help="training samples N (default 2160)")
+    lp.add_argument("-q", "--q", type=_positive_int, default=300, help="support vectors Q (default 300)")
+    lp.add_argument("--repeats", type=_positive_int, default=2000, help="calls per latency figure (default 2000)")
     lp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_learning", fromlist=["main"]).main(args))
     ep = which.add_parser("engine", help="trim and transient-step timing, and the 121 x 64 envelope/health grid",
                           description="Median and p99 of warm and cold trims and of a 50 ms transient step; wall "
                           "time of the 121 x 64 grid on all cores.")
     ep.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    ep.add_argument("--repeats", type=int, default=300, help="timed calls per figure (default 300)")
+    ep.add_argument("--repeats", type=_positive_int, default=300, help="timed calls per figure (default 300)")
     ep.add_argument("--no-grid", action="store_true", help="skip the grid")
     ep.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_engine", fromlist=["main"]).main(args))
     pp = which.add_parser("plant", help="real-time factor of the host plant on one core",
@@ -67,7 +78,11 @@ def _demo(args) -> int:
           f"bag {bag} ==", flush=True)
     from turboshaft.errors import TurboshaftError
 
-    if Path(bag).exists():
+    if Path(bag).is_dir():
+        import shutil
+
+        shutil.rmtree(bag)                 # a rosbag2 bag directory from an earlier demo
+    elif Path(bag).exists():
         Path(bag).unlink()
     try:
         out = launch("fig7", bag, 0.0, domain_id=args.domain_id, log=lambda m: print("  " + m, flush=True))

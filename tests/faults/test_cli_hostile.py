@@ -1,0 +1,32 @@
+"""Hostile command lines: every one answered with a non-zero exit and a one-line reason,
+never a traceback, and nothing written where nothing should be."""
+
+import subprocess
+import sys
+
+import pytest
+
+CASES = [
+    (["launch", "--domain-id", "150"], 6, "ROS_DOMAIN_ID must be 0-101"),
+    (["launch", "--rtf", "-1"], 2, "rtf must be 0"),
+    (["launch", "--rtf", "nan"], 2, "rtf must be 0"),
+    (["case", "fig7", "--seeds", "0"], 2, "--seeds must be at least 1"),
+    (["case", "custom", "--altitude", "nan", "--speed", "3"], 2, "altitude must be a finite number"),
+    (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_com=abc"], 2, "is not a number"),
+    (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_cmo=-0.01"], 2, "unknown health parameter"),
+    (["case", "fig7", "--filter", "kalman"], 2, "unknown filter"),
+    (["bench", "learning", "--repeats", "0"], 2, "must be at least 1"),
+    (["bench", "engine", "--repeats", "-3"], 2, "must be at least 1"),
+    (["simulate", "--scenario", "/nonexistent.toml", "--out", "{tmp}/x.csv"], 2, "cannot read scenario"),
+    (["simulate", "--scenario", "fig6", "--out", "{tmp}", "--dt", "0.05"], 2, "is a folder"),
+    (["train", "--out-dir", "/proc/nope", "--no-ps"], 2, "cannot write model files"),
+]
+
+
+@pytest.mark.parametrize("args,code,message", CASES, ids=[" ".join(c[0]) for c in CASES])
+def test_hostile_command_lines_get_a_reason_not_a_traceback(tmp_path, args, code, message):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True, timeout=300)
+    assert r.returncode == code, (r.returncode, r.stderr[-1500:])
+    assert message in r.stderr and "Traceback" not in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
