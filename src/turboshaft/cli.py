@@ -163,8 +163,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_doctor(sub)
     _add_report(sub)
     _add_train(sub)
-    from turboshaft.commands import case, launch, simulate, trim
+    from turboshaft.commands import bag, case, launch, simulate, trim
 
+    bag.add_parser(sub)
     case.add_parser(sub)
     launch.add_parser(sub)
     launch.add_echo_parser(sub)

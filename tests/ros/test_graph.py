@@ -161,6 +161,34 @@ def test_bag_of_a_killed_recorder_is_still_readable(tmp_path, ros_domain_id, sto
     assert len(decoded) > 50
     assert 80.0 < decoded[0].ng_pct < 100.0 and decoded[0].header.stamp.sec == 0
 
+    # the killed recorder's bag is not finalized: rosbags and mcap's own reader refuse it ...
+    from mcap.reader import make_reader
+    from rosbags.highlevel import AnyReader
+
+    from turboshaft.ros.bag import is_finalized, recover
+
+    assert not is_finalized(bag)
+    # ... and `turboshaft bag recover` rewrites it as one they read, every complete message kept
+    fixed = tmp_path / "fixed.mcap"
+    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "bag", "recover", str(bag), str(fixed)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert is_finalized(fixed)
+    partial_counts = {}
+    for topic, _s, _r in read_partial(str(bag)):
+        partial_counts[topic] = partial_counts.get(topic, 0) + 1
+    with AnyReader([fixed]) as reader:
+        counts = {}
+        for conn, _t, raw in reader.messages():
+            counts[conn.topic] = counts.get(conn.topic, 0) + 1
+            if conn.topic == "/engine/measurements" and counts[conn.topic] == 1:
+                assert reader.deserialize(raw, conn.msgtype).header.stamp.sec == 0
+    assert counts == partial_counts
+    with open(fixed, "rb") as f:
+        assert make_reader(f, validate_crcs=True).get_summary().statistics.message_count == sum(counts.values())
+    with pytest.raises(Exception):
+        recover(bag, bag)                                  # never over its own input
+
 
 @pytest.mark.slow
 def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id):

@@ -80,3 +80,59 @@ def read_partial(path: str):
                     yield ch.topic, schemas[ch.schema_id], rec
         except (McapError, EOFError, ValueError):
             return
+
+
+MAGIC = b"\x89MCAP0\r\n"
+
+
+def is_finalized(path) -> bool:
+    """True when the bag ends with the MCAP footer magic (its recorder finished it)."""
+    p = Path(path)
+    if p.stat().st_size < 2 * len(MAGIC):
+        return False
+    with open(p, "rb") as f:
+        head = f.read(len(MAGIC))
+        f.seek(-len(MAGIC), 2)
+        return head == MAGIC and f.read(len(MAGIC)) == MAGIC
+
+
+def recover(src, dst, log=print) -> dict:
+    """Rewrite a bag whose recorder was killed (no footer, maybe a torn last chunk) as a
+    finalized bag with every complete record it holds: the same schemas, channels (with their
+    metadata) and messages in order. ``dst`` must not be ``src``; it appears only when complete."""
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+    from mcap.writer import CompressionType, Writer
+
+    from turboshaft.fileio import atomic_output
+
+    src, dst = Path(src), Path(dst)
+    if not src.is_file():
+        raise FileNotFoundError(f"no bag at {src}")
+    counts = {"schemas": 0, "channels": 0, "messages": 0, "complete": True}
+    with open(src, "rb") as fin, atomic_output(dst, "wb", inputs=[src]) as fout:
+        w = Writer(fout, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
+        w.start(profile="ros2", library="turboshaft bag recover")
+        schema_ids, channel_ids = {}, {}
+        try:
+            for rec in StreamReader(fin, skip_magic=False, emit_chunks=False).records:
+                if isinstance(rec, Schema) and rec.id not in schema_ids:
+                    schema_ids[rec.id] = w.register_schema(name=rec.name, encoding=rec.encoding, data=rec.data)
+                    counts["schemas"] += 1
+                elif isinstance(rec, Channel) and rec.id not in channel_ids:
+                    channel_ids[rec.id] = w.register_channel(topic=rec.topic, message_encoding=rec.message_encoding,
+                                                             schema_id=schema_ids.get(rec.schema_id, 0),
+                                                             metadata=dict(rec.metadata))
+                    counts["channels"] += 1
+                elif isinstance(rec, Message) and rec.channel_id in channel_ids:
+                    w.add_message(channel_ids[rec.channel_id], log_time=rec.log_time, data=rec.data,
+                                  publish_time=rec.publish_time, sequence=rec.sequence)
+                    counts["messages"] += 1
+        except (McapError, EOFError, ValueError, KeyError):
+            counts["complete"] = False           # the torn tail of a killed recorder
+        if not counts["messages"]:
+            raise ValueError(f"{src} holds no readable MCAP messages: nothing to recover")
+        w.finish()
+    log(f"recovered {counts['messages']} messages on {counts['channels']} channels from {src} into {dst}")
+    return counts

@@ -153,6 +153,17 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         if path.is_dir():                       # a rosbag2 bag directory
             path = path / f"{path.name}_0.mcap"
         if path.is_file():
+            from turboshaft.ros.bag import is_finalized, recover
+
+            if not is_finalized(path):     # the recorder died: read what it wrote, and say so
+                fixed = path.with_name(path.stem + ".recovered.mcap")
+                try:
+                    recover(path, fixed, log=log)
+                    log(f"the bag {path} was not finalized (recorder killed?); results from {fixed}")
+                    out["recovered_bag"] = str(fixed)
+                    path = fixed
+                except Exception as exc:
+                    log(f"the bag {path} was not finalized and could not be recovered: {exc}")
             try:
                 out["results"] = r = results_from_bag(str(path))
             except Exception as exc:  # a damaged bag must not hide the outcome

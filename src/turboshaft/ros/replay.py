@@ -25,8 +25,17 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
 
     from turboshaft.fileio import atomic_output
 
+    from turboshaft.ros.bag import is_finalized, recover
+
     if not Path(bag).is_file():
         raise FileNotFoundError(f"no bag at {bag}")
+    if Path(out).exists() and Path(out).resolve() == Path(bag).resolve():
+        pass  # refused below by atomic_output, before anything is read
+    elif not is_finalized(bag):
+        fixed = Path(out).with_name(Path(bag).stem + ".recovered.mcap")
+        recover(bag, fixed, log=log)
+        log(f"{bag} was not finalized (its recorder was killed?): replaying the recovered copy {fixed}")
+        bag = str(fixed)
     model = AdaptiveModel(model_file)
     t0 = time.perf_counter()
     counts = {"frames": 0, "refused": 0}
