@@ -105,3 +105,34 @@ def test_a_killed_slave_stops_the_graph_with_a_named_failure(ros_domain_id, tmp_
     assert "slave exited with code -9" in err
     assert stopped_after < 15.0                               # not the 40 s run, not the 600 s cap
     assert not _pids_on_domain(ros_domain_id, "turboshaft.ros.host")
+
+
+@pytest.mark.slow
+def test_nodes_die_with_a_killed_launcher_and_the_bag_is_finalized(ros_domain_id, tmp_path):
+    """SIGKILL the launcher itself: slave, recorder and host used to keep running with the bag
+    unfinalized; now each gets SIGINT from the kernel (PR_SET_PDEATHSIG) and stops, and the
+    recorder finishes its bag."""
+    from turboshaft.ros.bag import is_finalized
+
+    env = {**os.environ, "ROS_LOG_DIR": str(tmp_path)}
+    env.pop("ROS_DOMAIN_ID", None)
+    bag = tmp_path / "orphan.mcap"
+    launcher = subprocess.Popen([sys.executable, "-m", "turboshaft.cli", "launch", "--scenario", "fig7", "--rtf", "1",
+                                 "--domain-id", str(ros_domain_id), "--record", str(bag)], env=env,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while not (bag.exists() and bag.stat().st_size > 20_000):
+        assert time.monotonic() < deadline and launcher.poll() is None
+        time.sleep(0.2)
+    os.kill(launcher.pid, signal.SIGKILL)
+    launcher.wait(timeout=10)
+    deadline = time.monotonic() + 20
+    left = None
+    while time.monotonic() < deadline:
+        left = [m for m in ("turboshaft.ros.host", "turboshaft.ros.slave", "turboshaft.ros.recorder")
+                if _pids_on_domain(ros_domain_id, m)]
+        if not left:
+            break
+        time.sleep(0.2)
+    assert not left, f"still running after the launcher died: {left}"
+    assert is_finalized(bag)
