@@ -52,3 +52,33 @@ def test_health_event_is_applied_at_its_time():
     frames = list(p.run(6.0))
     assert frames[98].state.health["D_com"] == 0.0      # t = 4.95 s
     assert frames[99].state.health["D_com"] == -0.03    # t = 5.00 s
+
+
+def test_a_failed_engine_step_holds_the_last_state_when_asked():
+    """With hold_on_failure (the host node), a step the engine cannot solve keeps the last
+    state for that frame, says why in frame.fault, and the next frame goes on; without it the
+    error is raised and the frame count is left as it was."""
+    from turboshaft.control.scenario import get
+    from turboshaft.errors import ConvergenceError
+    from turboshaft.plant import Plant
+
+    plant = Plant(get("fig6"), hold_on_failure=True)
+    before = plant.step()
+    real = plant.transient.step
+
+    def failing(*a, **k):
+        raise ConvergenceError("gas path did not converge (injected)")
+
+    plant.transient.step = failing
+    held = plant.step()
+    assert held.fault.startswith("engine step failed at t = 0.10 s") and "injected" in held.fault
+    assert held.state is before.state and held.t == pytest.approx(0.10) and plant.n == 2
+    plant.transient.step = real
+    after = plant.step()
+    assert after.fault == "" and after.t == pytest.approx(0.15)
+
+    strict = Plant(get("fig6"))
+    strict.transient.step = failing
+    with pytest.raises(ConvergenceError):
+        strict.step()
+    assert strict.n == 0 and strict.t == 0.0

@@ -20,6 +20,7 @@ from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.stations import EngineState
+from turboshaft.errors import TurboshaftError
 from turboshaft.helicopter.drivetrain import DriveTrain
 from turboshaft.sensors import SensorModel
 
@@ -34,6 +35,7 @@ class PlantFrame:
     climb_rate: float            # m/s
     limit: str                   # the governor limit active this frame ("none" if the speed loop rules)
     measurements: dict[str, float]
+    fault: str = ""              # with hold_on_failure: why this frame holds the last state ('' = it does not)
 
     def truth(self) -> dict[str, float]:
         d = self.state.table1()
@@ -63,7 +65,7 @@ class Plant:
     """
 
     def __init__(self, scenario: Scenario, sensors: SensorModel | None = None, drive: DriveTrain | None = None,
-                 dt: float = 0.05, method: str = "euler"):
+                 dt: float = 0.05, method: str = "euler", hold_on_failure: bool = False):
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"frame time must be positive, got {dt!r}")
         self.scenario = scenario
@@ -72,6 +74,9 @@ class Plant:
         self.dt = dt
         self.t = 0.0
         self.n = 0
+        #: a failed engine step raises (False) or holds the last state for that frame, with the
+        #: reason in ``frame.fault`` (True: what a node that must keep running wants)
+        self.hold_on_failure = hold_on_failure
         self.hold: tuple[float | None, float | None] = (None, None)
         self._cond_key = None
         self._cond = None
@@ -126,7 +131,16 @@ class Plant:
         w_pt = s.Np / 100.0 * k.NP_RATED
         Q_load, P_dem = self.drive.load(H, V, climb, w_pt)
         wf = self.governor.command(self.dt, m["Np"], m["Ng"], m["T44"], cond.T2, s.ps3, P_dem)
-        state = self.transient.step(self.dt, wf, Q_load, cond)
+        try:
+            state = self.transient.step(self.dt, wf, Q_load, cond)
+        except TurboshaftError as exc:
+            if not self.hold_on_failure:
+                self.n -= 1
+                raise
+            self.t = t1
+            self.frame = PlantFrame(t1, s, P_dem, climb, self.governor.last_limit, self.sensors.measure(self._sensed(s)),
+                                    fault=f"engine step failed at t = {t1:.2f} s, last state held: {exc}")
+            return self.frame
         self.t = t1
         # HPP: the rotor's demand during this frame (at the rotor speed it started with)
         self.frame = PlantFrame(t1, state, P_dem, climb, self.governor.last_limit, self.sensors.measure(self._sensed(state)))

@@ -281,8 +281,11 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
             rclpy.spin_until_future_complete(node, fut, timeout_sec=10.0)
             return fut.result().results
 
-        bad = set_([Parameter("health.d_gas", value=-0.5)])
-        assert not bad[0].successful and "<= 0.2" in bad[0].reason
+        bad = set_([Parameter("health.d_gas", value=-0.5)])          # the descriptor's range refuses it
+        assert not bad[0].successful and "health.d_gas" in bad[0].reason and "range" in bad[0].reason
+        for name in ("rtf", "condition.altitude", "health.d_com"):    # NaN was accepted and killed the host
+            bad = set_([Parameter(name, value=float("nan"))])
+            assert not bad[0].successful, name
         ok = set_([Parameter("health.d_gas", value=-0.02), Parameter("condition.speed", value=20.0)])
         assert all(r.successful for r in ok)
         end = time.monotonic() + 10

@@ -20,6 +20,7 @@ import time
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rosgraph_msgs.msg import Clock
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
 
@@ -31,6 +32,8 @@ from turboshaft.ros.lifecycle import run_node
 from turboshaft.sensors import SensorModel
 
 _HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
+#: frames the host holds its last state for when the engine cannot be solved, before it stops
+MAX_HELD_FRAMES = 100
 
 
 #: (what is valid, the test) of every parameter that changes the run
@@ -87,7 +90,8 @@ class EnginePlantNode(Node):
                 raise ValueError(f"parameter {name}: {err}")
         self.scenario = get(p("scenario").value)
         self.rtf = float(p("rtf").value)
-        self.plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)))
+        self.plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)),
+                           hold_on_failure=True)
         initial = {_HEALTH_PARAMS[n]: float(p(n).value) for n in _HEALTH_PARAMS if p(n).value != 0.0}
         if initial:
             self.plant.set_health(**initial)
@@ -99,6 +103,8 @@ class EnginePlantNode(Node):
                                    f"{H if H >= 0 else 'scenario'}, speed {V if V >= 0 else 'scenario'}")
         self.add_on_set_parameters_callback(self._on_parameters)
         self.pub_clock = self.create_publisher(Clock, "/clock", qos.CLOCK)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.DIAGNOSTICS)
+        self.failed = ""
         self.pub_meas = self.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
         self.pub_state = self.create_publisher(EngineState, "/engine/state", qos.FRAMES)
         self.answered = -1
@@ -112,6 +118,9 @@ class EnginePlantNode(Node):
             err = _check(prm.name, prm.value)
             if err:
                 return SetParametersResult(successful=False, reason=f"{prm.name}: {err}")
+        err = self._solvable(params)
+        if err:
+            return SetParametersResult(successful=False, reason=err)
         for prm in params:
             if prm.name in _HEALTH_PARAMS and hasattr(self, "plant"):
                 self.plant.set_health(**{_HEALTH_PARAMS[prm.name]: prm.value})
@@ -125,6 +134,35 @@ class EnginePlantNode(Node):
                 self.plant.set_condition(H, V)
                 self.get_logger().info(f"holding altitude {H} m, speed {V} m/s (None: scenario)")
         return SetParametersResult(successful=True)
+
+    def _solvable(self, params) -> str | None:
+        """None, or why the plant would have no steady state with the new flight condition or
+        health (a coupled trim there fails): such a change is refused, not run into."""
+        changes = {prm.name: prm.value for prm in params}
+        if not any(n.startswith(("condition.", "health.")) for n in changes) or not hasattr(self, "plant"):
+            return None
+        from turboshaft.errors import TurboshaftError
+        from turboshaft.plant import coupled_trim
+
+        H, V = self.plant.hold
+        H = changes.get("condition.altitude", H if H is not None else -1.0)
+        V = changes.get("condition.speed", V if V is not None else -1.0)
+        t = self.plant.t
+        sH, sV, _ = self.scenario.condition(t)
+        H, V = (sH if H is None or H < 0 else H), (sV if V is None or V < 0 else V)
+        health = self.plant.engine.health.replace(
+            **{_HEALTH_PARAMS[n]: v for n, v in changes.items() if n in _HEALTH_PARAMS})
+        try:
+            coupled_trim(H, V, health)
+        except (TurboshaftError, ValueError) as exc:
+            return f"the plant has no steady state at {H:g} m, {V:g} m/s with that health: {exc}"
+        return None
+
+    def _diag(self, level, message: str) -> None:
+        st = DiagnosticStatus(level=level, name="engine_plant", message=message, hardware_id="host")
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
 
     def _on_estimate(self, msg: HealthEstimate) -> None:
         n = round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt)
@@ -160,6 +198,7 @@ class EnginePlantNode(Node):
             rclpy.spin_once(self, timeout_sec=0.05)
         self.publish(self.plant.frame, 0)
         n = 0
+        held = 0
         t_wall = time.monotonic()
         timeout = float(self.get_parameter("lockstep_timeout").value)
         while rclpy.ok() and self.plant.t < self.scenario.duration - 1e-9:
@@ -175,6 +214,18 @@ class EnginePlantNode(Node):
                     rclpy.spin_once(self, timeout_sec=max(0.0, min(0.01, t_wall - time.monotonic())))
             frame = self.plant.step()
             n += 1
+            if frame.fault:
+                held += 1
+                if held == 1 or held % 20 == 0:
+                    self.get_logger().error(frame.fault)
+                    self._diag(DiagnosticStatus.ERROR, frame.fault)
+                if held >= MAX_HELD_FRAMES:
+                    self.failed = f"the engine could not be solved for {held} frames in a row; stopping: {frame.fault}"
+                    self.get_logger().error(self.failed)
+                    break
+            elif held:
+                self._diag(DiagnosticStatus.OK, f"engine solved again after {held} held frame(s)")
+                held = 0
             self.publish(frame, n)
             rclpy.spin_once(self, timeout_sec=0.0)
         # give the last estimate a moment to arrive before leaving
@@ -186,7 +237,14 @@ class EnginePlantNode(Node):
 
 
 def main(args=None) -> int:
-    return run_node(EnginePlantNode, work=lambda node: node.run(), args=args)
+    failed = {}
+
+    def work(node):
+        node.run()
+        failed["reason"] = node.failed
+
+    code = run_node(EnginePlantNode, work=work, args=args)
+    return code or (1 if failed.get("reason") else 0)
 
 
 if __name__ == "__main__":
