@@ -136,3 +136,20 @@ def test_nodes_die_with_a_killed_launcher_and_the_bag_is_finalized(ros_domain_id
         time.sleep(0.2)
     assert not left, f"still running after the launcher died: {left}"
     assert is_finalized(bag)
+
+
+@pytest.mark.slow
+def test_a_slow_recorder_loses_no_frame_in_lockstep(ros_domain_id, tmp_path):
+    """A recorder that needs 3 ms per message (a slow disk) used to fall more than the writers'
+    100-frame history behind a lockstep host and lose frames silently (785 of 801, exit 0); the
+    host now stays within 20 frames of the recorder's progress: every frame of every topic is in
+    the bag."""
+    from turboshaft.ros.launch import run as launch
+
+    bag = tmp_path / "slow.mcap"
+    out = launch("table3_2", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
+                 timeout=300, recorder_args=("--delay-ms", "3"))
+    assert out["status"] == "ok", out.get("reason")
+    r = out["results"]
+    assert r["frames_state"] == 801 and r["frames_estimate"] == 801 and r["missing_estimates"] == 0
+    assert out["wall_s"] > 801 * 5 * 0.003                   # the host did wait for the recorder

@@ -73,6 +73,9 @@ class EnginePlantNode(Node):
         self.declare_parameter("wait_subscribers", 1, ParameterDescriptor(
             description="subscribers of /engine/measurements to wait for", read_only=True,
             integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
+        self.declare_parameter("recorder_lag", -1, ParameterDescriptor(
+            description="lockstep: stay within this many frames of the recorder's progress (-1: no recorder)",
+            read_only=True, integer_range=[IntegerRange(from_value=-1, to_value=90, step=1)]))
         self.declare_parameter("lockstep_timeout", 2.0, ParameterDescriptor(
             description="lockstep: seconds to wait for an estimate", floating_point_range=fr(0.01, 600.0)))
         for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", 6000.0),
@@ -109,6 +112,11 @@ class EnginePlantNode(Node):
         self.pub_state = self.create_publisher(EngineState, "/engine/state", qos.FRAMES)
         self.answered = -1
         self.create_subscription(HealthEstimate, "/adaptive/health", self._on_estimate, qos.FRAMES)
+        from std_msgs.msg import UInt64
+
+        self.recorded = 0
+        self.recorder_lag = int(p("recorder_lag").value)
+        self.create_subscription(UInt64, qos.PROGRESS_TOPIC, self._on_progress, qos.PROGRESS)
         self.finished = False
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
                                f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
@@ -164,6 +172,16 @@ class EnginePlantNode(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
 
+    def _on_progress(self, msg) -> None:
+        self.recorded = max(self.recorded, int(msg.data))
+
+    def _behind(self, n: int) -> bool:
+        """Lockstep: frame n-1 not yet estimated, or the recorder more than recorder_lag frames
+        behind (it holds every topic of ``recorded`` frames, 0 .. recorded-1)."""
+        if self.answered < n:
+            return True
+        return self.recorder_lag >= 0 and self.recorded < n - self.recorder_lag
+
     def _on_estimate(self, msg: HealthEstimate) -> None:
         n = round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt)
         self.answered = max(self.answered, n)
@@ -204,10 +222,13 @@ class EnginePlantNode(Node):
         while rclpy.ok() and self.plant.t < self.scenario.duration - 1e-9:
             if self.rtf == 0.0:
                 wait_until = time.monotonic() + timeout
-                while self.answered < n and time.monotonic() < wait_until:
+                while self._behind(n) and time.monotonic() < wait_until:
                     rclpy.spin_once(self, timeout_sec=0.01)
                 if self.answered < n:
                     self.get_logger().warn(f"no estimate for frame {n} within {timeout} s; going on")
+                elif self._behind(n):
+                    self.get_logger().warn(f"the recorder holds {self.recorded} frames at frame {n} after {timeout} s; "
+                                           "going on")
             else:
                 t_wall += self.plant.dt / self.rtf
                 while time.monotonic() < t_wall:

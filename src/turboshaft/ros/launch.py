@@ -29,6 +29,9 @@ def rss_mib(pid: int) -> float:
     return float("nan")
 
 
+#: in lockstep with a recorder, the host stays within this many frames of it (the writers keep
+#: 100 frames of history, so a slower recorder still gets every one)
+RECORDER_LAG = 20
 #: exit codes of ``turboshaft launch`` (and ``demo``) by outcome
 EXIT_CODES = {"ok": 0, "child-failed": 3, "truncated": 4, "lost-frames": 5, "domain": 6, "bad-input": 2,
               "interrupted": 130}
@@ -61,7 +64,8 @@ def _expected_frames(scenario: str) -> int | None:
 
 
 def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, domain_id: int | None = None,
-        seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr", log=print) -> dict:
+        seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
+        recorder_args: tuple[str, ...] = (), log=print) -> dict:
     """Run the graph; returns its outcome (``status``: ok, child-failed, truncated,
     lost-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
     exit codes and, with ``record``, the result table from the bag. An invalid or busy domain
@@ -93,11 +97,13 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
                                                          "-p", f"method:={method}"], env, logs, "slave")
         waiters = 1
         if record:
-            procs["recorder"] = _start("turboshaft.ros.recorder", [record], env, logs, "recorder")
+            procs["recorder"] = _start("turboshaft.ros.recorder", [record, *recorder_args], env, logs, "recorder")
             waiters += 1
         procs["host"] = _start("turboshaft.ros.host", ["--ros-args", "-p", f"scenario:={scenario}", "-p",
                                                        f"rtf:={float(rtf)}", "-p", f"seed:={seed}", "-p",
-                                                       f"wait_subscribers:={waiters}"], env, logs, "host")
+                                                       f"wait_subscribers:={waiters}", "-p",
+                                                       f"recorder_lag:={RECORDER_LAG if record else -1}"],
+                                 env, logs, "host")
         log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")
         peak = {n: 0.0 for n in procs}
         end = time.monotonic() + timeout

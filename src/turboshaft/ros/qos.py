@@ -26,6 +26,15 @@ TOPICS = {
 }
 
 
+#: The recorder's progress (std_msgs/UInt64: frames of which it holds every topic). In a
+#: lockstep run the host stays within ``recorder_lag`` frames of it, so the recorder is never
+#: more than that behind the writers' 100-deep history and cannot lose a frame. Not recorded.
+PROGRESS_TOPIC = "/recorder/progress"
+PROGRESS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+#: topics that carry one message per frame (what the recorder's progress counts)
+PER_FRAME = ("/clock", "/engine/measurements", "/engine/state", "/adaptive/health", "/adaptive/output")
+
+
 def message_class(type_name: str):
     """The Python class of ``pkg/msg/Type`` (e.g. the entries of :data:`TOPICS`)."""
     pkg, _, name = type_name.split("/")

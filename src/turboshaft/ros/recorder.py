@@ -46,8 +46,14 @@ class _FlushingFile:
 
 
 class RecorderNode(Node):
-    def __init__(self, path: Path, topics=None):
+    def __init__(self, path: Path, topics=None, delay_ms: float = 0.0):
         super().__init__("recorder")
+        from std_msgs.msg import UInt64
+
+        self._progress_msg = UInt64
+        self.pub_progress = self.create_publisher(UInt64, qos.PROGRESS_TOPIC, qos.PROGRESS)
+        self._complete = 0
+        self.delay_s = max(0.0, float(delay_ms)) / 1000.0   # fault injection: a slow disk
         self.bag_dir = None
         if path.suffix != ".mcap":
             self.bag_dir = path
@@ -84,6 +90,13 @@ class RecorderNode(Node):
             self.writer.add_message(channel_id=cid, log_time=now, data=data, publish_time=now,
                                     sequence=self.counts[topic])
             self.counts[topic] += 1
+            if self.delay_s:
+                time.sleep(self.delay_s)
+            if topic in qos.PER_FRAME:
+                complete = min(self.counts.get(t, 0) for t in qos.PER_FRAME if t in self.counts)
+                if complete > self._complete:
+                    self._complete = complete
+                    self.pub_progress.publish(self._progress_msg(data=complete))
 
         return on_message
 
@@ -139,9 +152,12 @@ class RecorderNode(Node):
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m turboshaft.ros.recorder")
     parser.add_argument("out")
+    parser.add_argument("--delay-ms", type=float, default=0.0,
+                        help="fault injection: sleep this long after writing each message (a slow disk)")
     args, ros_args = parser.parse_known_args(argv)
     signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
-    return run_node(lambda: RecorderNode(Path(args.out)), args=ros_args, on_exit=lambda node: node.close())
+    return run_node(lambda: RecorderNode(Path(args.out), delay_ms=args.delay_ms), args=ros_args,
+                    on_exit=lambda node: node.close())
 
 
 if __name__ == "__main__":
