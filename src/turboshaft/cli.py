@@ -62,6 +62,13 @@ def _add_bench(sub) -> None:
                           "with no frame lost, resident memory of each node.")
     rp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     rp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_ros", fromlist=["main"]).main(args))
+    sp = which.add_parser("soak", help="a long recorded lockstep run: frames lost per topic, memory growth, diagnostics rate",
+                          description="Hover held for --frames lockstep frames (default 36,000 = 1,800 s simulated), "
+                          "recorded: frames lost on every topic, resident-memory growth of each node after warm-up, "
+                          "the diagnostics' rate.")
+    sp.add_argument("--frames", type=_positive_int, default=36000, help="frames to run (default 36000)")
+    sp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    sp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_soak", fromlist=["main"]).main(args))
 
 
 def _demo(args) -> int:

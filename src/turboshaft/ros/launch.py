@@ -106,10 +106,17 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
                                  env, logs, "host")
         log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")
         peak = {n: 0.0 for n in procs}
+        series: dict[str, list[tuple[float, float]]] = {n: [] for n in procs}
+        next_sample = time.monotonic()
         end = time.monotonic() + timeout
         while procs["host"].poll() is None:
             for n, p in procs.items():
                 peak[n] = max(peak[n], rss_mib(p.pid) if p.poll() is None else 0.0)
+            if time.monotonic() >= next_sample:              # resident memory once a second
+                next_sample += 1.0
+                for n, p in procs.items():
+                    if p.poll() is None:
+                        series[n].append((time.monotonic() - t0, rss_mib(p.pid)))
             dead = [n for n, p in procs.items() if n != "host" and p.poll() is not None]
             if dead and not stopping["flag"]:
                 status = "child-failed"
@@ -151,7 +158,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         bad = [n for n, c in codes.items() if c != 0]
         status, reason = "child-failed", f"{', '.join(bad)} exited with code {codes[bad[0]]}"
     out = {"domain_id": domain_id, "exit_codes": codes, "wall_s": time.monotonic() - t0, "logs": str(logs),
-           "interrupted": stopping["flag"], "peak_rss_mib": peak}
+           "interrupted": stopping["flag"], "peak_rss_mib": peak, "rss_series_mib": series}
     if record:
         from turboshaft.ros.results import results_from_bag
 
