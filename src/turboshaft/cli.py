@@ -20,7 +20,11 @@ def _add_doctor(sub) -> None:
         description="Check that this install can run the node graph: imports, and EngineMeasurements "
         "sent from one OS process to another on a private ROS_DOMAIN_ID.",
     )
+    p.add_argument("--domain-id", type=int, help=_DOMAIN_HELP)
     p.set_defaults(func=lambda args: __import__("turboshaft.ros.doctor", fromlist=["run"]).run(args))
+
+
+_DOMAIN_HELP = "ROS_DOMAIN_ID 0-101 (default: $ROS_DOMAIN_ID, else a random free one); a domain in use is refused"
 
 
 def _positive_int(text: str) -> int:
@@ -61,6 +65,7 @@ def _add_bench(sub) -> None:
                           description="Round-trip latency of a frame to its estimate, highest lockstep frame rate "
                           "with no frame lost, resident memory of each node.")
     rp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    rp.add_argument("--domain-id", type=int, help=_DOMAIN_HELP)
     rp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_ros", fromlist=["main"]).main(args))
     sp = which.add_parser("soak", help="a long recorded lockstep run: frames lost per topic, memory growth, diagnostics rate",
                           description="Hover held for --frames lockstep frames (default 36,000 = 1,800 s simulated), "
@@ -68,6 +73,7 @@ def _add_bench(sub) -> None:
                           "the diagnostics' rate.")
     sp.add_argument("--frames", type=_positive_int, default=36000, help="frames to run (default 36000)")
     sp.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    sp.add_argument("--domain-id", type=int, help=_DOMAIN_HELP)
     sp.set_defaults(func=lambda args: __import__("turboshaft.experiments.bench_soak", fromlist=["main"]).main(args))
 
 
@@ -128,7 +134,7 @@ def _add_demo(sub) -> None:
                        "case, prints the result table from the bag, then the paper's other case studies beside its "
                        "published errors.")
     p.add_argument("--record", default="bags/demo.mcap", help="bag to record (default bags/demo.mcap)")
-    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID 0-101 (default: $ROS_DOMAIN_ID, else a random free one)")
+    p.add_argument("--domain-id", type=int, help=_DOMAIN_HELP)
     p.set_defaults(func=_demo)
 
 

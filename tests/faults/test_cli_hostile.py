@@ -10,6 +10,8 @@ CASES = [
     (["launch", "--domain-id", "150"], 6, "ROS_DOMAIN_ID must be 0-101"),
     (["launch", "--rtf", "-1"], 2, "rtf must be 0"),
     (["launch", "--rtf", "nan"], 2, "rtf must be 0"),
+    (["launch", "--record", "/proc/nope/x.mcap"], 2, "cannot record to /proc/nope/x.mcap"),
+    (["doctor", "--domain-id", "300"], 1, "ROS_DOMAIN_ID must be 0-101"),
     (["case", "fig7", "--seeds", "0"], 2, "--seeds must be at least 1"),
     (["case", "custom", "--altitude", "nan", "--speed", "3"], 2, "altitude must be a finite number"),
     (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_com=abc"], 2, "is not a number"),
@@ -28,5 +30,5 @@ def test_hostile_command_lines_get_a_reason_not_a_traceback(tmp_path, args, code
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
     r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True, timeout=300)
     assert r.returncode == code, (r.returncode, r.stderr[-1500:])
-    assert message in r.stderr and "Traceback" not in r.stderr
+    assert message in r.stderr + r.stdout and "Traceback" not in r.stderr + r.stdout
     assert sorted(p.name for p in tmp_path.iterdir()) == []

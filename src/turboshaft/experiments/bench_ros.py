@@ -26,7 +26,7 @@ def _frames(n: int) -> list[dict]:
     return [p.frame.measurements] + [f.measurements for f, _ in zip(p.run(), range(n - 1))]
 
 
-def run(n_frames: int = 600, log=print) -> dict:
+def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     import rclpy
     from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
 
@@ -38,7 +38,7 @@ def run(n_frames: int = 600, log=print) -> dict:
 
     from turboshaft.ros.domain import choose_domain
 
-    domain = choose_domain(None, log=log)
+    domain = choose_domain(domain_id, log=log)
     log(f"computing {n_frames} frames of the Fig. 7 case ...")
     frames = _frames(n_frames)
     log(f"starting the slave on ROS_DOMAIN_ID={domain} ...")
@@ -106,6 +106,6 @@ def format_table(r: dict) -> str:
 
 
 def main(args) -> int:
-    r = run(log=lambda m: print(m, file=sys.stderr, flush=True))
+    r = run(log=lambda m: print(m, file=sys.stderr, flush=True), domain_id=args.domain_id)
     print(json.dumps(r, indent=2) if args.json else format_table(r))
     return 0

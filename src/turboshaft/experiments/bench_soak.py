@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 
-def run(frames: int = 36000, log=print) -> dict:
+def run(frames: int = 36000, log=print, domain_id: int | None = None) -> dict:
     from turboshaft.ros.bag import read_partial
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.qos import PER_FRAME
@@ -26,7 +26,7 @@ def run(frames: int = 36000, log=print) -> dict:
         scen.write_text(f'name = "soak"\ndescription = "hover held for {duration:g} s"\nduration = {duration}\n')
         bag = Path(tmp) / "soak.mcap"
         log(f"soak: {frames} lockstep frames ({duration:g} s simulated), recorded ...")
-        out = launch(str(scen), str(bag), 0.0, timeout=max(600.0, frames / 50.0), log=log)
+        out = launch(str(scen), str(bag), 0.0, domain_id=domain_id, timeout=max(600.0, frames / 50.0), log=log)
         counts: dict[str, int] = {}
         for topic, _s, _r in read_partial(str(bag)):
             counts[topic] = counts.get(topic, 0) + 1
@@ -61,6 +61,6 @@ def format_table(r: dict) -> str:
 
 
 def main(args) -> int:
-    r = run(args.frames, log=lambda m: print(m, file=sys.stderr, flush=True))
+    r = run(args.frames, log=lambda m: print(m, file=sys.stderr, flush=True), domain_id=args.domain_id)
     print(json.dumps(r, indent=1) if args.json else format_table(r))
     return 0

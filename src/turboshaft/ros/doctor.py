@@ -83,7 +83,7 @@ def run(args) -> int:
         return out.stdout.strip()
 
     def _exchange():
-        rep = exchange(count=5, timeout=30.0)
+        rep = exchange(count=5, timeout=30.0, domain_id=getattr(args, "domain_id", None))
         if not rep["match"]:
             raise RuntimeError("frames arrived but their values differ from what was sent")
         return f"5/5 frames, values equal, {rep['seconds']:.1f} s, ROS_DOMAIN_ID={rep['domain_id']}"

@@ -54,6 +54,15 @@ def _start(module: str, args: list[str], env: dict, log_dir: Path, name: str) ->
                             preexec_fn=_die_with_parent)
 
 
+def _last_line(path: Path) -> str:
+    """The last non-empty line of a child's log (its reason, usually)."""
+    try:
+        lines = [ln.strip() for ln in path.read_text(errors="replace").splitlines() if ln.strip()]
+    except OSError:
+        return "no log"
+    return lines[-1][-300:] if lines else "empty log"
+
+
 def _expected_frames(scenario: str) -> int | None:
     try:
         from turboshaft.control.scenario import get
@@ -76,6 +85,14 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         raise ValueError(f"rtf must be 0 (lockstep) or a positive real-time factor, got {rtf!r}")
     if not (math.isfinite(timeout) and timeout > 0):
         raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
+    if record:
+        target = Path(record) if Path(record).suffix != ".mcap" else Path(record).parent
+        try:
+            target.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(f"cannot record to {record}: {exc.strerror or exc}") from None
+        if not os.access(target, os.W_OK):
+            raise ValueError(f"cannot record to {record}: {target} is not writable")
     domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
     logs = Path(log_dir or os.environ.get("ROS_LOG_DIR") or "build/ros_log") / f"launch-{os.getpid()}"
     logs.mkdir(parents=True, exist_ok=True)
@@ -121,7 +138,8 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
             if dead and not stopping["flag"]:
                 status = "child-failed"
                 reason = f"{dead[0]} exited with code {procs[dead[0]].returncode} while the host was running " \
-                         f"(its log: {logs / (dead[0] + '.log')}); the graph was stopped"
+                         f"({_last_line(logs / (dead[0] + '.log'))}; its log: {logs / (dead[0] + '.log')}); " \
+                         "the graph was stopped"
                 log(reason)
                 break
             if time.monotonic() > end:
