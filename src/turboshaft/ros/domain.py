@@ -101,7 +101,10 @@ def _probe(domain_id: int, seconds: float) -> None:
         end = time.monotonic() + seconds
         seen: set[str] = set()
         topics: set[str] = set()
-        while time.monotonic() < end:
+        extended = False
+        while time.monotonic() < end or (not extended and topics and not seen):
+            if time.monotonic() >= end:          # something is there but unnamed yet: wait for its name
+                extended, end = True, time.monotonic() + 2.0
             rclpy.spin_once(node, timeout_sec=0.1)
             for name, ns in node.get_node_names_and_namespaces():
                 if name != node.get_name():
