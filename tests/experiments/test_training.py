@@ -5,7 +5,7 @@ import pytest
 
 from turboshaft.estimation.registry import shipped_model_path
 from turboshaft.experiments import train
-from turboshaft.experiments.training_data import CANDIDATES, grid_data, training_set
+from turboshaft.experiments.training_data import CANDIDATES, grid_data, input_ranges, training_set
 from turboshaft.learning import load_model
 from turboshaft.sensors import CHANNELS
 
@@ -74,7 +74,7 @@ def test_cross_validation_reads_every_q_off_one_path(grid):
     from turboshaft.learning import MRRLSSVR
 
     clean = training_set(grid=grid, noise=False)
-    ranges = train.input_ranges(grid)
+    ranges = input_ranges(grid)
     long = MRRLSSVR(Q=120, v=0.6, input_ranges=ranges).fit(clean.X[:600], clean.Y[:600], keep_coef_at=(60,))
     short = MRRLSSVR(Q=60, v=0.6, input_ranges=ranges).fit(clean.X[:600], clean.Y[:600])
     np.testing.assert_array_equal(long.support_indices_[:60], short.support_indices_)

@@ -15,8 +15,8 @@ import json
 
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
-from turboshaft.experiments.train import input_ranges, settings_of
-from turboshaft.experiments.training_data import cache_dir, grid_data, training_set, unit
+from turboshaft.experiments.train import settings_of
+from turboshaft.experiments.training_data import cache_dir, grid_data, input_ranges, training_set, unit
 from turboshaft.sensors import CHANNELS
 
 #: BP-NN baseline: one hidden layer of 20 neurons (the paper gives no architecture)

@@ -27,7 +27,7 @@ import numpy as np
 
 from turboshaft.experiments.metrics import FULL_SCALE, e1_components
 from turboshaft.experiments.progress import Progress
-from turboshaft.experiments.training_data import add_noise, grid_data, training_set
+from turboshaft.experiments.training_data import add_noise, grid_data, input_ranges, training_set
 from turboshaft.learning import MRRLSSVR
 from turboshaft.learning.kernels import gaussian_kernel
 from turboshaft.sensors import CHANNELS
@@ -94,8 +94,6 @@ def _score_candidate(args) -> list[dict]:
 def search(v_grid=V_GRID, gamma_grid=GAMMA_GRID, noise_grid=NOISE_GRID, q_grid=Q_GRID, folds: int = FOLDS,
            draws: int = DRAWS, seed: int = 0, workers: int | None = None, log=print) -> list[dict]:
     """Score every candidate; rows sorted best first (lowest CV E1)."""
-    from turboshaft.experiments.train import input_ranges
-
     grid = grid_data()
     n = training_set(grid=grid, noise=False).X.shape[0]
     fold_idx = _folds(n, folds, seed)

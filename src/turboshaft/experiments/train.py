@@ -34,19 +34,15 @@ import numpy as np
 from turboshaft.estimation.registry import shipped_model_path
 from turboshaft.experiments import paper
 from turboshaft.experiments.metrics import FULL_SCALE
-from turboshaft.experiments.training_data import CANDIDATES, OUTPUTS, add_noise, grid_data, training_set, unit
+from turboshaft.experiments.training_data import (
+    CANDIDATES, OUTPUTS, add_noise, grid_data, input_ranges, training_set, unit)
 from turboshaft.learning import MRRLSSVR, load_model, select_parameters
 from turboshaft.sensors import CHANNELS
 
 #: Fallback settings when no shipped file records any: the paper's, with the training noise
 #: at 0.3 x the sensor level
 DEFAULT_SETTINGS = {**paper.SETTINGS, "noise_scale": 0.3}
-NP_RANGE = (98.0, 102.0)
 SHIPPED = ("mrr", "mrr-paper")
-
-
-def input_ranges(grid, names=CHANNELS) -> list[tuple[float, float]]:
-    return [NP_RANGE if n == "Np" else (float(grid.variables[n].min()), float(grid.variables[n].max())) for n in names]
 
 
 def settings_of(method: str = "mrr") -> dict:

@@ -95,6 +95,16 @@ def grid_data(workers: int | None = None, progress=None, use_cache: bool = True)
     return GridData(variables, health, key)
 
 
+#: Np is 100 % in every steady state: it is scaled over 98-102 % so that its sensor noise is
+#: not blown up to the full unit range
+NP_RANGE = (98.0, 102.0)
+
+
+def input_ranges(grid: GridData, names=CHANNELS) -> list[tuple[float, float]]:
+    """The estimators' fixed input scaling: each channel's noiseless range over the grid (Np: NP_RANGE)."""
+    return [NP_RANGE if n == "Np" else (float(grid.variables[n].min()), float(grid.variables[n].max())) for n in names]
+
+
 @dataclass
 class TrainingSet:
     X: np.ndarray            # (n, 8) noisy measurements, columns CHANNELS

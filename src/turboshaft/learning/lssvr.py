@@ -20,6 +20,7 @@ import scipy.linalg
 from turboshaft.errors import ConvergenceError
 from turboshaft.learning.base import KernelExpansion
 from turboshaft.learning.kernels import gaussian_kernel
+from turboshaft.learning.model_file import register_estimator
 from turboshaft.learning.scaling import AffineScaler, input_scaler
 
 
@@ -53,6 +54,7 @@ def solve_lssvr_dual(K: np.ndarray, Y: np.ndarray, gamma: float, fit_intercept: 
     return alpha, b
 
 
+@register_estimator
 class LSSVR(KernelExpansion):
     """Full (non-sparse) MIMO LSSVR with a Gaussian kernel: every training sample is a support vector.
 

@@ -47,12 +47,20 @@ def _sha256(a: np.ndarray) -> str:
     return hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest()
 
 
-def _estimator_classes() -> dict[str, type]:
-    from turboshaft.learning.lssvr import LSSVR
-    from turboshaft.learning.neural import BPNN
-    from turboshaft.learning.reduced import MRRLSSVR, RRLSSVR
+#: Estimator classes a model file may name, by class name. Each estimator module registers its
+#: classes when it is imported (importing ``turboshaft.learning``, which every import of this
+#: module does first, imports them all), so this module imports none of them: no cycle.
+_CLASSES: dict[str, type] = {}
 
-    return {c.__name__: c for c in (LSSVR, MRRLSSVR, RRLSSVR, BPNN)}
+
+def register_estimator(cls: type) -> type:
+    """Make ``cls`` loadable from model files (usable as a class decorator)."""
+    _CLASSES[cls.__name__] = cls
+    return cls
+
+
+def _estimator_classes() -> dict[str, type]:
+    return dict(_CLASSES)
 
 
 def _jsonable(value):

@@ -11,6 +11,7 @@ import numpy as np
 
 from turboshaft.errors import ModelFileError
 from turboshaft.learning.base import Estimator
+from turboshaft.learning.model_file import register_estimator
 from turboshaft.learning.scaling import AffineScaler, input_scaler
 
 _ACTIVATIONS = {
@@ -21,6 +22,7 @@ _ACTIVATIONS = {
 }
 
 
+@register_estimator
 class BPNN(Estimator):
     """Multilayer perceptron regressor trained by back-propagation.
 

@@ -62,6 +62,7 @@ from scipy.linalg import solve_triangular
 
 from turboshaft.learning.base import KernelExpansion
 from turboshaft.learning.kernels import gaussian_kernel
+from turboshaft.learning.model_file import register_estimator
 from turboshaft.learning.scaling import AffineScaler, input_scaler
 
 #: A candidate whose new direction (the part of its stacked column orthogonal to the columns
@@ -267,6 +268,7 @@ class _RecursiveReduced(KernelExpansion):
         return Z, T, gaussian_kernel(Z, Z, self.v), xs, ys
 
 
+@register_estimator
 class MRRLSSVR(_RecursiveReduced):
     """Multi-output recursive reduced LSSVR (the paper's section 3.3).
 
@@ -312,6 +314,7 @@ class MRRLSSVR(_RecursiveReduced):
             yield self.y_scaler_.inverse(Kx[:, :n] @ theta[1:] + theta[0])
 
 
+@register_estimator
 class RRLSSVR(_RecursiveReduced):
     """Recursive reduced LSSVR for one output (Ref. 10 of the paper), fitted separately per
     output when Y has several columns: the baseline MRR-LSSVR improves on. Each output gets its
