@@ -36,3 +36,20 @@ def test_version():
 
     out = subprocess.run([sys.executable, "-m", "turboshaft.cli", "--version"], capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == f"turboshaft {turboshaft.__version__}"
+
+
+def test_every_subcommand_is_an_add_parser_run_pair_in_commands():
+    """One convention: turboshaft.commands.NAME has add_parser(sub) and run(args) (bag and bench
+    route to their sub-subcommands), and every module there is a registered subcommand."""
+    import importlib
+    from pathlib import Path
+
+    from turboshaft import cli, commands
+
+    files = {p.stem for p in Path(commands.__file__).parent.glob("*.py")} - {"__init__", "common"}
+    assert files == set(cli.COMMANDS)
+    assert _commands() == sorted(cli.COMMANDS)
+    for name in cli.COMMANDS:
+        mod = importlib.import_module(f"turboshaft.commands.{name}")
+        assert callable(mod.add_parser)
+        assert callable(getattr(mod, "run", None)) or name in ("bag", "bench"), name

@@ -12,7 +12,7 @@ CASES = [
     (["launch", "--rtf", "nan"], 2, "rtf must be 0"),
     (["launch", "--record", "/proc/nope/x.mcap"], 2, "cannot record to /proc/nope/x.mcap"),
     (["doctor", "--domain-id", "300"], 1, "ROS_DOMAIN_ID must be 0-101"),
-    (["case", "fig7", "--seeds", "0"], 2, "--seeds must be at least 1"),
+    (["case", "fig7", "--seeds", "0"], 2, "must be at least 1"),
     (["case", "custom", "--altitude", "nan", "--speed", "3"], 2, "altitude must be a finite number"),
     (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_com=abc"], 2, "is not a number"),
     (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_cmo=-0.01"], 2, "unknown health parameter"),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
+from turboshaft.commands.common import add_health, add_json, add_seeds
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.registry import METHODS
 
@@ -24,13 +25,12 @@ def add_parser(sub) -> None:
                    "paper's settings; all: every method)")
     p.add_argument("--altitude", type=float, help="custom: altitude [m]")
     p.add_argument("--speed", type=float, help="custom: forward speed [m/s]")
-    p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE", help="custom: D_com=.. D_gas=.. D_pow=..")
+    add_health(p, "custom: D_com=.. D_gas=.. D_pow=.. (any of the six; the estimators see three)")
     p.add_argument("--seed", type=int, default=0, help="first sensor-noise seed (default 0)")
-    p.add_argument("--seeds", type=int, default=1, metavar="K", help="run K sensor-noise seeds (seed .. seed+K-1) "
-                   "and report mean and worst (default 1)")
+    add_seeds(p)
     p.add_argument("--filter", metavar="SPEC", help="the adaptive loop's filter on the estimates: none, "
                    "lowpass:TAU (TAU in s) or cusum (mean since the last detected change; default: the method's)")
-    p.add_argument("--json", action="store_true", help="print a JSON list, one object per point and method")
+    add_json(p, "a JSON list, one object per point and method")
     p.set_defaults(func=run)
 
 

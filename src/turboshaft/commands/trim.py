@@ -8,6 +8,7 @@ import json
 import math
 import sys
 
+from turboshaft.commands.common import add_health
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import NAMES, Health
 from turboshaft.engine.stations import TABLE1
@@ -27,8 +28,7 @@ def add_parser(sub) -> None:
                    help="climb rate for the coupled trim [m/s] (default 0)")
     p.add_argument("--np", type=float, default=100.0, metavar="PCT", dest="np_pct",
                    help="power-turbine speed [%% of 20900 rpm] (default 100)")
-    p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE",
-                   help=f"health parameters, fractions (-0.01 = 1 %%); names: {', '.join(NAMES)}")
+    add_health(p, f"health parameters, fractions (-0.01 = 1 %%); names: {', '.join(NAMES)}")
     p.add_argument("--ram-recovery", type=float, default=1.0, metavar="R",
                    help="fraction of the isentropic ram pressure rise recovered (default 1)")
     p.add_argument("--delta-t", type=float, default=0.0, metavar="K", help="ISA temperature offset [K]")

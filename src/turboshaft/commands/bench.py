@@ -1,0 +1,51 @@
+"""``turboshaft bench``: benchmarks that measure and print figures (never pass/fail)."""
+
+from __future__ import annotations
+
+import importlib
+
+from turboshaft.commands.common import add_domain, add_json, positive_int
+
+
+def _runner(module: str):
+    """The benchmark's ``main(args)``, imported only when it runs."""
+    return lambda args: importlib.import_module(module).main(args)
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("bench", help="benchmarks that measure and print figures (never pass/fail)",
+                       description="Benchmarks. They print figures and same-run ratios; they assert nothing.")
+    which = p.add_subparsers(dest="bench", metavar="WHAT", required=True)
+    lp = which.add_parser("learning", help="MRR-LSSVR, RR-LSSVR, LSSVR and BP-NN at the paper's size",
+                          description="Training time, predict latency, throughput and support-vector counts "
+                          "at N=2160, 8 inputs, 3 outputs, Q=300 (synthetic data).")
+    add_json(lp)
+    lp.add_argument("--samples", type=positive_int, default=2160, help="training samples N (default 2160)")
+    lp.add_argument("-q", "--q", type=positive_int, default=300, help="support vectors Q (default 300)")
+    lp.add_argument("--repeats", type=positive_int, default=2000, help="calls per latency figure (default 2000)")
+    lp.set_defaults(func=_runner("turboshaft.experiments.bench_learning"))
+    ep = which.add_parser("engine", help="trim and transient-step timing, and the 121 x 64 envelope/health grid",
+                          description="Median and p99 of warm and cold trims and of a 50 ms transient step; wall "
+                          "time of the 121 x 64 grid on all cores.")
+    add_json(ep)
+    ep.add_argument("--repeats", type=positive_int, default=300, help="timed calls per figure (default 300)")
+    ep.add_argument("--no-grid", action="store_true", help="skip the grid")
+    ep.set_defaults(func=_runner("turboshaft.experiments.bench_engine"))
+    pp = which.add_parser("plant", help="real-time factor of the host plant on one core",
+                          description="Simulated seconds per wall second of the integrated plant (Heun and Euler).")
+    add_json(pp)
+    pp.set_defaults(func=_runner("turboshaft.experiments.bench_plant"))
+    rp = which.add_parser("ros", help="node graph: frame-to-estimate latency, lockstep rate, memory",
+                          description="Round-trip latency of a frame to its estimate, highest lockstep frame rate "
+                          "with no frame lost, resident memory of each node.")
+    add_json(rp)
+    add_domain(rp)
+    rp.set_defaults(func=_runner("turboshaft.experiments.bench_ros"))
+    sp = which.add_parser("soak", help="a long recorded lockstep run: frames lost per topic, memory growth, diagnostics rate",
+                          description="Hover held for --frames lockstep frames (default 36,000 = 1,800 s simulated), "
+                          "recorded: frames lost on every topic, resident-memory growth of each node after warm-up, "
+                          "the diagnostics' rate.")
+    sp.add_argument("--frames", type=positive_int, default=36000, help="frames to run (default 36000)")
+    add_json(sp)
+    add_domain(sp)
+    sp.set_defaults(func=_runner("turboshaft.experiments.bench_soak"))

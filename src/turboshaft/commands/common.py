@@ -1,0 +1,36 @@
+"""What several subcommands share: argument types and arguments defined once."""
+
+from __future__ import annotations
+
+import argparse
+
+DOMAIN_HELP = "ROS_DOMAIN_ID 0-101 (default: $ROS_DOMAIN_ID, else a random free one); a domain in use is refused"
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1 (argparse turns the error into a usage message)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return v
+
+
+def add_domain(p) -> None:
+    """--domain-id, for every command that starts ROS 2 nodes."""
+    p.add_argument("--domain-id", type=int, help=DOMAIN_HELP)
+
+
+def add_json(p, what: str = "one JSON object instead of a table") -> None:
+    p.add_argument("--json", action="store_true", help=f"print {what}")
+
+
+def add_health(p, what: str = "D_com=.. D_gas=.. D_pow=.. (any of the six health parameters)") -> None:
+    p.add_argument("--health", nargs="*", default=[], metavar="NAME=VALUE", help=what)
+
+
+def add_seeds(p, default: int = 1) -> None:
+    p.add_argument("--seeds", type=positive_int, default=default, metavar="K",
+                   help=f"run K sensor-noise seeds and report mean and worst (default {default})")
