@@ -31,14 +31,20 @@ from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, TurboshaftError
 from turboshaft.estimation import registry
-from turboshaft.estimation.interface import ESTIMATED, HealthEstimator, LearnedEstimator, make_filter
+from turboshaft.estimation.interface import (
+    ESTIMATED,
+    HealthEstimator,
+    LearnedEstimator,
+    make_filter,
+)
 from turboshaft.learning import load_model
-from turboshaft.sensors import CHANNELS, physical_fault
-
-#: the training envelope of the paper (section 3.4)
-ENVELOPE = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0)}
-#: the onboard model's health is kept within this even when an estimator extrapolates
-HEALTH_CLIP = 0.15
+from turboshaft.signals import (  # noqa: F401
+    CHANNELS,
+    ENVELOPE,
+    HEALTH_CLIP,
+    in_flight_envelope,
+    physical_fault,
+)
 
 
 class MeasurementError(TurboshaftError, ValueError):
@@ -141,9 +147,7 @@ class AdaptiveModel:
         raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
         d = {n: float(v) for n, v in zip(ESTIMATED, self.filter(y))}
         H, Vx, Ng, Np = x[0], x[1], x[2], x[3]
-        inside = bool(ENVELOPE["H"][0] - 50.0 <= H <= ENVELOPE["H"][1] + 50.0 and
-                  ENVELOPE["Vx"][0] - 2.5 <= Vx <= ENVELOPE["Vx"][1] + 2.5 and
-                  bool(self.estimator.in_envelope(x, margin=self.envelope_margin)))
+        inside = bool(in_flight_envelope(H, Vx) and self.estimator.in_envelope(x, margin=self.envelope_margin))
         # keep the onboard model's health physical even when the estimator extrapolates
         clipped = {k: min(max(v, -HEALTH_CLIP), HEALTH_CLIP) for k, v in d.items()}
         self.engine.health = Health(**clipped)

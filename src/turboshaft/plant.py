@@ -23,6 +23,7 @@ from turboshaft.engine.stations import EngineState
 from turboshaft.errors import TurboshaftError
 from turboshaft.helicopter.drivetrain import DriveTrain
 from turboshaft.sensors import SensorModel
+from turboshaft.signals import measured
 
 
 @dataclass
@@ -93,8 +94,7 @@ class Plant:
 
     @staticmethod
     def _sensed(s: EngineState) -> dict[str, float]:
-        # the paper's T45 is the power-turbine outlet, its T44 the inlet
-        return {"H": s.H, "Vx": s.Vx, "Ng": s.Ng, "Np": s.Np, "p3": s.p3, "p44": s.p44, "T44": s.T44, "T45": s.T45}
+        return measured(s)     # the channels of the signal contract
 
     def set_condition(self, altitude: float | None = None, speed: float | None = None) -> None:
         """Hold the altitude [m] and/or forward speed [m/s] from now on instead of following the

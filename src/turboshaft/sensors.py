@@ -1,10 +1,8 @@
 """Sensor model: truth -> the eight measured signals, with Gaussian noise and bias.
 
-Channels (the paper's parameter selection): H [m], Vx [m/s], Ng [%], Np [%], p3 [Pa],
-p44 [Pa], T44 [K], T45 [K]. Default noise standard deviations are of the order of flight-test
-instrumentation (an assumption, not from the paper, which only says "white noise"):
-0.5 m, 0.1 m/s, 0.02 % for the speeds, 0.1 % of reading for pressures, 1.0 K for the
-gas-path temperatures. Biases default to zero. Same seed, same noise; ``noise=False`` gives
+The channels, their units and default noise levels are the signal contract's
+(:mod:`turboshaft.signals`): 0.5 m, 0.1 m/s, 0.02 % for the speeds, 0.1 % of reading for
+pressures, 1.0 K for the gas-path temperatures. Biases default to zero. Same seed, same noise; ``noise=False`` gives
 the truth exactly.
 """
 
@@ -14,28 +12,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-CHANNELS = ("H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45")
-#: standard deviation per channel; pressures as a fraction of the reading
-DEFAULT_NOISE = {"H": 0.5, "Vx": 0.1, "Ng": 0.02, "Np": 0.02, "p3": 0.001, "p44": 0.001, "T44": 1.0, "T45": 1.0}
-RELATIVE = ("p3", "p44")
-#: What a working sensor of each channel can read at all (SI; speeds in %): a value outside is
-#: an input fault, not an operating point — a broken or disconnected sensor.
-PHYSICAL_RANGE = {"H": (-500.0, 9000.0), "Vx": (-20.0, 120.0), "Ng": (1.0, 130.0), "Np": (1.0, 150.0),
-                  "p3": (5e3, 5e6), "p44": (5e3, 2e6), "T44": (150.0, 2000.0), "T45": (150.0, 2000.0)}
-
-
-def noise_sd(channel: str, value: float, noise: dict | None = None) -> float:
-    """Standard deviation of the default sensor noise of ``channel`` at reading ``value``
-    (in the channel's unit)."""
-    sd = (noise or DEFAULT_NOISE)[channel]
-    return sd * abs(value) if channel in RELATIVE else sd
-
-
-def physical_fault(x) -> str | None:
-    """None, or what is physically impossible in a frame (CHANNELS order)."""
-    bad = [f"{c} = {v:.6g} (a working sensor reads {lo:g} to {hi:g})"
-           for c, v in zip(CHANNELS, x) for lo, hi in [PHYSICAL_RANGE[c]] if not lo <= v <= hi]
-    return "; ".join(bad) if bad else None
+from turboshaft.signals import (  # noqa: F401
+    CHANNELS,
+    DEFAULT_NOISE,
+    PHYSICAL_RANGE,
+    RELATIVE,
+    noise_sd,
+    physical_fault,
+)
 
 
 @dataclass

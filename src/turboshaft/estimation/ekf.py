@@ -27,9 +27,9 @@ from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
-from turboshaft.sensors import CHANNELS, DEFAULT_NOISE
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, HEALTH_CLIP
 
-MEASURED = ("p3", "p44", "T44", "T45")
+MEASURED = GAS_CHANNELS
 _IDX = [CHANNELS.index(c) for c in MEASURED]
 
 
@@ -80,7 +80,7 @@ class ExtendedKalmanFilter(HealthEstimator):
         z = f[_IDX]
         # predict: x- = x, P- = P + Q
         P = self.P + np.eye(3) * self.q**2
-        x = np.clip(self.x, -0.15, 0.15)
+        x = np.clip(self.x, -HEALTH_CLIP, HEALTH_CLIP)
         try:
             hx = self._h(x, self._cond, f[2], f[3])
             # H = dh/dx by forward differences

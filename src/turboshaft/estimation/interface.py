@@ -20,12 +20,8 @@ import math
 
 import numpy as np
 
-from turboshaft.engine.health import PAPER_NAMES
 from turboshaft.errors import TurboshaftError
-from turboshaft.sensors import CHANNELS, noise_sd
-
-#: The estimated deteriorations, in this order everywhere (the paper's y = [D_com D_gas D_pow])
-ESTIMATED = PAPER_NAMES
+from turboshaft.signals import CHANNELS, ESTIMATED, noise_sd
 
 
 class EstimatorError(TurboshaftError, ValueError):

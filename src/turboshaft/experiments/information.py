@@ -24,14 +24,10 @@ from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.experiments.metrics import e1_components
-from turboshaft.sensors import CHANNELS, DEFAULT_NOISE
+from turboshaft.signals import CHANNELS, GAS_CHANNELS, noise_sd
 
-_GAS = ("p3", "p44", "T44", "T45")
-_RELATIVE = ("p3", "p44")          # noise given as a fraction of the value
-
-
-def _sigma(name: str, value: float) -> float:
-    return DEFAULT_NOISE[name] * abs(value) if name in _RELATIVE else DEFAULT_NOISE[name]
+_GAS = GAS_CHANNELS
+_sigma = noise_sd
 
 
 def operating_point(H: float, Vx: float, health: dict):

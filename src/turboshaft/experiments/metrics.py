@@ -33,8 +33,8 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-#: full scale of the deteriorations in the training grid (section 3.4: 0 .. 0.03)
-FULL_SCALE = 0.03
+from turboshaft.signals import FULL_SCALE  # noqa: F401  (its home is the signal contract)
+
 #: band of the response time: 0.002, 7 % of full scale
 SETTLE_BAND = 0.002
 #: length of the moving mean the response time is judged on [s]

@@ -17,14 +17,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from turboshaft import signals
 from turboshaft.experiments.metrics import e1_max_pct, e2_max_pct
 
 #: Section 3.3: the MRR-LSSVR settings "fixed ... via the simulation debugging method"
 SETTINGS = {"Q": 300, "epsilon": 0.0, "gamma": 2.0**18, "v": 1.2}
 #: Section 3.3: training samples
 N_TRAIN = 2160
-#: Section 3.4: the training envelope: H [m] and Vx [m/s]
-ENVELOPE = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0)}
+#: Section 3.4: the training envelope: H [m] and Vx [m/s] (its home is the signal contract)
+ENVELOPE = signals.ENVELOPE
 #: Section 3.3, Fig. 4: every held-out relative error below 5 per mille (of full scale)
 FIG4_BOUND = 0.005
 #: Section 4: the MRR-LSSVR module's computing time per 50 ms step, "about 1 ms" [s]

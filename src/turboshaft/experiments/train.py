@@ -35,7 +35,14 @@ from turboshaft.estimation.registry import shipped_model_path
 from turboshaft.experiments import paper
 from turboshaft.experiments.metrics import FULL_SCALE
 from turboshaft.experiments.training_data import (
-    CANDIDATES, OUTPUTS, add_noise, grid_data, input_ranges, training_set, unit)
+    CANDIDATES,
+    OUTPUTS,
+    add_noise,
+    grid_data,
+    input_ranges,
+    training_set,
+    unit,
+)
 from turboshaft.learning import MRRLSSVR, load_model, select_parameters
 from turboshaft.sensors import CHANNELS
 
@@ -124,7 +131,7 @@ def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, repo
         idx = rng.choice(len(Xc), size=1000, replace=False)
         res = select_parameters(add_noise(Xc[idx], CANDIDATES, rng), grid.health[idx], CANDIDATES, n_keep=8,
                                 gamma=paper.SETTINGS["gamma"], v=paper.SETTINGS["v"])
-        pap = {"H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45"}
+        pap = set(CHANNELS)
         report["ps"] = {"ranking": res.ranking, "kept": res.kept, "delta_first_round": res.delta_first_round,
                         "keeps_paper_eight": set(res.kept) == pap,
                         "paper_eight_in_ranking": {n: res.ranking.index(n) + 1 for n in sorted(pap)}}

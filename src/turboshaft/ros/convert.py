@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 from builtin_interfaces.msg import Time
-from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, EngineState, HealthEstimate, HealthParameters
+from turboshaft_interfaces.msg import (
+    AdaptiveOutput,
+    EngineMeasurements,
+    EngineState,
+    HealthEstimate,
+    HealthParameters,
+)
+
+from turboshaft.signals import MSG_FIELD
 
 _STATIONS = ("T2", "p2", "T3", "p3", "T4", "p4", "T41", "p41", "T42", "p42", "T43", "p43", "T44", "p44",
              "T45", "p45", "T46", "p46", "T8", "p8")
 _HEALTH = {"D_com": "d_com", "D_com_eff": "d_com_eff", "D_gas_flow": "d_gas_flow", "D_gas": "d_gas",
            "D_pow": "d_pow", "D_pow_eff": "d_pow_eff"}
-_MEAS = {"H": "altitude", "Vx": "forward_speed", "Ng": "ng_pct", "Np": "np_pct", "p3": "p3", "p44": "p44",
-         "T44": "t44", "T45": "t45"}
+_MEAS = MSG_FIELD            # channel -> EngineMeasurements field, from the signal contract
 
 
 def stamp(frame_index: int, dt: float) -> Time:
