@@ -17,6 +17,8 @@ import time
 
 import numpy as np
 
+from turboshaft.ros import topics
+
 
 def _frames(n: int) -> list[dict]:
     from turboshaft.control.scenario import get
@@ -31,12 +33,11 @@ def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
 
     from turboshaft.ros import convert, qos
+    from turboshaft.ros.domain import choose_domain
     from turboshaft.ros.environment import ros_child_env
     from turboshaft.ros.graph import wait_for_slave
     from turboshaft.ros.launch import rss_mib
     from turboshaft.ros.launch import run as launch
-
-    from turboshaft.ros.domain import choose_domain
 
     domain = choose_domain(domain_id, log=log)
     log(f"computing {n_frames} frames of the Fig. 7 case ...")
@@ -47,10 +48,10 @@ def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     rclpy.init(domain_id=domain)
     node = rclpy.create_node("bench_ros")
     got: dict[int, tuple[float, float]] = {}
-    node.create_subscription(HealthEstimate, "/adaptive/health",
+    node.create_subscription(HealthEstimate, topics.HEALTH,
                              lambda m: got.setdefault(round(convert.stamp_seconds(m.header.stamp) * 20),
                                                       (time.perf_counter(), m.compute_time)), qos.FRAMES)
-    pub = node.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
+    pub = node.create_publisher(EngineMeasurements, topics.MEASUREMENTS, qos.FRAMES)
     out: dict = {}
     try:
         if not wait_for_slave(node, pub):

@@ -14,6 +14,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from turboshaft.ros import topics
+
 
 def run(frames: int = 36000, log=print, domain_id: int | None = None) -> dict:
     from turboshaft.ros.bag import read_partial
@@ -37,7 +39,7 @@ def run(frames: int = 36000, log=print, domain_id: int | None = None) -> dict:
             k = max(1, len(series) // 10)
             growth[name] = {"at_10pct_mib": series[k][1], "end_mib": series[-1][1],
                             "growth_mib": series[-1][1] - series[k][1]}
-    diag = counts.get("/diagnostics", 0)
+    diag = counts.get(topics.DIAGNOSTICS, 0)
     return {
         "frames": frames, "expected_per_topic": expected, "status": out["status"], "reason": out["reason"],
         "wall_s": out["wall_s"], "frames_per_s": expected / out["wall_s"],

@@ -18,16 +18,21 @@ import sys
 import time
 
 import rclpy
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
-from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    SetParametersResult,
+)
+from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
 
 from turboshaft.control.scenario import get
 from turboshaft.engine.health import LIMIT
 from turboshaft.plant import Plant
-from turboshaft.ros import convert, qos
+from turboshaft.ros import convert, qos, topics
 from turboshaft.ros.lifecycle import run_node
 from turboshaft.sensors import SensorModel
 
@@ -105,13 +110,13 @@ class EnginePlantNode(Node):
             self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; altitude "
                                    f"{H if H >= 0 else 'scenario'}, speed {V if V >= 0 else 'scenario'}")
         self.add_on_set_parameters_callback(self._on_parameters)
-        self.pub_clock = self.create_publisher(Clock, "/clock", qos.CLOCK)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.DIAGNOSTICS)
+        self.pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
+        self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
         self.failed = ""
-        self.pub_meas = self.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
-        self.pub_state = self.create_publisher(EngineState, "/engine/state", qos.FRAMES)
+        self.pub_meas = self.create_publisher(EngineMeasurements, topics.MEASUREMENTS, qos.FRAMES)
+        self.pub_state = self.create_publisher(EngineState, topics.STATE, qos.FRAMES)
         self.answered = -1
-        self.create_subscription(HealthEstimate, "/adaptive/health", self._on_estimate, qos.FRAMES)
+        self.create_subscription(HealthEstimate, topics.HEALTH, self._on_estimate, qos.FRAMES)
         from std_msgs.msg import UInt64
 
         self.recorded = 0
@@ -203,8 +208,8 @@ class EnginePlantNode(Node):
                 return True
             return (self.pub_meas.get_subscription_count() >= want
                     and self.pub_state.get_subscription_count() >= want - 1
-                    and self.count_publishers("/adaptive/health") >= 1
-                    and self.count_subscribers("/adaptive/health") >= want)
+                    and self.count_publishers(topics.HEALTH) >= 1
+                    and self.count_subscribers(topics.HEALTH) >= want)
 
         while not ready() and time.monotonic() < deadline:
             rclpy.spin_once(self, timeout_sec=0.05)

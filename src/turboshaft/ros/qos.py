@@ -10,6 +10,8 @@ import importlib
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from turboshaft.ros import topics
+
 FRAMES = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 DIAGNOSTICS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
@@ -17,22 +19,22 @@ CLOCK = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=Hi
                    durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 TOPICS = {
-    "/clock": ("rosgraph_msgs/msg/Clock", CLOCK),
-    "/engine/measurements": ("turboshaft_interfaces/msg/EngineMeasurements", FRAMES),
-    "/engine/state": ("turboshaft_interfaces/msg/EngineState", FRAMES),
-    "/adaptive/health": ("turboshaft_interfaces/msg/HealthEstimate", FRAMES),
-    "/adaptive/output": ("turboshaft_interfaces/msg/AdaptiveOutput", FRAMES),
-    "/diagnostics": ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS),
+    topics.CLOCK: ("rosgraph_msgs/msg/Clock", CLOCK),
+    topics.MEASUREMENTS: ("turboshaft_interfaces/msg/EngineMeasurements", FRAMES),
+    topics.STATE: ("turboshaft_interfaces/msg/EngineState", FRAMES),
+    topics.HEALTH: ("turboshaft_interfaces/msg/HealthEstimate", FRAMES),
+    topics.OUTPUT: ("turboshaft_interfaces/msg/AdaptiveOutput", FRAMES),
+    topics.DIAGNOSTICS: ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS),
 }
 
 
 #: The recorder's progress (std_msgs/UInt64: frames of which it holds every topic). In a
 #: lockstep run the host stays within ``recorder_lag`` frames of it, so the recorder is never
 #: more than that behind the writers' 100-deep history and cannot lose a frame. Not recorded.
-PROGRESS_TOPIC = "/recorder/progress"
+PROGRESS_TOPIC = topics.PROGRESS
 PROGRESS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 #: topics that carry one message per frame (what the recorder's progress counts)
-PER_FRAME = ("/clock", "/engine/measurements", "/engine/state", "/adaptive/health", "/adaptive/output")
+PER_FRAME = topics.PER_FRAME
 
 
 def message_class(type_name: str):

@@ -9,10 +9,10 @@ import sys
 import time
 from pathlib import Path
 
-from turboshaft.ros import qos
+from turboshaft.ros import qos, topics
 from turboshaft.ros.bag import schema_text
 
-HOST_TOPICS = ("/clock", "/engine/measurements", "/engine/state")
+HOST_TOPICS = topics.HOST
 
 
 def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dict:
@@ -21,10 +21,8 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     from rclpy.serialization import deserialize_message, serialize_message
 
     from turboshaft.adaptive import AdaptiveModel, MeasurementError
-    from turboshaft.ros import convert
-
     from turboshaft.fileio import atomic_output
-
+    from turboshaft.ros import convert
     from turboshaft.ros.bag import is_finalized, recover
 
     if not Path(bag).is_file():
@@ -45,18 +43,18 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
         w.start(profile="ros2", library="turboshaft replay")
         channels = {}
         for topic, (type_name, _) in qos.TOPICS.items():
-            if topic == "/diagnostics":
+            if topic == topics.DIAGNOSTICS:
                 continue
             sid = w.register_schema(name=type_name, encoding="ros2msg", data=schema_text(type_name).encode())
             channels[topic] = w.register_channel(topic=topic, message_encoding="cdr", schema_id=sid,
                                                  metadata={"offered_qos_profiles": ""})
-        meas_cls = qos.message_class(qos.TOPICS["/engine/measurements"][0])
+        meas_cls = qos.message_class(qos.TOPICS[topics.MEASUREMENTS][0])
         seq = {t: 0 for t in channels}
         for _schema, channel, message in reader.iter_messages(topics=list(HOST_TOPICS)):
             w.add_message(channels[channel.topic], log_time=message.log_time, data=message.data,
                           publish_time=message.publish_time, sequence=seq[channel.topic])
             seq[channel.topic] += 1
-            if channel.topic != "/engine/measurements":
+            if channel.topic != topics.MEASUREMENTS:
                 continue
             msg = deserialize_message(message.data, meas_cls)
             try:
@@ -67,8 +65,8 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
                 if r is None:
                     continue
             counts["frames"] += 1
-            for topic, out_msg in (("/adaptive/health", convert.health_estimate_msg(r, msg.header.stamp, "mrr")),
-                                   ("/adaptive/output", convert.output_msg(r, msg.header.stamp))):
+            for topic, out_msg in ((topics.HEALTH, convert.health_estimate_msg(r, msg.header.stamp, "mrr")),
+                                   (topics.OUTPUT, convert.output_msg(r, msg.header.stamp))):
                 w.add_message(channels[topic], log_time=message.log_time, data=serialize_message(out_msg),
                               publish_time=message.publish_time, sequence=seq[topic])
                 seq[topic] += 1
@@ -88,11 +86,11 @@ def live(bag: str, rtf: float = 1.0, log=print) -> int:
     rclpy.init()
     node = rclpy.create_node("turboshaft_replay")
     pubs = {t: node.create_publisher(qos.message_class(qos.TOPICS[t][0]), t, qos.TOPICS[t][1])
-            for t in ("/clock", "/engine/measurements")}
+            for t in (topics.CLOCK, topics.MEASUREMENTS)}
     n = 0
     try:
         deadline = time.monotonic() + 10
-        while pubs["/engine/measurements"].get_subscription_count() == 0 and time.monotonic() < deadline:
+        while pubs[topics.MEASUREMENTS].get_subscription_count() == 0 and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
         with open(bag, "rb") as f:
             first_log = None
@@ -105,7 +103,7 @@ def live(bag: str, rtf: float = 1.0, log=print) -> int:
                     while time.monotonic() < due:
                         rclpy.spin_once(node, timeout_sec=max(0.0, min(0.01, due - time.monotonic())))
                 pubs[channel.topic].publish(message.data)   # the stored bytes, not re-serialized
-                n += channel.topic == "/engine/measurements"
+                n += channel.topic == topics.MEASUREMENTS
         log(f"published {n} measurement frames from {bag}")
     except KeyboardInterrupt:
         pass

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from turboshaft.experiments import metrics
+from turboshaft.ros import topics
 
 
 def read_topics(path: str, topics) -> dict[str, list]:
@@ -21,8 +22,8 @@ def read_topics(path: str, topics) -> dict[str, list]:
 
 
 def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW) -> dict:
-    msgs = read_topics(path, ["/engine/state", "/adaptive/health", "/adaptive/output"])
-    st, he, ou = msgs["/engine/state"], msgs["/adaptive/health"], msgs["/adaptive/output"]
+    msgs = read_topics(path, [topics.STATE, topics.HEALTH, topics.OUTPUT])
+    st, he, ou = msgs[topics.STATE], msgs[topics.HEALTH], msgs[topics.OUTPUT]
     if not st or not he:
         return {"frames_state": len(st), "frames_estimate": len(he), "error": "no frames recorded"}
 

@@ -25,7 +25,7 @@ from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, Health
 from turboshaft.adaptive import AdaptiveModel, MeasurementError
 from turboshaft.estimation.registry import METHODS
 from turboshaft.experiments.estimators import build
-from turboshaft.ros import convert, qos
+from turboshaft.ros import convert, qos, topics
 from turboshaft.ros.lifecycle import run_node
 
 STALE_AFTER = 1.0  # s of wall time without a frame
@@ -49,10 +49,10 @@ class AdaptiveModelNode(Node):
         spec = self.get_parameter("filter").value or None
         estimator = build(self.method, path, log=self.get_logger().info)
         self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec)
-        self.pub_health = self.create_publisher(HealthEstimate, "/adaptive/health", qos.FRAMES)
-        self.pub_out = self.create_publisher(AdaptiveOutput, "/adaptive/output", qos.FRAMES)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", qos.DIAGNOSTICS)
-        self.create_subscription(EngineMeasurements, "/engine/measurements", self._on_frame, qos.FRAMES)
+        self.pub_health = self.create_publisher(HealthEstimate, topics.HEALTH, qos.FRAMES)
+        self.pub_out = self.create_publisher(AdaptiveOutput, topics.OUTPUT, qos.FRAMES)
+        self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
+        self.create_subscription(EngineMeasurements, topics.MEASUREMENTS, self._on_frame, qos.FRAMES)
         self.create_timer(0.5, self._check_stale)
         self.last_frame_wall = None
         self.frames = 0
