@@ -43,7 +43,8 @@ class AdaptiveModelNode(Node):
             description="filter on the estimates: none, lowpass:TAU [s], cusum; '' = the method's default",
             read_only=True))
         self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
-            description="before the first estimate, wait (up to 10 s) for this many subscribers of /adaptive/health"))
+            description="subscribe to the measurements only once /adaptive/health has this many subscribers "
+            "(up to 10 s)", read_only=True))
         path = self.get_parameter("model_file").value or None
         self.method = self.get_parameter("method").value
         spec = self.get_parameter("filter").value or None
@@ -52,7 +53,9 @@ class AdaptiveModelNode(Node):
         self.pub_health = self.create_publisher(HealthEstimate, topics.HEALTH, qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, topics.OUTPUT, qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
-        self.create_subscription(EngineMeasurements, topics.MEASUREMENTS, self._on_frame, qos.FRAMES)
+        self._ready_at = None
+        self._ready_deadline = time.monotonic() + 10.0
+        self._ready_timer = self.create_timer(0.01, self._check_ready)
         self.create_timer(0.5, self._check_stale)
         self.last_frame_wall = None
         self.frames = 0
@@ -96,8 +99,6 @@ class AdaptiveModelNode(Node):
             self._diag(DiagnosticStatus.ERROR, f"estimation failed: {exc}", frames=self.frames, faults=self.faults)
             return
         self.frames += 1
-        if self.frames == 1:
-            self._wait_for_subscribers()
         self.pub_health.publish(convert.health_estimate_msg(result, msg.header.stamp, self.method))
         self.pub_out.publish(convert.output_msg(result, msg.header.stamp))
         if not result.in_envelope:
@@ -109,13 +110,22 @@ class AdaptiveModelNode(Node):
             self._diag(DiagnosticStatus.OK, "estimating", frames=self.frames, faults=self.faults,
                        compute_us=f"{result.compute_time * 1e6:.1f}", model_us=f"{result.model_time * 1e6:.0f}")
 
-    def _wait_for_subscribers(self) -> None:
+    def _check_ready(self) -> None:
+        """Timer, until the graph is ready: subscribe to the measurements once this node's
+        estimates have ``wait_subscribers`` subscribers (or after 10 s), and a tenth of a second
+        later, so that the matching has settled and no estimate is lost for a late reader; the
+        frames are transient-local, so nothing is missed meanwhile. No callback ever sleeps."""
         want = int(self.get_parameter("wait_subscribers").value)
-        deadline = time.monotonic() + 10.0
-        while (self.pub_health.get_subscription_count() < want or self.pub_out.get_subscription_count() < want - 1) \
-                and time.monotonic() < deadline:
-            time.sleep(0.01)  # matching happens in the middleware's threads
-        time.sleep(0.1)
+        now = time.monotonic()
+        if self._ready_at is None:
+            matched = (self.pub_health.get_subscription_count() >= want
+                       and self.pub_out.get_subscription_count() >= want - 1)
+            if matched or now > self._ready_deadline:
+                self._ready_at = now + 0.1
+            return
+        if now >= self._ready_at:
+            self._ready_timer.cancel()
+            self.create_subscription(EngineMeasurements, topics.MEASUREMENTS, self._on_frame, qos.FRAMES)
 
     def _check_stale(self) -> None:
         if self.last_frame_wall is not None and time.monotonic() - self.last_frame_wall > STALE_AFTER:
