@@ -124,7 +124,7 @@ class AdaptiveModelNode(Node):
                 self._ready_at = now + 0.1
             return
         if now >= self._ready_at:
-            self._ready_timer.cancel()
+            self.destroy_timer(self._ready_timer)
             self.create_subscription(EngineMeasurements, topics.MEASUREMENTS, self._on_frame, qos.FRAMES)
 
     def _check_stale(self) -> None:
