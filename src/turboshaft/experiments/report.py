@@ -256,7 +256,7 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
                      f"{np.mean([r['full_scale_err_pct'] for r in allruns]):.2f} | {s['e2_mean']:.3f} | "
                      f"{s['e2_worst']:.3f} | {s['resp'][0]:.1f} / {s['resp'][1]:.1f} | {s['us']:.1f} |")
     pub = [paper.published_e1(p) for p in paper.POINTS]
-    lines += [f"| *paper, MRR-LSSVR* | {np.mean(pub):.2f} (one run per point) | {max(pub):.2f} (table2_3) | | | "
+    lines += [f"| *paper, MRR-LSSVR* | {np.mean(pub):.2f} (one run per point) | {max(pub):.2f} ({paper.POINTS[int(np.argmax(pub))]}) | | | "
               f"{np.mean([p.e2_from_table_pct() for (pt, m), p in paper.TABLES.items() if m == 'mrr']):.3f} | | "
               "9 / 8 | about 1000 |", ""]
     lines += ["## Every point", ""]
