@@ -179,11 +179,11 @@ def test_deep_json_and_bad_parameters_are_model_file_errors(saved, tmp_path):
     np.savez(deep, **members)
     with pytest.raises(ModelFileError, match="not valid JSON"):
         load_model(deep)
-    for key, value, message in (("gamma", 0.0, "gamma must be a positive finite"),
-                                ("v", float("nan"), "v must be a positive finite"),
-                                ("v", "wide", "v must be a positive finite"),
-                                ("Q", 0, "Q must be a positive integer"),
-                                ("jitter", -1.0, "jitter must be a non-negative"),
+    for key, value, message in (("gamma", 0.0, "gamma must be a positive number"),
+                                ("v", float("nan"), "v \\(kernel width\\) must be a positive number"),
+                                ("v", "wide", "inconsistent model file: TypeError"),
+                                ("Q", 0, "Q \\(number of support vectors\\) must be a positive integer"),
+                                ("jitter", -1.0, "jitter must be >= 0"),
                                 ("nonsense", 1.0, "inconsistent model file")):
         bad = _rewrite(saved, tmp_path / f"p-{key}.npz", change_meta=lambda m: m["params"].update({key: value}))
         with pytest.raises(ModelFileError, match=message):

@@ -24,6 +24,7 @@ def run(args) -> int:
     studies (in one process) beside its published errors."""
     from turboshaft.control.scenario import get
     from turboshaft.experiments import cases, paper
+    from turboshaft.ros.launch import exit_code_for
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
@@ -40,9 +41,9 @@ def run(args) -> int:
         Path(bag).unlink()
     try:
         out = launch("fig7", bag, 0.0, domain_id=args.domain_id, log=lambda m: print("  " + m, flush=True))
-    except TurboshaftError as exc:
+    except (TurboshaftError, ValueError) as exc:
         print(f"turboshaft demo: {exc}", file=sys.stderr)
-        return 6
+        return exit_code_for(exc)
     if "results" in out:
         print("  " + format_results(out["results"]).replace("\n", "\n  "))
     if out["status"] != "ok":

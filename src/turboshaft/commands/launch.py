@@ -26,19 +26,15 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from turboshaft.errors import TurboshaftError
-    from turboshaft.ros.launch import EXIT_CODES
+    from turboshaft.ros.launch import exit_code_for
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
     try:
         out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method)
-    except TurboshaftError as exc:
+    except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
-        return EXIT_CODES["domain"] if type(exc).__name__ == "DomainError" else EXIT_CODES["bad-input"]
-    except ValueError as exc:
-        print(f"turboshaft launch: {exc}", file=sys.stderr)
-        return EXIT_CODES["bad-input"]
+        return exit_code_for(exc)
     if args.json:
         print(json.dumps(out, indent=1))
     elif "results" in out:

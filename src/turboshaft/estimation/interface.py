@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from turboshaft.errors import TurboshaftError
-from turboshaft.signals import CHANNELS, ESTIMATED, noise_sd
+from turboshaft.signals import CHANNELS, ESTIMATED, RELATIVE, noise_sd
 
 
 class EstimatorError(TurboshaftError, ValueError):
@@ -71,6 +71,10 @@ class LearnedEstimator(HealthEstimator):
         out_idx = np.array([out_names.index(c) for c in ESTIMATED])
         self._in_idx = None if np.array_equal(in_idx, np.arange(len(CHANNELS))) else in_idx
         self._out_idx = None if np.array_equal(out_idx, np.arange(len(out_names))) and len(out_names) == 3 else out_idx
+        # the envelope test runs every frame: its constants once, in the model's input order
+        lo, hi = np.asarray(model.input_min_, float), np.asarray(model.input_max_, float)
+        self._envelope = (lo, hi, hi - lo, np.array([noise_sd(n, 0.0) if n not in RELATIVE else 0.0 for n in in_names]),
+                          np.array([noise_sd(n, 1.0) if n in RELATIVE else 0.0 for n in in_names]))
 
     def estimate(self, x: np.ndarray) -> np.ndarray:
         if self._in_idx is not None:
@@ -82,13 +86,10 @@ class LearnedEstimator(HealthEstimator):
         """Every channel within its training range widened by the larger of ``margin`` x its
         span and ``noise_margin`` standard deviations of its sensor noise (so that ordinary
         noise on a channel the training held constant, Np at 100 %, is not 'outside')."""
-        m = self.model
-        lo_t, hi_t = np.asarray(m.input_min_), np.asarray(m.input_max_)
         xm = x if self._in_idx is None else x[self._in_idx]
-        names = getattr(m, "input_names_", CHANNELS)
-        widen = np.array([max(margin * (h - lo), noise_margin * noise_sd(n, v))
-                          for n, v, lo, h in zip(names, xm, lo_t, hi_t)])
-        return bool(np.all((xm >= lo_t - widen) & (xm <= hi_t + widen)))
+        lo, hi, span, sd_abs, sd_rel = self._envelope
+        widen = np.maximum(margin * span, noise_margin * (sd_abs + sd_rel * np.abs(xm)))
+        return bool(np.all((xm >= lo - widen) & (xm <= hi + widen)))
 
 
 class LowPassFilter:

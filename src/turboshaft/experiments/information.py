@@ -26,8 +26,6 @@ from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.experiments.metrics import e1_components
 from turboshaft.signals import CHANNELS, GAS_CHANNELS, noise_sd
 
-_GAS = GAS_CHANNELS
-_sigma = noise_sd
 
 
 def operating_point(H: float, Vx: float, health: dict):
@@ -47,7 +45,7 @@ def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
     def gas(d, ng, np_, h, vx):
         eng.health = Health(**dict(zip(ESTIMATED, map(float, d))))
         s = eng.trim_at_speed(FlightCondition(h, vx), ng, np_, tol=1e-10)
-        return np.array([getattr(s, c) for c in _GAS])
+        return np.array([getattr(s, c) for c in GAS_CHANNELS])
 
     theta0 = np.r_[d0, st.Ng, st.Np, H, Vx]
     steps = np.array([1e-4, 1e-4, 1e-4, 0.01, 0.01, 1.0, 0.1])
@@ -55,19 +53,19 @@ def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
     def f(theta):
         return gas(theta[:3], *theta[3:])
 
-    G = np.zeros((len(_GAS) + 4, len(theta0)))
+    G = np.zeros((len(GAS_CHANNELS) + 4, len(theta0)))
     f0 = f(theta0)
     for j, h in enumerate(steps):
         e = np.zeros(len(theta0))
         e[j] = h
         if j >= 5 and theta0[j] - h < 0:     # H, Vx at 0: one-sided
-            G[: len(_GAS), j] = (f(theta0 + e) - f0) / h
+            G[: len(GAS_CHANNELS), j] = (f(theta0 + e) - f0) / h
         else:
-            G[: len(_GAS), j] = (f(theta0 + e) - f(theta0 - e)) / (2 * h)
+            G[: len(GAS_CHANNELS), j] = (f(theta0 + e) - f(theta0 - e)) / (2 * h)
     for i in range(4):                   # Ng, Np, H, Vx are measured directly
-        G[len(_GAS) + i, 3 + i] = 1.0
-    z_names = (*_GAS, "Ng", "Np", "H", "Vx")
-    sig = np.array([_sigma(n, x0[CHANNELS.index(n)]) for n in z_names])
+        G[len(GAS_CHANNELS) + i, 3 + i] = 1.0
+    z_names = (*GAS_CHANNELS, "Ng", "Np", "H", "Vx")
+    sig = np.array([noise_sd(n, x0[CHANNELS.index(n)]) for n in z_names])
     fisher = G.T @ (G / sig[:, None] ** 2)
     return np.sqrt(np.diag(np.linalg.inv(fisher))[:3])
 
@@ -75,7 +73,7 @@ def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
 def estimator_noise(estimator, x0: np.ndarray) -> np.ndarray:
     """Per-frame standard deviation [1] of a HealthEstimator's D_com, D_gas, D_pow at channels
     ``x0`` (CHANNELS order) from its local Jacobian and the sensor noise."""
-    sig = np.array([_sigma(c, x0[i]) for i, c in enumerate(CHANNELS)])
+    sig = np.array([noise_sd(c, x0[i]) for i, c in enumerate(CHANNELS)])
     J = np.zeros((3, len(CHANNELS)))
     for i in range(len(CHANNELS)):
         dx = np.zeros(len(CHANNELS))

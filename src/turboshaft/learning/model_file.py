@@ -200,27 +200,6 @@ def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
     return meta, members
 
 
-def _check_params(params, path) -> None:
-    """Hyperparameters of the kinds the estimators use: positive finite gamma and v, a
-    positive integer Q, non-negative finite epsilon and jitter."""
-    import math
-
-    if not isinstance(params, dict):
-        raise ModelFileError(f"{path}: params must be a mapping, got {type(params).__name__}")
-    for k in ("gamma", "v"):
-        if k in params:
-            v = params[k]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-                raise ModelFileError(f"{path}: parameter {k} must be a positive finite number, got {v!r}")
-    for k in ("epsilon", "jitter"):
-        if k in params:
-            v = params[k]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v >= 0):
-                raise ModelFileError(f"{path}: parameter {k} must be a non-negative finite number, got {v!r}")
-    if "Q" in params and (isinstance(params["Q"], bool) or not isinstance(params["Q"], int) or params["Q"] < 1):
-        raise ModelFileError(f"{path}: parameter Q must be a positive integer, got {params['Q']!r}")
-
-
 def load_model(path: str | Path, expected: type | str | None = None):
     """Read a model written by :func:`save_model` and return the fitted estimator.
 
@@ -240,8 +219,12 @@ def load_model(path: str | Path, expected: type | str | None = None):
             raise ModelFileError(f"{path}: holds a {name}, expected a {want}")
     cls = classes[name]
     try:
-        _check_params(meta["params"], path)
+        if not isinstance(meta["params"], dict):
+            raise ModelFileError(f"{path}: params must be a mapping, got {type(meta['params']).__name__}")
         model = cls(**meta["params"])
+        validate = getattr(model, "_validate_params", None)
+        if validate is not None:          # the estimator's own checks, the ones fit applies
+            validate()
         d, m = len(meta["input_names"]), len(meta["output_names"])
         for key, size in (("x_offset", d), ("x_scale", d), ("input_min", d), ("input_max", d),
                           ("y_offset", m), ("y_scale", m)):

@@ -213,6 +213,7 @@ def iter_recursive_reduced(
 
 
 def _validate_common(est) -> None:
+    """The hyperparameters of MRR-LSSVR and RR-LSSVR (also checked when a model file is loaded)."""
     if not (isinstance(est.Q, (int, np.integer)) and est.Q >= 1):
         raise ValueError(f"Q (number of support vectors) must be a positive integer, got {est.Q!r}")
     if not (np.isfinite(est.epsilon) and est.epsilon >= 0):
@@ -221,6 +222,8 @@ def _validate_common(est) -> None:
         raise ValueError(f"gamma must be a positive number, got {est.gamma!r}")
     if not (np.isfinite(est.v) and est.v > 0):
         raise ValueError(f"v (kernel width) must be a positive number, got {est.v!r}")
+    if not (np.isfinite(est.jitter) and est.jitter >= 0):
+        raise ValueError(f"jitter must be >= 0, got {est.jitter!r}")
 
 
 def _run(K, T, est, progress, label, keep_at=()) -> tuple[list[np.ndarray], ReducedStep, dict[int, np.ndarray]]:
@@ -255,9 +258,12 @@ class _RecursiveReduced(KernelExpansion):
         self.record_path = record_path
         self.input_ranges = input_ranges
 
+    def _validate_params(self) -> None:
+        _validate_common(self)
+
     def _prepare(self, X, Y, input_names, output_names, input_units, output_units):
         """Validate, record names and envelope, scale, and build the kernel matrix."""
-        _validate_common(self)
+        self._validate_params()
         X, Y, self._y_was_1d = self._check_training_data(X, Y)
         if self.Q > len(X):
             raise ValueError(f"Q={self.Q} support vectors asked for, but only {len(X)} training samples")

@@ -37,6 +37,13 @@ EXIT_CODES = {"ok": 0, "child-failed": 3, "truncated": 4, "lost-frames": 5, "dom
               "interrupted": 130}
 
 
+def exit_code_for(exc: Exception) -> int:
+    """The exit code of a launch refused before it started (a busy or invalid domain, bad input)."""
+    from turboshaft.ros.domain import DomainError
+
+    return EXIT_CODES["domain"] if isinstance(exc, DomainError) else EXIT_CODES["bad-input"]
+
+
 def _die_with_parent() -> None:
     """In the child before exec: get SIGINT when the launcher dies (even by SIGKILL), so no
     node outlives it and the recorder finalizes its bag (Linux prctl PR_SET_PDEATHSIG)."""
