@@ -29,7 +29,7 @@ import numpy as np
 
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
-from turboshaft.errors import EnvelopeError, TurboshaftError
+from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError  # noqa: F401 (re-exported)
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import (
     ESTIMATED,
@@ -42,13 +42,10 @@ from turboshaft.signals import (  # noqa: F401
     CHANNELS,
     ENVELOPE,
     HEALTH_CLIP,
+    Measurements,
     in_flight_envelope,
     physical_fault,
 )
-
-
-class MeasurementError(TurboshaftError, ValueError):
-    """A measurement frame that cannot be used (wrong channels, non-finite values)."""
 
 
 @dataclass
@@ -69,25 +66,14 @@ class AdaptiveResult:
     raw: dict[str, float] = field(default_factory=dict)   # the estimator's D_com, D_gas, D_pow before the filter
 
 
-def check_frame(frame: dict) -> np.ndarray:
-    """The frame's eight signals as an array in CHANNELS order, or a MeasurementError."""
-    if not isinstance(frame, dict):
-        raise MeasurementError(f"a measurement frame is a mapping of {', '.join(CHANNELS)}, got {type(frame).__name__}")
-    missing = [c for c in CHANNELS if c not in frame]
-    extra = [c for c in frame if c not in CHANNELS]
-    if missing or extra:
-        raise MeasurementError(f"measurement frame has missing {missing} / unexpected {extra} channels; "
-                               f"expected {', '.join(CHANNELS)}")
-    x = np.empty(len(CHANNELS))
-    for i, c in enumerate(CHANNELS):
-        v = frame[c]
-        try:
-            v = float(v)
-        except (TypeError, ValueError):
-            raise MeasurementError(f"measurement {c} is not a number: {v!r}") from None
-        if not math.isfinite(v):
-            raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
-        x[i] = v
+def check_frame(frame) -> np.ndarray:
+    """The frame's eight signals (a :class:`~turboshaft.signals.Measurements` or a mapping of
+    the channels) as an array in CHANNELS order, or a MeasurementError."""
+    x = Measurements.from_mapping(frame).as_array()
+    bad = [(c, v) for c, v in zip(CHANNELS, x) if not math.isfinite(v)]
+    if bad:
+        c, v = bad[0]
+        raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
     fault = physical_fault(x)
     if fault:
         raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
@@ -140,7 +126,7 @@ class AdaptiveModel:
         y = self.estimator.estimate(x)
         return y, time.perf_counter() - t0
 
-    def update(self, frame: dict) -> AdaptiveResult:
+    def update(self, frame) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result."""
         x = check_frame(frame)
         y, dt_est = self.estimate(x)

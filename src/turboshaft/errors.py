@@ -28,3 +28,7 @@ class ModelFileError(TurboshaftError, ValueError):
 
 class NotFittedError(TurboshaftError, RuntimeError):
     """An estimator was used before ``fit`` was called."""
+
+
+class MeasurementError(TurboshaftError, ValueError):
+    """A measurement frame that cannot be used (wrong channels, non-finite or impossible values)."""

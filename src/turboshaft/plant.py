@@ -23,7 +23,7 @@ from turboshaft.engine.stations import EngineState
 from turboshaft.errors import TurboshaftError
 from turboshaft.helicopter.drivetrain import DriveTrain
 from turboshaft.sensors import SensorModel
-from turboshaft.signals import measured
+from turboshaft.signals import Measurements, measured
 
 
 @dataclass
@@ -35,7 +35,7 @@ class PlantFrame:
     HPP: float                   # rotor power one engine must deliver during this frame [W]
     climb_rate: float            # m/s
     limit: str                   # the governor limit active this frame ("none" if the speed loop rules)
-    measurements: dict[str, float]
+    measurements: Measurements   # the sensors' reading of this frame (the signal contract's channels)
     fault: str = ""              # with hold_on_failure: why this frame holds the last state ('' = it does not)
 
     def truth(self) -> dict[str, float]:
@@ -93,7 +93,7 @@ class Plant:
         self.frame = PlantFrame(0.0, state, P, climb, "none", self.sensors.measure(self._sensed(state)))
 
     @staticmethod
-    def _sensed(s: EngineState) -> dict[str, float]:
+    def _sensed(s: EngineState) -> Measurements:
         return measured(s)     # the channels of the signal contract
 
     def set_condition(self, altitude: float | None = None, speed: float | None = None) -> None:

@@ -17,6 +17,7 @@ from turboshaft.signals import (  # noqa: F401
     DEFAULT_NOISE,
     PHYSICAL_RANGE,
     RELATIVE,
+    Measurements,
     noise_sd,
     physical_fault,
 )
@@ -39,14 +40,13 @@ class SensorModel:
                     raise ValueError(f"sensor {what} of {k} must be a finite{' non-negative' if what == 'noise' else ''} number")
         self._rng = np.random.default_rng(self.seed)
 
-    def measure(self, truth: dict[str, float]) -> dict[str, float]:
-        """The eight signals for one frame of truth (keys as CHANNELS)."""
+    def measure(self, truth) -> Measurements:
+        """The signals for one frame of truth (a Measurements or a mapping of CHANNELS)."""
         z = self._rng.standard_normal(len(CHANNELS))  # drawn every frame, so runs stay aligned
-        out = {}
+        x = Measurements.from_mapping(truth).as_array().copy()
         for i, ch in enumerate(CHANNELS):
-            v = float(truth[ch]) + self.bias.get(ch, 0.0)
-            if self.enabled:
-                sd = self.noise.get(ch, 0.0)
-                v += z[i] * noise_sd(ch, truth[ch], self.noise) if sd else 0.0
-            out[ch] = v
-        return out
+            true = x[i]
+            x[i] += self.bias.get(ch, 0.0)
+            if self.enabled and self.noise.get(ch, 0.0):
+                x[i] += z[i] * noise_sd(ch, true, self.noise)
+        return Measurements(x)

@@ -9,13 +9,24 @@ deviation; pressures as a fraction of the reading — of the order of flight-tes
 instrumentation, an assumption: the paper only says "white noise"), what a working sensor can
 read at all, and its field in ``turboshaft_interfaces/msg/EngineMeasurements``. Adding a sensor
 is a row here, a field in the .msg, nothing else.
+
+A frame of the channels travels as :class:`Measurements`: read by name (a read-only mapping)
+or as an array in CHANNELS order, built from a mapping, an array or an engine state. Building
+one checks its shape and channel names (a :class:`~turboshaft.errors.MeasurementError`
+otherwise); whether its values are usable (finite, physically possible) is the adaptive
+model's check, so that a faulty frame can still be carried, logged and refused there.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
+import numpy as np
+
 from turboshaft.engine.health import PAPER_NAMES
+from turboshaft.errors import MeasurementError
 
 
 @dataclass(frozen=True)
@@ -80,6 +91,97 @@ def in_flight_envelope(H: float, Vx: float) -> bool:
             and ENVELOPE["Vx"][0] - ENVELOPE_MARGIN["Vx"] <= Vx <= ENVELOPE["Vx"][1] + ENVELOPE_MARGIN["Vx"])
 
 
-def measured(state) -> dict[str, float]:
+class Measurements(Mapping):
+    """One frame of the channels (each in its unit of CHANNEL_TABLE), immutable.
+
+    ``Measurements(x)`` takes the values in CHANNELS order; :meth:`from_mapping` takes them by
+    name; :meth:`of_state` reads them from an engine state (the truth, before the sensors).
+    """
+
+    __slots__ = ("_x",)
+
+    def __init__(self, values):
+        try:
+            x = np.array(values, dtype=float)
+        except (TypeError, ValueError):
+            raise MeasurementError(f"a measurement frame is {len(CHANNELS)} numbers ({', '.join(CHANNELS)}), "
+                                   f"got {values!r}") from None
+        if x.shape != (len(CHANNELS),):
+            raise MeasurementError(f"a measurement frame is {len(CHANNELS)} values ({', '.join(CHANNELS)}), "
+                                   f"got shape {x.shape}")
+        x.flags.writeable = False
+        self._x = x
+
+    @classmethod
+    def from_mapping(cls, m: Mapping) -> Measurements:
+        """From a mapping of channel name to value: every channel, no other key."""
+        if isinstance(m, Measurements):
+            return m
+        if not isinstance(m, Mapping):
+            raise MeasurementError(f"a measurement frame is a mapping of {', '.join(CHANNELS)}, "
+                                   f"got {type(m).__name__}")
+        missing = [c for c in CHANNELS if c not in m]
+        extra = [c for c in m if c not in BY_NAME]
+        if missing or extra:
+            raise MeasurementError(f"measurement frame has missing {missing} / unexpected {extra} channels; "
+                                   f"expected {', '.join(CHANNELS)}")
+        x = np.empty(len(CHANNELS))
+        for i, c in enumerate(CHANNELS):
+            try:
+                x[i] = float(m[c])
+            except (TypeError, ValueError):
+                raise MeasurementError(f"measurement {c} is not a number: {m[c]!r}") from None
+        return cls(x)
+
+    @classmethod
+    def of_state(cls, state) -> Measurements:
+        """The true values of the channels in an engine state (``engine.stations.EngineState``)."""
+        return cls([getattr(state, c.state_attr) for c in CHANNEL_TABLE])
+
+    def as_array(self) -> np.ndarray:
+        """The values in CHANNELS order (a read-only array)."""
+        return self._x
+
+    def as_dict(self) -> dict[str, float]:
+        return dict(zip(CHANNELS, map(float, self._x)))
+
+    def replace(self, **values: float) -> Measurements:
+        """A copy with some channels changed (e.g. a fault injected)."""
+        unknown = [k for k in values if k not in BY_NAME]
+        if unknown:
+            raise MeasurementError(f"unknown channel(s) {unknown}; channels: {', '.join(CHANNELS)}")
+        x = self._x.copy()
+        for k, v in values.items():
+            x[CHANNELS.index(k)] = v
+        return Measurements(x)
+
+    def __getitem__(self, name: str) -> float:
+        try:
+            return float(self._x[_INDEX[name]])
+        except KeyError:
+            raise KeyError(f"no channel {name!r}; channels: {', '.join(CHANNELS)}") from None
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(CHANNELS)
+
+    def __len__(self) -> int:
+        return len(CHANNELS)
+
+    def __eq__(self, other) -> bool:
+        if isinstance(other, Measurements):
+            return bool(np.array_equal(self._x, other._x, equal_nan=True))
+        return NotImplemented if not isinstance(other, Mapping) else dict(self) == dict(other)
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        body = ", ".join(f"{c}={v:.6g}" if math.isfinite(v) else f"{c}={v}" for c, v in zip(CHANNELS, self._x))
+        return f"Measurements({body})"
+
+
+_INDEX = {c: i for i, c in enumerate(CHANNELS)}
+
+
+def measured(state) -> Measurements:
     """The true values of the channels in an engine state (before the sensors)."""
-    return {c.name: getattr(state, c.state_attr) for c in CHANNEL_TABLE}
+    return Measurements.of_state(state)

@@ -98,3 +98,21 @@ def test_echo_layout_matches_ros2_topic_echo():
                                                    values=[KeyValue(key="k", value="v")])])
     t = format_message(arr)
     assert "status:\n- level: 1\n  name: a\n  message: m" in t
+
+
+def test_a_measurement_frame_survives_the_message_and_its_bytes():
+    """Frame -> EngineMeasurements -> CDR bytes -> message -> frame, bit for bit (NaN too)."""
+    import numpy as np
+    from rclpy.serialization import deserialize_message, serialize_message
+    from turboshaft_interfaces.msg import EngineMeasurements
+
+    from turboshaft.ros import convert
+    from turboshaft.signals import CHANNELS, Measurements
+
+    x = np.linspace(1.5, 9.5, len(CHANNELS))
+    x[4] = math.nan
+    m = Measurements(x)
+    msg = convert.measurements_msg(m, convert.stamp(3, 0.05))
+    back = convert.measurements_from_msg(deserialize_message(serialize_message(msg), EngineMeasurements))
+    assert back == m and isinstance(back, Measurements)
+    assert convert.stamp_seconds(msg.header.stamp) == pytest.approx(0.15, abs=1e-12)

@@ -11,7 +11,7 @@ from turboshaft_interfaces.msg import (
     HealthParameters,
 )
 
-from turboshaft.signals import MSG_FIELD
+from turboshaft.signals import CHANNELS, MSG_FIELD, Measurements
 
 _STATIONS = ("T2", "p2", "T3", "p3", "T4", "p4", "T41", "p41", "T42", "p42", "T43", "p43", "T44", "p44",
              "T45", "p45", "T46", "p46", "T8", "p8")
@@ -34,15 +34,17 @@ def health_msg(health: dict[str, float]) -> HealthParameters:
     return HealthParameters(**{_HEALTH[k]: float(v) for k, v in health.items() if k in _HEALTH})
 
 
-def measurements_msg(m: dict[str, float], t: Time) -> EngineMeasurements:
-    msg = EngineMeasurements(**{_MEAS[k]: float(v) for k, v in m.items()})
+def measurements_msg(m: Measurements, t: Time) -> EngineMeasurements:
+    """The message of a frame (field by field, as the signal contract maps them)."""
+    msg = EngineMeasurements(**{_MEAS[c]: float(v) for c, v in zip(CHANNELS, Measurements.from_mapping(m).as_array())})
     msg.header.stamp = t
     msg.header.frame_id = "engine"
     return msg
 
 
-def measurements_dict(msg: EngineMeasurements) -> dict[str, float]:
-    return {k: getattr(msg, f) for k, f in _MEAS.items()}
+def measurements_from_msg(msg: EngineMeasurements) -> Measurements:
+    """The frame a message carries (its values as they are: a NaN stays a NaN for the check)."""
+    return Measurements([getattr(msg, _MEAS[c]) for c in CHANNELS])
 
 
 def state_msg(frame, t: Time) -> EngineState:

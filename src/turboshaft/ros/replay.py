@@ -58,7 +58,7 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
                 continue
             msg = deserialize_message(message.data, meas_cls)
             try:
-                r = model.update(convert.measurements_dict(msg))
+                r = model.update(convert.measurements_from_msg(msg))
             except MeasurementError:
                 counts["refused"] += 1
                 r = model.last

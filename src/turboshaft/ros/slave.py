@@ -83,7 +83,7 @@ class AdaptiveModelNode(Node):
     def _on_frame(self, msg: EngineMeasurements) -> None:
         self.last_frame_wall = time.monotonic()
         try:
-            result = self.model.update(convert.measurements_dict(msg))
+            result = self.model.update(convert.measurements_from_msg(msg))
         except MeasurementError as exc:
             self.faults += 1
             self.get_logger().error(f"frame refused: {exc}")

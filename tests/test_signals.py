@@ -1,0 +1,86 @@
+"""The signal contract and its typed measurement frame."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from turboshaft.errors import MeasurementError
+from turboshaft.signals import CHANNEL_TABLE, CHANNELS, MSG_FIELD, Measurements
+
+MSG = Path(__file__).resolve().parents[1] / "ros_ws/src/turboshaft_interfaces/msg/EngineMeasurements.msg"
+
+
+def msg_fields() -> list[tuple[str, str]]:
+    """(type, name) of the .msg file's fields, read from its text (not from the generated class)."""
+    out = []
+    for line in MSG.read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            typ, name = line.split()[:2]
+            out.append((typ, name))
+    return out
+
+
+def test_every_channel_has_a_float64_field_in_the_message_and_nothing_else_does():
+    fields = msg_fields()
+    floats = [n for t, n in fields if t == "float64"]
+    assert floats == [MSG_FIELD[c] for c in CHANNELS]           # same fields, same order
+    assert [t for t, _ in fields if t != "float64"] == ["std_msgs/Header"]
+
+
+def test_the_message_comments_give_each_channel_its_contract_unit():
+    text = MSG.read_text()
+    for c in CHANNEL_TABLE:
+        line = next(ln for ln in text.splitlines() if re.match(rf"float64\s+{c.msg_field}\b", ln))
+        assert f"[{c.unit}" in line, (c.name, line)
+
+
+def test_a_frame_reads_by_name_and_as_an_array_in_channel_order():
+    x = np.arange(1.0, len(CHANNELS) + 1)
+    m = Measurements(x)
+    assert list(m) == list(CHANNELS) and len(m) == len(CHANNELS)
+    assert [m[c] for c in CHANNELS] == list(x)
+    np.testing.assert_array_equal(m.as_array(), x)
+    assert Measurements.from_mapping(m.as_dict()) == m
+    assert Measurements.from_mapping(dict(reversed(list(m.as_dict().items())))) == m   # order of keys irrelevant
+
+
+def test_a_frame_is_immutable_and_replace_makes_a_new_one():
+    m = Measurements(np.ones(len(CHANNELS)))
+    with pytest.raises(ValueError):
+        m.as_array()[0] = 5.0
+    n = m.replace(T45=700.0)
+    assert n["T45"] == 700.0 and m["T45"] == 1.0
+
+
+def test_a_frame_carries_a_nan_for_the_adaptive_model_to_refuse():
+    m = Measurements.from_mapping({c: (math.nan if c == "p3" else 1.0) for c in CHANNELS})
+    assert math.isnan(m["p3"])
+    assert m == Measurements(m.as_array())                  # NaN frames compare equal to themselves
+
+
+@pytest.mark.parametrize("bad, words", [
+    ({c: 1.0 for c in CHANNELS[:-1]}, "missing"),
+    ({**{c: 1.0 for c in CHANNELS}, "T9": 1.0}, "unexpected"),
+    ({**{c: 1.0 for c in CHANNELS}, "Ng": "fast"}, "not a number"),
+    ([1.0, 2.0], "a mapping"),
+])
+def test_malformed_frames_raise_a_measurement_error_that_names_the_problem(bad, words):
+    with pytest.raises(MeasurementError, match=words):
+        Measurements.from_mapping(bad)
+
+
+def test_wrong_shapes_and_unknown_channels_are_refused():
+    with pytest.raises(MeasurementError, match="shape"):
+        Measurements(np.ones(len(CHANNELS) + 1))
+    with pytest.raises(MeasurementError, match="numbers"):
+        Measurements(["a"] * len(CHANNELS))
+    with pytest.raises(MeasurementError, match="unknown"):
+        Measurements(np.ones(len(CHANNELS))).replace(T9=1.0)
+    with pytest.raises(KeyError, match="channels"):
+        Measurements(np.ones(len(CHANNELS)))["T9"]
