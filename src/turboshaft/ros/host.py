@@ -17,7 +17,6 @@ import math
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import (
     FloatingPointRange,
@@ -25,7 +24,10 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.clock import Clock as RosClock
+from rclpy.clock import ClockType
 from rclpy.node import Node
+from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
 
@@ -33,7 +35,7 @@ from turboshaft.control.scenario import get
 from turboshaft.engine.health import LIMIT
 from turboshaft.plant import Plant
 from turboshaft.ros import convert, qos, topics
-from turboshaft.ros.lifecycle import run_node
+from turboshaft.ros.lifecycle import run_node, spin_until
 from turboshaft.sensors import SensorModel
 
 _HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
@@ -123,6 +125,8 @@ class EnginePlantNode(Node):
         self.recorder_lag = int(p("recorder_lag").value)
         self.create_subscription(UInt64, qos.PROGRESS_TOPIC, self._on_progress, qos.PROGRESS)
         self.finished = False
+        self._steady = RosClock(clock_type=ClockType.STEADY_TIME)
+        self._watchdog = self._pace = self._last_advance = self._ending_at = None
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
                                f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
 
@@ -140,6 +144,8 @@ class EnginePlantNode(Node):
                 self.get_logger().info(f"{_HEALTH_PARAMS[prm.name]} set to {prm.value}")
             elif prm.name == "rtf":
                 self.rtf = prm.value
+                if getattr(self, "_last_advance", None) is not None and self._ending_at is None:
+                    self._set_mode()        # from the next frame on, at the new pace (or lockstep)
             elif prm.name.startswith("condition.") and hasattr(self, "plant"):
                 H, V = self.plant.hold
                 v = None if prm.value < 0 else prm.value
@@ -179,6 +185,7 @@ class EnginePlantNode(Node):
 
     def _on_progress(self, msg) -> None:
         self.recorded = max(self.recorded, int(msg.data))
+        self._advance_if_answered()
 
     def _behind(self, n: int) -> bool:
         """Lockstep: frame n-1 not yet estimated, or the recorder more than recorder_lag frames
@@ -190,6 +197,10 @@ class EnginePlantNode(Node):
     def _on_estimate(self, msg: HealthEstimate) -> None:
         n = round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt)
         self.answered = max(self.answered, n)
+        if self._ending_at is not None:
+            self._check_end()
+        else:
+            self._advance_if_answered()
 
     def publish(self, frame, n: int) -> None:
         t = convert.stamp(n, self.plant.dt)
@@ -197,76 +208,143 @@ class EnginePlantNode(Node):
         self.pub_state.publish(convert.state_msg(frame, t))
         self.pub_meas.publish(convert.measurements_msg(frame.measurements, t))
 
-    def run(self) -> None:
-        want = int(self.get_parameter("wait_subscribers").value)
-        deadline = time.monotonic() + 30.0
+    # -- the run, driven by events: no loop of its own -------------------------------------
+    #
+    # start-up: a timer checks the graph every 50 ms until it is complete (or 30 s passed),
+    # lets the matching settle for 0.5 s, then publishes frame 0.
+    # lockstep (rtf 0): the arrival of frame n's estimate (and, with a recorder, its progress)
+    # publishes frame n+1 from that callback; a watchdog timer goes on after lockstep_timeout.
+    # paced (rtf > 0): a steady-clock timer of dt/rtf publishes one frame per tick (steady, so
+    # that use_sim_time — this node's clock following its own /clock — cannot stall it).
+    # end: once the last estimate arrived (or the timeout passed) ``done`` completes.
 
-        def ready() -> bool:
-            # every subscriber of the measurements matched, and the slave's answers have a
-            # publisher that this node (and, with a recorder, the recorder too) has discovered
-            if want == 0:
-                return True
-            return (self.pub_meas.get_subscription_count() >= want
-                    and self.pub_state.get_subscription_count() >= want - 1
-                    and self.count_publishers(topics.HEALTH) >= 1
-                    and self.count_subscribers(topics.HEALTH) >= want)
+    def start(self) -> Future:
+        """Begin the run; the returned future completes when it is over (spin until then)."""
+        self.done = Future()
+        self._want = int(self.get_parameter("wait_subscribers").value)
+        self._timeout = float(self.get_parameter("lockstep_timeout").value)
+        self._graph_deadline = time.monotonic() + 30.0
+        self._settle_until = None
+        self.n, self.held = 0, 0
+        self._pace = self._watchdog = None
+        self._ending_at = None
+        self._startup = self.create_timer(0.05, self._check_graph, clock=self._steady)
+        return self.done
 
-        while not ready() and time.monotonic() < deadline:
-            rclpy.spin_once(self, timeout_sec=0.05)
-        if not ready():
-            self.get_logger().warn(f"graph not complete after 30 s ({self.pub_meas.get_subscription_count()} of "
-                                   f"{want} measurement subscribers); starting anyway")
-        end = time.monotonic() + 0.5  # let the matching settle so that frame 0 is not lost
-        while time.monotonic() < end:
-            rclpy.spin_once(self, timeout_sec=0.05)
+    def _graph_ready(self) -> bool:
+        # every subscriber of the measurements matched, and the slave's answers have a
+        # publisher that this node (and, with a recorder, the recorder too) has discovered
+        want = self._want
+        return want == 0 or (self.pub_meas.get_subscription_count() >= want
+                             and self.pub_state.get_subscription_count() >= want - 1
+                             and self.count_publishers(topics.HEALTH) >= 1
+                             and self.count_subscribers(topics.HEALTH) >= want)
+
+    def _check_graph(self) -> None:
+        now = time.monotonic()
+        if self._settle_until is None:
+            ready = self._graph_ready()
+            if not ready and now < self._graph_deadline:
+                return
+            if not ready:
+                self.get_logger().warn(f"graph not complete after 30 s ({self.pub_meas.get_subscription_count()} of "
+                                       f"{self._want} measurement subscribers); starting anyway")
+            self._settle_until = now + 0.5   # let the matching settle so that frame 0 is not lost
+            return
+        if now < self._settle_until:
+            return
+        self.destroy_timer(self._startup)
         self.publish(self.plant.frame, 0)
-        n = 0
-        held = 0
-        t_wall = time.monotonic()
-        timeout = float(self.get_parameter("lockstep_timeout").value)
-        while rclpy.ok() and self.plant.t < self.scenario.duration - 1e-9:
-            if self.rtf == 0.0:
-                wait_until = time.monotonic() + timeout
-                while self._behind(n) and time.monotonic() < wait_until:
-                    rclpy.spin_once(self, timeout_sec=0.01)
-                if self.answered < n:
-                    self.get_logger().warn(f"no estimate for frame {n} within {timeout} s; going on")
-                elif self._behind(n):
-                    self.get_logger().warn(f"the recorder holds {self.recorded} frames at frame {n} after {timeout} s; "
-                                           "going on")
-            else:
-                t_wall += self.plant.dt / self.rtf
-                while time.monotonic() < t_wall:
-                    rclpy.spin_once(self, timeout_sec=max(0.0, min(0.01, t_wall - time.monotonic())))
-            frame = self.plant.step()
-            n += 1
-            if frame.fault:
-                held += 1
-                if held == 1 or held % 20 == 0:
-                    self.get_logger().error(frame.fault)
-                    self._diag(DiagnosticStatus.ERROR, frame.fault)
-                if held >= MAX_HELD_FRAMES:
-                    self.failed = f"the engine could not be solved for {held} frames in a row; stopping: {frame.fault}"
-                    self.get_logger().error(self.failed)
-                    break
-            elif held:
-                self._diag(DiagnosticStatus.OK, f"engine solved again after {held} held frame(s)")
-                held = 0
-            self.publish(frame, n)
-            rclpy.spin_once(self, timeout_sec=0.0)
-        # give the last estimate a moment to arrive before leaving
-        end = time.monotonic() + timeout
-        while self.answered < n and time.monotonic() < end:
-            rclpy.spin_once(self, timeout_sec=0.01)
-        self.get_logger().info(f"scenario done: {n} frames, {self.plant.t:.2f} s simulated")
+        self._last_advance = time.monotonic()
+        self._set_mode()
+
+    def _set_mode(self) -> None:
+        """(Re)build the timers for the current rtf: a pacing timer, or the lockstep watchdog."""
+        for t in (self._pace, self._watchdog):
+            if t is not None:
+                self.destroy_timer(t)
+        self._pace = self._watchdog = None
+        if self.rtf > 0.0:
+            self._pace = self.create_timer(self.plant.dt / self.rtf, self._advance, clock=self._steady)
+        else:
+            self._watchdog = self.create_timer(min(0.05, self._timeout / 4), self._check_lockstep, clock=self._steady)
+            self._advance_if_answered()
+
+    def _advance_if_answered(self) -> None:
+        if self._watchdog is not None and self._ending_at is None and not self._behind(self.n):
+            self._advance()
+
+    def _check_lockstep(self) -> None:
+        if self._ending_at is not None or time.monotonic() - self._last_advance < self._timeout:
+            return
+        if self.answered < self.n:
+            self.get_logger().warn(f"no estimate for frame {self.n} within {self._timeout} s; going on")
+        else:
+            self.get_logger().warn(f"the recorder holds {self.recorded} frames at frame {self.n} after "
+                                   f"{self._timeout} s; going on")
+        self._advance()
+
+    def _advance(self) -> None:
+        """Step the plant one frame and publish it (or, at the end, wait for the last estimate)."""
+        if self._ending_at is not None:
+            self._check_end()
+            return
+        if self.plant.t >= self.scenario.duration - 1e-9:
+            self._begin_end()
+            return
+        frame = self.plant.step()
+        self.n += 1
+        self._last_advance = time.monotonic()
+        if frame.fault:
+            self.held += 1
+            if self.held == 1 or self.held % 20 == 0:
+                self.get_logger().error(frame.fault)
+                self._diag(DiagnosticStatus.ERROR, frame.fault)
+            if self.held >= MAX_HELD_FRAMES:
+                self.failed = (f"the engine could not be solved for {self.held} frames in a row; stopping: "
+                               f"{frame.fault}")
+                self.get_logger().error(self.failed)
+                self._finish()
+                return
+        elif self.held:
+            self._diag(DiagnosticStatus.OK, f"engine solved again after {self.held} held frame(s)")
+            self.held = 0
+        self.publish(frame, self.n)
+        if self.plant.t >= self.scenario.duration - 1e-9:
+            self._begin_end()
+
+    def _begin_end(self) -> None:
+        """The last frame is out: give its estimate up to lockstep_timeout to arrive."""
+        for t in (self._pace, self._watchdog):
+            if t is not None:
+                self.destroy_timer(t)
+        self._pace = self._watchdog = None
+        self._ending_at = time.monotonic() + self._timeout
+        self._end_timer = self.create_timer(0.01, self._check_end, clock=self._steady)
+        self._check_end()
+
+    def _check_end(self) -> None:
+        if self.answered >= self.n or time.monotonic() >= self._ending_at:
+            self._finish()
+
+    def _finish(self) -> None:
+        if self.done.done():
+            return
+        for name in ("_pace", "_watchdog", "_end_timer"):
+            t = getattr(self, name, None)
+            if t is not None:
+                self.destroy_timer(t)
+                setattr(self, name, None)
+        self.get_logger().info(f"scenario done: {self.n} frames, {self.plant.t:.2f} s simulated")
         self.finished = True
+        self.done.set_result(self.n)
 
 
 def main(args=None) -> int:
     failed = {}
 
     def work(node):
-        node.run()
+        spin_until(node, node.start())
         failed["reason"] = node.failed
 
     code = run_node(EnginePlantNode, work=work, args=args)

@@ -9,6 +9,11 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 
 
+def spin_until(node, future) -> None:
+    """Spin ``node`` until ``future`` completes (or rclpy shuts down)."""
+    rclpy.spin_until_future_complete(node, future)
+
+
 def run_node(make: Callable[[], object], work: Callable[[object], None] = rclpy.spin, args=None,
              on_exit: Callable[[object], None] | None = None) -> int:
     """``make()`` builds the node after ``rclpy.init(args)``; ``work(node)`` runs it (spin by
