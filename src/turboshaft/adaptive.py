@@ -48,6 +48,9 @@ from turboshaft.signals import (  # noqa: F401
 )
 
 
+_ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
+
+
 @dataclass
 class AdaptiveResult:
     """One frame's output of the adaptive model."""
@@ -145,11 +148,11 @@ class AdaptiveModel:
             # two chord iterations per frame from the last frame's solution; what is left of the
             # correction (residual below 1e-4) is finished in the next frames
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4)
-            result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, st.Ng, st.Np, st.SMC, st.power,
+            result = AdaptiveResult({**_ZERO_HEALTH, **d}, st.Ng, st.Np, st.SMC, st.power,
                                     dt_est, time.perf_counter() - t0, inside, warnings=st.warnings, raw=raw)
         except (EnvelopeError, TurboshaftError) as exc:
             prev = self.last
-            result = AdaptiveResult({**{k: 0.0 for k in Health().as_dict()}, **d}, Ng, Np,
+            result = AdaptiveResult({**_ZERO_HEALTH, **d}, Ng, Np,
                                     prev.SMC if prev else math.nan, prev.HPP if prev else math.nan,
                                     dt_est, time.perf_counter() - t0, inside, valid=False, message=str(exc), raw=raw)
         self.last = result

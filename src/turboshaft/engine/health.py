@@ -23,7 +23,7 @@ name           what it scales                                 map               
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 
 NAMES = ("D_com", "D_com_eff", "D_gas_flow", "D_gas", "D_pow", "D_pow_eff")
 #: The three parameters the paper estimates.
@@ -60,7 +60,7 @@ class Health:
         return cls(**{k: float(v) for k, v in values.items()})
 
     def as_dict(self) -> dict[str, float]:
-        return asdict(self)
+        return {n: getattr(self, n) for n in NAMES}   # (dataclasses.asdict deep-copies: 40 us a call)
 
     def replace(self, **changes) -> "Health":
         return Health.from_mapping({**self.as_dict(), **changes})

@@ -2,9 +2,10 @@
 
 * latency: a measurement frame published by this process to the slave (a separate process)
   until its estimate arrives back here — a round trip, so an upper bound on publication of
-  the frame to publication of its estimate (target p99 <= 5 ms); the slave's own estimator
+  the frame to publication of its estimate (target p99 <= 2.5 ms); the slave's own estimator
   time is reported beside it;
-* lockstep frame rate: frames sent as fast as the answers come, none lost (target >= 500/s);
+* lockstep frame rate: each frame sent from the callback of the last estimate, as the host
+  does, none lost (target >= 600/s);
 * resident memory of host, slave and recorder during a lockstep Fig. 7 run.
 """
 
@@ -30,6 +31,7 @@ def _frames(n: int) -> list[dict]:
 
 def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     import rclpy
+    from rclpy.task import Future
     from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
 
     from turboshaft.ros import convert, qos
@@ -48,26 +50,38 @@ def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     rclpy.init(domain_id=domain)
     node = rclpy.create_node("bench_ros")
     got: dict[int, tuple[float, float]] = {}
-    node.create_subscription(HealthEstimate, topics.HEALTH,
-                             lambda m: got.setdefault(round(convert.stamp_seconds(m.header.stamp) * 20),
-                                                      (time.perf_counter(), m.compute_time)), qos.FRAMES)
+    # lockstep as the host runs it: the arrival of frame i's estimate publishes frame i+1 from
+    # its callback
+    sent: dict[int, float] = {}
+    warm = 20
+    done = Future()
+    start = {}
+
+    def send(i: int) -> None:
+        if i == warm:
+            start["t"] = time.perf_counter()
+        sent[i] = time.perf_counter()
+        pub.publish(convert.measurements_msg(frames[i], convert.stamp(i, 0.05)))
+
+    def on_estimate(m) -> None:
+        i = round(convert.stamp_seconds(m.header.stamp) * 20)
+        got.setdefault(i, (time.perf_counter(), m.compute_time))
+        if sent and i == len(sent) - 1:
+            if len(sent) < len(frames):
+                send(len(sent))
+            elif not done.done():
+                done.set_result(True)
+
+    node.create_subscription(HealthEstimate, topics.HEALTH, on_estimate, qos.FRAMES)
     pub = node.create_publisher(EngineMeasurements, topics.MEASUREMENTS, qos.FRAMES)
     out: dict = {}
     try:
         if not wait_for_slave(node, pub):
             raise RuntimeError("no slave answered on /adaptive/health within 30 s")
         log("lockstep round trips (the first 20 frames warm up and are not timed) ...")
-        sent = {}
-        warm = 20
-        for i, m in enumerate(frames):
-            if i == warm:
-                t_all = time.perf_counter()
-            msg = convert.measurements_msg(m, convert.stamp(i, 0.05))
-            sent[i] = time.perf_counter()
-            pub.publish(msg)
-            end = time.monotonic() + 5
-            while i not in got and time.monotonic() < end:
-                rclpy.spin_once(node, timeout_sec=0.001)
+        send(0)
+        rclpy.spin_until_future_complete(node, done, timeout_sec=5.0 + 0.05 * len(frames))
+        t_all = start["t"]
         wall = time.perf_counter() - t_all
         timed = [i for i in sent if i >= warm]
         lat = np.array([(got[i][0] - sent[i]) * 1e3 for i in timed if i in got])
@@ -96,10 +110,10 @@ def format_table(r: dict) -> str:
     return "\n".join([
         "ROS benchmark",
         f"  frame -> estimate round trip: median {lat['median']:.2f} ms, p99 {lat['p99']:.2f} ms, max {lat['max']:.2f} ms "
-        f"over {lat['frames']} frames (target p99 <= 5 ms)",
+        f"over {lat['frames']} frames (target p99 <= 2.5 ms)",
         f"  slave estimator per frame: median {r['slave_estimator_us']['median']:.1f} us, p99 "
         f"{r['slave_estimator_us']['p99']:.1f} us",
-        f"  lockstep rate: {r['lockstep_frames_per_s']:.0f} frames/s, {r['frames_lost']} lost (target >= 500 frames/s)",
+        f"  lockstep rate: {r['lockstep_frames_per_s']:.0f} frames/s, {r['frames_lost']} lost (target >= 600 frames/s)",
         f"  whole graph, Fig. 7 lockstep incl. start-up: {r['graph_fig7_wall_s']:.1f} s "
         f"({r['graph_frames_per_s']:.0f} frames/s overall)",
         "  peak resident memory: " + ", ".join(f"{k} {v:.0f} MiB" for k, v in r["graph_peak_rss_mib"].items()),

@@ -10,11 +10,15 @@ from rclpy.executors import ExternalShutdownException
 
 
 def spin_until(node, future) -> None:
-    """Spin ``node`` until ``future`` completes (or rclpy shuts down)."""
+    """Spin ``node`` (rclpy's single-threaded executor: its callbacks run one at a time, so
+    its state needs no lock) until ``future`` completes or rclpy shuts down. (The experimental
+    EventsExecutor of rclpy 7.1 was measured here: its ``spin()`` and
+    ``spin_until_future_complete()`` never return, and through ``spin_once`` it was no faster
+    on the lockstep benchmark, 568 against 663 frames/s.)"""
     rclpy.spin_until_future_complete(node, future)
 
 
-def run_node(make: Callable[[], object], work: Callable[[object], None] = rclpy.spin, args=None,
+def run_node(make: Callable[[], object], work: Callable[[object], None] | None = None, args=None,
              on_exit: Callable[[object], None] | None = None) -> int:
     """``make()`` builds the node after ``rclpy.init(args)``; ``work(node)`` runs it (spin by
     default); ``on_exit(node)`` runs before the node is destroyed (e.g. to finalize a file)."""
@@ -27,7 +31,7 @@ def run_node(make: Callable[[], object], work: Callable[[object], None] = rclpy.
     code = 0
     try:
         node = make()
-        work(node)
+        (work or rclpy.spin)(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, ParameterException) as exc:   # bad parameters or inputs at start-up: say so, no traceback
