@@ -21,6 +21,12 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
     p.add_argument("--method", default="mrr", choices=tuple(METHODS),
                    help="the slave's health estimator (default mrr; baselines are trained on first use)")
+    p.add_argument("--use-sim-time", action="store_true",
+                   help="slave and recorder follow the host's /clock (use_sim_time): stamps and bag log times "
+                   "in simulated time")
+    p.add_argument("--install-base", metavar="DIR",
+                   help="run the entry points of a colcon install tree (e.g. build/colcon/install after "
+                   "`make colcon`) instead of this package's modules")
     add_json(p, "the outcome as JSON")
     p.set_defaults(func=run)
 
@@ -31,7 +37,8 @@ def run(args) -> int:
     from turboshaft.ros.results import format_results
 
     try:
-        out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method)
+        out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method,
+                     sim_time=args.use_sim_time, install_base=args.install_base)
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)

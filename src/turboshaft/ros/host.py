@@ -180,7 +180,7 @@ class EnginePlantNode(Node):
     def _diag(self, level, message: str) -> None:
         st = DiagnosticStatus(level=level, name="engine_plant", message=message, hardware_id="host")
         arr = DiagnosticArray(status=[st])
-        arr.header.stamp = self.get_clock().now().to_msg()
+        arr.header.stamp = convert.stamp(self.plant.n, self.plant.dt)   # the frame it is about (simulated time)
         self.pub_diag.publish(arr)
 
     def _on_progress(self, msg) -> None:

@@ -55,10 +55,42 @@ def _die_with_parent() -> None:
         pass
 
 
-def _start(module: str, args: list[str], env: dict, log_dir: Path, name: str) -> subprocess.Popen:
+#: node -> (its module in this package, its entry point in a colcon install tree)
+NODES = {"slave": ("turboshaft.ros.slave", "adaptive_model"), "recorder": ("turboshaft.ros.recorder", "recorder"),
+         "host": ("turboshaft.ros.host", "engine_plant")}
+#: the ROS package whose install tree holds the entry points (ros_ws/src/turboshaft_ros)
+ROS_PACKAGE = "turboshaft_ros"
+#: variables a sourced colcon install tree sets, passed on to the nodes
+_SOURCED = ("AMENT_PREFIX_PATH", "CMAKE_PREFIX_PATH", "COLCON_PREFIX_PATH", "PYTHONPATH", "LD_LIBRARY_PATH", "PATH")
+
+
+def sourced_env(install_base: Path) -> dict[str, str]:
+    """The variables ``source INSTALL_BASE/setup.bash`` sets (run in bash, read back)."""
+    setup = install_base / "setup.bash"
+    if not setup.is_file():
+        raise ValueError(f"{install_base} is not a colcon install tree (no setup.bash; run `make colcon`)")
+    out = subprocess.run(["bash", "-c", f'source "{setup}" >/dev/null && env -0'], capture_output=True, timeout=60)
+    if out.returncode != 0:
+        raise ValueError(f"sourcing {setup} failed: {out.stderr.decode(errors='replace')[-300:]}")
+    env = dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
+    return {k: env[k] for k in _SOURCED if k in env}
+
+
+def command(name: str, args: list[str], install_base: Path | None = None) -> list[str]:
+    """The command line of node ``name``: ``python -m MODULE`` of this package, or the entry
+    point installed by ``colcon build`` under ``install_base``."""
+    module, entry = NODES[name]
+    if install_base is None:
+        return [sys.executable, "-m", module, *args]
+    exe = install_base / ROS_PACKAGE / "lib" / ROS_PACKAGE / entry
+    if not exe.is_file():
+        raise ValueError(f"no entry point {exe}: build ros_ws with colcon first (`make colcon`)")
+    return [str(exe), *args]
+
+
+def _start(cmd: list[str], env: dict, log_dir: Path, name: str) -> subprocess.Popen:
     out = open(log_dir / f"{name}.log", "w")
-    return subprocess.Popen([sys.executable, "-m", module, *args], env=env, stdout=out, stderr=subprocess.STDOUT,
-                            preexec_fn=_die_with_parent)
+    return subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent)
 
 
 def _last_line(path: Path) -> str:
@@ -81,11 +113,18 @@ def _expected_frames(scenario: str) -> int | None:
 
 def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, domain_id: int | None = None,
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
-        recorder_args: tuple[str, ...] = (), log=print) -> dict:
+        recorder_args: tuple[str, ...] = (), log=print, sim_time: bool = False,
+        install_base: str | Path | None = None) -> dict:
     """Run the graph; returns its outcome (``status``: ok, child-failed, truncated,
     lost-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
-    exit codes and, with ``record``, the result table from the bag. An invalid or busy domain
-    raises :class:`~turboshaft.ros.domain.DomainError`; an invalid ``rtf`` a ValueError."""
+    exit codes and command lines and, with ``record``, the result table from the bag. An
+    invalid or busy domain raises :class:`~turboshaft.ros.domain.DomainError`; an invalid
+    ``rtf`` a ValueError.
+
+    ``sim_time``: the slave and the recorder run with ``use_sim_time`` (their stamps and log
+    times follow the host's /clock). ``install_base``: run the entry points of a colcon
+    install tree (``colcon build`` of ros_ws), in the environment its setup.bash makes,
+    instead of this package's modules."""
     import math
 
     if not (isinstance(rtf, (int, float)) and math.isfinite(rtf) and rtf >= 0):
@@ -103,7 +142,12 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
     logs = Path(log_dir or os.environ.get("ROS_LOG_DIR") or "build/ros_log") / f"launch-{os.getpid()}"
     logs.mkdir(parents=True, exist_ok=True)
-    env = ros_child_env(domain_id, extra={"ROS_LOG_DIR": str(logs)})
+    extra = {"ROS_LOG_DIR": str(logs)}
+    if install_base is not None:
+        install_base = Path(install_base).resolve()
+        extra.update(sourced_env(install_base))
+    env = ros_child_env(domain_id, extra=extra)
+    sim = ["-p", "use_sim_time:=true"] if sim_time else []
     procs: dict[str, subprocess.Popen] = {}
     stopping = {"flag": False}
 
@@ -117,17 +161,16 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     t0 = time.monotonic()
     status, reason = "ok", ""
     try:
-        procs["slave"] = _start("turboshaft.ros.slave", ["--ros-args", "-p", f"wait_subscribers:={2 if record else 1}",
-                                                         "-p", f"method:={method}"], env, logs, "slave")
-        waiters = 1
+        cmds = {"slave": command("slave", ["--ros-args", "-p", f"wait_subscribers:={2 if record else 1}",
+                                            "-p", f"method:={method}", *sim], install_base)}
         if record:
-            procs["recorder"] = _start("turboshaft.ros.recorder", [record, *recorder_args], env, logs, "recorder")
-            waiters += 1
-        procs["host"] = _start("turboshaft.ros.host", ["--ros-args", "-p", f"scenario:={scenario}", "-p",
-                                                       f"rtf:={float(rtf)}", "-p", f"seed:={seed}", "-p",
-                                                       f"wait_subscribers:={waiters}", "-p",
-                                                       f"recorder_lag:={RECORDER_LAG if record else -1}"],
-                                 env, logs, "host")
+            cmds["recorder"] = command("recorder", [record, *recorder_args, *(["--ros-args", *sim] if sim else [])],
+                                       install_base)
+        cmds["host"] = command("host", ["--ros-args", "-p", f"scenario:={scenario}", "-p", f"rtf:={float(rtf)}",
+                                        "-p", f"seed:={seed}", "-p", f"wait_subscribers:={len(cmds)}", "-p",
+                                        f"recorder_lag:={RECORDER_LAG if record else -1}"], install_base)
+        for name, cmd in cmds.items():
+            procs[name] = _start(cmd, env, logs, name)
         log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")
         peak = {n: 0.0 for n in procs}
         series: dict[str, list[tuple[float, float]]] = {n: [] for n in procs}
@@ -182,7 +225,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     elif status == "ok" and any(c != 0 for c in codes.values()):
         bad = [n for n, c in codes.items() if c != 0]
         status, reason = "child-failed", f"{', '.join(bad)} exited with code {codes[bad[0]]}"
-    out = {"domain_id": domain_id, "exit_codes": codes, "wall_s": time.monotonic() - t0, "logs": str(logs),
+    out = {"domain_id": domain_id, "exit_codes": codes, "commands": {n: p.args for n, p in procs.items()}, "wall_s": time.monotonic() - t0, "logs": str(logs),
            "interrupted": stopping["flag"], "peak_rss_mib": peak, "rss_series_mib": series}
     if record:
         from turboshaft.ros.results import results_from_bag

@@ -6,6 +6,9 @@ at most its last unfinished chunk; SIGINT/SIGTERM finalize the file (summary and
 ``OUT/<name>_0.mcap`` and, when the recording is finalized, ``OUT/metadata.yaml`` as rosbag2
 writes it (what ``ros2 bag play OUT`` and rosbags' rosbag2 reader look for).
 
+Log times are the receive time on the node's clock (rosbag2's convention): system time, or
+the simulated time of ``/clock`` with ``--ros-args -p use_sim_time:=true``.
+
 Run: ``python -m turboshaft.ros.recorder bags/run.mcap`` or ``... bags/run``
 """
 
@@ -82,8 +85,12 @@ class RecorderNode(Node):
     def _make_callback(self, topic: str):
         cid = self._channels[topic]
 
+        clock = self.get_clock()
+
         def on_message(data: bytes) -> None:
-            now = time.time_ns()
+            # receive time on the node's clock, as rosbag2 records: system time, or the
+            # simulated /clock with use_sim_time (0 until the first /clock arrives)
+            now = clock.now().nanoseconds
             if self._first_ns is None:
                 self._first_ns = now
             self._last_ns = now
@@ -156,7 +163,7 @@ def main(argv=None) -> int:
                         help="fault injection: sleep this long after writing each message (a slow disk)")
     args, ros_args = parser.parse_known_args(argv)
     signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
-    return run_node(lambda: RecorderNode(Path(args.out), delay_ms=args.delay_ms), args=ros_args,
+    return run_node(lambda: RecorderNode(Path(args.out), delay_ms=args.delay_ms), args=[sys.argv[0], *ros_args],
                     on_exit=lambda node: node.close())
 
 

@@ -1,0 +1,32 @@
+"""use_sim_time: the slave's diagnostics and the recorder's log times follow the host's /clock."""
+
+from __future__ import annotations
+
+import pytest
+
+from turboshaft.ros.launch import run as launch
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def test_slave_and_recorder_follow_the_simulated_clock(tmp_path, ros_domain_id):
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    bag = tmp_path / "sim.mcap"
+    out = launch("fig7", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
+                 timeout=300, sim_time=True)
+    assert out["status"] == "ok", out["reason"]
+    assert "use_sim_time:=true" in out["commands"]["slave"] and "use_sim_time:=true" in out["commands"]["recorder"]
+    duration_ns = 40 * 10**9
+    log_times, diag_stamps = {}, []
+    with open(bag, "rb") as f:
+        for _, channel, message, decoded in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages():
+            log_times.setdefault(channel.topic, []).append(message.log_time)
+            if channel.topic == "/diagnostics" and decoded.status[0].name == "adaptive_model":
+                diag_stamps.append(decoded.header.stamp.sec * 10**9 + decoded.header.stamp.nanosec)
+    # wall-clock times would be ~1.8e18 ns; simulated ones lie within the 40 s scenario
+    for topic, times in log_times.items():
+        assert 0 <= min(times) and max(times) <= duration_ns, topic
+    assert max(log_times["/clock"]) == duration_ns
+    assert diag_stamps and all(0 <= t <= duration_ns for t in diag_stamps)
