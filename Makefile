@@ -11,7 +11,7 @@ PYTEST_ARGS ?=
 # Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.
 export ROS_LOG_DIR ?= $(CURDIR)/build/ros_log
 
-.PHONY: all venv test test-fast demo bench lock clean distclean
+.PHONY: all venv test test-fast demo bench colcon lock clean distclean
 
 all: venv
 
@@ -21,7 +21,7 @@ venv: $(STAMP)
 # interface package, built with CMake and installed into the venv.
 $(STAMP): pyproject.toml constraints.txt $(IFACE_SOURCES)
 	@test -x $(PY) || { echo "creating $(VENV) with $$($(PYTHON) --version)"; $(PYTHON) -m venv $(VENV); }
-	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[ros,test,baselines,plot]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[ros,test,baselines,plot,colcon]'
 	$(PY) scripts/build_interfaces.py
 	@touch $@
 
@@ -37,13 +37,18 @@ demo: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
 	$(VENV)/bin/turboshaft demo
 
+# ros_ws/ built with colcon into build/colcon/install, as on a machine with ROS 2 Jazzy
+# (then: source build/colcon/install/setup.bash, or turboshaft launch --install-base build/colcon/install)
+colcon: $(STAMP)
+	$(PY) scripts/colcon_build.py
+
 bench: $(STAMP)
 	$(VENV)/bin/turboshaft bench learning
 
 # Re-resolve the pins from scratch in a throw-away venv (review the diff before committing).
 lock:
 	rm -rf build/lock-venv && $(PYTHON) -m venv build/lock-venv
-	build/lock-venv/bin/pip install --quiet -e '.[ros,test,baselines,plot]'
+	build/lock-venv/bin/pip install --quiet -e '.[ros,test,baselines,plot,colcon]'
 	{ head -n 2 constraints.txt; build/lock-venv/bin/pip freeze --exclude-editable | grep -v -iE '^(pip|setuptools|wheel)=='; } > constraints.txt.new
 	mv constraints.txt.new constraints.txt
 	rm -rf build/lock-venv

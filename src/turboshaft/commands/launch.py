@@ -38,7 +38,8 @@ def run(args) -> int:
 
     try:
         out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method,
-                     sim_time=args.use_sim_time, install_base=args.install_base)
+                     sim_time=args.use_sim_time, install_base=args.install_base,
+                     log=(lambda m: print(m, file=sys.stderr, flush=True)) if args.json else print)
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)

@@ -111,6 +111,10 @@ class EnginePlantNode(Node):
         if initial or H >= 0 or V >= 0:
             self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; altitude "
                                    f"{H if H >= 0 else 'scenario'}, speed {V if V >= 0 else 'scenario'}")
+        self._appliers = {"rtf": self._apply_rtf, "lockstep_timeout": self._apply_timeout,
+                          "condition.altitude": self._apply_condition, "condition.speed": self._apply_condition,
+                          **dict.fromkeys(_HEALTH_PARAMS, self._apply_health)}
+        self._timeout = float(p("lockstep_timeout").value)
         self.add_on_set_parameters_callback(self._on_parameters)
         self.pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
@@ -139,26 +143,36 @@ class EnginePlantNode(Node):
         if err:
             return SetParametersResult(successful=False, reason=err)
         for prm in params:
-            if prm.name in _HEALTH_PARAMS and hasattr(self, "plant"):
-                self.plant.set_health(**{_HEALTH_PARAMS[prm.name]: prm.value})
-                self.get_logger().info(f"{_HEALTH_PARAMS[prm.name]} set to {prm.value}")
-            elif prm.name == "rtf":
-                self.rtf = prm.value
-                if getattr(self, "_last_advance", None) is not None and self._ending_at is None:
-                    self._set_mode()        # from the next frame on, at the new pace (or lockstep)
-            elif prm.name.startswith("condition.") and hasattr(self, "plant"):
-                H, V = self.plant.hold
-                v = None if prm.value < 0 else prm.value
-                H, V = (v, V) if prm.name == "condition.altitude" else (H, v)
-                self.plant.set_condition(H, V)
-                self.get_logger().info(f"holding altitude {H} m, speed {V} m/s (None: scenario)")
+            apply = self._appliers.get(prm.name)
+            if apply is not None:
+                apply(prm.name, prm.value)
         return SetParametersResult(successful=True)
+
+    # what a change of each run-time parameter does (the read-only ones have none)
+    def _apply_health(self, name: str, value: float) -> None:
+        self.plant.set_health(**{_HEALTH_PARAMS[name]: value})
+        self.get_logger().info(f"{_HEALTH_PARAMS[name]} set to {value}")
+
+    def _apply_rtf(self, name: str, value: float) -> None:
+        self.rtf = value
+        if self._last_advance is not None and self._ending_at is None:
+            self._set_mode()        # from the next frame on, at the new pace (or lockstep)
+
+    def _apply_condition(self, name: str, value: float) -> None:
+        H, V = self.plant.hold
+        v = None if value < 0 else value
+        H, V = (v, V) if name == "condition.altitude" else (H, v)
+        self.plant.set_condition(H, V)
+        self.get_logger().info(f"holding altitude {H} m, speed {V} m/s (None: scenario)")
+
+    def _apply_timeout(self, name: str, value: float) -> None:
+        self._timeout = value
 
     def _solvable(self, params) -> str | None:
         """None, or why the plant would have no steady state with the new flight condition or
         health (a coupled trim there fails): such a change is refused, not run into."""
         changes = {prm.name: prm.value for prm in params}
-        if not any(n.startswith(("condition.", "health.")) for n in changes) or not hasattr(self, "plant"):
+        if not any(n.startswith(("condition.", "health.")) for n in changes):
             return None
         from turboshaft.errors import TurboshaftError
         from turboshaft.plant import coupled_trim
@@ -222,7 +236,6 @@ class EnginePlantNode(Node):
         """Begin the run; the returned future completes when it is over (spin until then)."""
         self.done = Future()
         self._want = int(self.get_parameter("wait_subscribers").value)
-        self._timeout = float(self.get_parameter("lockstep_timeout").value)
         self._graph_deadline = time.monotonic() + 30.0
         self._settle_until = None
         self.n, self.held = 0, 0

@@ -18,7 +18,7 @@ import sys
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 
@@ -44,7 +44,7 @@ class AdaptiveModelNode(Node):
             read_only=True))
         self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
             description="subscribe to the measurements only once /adaptive/health has this many subscribers "
-            "(up to 10 s)", read_only=True))
+            "(up to 10 s)", read_only=True, integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
         path = self.get_parameter("model_file").value or None
         self.method = self.get_parameter("method").value
         spec = self.get_parameter("filter").value or None

@@ -1,22 +1,42 @@
-"""ros2 launch turboshaft_ros turboshaft.launch.py scenario:=fig7 rtf:=1.0 record:=bags/run.mcap"""
+"""The node graph on a machine with ROS 2 Jazzy:
+
+    ros2 launch turboshaft_ros turboshaft.launch.py scenario:=fig7 rtf:=0.0 record:=bags/run method:=mrr
+
+(what ``turboshaft launch --install-base build/colcon/install`` runs here, and
+tests/ros/test_colcon.py checks: the executables are the package's entry points and every
+parameter set below is one its node declares). The slave and the recorder follow the host's
+/clock (use_sim_time); in lockstep (rtf 0) the host stays within RECORDER_LAG frames of the
+recorder's progress, so the bag loses no frame.
+"""
 
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
+from launch_ros.parameter_descriptions import ParameterValue
+
+from turboshaft.ros.launch import RECORDER_LAG
 
 
 def generate_launch_description():
     scenario = LaunchConfiguration("scenario")
-    rtf = LaunchConfiguration("rtf")
+    rtf = ParameterValue(LaunchConfiguration("rtf"), value_type=float)
     record = LaunchConfiguration("record")
+    method = LaunchConfiguration("method")
+    sim = ParameterValue(LaunchConfiguration("use_sim_time"), value_type=bool)
     return LaunchDescription([
         DeclareLaunchArgument("scenario", default_value="fig7", description="built-in scenario or TOML file"),
-        DeclareLaunchArgument("rtf", default_value="1.0", description="real-time factor; 0 = lockstep"),
-        DeclareLaunchArgument("record", default_value="bags/turboshaft.mcap", description="MCAP bag to write"),
+        DeclareLaunchArgument("rtf", default_value="0.0", description="real-time factor; 0 = lockstep"),
+        DeclareLaunchArgument("record", default_value="bags/turboshaft",
+                              description="rosbag2 bag directory (or a .mcap file) to write"),
+        DeclareLaunchArgument("method", default_value="mrr", description="the slave's health estimator"),
+        DeclareLaunchArgument("use_sim_time", default_value="true",
+                              description="slave and recorder follow the host's /clock"),
         Node(package="turboshaft_ros", executable="adaptive_model", name="adaptive_model",
-             parameters=[{"wait_subscribers": 2}]),
-        Node(package="turboshaft_ros", executable="recorder", name="recorder", arguments=[record]),
+             parameters=[{"wait_subscribers": 2, "method": method, "use_sim_time": sim}]),
+        Node(package="turboshaft_ros", executable="recorder", name="recorder", arguments=[record],
+             parameters=[{"use_sim_time": sim}]),
         Node(package="turboshaft_ros", executable="engine_plant", name="engine_plant",
-             parameters=[{"scenario": scenario, "rtf": rtf, "wait_subscribers": 2}]),
+             parameters=[{"scenario": scenario, "rtf": rtf, "wait_subscribers": 2,
+                          "recorder_lag": RECORDER_LAG}]),
     ])
