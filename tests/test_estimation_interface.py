@@ -10,7 +10,7 @@ from turboshaft.sensors import CHANNELS
 
 def _model(inputs, outputs):
     rng = np.random.default_rng(0)
-    X = rng.uniform(size=(80, 8))
+    X = rng.uniform(size=(80, len(inputs)))
     Y = np.column_stack([X[:, 0] - X[:, 1], X[:, 2] * 0.5, X[:, 3] ** 2])
     return X, Y, MRRLSSVR(Q=40, gamma=1e3, v=0.8).fit(X, Y, input_names=list(inputs), output_names=list(outputs))
 
@@ -19,7 +19,7 @@ def test_columns_are_matched_by_name_not_position():
     """A model trained with inputs and outputs in another order gives the same answer through
     the interface as one trained in the contract's order."""
     X, Y, straight = _model(CHANNELS, ESTIMATED)
-    perm_in = [5, 2, 7, 0, 1, 6, 4, 3]
+    perm_in = list(np.random.default_rng(3).permutation(len(CHANNELS)))
     perm_out = [2, 0, 1]
     _, _, permuted = _model([CHANNELS[i] for i in perm_in], [ESTIMATED[j] for j in perm_out])
     permuted.fit(X[:, perm_in], Y[:, perm_out], input_names=[CHANNELS[i] for i in perm_in],
@@ -29,9 +29,21 @@ def test_columns_are_matched_by_name_not_position():
         np.testing.assert_allclose(b.estimate(x), a.estimate(x), rtol=1e-6, atol=1e-8)
 
 
+def test_a_model_on_a_subset_of_the_channels_uses_those_by_name():
+    """A model trained before a channel was added still works: it reads the channels it knows."""
+    X, Y, full = _model(CHANNELS, ESTIMATED)
+    keep = [0, 1, 2, 3, 5, 6]
+    _, _, sub = _model([CHANNELS[i] for i in keep], ESTIMATED)
+    sub.fit(X[:, keep], Y, input_names=[CHANNELS[i] for i in keep], output_names=list(ESTIMATED))
+    est = LearnedEstimator(sub)
+    for x in X[:5]:
+        np.testing.assert_allclose(est.estimate(x), sub.predict(x[keep]), rtol=1e-12)
+    assert est.in_envelope(X[0])
+
+
 def test_a_model_with_other_channels_or_outputs_is_refused():
-    _, _, m = _model([*CHANNELS[:7], "T3"], ESTIMATED)
-    with pytest.raises(EstimatorError, match="missing \\['T45'\\]"):
+    _, _, m = _model([*CHANNELS[:-1], "T9"], ESTIMATED)
+    with pytest.raises(EstimatorError, match="unknown: \\['T9'\\]"):
         LearnedEstimator(m)
     _, _, m = _model(CHANNELS, ("D_com", "D_gas", "D_com_eff"))
     with pytest.raises(EstimatorError, match="lack \\['D_pow'\\]"):

@@ -59,14 +59,16 @@ class LearnedEstimator(HealthEstimator):
         self.name = name
         in_names = list(getattr(model, "input_names_", CHANNELS))
         out_names = list(getattr(model, "output_names_", ESTIMATED))
-        missing_in = [c for c in CHANNELS if c not in in_names]
+        unknown_in = [c for c in in_names if c not in CHANNELS]
         missing_out = [c for c in ESTIMATED if c not in out_names]
-        if missing_in or len(in_names) != len(CHANNELS):
-            raise EstimatorError(f"{name}: the model's inputs {in_names} are not the eight channels "
-                                 f"{', '.join(CHANNELS)} (missing {missing_in})")
+        if unknown_in or len(set(in_names)) != len(in_names) or not in_names:
+            raise EstimatorError(f"{name}: the model's inputs {in_names} are not distinct channels of the signal "
+                                 f"contract ({', '.join(CHANNELS)}; unknown: {unknown_in})")
         if missing_out:
             raise EstimatorError(f"{name}: the model's outputs {out_names} lack {missing_out}")
-        # x_model = x[in_idx] puts our channels in the model's order; y[out_idx] gives ESTIMATED
+        # x_model = x[in_idx] takes the model's channels, in its order, from a frame of the
+        # contract's (a model trained before a channel was added uses the ones it knows);
+        # y[out_idx] gives ESTIMATED
         in_idx = np.array([CHANNELS.index(c) for c in in_names])
         out_idx = np.array([out_names.index(c) for c in ESTIMATED])
         self._in_idx = None if np.array_equal(in_idx, np.arange(len(CHANNELS))) else in_idx
