@@ -119,9 +119,12 @@ class AdaptiveModel:
         self._cond = None
 
     def reset(self) -> None:
-        """Forget the estimator's and the filter's state and the last result."""
+        """Forget the estimator's and the filter's state, the onboard model's warm starts and the
+        last result: what follows does not depend on what came before."""
         self.estimator.reset()
         self.filter.reset()
+        self.engine = TurboshaftEngine()
+        self._cond_key = self._cond = None
         self.last = None
 
     def estimate(self, x: np.ndarray) -> tuple[np.ndarray, float]:

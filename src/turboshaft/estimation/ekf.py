@@ -49,11 +49,12 @@ class ExtendedKalmanFilter(HealthEstimator):
 
     def __init__(self, q: float = 2e-4, p0: float = 0.02, fd_step: float = 1e-4):
         self.q, self.p0, self.fd_step = q, p0, fd_step
-        self.engine = TurboshaftEngine()
         self.reset()
 
     def reset(self) -> None:
-        """Back to a new engine: x = 0, P = p0^2 I."""
+        """Back to a new engine: x = 0, P = p0^2 I, and the model engine's warm starts forgotten
+        (so that a run's result does not depend on the runs before it in the same process)."""
+        self.engine = TurboshaftEngine()
         self.x = np.zeros(3)
         self.P = np.eye(3) * self.p0**2
         self._cond_key = None

@@ -17,6 +17,8 @@ mean, spread and worst over the seeds: one seed cannot rank two methods.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from turboshaft.adaptive import AdaptiveModel
@@ -61,36 +63,56 @@ def scenarios(name: str) -> list[Scenario]:
     return [get(n) for n in GROUPS[name]] if name in GROUPS else [get(name)]
 
 
-def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0, record: bool = False,
-             estimate_filter: str | None = None) -> dict:
-    """Run one point with sensor seed ``seed``; returns the JSON object (and the time
-    histories when ``record``). ``model``: an estimator to reuse (it is reset first);
-    ``estimate_filter``: the adaptive loop's filter spec (None: the method's default)."""
+@dataclass
+class PlantRun:
+    """One closed-loop run of the host plant with one sensor seed: what every estimator is
+    judged on (the estimators do not act on the plant, so one run serves them all)."""
+
+    scenario: Scenario
+    seed: int
+    dt: float                         # frame period [s]
+    t: np.ndarray                     # frame times [s]
+    measurements: list                # the sensors' frames (signals.Measurements)
+    SMC_r: np.ndarray                 # true stall margin [1]
+    HPP_r: np.ndarray                 # power the rotor demands of one engine [W]
+    Ng_r: np.ndarray                  # true spool speeds [%]
+    Np_r: np.ndarray
+    truth: np.ndarray                 # the deteriorations in force at the end, ESTIMATED order
+
+
+def simulate(scenario: Scenario, seed: int = 0) -> PlantRun:
+    """Run the host plant of ``scenario`` with sensor seed ``seed``."""
     plant = Plant(scenario, SensorModel(seed=seed))
+    frames = list(plant.run())
+    col = lambda f: np.array([f(x) for x in frames])  # noqa: E731
+    return PlantRun(scenario, seed, plant.dt, col(lambda x: x.t), [x.measurements for x in frames],
+                    col(lambda x: x.state.SMC), col(lambda x: x.HPP), col(lambda x: x.state.Ng),
+                    col(lambda x: x.state.Np), np.array([plant.engine.health.as_dict()[k] for k in ESTIMATED]))
+
+
+def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = False,
+             estimate_filter: str | None = None) -> dict:
+    """The adaptive model of ``method`` over a plant run; returns the JSON object of the
+    module's docstring (and the time histories when ``record``)."""
+    scenario = run.scenario
     am = AdaptiveModel(model if model is not None else estimator(method), method=method,
                        estimate_filter=estimate_filter)
     am.reset()
-    t, est, raw, smc, hpp, smc_r, hpp_r, comp, mod = [], [], [], [], [], [], [], [], []
-    hist = {k: [] for k in ("Ng_r", "Np_r", "Ng", "Np")}
-    for f in plant.run():
-        r = am.update(f.measurements)
-        t.append(f.t)
+    est, raw, smc, hpp, comp, mod, ng, np_ = [], [], [], [], [], [], [], []
+    for m in run.measurements:
+        r = am.update(m)
         est.append([r.health[k] for k in ESTIMATED])
         raw.append([r.raw[k] for k in ESTIMATED])
-        smc.append(r.SMC), hpp.append(r.HPP), smc_r.append(f.state.SMC), hpp_r.append(f.HPP)
-        comp.append(r.compute_time), mod.append(r.model_time)
-        if record:
-            hist["Ng_r"].append(f.state.Ng), hist["Np_r"].append(f.state.Np)
-            hist["Ng"].append(r.Ng), hist["Np"].append(r.Np)
-    t, est = np.array(t), np.array(est)
+        smc.append(r.SMC), hpp.append(r.HPP), comp.append(r.compute_time), mod.append(r.model_time)
+        ng.append(r.Ng), np_.append(r.Np)
+    t, est, truth = run.t, np.array(est), run.truth
     last = t > t[-1] - metrics.STEADY_WINDOW + 1e-9
-    truth = np.array([plant.engine.health.as_dict()[k] for k in ESTIMATED])
     d_est = est[last].mean(axis=0)
-    SMC, SMC_r = float(np.mean(np.array(smc)[last])), float(np.mean(np.array(smc_r)[last]))
-    HPP, HPP_r = float(np.mean(np.array(hpp)[last])), float(np.mean(np.array(hpp_r)[last]))
+    SMC, SMC_r = float(np.mean(np.array(smc)[last])), float(np.mean(run.SMC_r[last]))
+    HPP, HPP_r = float(np.mean(np.array(hpp)[last])), float(np.mean(run.HPP_r[last]))
     comp_us = np.array(comp) * 1e6
     out = {
-        "name": scenario.name, "H": scenario.altitude, "Vx": scenario.speed, "method": method, "seed": seed,
+        "name": scenario.name, "H": scenario.altitude, "Vx": scenario.speed, "method": method, "seed": run.seed,
         "D_true": dict(zip(ESTIMATED, map(float, truth))), "D_est": dict(zip(ESTIMATED, map(float, d_est))),
         "E1_max_pct": metrics.e1_max_pct(d_est, truth),
         "E1_pct": dict(zip(ESTIMATED, map(float, 100 * metrics.e1_components(d_est, truth)))),
@@ -98,15 +120,24 @@ def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0,
         "SMC_r": SMC_r, "SMC": SMC, "HPP_r": HPP_r, "HPP": HPP,
         "E2_max_pct": metrics.e2_max_pct(SMC, SMC_r, HPP, HPP_r),
         "compute_us_median": float(np.median(comp_us)), "compute_us_p99": float(np.percentile(comp_us, 99)),
-        "response_time_s": metrics.response_time(t, est, d_est, EVENT_TIME, plant.dt),
+        "response_time_s": metrics.response_time(t, est, d_est, EVENT_TIME, run.dt),
         "model_us_median": float(np.median(mod) * 1e6), "frames": len(t), "filter": am.filter_spec,
         "outside": outside_paper_ranges(scenario.altitude, scenario.speed,
                                         {k: v for _, h in scenario.health_events for k, v in h.items()}),
     }
     if record:
-        out["history"] = {"t": t.tolist(), "D_est": est.tolist(), "D_raw": raw, "SMC": smc, "SMC_r": smc_r,
-                          "HPP": hpp, "HPP_r": hpp_r, **hist}
+        out["history"] = {"t": t.tolist(), "D_est": est.tolist(), "D_raw": raw, "SMC": smc,
+                          "SMC_r": run.SMC_r.tolist(), "HPP": hpp, "HPP_r": run.HPP_r.tolist(),
+                          "Ng_r": run.Ng_r.tolist(), "Np_r": run.Np_r.tolist(), "Ng": ng, "Np": np_}
     return out
+
+
+def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0, record: bool = False,
+             estimate_filter: str | None = None) -> dict:
+    """Run one point with sensor seed ``seed``; returns the JSON object (and the time
+    histories when ``record``). ``model``: an estimator to reuse (it is reset first);
+    ``estimate_filter``: the adaptive loop's filter spec (None: the method's default)."""
+    return evaluate(simulate(scenario, seed), method, model, record, estimate_filter)
 
 
 def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=None, estimate_filter: str | None = None,

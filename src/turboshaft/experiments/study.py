@@ -1,0 +1,301 @@
+"""Envelope-wide studies: every chosen estimator over cases drawn across the flight envelope
+and the deterioration space, with K sensor-noise seeds each, one row per (case, method, seed).
+
+A *case* is a point of a seeded quasi-random design (:func:`design`: Sobol or Latin hypercube
+from ``scipy.stats.qmc``) over H, Vx (the paper's envelope, :data:`turboshaft.signals.ENVELOPE`)
+and D_com, D_gas, D_pow (the trained ranges, :data:`.cases.TRAINED_HEALTH`); it runs as the
+paper's case studies do (:mod:`.cases`): steady flight, the deterioration at t = 5 s, the
+estimate of the last 5 s judged by the paper's E1 (relative to the true value) and E2.
+
+The unit of work is one (case, seed): the host plant runs once and every method is judged on
+the same frames (the estimators do not act on the plant), so a unit is ~1-4 s of computing:
+coarse enough for a distributed scheduler (:mod:`.executor`).
+
+Rows are stored as Parquet (pyarrow): a study folder holds ``study.json`` (its spec) and
+``part-NNNNN.parquet`` files, each a batch of finished rows written atomically as they arrive.
+An interrupted study resumes: the parts present say which rows are done; only the missing ones
+run. Parquet rather than npz: the rows are a table that pandas, polars, DuckDB and Arrow read
+directly, with column names and types, and the folder of parts is the usual appendable layout.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+import warnings
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from turboshaft.estimation.interface import ESTIMATED
+from turboshaft.signals import ENVELOPE
+
+#: bump when a row's meaning changes: an old study folder is then refused, not mixed
+STUDY_VERSION = 1
+DESIGNS = ("sobol", "lhs")
+#: the study's dimensions and ranges, in this order (H [m], Vx [m/s], deteriorations [1])
+DIMENSIONS = ("H", "Vx", *ESTIMATED)
+DEFAULT_METHODS = ("mrr", "mrr-paper", "bpnn", "ekf")
+#: columns that are timings (differ run to run; not part of a row's result)
+TIMING_COLUMNS = ("compute_us_median", "unit_wall_s", "worker")
+
+
+class StudyError(ValueError):
+    """A study folder or spec that cannot be used (another spec, damaged parts)."""
+
+
+def ranges() -> dict[str, tuple[float, float]]:
+    from turboshaft.experiments.cases import TRAINED_HEALTH
+
+    return {"H": ENVELOPE["H"], "Vx": ENVELOPE["Vx"], **{k: TRAINED_HEALTH[k] for k in ESTIMATED}}
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """What a study is: its design, methods, seeds and case length."""
+
+    n_cases: int = 300
+    design: str = "sobol"
+    design_seed: int = 0
+    methods: tuple[str, ...] = DEFAULT_METHODS
+    seeds: int = 3                    # sensor seeds 0 .. seeds-1 per case
+    duration: float = 20.0            # s per case (deterioration at 5 s, judged on the last 5 s)
+    version: int = STUDY_VERSION
+
+    def __post_init__(self):
+        from turboshaft.estimation.registry import METHODS
+
+        if self.design not in DESIGNS:
+            raise StudyError(f"unknown design {self.design!r}; one of {', '.join(DESIGNS)}")
+        if self.n_cases < 1 or self.seeds < 1:
+            raise StudyError(f"a study needs at least one case and one seed, got {self.n_cases} and {self.seeds}")
+        bad = [m for m in self.methods if m not in METHODS]
+        if bad or not self.methods:
+            raise StudyError(f"unknown method(s) {bad}; known: {', '.join(METHODS)}")
+        if not (math.isfinite(self.duration) and self.duration >= 12.0):
+            raise StudyError(f"a case needs at least 12 s (event at 5 s, 5 s judged), got {self.duration!r}")
+
+    def to_json(self) -> dict:
+        return {**asdict(self), "methods": list(self.methods)}
+
+    @classmethod
+    def from_json(cls, d: dict) -> StudySpec:
+        return cls(**{**d, "methods": tuple(d["methods"])})
+
+
+@dataclass(frozen=True)
+class StudyCase:
+    case_id: int
+    H: float                      # m
+    Vx: float                     # m/s
+    health: tuple[float, ...]     # D_com, D_gas, D_pow
+
+    def scenario(self, duration: float):
+        from turboshaft.control.scenario import Scenario
+        from turboshaft.experiments.cases import EVENT_TIME
+
+        return Scenario(name=f"study{self.case_id}", duration=duration, altitude=self.H, speed=self.Vx,
+                        description="envelope study case",
+                        health_events=[(EVENT_TIME, dict(zip(ESTIMATED, self.health)))])
+
+    def rerun_command(self, method: str, seed: int, duration: float) -> str:
+        h = " ".join(f"{k}={v:.6g}" for k, v in zip(ESTIMATED, self.health))
+        return (f"turboshaft case custom --altitude {self.H:.6g} --speed {self.Vx:.6g} --health {h} "
+                f"--method {method} --seed {seed} --duration {duration:g}")
+
+
+def design(spec: StudySpec) -> list[StudyCase]:
+    """The spec's cases: ``n_cases`` points of a scrambled Sobol sequence or a Latin hypercube
+    (seeded by ``design_seed``) scaled to :func:`ranges`; the same spec gives the same cases."""
+    from scipy.stats import qmc
+
+    d = len(DIMENSIONS)
+    if spec.design == "sobol":
+        with warnings.catch_warnings():        # a count that is not a power of 2 is fine here
+            warnings.simplefilter("ignore", UserWarning)
+            u = qmc.Sobol(d=d, scramble=True, seed=spec.design_seed).random(spec.n_cases)
+    else:
+        u = qmc.LatinHypercube(d=d, seed=spec.design_seed).random(spec.n_cases)
+    r = ranges()
+    lo = np.array([r[k][0] for k in DIMENSIONS])
+    hi = np.array([r[k][1] for k in DIMENSIONS])
+    x = lo + u * (hi - lo)
+    return [StudyCase(i, float(p[0]), float(p[1]), tuple(float(v) for v in p[2:])) for i, p in enumerate(x)]
+
+
+# ---------------------------------------------------------------------------- one unit
+_MODELS: dict = {}
+
+
+def _model(method: str):
+    """The estimator of ``method``, built once per process (workers keep theirs)."""
+    if method not in _MODELS:
+        from turboshaft.experiments.estimators import build
+
+        _MODELS[method] = build(method, log=lambda *_: None)
+    return _MODELS[method]
+
+
+def run_unit(case: StudyCase, seed: int, methods, duration: float) -> list[dict]:
+    """One (case, seed): the plant once, then every method on its frames; one row per method."""
+    from turboshaft.experiments.cases import evaluate, simulate
+
+    t0 = time.perf_counter()
+    run = simulate(case.scenario(duration), seed)
+    rows = []
+    for method in methods:
+        r = evaluate(run, method, model=_model(method))
+        row = {"case_id": case.case_id, "method": method, "seed": seed, "H": case.H, "Vx": case.Vx}
+        row.update({k: v for k, v in zip(ESTIMATED, case.health)})
+        row.update({f"est_{k}": r["D_est"][k] for k in ESTIMATED})
+        row.update({"E1_max_pct": r["E1_max_pct"], **{f"E1_{k}_pct": r["E1_pct"][k] for k in ESTIMATED},
+                    "full_scale_err_pct": r["full_scale_err_pct"], "E2_max_pct": r["E2_max_pct"],
+                    "SMC_r": r["SMC_r"], "SMC": r["SMC"], "HPP_r": r["HPP_r"], "HPP": r["HPP"],
+                    "response_time_s": r["response_time_s"], "compute_us_median": r["compute_us_median"]})
+        rows.append(row)
+    wall = time.perf_counter() - t0
+    for row in rows:
+        row["unit_wall_s"] = wall
+        row["worker"] = os.getpid()
+    return rows
+
+
+# ---------------------------------------------------------------------------- storage
+def _key(row) -> tuple[int, str, int]:
+    return int(row["case_id"]), str(row["method"]), int(row["seed"])
+
+
+class StudyStore:
+    """A study folder: ``study.json`` and the Parquet parts of its finished rows."""
+
+    def __init__(self, folder: str | Path, spec: StudySpec):
+        self.folder = Path(folder)
+        self.spec = spec
+        self.folder.mkdir(parents=True, exist_ok=True)
+        meta = self.folder / "study.json"
+        if meta.exists():
+            try:
+                stored = StudySpec.from_json(json.loads(meta.read_text()))
+            except (ValueError, TypeError, KeyError) as exc:
+                raise StudyError(f"{meta} is not a study spec ({exc}); use another folder") from None
+            if stored != spec:
+                raise StudyError(f"{self.folder} holds another study ({stored}); use another folder to run {spec}")
+        else:
+            from turboshaft.fileio import atomic_output
+
+            with atomic_output(meta, "w") as f:
+                json.dump(spec.to_json(), f, indent=1)
+        self._next = 1 + max((int(p.stem.split("-")[1]) for p in self.parts()), default=-1)
+
+    def parts(self) -> list[Path]:
+        return sorted(self.folder.glob("part-*.parquet"))
+
+    def table(self):
+        """Every stored row (a pyarrow Table), or None before the first part."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        tables = []
+        for p in self.parts():
+            try:
+                tables.append(pq.read_table(p))
+            except (OSError, pa.ArrowInvalid) as exc:
+                raise StudyError(f"damaged part {p}: {exc}; delete it and resume to run its rows again") from None
+        if not tables:
+            return None
+        return pa.concat_tables(tables, promote_options="default")
+
+    def done(self) -> set[tuple[int, str, int]]:
+        t = self.table()
+        if t is None:
+            return set()
+        return set(zip(t.column("case_id").to_pylist(), t.column("method").to_pylist(), t.column("seed").to_pylist()))
+
+    def write(self, rows: list[dict]) -> Path | None:
+        """Write a batch of rows as the next part (atomically: a part is whole or absent)."""
+        if not rows:
+            return None
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        from turboshaft.fileio import atomic_output
+
+        path = self.folder / f"part-{self._next:05d}.parquet"
+        self._next += 1
+        with atomic_output(path, "wb") as f:
+            pq.write_table(pa.Table.from_pylist(rows), f)
+        return path
+
+
+# ---------------------------------------------------------------------------- running
+@dataclass
+class StudyOutcome:
+    folder: Path
+    ran_units: int
+    ran_rows: int
+    skipped_rows: int
+    wall_s: float
+    executor: str
+    rows: list[dict] = field(default_factory=list)     # every row of the study (stored ones too)
+
+
+def pending_units(spec: StudySpec, done: set) -> list[tuple[StudyCase, int]]:
+    """The (case, seed) units with at least one row missing."""
+    return [(c, s) for c in design(spec) for s in range(spec.seeds)
+            if any((c.case_id, m, s) not in done for m in spec.methods)]
+
+
+def run_study(spec: StudySpec, folder: str | Path, executor=None, log=print, batch_rows: int = 40,
+              batch_seconds: float = 20.0, on_rows=None) -> StudyOutcome:
+    """Run the rows of ``spec`` that ``folder`` does not hold yet on ``executor`` (default:
+    a :class:`~.executor.LocalDaskExecutor` on this machine's cores); rows are written in
+    batches of ``batch_rows`` or every ``batch_seconds``, and at the end — also when
+    interrupted, so a resumed study reruns only what was not finished. ``on_rows(rows)`` is
+    called after each unit (tests use it)."""
+    from turboshaft.experiments.executor import LocalDaskExecutor
+    from turboshaft.experiments.progress import Progress
+
+    store = StudyStore(folder, spec)
+    done = store.done()
+    units = pending_units(spec, done)
+    total_rows = spec.n_cases * spec.seeds * len(spec.methods)
+    log(f"study {store.folder}: {spec.n_cases} cases x {len(spec.methods)} methods x {spec.seeds} seeds = "
+        f"{total_rows} rows; {len(done)} stored, {len(units)} units to run")
+    t0 = time.monotonic()
+    ran_rows = 0
+    name = "none"
+    if units:
+        # baselines are trained (or found in the cache) here once, not by every worker at once
+        from turboshaft.experiments.estimators import build
+
+        for m in spec.methods:
+            build(m, log=log)
+        own = executor is None
+        executor = executor or LocalDaskExecutor(log=log)
+        name = executor.describe()
+        buffer: list[dict] = []
+        last_write = time.monotonic()
+        progress = Progress(len(units), "study", log=log, every=5.0, unit="units")
+        try:
+            for rows in executor.map_unordered(run_unit, [(c, s, spec.methods, spec.duration) for c, s in units]):
+                new = [r for r in rows if _key(r) not in done]
+                buffer += new
+                done.update(_key(r) for r in new)
+                ran_rows += len(new)
+                progress.advance()
+                if on_rows is not None:
+                    on_rows(new)
+                if len(buffer) >= batch_rows or time.monotonic() - last_write > batch_seconds:
+                    store.write(buffer)
+                    buffer, last_write = [], time.monotonic()
+        finally:
+            store.write(buffer)
+            if own:
+                executor.close()
+        progress.done()
+    t = store.table()
+    rows = t.to_pylist() if t is not None else []
+    return StudyOutcome(store.folder, len(units), ran_rows, len(done) - ran_rows, time.monotonic() - t0, name, rows)
