@@ -41,6 +41,13 @@ def add_parser(sub) -> None:
     add_json(rp)
     add_domain(rp)
     rp.set_defaults(func=_runner("turboshaft.experiments.bench_ros"))
+    st = which.add_parser("study", help="study cases per second serially and on a local Dask cluster",
+                          description="Cases per second in this process and on a local Dask cluster, the speed-up, "
+                          "the scheduling overhead per case and the peak memory of each worker.")
+    st.add_argument("--cases", type=positive_int, default=8, help="cases to run each way (default 8)")
+    st.add_argument("--workers", type=positive_int, default=2, help="workers of the local cluster (default 2)")
+    add_json(st)
+    st.set_defaults(func=_runner("turboshaft.experiments.bench_study"))
     sp = which.add_parser("soak", help="a long recorded lockstep run: frames lost per topic, memory growth, diagnostics rate",
                           description="Hover held for --frames lockstep frames (default 36,000 = 1,800 s simulated), "
                           "recorded: frames lost on every topic, resident-memory growth of each node after warm-up, "

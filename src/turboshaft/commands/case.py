@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from turboshaft.commands.common import add_health, add_json, add_seeds
+from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds, executor_from
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.registry import METHODS
 
@@ -25,11 +25,13 @@ def add_parser(sub) -> None:
                    "paper's settings; all: every method)")
     p.add_argument("--altitude", type=float, help="custom: altitude [m]")
     p.add_argument("--speed", type=float, help="custom: forward speed [m/s]")
+    p.add_argument("--duration", type=float, default=40.0, help="custom: seconds to run (default 40; event at 5 s)")
     add_health(p, "custom: D_com=.. D_gas=.. D_pow=.. (any of the six; the estimators see three)")
     p.add_argument("--seed", type=int, default=0, help="first sensor-noise seed (default 0)")
     add_seeds(p)
     p.add_argument("--filter", metavar="SPEC", help="the adaptive loop's filter on the estimates: none, "
                    "lowpass:TAU (TAU in s) or cusum (mean since the last detected change; default: the method's)")
+    add_executor(p, "the seeds' runs (with --seeds K)")
     add_json(p, "a JSON list, one object per point and method")
     p.set_defaults(func=run)
 
@@ -72,7 +74,7 @@ def run(args) -> int:
             given = parse_health(args.health).as_dict()
             # every parameter given deteriorates the host's engine; the estimators see only three
             h = {k: v for k, v in given.items() if v != 0.0 or k in ("D_com", "D_gas", "D_pow")}
-            points = [Scenario(name="custom", duration=40.0, altitude=args.altitude, speed=args.speed,
+            points = [Scenario(name="custom", duration=args.duration, altitude=args.altitude, speed=args.speed,
                                health_events=[(5.0, h)])]
             for w in cases.outside_paper_ranges(args.altitude, args.speed, h):
                 log(f"note: {w}")
@@ -82,6 +84,19 @@ def run(args) -> int:
             points = cases.scenarios(args.name)
         methods = tuple(METHODS) if args.method == "all" else (args.method,)
         results = []
+        executor = executor_from(args, log) if args.seeds > 1 else None
+        if executor is not None:
+            seeds = range(args.seed, args.seed + args.seeds)
+            combos = [(m, sc) for m in methods for sc in points]
+            try:
+                log(f"running {len(combos)} point(s) x {args.seeds} seeds on {executor.describe()} ...")
+                runs = cases.run_many([(sc, m, s, args.filter, None, False) for m, sc in combos for s in seeds],
+                                      log=log, executor=executor)
+            finally:
+                executor.close()
+            results = [cases.seeds_result(sc, m, seeds, runs[i * args.seeds:(i + 1) * args.seeds])
+                       for i, (m, sc) in enumerate(combos)]
+            methods = ()
         for method in methods:
             model = cases.estimator(method, log=log)
             for sc in points:

@@ -34,3 +34,19 @@ def add_health(p, what: str = "D_com=.. D_gas=.. D_pow=.. (any of the six health
 def add_seeds(p, default: int = 1) -> None:
     p.add_argument("--seeds", type=positive_int, default=default, metavar="K",
                    help=f"run K sensor-noise seeds and report mean and worst (default {default})")
+
+
+def add_executor(p, what: str = "the work") -> None:
+    """--scheduler and --workers: where long batches run (see experiments.executor)."""
+    p.add_argument("--scheduler", metavar="tcp://HOST:8786",
+                   help=f"run {what} on an existing Dask cluster (dask scheduler / dask worker)")
+    p.add_argument("--workers", type=positive_int,
+                   help="worker processes of a local Dask cluster started for the run (default: no Dask, "
+                   "this machine's processes)")
+
+
+def executor_from(args, log=print):
+    """The executor ``args`` ask for (None: the command's own default, local processes)."""
+    from turboshaft.experiments.executor import executor_for
+
+    return executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log)

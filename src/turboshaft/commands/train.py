@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from turboshaft.commands.common import add_executor
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("train", help="train the shipped MRR-LSSVR health estimators on the plant's steady states",
@@ -17,6 +19,7 @@ def add_parser(sub) -> None:
     p.add_argument("--report-dir", default="reports", help="folder for the --select report (default reports)")
     p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
+    add_executor(p, "the 121 x 64 training grid")
     p.set_defaults(func=run)
 
 

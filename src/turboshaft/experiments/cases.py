@@ -152,9 +152,13 @@ def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=Non
     runs = [run_case(scenario, method, model=model, seed=s, estimate_filter=estimate_filter,
                      record=record_first and i == 0)
             for i, s in enumerate(seeds)]
-    summary = summarize(runs)
-    return {"name": scenario.name, "H": scenario.altitude, "Vx": scenario.speed, "method": method, "seeds": seeds,
-            "D_true": runs[0]["D_true"], "runs": runs, "summary": summary}
+    return seeds_result(scenario, method, seeds, runs)
+
+
+def seeds_result(scenario: Scenario, method: str, seeds, runs: list[dict]) -> dict:
+    """The object of :func:`run_seeds` from its runs (one per seed, in the order of ``seeds``)."""
+    return {"name": scenario.name, "H": scenario.altitude, "Vx": scenario.speed, "method": method,
+            "seeds": list(seeds), "D_true": runs[0]["D_true"], "runs": runs, "summary": summarize(runs)}
 
 
 _WORKER_MODELS: dict = {}
@@ -167,13 +171,16 @@ def _job(args) -> dict:
     key = (method, model_file)
     if key not in _WORKER_MODELS:
         _WORKER_MODELS[key] = build(method, model_file, log=lambda *_: None)
-    return run_case(get(name), method, model=_WORKER_MODELS[key], seed=seed, estimate_filter=filt, record=record)
+    scenario = name if isinstance(name, Scenario) else get(name)
+    return run_case(scenario, method, model=_WORKER_MODELS[key], seed=seed, estimate_filter=filt, record=record)
 
 
-def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: str = "case studies") -> list[dict]:
+def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: str = "case studies",
+             executor=None) -> list[dict]:
     """Run ``jobs`` of (point name, method, seed, filter spec or None, model file or None, record)
-    on ``workers`` processes (default: every core), in order, with progress shown. Baselines
-    are trained (or found in the cache) first, once."""
+    on ``executor`` (:mod:`.executor`) when given, else on ``workers`` processes (default: every
+    core), in order, with progress shown. Baselines are trained (or found in the cache) first,
+    once. A point name may also be a Scenario (a custom point)."""
     import os
     from concurrent.futures import ProcessPoolExecutor
 
@@ -185,7 +192,11 @@ def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: st
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     progress = Progress(len(jobs), label, log=log, every=5.0, unit="runs")
     out = []
-    if workers == 1:
+    if executor is not None:
+        from turboshaft.experiments.executor import map_ordered
+
+        out = map_ordered(executor, _job, [(j,) for j in jobs], lambda i, n: progress.advance())
+    elif workers == 1:
         for j in jobs:
             out.append(_job(j))
             progress.advance()

@@ -66,9 +66,15 @@ def solve_condition(args: tuple[float, float, tuple]) -> list[GridPoint]:
 
 
 def solve_grid(altitudes=ALTITUDES, speeds=SPEEDS, healths=HEALTH_GRID, workers: int | None = None,
-               progress: Callable[[int, int], None] | None = None) -> list[GridPoint]:
-    """Trim every (altitude, speed, health) point; ``workers`` processes (default: all cores)."""
+               progress: Callable[[int, int], None] | None = None, executor=None) -> list[GridPoint]:
+    """Trim every (altitude, speed, health) point, one flight condition per task: on
+    ``executor`` (:mod:`.executor`: a Dask cluster, or serial) when given, else on ``workers``
+    local processes (default: all cores). The points come in the same order either way."""
     jobs = [(H, V, tuple(healths)) for H in altitudes for V in speeds]
+    if executor is not None:
+        from turboshaft.experiments.executor import map_ordered
+
+        return [p for part in map_ordered(executor, solve_condition, [(j,) for j in jobs], progress) for p in part]
     workers = workers or os.cpu_count() or 1
     results: list[GridPoint] = []
     if workers == 1:

@@ -18,6 +18,23 @@ import os
 from collections.abc import Callable, Iterable, Iterator
 
 
+def _indexed(i: int, fn: Callable, args: tuple):
+    return i, fn(*args)
+
+
+def map_ordered(executor, fn: Callable, args: Iterable[tuple], progress: Callable[[int, int], None] | None = None
+                ) -> list:
+    """``[fn(*a) for a in args]`` on ``executor``, in the order of ``args``; ``progress(done,
+    total)`` after each result (as they finish, in any order)."""
+    args = list(args)
+    out: list = [None] * len(args)
+    for n, (i, r) in enumerate(executor.map_unordered(_indexed, [(i, fn, a) for i, a in enumerate(args)]), 1):
+        out[i] = r
+        if progress is not None:
+            progress(n, len(args))
+    return out
+
+
 class SerialExecutor:
     """Everything in this process, in order (the reference a distributed run must equal)."""
 
@@ -35,7 +52,7 @@ class SerialExecutor:
 class DaskExecutor:
     """The tasks on a Dask cluster: an existing one at ``address``, or ``cluster`` (owned)."""
 
-    def __init__(self, address: str | None = None, cluster=None, log=print, connect_timeout: float = 30.0):
+    def __init__(self, address: str | None = None, cluster=None, log=print, connect_timeout: float = 10.0):
         try:
             from distributed import Client
         except ImportError as exc:   # the 'study' extra
@@ -71,7 +88,8 @@ class DaskExecutor:
         w = self.workers()
         threads = sum(int(v.get("nthreads", 1)) for v in w.values())
         where = "local cluster" if self.cluster is not None else f"scheduler {self.client.scheduler.address}"
-        return f"Dask {where}, {len(w)} workers, {threads} threads"
+        link = getattr(self.client, "dashboard_link", None)
+        return f"Dask {where}, {len(w)} workers, {threads} threads" + (f" (dashboard {link})" if link else "")
 
     def close(self) -> None:
         self.client.close()
@@ -86,7 +104,7 @@ class LocalDaskExecutor(DaskExecutor):
         from distributed import LocalCluster
 
         n = max(1, workers or os.cpu_count() or 1)
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=logging.ERROR)
         super().__init__(cluster=cluster, log=log)
 
@@ -98,3 +116,11 @@ def make_executor(scheduler: str | None = None, workers: int | None = None, seri
     if scheduler:
         return DaskExecutor(address=scheduler, log=log)
     return LocalDaskExecutor(workers, log=log)
+
+
+def executor_for(scheduler: str | None = None, workers: int | None = None, log=print):
+    """A Dask executor when a scheduler or a worker count is given, else None (the caller's
+    default: its own local processes)."""
+    if scheduler or workers:
+        return make_executor(scheduler, workers, log=log)
+    return None

@@ -62,7 +62,7 @@ class StudySpec:
     design_seed: int = 0
     methods: tuple[str, ...] = DEFAULT_METHODS
     seeds: int = 3                    # sensor seeds 0 .. seeds-1 per case
-    duration: float = 20.0            # s per case (deterioration at 5 s, judged on the last 5 s)
+    duration: float = 40.0            # s per case, as the paper's case studies (deterioration at 5 s, last 5 s judged)
     version: int = STUDY_VERSION
 
     def __post_init__(self):

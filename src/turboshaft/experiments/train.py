@@ -118,11 +118,20 @@ def write_selection_report(rows: list[dict], chosen: dict, out_dir: Path) -> Pat
 
 
 def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, report_dir: Path = Path("reports"),
-        log=print) -> dict:
-    """Train the shipped estimators (into ``out_dir``; None: don't write) and return the report."""
+        log=print, executor=None) -> dict:
+    """Train the shipped estimators (into ``out_dir``; None: don't write) and return the report.
+    ``executor``: where the training grid is computed when it is not cached (:mod:`.executor`)."""
+    from turboshaft.experiments.progress import Progress
+
     t0 = time.perf_counter()
     log("training data: 121 x 64 steady states (cached after the first run) ...")
-    grid = grid_data(progress=lambda i, n: log(f"  {i}/{n} flight conditions") if i % 20 == 0 or i == n else None)
+    bar: dict = {}
+
+    def progress(i: int, n: int) -> None:
+        bar.setdefault("p", Progress(n, "training grid", log=log, every=5.0, unit="flight conditions"))
+        bar["p"].advance()
+
+    grid = grid_data(progress=progress, executor=executor)
     report: dict = {"grid_seconds": time.perf_counter() - t0}
     if ps:
         log("PS over the 17 candidates (1000 samples) ...")
@@ -211,7 +220,15 @@ def _main(args) -> int:
         probe.unlink()
     except OSError as exc:
         raise OutputError(f"cannot write model files into {out_dir}: {exc.strerror or exc}") from None
-    r = run(out_dir, ps=not args.no_ps, select=args.select, report_dir=Path(args.report_dir),
-            log=lambda m: print(m, file=sys.stderr, flush=True))
+    from turboshaft.experiments.executor import executor_for
+
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    executor = executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log)
+    try:
+        r = run(out_dir, ps=not args.no_ps, select=args.select, report_dir=Path(args.report_dir), log=log,
+                executor=executor)
+    finally:
+        if executor is not None:
+            executor.close()
     print(json.dumps(r, indent=2) if args.json else format_report(r))
     return 0

@@ -74,8 +74,9 @@ class GridData:
     key: str
 
 
-def grid_data(workers: int | None = None, progress=None, use_cache: bool = True) -> GridData:
-    """All 121 x 64 steady states (cached)."""
+def grid_data(workers: int | None = None, progress=None, use_cache: bool = True, executor=None) -> GridData:
+    """All 121 x 64 steady states (cached); computed on ``executor`` when given (see
+    :func:`.engine_grid.solve_grid`)."""
     settings = {"altitudes": engine_grid.ALTITUDES, "speeds": engine_grid.SPEEDS, "health": engine_grid.HEALTH_GRID,
                 "version": __version__, "source": _source_hash()}
     key = hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:16]
@@ -83,7 +84,7 @@ def grid_data(workers: int | None = None, progress=None, use_cache: bool = True)
     if use_cache and path.is_file():
         with np.load(path, allow_pickle=False) as z:
             return GridData({n: z[n] for n in CANDIDATES + ("SMC", "power", "Wf")}, z["health"], key)
-    pts = engine_grid.solve_grid(workers=workers, progress=progress)
+    pts = engine_grid.solve_grid(workers=workers, progress=progress, executor=executor)
     failed = [p for p in pts if not p.converged]
     if failed:
         raise RuntimeError(f"{len(failed)} grid points did not converge, first: {failed[0].error}")

@@ -1,0 +1,164 @@
+"""Envelope studies: the design, Parquet storage and resume, and Dask execution equal to serial."""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+
+import numpy as np
+import pytest
+
+pytest.importorskip("distributed")
+pytest.importorskip("pyarrow")
+
+from turboshaft.experiments.executor import LocalDaskExecutor, SerialExecutor  # noqa: E402
+from turboshaft.experiments.study import (  # noqa: E402
+    DIMENSIONS,
+    TIMING_COLUMNS,
+    StudyError,
+    StudySpec,
+    StudyStore,
+    design,
+    ranges,
+    run_study,
+)
+
+#: small and quick: 3 cases x 2 seeds = 6 units of ~0.3 s
+SMALL = StudySpec(n_cases=3, methods=("mrr",), seeds=2, duration=12.0)
+quiet = dict(log=lambda *a: None)
+
+
+def _rows_by_key(rows):
+    return {(r["case_id"], r["method"], r["seed"]): r for r in rows}
+
+
+def assert_same_rows(a, b):
+    a, b = _rows_by_key(a), _rows_by_key(b)
+    assert a.keys() == b.keys()
+    for k in a:
+        for c, v in a[k].items():
+            if c in TIMING_COLUMNS:
+                continue
+            w = b[k][c]
+            assert v == w or (isinstance(v, float) and math.isnan(v) and math.isnan(w)), (k, c, v, w)
+
+
+@pytest.fixture(scope="module")
+def serial_rows(tmp_path_factory):
+    out = run_study(SMALL, tmp_path_factory.mktemp("serial"), executor=SerialExecutor(), **quiet)
+    assert out.ran_rows == 6 and len(out.rows) == 6
+    return out.rows
+
+
+def test_the_design_is_seeded_and_fills_the_ranges():
+    spec = StudySpec(n_cases=64)
+    a, b = design(spec), design(spec)
+    assert a == b
+    x = np.array([[c.H, c.Vx, *c.health] for c in a])
+    for j, name in enumerate(DIMENSIONS):
+        lo, hi = ranges()[name]
+        assert lo <= x[:, j].min() and x[:, j].max() <= hi
+        # a space-filling design: every quarter of every range holds cases
+        assert np.all(np.histogram(x[:, j], bins=4, range=(lo, hi))[0] >= 8), name
+    other = design(StudySpec(n_cases=64, design_seed=1))
+    assert other != a
+    assert len(design(StudySpec(n_cases=10, design="lhs"))) == 10
+
+
+def test_specs_are_checked():
+    with pytest.raises(StudyError, match="unknown method"):
+        StudySpec(methods=("svm",))
+    with pytest.raises(StudyError, match="design"):
+        StudySpec(design="grid")
+    with pytest.raises(StudyError, match="12 s"):
+        StudySpec(duration=6.0)
+
+
+@pytest.mark.slow
+def test_a_local_cluster_of_two_workers_equals_the_serial_study_row_for_row(serial_rows, tmp_path):
+    ex = LocalDaskExecutor(2)
+    try:
+        assert len(ex.workers()) == 2
+        out = run_study(SMALL, tmp_path, executor=ex, **quiet)
+    finally:
+        ex.close()
+    assert len({r["worker"] for r in out.rows}) == 2          # both workers did work
+    assert_same_rows(out.rows, serial_rows)
+
+
+def test_an_interrupted_study_resumes_without_running_a_finished_row_twice(serial_rows, tmp_path):
+    seen = []
+
+    def stop_after_two(rows):
+        seen.append(rows)
+        if len(seen) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(SMALL, tmp_path, executor=SerialExecutor(), on_rows=stop_after_two, **quiet)
+    store = StudyStore(tmp_path, SMALL)
+    assert len(store.done()) == 2                       # what finished before the interrupt was written
+    again = []
+    out = run_study(SMALL, tmp_path, executor=SerialExecutor(), on_rows=again.append, **quiet)
+    assert out.ran_rows == 4 and out.skipped_rows == 2
+    first = {(r["case_id"], r["seed"]) for rows in seen for r in rows}
+    assert not first & {(r["case_id"], r["seed"]) for rows in again for r in rows}
+    keys = [(r["case_id"], r["method"], r["seed"]) for r in out.rows]
+    assert len(keys) == len(set(keys)) == 6
+    assert_same_rows(out.rows, serial_rows)
+    # nothing left: a third run does nothing
+    assert run_study(SMALL, tmp_path, executor=SerialExecutor(), **quiet).ran_units == 0
+
+
+def test_a_folder_of_another_study_or_a_damaged_part_is_refused(serial_rows, tmp_path):
+    run_study(SMALL, tmp_path, executor=SerialExecutor(), **quiet)
+    with pytest.raises(StudyError, match="another study"):
+        StudyStore(tmp_path, StudySpec(n_cases=4, methods=("mrr",), seeds=2, duration=12.0))
+    part = StudyStore(tmp_path, SMALL).parts()[0]
+    part.write_bytes(b"not parquet")
+    with pytest.raises(StudyError, match="damaged part"):
+        StudyStore(tmp_path, SMALL).done()
+
+
+@pytest.mark.slow
+def test_a_killed_worker_loses_only_its_unfinished_cases(serial_rows, tmp_path):
+    ex = LocalDaskExecutor(2)
+    killed = {}
+
+    def kill_one(rows):
+        if not killed:
+            pid = next(iter(ex.worker_pids().values()))
+            os.kill(pid, signal.SIGKILL)                 # the nanny restarts it; its task runs again
+            killed["pid"] = pid
+
+    try:
+        out = run_study(SMALL, tmp_path, executor=ex, on_rows=kill_one, batch_rows=1, **quiet)
+    finally:
+        ex.close()
+    assert killed
+    keys = [(r["case_id"], r["method"], r["seed"]) for r in out.rows]
+    assert len(keys) == len(set(keys)) == 6              # complete, and no row twice
+    assert_same_rows(out.rows, serial_rows)
+
+
+@pytest.mark.slow
+def test_the_training_grid_and_case_seeds_run_on_the_same_executor_with_the_same_results():
+    from turboshaft.control.scenario import get
+    from turboshaft.experiments.cases import run_many
+    from turboshaft.experiments.engine_grid import HEALTH_GRID, solve_grid
+
+    kw = dict(altitudes=(0.0, 500.0), speeds=(0.0, 25.0), healths=HEALTH_GRID[:3])
+    local = solve_grid(workers=1, **kw)
+    jobs = [(get("table3_1"), "mrr", s, None, None, False) for s in range(2)]
+    serial = run_many(jobs, workers=1, log=None)
+    ex = LocalDaskExecutor(2)
+    try:
+        on_dask = solve_grid(executor=ex, **kw)
+        runs = run_many(jobs, log=None, executor=ex)
+    finally:
+        ex.close()
+    assert [(p.altitude, p.speed, p.health, p.state) for p in on_dask] == \
+        [(p.altitude, p.speed, p.health, p.state) for p in local]            # same points, same order
+    for a, b in zip(runs, serial):
+        assert (a["seed"], a["E1_max_pct"], a["D_est"]) == (b["seed"], b["E1_max_pct"], b["D_est"])
