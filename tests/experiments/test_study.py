@@ -162,3 +162,23 @@ def test_the_training_grid_and_case_seeds_run_on_the_same_executor_with_the_same
         [(p.altitude, p.speed, p.health, p.state) for p in local]            # same points, same order
     for a, b in zip(runs, serial):
         assert (a["seed"], a["E1_max_pct"], a["D_est"]) == (b["seed"], b["E1_max_pct"], b["D_est"])
+
+
+def test_a_failing_case_is_a_row_with_its_reason_and_the_report_counts_it(serial_rows, tmp_path):
+    from turboshaft.experiments.study import StudyCase, run_unit
+    from turboshaft.experiments.study_report import summarize, write_report
+
+    bad = run_unit(StudyCase(99, 1e5, 10.0, (-0.01, -0.01, 0.01)), 0, ("mrr",), 12.0)
+    assert "troposphere" in bad[0]["error"] and math.isnan(bad[0]["E1_max_pct"])
+    rows = serial_rows + bad
+    s = summarize(rows, SMALL)["mrr"]
+    ok = [r["E1_max_pct"] for r in serial_rows]
+    assert s["rows"] == 7 and s["failed"] == 1
+    assert s["E1_worst"] == max(ok) and s["within_2pct"] == sum(e <= 2.0 for e in ok) / len(ok)
+    assert s["E1_p95"] == pytest.approx(np.percentile(ok, 95))
+    worst = s["worst_cases"][0]
+    assert worst["E1_max_pct"] == max(ok) and f"--seed {worst['seed']} --duration 12" in worst["rerun"]
+    paths = write_report(rows, SMALL, tmp_path, "study")
+    text = paths["markdown"].read_text()
+    assert "| mrr | 7 (1) |" in text and "Cases that failed" in text and "troposphere" in text
+    assert all(p.stat().st_size > 10_000 for k, p in paths.items() if k.startswith("study_"))

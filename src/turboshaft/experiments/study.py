@@ -139,22 +139,41 @@ def _model(method: str):
     return _MODELS[method]
 
 
+#: the result columns of a row (NaN in a row whose case or method failed)
+RESULT_COLUMNS = (*(f"est_{k}" for k in ESTIMATED), "E1_max_pct", *(f"E1_{k}_pct" for k in ESTIMATED),
+                  "full_scale_err_pct", "E2_max_pct", "SMC_r", "SMC", "HPP_r", "HPP", "response_time_s",
+                  "compute_us_median")
+
+
 def run_unit(case: StudyCase, seed: int, methods, duration: float) -> list[dict]:
-    """One (case, seed): the plant once, then every method on its frames; one row per method."""
+    """One (case, seed): the plant once, then every method on its frames; one row per method.
+    A plant or a method that fails gives rows with NaN results and the reason in ``error``
+    (a failure is a finding of the study, not the end of it)."""
+    from turboshaft.errors import TurboshaftError
     from turboshaft.experiments.cases import evaluate, simulate
 
     t0 = time.perf_counter()
-    run = simulate(case.scenario(duration), seed)
+    try:
+        run, plant_error = simulate(case.scenario(duration), seed), ""
+    except (TurboshaftError, ValueError) as exc:
+        run, plant_error = None, f"plant: {type(exc).__name__}: {exc}"
     rows = []
     for method in methods:
-        r = evaluate(run, method, model=_model(method))
         row = {"case_id": case.case_id, "method": method, "seed": seed, "H": case.H, "Vx": case.Vx}
         row.update({k: v for k, v in zip(ESTIMATED, case.health)})
-        row.update({f"est_{k}": r["D_est"][k] for k in ESTIMATED})
-        row.update({"E1_max_pct": r["E1_max_pct"], **{f"E1_{k}_pct": r["E1_pct"][k] for k in ESTIMATED},
-                    "full_scale_err_pct": r["full_scale_err_pct"], "E2_max_pct": r["E2_max_pct"],
-                    "SMC_r": r["SMC_r"], "SMC": r["SMC"], "HPP_r": r["HPP_r"], "HPP": r["HPP"],
-                    "response_time_s": r["response_time_s"], "compute_us_median": r["compute_us_median"]})
+        row.update(dict.fromkeys(RESULT_COLUMNS, math.nan))
+        row["error"] = plant_error
+        if run is not None:
+            try:
+                r = evaluate(run, method, model=_model(method))
+            except (TurboshaftError, ValueError) as exc:
+                row["error"] = f"{method}: {type(exc).__name__}: {exc}"
+            else:
+                row.update({f"est_{k}": r["D_est"][k] for k in ESTIMATED})
+                row.update({"E1_max_pct": r["E1_max_pct"], **{f"E1_{k}_pct": r["E1_pct"][k] for k in ESTIMATED},
+                            "full_scale_err_pct": r["full_scale_err_pct"], "E2_max_pct": r["E2_max_pct"],
+                            "SMC_r": r["SMC_r"], "SMC": r["SMC"], "HPP_r": r["HPP_r"], "HPP": r["HPP"],
+                            "response_time_s": r["response_time_s"], "compute_us_median": r["compute_us_median"]})
         rows.append(row)
     wall = time.perf_counter() - t0
     for row in rows:

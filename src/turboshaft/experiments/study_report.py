@@ -21,9 +21,11 @@ from turboshaft.estimation.interface import ESTIMATED
 GRID = (5, 5)
 
 
-def _by_method(rows: list[dict]) -> dict[str, list[dict]]:
+def _by_method(rows: list[dict], ok_only: bool = False) -> dict[str, list[dict]]:
     out: dict[str, list[dict]] = {}
     for r in rows:
+        if ok_only and r.get("error"):
+            continue
         out.setdefault(r["method"], []).append(r)
     return out
 
@@ -40,7 +42,12 @@ def summarize(rows: list[dict], spec) -> dict:
     from turboshaft.experiments.study import StudyCase
 
     out = {}
-    for method, rs in sorted(_by_method(rows).items()):
+    for method, every in sorted(_by_method(rows).items()):
+        rs = [r for r in every if not r.get("error")]
+        failed = [r for r in every if r.get("error")]
+        if not rs:
+            out[method] = {"rows": len(every), "failed": len(failed), "first_failure": failed[0]["error"]}
+            continue
         e1 = np.array([r["E1_max_pct"] for r in rs])
         fs = np.array([r["full_scale_err_pct"] for r in rs])
         e2 = np.array([r["E2_max_pct"] for r in rs])
@@ -52,7 +59,9 @@ def summarize(rows: list[dict], spec) -> dict:
         i, j = np.unravel_index(np.nanargmax(cells["value"]), cells["value"].shape)
         worst = sorted(rs, key=lambda r: -r["E1_max_pct"])[:10]
         out[method] = {
-            "rows": len(rs),
+            "rows": len(every), "failed": len(failed),
+            "failures": [{"case_id": r["case_id"], "seed": r["seed"], "H": r["H"], "Vx": r["Vx"], "error": r["error"]}
+                         for r in failed[:10]],
             "E1_mean": float(np.mean(e1)), "E1_median": float(np.median(e1)), "E1_p95": _pct(e1, 95),
             "E1_worst": float(np.max(e1)), "within_1pct": float(np.mean(e1 <= 1.0)),
             "within_2pct": float(np.mean(e1 <= 2.0)),
@@ -100,8 +109,8 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    methods = sorted(_by_method(rows))
-    by = _by_method(rows)
+    by = _by_method(rows, ok_only=True)
+    methods = sorted(by)
     paths = []
     # maps over H x Vx: mean E1, worst E1, mean full-scale error, worst E2 per cell
     panels = (("E1_max_pct", np.mean, "mean E1 [%]"), ("E1_max_pct", np.max, "worst E1 [%]"),
@@ -185,13 +194,16 @@ def write_report(rows: list[dict], spec, folder: str | Path, study_folder: str |
         "E1 is the paper's (relative to the true value): it grows without bound as the true D goes to 0, "
         "so the error against full scale 0.03 is shown beside it.",
         "",
-        "| method | E1 mean | E1 median | E1 p95 | E1 worst | within 1 % | within 2 % | fs mean | fs p95 | fs worst "
-        "| E2 p95 | E2 worst | E1 std over seeds | worst H x Vx cell (mean E1) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| method | rows (failed) | E1 mean | E1 median | E1 p95 | E1 worst | within 1 % | within 2 % | fs mean | "
+        "fs p95 | fs worst | E2 p95 | E2 worst | E1 std over seeds | worst H x Vx cell (mean E1) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for m, s in summary.items():
+        if "E1_mean" not in s:
+            lines.append(f"| {m} | {s['rows']} ({s['failed']}) | every row failed: {s['first_failure']} |")
+            continue
         c = s["worst_cell"]
-        lines.append(f"| {m} | {s['E1_mean']:.2f} | {s['E1_median']:.2f} | {s['E1_p95']:.2f} | {s['E1_worst']:.1f} | "
+        lines.append(f"| {m} | {s['rows']} ({s['failed']}) | {s['E1_mean']:.2f} | {s['E1_median']:.2f} | {s['E1_p95']:.2f} | {s['E1_worst']:.1f} | "
                      f"{100 * s['within_1pct']:.0f} % | {100 * s['within_2pct']:.0f} % | {s['fs_mean']:.2f} | "
                      f"{s['fs_p95']:.2f} | {s['fs_worst']:.2f} | {s['E2_p95']:.3f} | {s['E2_worst']:.3f} | "
                      f"{s['E1_seed_std_mean']:.2f} | H {c['H'][0]:.0f}-{c['H'][1]:.0f} m, Vx {c['Vx'][0]:.0f}-"
@@ -200,6 +212,8 @@ def write_report(rows: list[dict], spec, folder: str | Path, study_folder: str |
     lines += [f"![{p.stem}]({p.name})" for p in pngs]
     lines += ["", "## Worst cases (rerun one alone with its command)", ""]
     for m, s in summary.items():
+        if "worst_cases" not in s:
+            continue
         lines.append(f"### {m}")
         lines.append("")
         lines.append("| case | seed | H | Vx | D true | D estimated | E1 % | fs % | command |")
@@ -209,6 +223,12 @@ def write_report(rows: list[dict], spec, folder: str | Path, study_folder: str |
             de = ", ".join(f"{v:+.4f}" for v in w["D_est"].values())
             lines.append(f"| {w['case_id']} | {w['seed']} | {w['H']:.0f} | {w['Vx']:.1f} | {dt} | {de} | "
                          f"{w['E1_max_pct']:.1f} | {w['full_scale_err_pct']:.2f} | `{w['rerun']}` |")
+        lines.append("")
+    failures = [(m, f) for m, s in summary.items() for f in s.get("failures", [])]
+    if failures:
+        lines += ["## Cases that failed", "", "| method | case | seed | H | Vx | reason |", "|---|---|---|---|---|---|"]
+        lines += [f"| {m} | {f['case_id']} | {f['seed']} | {f['H']:.0f} | {f['Vx']:.1f} | {f['error']} |"
+                  for m, f in failures]
         lines.append("")
     md = folder / "study.md"
     with atomic_output(md, "w") as f:

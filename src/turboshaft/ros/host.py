@@ -271,12 +271,16 @@ class EnginePlantNode(Node):
         self._last_advance = time.monotonic()
         self._set_mode()
 
-    def _set_mode(self) -> None:
-        """(Re)build the timers for the current rtf: a pacing timer, or the lockstep watchdog."""
-        for t in (self._pace, self._watchdog):
+    def _stop_timers(self, *names: str) -> None:
+        for name in names:
+            t = getattr(self, name, None)
             if t is not None:
                 self.destroy_timer(t)
-        self._pace = self._watchdog = None
+                setattr(self, name, None)
+
+    def _set_mode(self) -> None:
+        """(Re)build the timers for the current rtf: a pacing timer, or the lockstep watchdog."""
+        self._stop_timers("_pace", "_watchdog")
         if self.rtf > 0.0:
             self._pace = self.create_timer(self.plant.dt / self.rtf, self._advance, clock=self._steady)
         else:
@@ -328,10 +332,7 @@ class EnginePlantNode(Node):
 
     def _begin_end(self) -> None:
         """The last frame is out: give its estimate up to lockstep_timeout to arrive."""
-        for t in (self._pace, self._watchdog):
-            if t is not None:
-                self.destroy_timer(t)
-        self._pace = self._watchdog = None
+        self._stop_timers("_pace", "_watchdog")
         self._ending_at = time.monotonic() + self._timeout
         self._end_timer = self.create_timer(0.01, self._check_end, clock=self._steady)
         self._check_end()
@@ -343,11 +344,7 @@ class EnginePlantNode(Node):
     def _finish(self) -> None:
         if self.done.done():
             return
-        for name in ("_pace", "_watchdog", "_end_timer"):
-            t = getattr(self, name, None)
-            if t is not None:
-                self.destroy_timer(t)
-                setattr(self, name, None)
+        self._stop_timers("_pace", "_watchdog", "_end_timer")
         self.get_logger().info(f"scenario done: {self.n} frames, {self.plant.t:.2f} s simulated")
         self.finished = True
         self.done.set_result(self.n)
