@@ -22,6 +22,7 @@ CASES = [
     (["simulate", "--scenario", "/nonexistent.toml", "--out", "{tmp}/x.csv"], 2, "cannot read scenario"),
     (["simulate", "--scenario", "fig6", "--out", "{tmp}", "--dt", "0.05"], 2, "is a folder"),
     (["train", "--out-dir", "/proc/nope", "--no-ps"], 2, "cannot write model files"),
+    (["simulate", "--fuel", "/nonexistent.csv", "--hold-np", "--out", "{tmp}/x.csv"], 2, "cannot read fuel schedule"),
     (["study", "--methods", "mrr,svm", "--out", "{tmp}/s"], 2, "unknown method(s) ['svm']"),
     (["study", "--duration", "5", "--out", "{tmp}/s"], 2, "at least 12 s"),
     (["study", "--cases", "2", "--scheduler", "tcp://127.0.0.1:9", "--out", "{tmp}/s"], 2,

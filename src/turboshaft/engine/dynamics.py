@@ -15,6 +15,9 @@ the power-turbine shaft (from the helicopter's drive train). Integration is Heun
 (second order; ``method="euler"`` for the first-order, one-solve-per-step variant), with
 sub-steps of at most ``max_substep``; the flow residuals are solved to ``tol`` (1e-7).
 
+``hold_np`` holds Np as the report's open-loop fuel-step validation does (p. 25); the fuel flow
+may be a schedule read within each step (:class:`FuelSchedule`, :func:`run_fuel_schedule`).
+
 Not modelled yet: the station-4.1 heat-sink lag (Eqs. 48-53), so T41 responds instantly.
 """
 
@@ -48,17 +51,20 @@ class EngineTransient:
 
     ``engine`` supplies maps and health (changing ``engine.health`` takes effect at the next
     step: a deterioration event); ``J_load`` [kg m^2] is the load inertia reflected to the
-    power-turbine shaft.
+    power-turbine shaft; ``hold_np`` holds the power-turbine speed where it is by suppressing
+    its integration, as the report's open-loop validation does (TM-100991 p. 25): the load
+    torque is then irrelevant and the shaft torque is the measure of power.
     """
 
     def __init__(self, engine: TurboshaftEngine, trimmed: EngineState, cond: FlightCondition,
                  J_load: float = 0.0, max_substep: float = 0.05, tol: float = 1e-7,
-                 method: str = "heun"):
+                 method: str = "heun", hold_np: bool = False):
         if J_load < 0 or not math.isfinite(J_load):
             raise ValueError(f"J_load must be a finite non-negative inertia in kg m^2, got {J_load!r}")
         if method not in ("heun", "euler"):
             raise ValueError(f"method must be 'heun' or 'euler', got {method!r}")
         self.method = method
+        self.hold_np = bool(hold_np)
         self.engine = engine
         self.cond = cond
         self.J_load = float(J_load)
@@ -126,33 +132,107 @@ class EngineTransient:
         dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
         return SpoolRates(dNg, dNp, gp, self._x)
 
-    def step(self, dt: float, wf: float, load_torque: float, cond: FlightCondition | None = None) -> EngineState:
-        """Advance by ``dt`` [s] with fuel flow ``wf`` [kg/s] and load torque ``load_torque`` [N m]
-        held over the step; returns the engine state at the end of the step."""
+    def step(self, dt: float, wf, load_torque: float = 0.0, cond: FlightCondition | None = None) -> EngineState:
+        """Advance by ``dt`` [s] with fuel flow ``wf`` — a number [kg/s] held over the step, or a
+        function of the transient's time [s] giving kg/s (e.g. a :class:`FuelSchedule`), read at
+        each sub-step's start and end so that a ramp within the step is followed — and load
+        torque ``load_torque`` [N m]; returns the engine state at the end of the step."""
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"time step must be a positive number of seconds, got {dt!r}")
-        if not (wf > 0 and math.isfinite(wf)):
-            raise ValueError(f"fuel flow must be a positive number of kg/s, got {wf!r}")
+        fuel = wf if callable(wf) else (lambda _t, v=wf: v)
+
+        def fuel_at(t: float) -> float:
+            v = fuel(t)
+            if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
+                raise ValueError(f"fuel flow must be a positive number of kg/s, got {v!r} at t = {t:.3f} s")
+            return float(v)
+
         if not math.isfinite(load_torque):
             raise ValueError(f"load torque must be finite, got {load_torque!r}")
         cond = cond or self.cond
         self.cond = cond
         n = max(1, math.ceil(dt / self.max_substep - 1e-9))
         h = dt / n
+        keep = 0.0 if self.hold_np else 1.0
         for _ in range(n):
-            r1 = self.rates(self.Ng, self.Np, wf, load_torque, cond, slot=0)
+            wf_a = fuel_at(self.time)
+            r1 = self.rates(self.Ng, self.Np, wf_a, load_torque, cond, slot=0)
             if self.method == "euler":
                 self.Ng += h * r1.dNg
-                self.Np += h * r1.dNp
+                self.Np += keep * h * r1.dNp
             else:
-                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + h * r1.dNp, wf, load_torque, cond, slot=1)
+                wf_b = fuel_at(self.time + h)
+                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + keep * h * r1.dNp, wf_b, load_torque, cond, slot=1)
                 self.Ng += 0.5 * h * (r1.dNg + r2.dNg)
-                self.Np += 0.5 * h * (r1.dNp + r2.dNp)
+                self.Np += keep * 0.5 * h * (r1.dNp + r2.dNp)
             self.time += h
-        self.Wf = wf
+        self.Wf = fuel_at(self.time)
         # the state reported at the end of the step: one more solve at the new speeds
-        self.rates(self.Ng, self.Np, wf, load_torque, cond, slot=2)
+        self.rates(self.Ng, self.Np, self.Wf, load_torque, cond, slot=2)
         st = self.engine.state_from(*self._last)
         st.health = self.engine.health.as_dict()
         self.state = st
         return st
+
+
+class FuelSchedule:
+    """Fuel flow against time, linear between the points and held beyond the ends.
+
+    ``times`` [s] increasing, ``wf`` [kg/s] positive. :meth:`from_csv` reads a file with a
+    header ``time_s`` and one of ``wf_kg_per_s`` or ``wf_lb_per_hr`` (converted once, here)."""
+
+    def __init__(self, times, wf):
+        t = np.asarray(times, dtype=float)
+        w = np.asarray(wf, dtype=float)
+        if t.ndim != 1 or t.shape != w.shape or len(t) < 1:
+            raise ValueError(f"a fuel schedule needs as many times as fuel flows (got {t.shape} and {w.shape})")
+        if not (np.all(np.isfinite(t)) and np.all(np.diff(t) > 0)):
+            raise ValueError("the schedule's times must be finite and strictly increasing")
+        if not (np.all(np.isfinite(w)) and np.all(w > 0)):
+            raise ValueError("the schedule's fuel flows must be positive numbers of kg/s")
+        self.times, self.wf = t, w
+
+    def __call__(self, t: float) -> float:
+        return float(np.interp(t, self.times, self.wf))
+
+    @property
+    def duration(self) -> float:
+        return float(self.times[-1])
+
+    @classmethod
+    def from_csv(cls, path) -> FuelSchedule:
+        import csv
+
+        from turboshaft.engine import units as u
+
+        try:
+            with open(path, newline="") as f:
+                rows = list(csv.DictReader(f))
+        except OSError as exc:
+            raise ValueError(f"cannot read fuel schedule {path}: {exc.strerror or exc}") from None
+        if not rows:
+            raise ValueError(f"fuel schedule {path} has no rows")
+        cols = set(rows[0])
+        scale = {"wf_kg_per_s": 1.0, "wf_lb_per_hr": u.LB_PER_HR}
+        wcol = next((c for c in scale if c in cols), None)
+        if "time_s" not in cols or wcol is None:
+            raise ValueError(f"fuel schedule {path}: columns must be time_s and wf_kg_per_s or wf_lb_per_hr, "
+                             f"got {sorted(cols)}")
+        try:
+            t = [float(r["time_s"]) for r in rows]
+            w = [float(r[wcol]) * scale[wcol] for r in rows]
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"fuel schedule {path}: not a number ({exc})") from None
+        return cls(t, w)
+
+
+def run_fuel_schedule(engine: TurboshaftEngine, cond: FlightCondition, schedule, duration: float | None = None,
+                      dt: float = 0.05, hold_np: bool = True, method: str = "heun") -> list[EngineState]:
+    """The report's open-loop test: trim at the schedule's first fuel flow with Np at 100 %,
+    then follow the schedule for ``duration`` [s] (default: to its last point) in steps of
+    ``dt`` [s], Np held (``hold_np``). Returns the states at t = 0, dt, 2 dt, ..."""
+    start = engine.trim(cond, wf=schedule(0.0), np_pct=100.0)
+    tr = EngineTransient(engine, start, cond, method=method, hold_np=hold_np)
+    duration = schedule.duration if duration is None else duration
+    n = max(1, round(duration / dt))
+    return [start] + [tr.step(dt, schedule) for _ in range(n)]
