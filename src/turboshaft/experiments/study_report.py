@@ -19,6 +19,8 @@ from turboshaft.estimation.interface import ESTIMATED
 
 #: cells of the H x Vx maps
 GRID = (5, 5)
+#: the paper's case points all have every |D| >= 0.01: the like-with-like subset of a study
+PAPER_LIKE_MIN_D = 0.01
 
 
 def _by_method(rows: list[dict], ok_only: bool = False) -> dict[str, list[dict]]:
@@ -55,6 +57,7 @@ def summarize(rows: list[dict], spec) -> dict:
         for r in rs:
             per_case.setdefault(r["case_id"], []).append(r["E1_max_pct"])
         seed_std = float(np.mean([np.std(v) for v in per_case.values()])) if per_case else math.nan
+        like = np.array([r["E1_max_pct"] for r in rs if min(abs(r[k]) for k in ESTIMATED) >= PAPER_LIKE_MIN_D])
         cells = _cells(rs, spec, "E1_max_pct", np.mean)
         i, j = np.unravel_index(np.nanargmax(cells["value"]), cells["value"].shape)
         worst = sorted(rs, key=lambda r: -r["E1_max_pct"])[:10]
@@ -69,6 +72,10 @@ def summarize(rows: list[dict], spec) -> dict:
             "fs_within_1pct": float(np.mean(fs <= 1.0)),
             "E2_p95": _pct(e2, 95), "E2_worst": float(np.max(e2)),
             "E1_seed_std_mean": seed_std,
+            "paper_like_rows": int(len(like)),
+            "paper_like_E1_mean": float(np.mean(like)) if len(like) else math.nan,
+            "paper_like_E1_worst": float(np.max(like)) if len(like) else math.nan,
+            "paper_like_within_2pct": float(np.mean(like <= 2.0)) if len(like) else math.nan,
             "worst_cell": {"H": [float(cells["H"][i]), float(cells["H"][i + 1])],
                            "Vx": [float(cells["Vx"][j]), float(cells["Vx"][j + 1])],
                            "E1_mean": float(cells["value"][i, j])},
@@ -208,7 +215,14 @@ def write_report(rows: list[dict], spec, folder: str | Path, study_folder: str |
                      f"{s['fs_p95']:.2f} | {s['fs_worst']:.2f} | {s['E2_p95']:.3f} | {s['E2_worst']:.3f} | "
                      f"{s['E1_seed_std_mean']:.2f} | H {c['H'][0]:.0f}-{c['H'][1]:.0f} m, Vx {c['Vx'][0]:.0f}-"
                      f"{c['Vx'][1]:.0f} m/s: {c['E1_mean']:.1f} % |")
-    lines += ["", "All figures in %.", ""]
+    lines += ["", "All figures in %. Like with like: the paper's points all have every |D| >= "
+              f"{PAPER_LIKE_MIN_D:g}; over the cases of this study that do too:", "",
+              "| method | cases x seeds | E1 mean | E1 worst | within 2 % |", "|---|---|---|---|---|"]
+    for m, s in summary.items():
+        if s.get("paper_like_rows"):
+            lines.append(f"| {m} | {s['paper_like_rows']} | {s['paper_like_E1_mean']:.2f} | "
+                         f"{s['paper_like_E1_worst']:.2f} | {100 * s['paper_like_within_2pct']:.0f} % |")
+    lines.append("")
     lines += [f"![{p.stem}]({p.name})" for p in pngs]
     lines += ["", "## Worst cases (rerun one alone with its command)", ""]
     for m, s in summary.items():
