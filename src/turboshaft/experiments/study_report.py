@@ -58,8 +58,11 @@ def summarize(rows: list[dict], spec) -> dict:
             per_case.setdefault(r["case_id"], []).append(r["E1_max_pct"])
         seed_std = float(np.mean([np.std(v) for v in per_case.values()])) if per_case else math.nan
         like = np.array([r["E1_max_pct"] for r in rs if min(abs(r[k]) for k in ESTIMATED) >= PAPER_LIKE_MIN_D])
-        cells = _cells(rs, spec, "E1_max_pct", np.mean)
+        # where it does worst: by the full-scale error (a mean of the paper's E1 is ruled by the
+        # few cases whose true D is near 0)
+        cells = _cells(rs, spec, "full_scale_err_pct", np.mean)
         i, j = np.unravel_index(np.nanargmax(cells["value"]), cells["value"].shape)
+        e1_cell = _cells(rs, spec, "E1_max_pct", np.median)["value"][i, j]
         worst = sorted(rs, key=lambda r: -r["E1_max_pct"])[:10]
         out[method] = {
             "rows": len(every), "failed": len(failed),
@@ -78,7 +81,7 @@ def summarize(rows: list[dict], spec) -> dict:
             "paper_like_within_2pct": float(np.mean(like <= 2.0)) if len(like) else math.nan,
             "worst_cell": {"H": [float(cells["H"][i]), float(cells["H"][i + 1])],
                            "Vx": [float(cells["Vx"][j]), float(cells["Vx"][j + 1])],
-                           "E1_mean": float(cells["value"][i, j])},
+                           "fs_mean": float(cells["value"][i, j]), "E1_median": float(e1_cell)},
             "worst_cases": [{
                 "case_id": r["case_id"], "seed": r["seed"], "H": r["H"], "Vx": r["Vx"],
                 "D_true": {k: r[k] for k in ESTIMATED}, "D_est": {k: r[f"est_{k}"] for k in ESTIMATED},
@@ -120,7 +123,8 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
     methods = sorted(by)
     paths = []
     # maps over H x Vx: mean E1, worst E1, mean full-scale error, worst E2 per cell
-    panels = (("E1_max_pct", np.mean, "mean E1 [%]"), ("E1_max_pct", np.max, "worst E1 [%]"),
+    panels = (("E1_max_pct", np.median, "median E1 [%]"),
+              ("E1_max_pct", lambda v: 100.0 * np.mean(v <= 2.0), "cases with E1 <= 2 % [%]"),
               ("full_scale_err_pct", np.mean, "mean error / full scale [%]"), ("E2_max_pct", np.max, "worst E2 [%]"))
     fig, axes = plt.subplots(len(methods), len(panels), figsize=(4.2 * len(panels), 3.3 * len(methods)),
                              squeeze=False, constrained_layout=True)
@@ -128,8 +132,10 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
         for b, (col, red, title) in enumerate(panels):
             c = _cells(by[m], spec, col, red)
             ax = axes[a][b]
-            vmax = max(2.0, float(np.nanmax(c["value"]))) if col.startswith("E1") else None
-            im = ax.pcolormesh(c["Vx"], c["H"], c["value"], cmap="viridis", vmin=0.0, vmax=vmax)
+            share = title.startswith("cases")
+            vmax = 100.0 if share else None
+            im = ax.pcolormesh(c["Vx"], c["H"], c["value"], cmap="viridis_r" if share else "viridis", vmin=0.0,
+                               vmax=vmax)
             for i in range(GRID[0]):
                 for j in range(GRID[1]):
                     v = c["value"][i, j]
@@ -202,7 +208,7 @@ def write_report(rows: list[dict], spec, folder: str | Path, study_folder: str |
         "so the error against full scale 0.03 is shown beside it.",
         "",
         "| method | rows (failed) | E1 mean | E1 median | E1 p95 | E1 worst | within 1 % | within 2 % | fs mean | "
-        "fs p95 | fs worst | E2 p95 | E2 worst | E1 std over seeds | worst H x Vx cell (mean E1) |",
+        "fs p95 | fs worst | E2 p95 | E2 worst | E1 std over seeds | worst H x Vx cell (mean fs; median E1) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for m, s in summary.items():
@@ -214,7 +220,7 @@ def write_report(rows: list[dict], spec, folder: str | Path, study_folder: str |
                      f"{100 * s['within_1pct']:.0f} % | {100 * s['within_2pct']:.0f} % | {s['fs_mean']:.2f} | "
                      f"{s['fs_p95']:.2f} | {s['fs_worst']:.2f} | {s['E2_p95']:.3f} | {s['E2_worst']:.3f} | "
                      f"{s['E1_seed_std_mean']:.2f} | H {c['H'][0]:.0f}-{c['H'][1]:.0f} m, Vx {c['Vx'][0]:.0f}-"
-                     f"{c['Vx'][1]:.0f} m/s: {c['E1_mean']:.1f} % |")
+                     f"{c['Vx'][1]:.0f} m/s: {c['fs_mean']:.2f}; {c['E1_median']:.1f} |")
     lines += ["", "All figures in %. Like with like: the paper's points all have every |D| >= "
               f"{PAPER_LIKE_MIN_D:g}; over the cases of this study that do too:", "",
               "| method | cases x seeds | E1 mean | E1 worst | within 2 % |", "|---|---|---|---|---|"]
