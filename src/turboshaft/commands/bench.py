@@ -44,7 +44,7 @@ def add_parser(sub) -> None:
     st = which.add_parser("study", help="study cases per second serially and on a local Dask cluster",
                           description="Cases per second in this process and on a local Dask cluster, the speed-up, "
                           "the scheduling overhead per case and the peak memory of each worker.")
-    st.add_argument("--cases", type=positive_int, default=8, help="cases to run each way (default 8)")
+    st.add_argument("--cases", type=positive_int, default=16, help="cases to run each way (default 16: with fewer, the last case on one worker while the other idles weighs)")
     st.add_argument("--workers", type=positive_int, default=2, help="workers of the local cluster (default 2)")
     add_json(st)
     st.set_defaults(func=_runner("turboshaft.experiments.bench_study"))

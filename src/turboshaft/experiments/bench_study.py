@@ -5,7 +5,9 @@ The same study units (one plant run, every method judged on it) run first in thi
 then on a ``LocalCluster`` of ``--workers`` single-threaded worker processes started for the
 purpose (its start-up is timed apart). Overhead per case = (cluster wall time x workers - the
 sum of the units' own compute times, measured inside them) / units: what scheduling,
-serialization and idle workers cost. Figures only; nothing is asserted.
+serialization and idle workers cost. The baseline, measured in the same run: the same units on
+as many plain worker processes (``concurrent.futures``), i.e. what the machine's cores allow
+with no scheduler at all. Figures only; nothing is asserted.
 """
 
 from __future__ import annotations
@@ -21,7 +23,13 @@ def _peak_rss_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def run(n_cases: int = 8, methods=("mrr", "ekf"), workers: int = 2, duration: float = 20.0, log=print) -> dict:
+def _unit(args):
+    from turboshaft.experiments.study import run_unit
+
+    return run_unit(*args)
+
+
+def run(n_cases: int = 16, methods=("mrr", "ekf"), workers: int = 2, duration: float = 20.0, log=print) -> dict:
     from turboshaft.experiments.executor import LocalDaskExecutor
     from turboshaft.experiments.study import StudySpec, design, run_unit
     from turboshaft.experiments.estimators import build
@@ -35,6 +43,15 @@ def run(n_cases: int = 8, methods=("mrr", "ekf"), workers: int = 2, duration: fl
     t0 = time.perf_counter()
     serial = [run_unit(*u) for u in units]
     t_serial = time.perf_counter() - t0
+    log(f"baseline: the same cases on {workers} plain worker processes (concurrent.futures, no Dask) ...")
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        list(pool.map(_unit, units[:workers]))                 # warm-up of each process, not timed
+        t0 = time.perf_counter()
+        list(pool.map(_unit, units))
+        t_pool = time.perf_counter() - t0
     log(f"local Dask cluster of {workers} workers ...")
     t0 = time.perf_counter()
     ex = LocalDaskExecutor(workers, log=log)
@@ -53,6 +70,8 @@ def run(n_cases: int = 8, methods=("mrr", "ekf"), workers: int = 2, duration: fl
         "cases": len(units), "methods": list(spec.methods), "duration_s": duration, "workers": workers,
         "serial_cases_per_s": len(units) / t_serial, "cluster_cases_per_s": len(units) / t_cluster,
         "speedup": t_serial / t_cluster, "cluster_start_s": t_start,
+        "pool_cases_per_s": len(units) / t_pool, "pool_speedup": t_serial / t_pool,
+        "cluster_vs_pool": t_pool / t_cluster,
         "mean_case_compute_s": compute / len(units), "serial_mean_case_s": t_serial / len(units),
         "overhead_per_case_ms": overhead * 1e3, "overhead_pct": 100.0 * overhead / (compute / len(units)),
         "worker_peak_rss_mib": sorted(rss.values()), "client_peak_rss_mib": _peak_rss_mib(),
@@ -67,6 +86,8 @@ def format_table(r: dict) -> str:
         f"  serial (this process):    {r['serial_cases_per_s']:.2f} cases/s ({r['serial_mean_case_s']:.2f} s a case)",
         f"  local cluster, {r['workers']} workers: {r['cluster_cases_per_s']:.2f} cases/s — speed-up "
         f"{r['speedup']:.2f}x (target >= 1.7x on 2 workers); start-up {r['cluster_start_s']:.1f} s, not counted",
+        f"  baseline, {r['workers']} plain processes (no Dask): {r['pool_cases_per_s']:.2f} cases/s — speed-up "
+        f"{r['pool_speedup']:.2f}x: what this machine's cores give; Dask / plain processes {r['cluster_vs_pool']:.2f}",
         f"  scheduling overhead: {r['overhead_per_case_ms']:.0f} ms a case = {r['overhead_pct']:.1f} % of its "
         f"{r['mean_case_compute_s']:.2f} s of computing (target < 5 %)",
         "  peak resident memory: workers " + ", ".join(f"{v:.0f}" for v in r["worker_peak_rss_mib"])
