@@ -188,7 +188,7 @@ def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: st
 
     for method, model_file in sorted({(j[1], j[4]) for j in jobs}, key=str):
         if model_file is None:
-            build(method, log=log)
+            build(method, log=log or (lambda *_: None))
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     progress = Progress(len(jobs), label, log=log, every=5.0, unit="runs")
     out = []

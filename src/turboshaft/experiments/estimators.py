@@ -47,7 +47,10 @@ def train_baseline(method: str, log=print):
     if path.is_file():
         return path
     log(f"training the {method} baseline on the same data as mrr (cached in {path.parent}) ...")
-    grid = grid_data()
+    import time
+
+    t0 = time.perf_counter()
+    grid = grid_data(log=log)
     s = baseline_settings(method)
     ts = training_set(grid=grid, noise_scale=s["noise_scale"])
     kw = dict(input_ranges=input_ranges(grid))
@@ -64,6 +67,7 @@ def train_baseline(method: str, log=print):
     tmp = path.with_name(path.stem + ".tmp.npz")
     model.save(tmp, extra={"method": method, "settings": settings, "training": ts.settings})
     tmp.replace(path)
+    log(f"trained the {method} baseline in {time.perf_counter() - t0:.0f} s")
     return path
 
 

@@ -121,17 +121,9 @@ def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, repo
         log=print, executor=None) -> dict:
     """Train the shipped estimators (into ``out_dir``; None: don't write) and return the report.
     ``executor``: where the training grid is computed when it is not cached (:mod:`.executor`)."""
-    from turboshaft.experiments.progress import Progress
-
     t0 = time.perf_counter()
     log("training data: 121 x 64 steady states (cached after the first run) ...")
-    bar: dict = {}
-
-    def progress(i: int, n: int) -> None:
-        bar.setdefault("p", Progress(n, "training grid", log=log, every=5.0, unit="flight conditions"))
-        bar["p"].advance()
-
-    grid = grid_data(progress=progress, executor=executor)
+    grid = grid_data(executor=executor, log=log)
     report: dict = {"grid_seconds": time.perf_counter() - t0}
     if ps:
         log("PS over the 17 candidates (1000 samples) ...")

@@ -74,9 +74,20 @@ class GridData:
     key: str
 
 
-def grid_data(workers: int | None = None, progress=None, use_cache: bool = True, executor=None) -> GridData:
+def grid_data(workers: int | None = None, progress=None, use_cache: bool = True, executor=None,
+              log=None) -> GridData:
     """All 121 x 64 steady states (cached); computed on ``executor`` when given (see
-    :func:`.engine_grid.solve_grid`)."""
+    :func:`.engine_grid.solve_grid`). With ``log`` and no ``progress``, computing them shows a
+    progress line with rate and time left."""
+    if progress is None and log is not None:
+        from turboshaft.experiments.progress import Progress
+
+        bar: dict = {}
+
+        def progress(i: int, n: int) -> None:
+            bar.setdefault("p", Progress(n, "training grid", log=log, every=5.0, unit="flight conditions"))
+            bar["p"].advance()
+
     settings = {"altitudes": engine_grid.ALTITUDES, "speeds": engine_grid.SPEEDS, "health": engine_grid.HEALTH_GRID,
                 "version": __version__, "source": _source_hash()}
     key = hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:16]
