@@ -169,10 +169,8 @@ class EngineTransient:
         self.Wf = fuel_at(self.time)
         # the state reported at the end of the step: one more solve at the new speeds
         self.rates(self.Ng, self.Np, self.Wf, load_torque, cond, slot=2)
-        st = self.engine.state_from(*self._last)
-        st.health = self.engine.health.as_dict()
-        self.state = st
-        return st
+        self.state = self.engine.state_from(*self._last)
+        return self.state
 
 
 class FuelSchedule:

@@ -128,7 +128,8 @@ class TurboshaftEngine:
 
     # ------------------------------------------------------------------ one pass
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
-                 np_pct: float = 100.0, load_power: float | None = None, full: bool = True) -> GasPath:
+                 np_pct: float = 100.0, load_power: float | None = None, full: bool = True,
+                 **solve_info) -> GasPath:
         """One pass through the engine for guessed unknowns; residuals are scaled to ~1.
 
         With ``full=False`` (inside solver iterations) the stations behind the power turbine
@@ -143,13 +144,15 @@ class TurboshaftEngine:
         r = [f.r_gg_flow, bk.r_pt_flow, (P_gt - P_c) / P_c]
         if load_power is not None:
             r.append((P_pt - load_power) / max(P_c, 1.0))
-        state = self.state_from(cond, ngc, pr, pr_gt, wf, np_pct, f, bk) if full else None
+        state = self.state_from(cond, ngc, pr, pr_gt, wf, np_pct, f, bk, **solve_info) if full else None
         return GasPath(np.array(r), state, P_gt, P_pt, P_c)
 
     def state_from(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float, np_pct: float,
-                   f: "Front", bk: "Back") -> EngineState:
-        """The full state record of a solved pass: adds the stations behind the power turbine
-        and reports every map left."""
+                   f: "Front", bk: "Back", converged: bool = True, iterations: int = 0,
+                   residual_norm: float = 0.0) -> EngineState:
+        """The full state record of a solved pass, complete when built: adds the stations behind
+        the power turbine, reports every map left, and carries the health in force and how the
+        solve ended (``converged``, ``iterations``, ``residual_norm``)."""
         c, b, cb = f.compressor, f.bleeds, f.combustor
         gt, pt, W44, T44, far44 = bk.gg_turbine, bk.power_turbine, bk.W44, bk.T44, bk.far44
         P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
@@ -172,7 +175,8 @@ class TurboshaftEngine:
             T46=T46, p46=pt.p_out, T8=T46, p8=ps9, Wf=wf, power=P_pt, torque=P_pt / w_p, SMC=c.smc,
             ps3=c.ps3, NGc=ngc, W2=c.W2, WA2c=c.wa2c, W41=cb.W4, W44=W44, W8=W46, far=cb.far,
             compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
-            warnings=warn,
+            converged=converged, iterations=iterations, residual_norm=residual_norm, warnings=warn,
+            health=self.health.as_dict(),
         )
 
     def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float) -> "Front":
@@ -275,10 +279,8 @@ class TurboshaftEngine:
                                    f"Vx={cond.speed:.1f} m/s: {res.message}")
         pr, pr_gt, wf = res.x
         self._last_x = np.array([ngc, pr, pr_gt, wf])
-        st = self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct).state
-        st.converged, st.iterations, st.residual_norm = not tracked, res.n_iter, res.residual_norm
-        st.health = self.health.as_dict()
-        return st
+        return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, converged=not tracked, iterations=res.n_iter,
+                             residual_norm=res.residual_norm).state
 
     def _solve_steady(self, cond, power, wf, np_pct, x0, tol):
         if power is not None:
@@ -313,8 +315,5 @@ class TurboshaftEngine:
     def _finish(self, cond, res, power, wf, np_pct) -> EngineState:
         x = res.x
         self._last_x = x.copy()
-        gp = self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power)
-        st = gp.state
-        st.converged, st.iterations, st.residual_norm = True, res.n_iter, res.residual_norm
-        st.health = self.health.as_dict()
-        return st
+        return self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, iterations=res.n_iter,
+                             residual_norm=res.residual_norm).state
