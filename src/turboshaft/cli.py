@@ -14,8 +14,8 @@ import sys
 from turboshaft._version import __version__
 
 #: the subcommands, each a module of turboshaft.commands
-COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "launch", "replay", "report", "simulate", "study",
-            "train", "trim")
+COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "launch", "linearize", "replay", "report", "simulate",
+            "study", "train", "trim")
 
 
 def build_parser() -> argparse.ArgumentParser:
