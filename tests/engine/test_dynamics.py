@@ -1,33 +1,15 @@
-"""Transients: linearization against the report's Figure B1, and the steady state a step
-response settles to against a direct trim."""
+"""Transients: the steady state a step response settles to against a direct trim, time
+constants, bad inputs."""
 
 import math
 
 import pytest
 
 from turboshaft.engine import constants as k
-from turboshaft.engine import units as u
 from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 
-# NASA TM-100991 Figure B1 (pdf p.68): 2-DOF linear model at the hover trim, states NG, NP
-# in rpm, input Wf in lbm/s. Only the gas-generator row is a property of the engine alone
-# (the NP row includes the report's rotor).
-A_NG_NG = -2.693      # 1/s
-B_NG = 0.1296e6       # rpm/s per lbm/s
-
-
-def test_gas_generator_linearization_near_the_report(hover, report_condition):
-    eng, s = hover
-    tr = EngineTransient(eng, s, report_condition, J_load=0.8)
-    w, p, wf, q = tr.Ng, tr.Np, s.Wf, s.torque
-    r0 = tr.rates(w, p, wf, q, report_condition)
-    assert abs(r0.dNg) < 1e-3 and abs(r0.dNp) < 1e-3          # the trim is an equilibrium
-    dw, dwf = 1e-4 * w, 1e-4 * wf
-    a = (tr.rates(w + dw, p, wf, q, report_condition).dNg - r0.dNg) / dw
-    b = (tr.rates(w, p, wf + dwf, q, report_condition).dNg - r0.dNg) / dwf / u.RPM * u.LBM
-    assert a == pytest.approx(A_NG_NG, rel=0.2)
-    assert b == pytest.approx(B_NG, rel=0.1)
+# the linearization against the report's Figures B1, B3, B5 is tests/engine/test_linear.py
 
 
 def test_fuel_step_settles_on_the_direct_trim():
