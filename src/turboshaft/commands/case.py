@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds, executor_from
+from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.registry import METHODS
 
@@ -84,7 +84,9 @@ def run(args) -> int:
             points = cases.scenarios(args.name)
         methods = tuple(METHODS) if args.method == "all" else (args.method,)
         results = []
-        executor = executor_from(args, log) if args.seeds > 1 else None
+        from turboshaft.experiments.executor import executor_for
+
+        executor = executor_for(args.scheduler, args.workers, log=log) if args.seeds > 1 else None
         if executor is not None:
             seeds = range(args.seed, args.seed + args.seeds)
             combos = [(m, sc) for m in methods for sc in points]

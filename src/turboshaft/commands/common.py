@@ -44,9 +44,3 @@ def add_executor(p, what: str = "the work") -> None:
                    help="worker processes of a local Dask cluster started for the run (default: no Dask, "
                    "this machine's processes)")
 
-
-def executor_from(args, log=print):
-    """The executor ``args`` ask for (None: the command's own default, local processes)."""
-    from turboshaft.experiments.executor import executor_for
-
-    return executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log)

@@ -17,6 +17,7 @@ import math
 import sys
 import time
 
+import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import (
     FloatingPointRange,
@@ -35,7 +36,7 @@ from turboshaft.control.scenario import get
 from turboshaft.engine.health import LIMIT
 from turboshaft.plant import Plant
 from turboshaft.ros import convert, qos, topics
-from turboshaft.ros.lifecycle import run_node, spin_until
+from turboshaft.ros.lifecycle import run_node
 from turboshaft.sensors import SensorModel
 
 _HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
@@ -239,8 +240,6 @@ class EnginePlantNode(Node):
         self._graph_deadline = time.monotonic() + 30.0
         self._settle_until = None
         self.n, self.held = 0, 0
-        self._pace = self._watchdog = None
-        self._ending_at = None
         self._startup = self.create_timer(0.05, self._check_graph, clock=self._steady)
         return self.done
 
@@ -354,7 +353,7 @@ def main(args=None) -> int:
     failed = {}
 
     def work(node):
-        spin_until(node, node.start())
+        rclpy.spin_until_future_complete(node, node.start())
         failed["reason"] = node.failed
 
     code = run_node(EnginePlantNode, work=work, args=args)

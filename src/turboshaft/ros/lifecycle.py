@@ -1,5 +1,10 @@
 """The one place that holds the Jazzy ending of a node's ``main`` (ros2/demos style):
-init, make the node, run it, and on Ctrl-C or an external shutdown destroy it and shut down."""
+init, make the node, run it, and on Ctrl-C or an external shutdown destroy it and shut down.
+
+Nodes spin on rclpy's single-threaded executor: a node's callbacks run one at a time, so its
+state needs no lock. (The experimental EventsExecutor of rclpy 7.1 was measured here: its
+``spin()`` and ``spin_until_future_complete()`` never return, and through ``spin_once`` it was
+no faster on the lockstep benchmark, 568 against 663 frames/s.)"""
 
 from __future__ import annotations
 
@@ -7,15 +12,6 @@ from collections.abc import Callable
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
-
-
-def spin_until(node, future) -> None:
-    """Spin ``node`` (rclpy's single-threaded executor: its callbacks run one at a time, so
-    its state needs no lock) until ``future`` completes or rclpy shuts down. (The experimental
-    EventsExecutor of rclpy 7.1 was measured here: its ``spin()`` and
-    ``spin_until_future_complete()`` never return, and through ``spin_once`` it was no faster
-    on the lockstep benchmark, 568 against 663 frames/s.)"""
-    rclpy.spin_until_future_complete(node, future)
 
 
 def run_node(make: Callable[[], object], work: Callable[[object], None] | None = None, args=None,
