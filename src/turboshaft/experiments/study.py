@@ -140,9 +140,10 @@ def _model(method: str):
 
 
 #: the result columns of a row (NaN in a row whose case or method failed)
-RESULT_COLUMNS = (*(f"est_{k}" for k in ESTIMATED), "E1_max_pct", *(f"E1_{k}_pct" for k in ESTIMATED),
-                  "full_scale_err_pct", "E2_max_pct", "SMC_r", "SMC", "HPP_r", "HPP", "response_time_s",
-                  "compute_us_median")
+#: the figures of a case-study result (:func:`.cases.evaluate`) a row keeps as they are
+_SCALARS = ("E1_max_pct", "full_scale_err_pct", "E2_max_pct", "SMC_r", "SMC", "HPP_r", "HPP", "response_time_s",
+            "compute_us_median")
+RESULT_COLUMNS = (*(f"est_{k}" for k in ESTIMATED), *(f"E1_{k}_pct" for k in ESTIMATED), *_SCALARS)
 
 
 def run_unit(case: StudyCase, seed: int, methods, duration: float) -> list[dict]:
@@ -170,10 +171,8 @@ def run_unit(case: StudyCase, seed: int, methods, duration: float) -> list[dict]
                 row["error"] = f"{method}: {type(exc).__name__}: {exc}"
             else:
                 row.update({f"est_{k}": r["D_est"][k] for k in ESTIMATED})
-                row.update({"E1_max_pct": r["E1_max_pct"], **{f"E1_{k}_pct": r["E1_pct"][k] for k in ESTIMATED},
-                            "full_scale_err_pct": r["full_scale_err_pct"], "E2_max_pct": r["E2_max_pct"],
-                            "SMC_r": r["SMC_r"], "SMC": r["SMC"], "HPP_r": r["HPP_r"], "HPP": r["HPP"],
-                            "response_time_s": r["response_time_s"], "compute_us_median": r["compute_us_median"]})
+                row.update({f"E1_{k}_pct": r["E1_pct"][k] for k in ESTIMATED})
+                row.update({c: r[c] for c in _SCALARS})
         rows.append(row)
     wall = time.perf_counter() - t0
     for row in rows:

@@ -60,9 +60,9 @@ def summarize(rows: list[dict], spec) -> dict:
         like = np.array([r["E1_max_pct"] for r in rs if min(abs(r[k]) for k in ESTIMATED) >= PAPER_LIKE_MIN_D])
         # where it does worst: by the full-scale error (a mean of the paper's E1 is ruled by the
         # few cases whose true D is near 0)
-        cells = _cells(rs, spec, "full_scale_err_pct", np.mean)
+        cells = _cells(rs, "full_scale_err_pct", np.mean)
         i, j = np.unravel_index(np.nanargmax(cells["value"]), cells["value"].shape)
-        e1_cell = _cells(rs, spec, "E1_max_pct", np.median)["value"][i, j]
+        e1_cell = _cells(rs, "E1_max_pct", np.median)["value"][i, j]
         worst = sorted(rs, key=lambda r: -r["E1_max_pct"])[:10]
         out[method] = {
             "rows": len(every), "failed": len(failed),
@@ -92,7 +92,7 @@ def summarize(rows: list[dict], spec) -> dict:
     return out
 
 
-def _cells(rs: list[dict], spec, column: str, reduce) -> dict:
+def _cells(rs: list[dict], column: str, reduce) -> dict:
     from turboshaft.experiments.study import ranges
 
     r = ranges()
@@ -130,7 +130,7 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
                              squeeze=False, constrained_layout=True)
     for a, m in enumerate(methods):
         for b, (col, red, title) in enumerate(panels):
-            c = _cells(by[m], spec, col, red)
+            c = _cells(by[m], col, red)
             ax = axes[a][b]
             share = title.startswith("cases")
             vmax = 100.0 if share else None
