@@ -79,11 +79,11 @@ def test_simulate_fuel_writes_the_report_units_and_ends_on_the_trim(tmp_path):
     from turboshaft.cli import main
 
     sched = tmp_path / "fig9.csv"
-    sched.write_text("time_s,wf_lb_per_hr\n0,400\n0.5,400\n0.501,775\n6,775\n")
+    sched.write_text("time_s,wf_lb_per_hr\n0,400\n0.5,400\n0.501,775\n20,775\n")   # heat soak: tau2 ~ 2.5 s
     out, png = tmp_path / "run.csv", tmp_path / "run.png"
     assert main(["simulate", "--fuel", str(sched), "--hold-np", "--out", str(out), "--plot", str(png)]) == 0
     rows = list(csv.DictReader(out.open()))
-    assert len(rows) == 121 and float(rows[-1]["t_s"]) == pytest.approx(6.0)
+    assert len(rows) == 401 and float(rows[-1]["t_s"]) == pytest.approx(20.0)
     end = TurboshaftEngine().trim(SLS, wf=775.0 * u.LB_PER_HR, np_pct=100.0)
     last = rows[-1]
     assert float(last["WF_lb_per_hr"]) == pytest.approx(775.0)

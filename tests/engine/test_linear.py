@@ -1,58 +1,147 @@
-"""2-DOF linear models at the Table B.1 trims against the report's Figures B1, B3, B5."""
+"""Linear models at the Table B.1 trims against the report's Figures B1, B3, B5 (2-DOF) and
+B7, B9, B11 (3-DOF, heat sink), and the 3-DOF model against a direct nonlinear simulation."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.linalg import expm
 
+from turboshaft.engine import constants as k
 from turboshaft.engine import units as u
-from turboshaft.engine.linear import REPORT_FIGURES, identify_load, linearize, report_model
-from turboshaft.engine.report_tables import report_condition, trim_b1
+from turboshaft.engine.dynamics import EngineTransient
+from turboshaft.engine.linear import fit_tct41, identify_load, linearize, report_model
+from turboshaft.engine.report_tables import TABLE_B1, report_condition, trim_b1
 
 
 @pytest.fixture(scope="module")
-def models():
+def trims():
+    """name -> (engine, state, cond, (J_load, slope)), the load identified from the 2-DOF NP row."""
     out = {}
-    for trim in REPORT_FIGURES:
+    for trim in TABLE_B1:
         eng, st = trim_b1(trim)
-        ref = report_model(trim)
-        J, slope = identify_load(eng, st, report_condition(), ref)
-        out[trim] = (linearize(eng, st, report_condition(), J_load=J, load_slope=slope), ref, J)
+        out[trim] = (eng, st, report_condition(), identify_load(eng, st, report_condition(), report_model(trim)))
     return out
+
+
+def _model(trims, trim, dof):
+    eng, st, cond, load = trims[trim]
+    return linearize(eng, st, cond, *load, dof=dof)
 
 
 def test_the_report_models_are_read_in_si():
     m = report_model("hover")
-    A, b = m.in_report_units()
+    A, b, _ = m.in_report_units()
     assert A[0, 0] == -2.693 and A[1, 1] == -0.565
     assert b[0] == pytest.approx(0.1296e6) and m.b[0] == pytest.approx(0.1296e6 * u.RPM / u.LBM)
+    m3 = report_model("hover", 3)
+    assert m3.states == ("NG", "NP", "T41")
+    # A_NG,T41 = 14.72 rpm/s per degR; d_T41 = 5294 degR per lbm/s
+    assert m3.A[0, 2] == pytest.approx(14.72 * u.RPM / u.RANKINE) and m3.d[2] == pytest.approx(5294 * u.RANKINE / u.LBM)
+    A3, b3, d3 = m3.in_report_units()
+    assert A3[2, 0] == pytest.approx(0.05148) and b3[2] == pytest.approx(-3011) and d3[2] == pytest.approx(5294)
     with pytest.raises(ValueError, match="unknown trim"):
         report_model("cruise")
+    with pytest.raises(ValueError, match="2 or 3"):
+        report_model("hover", 5)
 
 
-def test_the_gas_generator_row_matches_the_report_at_every_trim(models):
+def test_the_gas_generator_row_matches_the_report_at_every_trim(trims):
     """Measured: A_NG,NG -15.2 / +0.3 / -4.9 %, b_NG +6.3 / +4.6 / +7.7 % (hover, level, descent)."""
-    for trim, (ours, ref, _) in models.items():
+    for trim in TABLE_B1:
+        ours, ref = _model(trims, trim, 2), report_model(trim)
         assert ours.A[0, 0] == pytest.approx(ref.A[0, 0], rel=0.16), trim
         assert ours.b[0] == pytest.approx(ref.b[0], rel=0.10), trim
         assert abs(ours.A[0, 1]) < 1e-6 * abs(ours.A[0, 0])         # Ng does not feel Np (choked GG nozzle)
 
 
-def test_with_the_report_load_identified_the_fuel_to_np_gain_is_predicted(models):
+def test_with_the_report_load_identified_the_fuel_to_np_gain_is_predicted(trims):
     """The load's inertia and slope come from A_NP,NG and A_NP,NP; b_NP is then a prediction
     (measured -12.7 / -2.6 / -10.4 %), and one dynamometer has one inertia at all three trims."""
-    Js = []
-    for trim, (ours, ref, J) in models.items():
+    for trim in TABLE_B1:
+        ours, ref = _model(trims, trim, 2), report_model(trim)
         np.testing.assert_allclose(ours.A[1], ref.A[1], rtol=1e-6)
         assert ours.b[1] == pytest.approx(ref.b[1], rel=0.15), trim
         np.testing.assert_allclose(ours.eigenvalues[1], ref.eigenvalues[1], rtol=1e-6)
-        Js.append(J)
+    Js = [load[0] for *_, load in trims.values()]
     assert max(Js) / min(Js) < 1.10
 
 
-def test_linearize_command_prints_every_trim(capsys):
+def test_the_heat_sink_model_matches_the_reports_three_state_models(trims):
+    """Figs B7, B9, B11 with TCT41 identified over all three (measured, hover / level / descent:
+    A_NG,T41 +13.6 / +5.5 / +5.6 %, A_NP,T41 (a prediction) -14.8 / -6.2 / -15.1 %,
+    A_T41,T41 -7.3 / -1.3 / -9.1 %, d_T41 -5.5 / +1.2 / +7.6 %, b_T41 +23 / +11 / -24 %;
+    slow eigenvalues -0.437 / -0.380 / -0.358 against -0.378 / -0.353 / -0.358)."""
+    for trim in TABLE_B1:
+        ours, ref = _model(trims, trim, 3), report_model(trim, 3)
+        assert ours.A[0, 2] == pytest.approx(ref.A[0, 2], rel=0.15), trim      # turbine power per T41
+        assert ours.A[1, 2] == pytest.approx(ref.A[1, 2], rel=0.16), trim      # PT torque per T41: predicted
+        assert ours.A[2, 2] == pytest.approx(ref.A[2, 2], rel=0.10), trim      # the heat sink's own pole
+        assert ours.d[2] == pytest.approx(ref.d[2], rel=0.10), trim            # the lead's direct feed-through
+        assert ours.b[2] == pytest.approx(ref.b[2], rel=0.25), trim
+        assert abs(ours.A[2, 1]) < 1e-9 and not ours.d[:2].any()
+        # the slow (heat-soak) mode: within 16 % at hover, 8 % elsewhere
+        assert ours.eigenvalues[-1] == pytest.approx(ref.eigenvalues[-1], rel=0.16 if trim == "hover" else 0.08)
+
+
+def test_tct41_is_the_fit_to_the_three_state_models(trims):
+    """The constant in engine.constants is the one the report's models give (no hand tuning)."""
+    tct, rms = fit_tct41({t: v[:3] for t, v in trims.items()}, {t: v[3] for t, v in trims.items()})
+    assert tct == pytest.approx(k.TCT41, abs=0.01)
+    assert rms < 0.13
+
+
+def test_the_three_state_model_predicts_a_small_fuel_step_of_the_nonlinear_engine(trims):
+    """Independent of the report: a +1 % fuel step through the nonlinear transient (heat sink on,
+    the identified load) against the linear model's own step response, T41 = z3 + d Wf."""
+    eng, st, cond, (J, slope) = trims["level 80 kt"]
+    lin = _model(trims, "level 80 kt", 3)
+    tr = EngineTransient(eng, st, cond, J_load=J, max_substep=0.01)
+    dwf, dt, n = 0.01 * st.Wf, 0.01, 300
+    p0, q0 = tr.Np, st.torque
+    got = []
+    for _ in range(n):
+        s = tr.step(dt, st.Wf + dwf, load_torque=q0 + slope * (tr.Np - p0))
+        got.append((s.Ng / 100 * k.NG_RATED - st.Ng / 100 * k.NG_RATED, s.T41 - st.T41))
+    got = np.array(got)
+    # exact zero-order-hold discretisation of the linear model
+    A, b = lin.A, lin.b
+    Ad = expm(A * dt)
+    bd = np.linalg.solve(A, (Ad - np.eye(3)) @ b)
+    z, want = np.zeros(3), []
+    for _ in range(n):
+        z = Ad @ z + bd * dwf
+        want.append((z[0], z[2] + lin.d[2] * dwf))
+    want = np.array(want)
+    for col, name in ((0, "Ng"), (1, "T41")):
+        err = np.max(np.abs(got[:, col] - want[:, col])) / np.max(np.abs(want[:, col]))
+        assert err < 0.03, (name, err)
+    # the heat sink's lead: T41 jumps by d Wf at once, a fraction tau1/tau2 of the jump the
+    # engine without it makes
+    assert got[0, 1] == pytest.approx(lin.d[2] * dwf, rel=0.1)
+    bare = EngineTransient(eng, st, cond, J_load=J, max_substep=0.01, heat_sink=False)
+    jump = bare.step(dt, st.Wf + dwf, load_torque=q0).T41 - st.T41
+    assert 0.5 * jump < got[0, 1] < 0.8 * jump
+
+
+def test_linearize_command_prints_every_model(capsys, tmp_path):
     from turboshaft.cli import main
 
-    assert main(["linearize"]) == 0
+    md = tmp_path / "linear.md"
+    assert main(["linearize", "--markdown", str(md)]) == 0
     out = capsys.readouterr().out
-    assert all(f"Fig. B{n}" in out for n in (1, 3, 5)) and "eigenvalues" in out
+    assert all(f"Fig. B{n}" in out for n in (1, 3, 5, 7, 9, 11)) and "eigenvalues" in out
+    text = md.read_text()
+    assert text.count("| 2-DOF") == 3 and text.count("| 3-DOF") == 3 and "## 3-DOF, hover" in text
+
+
+def test_the_committed_report_is_current(tmp_path):
+    """reports/linear.md is what `turboshaft linearize --markdown` writes from this engine."""
+    from pathlib import Path
+
+    from turboshaft.cli import main
+
+    md = tmp_path / "linear.md"
+    assert main(["linearize", "--markdown", str(md)]) == 0
+    committed = Path(__file__).parents[2] / "reports" / "linear.md"
+    assert md.read_text() == committed.read_text(), "regenerate: turboshaft linearize --markdown reports/linear.md"

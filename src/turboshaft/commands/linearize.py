@@ -1,4 +1,4 @@
-"""``turboshaft linearize``: the 2-DOF linear model at the report's trims, against Appendix B."""
+"""``turboshaft linearize``: the 2- and 3-DOF linear models at the report's trims, against Appendix B."""
 
 from __future__ import annotations
 
@@ -7,60 +7,110 @@ import sys
 
 from turboshaft.commands.common import add_json
 
+#: what a model is judged on (issue #11): significant elements within 15 %, eigenvalues within 10 %
+ELEMENT_TOLERANCE = 0.15
+EIGENVALUE_TOLERANCE = 0.10
+
 
 def add_parser(sub) -> None:
-    from turboshaft.engine.linear import REPORT_FIGURES
+    from turboshaft.engine.report_tables import TABLE_B1
 
-    p = sub.add_parser("linearize", help="2-DOF linear models (NG, NP; input Wf) at the Table B.1 trims vs the report",
-                       description="Central differences of the spool accelerations at each Table B.1 trim, every "
-                       "integration suppressed, beside the report's Figures B1, B3, B5 element by element and by "
-                       "eigenvalue (report units: 1/s, rpm/s per lbm/s). The NP row needs the report's test load: "
-                       "its inertia and torque-speed slope are identified from A_NP,NG and A_NP,NP, so b_NP is a "
-                       "prediction.")
-    p.add_argument("--trim", choices=(*REPORT_FIGURES, "all"), default="all")
+    p = sub.add_parser("linearize", help="linear models (NG, NP[, T41]; input Wf) at the Table B.1 trims vs the report",
+                       description="Central differences of the engine's rates at each Table B.1 trim, every "
+                       "integration suppressed, beside the report's Figures B1, B3, B5 (2-DOF) and B7, B9, B11 "
+                       "(3-DOF, with the station-4.1 heat sink), element by element and by eigenvalue, in the "
+                       "report's units (rpm, degR, lbm/s). The NP row needs the report's test load: its inertia "
+                       "and torque-speed slope are identified from the 2-DOF A_NP,NG and A_NP,NP, so b_NP and the "
+                       "3-DOF NP row are predictions.")
+    p.add_argument("--trim", choices=(*TABLE_B1, "all"), default="all")
+    p.add_argument("--dof", choices=("2", "3", "all"), default="all", help="which models (default both)")
+    p.add_argument("--markdown", metavar="FILE", help="also write the comparison as a Markdown report")
     add_json(p, "the models as JSON")
     p.set_defaults(func=run)
 
 
-def compare(trim: str) -> dict:
-    from turboshaft.engine.linear import identify_load, linearize, report_model
+def compare(trim: str, dof: int) -> dict:
+    """One model at one trim beside the report's, with the verdicts of the issue's criteria."""
+    import numpy as np
+
+    from turboshaft.engine import linear
     from turboshaft.engine.report_tables import report_condition, trim_b1
 
     eng, st = trim_b1(trim)
     cond = report_condition()
-    ref = report_model(trim)
-    J_load, slope = identify_load(eng, st, cond, ref)
-    ours = linearize(eng, st, cond, J_load=J_load, load_slope=slope)
-    (A, b), (Ar, br) = ours.in_report_units(), ref.in_report_units()
-    names = ["A_NG,NG", "A_NG,NP", "A_NP,NG", "A_NP,NP", "b_NG", "b_NP"]
-    mine = [A[0, 0], A[0, 1], A[1, 0], A[1, 1], b[0], b[1]]
-    theirs = [Ar[0, 0], Ar[0, 1], Ar[1, 0], Ar[1, 1], br[0], br[1]]
-    rows = {n: {"turboshaft": float(m), "report": float(r),
-                "error_pct": (100.0 * (m - r) / abs(r)) if r else None} for n, m, r in zip(names, mine, theirs)}
-    rows["A_NP,NG"]["note"] = rows["A_NP,NP"]["note"] = "fitted (the report's load)"
-    return {"trim": trim, "source": ref.source, "elements": rows,
-            "eigenvalues": {"turboshaft": ours.eigenvalues.tolist(), "report": ref.eigenvalues.tolist()},
+    J_load, slope = linear.identify_load(eng, st, cond, linear.report_model(trim, 2))
+    ref = linear.report_model(trim, dof)
+    ours = linear.linearize(eng, st, cond, J_load=J_load, load_slope=slope, dof=dof)
+    rows = linear.compare(ours, ref)
+    fitted = ("A_NP,NG", "A_NP,NP") if dof == 2 else ("A_NP,NP",)   # the load's slope sets A_NP,NP in both
+    for r in rows:
+        if r["element"] in fitted:
+            r["note"] = "fitted (the report's load)"
+    ev, er = ours.eigenvalues, ref.eigenvalues
+    ev_err = [(float(a) - float(b)) / abs(float(b)) for a, b in zip(ev, er)]
+    judged = [r for r in rows if r["significant"] and "note" not in r]
+    return {"trim": trim, "dof": dof, "source": ref.source, "elements": rows,
+            "eigenvalues": {"turboshaft": ev.tolist(), "report": er.tolist(), "error": ev_err},
+            "worst_element": max(judged, key=lambda r: abs(r["error"]))["element"] if judged else None,
+            "elements_within": sum(abs(r["error"]) <= ELEMENT_TOLERANCE for r in judged), "elements_judged": len(judged),
+            "eigenvalues_within": int(np.sum(np.abs(ev_err) <= EIGENVALUE_TOLERANCE)), "eigenvalues_judged": len(ev),
             "load": {"J_load_kg_m2": J_load, "slope_N_m_s_per_rad": slope}}
 
 
+def markdown(results: list[dict]) -> str:
+    """The comparison as a Markdown report: a summary table and every element."""
+    lines = ["# Linear models against NASA TM-100991 Appendix B", "",
+             "Written by `turboshaft linearize --markdown`. Report units (rpm, degR, lbm/s). An element is "
+             f"judged when it is at least 5 % of its row's largest in the report; the criteria are "
+             f"{ELEMENT_TOLERANCE:.0%} per element and {EIGENVALUE_TOLERANCE:.0%} per eigenvalue. The report's test "
+             "load (inertia, torque-speed slope) is identified from the 2-DOF A_NP,NG and A_NP,NP; those two are not "
+             "judged.", "",
+             "| model | figure | elements within 15 % | worst element | eigenvalues (ours / report) | within 10 % |",
+             "|---|---|---|---|---|---|"]
+    for r in results:
+        worst = next((e for e in r["elements"] if e["element"] == r["worst_element"]), None)
+        w = f"{worst['element']} {100 * worst['error']:+.1f} %" if worst else "--"
+        ev = ", ".join(f"{a:.3f} / {b:.3f}" for a, b in zip(r["eigenvalues"]["turboshaft"], r["eigenvalues"]["report"]))
+        lines.append(f"| {r['dof']}-DOF {r['trim']} | {r['source']} | {r['elements_within']}/{r['elements_judged']} "
+                     f"| {w} | {ev} | {r['eigenvalues_within']}/{r['eigenvalues_judged']} |")
+    for r in results:
+        lines += ["", f"## {r['dof']}-DOF, {r['trim']} ({r['source']})", "",
+                  "| element | turboshaft | report | error | judged |", "|---|---|---|---|---|"]
+        for e in r["elements"]:
+            err = f"{100 * e['error']:+.1f} %" if e["error"] is not None else "--"
+            lines.append(f"| {e['element']} | {e['turboshaft']:.4g} | {e['report']:.4g} | {err} | "
+                         f"{e.get('note', 'yes' if e['significant'] else 'no')} |")
+    return "\n".join(lines) + "\n"
+
+
 def run(args) -> int:
-    from turboshaft.engine.linear import REPORT_FIGURES
+    from turboshaft.engine.report_tables import TABLE_B1
     from turboshaft.errors import TurboshaftError
 
+    trims = list(TABLE_B1) if args.trim == "all" else [args.trim]
+    dofs = (2, 3) if args.dof == "all" else (int(args.dof),)
     try:
-        out = [compare(t) for t in (REPORT_FIGURES if args.trim == "all" else [args.trim])]
+        out = [compare(t, d) for d in dofs for t in trims]
     except (TurboshaftError, ValueError) as exc:
         print(f"turboshaft linearize: {exc}", file=sys.stderr)
         return 2
+    if args.markdown:
+        with open(args.markdown, "w") as f:
+            f.write(markdown(out))
     if args.json:
         print(json.dumps(out, indent=1))
         return 0
     for r in out:
-        print(f"{r['trim']} ({r['source']}); report's load identified: J {r['load']['J_load_kg_m2']:.3f} kg m^2, "
-              f"slope {r['load']['slope_N_m_s_per_rad']:.3f} N m s/rad")
-        for n, e in r["elements"].items():
-            err = f"{e['error_pct']:+7.1f} %" if e["error_pct"] is not None else "      --"
-            print(f"  {n:8s} {e['turboshaft']:12.4g} {e['report']:12.4g} {err}  {e.get('note', '')}")
+        print(f"{r['dof']}-DOF {r['trim']} ({r['source']}); report's load identified: "
+              f"J {r['load']['J_load_kg_m2']:.3f} kg m^2, slope {r['load']['slope_N_m_s_per_rad']:.3f} N m s/rad")
+        for e in r["elements"]:
+            err = f"{100 * e['error']:+7.1f} %" if e["error"] is not None else "      --"
+            mark = e.get("note", "" if e["significant"] else "(not judged: < 5 % of its row)")
+            print(f"  {e['element']:10s} {e['turboshaft']:12.4g} {e['report']:12.4g} {err}  {mark}")
         ev, er = r["eigenvalues"]["turboshaft"], r["eigenvalues"]["report"]
         print("  eigenvalues " + ", ".join(f"{a:.3f}" for a in ev) + "   report " + ", ".join(f"{a:.3f}" for a in er))
+        print(f"  within tolerance: {r['elements_within']}/{r['elements_judged']} elements, "
+              f"{r['eigenvalues_within']}/{r['eigenvalues_judged']} eigenvalues")
+    if args.markdown:
+        print(f"wrote {args.markdown}")
     return 0

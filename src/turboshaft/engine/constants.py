@@ -65,3 +65,12 @@ STATION43_ENTHALPY_LOSS = 0.02    # 1
 # Scale on the combustor efficiency map f6: with real-gas enthalpies the same T41 needs less
 # fuel than with the report's fits. Fitted to the fuel flows.
 COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1
+# Heat-sink constant of Eq. (51), tau1 = TCT41 x T41sgn / W41: "empirically determined", its
+# value not printed. Identified from the report's three-state linear models (Figs B7, B9, B11,
+# pdf pp. 71-75): the value that brings this engine's T41 rows (A and b, d) closest to the
+# printed ones, in relative least squares over the three trims (see engine.linear.fit_tct41;
+# test: tests/engine/test_linear.py). Fitted: 1.648 over all three (rms 11.9 % over the 12
+# elements); trim by trim 1.79 (hover), 1.79 (level 80 kt), 1.52 (descent 80 kt). The reading of
+# Eq. 53 (f_hs / W41 in lbm/s is seconds) is checked the same way: fitting tau1 and tau2 freely
+# at each trim gives tau2 - tau1 = 0.83 / 1.23 / 1.64 s against f_hs / W41 = 1.01 / 1.21 / 1.46 s.
+TCT41 = 1.65                       # 1

@@ -1,24 +1,26 @@
 """Engine transients: gas-generator and power-turbine rotor dynamics (NASA TM-100991
-Eqs. 45-47) around a quasi-steady gas path.
+Eqs. 45-47) and the station-4.1 heat sink (Eqs. 48-53) around a quasi-steady gas path.
 
-The states are the two spool speeds. At each evaluation the gas path is solved for the
-pressures that satisfy the two flow-continuity residuals at the current speeds and fuel flow
-(the paper's once-pass-through solution; the report's real-time frame drops the volume
-dynamics the same way, pdf p.26), warm-started from the previous frame with the previous
-Jacobian as a chord. Then
+The states are the two spool speeds and the heat sink's metal temperature T_m. At each
+evaluation the gas path is solved for the pressures that satisfy the two flow-continuity
+residuals at the current speeds, metal temperature and fuel flow (the paper's once-pass-through
+solution; the report's real-time frame drops the volume dynamics the same way, pdf p.26),
+warm-started from the previous frame with the previous Jacobian as a chord. Then
 
     J_GG dw_g/dt = (P_GT - P_C) / w_g,              (Eq. 45)
     (J_PT + J_load) dw_p/dt = Q_PT - Q_load,        (Eqs. 41, 46, 47)
+    dT_m/dt = (T41 - T_m) / tau1                    (Eq. 48, see :mod:`.heat_sink`)
 
-with Q_PT including the report's damping term. ``J_load`` is the rotor inertia reflected to
-the power-turbine shaft (from the helicopter's drive train). Integration is Heun's method
-(second order; ``method="euler"`` for the first-order, one-solve-per-step variant), with
-sub-steps of at most ``max_substep``; the flow residuals are solved to ``tol`` (1e-7).
+with Q_PT including the report's damping term and T41 the gas temperature the heat sink
+leaves the turbine. ``J_load`` is the rotor inertia reflected to the power-turbine shaft
+(from the helicopter's drive train). Integration is Heun's method (second order;
+``method="euler"`` for the first-order, one-solve-per-step variant), with sub-steps of at
+most ``max_substep``; the flow residuals are solved to ``tol`` (1e-7).
 
 ``hold_np`` holds Np as the report's open-loop fuel-step validation does (p. 25); the fuel flow
 may be a schedule read within each step (:class:`FuelSchedule`, :func:`run_fuel_schedule`).
-
-Not modelled yet: the station-4.1 heat-sink lag (Eqs. 48-53), so T41 responds instantly.
+``heat_sink=False`` gives the report's five-degree-of-freedom-less-volumes engine without it
+(T41 = T41ss at every instant), as its 2-DOF linear models are.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from turboshaft.engine import constants as k
+from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.compressor import corrected_speed_pct
 from turboshaft.engine.engine import FlightCondition, GasPath, TurboshaftEngine
 from turboshaft.engine.solver import secant
@@ -44,6 +47,8 @@ class SpoolRates:
     dNp: float        # power-turbine spool acceleration [rad/s^2]
     path: GasPath     # the gas path solved at this point
     x: np.ndarray     # solved (Ps3/P2, P44/P41)
+    dTm: float        # heat-sink metal temperature rate [K/s] (0 without the heat sink)
+    T41: float        # gas-generator turbine inlet temperature [K]
 
 
 class EngineTransient:
@@ -53,12 +58,15 @@ class EngineTransient:
     step: a deterioration event); ``J_load`` [kg m^2] is the load inertia reflected to the
     power-turbine shaft; ``hold_np`` holds the power-turbine speed where it is by suppressing
     its integration, as the report's open-loop validation does (TM-100991 p. 25): the load
-    torque is then irrelevant and the shaft torque is the measure of power.
+    torque is then irrelevant and the shaft torque is the measure of power. ``heat_sink``
+    adds the station-4.1 heat sink (on by default; ``tct41`` is its Eq. 51 constant). The
+    transient starts at rest: the metal at the trim's T41.
     """
 
     def __init__(self, engine: TurboshaftEngine, trimmed: EngineState, cond: FlightCondition,
                  J_load: float = 0.0, max_substep: float = 0.05, tol: float = 1e-7,
-                 method: str = "heun", hold_np: bool = False):
+                 method: str = "heun", hold_np: bool = False, heat_sink: bool = True,
+                 tct41: float = k.TCT41):
         if J_load < 0 or not math.isfinite(J_load):
             raise ValueError(f"J_load must be a finite non-negative inertia in kg m^2, got {J_load!r}")
         if method not in ("heun", "euler"):
@@ -73,6 +81,9 @@ class EngineTransient:
         self.Ng = trimmed.Ng / 100.0 * k.NG_RATED     # rad/s
         self.Np = trimmed.Np / 100.0 * k.NP_RATED     # rad/s
         self.Wf = trimmed.Wf
+        self.heat_sink = bool(heat_sink)
+        self.tct41 = float(tct41)
+        self.Tm = trimmed.T41 if self.heat_sink else None   # metal temperature [K]
         self.time = 0.0
         self._x = np.array([trimmed.ps3 / trimmed.p2, trimmed.p44 / trimmed.p41])
         self._slopes: list[float | None] = [None, None]
@@ -81,9 +92,10 @@ class EngineTransient:
         self._history: dict[int, tuple] = {}
 
     def rates(self, Ng: float, Np: float, wf: float, load_torque: float, cond: FlightCondition,
-              slot: int | None = None) -> SpoolRates:
+              slot: int | None = None, Tm: float | None = None) -> SpoolRates:
         """Spool accelerations at speeds ``Ng``, ``Np`` [rad/s], fuel flow ``wf`` [kg/s] and load
-        torque ``load_torque`` [N m] on the power-turbine shaft.
+        torque ``load_torque`` [N m] on the power-turbine shaft, and the heat sink's metal
+        temperature rate at metal temperature ``Tm`` [K] (None: no heat sink, T41 = T41ss).
 
         ``slot`` names the place of this evaluation within a step (start, predictor, end): the
         start guess extrapolates linearly from that slot's last two solutions, which in a
@@ -92,6 +104,9 @@ class EngineTransient:
         ngc = corrected_speed_pct(Ng, cond.T2)
         np_pct = 100.0 * Np / k.NP_RATED
         x0 = self._x
+        maps, tct41 = eng.maps, self.tct41
+        T41 = None if Tm is None else (
+            lambda T41ss, W41, ngc_: hs.gas_temperature(T41ss, Tm, hs.time_constants(maps, W41, ngc_, tct41)))
         hist = self._history.get(slot) if slot is not None else None
         if hist is not None and len(hist) == 2:
             x0 = 2.0 * hist[1] - hist[0]
@@ -100,14 +115,14 @@ class EngineTransient:
         fronts = {}
 
         def r_front(pr):
-            fronts[pr] = eng.front(cond, ngc, pr, wf)
+            fronts[pr] = eng.front(cond, ngc, pr, wf, T41)
             return fronts[pr].r_gg_flow
 
         a = secant(r_front, float(x0[0]), self._slopes[0], 10.0, self.tol)
         if not a.success:
             raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
                                    f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[0]}: {a.message}")
-        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf)
+        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf, T41)
         backs = {}
 
         def r_back(pr_gt):
@@ -130,7 +145,9 @@ class EngineTransient:
         self._last = (cond, ngc, a.x, bres.x, wf, np_pct, front, back)
         dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
         dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
-        return SpoolRates(dNg, dNp, gp, self._x)
+        dTm = 0.0 if Tm is None else hs.metal_rate(
+            front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, tct41))
+        return SpoolRates(dNg, dNp, gp, self._x, dTm, front.T41)
 
     def step(self, dt: float, wf, load_torque: float = 0.0, cond: FlightCondition | None = None) -> EngineState:
         """Advance by ``dt`` [s] with fuel flow ``wf`` — a number [kg/s] held over the step, or a
@@ -156,19 +173,23 @@ class EngineTransient:
         keep = 0.0 if self.hold_np else 1.0
         for _ in range(n):
             wf_a = fuel_at(self.time)
-            r1 = self.rates(self.Ng, self.Np, wf_a, load_torque, cond, slot=0)
+            r1 = self.rates(self.Ng, self.Np, wf_a, load_torque, cond, slot=0, Tm=self.Tm)
             if self.method == "euler":
                 self.Ng += h * r1.dNg
                 self.Np += keep * h * r1.dNp
+                self.Tm = self.Tm + h * r1.dTm if self.heat_sink else None
             else:
                 wf_b = fuel_at(self.time + h)
-                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + keep * h * r1.dNp, wf_b, load_torque, cond, slot=1)
+                Tm_b = self.Tm + h * r1.dTm if self.heat_sink else None
+                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + keep * h * r1.dNp, wf_b, load_torque, cond, slot=1,
+                                Tm=Tm_b)
                 self.Ng += 0.5 * h * (r1.dNg + r2.dNg)
                 self.Np += keep * 0.5 * h * (r1.dNp + r2.dNp)
+                self.Tm = self.Tm + 0.5 * h * (r1.dTm + r2.dTm) if self.heat_sink else None
             self.time += h
         self.Wf = fuel_at(self.time)
-        # the state reported at the end of the step: one more solve at the new speeds
-        self.rates(self.Ng, self.Np, self.Wf, load_torque, cond, slot=2)
+        # the state reported at the end of the step: one more solve at the new state
+        self.rates(self.Ng, self.Np, self.Wf, load_torque, cond, slot=2, Tm=self.Tm)
         self.state = self.engine.state_from(*self._last)
         return self.state
 

@@ -83,6 +83,8 @@ class Front:
     combustor: object
     r_gg_flow: float          # gas-generator turbine flow residual [1]
     compressor_power: float   # [W]
+    T41: float                # gas-generator turbine inlet temperature [K] (the combustor's
+                              # outlet T41ss less what the heat sink takes, see heat_sink)
 
 
 @dataclass
@@ -170,7 +172,7 @@ class TurboshaftEngine:
         w_g = ngc / 100.0 * k.NG_RATED * math.sqrt(T2 / T_STD)
         return EngineState(
             H=cond.altitude, Vx=cond.speed, Ng=100.0 * w_g / k.NG_RATED, Np=np_pct,
-            T2=T2, p2=p2, T3=c.T3, p3=c.p3, T4=cb.T4, p4=cb.p4, T41=cb.T4, p41=cb.p4,
+            T2=T2, p2=p2, T3=c.T3, p3=c.p3, T4=cb.T4, p4=cb.p4, T41=f.T41, p41=cb.p4,
             T42=gt.T_out, p42=p44, T43=T44, p43=p44, T44=T44, p44=p44, T45=pt.T_out, p45=pt.p_out,
             T46=T46, p46=pt.p_out, T8=T46, p8=ps9, Wf=wf, power=P_pt, torque=P_pt / w_p, SMC=c.smc,
             ps3=c.ps3, NGc=ngc, W2=c.W2, WA2c=c.wa2c, W41=cb.W4, W44=W44, W8=W46, far=cb.far,
@@ -179,19 +181,25 @@ class TurboshaftEngine:
             health=self.health.as_dict(),
         )
 
-    def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float) -> "Front":
+    def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float, T41=None) -> "Front":
         """Compressor, bleeds and combustor at corrected speed ``ngc`` [%], pressure ratio ``pr``
         and fuel flow ``wf`` [kg/s], with the gas-generator turbine flow residual, which
-        depends on nothing behind station 41 (its nozzle is choked, Eq. 28)."""
+        depends on nothing behind station 41 (its nozzle is choked, Eq. 28).
+
+        ``T41`` is the turbine inlet temperature: None for the combustor's own outlet
+        temperature T41ss (no heat-sink lag: steady state), a number [K] to hold it (as the
+        report does when it extracts the heat-sink model's derivatives, p. 17), or a function
+        ``T41(T41ss [K], W41 [kg/s], NGc [%])`` giving it (the heat sink in a transient)."""
         hl, maps = self.health, self.maps
         c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps)
         b = bleeds(c.W2, c.wa2c, ngc, maps)
         g = self._T_guess
         cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0])
         g[0] = cb.T4
-        cap = gg_flow_capacity(cb.T4, cb.p4, hl)
+        t41 = cb.T4 if T41 is None else (T41(cb.T4, cb.W4, ngc) if callable(T41) else float(T41))
+        cap = gg_flow_capacity(t41, cb.p4, hl)
         h24 = stage4_bleed_enthalpy(cond.T2, c.T3, c.h2, c.h3)
-        return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24))
+        return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24), t41)
 
     def back(self, cond: FlightCondition, f: "Front", ngc: float, pr_gt: float, np_pct: float) -> "Back":
         """Gas-generator turbine, cooling re-entry and power turbine behind a :meth:`front`, at
@@ -200,7 +208,7 @@ class TurboshaftEngine:
         cb, b, c = f.combustor, f.bleeds, f.compressor
         p44 = pr_gt * cb.p4
         g = self._T_guess
-        gt = gas_generator_turbine(cb.T4, cb.p4, cb.far, p44, hl, maps, T_guess=g[1])
+        gt = gas_generator_turbine(f.T41, cb.p4, cb.far, p44, hl, maps, T_guess=g[1])
         W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS, T_guess=g[2])
         pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps, T_guess=g[3])
         g[1], g[2], g[3] = gt.T_out, T44, pt.T_out

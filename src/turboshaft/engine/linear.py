@@ -1,18 +1,31 @@
 """Small-perturbation linear models of the engine at a trim, against the report's Appendix B.
 
-The 2-DOF model (NASA TM-100991 Figs B1, B3, B5: states NG, NP, input Wf) is extracted as the
-report does: central differences of the spool accelerations of :class:`.dynamics.EngineTransient`
-at the trim, with every integration suppressed (the quasi-steady gas path has no other state).
-Units inside are SI (rad/s, kg/s); :func:`report_model` converts the report's rpm and lbm/s
-once, where it reads them.
+Two of the report's model families exist here (NASA TM-100991 pdf pp. 67-76):
+
+* **2-DOF** (Figs B1, B3, B5): states NG, NP, input Wf, no heat sink;
+* **3-DOF** (Figs B7, B9, B11): states NG, NP, T41, input Wf, with the station-4.1 heat sink;
+  the report prints them as z_dot = A z + b Wf, x = z + d Wf: its third state is T41 less
+  its direct response to fuel, d Wf (the lead-lag's feed-through, Eq. 63).
+
+Both are extracted as the report does: central differences of the rates of
+:class:`.dynamics.EngineTransient` at the trim, every integration suppressed (the quasi-steady
+gas path has no other state). This engine's heat-sink state is the metal temperature T_m
+(:mod:`.heat_sink`), so its model is first found in (NG, NP, T_m) with the output T41 =
+c x + e Wf, then carried exactly into the report's coordinates by z = (NG, NP, c x): A_z =
+M A M^-1, b_z = M b, d = e, with M the identity whose last row is c. A similarity transform,
+so the eigenvalues are the engine's own. (The report extracted its T41 row from Eq. 64 with
+T41 held while the others were perturbed; the exact transform differs from that by the T41ss
+dependence on T41 itself, a few per cent of the row.)
+
+Units inside are SI (rad/s, K, kg/s); :func:`report_model` converts the report's rpm, degR
+and lbm/s once, where it reads them.
 
 The NP row is not the engine's alone: the report linearized with its test load (a dynamometer
 trimmed by a collective input, p. 25), whose inertia and torque-speed slope it does not print.
 ``J_load`` [kg m^2] and ``load_slope`` [N m s/rad, d(load torque)/d(Np)] stand for them;
-:func:`identify_load` finds the two from the report's NP row (A_NP,NG fixes the inertia, then
-A_NP,NP the slope), so that b_NP is a prediction, not a fit. The 3- and 6-DOF models (heat
-sink) and the 5- and 6-DOF models (volume dynamics P3, P41, P45) need states this engine does
-not have yet.
+:func:`identify_load` finds the two from the report's 2-DOF NP row (A_NP,NG fixes the inertia,
+then A_NP,NP the slope), so that b_NP and the whole 3-DOF NP row are predictions, not fits.
+The 5- and 6-DOF models (volume dynamics P3, P41, P45) need states this engine does not have.
 """
 
 from __future__ import annotations
@@ -29,72 +42,143 @@ from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.stations import EngineState
 
-STATES = ("NG", "NP")
-#: the report's 2-DOF figures by Table B.1 trim
-REPORT_FIGURES = {"hover": "b01", "level 80 kt": "b03", "descent 80 kt": "b05"}
+#: the report's figures by model and Table B.1 trim
+REPORT_FIGURES = {
+    2: {"hover": "b01", "level 80 kt": "b03", "descent 80 kt": "b05"},
+    3: {"hover": "b07", "level 80 kt": "b09", "descent 80 kt": "b11"},
+}
+STATES = {2: ("NG", "NP"), 3: ("NG", "NP", "T41")}
+#: SI per report unit, by state (rpm for the speeds, degR for T41)
+_UNIT = {"NG": u.RPM, "NP": u.RPM, "T41": u.RANKINE}
 
 
 @dataclass
 class LinearModel:
-    """x_dot = A x + b Wf, x = (Ng, Np) [rad/s], Wf [kg/s]."""
+    """z_dot = A z + b Wf, outputs x = z + d Wf; z = (Ng, Np[, T41]) in rad/s and K, Wf in kg/s."""
 
-    A: np.ndarray          # (2, 2) [1/s]
-    b: np.ndarray          # (2,) [rad/s^2 per kg/s]
+    A: np.ndarray          # (n, n) [1/s and the states' unit ratios]
+    b: np.ndarray          # (n,) [state unit/s per kg/s]
+    d: np.ndarray          # (n,) [state unit per kg/s]: direct response of the outputs to fuel
+    states: tuple[str, ...]
     source: str
 
     @property
     def eigenvalues(self) -> np.ndarray:
         return np.sort(np.linalg.eigvals(self.A).real)
 
-    def in_report_units(self) -> tuple[np.ndarray, np.ndarray]:
-        """(A [1/s], b [rpm/s per lbm/s]) as the report prints them."""
-        return self.A.copy(), self.b / u.RPM * u.LBM
+    def in_report_units(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(A, b, d) as the report prints them: rpm, degR, lbm/s."""
+        s = np.array([_UNIT[n] for n in self.states])
+        return self.A * s[None, :] / s[:, None], self.b / s * u.LBM, self.d / s * u.LBM
 
 
-def report_model(trim: str) -> LinearModel:
-    """The report's 2-DOF model at ``trim`` (a key of REPORT_FIGURES), in SI."""
-    if trim not in REPORT_FIGURES:
-        raise ValueError(f"unknown trim {trim!r}; one of {', '.join(REPORT_FIGURES)}")
-    fig = REPORT_FIGURES[trim]
+def report_model(trim: str, dof: int = 2) -> LinearModel:
+    """The report's ``dof``-state model (2 or 3) at ``trim`` (a Table B.1 name), in SI."""
+    if dof not in REPORT_FIGURES:
+        raise ValueError(f"the report's models here have 2 or 3 states, not {dof!r}")
+    if trim not in REPORT_FIGURES[dof]:
+        raise ValueError(f"unknown trim {trim!r}; one of {', '.join(REPORT_FIGURES[dof])}")
+    fig = REPORT_FIGURES[dof][trim]
     path = resources.files("turboshaft.data.t700") / "linear" / f"{fig}.csv"
     with path.open() as f:
         rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     v = {(r["matrix"], r["row"], r["col"]): float(r["value"]) for r in rows}
-    A = np.array([[v[("A", i, j)] for j in STATES] for i in STATES])
-    b = np.array([v[("b", i, "")] for i in STATES]) * u.RPM / u.LBM
-    return LinearModel(A, b, f"TM-100991 Fig. B{int(fig[1:])}")
+    names = STATES[dof]
+    s = np.array([_UNIT[n] for n in names])
+    A = np.array([[v[("A", i, j)] for j in names] for i in names]) * s[:, None] / s[None, :]
+    b = np.array([v[("b", i, "")] for i in names]) * s / u.LBM
+    d = np.array([v.get(("d", i, ""), 0.0) for i in names]) * s / u.LBM
+    return LinearModel(A, b, d, names, f"TM-100991 Fig. B{int(fig[1:])}")
 
 
 def linearize(engine: TurboshaftEngine, trim: EngineState, cond: FlightCondition, J_load: float = 0.0,
-              load_slope: float = 0.0, rel_step: float = 1e-4) -> LinearModel:
-    """Central differences of the spool accelerations at ``trim`` (an equilibrium: the load
-    torque is the trim's shaft torque, plus ``load_slope`` x the Np perturbation)."""
-    tr = EngineTransient(engine, trim, cond, J_load=J_load)
-    w0, p0, wf0, q0 = tr.Ng, tr.Np, trim.Wf, trim.torque
+              load_slope: float = 0.0, dof: int = 2, tct41: float = k.TCT41, rel_step: float = 1e-4) -> LinearModel:
+    """The ``dof``-state model (2: no heat sink; 3: with it, ``tct41`` its Eq. 51 constant) by
+    central differences at ``trim`` (an equilibrium: the load torque is the trim's shaft
+    torque, plus ``load_slope`` x the Np perturbation)."""
+    if dof not in STATES:
+        raise ValueError(f"dof must be 2 or 3, got {dof!r}")
+    heat = dof == 3
+    tr = EngineTransient(engine, trim, cond, J_load=J_load, heat_sink=heat, tct41=tct41)
+    x0 = np.array([tr.Ng, tr.Np] + ([trim.T41] if heat else []))
+    wf0, q0, p0 = trim.Wf, trim.torque, tr.Np
 
-    def rates(w, p, wf):
-        r = tr.rates(w, p, wf, q0 + load_slope * (p - p0), cond)
-        return np.array([r.dNg, r.dNp])
+    def f(x, wf):
+        r = tr.rates(x[0], x[1], wf, q0 + load_slope * (x[1] - p0), cond, Tm=x[2] if heat else None)
+        return np.array([r.dNg, r.dNp] + ([r.dTm, r.T41] if heat else []))
 
-    x0 = np.array([w0, p0])
-    A = np.empty((2, 2))
-    for j in range(2):
-        h = rel_step * x0[j]
-        xp, xm = x0.copy(), x0.copy()
-        xp[j] += h
-        xm[j] -= h
-        A[:, j] = (rates(*xp, wf0) - rates(*xm, wf0)) / (2 * h)
-    h = rel_step * wf0
-    b = (rates(w0, p0, wf0 + h) - rates(w0, p0, wf0 - h)) / (2 * h)
-    return LinearModel(A, b, "turboshaft")
+    n = len(x0)
+    D = np.empty((len(f(x0, wf0)), n + 1))
+    for j in range(n + 1):
+        h = rel_step * (x0[j] if j < n else wf0)
+        xp, xm, wp, wm = x0.copy(), x0.copy(), wf0, wf0
+        if j < n:
+            xp[j] += h
+            xm[j] -= h
+        else:
+            wp, wm = wf0 + h, wf0 - h
+        D[:, j] = (f(xp, wp) - f(xm, wm)) / (2 * h)
+    A, b = D[:n, :n], D[:n, n]
+    d = np.zeros(n)
+    if heat:  # into the report's coordinates z = (Ng, Np, T41 - e Wf) = M x
+        M = np.eye(n)
+        M[2] = D[3, :n]
+        A = M @ A @ np.linalg.inv(M)
+        b = M @ b
+        d[2] = D[3, n]
+    return LinearModel(A, b, d, STATES[dof], "turboshaft")
 
 
 def identify_load(engine: TurboshaftEngine, trim: EngineState, cond: FlightCondition,
                   report: LinearModel) -> tuple[float, float]:
     """(J_load [kg m^2], load_slope [N m s/rad]) that make this engine's A_NP,NG and A_NP,NP
-    equal the report's: the NP row scales as 1/(J_PT + J_load), A_NP,NP adds -slope/J."""
+    equal the report's 2-DOF ones: the NP row scales as 1/(J_PT + J_load), A_NP,NP adds -slope/J."""
     m = linearize(engine, trim, cond)             # J_load 0, no slope: the engine's own torque derivatives
     J = k.J_PT * m.A[1, 0] / report.A[1, 0]
     dq_dnp = m.A[1, 1] * k.J_PT                   # d(PT torque)/d(Np) with the damping term
     slope = dq_dnp - report.A[1, 1] * J
     return J - k.J_PT, slope
+
+
+def compare(ours: LinearModel, ref: LinearModel, significant: float = 0.05) -> list[dict]:
+    """Element by element in the report's units: name, ours, the report's, relative error, and
+    whether the element is at least ``significant`` of its row's largest in the report (the
+    ones a linear model is judged on; the rest are differences of near-cancelling terms)."""
+    (A, b, d), (Ar, br, dr) = ours.in_report_units(), ref.in_report_units()
+    rows = []
+    for i, ni in enumerate(ref.states):
+        row_max = max(np.max(np.abs(Ar[i])), 0.0)
+        for j, nj in enumerate(ref.states):
+            rows.append(_element(f"A_{ni},{nj}", A[i, j], Ar[i, j], row_max, significant))
+        rows.append(_element(f"b_{ni}", b[i], br[i], abs(br[i]), significant))
+        if np.any(dr):
+            rows.append(_element(f"d_{ni}", d[i], dr[i], np.max(np.abs(dr)), significant))
+    return rows
+
+
+def _element(name, mine, theirs, scale, significant) -> dict:
+    err = (float(mine) - float(theirs)) / abs(theirs) if theirs else None
+    return {"element": name, "turboshaft": float(mine), "report": float(theirs),
+            "error": err, "significant": bool(theirs) and abs(theirs) >= significant * scale}
+
+
+def fit_tct41(engine_trims, loads, bounds=(0.2, 10.0)) -> tuple[float, float]:
+    """TCT41 of Eq. (51) that brings this engine's 3-DOF T41 rows (A_T41,NG, A_T41,T41, b_T41,
+    d_T41) closest to the report's at the given trims, in relative least squares. ``engine_trims``
+    maps a Table B.1 name to (engine, state, cond); ``loads`` maps it to (J_load, slope).
+    Returns (TCT41, rms relative error)."""
+    from scipy.optimize import minimize_scalar
+
+    refs = {t: report_model(t, 3) for t in engine_trims}
+
+    def cost(tct):
+        errs = []
+        for t, (eng, st, cond) in engine_trims.items():
+            m = linearize(eng, st, cond, *loads[t], dof=3, tct41=tct)
+            r = refs[t]
+            for mine, theirs in ((m.A[2, 0], r.A[2, 0]), (m.A[2, 2], r.A[2, 2]), (m.b[2], r.b[2]), (m.d[2], r.d[2])):
+                errs.append((mine - theirs) / theirs)
+        return float(np.mean(np.square(errs)))
+
+    res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 1e-3})
+    return float(res.x), float(np.sqrt(res.fun))

@@ -1,0 +1,69 @@
+"""The station-4.1 heat sink (NASA TM-100991 Eqs. 48-53, pdf pp. 11-12; Figure A11).
+
+The metal downstream of the combustor takes heat from the gas in a transient. As the report
+writes it, a lumped metal temperature T_m [K] obeys
+
+    c_m M dT_m/dt = hA (T41 - T_m),                      (Eq. 48)
+    c_p W41 (T41ss - T41) = c_m M dT_m/dt,               (Eq. 49)
+
+with T41ss the combustor's outlet temperature (no heat sink) and T41 the gas that reaches the
+gas-generator turbine. Eliminating T_m gives the lead-lag of Eq. (50),
+
+    T41 / T41ss = (tau1 s + 1) / (tau2 s + 1),   tau1 = c_m M / hA,   tau2 = tau1 + tau_c,
+
+where tau_c = c_m M / (c_p W41) = T41sgn / W41 with T41sgn = f_hs(NGc) (Eqs. 52-53; Figure A11,
+printed without a unit: with W41 in lbm/s it gives seconds, 1.0-1.5 s at the Table B.1
+trims). Eq. (51), tau1 = TCT41 x T41sgn / W41, names an empirical constant TCT41 the report
+does not print (:data:`~turboshaft.engine.constants.TCT41` says how it was identified).
+
+This module keeps the report's physical form: the state is the metal temperature T_m, and
+at each instant the gas temperature is the weighted mean that Eqs. (48)-(49) give,
+
+    T41 = (tau1 T41ss + tau_c T_m) / tau2,    dT_m/dt = (T41 - T_m) / tau1,
+
+which is Eq. (50) exactly when the time constants are frozen, needs no derivative of the
+fuel flow (the lead-lag's direct feed-through is in the weighting), and is at rest in steady
+state (T_m = T41 = T41ss), so trims are unchanged by it. The time constants depend on the
+instantaneous W41 and NGc, the report's "slowly varying coefficients" (Eq. 23).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from turboshaft.engine import constants as k
+from turboshaft.engine import units as u
+from turboshaft.engine.maps import T700Maps
+
+
+@dataclass(frozen=True)
+class HeatSinkTimes:
+    """The heat sink's time constants at one operating point [s]."""
+
+    tau1: float    # c_m M / hA, the lead (Eq. 51)
+    tau_c: float   # c_m M / (c_p W41) (Eq. 53)
+
+    @property
+    def tau2(self) -> float:
+        """The lag, tau1 + tau_c [s] (Eq. 50)."""
+        return self.tau1 + self.tau_c
+
+
+def time_constants(maps: T700Maps, W41: float, ngc: float, tct41: float = k.TCT41) -> HeatSinkTimes:
+    """Time constants at gas-generator turbine flow ``W41`` [kg/s] and corrected speed ``ngc``
+    [%]: tau_c = f_hs(NGc) / W41 with W41 in lbm/s (Eq. 53), tau1 = ``tct41`` tau_c (Eq. 51)."""
+    if not W41 > 0.0:
+        raise ValueError(f"the heat sink needs a positive turbine flow, got W41 = {W41!r} kg/s")
+    tau_c = maps.heat_sink(ngc) / (W41 / u.LBM)
+    return HeatSinkTimes(tct41 * tau_c, tau_c)
+
+
+def gas_temperature(T41ss: float, T_metal: float, times: HeatSinkTimes) -> float:
+    """Gas temperature T41 [K] entering the turbine, from the combustor's ``T41ss`` [K] and the
+    metal temperature ``T_metal`` [K] (Eqs. 48-49 with dT_m/dt eliminated)."""
+    return (times.tau1 * T41ss + times.tau_c * T_metal) / times.tau2
+
+
+def metal_rate(T41: float, T_metal: float, times: HeatSinkTimes) -> float:
+    """dT_m/dt [K/s] at gas temperature ``T41`` [K] (Eq. 48 divided by c_m M)."""
+    return (T41 - T_metal) / times.tau1
