@@ -63,10 +63,13 @@ class Plant:
     end state (the paper's once-pass-through spirit): on a 5 % fuel step it stays within 0.018 %
     Ng (3 % of the rise) of a 5 ms Heun reference, and it keeps the plant faster than 100 x
     real time; ``method="heun"`` is second order (0.2 % of the rise) at about 1.4 x the cost.
+    ``heat_sink`` (on) gives the engine the report's station-4.1 heat sink (T41 and what lies
+    behind it lag the combustor by the metal's heat soak, time constants of 1-4 s); off, T41
+    follows the combustor at once, as in the paper's component-level engine.
     """
 
     def __init__(self, scenario: Scenario, sensors: SensorModel | None = None, drive: DriveTrain | None = None,
-                 dt: float = 0.05, method: str = "euler", hold_on_failure: bool = False):
+                 dt: float = 0.05, method: str = "euler", hold_on_failure: bool = False, heat_sink: bool = True):
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"frame time must be positive, got {dt!r}")
         self.scenario = scenario
@@ -89,7 +92,7 @@ class Plant:
         self.governor = Governor.from_trims(0.7 * P, probe.Wf, P, state.Wf)
         self.governor.integral = 0.0
         self.transient = EngineTransient(self.engine, state, FlightCondition(H, V), J_load=self.drive.J_load,
-                                         method=method)
+                                         method=method, heat_sink=heat_sink)
         self.frame = PlantFrame(0.0, state, P, climb, "none", self.sensors.measure(self._sensed(state)))
 
     @staticmethod

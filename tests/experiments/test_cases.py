@@ -75,12 +75,14 @@ def test_seeds_are_summarized_by_mean_spread_and_worst():
 
 
 def test_ekf_baseline_tracks_a_deterioration():
+    """18 s after the event (the heat sink's soak slows the plant's settling: measured E1 3.0 %
+    at 20 s, 15.7 % at 12 s; without the heat sink 3.6 % and 8.2 %)."""
     from turboshaft.control.scenario import Scenario
 
-    sc = Scenario(name="short", duration=12.0, altitude=300.0, speed=25.0,
+    sc = Scenario(name="short", duration=20.0, altitude=300.0, speed=25.0,
                   health_events=[(2.0, {"D_com": -0.02, "D_gas": -0.01, "D_pow": 0.03})])
     r = run_case(sc, "ekf")
-    assert r["E1_max_pct"] < 10.0
+    assert r["E1_max_pct"] < 6.0
     assert r["compute_us_median"] > 10 * 20.0      # four engine solves per frame: far slower than MRR
 
 

@@ -35,7 +35,7 @@ from turboshaft.engine.mixer import mix
 from turboshaft.engine.solver import newton
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.turbines import gas_generator_turbine, gg_flow_capacity, power_turbine
-from turboshaft.engine.units import T_STD
+from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
 from turboshaft.thermo.atmosphere import isa, ram_inlet
 
@@ -265,7 +265,7 @@ class TurboshaftEngine:
             if not (math.isfinite(v) and 30.0 <= v <= 130.0):
                 raise EnvelopeError(f"{name} = {v!r} % is outside 30-130 %")
         ngc = corrected_speed_pct(ng_pct / 100.0 * k.NG_RATED, cond.T2)
-        start = guess if guess is not None else (self._last_x if self._last_x is not None else DEFAULT_GUESS)
+        start = guess if guess is not None else (self._last_x if self._last_x is not None else self.speed_guess(cond, ngc))
         x0 = np.array([start[1], start[2], start[3]], dtype=float)
 
         def fun(x):
@@ -280,7 +280,7 @@ class TurboshaftEngine:
         if not res.success:
             res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
         if not res.success and guess is None:
-            res = newton(fun, DEFAULT_GUESS[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+            res = newton(fun, self.speed_guess(cond, ngc)[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
         self._speed_jac = res.jacobian if res.success else None
         if not res.success:
             raise ConvergenceError(f"engine trim at Ng={ng_pct:.2f} % did not converge at H={cond.altitude:.0f} m, "
@@ -289,6 +289,20 @@ class TurboshaftEngine:
         self._last_x = np.array([ngc, pr, pr_gt, wf])
         return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, converged=not tracked, iterations=res.n_iter,
                              residual_norm=res.residual_norm).state
+
+    def speed_guess(self, cond: FlightCondition, ngc: float) -> np.ndarray:
+        """A cold start (NGc %, Ps3/P2, P44/P41, Wf kg/s) at corrected speed ``ngc`` [%], read
+        off the map rather than fixed: the compressor at its speed line's knee (where the
+        steady operating line runs from idle to maximum power), the fuel for a fuel-air ratio
+        of 0.015 and the gas-generator turbine at P44/P41 = 0.27 (both mid-range on the line), or
+        higher where that would put P45 below 1.25 x ambient."""
+        x, w, _ = self.maps.compressor._line(ngc)
+        pr = x[1]
+        wa2c, _ = self.maps.compressor.flow(pr, ngc)
+        W2 = wa2c * (1.0 + self.health.D_com) * (cond.p2 / P_STD) / math.sqrt(cond.T2 / T_STD)
+        # at low power the power turbine needs P45 a little above ambient: keep the guess there
+        p41 = 0.95 * pr * cond.p2 / k.K_PS3
+        return np.array([ngc, pr, min(0.6, max(0.27, 1.25 * cond.p0 / p41)), 0.015 * 0.85 * W2])
 
     def _solve_steady(self, cond, power, wf, np_pct, x0, tol):
         if power is not None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -48,7 +49,19 @@ class CompressorMap:
     The **surge line** is the locus of the k = 6 ends: the report does not model surge (pdf
     p.20), and the printed lines stop there. ``surge_pressure_ratio(WA2c)`` gives its pressure
     ratio as a function of corrected flow.
+
+    **Below the lowest printed line** (65 %; ground idle is about 65-69 %, the report's
+    sub-idle fuel steps go lower) the map is continued by similarity: every point k of a
+    speed line follows the power laws WA2c ~ NGc^a_k and (Ps3/P2 - 1) ~ NGc^b_k that join
+    the two lowest printed lines (65 and 80 %; a_k = 1.7-2.0, b_k = 3.3-3.7 here), the usual
+    fan-law form of part-speed map extension. The lines so built at :data:`SUB_IDLE_SPEEDS`
+    join the printed ones before the speed interpolation, so the map stays C1 across 65 %;
+    they are derived at load time from the printed lines, and a point on them is reported
+    as outside the map like any other extrapolation.
     """
+
+    #: corrected speeds [%] of the similarity lines built below the lowest printed one
+    SUB_IDLE_SPEEDS = (30.0, 40.0, 50.0, 57.5)
 
     def __init__(self):
         rows = _read_csv("f1_compressor_mass_flow.csv")
@@ -56,20 +69,42 @@ class CompressorMap:
         for r in rows:
             lines.setdefault(float(r["ngc_pct"]), []).append(
                 (int(r["k"]), float(r["ps3_p2"]), float(r["wa2c_lbm_per_s"]) * u.LBM))
-        self.speeds = sorted(lines)
-        pts = {s: sorted(lines[s]) for s in self.speeds}
+        printed = sorted(lines)
+        pts = {s: sorted(lines[s]) for s in printed}
         if any(len(p) != 7 for p in pts.values()):
             raise ValueError("f1: every speed line must have 7 points")
+        self.lines = dict(pts)                      # the printed lines only
+        self.ngc_range = (printed[0], printed[-1])
+        pts.update(self._similarity_lines(pts[printed[0]], pts[printed[1]], printed[0], printed[1]))
+        self.speeds = sorted(pts)
         # columns 0-6: Ps3/P2 of points k = 0..6; columns 7-13: their WA2c [kg/s]
         self._points = MultiTable1D(
             self.speeds,
             [[pts[s][k][1] for s in self.speeds] for k in range(7)]
             + [[pts[s][k][2] for s in self.speeds] for k in range(7)],
             "f1 speed-line points")
-        self.lines = pts
         self._surge = Table1D([pts[s][6][2] for s in self.speeds], [pts[s][6][1] for s in self.speeds],
                               "surge line PR(WA2c)", "kg/s", "1")
-        self.ngc_range = (self.speeds[0], self.speeds[-1])
+
+    @classmethod
+    def _similarity_lines(cls, low, next_, n_low, n_next):
+        """Speed lines at SUB_IDLE_SPEEDS from the two lowest printed ones (see the class doc).
+        Point k = 0 keeps its pressure ratio (the flat left end, below 1)."""
+        ln_ratio = math.log(n_next / n_low)
+        out = {}
+        for n in cls.SUB_IDLE_SPEEDS:
+            if n >= n_low:
+                continue
+            r = math.log(n / n_low)
+            line = []
+            for (k, pr0, w0), (_, pr1, w1) in zip(low, next_):
+                a = math.log(w1 / w0) / ln_ratio
+                pr = pr0 if k == 0 else 1.0 + (pr0 - 1.0) * math.exp(r * math.log((pr1 - 1.0) / (pr0 - 1.0)) / ln_ratio)
+                line.append((k, pr, w0 * math.exp(a * r)))
+            if any(b[1] <= a_[1] for a_, b in zip(line, line[1:])):
+                raise ValueError(f"f1: the similarity line at {n} % would not increase in pressure ratio")
+            out[n] = line
+        return out
 
     @lru_cache(maxsize=64)
     def _line(self, ngc: float) -> tuple[list[float], list[float], list[float]]:
@@ -94,6 +129,70 @@ class CompressorMap:
         return self.ngc_range[0] <= ngc <= self.ngc_range[1] and pr <= x[-1]
 
 
+class PowerTurbineFlow:
+    """f9 (Figure A9): power-turbine corrected flow W45c [kg/(s Pa)] against Ps9/P45 [1].
+
+    Inside the printed range (Ps9/P45 0.30-0.85) the PCHIP table of the printed points. Above
+    it the engine is at low power: with P45 close to the ambient static pressure the flow
+    must vanish at Ps9/P45 = 1, which a linear continuation does not do (it would pass 70 %
+    of the end flow with no pressure drop). There the table continues as the nozzle-like law
+
+        W45c = C sqrt(1 - x^m),   x = Ps9/P45,
+
+    with C and m fixed by the printed end's value and slope (C1 at 0.85; m = 7.2 here). At
+    x >= 1 the power turbine would pass reverse flow: an :class:`~turboshaft.errors.EnvelopeError`
+    (a solver shortens its step). Below the printed range the flow holds its end value
+    (choked). Both continuations are reported by ``in_range`` as outside the map.
+    """
+
+    def __init__(self, table: Table1D):
+        self.table = table
+        self.name = table.name
+        x1 = table.domain[1]
+        y1, d1 = table(x1), table.derivative(x1 - 1e-12)     # the last printed segment's end slope
+        if not (y1 > 0 and d1 < 0):
+            raise ValueError("f9: the printed flow must be positive and falling at its right end")
+        # y'/y = -m x^(m-1) / (2 (1 - x^m)) at x1, a falling function of m above m = 2: bisect
+        want = -d1 / y1
+
+        def g(m):
+            return m * x1 ** (m - 1) / (2.0 * (1.0 - x1 ** m))
+
+        lo, hi = 2.0, 200.0
+        if not g(hi) < want < g(lo):
+            raise ValueError(f"f9: no nozzle-law continuation matches the printed end (slope/value {want:.3f})")
+        for _ in range(100):
+            m = 0.5 * (lo + hi)
+            if g(m) > want:
+                lo = m
+            else:
+                hi = m
+        self.m = m
+        self.C = y1 / math.sqrt(1.0 - x1 ** m)
+        self._x1 = x1
+
+    def __call__(self, x: float) -> float:
+        if x <= self._x1:
+            return self.table(x)
+        if x >= 1.0:
+            from turboshaft.errors import EnvelopeError
+
+            raise EnvelopeError(f"power turbine at Ps9/P45 = {x:.4f}: no forward flow at or above 1")
+        return self.C * math.sqrt(1.0 - x ** self.m)
+
+    def derivative(self, x: float) -> float:
+        if x <= self._x1:
+            return self.table.derivative(x)
+        return -self.C * self.m * x ** (self.m - 1) / (2.0 * math.sqrt(1.0 - x ** self.m))
+
+    def in_range(self, x: float) -> bool:
+        return self.table.in_range(x)
+
+    @property
+    def x(self):
+        return self.table.x
+
+
 @dataclass(frozen=True)
 class T700Maps:
     """All component maps of the report, in SI (see each table's ``name`` and units)."""
@@ -106,7 +205,7 @@ class T700Maps:
     combustor_efficiency: Table1D   # f6: eta [1] vs FAR [1]
     gg_turbine_energy: Table1D      # f7: dH_GT / theta41 [J/kg] vs P45/P41 [1]
     pt_energy: Table1D              # f8: dH_PT / theta45 [J/kg] vs P49/P45 [1]
-    pt_flow: Table1D                # f9: W45c [kg/(s Pa)] vs Ps9/P45 [1]; W45 = W45c P45 / sqrt(theta45)
+    pt_flow: PowerTurbineFlow       # f9: W45c [kg/(s Pa)] vs Ps9/P45 [1]; W45 = W45c P45 / sqrt(theta45)
     exhaust_loss: Table1D           # f10: P49/Ps9 [1] vs NGc [%]
     heat_sink: Table1D              # f_hs: T41sgn [1] vs NGc [%]
 
@@ -126,7 +225,8 @@ def load_t700_maps() -> T700Maps:
         gg_turbine_energy=Table1D(*_xy("f7_gg_turbine_energy.csv", yscale=u.BTU_PER_LBM), "f7 dH_GT/theta41",
                                   "1", "J/kg"),
         pt_energy=Table1D(*_xy("f8_pt_energy.csv", yscale=u.BTU_PER_LBM), "f8 dH_PT/theta45", "1", "J/kg"),
-        pt_flow=Table1D(*_xy("f9_pt_mass_flow.csv", yscale=u.LBM / u.PSI), "f9 W45c", "1", "kg/(s Pa)"),
+        pt_flow=PowerTurbineFlow(Table1D(*_xy("f9_pt_mass_flow.csv", yscale=u.LBM / u.PSI), "f9 W45c", "1",
+                                         "kg/(s Pa)", extrapolate="hold")),
         exhaust_loss=Table1D(*_xy("f10_exhaust_pressure_loss.csv"), "f10 P49/Ps9", "%", "1", extrapolate="hold"),
         heat_sink=Table1D(*_xy("fhs_heat_sink_constant.csv"), "f_hs T41sgn", "%", "1", extrapolate="hold"),
     )
