@@ -14,8 +14,8 @@ import sys
 from turboshaft._version import __version__
 
 #: the subcommands, each a module of turboshaft.commands
-COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "launch", "linearize", "replay", "report", "simulate",
-            "study", "train", "trim")
+COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "engine-report", "launch", "linearize", "replay",
+            "report", "simulate", "study", "train", "trim")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -26,7 +26,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"turboshaft {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        importlib.import_module(f"turboshaft.commands.{name}").add_parser(sub)
+        importlib.import_module(f"turboshaft.commands.{name.replace('-', '_')}").add_parser(sub)
     return parser
 
 

@@ -47,9 +47,9 @@ def test_every_subcommand_is_an_add_parser_run_pair_in_commands():
     from turboshaft import cli, commands
 
     files = {p.stem for p in Path(commands.__file__).parent.glob("*.py")} - {"__init__", "common"}
-    assert files == set(cli.COMMANDS)
+    assert files == {c.replace("-", "_") for c in cli.COMMANDS}      # engine-report lives in engine_report.py
     assert _commands() == sorted(cli.COMMANDS)
     for name in cli.COMMANDS:
-        mod = importlib.import_module(f"turboshaft.commands.{name}")
+        mod = importlib.import_module(f"turboshaft.commands.{name.replace('-', '_')}")
         assert callable(mod.add_parser)
         assert callable(getattr(mod, "run", None)) or name in ("bag", "bench"), name

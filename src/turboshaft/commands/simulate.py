@@ -17,10 +17,13 @@ def add_parser(sub) -> None:
                        "or a TOML scenario file in 50 ms frames; write truth and sensor channels per frame.")
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("--scenario", metavar="NAME|FILE", help="closed loop: helicopter, controllers, engine, sensors")
-    what.add_argument("--fuel", metavar="FILE.csv", help="open loop, the engine alone: a fuel schedule (columns time_s "
-                      "and wf_lb_per_hr or wf_kg_per_s), from a trim at its first fuel flow; with --hold-np as the "
-                      "report's Figs 9-10 (Np held by suppressing its integration)")
+    what.add_argument("--fuel", metavar="FILE.csv|fig9|fig10", help="open loop, the engine alone: a fuel schedule "
+                      "(columns time_s and wf_lb_per_hr or wf_kg_per_s), from a trim at its first fuel flow, or the "
+                      "report's step of Fig. 9 (400 -> 775 lb/hr) or Fig. 10 (400 -> 125 lb/hr); with --hold-np as "
+                      "the report runs them (Np held by suppressing its integration)")
     p.add_argument("--hold-np", action="store_true", help="with --fuel: hold the power-turbine speed at 100 %%")
+    p.add_argument("--no-heat-sink", action="store_true",
+                   help="leave out the station-4.1 heat sink (T41 follows the combustor at once)")
     p.add_argument("--altitude", type=float, default=0.0, help="with --fuel: altitude [m] (default 0)")
     p.add_argument("--speed", type=float, default=0.0, help="with --fuel: forward speed [m/s] (default 0)")
     p.add_argument("--out", required=True, metavar="run.csv", help="CSV file to write")
@@ -41,44 +44,26 @@ DT_RANGE = (1e-3, 0.1)
 PLOT_ROWS = 20000
 
 
-#: the columns of an open-loop run, in the report's units (TM-100991 Figs 9-10): name -> (state
-#: attribute, scale from SI); the report's station 4.5 (PT inlet) is the paper's 44
-REPORT_COLUMNS = {
-    "PCNG_pct": ("Ng", 1.0), "PS3_psia": ("ps3", None), "T41_R": ("T41", None), "T45_R": ("T44", None),
-    "TORQ45_ftlbf": ("torque", None), "WF_lb_per_hr": ("Wf", None),
-}
-
-
-def _report_row(t: float, st) -> dict:
-    from turboshaft.engine import units as u
-
-    scale = {"PS3_psia": 1 / u.PSI, "T41_R": 1 / u.RANKINE, "T45_R": 1 / u.RANKINE, "TORQ45_ftlbf": 1 / u.FT_LBF,
-             "WF_lb_per_hr": 1 / u.LB_PER_HR, "PCNG_pct": 1.0}
-    r = {"t_s": t}
-    r.update({name: getattr(st, attr) * scale[name] for name, (attr, _) in REPORT_COLUMNS.items()})
-    r.update(Np_pct=st.Np, ps3_Pa=st.ps3, T41_K=st.T41, T44_K=st.T44, torque_Nm=st.torque, Wf_kg_s=st.Wf,
-             power_W=st.power, SMC=st.SMC)
-    return r
-
-
 def run_fuel(args) -> int:
     """Open loop: the engine alone on a fuel schedule (see the --fuel help)."""
     from turboshaft.engine.dynamics import FuelSchedule, run_fuel_schedule
     from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+    from turboshaft.engine.report_tables import FUEL_STEPS, fuel_step, report_row
     from turboshaft.fileio import OutputError, atomic_output
 
     try:
         if not (math.isfinite(args.dt) and DT_RANGE[0] <= args.dt <= DT_RANGE[1]):
             raise ValueError(f"--dt must be between {DT_RANGE[0]:g} and {DT_RANGE[1]:g} s, got {args.dt}")
-        schedule = FuelSchedule.from_csv(args.fuel)
+        schedule = fuel_step(args.fuel) if args.fuel in FUEL_STEPS else FuelSchedule.from_csv(args.fuel)
         t0 = time.perf_counter()
         states = run_fuel_schedule(TurboshaftEngine(), FlightCondition(args.altitude, args.speed), schedule,
-                                   dt=args.dt, hold_np=args.hold_np, method=args.method)
+                                   dt=args.dt, hold_np=args.hold_np, method=args.method,
+                                   heat_sink=not args.no_heat_sink)
         wall = time.perf_counter() - t0
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft simulate: {exc}", file=sys.stderr)
         return 2
-    rows = [_report_row(i * args.dt, st) for i, st in enumerate(states)]
+    rows = [report_row(i * args.dt, st) for i, st in enumerate(states)]
     try:
         with atomic_output(args.out, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -87,34 +72,16 @@ def run_fuel(args) -> int:
     except OutputError as exc:
         print(f"turboshaft simulate: {exc}", file=sys.stderr)
         return 2
+    hs = "no heat sink" if args.no_heat_sink else "heat sink"
     print(f"{args.fuel}: {len(rows) - 1} steps of {args.dt * 1e3:.0f} ms in {wall:.2f} s, Np "
-          f"{'held' if args.hold_np else 'free (no load)'}; wrote {args.out}")
+          f"{'held' if args.hold_np else 'free (no load)'}, {hs}; wrote {args.out}")
     if args.plot:
-        plot_report_units(rows, args.plot, title=f"fuel schedule {args.fuel}" + (", Np held" if args.hold_np else ""))
+        from turboshaft.experiments.engine_report import plot_report_units
+
+        plot_report_units([rows], args.plot, title=f"fuel schedule {args.fuel}" + (", Np held" if args.hold_np else "")
+                          + f", {hs}")
         print(f"wrote {args.plot}")
     return 0
-
-
-def plot_report_units(rows: list[dict], path: str, title: str = "") -> None:
-    """PCNG, PS3, T41, T45, TORQ45 and WF against time, in the report's units (its Figs 9-10)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t = [r["t_s"] for r in rows]
-    labels = {"PCNG_pct": "PCNG [%]", "PS3_psia": "PS3 [psia]", "T41_R": "T41 [°R]", "T45_R": "T45 [°R]",
-              "TORQ45_ftlbf": "TORQ45 [ft lbf]", "WF_lb_per_hr": "WF [lb/hr]"}
-    fig, ax = plt.subplots(len(labels), 1, figsize=(7, 11), sharex=True)
-    for a, (col, lab) in zip(ax, labels.items()):
-        a.plot(t, [r[col] for r in rows])
-        a.set_ylabel(lab, fontsize=8)
-        a.grid(alpha=0.3)
-    ax[-1].set_xlabel("time [s]")
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def run(args) -> int:
@@ -132,7 +99,8 @@ def run(args) -> int:
         if not (math.isfinite(args.dt) and DT_RANGE[0] <= args.dt <= DT_RANGE[1]):
             raise ValueError(f"--dt must be between {DT_RANGE[0]:g} and {DT_RANGE[1]:g} s, got {args.dt}")
         scenario = get(args.scenario)
-        plant = Plant(scenario, SensorModel(seed=args.seed, enabled=not args.no_noise), dt=args.dt, method=args.method)
+        plant = Plant(scenario, SensorModel(seed=args.seed, enabled=not args.no_noise), dt=args.dt, method=args.method,
+                      heat_sink=not args.no_heat_sink)
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft simulate: {exc}", file=sys.stderr)
         return 2

@@ -246,12 +246,14 @@ class FuelSchedule:
 
 
 def run_fuel_schedule(engine: TurboshaftEngine, cond: FlightCondition, schedule, duration: float | None = None,
-                      dt: float = 0.05, hold_np: bool = True, method: str = "heun") -> list[EngineState]:
+                      dt: float = 0.05, hold_np: bool = True, method: str = "heun",
+                      heat_sink: bool = True) -> list[EngineState]:
     """The report's open-loop test: trim at the schedule's first fuel flow with Np at 100 %,
     then follow the schedule for ``duration`` [s] (default: to its last point) in steps of
-    ``dt`` [s], Np held (``hold_np``). Returns the states at t = 0, dt, 2 dt, ..."""
+    ``dt`` [s], Np held (``hold_np``), with or without the heat sink. Returns the states at
+    t = 0, dt, 2 dt, ..."""
     start = engine.trim(cond, wf=schedule(0.0), np_pct=100.0)
-    tr = EngineTransient(engine, start, cond, method=method, hold_np=hold_np)
+    tr = EngineTransient(engine, start, cond, method=method, hold_np=hold_np, heat_sink=heat_sink)
     duration = schedule.duration if duration is None else duration
     n = max(1, round(duration / dt))
     return [start] + [tr.step(dt, schedule) for _ in range(n)]

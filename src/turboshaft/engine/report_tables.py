@@ -12,12 +12,33 @@ TABLE_B1 = {
 #: the trims' power-turbine speed, % of the 20900 rpm rated
 NP_TABLE_B1 = 100.0 * 20895.0 / 20900.0
 
+#: The report's open-loop fuel steps, lbm/hr (Figs 9 and 10, pdf pp. 45-46: "Response to a step
+#: increase in fuel flow from 400 to 775 lbm per hour", "... decrease ... from 400 to 125"),
+#: sea-level static, Np held by suppressing its integration (p. 25), over the figures' 0-5 s axis.
+FUEL_STEPS = {"fig9": (400.0, 775.0), "fig10": (400.0, 125.0)}
+FUEL_STEP_DURATION = 5.0   # s, the figures' time axis
+#: The instant of the step is not printed; the figures' first reference markers, at the
+#: pre-step level, sit near 0.1 s. Taken as 0.2 s, the fuel ramping over 1 ms.
+FUEL_STEP_TIME = 0.2       # s
+
 
 def report_condition():
     """The flight condition of the Table B.1 trims (sea level, static, no ram recovery)."""
     from turboshaft.engine.engine import FlightCondition
 
     return FlightCondition(0.0, 0.0, ram_recovery=0.0)
+
+
+def fuel_step(name: str):
+    """The fuel schedule of the report's Fig. 9 or 10 (``name`` "fig9" or "fig10"), in SI."""
+    from turboshaft.engine import units as u
+    from turboshaft.engine.dynamics import FuelSchedule
+
+    if name not in FUEL_STEPS:
+        raise ValueError(f"unknown fuel step {name!r}; one of {', '.join(FUEL_STEPS)}")
+    a, b = (w * u.LB_PER_HR for w in FUEL_STEPS[name])
+    t = FUEL_STEP_TIME
+    return FuelSchedule([0.0, t, t + 1e-3, FUEL_STEP_DURATION], [a, a, b, b])
 
 
 def trim_b1(name: str, engine=None):
@@ -29,3 +50,26 @@ def trim_b1(name: str, engine=None):
         raise ValueError(f"unknown Table B.1 trim {name!r}; one of {', '.join(TABLE_B1)}")
     e = engine or TurboshaftEngine()
     return e, e.trim(report_condition(), power=TABLE_B1[name][0] * u.HP, np_pct=NP_TABLE_B1)
+
+
+#: an open-loop run's columns in the report's units (Figs 9-10: PCNG %, PS3 psia, T41 and T45
+#: degR, TORQ45 ft lbf, WF lb/hr): name -> (EngineState attribute, SI per report unit); the
+#: report's station 4.5 (power-turbine inlet) is the paper's 44
+def _report_columns():
+    from turboshaft.engine import units as u
+
+    return {"PCNG_pct": ("Ng", 1.0), "PS3_psia": ("ps3", u.PSI), "T41_R": ("T41", u.RANKINE),
+            "T45_R": ("T44", u.RANKINE), "TORQ45_ftlbf": ("torque", u.FT_LBF), "WF_lb_per_hr": ("Wf", u.LB_PER_HR)}
+
+
+REPORT_LABELS = {"PCNG_pct": "PCNG [%]", "PS3_psia": "PS3 [psia]", "T41_R": "T41 [°R]", "T45_R": "T45 [°R]",
+                 "TORQ45_ftlbf": "TORQ45 [ft lbf]", "WF_lb_per_hr": "WF [lb/hr]"}
+
+
+def report_row(t: float, st) -> dict:
+    """One state of a run at time ``t`` [s] in the report's units, with the SI values beside."""
+    r = {"t_s": t}
+    r.update({name: getattr(st, attr) / scale for name, (attr, scale) in _report_columns().items()})
+    r.update(Np_pct=st.Np, ps3_Pa=st.ps3, T41_K=st.T41, T44_K=st.T44, torque_Nm=st.torque, Wf_kg_s=st.Wf,
+             power_W=st.power, SMC=st.SMC)
+    return r

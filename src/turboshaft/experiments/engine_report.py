@@ -1,0 +1,245 @@
+"""``turboshaft engine-report``: the engine over its whole operating line and in the report's
+fuel steps, as figures and a Markdown report (``reports/engine/``).
+
+1. **Operating line** at sea-level static, Np 100 %, no ram (the report's test condition): a
+   fresh engine (cold start) trimmed at each of :data:`OPERATING_LINE_WF` fuel flows from below
+   ground idle to maximum power, and trimmed at speed at as many gas-generator speeds over
+   the same range; every solve is counted, and the curves Ng(Wf), shp(Wf), Ps3(Ng) drawn.
+2. **Fuel steps** of the report's Figs 9 and 10 (Np held), with and without the station-4.1
+   heat sink, in the report's units: T41 and T45 against their new steady values, Ng at the
+   times the report's text discusses, and when the torque crosses zero on the deceleration.
+3. Table B.1 at its three trims, each entry's error.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from turboshaft.engine import units as u
+from turboshaft.engine.dynamics import run_fuel_schedule
+from turboshaft.engine.engine import TurboshaftEngine
+from turboshaft.engine.report_tables import (
+    FUEL_STEP_TIME,
+    FUEL_STEPS,
+    NP_TABLE_B1,
+    REPORT_LABELS,
+    TABLE_B1,
+    fuel_step,
+    report_condition,
+    report_row,
+)
+from turboshaft.errors import TurboshaftError
+
+#: fuel flows of the operating line [lb/hr]: below ground idle (about 140 lb/hr here, 65-69 %
+#: Ng) to the maps' top (100 % NGc near 850 lb/hr)
+OPERATING_LINE_WF = tuple(float(w) for w in np.linspace(110.0, 900.0, 30))
+#: gas-generator speeds [%] of the trim-at-speed sweep, over the same line
+OPERATING_LINE_NG = tuple(float(n) for n in np.linspace(58.0, 101.0, 30))
+#: the report's Table B.1 columns (Ng rpm, Wf lbm/hr, Ps3 psia, T41 degR, P45 psia, T45 degR)
+_B1_COLUMNS = (("Ng", "rpm", lambda s: s.Ng / 100 * 44700.0), ("Wf", "lbm/hr", lambda s: s.Wf / u.LB_PER_HR),
+               ("Ps3", "psia", lambda s: s.ps3 / u.PSI), ("T41", "degR", lambda s: s.T41 / u.RANKINE),
+               ("P45", "psia", lambda s: s.p44 / u.PSI), ("T45", "degR", lambda s: s.T44 / u.RANKINE))
+
+
+def operating_line(wf_lb_hr=OPERATING_LINE_WF, ng_pct=OPERATING_LINE_NG) -> dict:
+    """Cold-start trims along the line: by fuel flow and by gas-generator speed."""
+    cond = report_condition()
+    by_fuel, by_speed = [], []
+    for wf in wf_lb_hr:
+        t0 = time.perf_counter()
+        try:
+            s = TurboshaftEngine().trim(cond, wf=wf * u.LB_PER_HR, np_pct=100.0)
+            by_fuel.append({"Wf_lb_hr": wf, "ok": True, "Ng_pct": s.Ng, "NGc_pct": s.NGc, "shp": s.power / u.HP,
+                            "Ps3_psia": s.ps3 / u.PSI, "T41_R": s.T41 / u.RANKINE, "T45_R": s.T44 / u.RANKINE,
+                            "SMC": s.SMC, "iterations": s.iterations, "ms": 1e3 * (time.perf_counter() - t0),
+                            "warnings": s.warnings})
+        except TurboshaftError as exc:
+            by_fuel.append({"Wf_lb_hr": wf, "ok": False, "error": str(exc)})
+    for ng in ng_pct:
+        try:
+            s = TurboshaftEngine().trim_at_speed(cond, ng, 100.0)
+            by_speed.append({"Ng_pct": ng, "ok": True, "Wf_lb_hr": s.Wf / u.LB_PER_HR, "shp": s.power / u.HP})
+        except TurboshaftError as exc:
+            by_speed.append({"Ng_pct": ng, "ok": False, "error": str(exc)})
+    good = [r for r in by_fuel if r["ok"]]
+    mono = {k: bool(np.all(np.diff([r[k] for r in good]) > 0)) for k in ("Ng_pct", "shp", "Ps3_psia")}
+    warned = {}
+    for r in good:
+        for w in r["warnings"]:
+            key = w.split(" (")[0]
+            warned[key] = warned.get(key, 0) + 1
+    return {"by_fuel": by_fuel, "by_speed": by_speed, "converged_fuel": len(good),
+            "converged_speed": sum(r["ok"] for r in by_speed), "monotone": mono, "warnings": warned}
+
+
+def fuel_steps(dt: float = 0.05) -> dict:
+    """The report's Figs 9 and 10 with and without the heat sink, rows in the report's units,
+    and the figures of merit."""
+    cond = report_condition()
+    out = {}
+    for name in FUEL_STEPS:
+        sched = fuel_step(name)
+        end = TurboshaftEngine().trim(cond, wf=sched(sched.duration), np_pct=100.0)
+        for hs in (True, False):
+            states = run_fuel_schedule(TurboshaftEngine(), cond, sched, dt=dt, hold_np=True, heat_sink=hs)
+            rows = [report_row(i * dt, s) for i, s in enumerate(states)]
+            out[(name, hs)] = {"rows": rows, "merit": _merit(rows, end, name)}
+    return out
+
+
+def _merit(rows: list[dict], end, name: str) -> dict:
+    t = np.array([r["t_s"] for r in rows])
+    after = t >= FUEL_STEP_TIME
+
+    def col(c):
+        return np.array([r[c] for r in rows])
+
+    up = FUEL_STEPS[name][1] > FUEL_STEPS[name][0]
+    T41, T45, ng, q = col("T41_R"), col("T45_R"), col("PCNG_pct"), col("TORQ45_ftlbf")
+    T41_end, T45_end = end.T41 / u.RANKINE, end.T44 / u.RANKINE
+    pick = (lambda a: float(a[after].max())) if up else (lambda a: float(a[after].min()))
+    zero = np.nonzero(after & (q <= 0.0))[0]
+    return {"T41_extreme_R": pick(T41), "T41_new_steady_R": T41_end,
+            "T41_beyond_steady_R": (pick(T41) - T41_end) * (1 if up else -1),
+            "T45_extreme_R": pick(T45), "T45_new_steady_R": T45_end,
+            "T45_beyond_steady_R": (pick(T45) - T45_end) * (1 if up else -1),
+            "Ng_at_s": {f"{s:g}": float(np.interp(s, t, ng)) for s in (0.5, 1.0, 1.5, 2.0, 3.0, 4.5)},
+            "Ng_new_steady_pct": end.Ng, "Ng_end_pct": float(ng[-1]),
+            "torque_zero_s": float(t[zero[0]]) if len(zero) else None}
+
+
+def table_b1() -> list[dict]:
+    """Each Table B.1 entry beside the engine's, error in per cent."""
+    cond = report_condition()
+    out = []
+    for name, (shp, values) in TABLE_B1.items():
+        s = TurboshaftEngine().trim(cond, power=shp * u.HP, np_pct=NP_TABLE_B1)
+        for (col, unit, f), ref in zip(_B1_COLUMNS, values):
+            out.append({"trim": name, "quantity": col, "unit": unit, "report": ref, "turboshaft": f(s),
+                        "error_pct": 100.0 * (f(s) - ref) / ref})
+    return out
+
+
+def plot_report_units(runs: list[list[dict]], path, title: str = "", labels=None, styles=None) -> None:
+    """PCNG, PS3, T41, T45, TORQ45 and WF against time in the report's units (its Figs 9-10),
+    one line per run (rows as :func:`~turboshaft.engine.report_tables.report_row` gives)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(len(REPORT_LABELS), 1, figsize=(7, 11), sharex=True)
+    for k, rows in enumerate(runs):
+        t = [r["t_s"] for r in rows]
+        for a, col in zip(ax, REPORT_LABELS):
+            a.plot(t, [r[col] for r in rows], (styles or ["-"] * len(runs))[k],
+                   label=(labels[k] if labels else None))
+    for a, lab in zip(ax, REPORT_LABELS.values()):
+        a.set_ylabel(lab, fontsize=8)
+        a.grid(alpha=0.3)
+    if labels:
+        ax[0].legend(fontsize=8)
+    ax[-1].set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_operating_line(line: dict, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    good = [r for r in line["by_fuel"] if r["ok"]]
+    wf = [r["Wf_lb_hr"] for r in good]
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+    ax[0].plot(wf, [r["Ng_pct"] for r in good], "o-", ms=3)
+    ax[0].set(xlabel="WF [lb/hr]", ylabel="PCNG [%]")
+    ax[1].plot(wf, [r["shp"] for r in good], "o-", ms=3)
+    ax[1].axhline(0.0, color="k", lw=0.6)
+    ax[1].set(xlabel="WF [lb/hr]", ylabel="shaft power [shp]")
+    ax[2].plot([r["Ng_pct"] for r in good], [r["Ps3_psia"] for r in good], "o-", ms=3)
+    ax[2].set(xlabel="PCNG [%]", ylabel="PS3 [psia]")
+    for a in ax:
+        a.grid(alpha=0.3)
+    ax[2].axvspan(min(r["Ng_pct"] for r in good), 65.0, color="0.9")
+    ax[2].text(0.02, 0.95, "below the lowest printed\nf1 speed line (65 %)", transform=ax[2].transAxes, fontsize=7,
+               va="top")
+    fig.suptitle("Steady operating line, sea level static, Np 100 %: a cold start at every point", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def markdown(line: dict, steps: dict, b1: list[dict]) -> str:
+    n_f, n_s = len(line["by_fuel"]), len(line["by_speed"])
+    good = [r for r in line["by_fuel"] if r["ok"]]
+    lines = ["# The engine over its operating line and in the report's fuel steps", "",
+             "Written by `turboshaft engine-report`. Sea level static, no ram, Np 100 % (NASA TM-100991's test "
+             "condition).", "",
+             "## Table B.1", "", "| trim | quantity | report | turboshaft | error |", "|---|---|---|---|---|"]
+    for r in b1:
+        lines.append(f"| {r['trim']} | {r['quantity']} [{r['unit']}] | {r['report']:.5g} | {r['turboshaft']:.5g} | "
+                     f"{r['error_pct']:+.2f} % |")
+    worst = max(b1, key=lambda r: abs(r["error_pct"]))
+    lines += ["", f"Largest error: {worst['quantity']} at {worst['trim']}, {worst['error_pct']:+.2f} %.", "",
+              "## Operating line", "", "![operating line](operating_line.png)", "",
+              f"Cold starts converged: **{line['converged_fuel']}/{n_f}** by fuel flow "
+              f"({OPERATING_LINE_WF[0]:.0f}-{OPERATING_LINE_WF[-1]:.0f} lb/hr), **{line['converged_speed']}/{n_s}** "
+              f"by gas-generator speed ({OPERATING_LINE_NG[0]:.0f}-{OPERATING_LINE_NG[-1]:.0f} %). Monotone in Wf: "
+              + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in line["monotone"].items()) + ".", "",
+              "Points outside a printed map (the solve goes on, the state carries the warning): "
+              + ("; ".join(f"{k}: {v} of {len(good)}" for k, v in line["warnings"].items()) or "none") + ".", "",
+              "| Wf [lb/hr] | Ng [%] | shp | Ps3 [psia] | T41 [°R] | T45 [°R] | SMC | Newton its | ms |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for r in line["by_fuel"]:
+        if r["ok"]:
+            lines.append(f"| {r['Wf_lb_hr']:.1f} | {r['Ng_pct']:.2f} | {r['shp']:.1f} | {r['Ps3_psia']:.2f} | "
+                         f"{r['T41_R']:.0f} | {r['T45_R']:.0f} | {r['SMC']:.3f} | {r['iterations']} | {r['ms']:.1f} |")
+        else:
+            lines.append(f"| {r['Wf_lb_hr']:.1f} | failed: {r['error']} | | | | | | | |")
+    lines += ["", "## The report's fuel steps (Figs 9 and 10), Np held", "",
+              f"Steps at t = {FUEL_STEP_TIME:g} s (the instant is not printed in the report); solid: with the "
+              "station-4.1 heat sink, dashed: without.", ""]
+    for name in FUEL_STEPS:
+        lines += [f"![{name}]({name}.png)", ""]
+    lines += ["| step | heat sink | T41 extreme / new steady [°R] | beyond | T45 extreme / new steady [°R] | beyond "
+              "| Ng at 1 / 2 / 3 / 4.5 s [%] | Ng new steady | torque zero at |", "|---|---|---|---|---|---|---|---|---|"]
+    for (name, hs), v in steps.items():
+        m = v["merit"]
+        ng = " / ".join(f"{m['Ng_at_s'][k]:.1f}" for k in ("1", "2", "3", "4.5"))
+        tz = f"{m['torque_zero_s']:.2f} s" if m["torque_zero_s"] is not None else "--"
+        lines.append(f"| {name} {FUEL_STEPS[name][0]:.0f} -> {FUEL_STEPS[name][1]:.0f} lb/hr | {'on' if hs else 'off'} "
+                     f"| {m['T41_extreme_R']:.0f} / {m['T41_new_steady_R']:.0f} | {m['T41_beyond_steady_R']:+.0f} "
+                     f"| {m['T45_extreme_R']:.0f} / {m['T45_new_steady_R']:.0f} | {m['T45_beyond_steady_R']:+.0f} "
+                     f"| {ng} | {m['Ng_new_steady_pct']:.1f} | {tz} |")
+    lines += ["", "'beyond': how far the temperature goes past its new steady value (positive: an overshoot on the "
+              "acceleration, an undershoot on the deceleration)."]
+    return "\n".join(lines) + "\n"
+
+
+def run(out_dir="reports/engine", log=print) -> Path:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    log("Table B.1 ...")
+    b1 = table_b1()
+    log(f"operating line: {len(OPERATING_LINE_WF)} cold trims by fuel flow, {len(OPERATING_LINE_NG)} by speed ...")
+    line = operating_line()
+    plot_operating_line(line, out / "operating_line.png")
+    log("fuel steps of Figs 9 and 10, with and without the heat sink ...")
+    steps = fuel_steps()
+    for name in FUEL_STEPS:
+        a, b = FUEL_STEPS[name]
+        plot_report_units([steps[(name, True)]["rows"], steps[(name, False)]["rows"]], out / f"{name}.png",
+                          title=f"TM-100991 {name.replace('fig', 'Fig. ')} input: {a:.0f} -> {b:.0f} lb/hr, Np held",
+                          labels=["heat sink", "no heat sink"], styles=["-", "--"])
+    path = out / "engine.md"
+    path.write_text(markdown(line, steps, b1))
+    log(f"wrote {path}")
+    return path
+
