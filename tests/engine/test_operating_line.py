@@ -65,7 +65,9 @@ def test_the_compressor_map_continues_below_its_lowest_line_smoothly():
     # the similarity law: the knee's flow at 50 % follows the 65-80 % power law
     (_, pr65, w65), (_, pr80, w80) = cmap.lines[65.0][1], cmap.lines[80.0][1]
     a = math.log(w80 / w65) / math.log(80 / 65)
+    b = math.log((pr80 - 1) / (pr65 - 1)) / math.log(80 / 65)
     assert cmap._line(50.0)[1][1] == pytest.approx(w65 * (50 / 65) ** a, rel=1e-6)
+    assert cmap._line(50.0)[0][1] == pytest.approx(1 + (pr65 - 1) * (50 / 65) ** b, rel=1e-6)
 
 
 def test_the_power_turbine_flow_vanishes_at_no_pressure_drop():
