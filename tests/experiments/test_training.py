@@ -42,11 +42,17 @@ def test_shipped_estimators_record_their_settings():
 
 @pytest.mark.slow
 def test_train_regenerates_the_shipped_models(grid, tmp_path):
+    """Same support vectors and the same predictions. Not the same dual coefficients to the last
+    digits: at gamma = 2^18 they are ill-conditioned, and OpenBLAS picks its kernels by CPU
+    (DYNAMIC_ARCH), so another processor moves them by up to 7e-4 relative (measured, AMD EPYC
+    against the machine the models were trained on) while the predictions agree to 4e-11."""
     report = train.run(out_dir=tmp_path, ps=False, log=lambda *a: None)
+    X = training_set(grid=grid, noise=False).X_test
     for method in ("mrr", "mrr-paper"):
         new, shipped = load_model(tmp_path / shipped_model_path(method).name), load_model(shipped_model_path(method))
         np.testing.assert_array_equal(new.support_indices_, shipped.support_indices_)
-        np.testing.assert_allclose(new.dual_coef_, shipped.dual_coef_, rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(new.predict(X), shipped.predict(X), rtol=0, atol=1e-8)   # 3e-7 of full scale
+        np.testing.assert_allclose(new.dual_coef_, shipped.dual_coef_, rtol=1e-2, atol=1e-9)
         # the paper's Fig. 4 test, noise-free held-out samples: mean error at most 10 per mille of full scale
         for name, e in report["estimators"][method]["held_out_noise_free"].items():
             assert e["mean"] <= 0.010, (method, name, e)
