@@ -90,6 +90,7 @@ class EngineTransient:
         self.state = trimmed
         self.n_eval = 0  # gas-path passes so far (for benchmarks)
         self._history: dict[int, tuple] = {}
+        self._solved: tuple | None = None   # (inputs, front, back, residuals) of the last gas-path solve
 
     def rates(self, Ng: float, Np: float, wf: float, load_torque: float, cond: FlightCondition,
               slot: int | None = None, Tm: float | None = None) -> SpoolRates:
@@ -103,10 +104,34 @@ class EngineTransient:
         eng = self.engine
         ngc = corrected_speed_pct(Ng, cond.T2)
         np_pct = 100.0 * Np / k.NP_RATED
-        x0 = self._x
+        maps, tct41 = eng.maps, self.tct41
+        # A step's end state is the next step's start: the same point is not solved twice
+        # (the load torque does not enter the gas path, only dNp).
+        key = (Ng, Np, wf, Tm, cond, eng.health)
+        if self._solved is not None and self._solved[0] == key:
+            front, back, fx = self._solved[1:]
+        else:
+            front, back, fx = self._solve_gas_path(cond, ngc, np_pct, wf, Tm, slot)
+            self._solved = (key, front, back, fx)
+        if slot is not None:
+            self._history[slot] = (self._history.get(slot, (self._x,))[-1], self._x)
+        a_x, b_x = self._x
+        gp = GasPath(fx, None, back.gg_power, back.pt_power, front.compressor_power)
+        self._last = (cond, ngc, a_x, b_x, wf, np_pct, front, back)
+        dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
+        dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
+        dTm = 0.0 if Tm is None else hs.metal_rate(
+            front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, tct41))
+        return SpoolRates(dNg, dNp, gp, self._x, dTm, front.T41)
+
+    def _solve_gas_path(self, cond, ngc, np_pct, wf, Tm, slot):
+        """The two flow residuals solved for (Ps3/P2, P44/P41) at the given speeds, fuel flow and
+        metal temperature; returns (front, back, residuals) and leaves the solution in ``_x``."""
+        eng = self.engine
         maps, tct41 = eng.maps, self.tct41
         T41 = None if Tm is None else (
             lambda T41ss, W41, ngc_: hs.gas_temperature(T41ss, Tm, hs.time_constants(maps, W41, ngc_, tct41)))
+        x0 = self._x
         hist = self._history.get(slot) if slot is not None else None
         if hist is not None and len(hist) == 2:
             x0 = 2.0 * hist[1] - hist[0]
@@ -139,15 +164,7 @@ class EngineTransient:
         self.n_eval += a.n_eval + bres.n_eval
         self._slopes = [a.slope, bres.slope]
         self._x = np.array([a.x, bres.x])
-        if slot is not None:
-            self._history[slot] = (self._history.get(slot, (self._x,))[-1], self._x)
-        gp = GasPath(np.array([a.fx, bres.fx]), None, back.gg_power, back.pt_power, front.compressor_power)
-        self._last = (cond, ngc, a.x, bres.x, wf, np_pct, front, back)
-        dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
-        dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
-        dTm = 0.0 if Tm is None else hs.metal_rate(
-            front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, tct41))
-        return SpoolRates(dNg, dNp, gp, self._x, dTm, front.T41)
+        return front, back, np.array([a.fx, bres.fx])
 
     def step(self, dt: float, wf, load_torque: float = 0.0, cond: FlightCondition | None = None) -> EngineState:
         """Advance by ``dt`` [s] with fuel flow ``wf`` — a number [kg/s] held over the step, or a

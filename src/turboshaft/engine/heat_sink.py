@@ -29,16 +29,16 @@ instantaneous W41 and NGc, the report's "slowly varying coefficients" (Eq. 23).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from turboshaft.engine import constants as k
 from turboshaft.engine import units as u
 from turboshaft.engine.maps import T700Maps
 
 
-@dataclass(frozen=True)
-class HeatSinkTimes:
-    """The heat sink's time constants at one operating point [s]."""
+class HeatSinkTimes(NamedTuple):
+    """The heat sink's time constants at one operating point [s] (a named tuple: built at
+    every gas-path pass of a transient, so it is kept cheap)."""
 
     tau1: float    # c_m M / hA, the lead (Eq. 51)
     tau_c: float   # c_m M / (c_p W41) (Eq. 53)

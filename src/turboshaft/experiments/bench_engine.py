@@ -1,7 +1,8 @@
 """``turboshaft bench engine``: trim and transient timing, and the envelope x health grid.
 
 Figures: median and p99 of a warm-started trim (from the solution at a 1 % different load),
-a cold trim (fresh engine, default start), one 50 ms transient step, and the wall time of the
+a cold trim (fresh engine, default start), one 50 ms transient step (with the heat sink, and
+without it as the same run's baseline), and the wall time of the
 121 x 64 grid on all cores with the serial time its points took (their ratio is the speed-up
 measured in the same run). Targets (issue): warm trim <= 2 ms, transient step <= 0.5 ms,
 grid <= 60 s. Nothing is asserted.
@@ -63,16 +64,16 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
     out = {"gas_path_pass": _stats(passes), "warm_trim": _stats(warm), "cold_trim": _stats(cold),
            "ratio_cold_over_warm": float(np.median(cold) / np.median(warm)),
            "warm_trim_in_passes": float(np.median(warm)) / unit, "cold_trim_in_passes": float(np.median(cold)) / unit}
-    for method in ("heun", "euler"):
-        log(f"transient steps of 50 ms, {method} ({repeats * 2}) ...")
-        tr = EngineTransient(eng, base, cond, J_load=0.8, method=method)
+    for method, hs, key in (("heun", True, "transient_step_50ms"), ("euler", True, "transient_step_50ms_euler"),
+                            ("heun", False, "transient_step_50ms_no_heat_sink")):
+        log(f"transient steps of 50 ms, {method}{'' if hs else ', no heat sink'} ({repeats * 2}) ...")
+        tr = EngineTransient(eng, base, cond, J_load=0.8, method=method, heat_sink=hs)
         steps = []
         for i in range(repeats * 2):
             wf = base.Wf * (1.0 + 0.03 * np.sin(2 * np.pi * i * 0.05 / 4.0))
             t0 = time.perf_counter()
             tr.step(0.05, wf, base.torque)
             steps.append(time.perf_counter() - t0)
-        key = "transient_step_50ms" if method == "heun" else "transient_step_50ms_euler"
         out[key] = {**_stats(steps), "gas_path_passes_per_step": tr.n_eval / len(steps),
                     "time_in_passes": float(np.median(steps)) / unit}
     if grid:
@@ -99,6 +100,9 @@ def format_table(r: dict) -> str:
              f"  ... Euler variant    {r['transient_step_50ms_euler']['median_ms']:8.3f} / "
              f"{r['transient_step_50ms_euler']['p99_ms']:8.3f} ms   "
              f"({r['transient_step_50ms_euler']['gas_path_passes_per_step']:.1f} gas-path passes)",
+             f"  ... Heun, no heat sink {r['transient_step_50ms_no_heat_sink']['median_ms']:6.3f} / "
+             f"{r['transient_step_50ms_no_heat_sink']['p99_ms']:8.3f} ms   (the heat sink costs "
+             f"{r['transient_step_50ms']['median_ms'] / r['transient_step_50ms_no_heat_sink']['median_ms']:.2f} x)",
              f"  cold / warm          {r['ratio_cold_over_warm']:.2f}; warm trim = {r['warm_trim_in_passes']:.1f} passes, "
              f"Heun step = {r['transient_step_50ms']['time_in_passes']:.1f} passes, "
              f"Euler step = {r['transient_step_50ms_euler']['time_in_passes']:.1f} passes"]

@@ -195,14 +195,15 @@ def markdown(line: dict, steps: dict, b1: list[dict]) -> str:
               + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in line["monotone"].items()) + ".", "",
               "Points outside a printed map (the solve goes on, the state carries the warning): "
               + ("; ".join(f"{k}: {v} of {len(good)}" for k, v in line["warnings"].items()) or "none") + ".", "",
-              "| Wf [lb/hr] | Ng [%] | shp | Ps3 [psia] | T41 [°R] | T45 [°R] | SMC | Newton its | ms |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              f"Median time of a cold trim: {np.median([r['ms'] for r in good]):.1f} ms.", "",
+              "| Wf [lb/hr] | Ng [%] | shp | Ps3 [psia] | T41 [°R] | T45 [°R] | SMC | Newton its |",
+              "|---|---|---|---|---|---|---|---|"]
     for r in line["by_fuel"]:
         if r["ok"]:
             lines.append(f"| {r['Wf_lb_hr']:.1f} | {r['Ng_pct']:.2f} | {r['shp']:.1f} | {r['Ps3_psia']:.2f} | "
-                         f"{r['T41_R']:.0f} | {r['T45_R']:.0f} | {r['SMC']:.3f} | {r['iterations']} | {r['ms']:.1f} |")
+                         f"{r['T41_R']:.0f} | {r['T45_R']:.0f} | {r['SMC']:.3f} | {r['iterations']} |")
         else:
-            lines.append(f"| {r['Wf_lb_hr']:.1f} | failed: {r['error']} | | | | | | | |")
+            lines.append(f"| {r['Wf_lb_hr']:.1f} | failed: {r['error']} | | | | | | |")
     lines += ["", "## The report's fuel steps (Figs 9 and 10), Np held", "",
               f"Steps at t = {FUEL_STEP_TIME:g} s (the instant is not printed in the report); solid: with the "
               "station-4.1 heat sink, dashed: without.", ""]

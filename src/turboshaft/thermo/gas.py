@@ -80,19 +80,26 @@ def _s_poly(c, T):
     return c[0] * math.log(T) + T * (c[1] + T * (c[2] / 2 + T * (c[3] / 3 + T * c[4] / 4))) + c[6]
 
 
+# Every mass-specific property is linear in w = far / (1 + far): p = p_air + w (p_fuel - p_air).
+_D_LO = tuple(f - a for a, f in zip(_C_AIR[0], _C_FUEL[0]))
+_D_HI = tuple(f - a for a, f in zip(_C_AIR[1], _C_FUEL[1]))
+
+
 @lru_cache(maxsize=256)
 def _mixture(far: float) -> tuple[tuple[float, ...], tuple[float, ...], float, tuple[float, ...], tuple[float, ...]]:
     """Mass-specific coefficients of the mixture at ``far`` for both ranges, its enthalpy at
     T_REF, and for both ranges the enthalpy polynomial with its divisions done, (a1, a2/2,
-    a3/3, a4/4, a5/5, a6 - h_ref) (cached: a gas-path pass meets only a few fuel-air ratios)."""
-    lo = tuple((a + far * f) / (1.0 + far) for a, f in zip(_C_AIR[0], _C_FUEL[0]))
-    hi = tuple((a + far * f) / (1.0 + far) for a, f in zip(_C_AIR[1], _C_FUEL[1]))
+    a3/3, a4/4, a5/5, a6 - h_ref) (cached: the engine's solvers revisit fuel-air ratios)."""
+    w = far / (1.0 + far)
+    a, d = _C_AIR[0], _D_LO
+    lo = (a[0] + w * d[0], a[1] + w * d[1], a[2] + w * d[2], a[3] + w * d[3], a[4] + w * d[4], a[5] + w * d[5],
+          a[6] + w * d[6])
+    a, d = _C_AIR[1], _D_HI
+    hi = (a[0] + w * d[0], a[1] + w * d[1], a[2] + w * d[2], a[3] + w * d[3], a[4] + w * d[4], a[5] + w * d[5],
+          a[6] + w * d[6])
     ref = _h_poly(lo, T_REF)
-
-    def hcoef(c):
-        return (c[0], c[1] / 2, c[2] / 3, c[3] / 4, c[4] / 5, c[5] - ref)
-
-    return lo, hi, ref, hcoef(lo), hcoef(hi)
+    return (lo, hi, ref, (lo[0], lo[1] / 2, lo[2] / 3, lo[3] / 4, lo[4] / 5, lo[5] - ref),
+            (hi[0], hi[1] / 2, hi[2] / 3, hi[3] / 4, hi[4] / 5, hi[5] - ref))
 
 
 def check_state(T: float, far: float) -> None:
@@ -136,25 +143,28 @@ def gamma(T: float, far: float = 0.0) -> float:
 
 
 def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
-    """Newton on h(T) = target (slope cp) or phi(T) = target (slope cp/T)."""
+    """Newton on h(T) = target (slope cp) or phi(T) = target (slope cp/T), to 1e-12 relative."""
     if not 0.0 <= far <= FAR_STOICH:
         check_state(T_MIN, far)
     lo, hi, ref, hlo, hhi = _mixture(far)
-    T = min(max(T_guess, T_MIN), T_MAX)
+    T = T_MIN if T_guess < T_MIN else (T_MAX if T_guess > T_MAX else T_guess)
+    by_h = kind == "h"
     for _ in range(30):
         if T < T_MID:
             c, b = lo, hlo
         else:
             c, b = hi, hhi
         slope = c[0] + T * (c[1] + T * (c[2] + T * (c[3] + T * c[4])))
-        if kind == "h":
+        if by_h:
             T_free = T - (T * (b[0] + T * (b[1] + T * (b[2] + T * (b[3] + T * b[4])))) + b[5] - target) / slope
         else:
             T_free = T - (_s_poly(c, T) - target) * T / slope
-        T_new = min(max(T_free, T_MIN), T_MAX)
+        T_new = T_MIN if T_free < T_MIN else (T_MAX if T_free > T_MAX else T_free)
         if T_new != T_free and T_new == T:  # pinned at a bound: the target lies outside the range
             break
-        if abs(T_new - T) < 1e-10 * T:
+        # Newton converges quadratically (error ~ (cp'/2cp) dT^2 with cp'/cp < 1e-3 /K): once a
+        # step is below 1e-6 T (0.002 K at 2000 K) the new iterate is within 1e-12 of the root
+        if abs(T_new - T) < 1e-6 * T:
             return T_new
         T = T_new
     raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {kind} = {float(target):.6g} "
