@@ -1,5 +1,6 @@
-"""Linear models at the Table B.1 trims against the report's Figures B1, B3, B5 (2-DOF) and
-B7, B9, B11 (3-DOF, heat sink), and the 3-DOF model against a direct nonlinear simulation."""
+"""Linear models at the Table B.1 trims against the report's Figures B1-B12 (2-, 3-, 5- and
+6-DOF), the 3-DOF model against a direct nonlinear simulation and the 5-DOF model against the
+2-DOF one."""
 
 from __future__ import annotations
 
@@ -42,8 +43,10 @@ def test_the_report_models_are_read_in_si():
     assert A3[2, 0] == pytest.approx(0.05148) and b3[2] == pytest.approx(-3011) and d3[2] == pytest.approx(5294)
     with pytest.raises(ValueError, match="unknown trim"):
         report_model("cruise")
-    with pytest.raises(ValueError, match="2 or 3"):
-        report_model("hover", 5)
+    with pytest.raises(ValueError, match="2, 3, 5 or 6"):
+        report_model("hover", 4)
+    m5 = report_model("descent 80 kt", 5)                    # A_P41,P3 = 3803 psia/s per psia
+    assert m5.states[2:] == ("P3", "P41", "P45") and m5.A[3, 2] == pytest.approx(3803)
 
 
 def test_the_gas_generator_row_matches_the_report_at_every_trim(trims):
@@ -124,15 +127,59 @@ def test_the_three_state_model_predicts_a_small_fuel_step_of_the_nonlinear_engin
     assert 0.5 * jump < got[0, 1] < 0.8 * jump
 
 
+def test_the_volume_dynamics_engine_is_at_rest_at_a_trim(trims):
+    """Every trim of the quasi-steady engine balances every volume of the full-dynamics one."""
+    from turboshaft.engine.volumes import volume_rates
+
+    for eng, st, cond, _ in trims.values():
+        r = volume_rates(eng, cond, st.Ng / 100 * k.NG_RATED, st.Np / 100 * k.NP_RATED, st.p3, st.p41, st.p44, st.Wf,
+                         st.torque)
+        assert abs(r.dP3) < 1e-3 * st.p3 and abs(r.dP41) < 1e-3 * st.p41 and abs(r.dP45) < 1e-3 * st.p44   # Pa/s
+        assert abs(r.dNg) < 1e-4 and abs(r.dNp) < 1e-4       # rad/s^2, against Ng ~ 4400 rad/s
+
+
+def test_the_five_state_model_reduces_to_the_two_state_one(trims):
+    """Setting the pressures' rates to zero (singular perturbation) in the 5-DOF model gives the
+    quasi-steady 2-DOF model: two different codes, one engine (the report's 'reduced-order'
+    column of its Table 1)."""
+    for trim in TABLE_B1:
+        m5, m2 = _model(trims, trim, 5), _model(trims, trim, 2)
+        A, b = m5.A, m5.b
+        s, f = slice(0, 2), slice(2, 5)
+        Aff_inv = np.linalg.inv(A[f, f])
+        A_red = A[s, s] - A[s, f] @ Aff_inv @ A[f, s]
+        b_red = b[s] - A[s, f] @ Aff_inv @ b[f]
+        np.testing.assert_allclose(A_red, m2.A, rtol=2e-3, atol=1e-6)
+        np.testing.assert_allclose(b_red, m2.b, rtol=2e-3)
+
+
+def test_the_volume_dynamics_match_the_reports_five_and_six_state_models(trims):
+    """Figs B2, B4, B6 and B8, B10, B12. Measured: the P3 and P41 rows within 1.4 % everywhere;
+    the 5-DOF eigenvalues within 4 % at level flight and descent, the P45 mode 13 % and the Ng mode
+    12 % fast at hover. Off everywhere: A_P45,P3 (39-44 %) and b_P45 (30-43 %), both small
+    differences of cancelling flow terms."""
+    for trim in TABLE_B1:
+        for dof in (5, 6):
+            (A, _, _), (Ar, _, _) = _model(trims, trim, dof).in_report_units(), report_model(trim, dof).in_report_units()
+            for i in (2, 3):                                    # the P3 and P41 rows, in the report's units
+                big = np.abs(Ar[i]) >= 0.05 * np.max(np.abs(Ar[i]))
+                np.testing.assert_allclose(A[i][big], Ar[i][big], rtol=0.02, err_msg=f"{trim} {dof} row {i}")
+            assert A[4, 4] == pytest.approx(Ar[4, 4], rel=0.14), (trim, dof)
+            assert A[0, 4] == pytest.approx(Ar[0, 4], rel=0.21), (trim, dof)   # Ng per P45
+        ev, er = _model(trims, trim, 5).eigenvalues, report_model(trim, 5).eigenvalues
+        np.testing.assert_allclose(ev, er, rtol=0.14 if trim == "hover" else 0.045)
+
+
 def test_linearize_command_prints_every_model(capsys, tmp_path):
     from turboshaft.cli import main
 
     md = tmp_path / "linear.md"
     assert main(["linearize", "--markdown", str(md)]) == 0
     out = capsys.readouterr().out
-    assert all(f"Fig. B{n}" in out for n in (1, 3, 5, 7, 9, 11)) and "eigenvalues" in out
+    assert all(f"Fig. B{n}" in out for n in range(1, 13)) and "eigenvalues" in out
     text = md.read_text()
-    assert text.count("| 2-DOF") == 3 and text.count("| 3-DOF") == 3 and "## 3-DOF, hover" in text
+    assert all(text.count(f"| {n}-DOF") == 3 for n in (2, 3, 5, 6)) and "## 6-DOF, hover" in text
+    assert "not judged: the printed matrix is unstable" in text          # the printed B8
 
 
 def test_the_committed_report_is_current(tmp_path):

@@ -1,4 +1,4 @@
-"""``turboshaft linearize``: the 2- and 3-DOF linear models at the report's trims, against Appendix B."""
+"""``turboshaft linearize``: the 2-, 3-, 5- and 6-DOF linear models at the report's trims, against Appendix B."""
 
 from __future__ import annotations
 
@@ -15,15 +15,15 @@ EIGENVALUE_TOLERANCE = 0.10
 def add_parser(sub) -> None:
     from turboshaft.engine.report_tables import TABLE_B1
 
-    p = sub.add_parser("linearize", help="linear models (NG, NP[, T41]; input Wf) at the Table B.1 trims vs the report",
+    p = sub.add_parser("linearize", help="linear models (2, 3, 5, 6 states; input Wf) at the Table B.1 trims vs the report",
                        description="Central differences of the engine's rates at each Table B.1 trim, every "
-                       "integration suppressed, beside the report's Figures B1, B3, B5 (2-DOF) and B7, B9, B11 "
-                       "(3-DOF, with the station-4.1 heat sink), element by element and by eigenvalue, in the "
-                       "report's units (rpm, degR, lbm/s). The NP row needs the report's test load: its inertia "
-                       "and torque-speed slope are identified from the 2-DOF A_NP,NG and A_NP,NP, so b_NP and the "
-                       "3-DOF NP row are predictions.")
+                       "integration suppressed, beside the report's Figures B1-B12: 2-DOF (NG, NP), 3-DOF (and "
+                       "T41: the station-4.1 heat sink), 5-DOF (NG, NP, P3, P41, P45: the volume dynamics) and "
+                       "6-DOF (both), element by element and by eigenvalue, in the report's units (rpm, psia, degR, "
+                       "lbm/s). The NP row needs the report's test load: its inertia and torque-speed slope are "
+                       "identified from the 2-DOF A_NP,NG and A_NP,NP, so the rest of every NP row is a prediction.")
     p.add_argument("--trim", choices=(*TABLE_B1, "all"), default="all")
-    p.add_argument("--dof", choices=("2", "3", "all"), default="all", help="which models (default both)")
+    p.add_argument("--dof", choices=("2", "3", "5", "6", "all"), default="all", help="which models (default all)")
     p.add_argument("--markdown", metavar="FILE", help="also write the comparison as a Markdown report")
     add_json(p, "the models as JSON")
     p.set_defaults(func=run)
@@ -48,31 +48,42 @@ def compare(trim: str, dof: int) -> dict:
             r["note"] = "fitted (the report's load)"
     ev, er = ours.eigenvalues, ref.eigenvalues
     ev_err = [(float(a) - float(b)) / abs(float(b)) for a, b in zip(ev, er)]
+    # the printed 6-DOF hover matrix has an unstable mode (A_T41,T41 = +778.5), the other two a
+    # complex pair: the figures' own spectra are then not the engine's, and are not judged
+    spectrum = np.linalg.eigvals(ref.A)
+    real_stable = bool(np.all(np.abs(spectrum.imag) < 1e-9) and np.all(spectrum.real < 0))
     judged = [r for r in rows if r["significant"] and "note" not in r]
     return {"trim": trim, "dof": dof, "source": ref.source, "elements": rows,
-            "eigenvalues": {"turboshaft": ev.tolist(), "report": er.tolist(), "error": ev_err},
+            "eigenvalues": {"turboshaft": ev.tolist(), "report": er.tolist(), "error": ev_err,
+                            "report_real_and_stable": real_stable,
+                            "report_complex": [str(np.round(z, 3)) for z in spectrum if abs(z.imag) > 1e-9]},
             "worst_element": max(judged, key=lambda r: abs(r["error"]))["element"] if judged else None,
             "elements_within": sum(abs(r["error"]) <= ELEMENT_TOLERANCE for r in judged), "elements_judged": len(judged),
-            "eigenvalues_within": int(np.sum(np.abs(ev_err) <= EIGENVALUE_TOLERANCE)), "eigenvalues_judged": len(ev),
+            "eigenvalues_within": int(np.sum(np.abs(ev_err) <= EIGENVALUE_TOLERANCE)) if real_stable else 0,
+            "eigenvalues_judged": len(ev) if real_stable else 0,
             "load": {"J_load_kg_m2": J_load, "slope_N_m_s_per_rad": slope}}
 
 
 def markdown(results: list[dict]) -> str:
     """The comparison as a Markdown report: a summary table and every element."""
     lines = ["# Linear models against NASA TM-100991 Appendix B", "",
-             "Written by `turboshaft linearize --markdown`. Report units (rpm, degR, lbm/s). An element is "
+             "Written by `turboshaft linearize --markdown`. Report units (rpm, psia, degR, lbm/s). An element is "
              f"judged when it is at least 5 % of its row's largest in the report; the criteria are "
              f"{ELEMENT_TOLERANCE:.0%} per element and {EIGENVALUE_TOLERANCE:.0%} per eigenvalue. The report's test "
              "load (inertia, torque-speed slope) is identified from the 2-DOF A_NP,NG and A_NP,NP; those two are not "
-             "judged.", "",
+             "judged. Eigenvalues are compared in order of their real parts; where the report's printed matrix "
+             "has an unstable or oscillatory mode (its 6-DOF models), its spectrum is shown but not judged.", "",
              "| model | figure | elements within 15 % | worst element | eigenvalues (ours / report) | within 10 % |",
              "|---|---|---|---|---|---|"]
     for r in results:
         worst = next((e for e in r["elements"] if e["element"] == r["worst_element"]), None)
         w = f"{worst['element']} {100 * worst['error']:+.1f} %" if worst else "--"
         ev = ", ".join(f"{a:.3f} / {b:.3f}" for a, b in zip(r["eigenvalues"]["turboshaft"], r["eigenvalues"]["report"]))
+        within = (f"{r['eigenvalues_within']}/{r['eigenvalues_judged']}" if r["eigenvalues"]["report_real_and_stable"]
+                  else "not judged: the printed matrix is " + ("unstable" if max(r["eigenvalues"]["report"]) > 0
+                                                               else "oscillatory"))
         lines.append(f"| {r['dof']}-DOF {r['trim']} | {r['source']} | {r['elements_within']}/{r['elements_judged']} "
-                     f"| {w} | {ev} | {r['eigenvalues_within']}/{r['eigenvalues_judged']} |")
+                     f"| {w} | {ev} | {within} |")
     for r in results:
         lines += ["", f"## {r['dof']}-DOF, {r['trim']} ({r['source']})", "",
                   "| element | turboshaft | report | error | judged |", "|---|---|---|---|---|"]
@@ -88,7 +99,7 @@ def run(args) -> int:
     from turboshaft.errors import TurboshaftError
 
     trims = list(TABLE_B1) if args.trim == "all" else [args.trim]
-    dofs = (2, 3) if args.dof == "all" else (int(args.dof),)
+    dofs = (2, 3, 5, 6) if args.dof == "all" else (int(args.dof),)
     try:
         out = [compare(t, d) for d in dofs for t in trims]
     except (TurboshaftError, ValueError) as exc:

@@ -74,3 +74,11 @@ COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1
 # Eq. 53 (f_hs / W41 in lbm/s is seconds) is checked the same way: fitting tau1 and tau2 freely
 # at each trim gives tau2 - tau1 = 0.83 / 1.23 / 1.64 s against f_hs / W41 = 1.01 / 1.21 / 1.46 s.
 TCT41 = 1.65                       # 1
+
+# Volume coefficients of the intervolume pressure dynamics, Eqs. (42)-(44):
+# dP/dt = Kv T (W_in - W_out) (Table A.1: Kv3 = 0.97, Kv41 = 6.17, Kv45 = 13.63
+# lbf/(in^2 lbm degR), with T in degR, W in lbm/s, P in psia). Used only by the full-dynamics
+# (5- and 6-DOF) linear models: the transient keeps the report's quasi-steady volumes.
+K_V3 = 0.97 * u.PSI / (u.LBM * u.RANKINE)     # Pa/(kg K)
+K_V41 = 6.17 * u.PSI / (u.LBM * u.RANKINE)    # Pa/(kg K)
+K_V45 = 13.63 * u.PSI / (u.LBM * u.RANKINE)   # Pa/(kg K)

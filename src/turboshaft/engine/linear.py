@@ -1,17 +1,20 @@
 """Small-perturbation linear models of the engine at a trim, against the report's Appendix B.
 
-Two of the report's model families exist here (NASA TM-100991 pdf pp. 67-76):
+The report's four model families (NASA TM-100991 pdf pp. 67-76), input Wf:
 
-* **2-DOF** (Figs B1, B3, B5): states NG, NP, input Wf, no heat sink;
-* **3-DOF** (Figs B7, B9, B11): states NG, NP, T41, input Wf, with the station-4.1 heat sink;
-  the report prints them as z_dot = A z + b Wf, x = z + d Wf: its third state is T41 less
-  its direct response to fuel, d Wf (the lead-lag's feed-through, Eq. 63).
+* **2-DOF** (Figs B1, B3, B5): states NG, NP, no heat sink;
+* **3-DOF** (Figs B7, B9, B11): NG, NP, T41, with the station-4.1 heat sink; the report prints
+  them as z_dot = A z + b Wf, x = z + d Wf: its T41 state is T41 less its direct response to
+  fuel, d Wf (the lead-lag's feed-through, Eq. 63);
+* **5-DOF** (Figs B2, B4, B6): NG, NP, P3, P41, P45, the volume dynamics (:mod:`.volumes`);
+* **6-DOF** (Figs B8, B10, B12): the 5 and T41, as the 3-DOF.
 
-Both are extracted as the report does: central differences of the rates of
+All are extracted as the report does: central differences of the rates of
 :class:`.dynamics.EngineTransient` at the trim, every integration suppressed (the quasi-steady
-gas path has no other state). This engine's heat-sink state is the metal temperature T_m
+gas path has no other state; the 5- and 6-DOF models differentiate the volume-dynamics
+engine instead). This engine's heat-sink state is the metal temperature T_m
 (:mod:`.heat_sink`), so its model is first found in (NG, NP, T_m) with the output T41 =
-c x + e Wf, then carried exactly into the report's coordinates by z = (NG, NP, c x): A_z =
+c x + e Wf, then carried exactly into the report's coordinates by z = (..., c x): A_z =
 M A M^-1, b_z = M b, d = e, with M the identity whose last row is c. A similarity transform,
 so the eigenvalues are the engine's own. (The report extracted its T41 row from Eq. 64 with
 T41 held while the others were perturbed; the exact transform differs from that by the T41ss
@@ -24,8 +27,7 @@ The NP row is not the engine's alone: the report linearized with its test load (
 trimmed by a collective input, p. 25), whose inertia and torque-speed slope it does not print.
 ``J_load`` [kg m^2] and ``load_slope`` [N m s/rad, d(load torque)/d(Np)] stand for them;
 :func:`identify_load` finds the two from the report's 2-DOF NP row (A_NP,NG fixes the inertia,
-then A_NP,NP the slope), so that b_NP and the whole 3-DOF NP row are predictions, not fits.
-The 5- and 6-DOF models (volume dynamics P3, P41, P45) need states this engine does not have.
+then A_NP,NP the slope), so that b_NP and the NP rows of the larger models are predictions, not fits.
 """
 
 from __future__ import annotations
@@ -46,10 +48,13 @@ from turboshaft.engine.stations import EngineState
 REPORT_FIGURES = {
     2: {"hover": "b01", "level 80 kt": "b03", "descent 80 kt": "b05"},
     3: {"hover": "b07", "level 80 kt": "b09", "descent 80 kt": "b11"},
+    5: {"hover": "b02", "level 80 kt": "b04", "descent 80 kt": "b06"},
+    6: {"hover": "b08", "level 80 kt": "b10", "descent 80 kt": "b12"},
 }
-STATES = {2: ("NG", "NP"), 3: ("NG", "NP", "T41")}
-#: SI per report unit, by state (rpm for the speeds, degR for T41)
-_UNIT = {"NG": u.RPM, "NP": u.RPM, "T41": u.RANKINE}
+STATES = {2: ("NG", "NP"), 3: ("NG", "NP", "T41"), 5: ("NG", "NP", "P3", "P41", "P45"),
+          6: ("NG", "NP", "P3", "P41", "P45", "T41")}
+#: SI per report unit, by state (rpm for the speeds, psia for the pressures, degR for T41)
+_UNIT = {"NG": u.RPM, "NP": u.RPM, "T41": u.RANKINE, "P3": u.PSI, "P41": u.PSI, "P45": u.PSI}
 
 
 @dataclass
@@ -73,9 +78,9 @@ class LinearModel:
 
 
 def report_model(trim: str, dof: int = 2) -> LinearModel:
-    """The report's ``dof``-state model (2 or 3) at ``trim`` (a Table B.1 name), in SI."""
+    """The report's ``dof``-state model (2, 3, 5 or 6) at ``trim`` (a Table B.1 name), in SI."""
     if dof not in REPORT_FIGURES:
-        raise ValueError(f"the report's models here have 2 or 3 states, not {dof!r}")
+        raise ValueError(f"the report's models have 2, 3, 5 or 6 states, not {dof!r}")
     if trim not in REPORT_FIGURES[dof]:
         raise ValueError(f"unknown trim {trim!r}; one of {', '.join(REPORT_FIGURES[dof])}")
     fig = REPORT_FIGURES[dof][trim]
@@ -93,19 +98,31 @@ def report_model(trim: str, dof: int = 2) -> LinearModel:
 
 def linearize(engine: TurboshaftEngine, trim: EngineState, cond: FlightCondition, J_load: float = 0.0,
               load_slope: float = 0.0, dof: int = 2, tct41: float = k.TCT41, rel_step: float = 1e-4) -> LinearModel:
-    """The ``dof``-state model (2: no heat sink; 3: with it, ``tct41`` its Eq. 51 constant) by
-    central differences at ``trim`` (an equilibrium: the load torque is the trim's shaft
-    torque, plus ``load_slope`` x the Np perturbation)."""
+    """The ``dof``-state model by central differences at ``trim`` (an equilibrium: the load
+    torque is the trim's shaft torque, plus ``load_slope`` x the Np perturbation): 2 and 3
+    (with the heat sink, ``tct41`` its Eq. 51 constant) on the quasi-steady gas path, 5 and 6
+    (with the heat sink) on the engine with its volume dynamics (:mod:`.volumes`)."""
     if dof not in STATES:
-        raise ValueError(f"dof must be 2 or 3, got {dof!r}")
-    heat = dof == 3
-    tr = EngineTransient(engine, trim, cond, J_load=J_load, heat_sink=heat, tct41=tct41)
-    x0 = np.array([tr.Ng, tr.Np] + ([trim.T41] if heat else []))
-    wf0, q0, p0 = trim.Wf, trim.torque, tr.Np
+        raise ValueError(f"dof must be 2, 3, 5 or 6, got {dof!r}")
+    heat = dof in (3, 6)
+    wf0, q0 = trim.Wf, trim.torque
+    w0, p0 = trim.Ng / 100.0 * k.NG_RATED, trim.Np / 100.0 * k.NP_RATED
+    if dof in (2, 3):
+        tr = EngineTransient(engine, trim, cond, J_load=J_load, heat_sink=heat, tct41=tct41)
+        x0 = np.array([w0, p0] + ([trim.T41] if heat else []))
 
-    def f(x, wf):
-        r = tr.rates(x[0], x[1], wf, q0 + load_slope * (x[1] - p0), cond, Tm=x[2] if heat else None)
-        return np.array([r.dNg, r.dNp] + ([r.dTm, r.T41] if heat else []))
+        def f(x, wf):
+            r = tr.rates(x[0], x[1], wf, q0 + load_slope * (x[1] - p0), cond, Tm=x[2] if heat else None)
+            return np.array([r.dNg, r.dNp] + ([r.dTm, r.T41] if heat else []))
+    else:
+        from turboshaft.engine.volumes import volume_rates
+
+        x0 = np.array([w0, p0, trim.p3, trim.p41, trim.p44] + ([trim.T41] if heat else []))
+
+        def f(x, wf):
+            r = volume_rates(engine, cond, x[0], x[1], x[2], x[3], x[4], wf, q0 + load_slope * (x[1] - p0),
+                             J_load, Tm=x[5] if heat else None, tct41=tct41)
+            return np.array([r.dNg, r.dNp, r.dP3, r.dP41, r.dP45] + ([r.dTm, r.T41] if heat else []))
 
     n = len(x0)
     D = np.empty((len(f(x0, wf0)), n + 1))
@@ -120,12 +137,12 @@ def linearize(engine: TurboshaftEngine, trim: EngineState, cond: FlightCondition
         D[:, j] = (f(xp, wp) - f(xm, wm)) / (2 * h)
     A, b = D[:n, :n], D[:n, n]
     d = np.zeros(n)
-    if heat:  # into the report's coordinates z = (Ng, Np, T41 - e Wf) = M x
+    if heat:  # into the report's coordinates: the last state T41 - e Wf = c x (M: identity, last row c)
         M = np.eye(n)
-        M[2] = D[3, :n]
+        M[-1] = D[n, :n]
         A = M @ A @ np.linalg.inv(M)
         b = M @ b
-        d[2] = D[3, n]
+        d[-1] = D[n, n]
     return LinearModel(A, b, d, STATES[dof], "turboshaft")
 
 
