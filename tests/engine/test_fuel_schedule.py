@@ -24,11 +24,11 @@ def test_held_np_at_constant_fuel_stays_at_its_trim():
 
 
 def test_a_held_np_fuel_step_settles_on_the_direct_trim_at_the_new_fuel():
-    """400 -> 775 lb/hr (the report's Fig. 9 step): after 10 s the transient sits on the steady
-    state the Newton solver finds directly at 775 lb/hr and Np 100 %."""
+    """400 -> 775 lb/hr (the report's Fig. 9 step): after 20 s (the heat soak's lag is 3 s) the
+    transient sits on the steady state the Newton solver finds directly at 775 lb/hr and Np 100 %."""
     wf1 = 775.0 * u.LB_PER_HR
     states = run_fuel_schedule(TurboshaftEngine(), SLS, FuelSchedule([0.0, 0.5, 0.5 + 1e-3], [WF_MID, WF_MID, wf1]),
-                               duration=10.0)
+                               duration=20.0)
     end = TurboshaftEngine().trim(SLS, wf=wf1, np_pct=100.0)
     assert all(s.Np == 100.0 for s in states)
     assert states[-1].Ng == pytest.approx(end.Ng, rel=5e-4)

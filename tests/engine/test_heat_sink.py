@@ -27,14 +27,15 @@ def test_a_step_of_the_combustor_temperature_gives_the_lead_lag_of_eq_50():
 
 def test_the_time_constants_follow_eqs_51_to_53():
     maps = load_t700_maps()
-    W41 = 7.0 * u.LBM                                   # 7 lbm/s
-    t = hs.time_constants(maps, W41, 85.0, tct41=2.0)
+    W41, T41 = 7.0 * u.LBM, 2300.0 * u.RANKINE             # 7 lbm/s, 2300 degR
+    t = hs.time_constants(maps, W41, 85.0, T41)
     assert t.tau_c == pytest.approx(maps.heat_sink(85.0) / 7.0)        # T41sgn / W41, W41 in lbm/s
-    assert t.tau1 == pytest.approx(2.0 * t.tau_c) and t.tau2 == pytest.approx(3.0 * t.tau_c)
+    assert t.tau1 == pytest.approx(0.29 * math.sqrt(2300.0) / 7.0)     # TCT41 sqrt(T41) / W41, report units
+    assert t.tau2 == pytest.approx(t.tau1 + t.tau_c)
     # more flow, faster heat sink
-    assert hs.time_constants(maps, 2 * W41, 85.0).tau2 < hs.time_constants(maps, W41, 85.0).tau2
+    assert hs.time_constants(maps, 2 * W41, 85.0, T41).tau2 < t.tau2
     with pytest.raises(ValueError, match="positive turbine flow"):
-        hs.time_constants(maps, 0.0, 85.0)
+        hs.time_constants(maps, 0.0, 85.0, T41)
 
 
 def test_a_trimmed_transient_is_at_rest_with_the_metal_at_t41(hover, report_condition):

@@ -71,27 +71,29 @@ def test_with_the_report_load_identified_the_fuel_to_np_gain_is_predicted(trims)
 
 
 def test_the_heat_sink_model_matches_the_reports_three_state_models(trims):
-    """Figs B7, B9, B11 with TCT41 identified over all three (measured, hover / level / descent:
+    """Figs B7, B9, B11 with the report's TCT41 (measured, hover / level / descent:
     A_NG,T41 +13.6 / +5.5 / +5.6 %, A_NP,T41 (a prediction) -14.8 / -6.2 / -15.1 %,
-    A_T41,T41 -7.3 / -1.3 / -9.1 %, d_T41 -5.5 / +1.2 / +7.6 %, b_T41 +23 / +11 / -24 %;
-    slow eigenvalues -0.437 / -0.380 / -0.358 against -0.378 / -0.353 / -0.358)."""
+    A_T41,T41 -7.9 / -1.6 / -9.8 %, d_T41 -1.1 / +4.2 / +9.6 %, b_T41 -6.7 / +1.0 / +31 %;
+    slow eigenvalues -0.400 / -0.358 / -0.343 against -0.378 / -0.353 / -0.357)."""
     for trim in TABLE_B1:
         ours, ref = _model(trims, trim, 3), report_model(trim, 3)
         assert ours.A[0, 2] == pytest.approx(ref.A[0, 2], rel=0.15), trim      # turbine power per T41
         assert ours.A[1, 2] == pytest.approx(ref.A[1, 2], rel=0.16), trim      # PT torque per T41: predicted
         assert ours.A[2, 2] == pytest.approx(ref.A[2, 2], rel=0.10), trim      # the heat sink's own pole
         assert ours.d[2] == pytest.approx(ref.d[2], rel=0.10), trim            # the lead's direct feed-through
-        assert ours.b[2] == pytest.approx(ref.b[2], rel=0.25), trim
+        assert ours.b[2] == pytest.approx(ref.b[2], rel=0.10 if trim != "descent 80 kt" else 0.33), trim
         assert abs(ours.A[2, 1]) < 1e-9 and not ours.d[:2].any()
-        # the slow (heat-soak) mode: within 16 % at hover, 8 % elsewhere
-        assert ours.eigenvalues[-1] == pytest.approx(ref.eigenvalues[-1], rel=0.16 if trim == "hover" else 0.08)
+        # the slow (heat-soak) mode within 6 % at every trim
+        assert ours.eigenvalues[-1] == pytest.approx(ref.eigenvalues[-1], rel=0.06), trim
 
 
-def test_tct41_is_the_fit_to_the_three_state_models(trims):
-    """The constant in engine.constants is the one the report's models give (no hand tuning)."""
+def test_the_printed_tct41_is_what_the_three_state_models_give(trims):
+    """Fitting Eq. 51's constant to the report's T41 rows gives back Table A.1's 0.29 within 10 %
+    (0.270 measured): the check on how the illegible Eq. 51 is read."""
     tct, rms = fit_tct41({t: v[:3] for t, v in trims.items()}, {t: v[3] for t, v in trims.items()})
-    assert tct == pytest.approx(k.TCT41, abs=0.01)
-    assert rms < 0.13
+    assert tct == pytest.approx(0.29, rel=0.10)
+    assert k.TCT41 == pytest.approx(0.29 * u.LBM / u.RANKINE**0.5)
+    assert rms < 0.12
 
 
 def test_the_three_state_model_predicts_a_small_fuel_step_of_the_nonlinear_engine(trims):

@@ -65,15 +65,16 @@ STATION43_ENTHALPY_LOSS = 0.02    # 1
 # Scale on the combustor efficiency map f6: with real-gas enthalpies the same T41 needs less
 # fuel than with the report's fits. Fitted to the fuel flows.
 COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1
-# Heat-sink constant of Eq. (51), tau1 = TCT41 x T41sgn / W41: "empirically determined", its
-# value not printed. Identified from the report's three-state linear models (Figs B7, B9, B11,
-# pdf pp. 71-75): the value that brings this engine's T41 rows (A and b, d) closest to the
-# printed ones, in relative least squares over the three trims (see engine.linear.fit_tct41;
-# test: tests/engine/test_linear.py). Fitted: 1.648 over all three (rms 11.9 % over the 12
-# elements); trim by trim 1.79 (hover), 1.79 (level 80 kt), 1.52 (descent 80 kt). The reading of
-# Eq. 53 (f_hs / W41 in lbm/s is seconds) is checked the same way: fitting tau1 and tau2 freely
-# at each trim gives tau2 - tau1 = 0.83 / 1.23 / 1.64 s against f_hs / W41 = 1.01 / 1.21 / 1.46 s.
-TCT41 = 1.65                       # 1
+# Heat-sink constant of Eq. (51), tau1 = c_m M / hA = TCT41 sqrt(T41) / W41 (T41 in degR, W41 in
+# lbm/s; Table A.1: TCT41 = 0.29). The scan of Eq. (51) is not legible beyond "TCT41 ... / W41";
+# the text says the time constant "is a function of mass flow and gas temperature", and the
+# square root of T41 is the form in which the printed constant fits the report's own
+# three-state models (Figs B7, B9, B11): fitting TCT41 to their T41 rows (A, b and d) gives
+# 0.280 / 0.291 / 0.255 at hover / level / descent, 0.270 over all three (rms 10 % over the 12
+# elements; engine.linear.fit_tct41, test: tests/engine/test_linear.py). The Eq. 53 reading
+# (f_hs / W41 in lbm/s is seconds) is checked the same way: fitting tau1 and tau2 freely at each
+# trim gives tau2 - tau1 = 0.83 / 1.23 / 1.64 s against f_hs / W41 = 1.01 / 1.21 / 1.46 s.
+TCT41 = 0.29 * u.LBM / u.RANKINE**0.5      # kg/(s K^0.5) x s: tau1 [s] = TCT41 sqrt(T41 [K]) / W41 [kg/s]
 
 # Volume coefficients of the intervolume pressure dynamics, Eqs. (42)-(44):
 # dP/dt = Kv T (W_in - W_out) (Table A.1: Kv3 = 0.97, Kv41 = 6.17, Kv45 = 13.63

@@ -121,7 +121,7 @@ class EngineTransient:
         dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
         dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
         dTm = 0.0 if Tm is None else hs.metal_rate(
-            front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, tct41))
+            front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, front.combustor.T4, tct41))
         return SpoolRates(dNg, dNp, gp, self._x, dTm, front.T41)
 
     def _solve_gas_path(self, cond, ngc, np_pct, wf, Tm, slot):
@@ -130,7 +130,7 @@ class EngineTransient:
         eng = self.engine
         maps, tct41 = eng.maps, self.tct41
         T41 = None if Tm is None else (
-            lambda T41ss, W41, ngc_: hs.gas_temperature(T41ss, Tm, hs.time_constants(maps, W41, ngc_, tct41)))
+            lambda T41ss, W41, ngc_: hs.gas_temperature(T41ss, Tm, hs.time_constants(maps, W41, ngc_, T41ss, tct41)))
         x0 = self._x
         hist = self._history.get(slot) if slot is not None else None
         if hist is not None and len(hist) == 2:

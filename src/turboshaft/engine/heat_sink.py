@@ -13,8 +13,9 @@ gas-generator turbine. Eliminating T_m gives the lead-lag of Eq. (50),
 
 where tau_c = c_m M / (c_p W41) = T41sgn / W41 with T41sgn = f_hs(NGc) (Eqs. 52-53; Figure A11,
 printed without a unit: with W41 in lbm/s it gives seconds, 1.0-1.5 s at the Table B.1
-trims). Eq. (51), tau1 = TCT41 x T41sgn / W41, names an empirical constant TCT41 the report
-does not print (:data:`~turboshaft.engine.constants.TCT41` says how it was identified).
+trims), and tau1 = c_m M / hA = TCT41 sqrt(T41) / W41 (Eq. 51 with Table A.1's TCT41 = 0.29,
+T41 in degR; 1.9-2.5 s at the trims; :data:`~turboshaft.engine.constants.TCT41` says how the
+illegible part of Eq. 51 was read). T41 there is the gas entering the heat sink, T41ss.
 
 This module keeps the report's physical form: the state is the metal temperature T_m, and
 at each instant the gas temperature is the weighted mean that Eqs. (48)-(49) give,
@@ -29,6 +30,7 @@ instantaneous W41 and NGc, the report's "slowly varying coefficients" (Eq. 23).
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 from turboshaft.engine import constants as k
@@ -49,13 +51,15 @@ class HeatSinkTimes(NamedTuple):
         return self.tau1 + self.tau_c
 
 
-def time_constants(maps: T700Maps, W41: float, ngc: float, tct41: float = k.TCT41) -> HeatSinkTimes:
-    """Time constants at gas-generator turbine flow ``W41`` [kg/s] and corrected speed ``ngc``
-    [%]: tau_c = f_hs(NGc) / W41 with W41 in lbm/s (Eq. 53), tau1 = ``tct41`` tau_c (Eq. 51)."""
+def time_constants(maps: T700Maps, W41: float, ngc: float, T41: float, tct41: float = k.TCT41) -> HeatSinkTimes:
+    """Time constants at gas-generator turbine flow ``W41`` [kg/s], corrected speed ``ngc`` [%]
+    and gas temperature ``T41`` [K]: tau_c = f_hs(NGc) / W41 with W41 in lbm/s (Eq. 53),
+    tau1 = ``tct41`` sqrt(T41) / W41 (Eq. 51, SI)."""
     if not W41 > 0.0:
         raise ValueError(f"the heat sink needs a positive turbine flow, got W41 = {W41!r} kg/s")
-    tau_c = maps.heat_sink(ngc) / (W41 / u.LBM)
-    return HeatSinkTimes(tct41 * tau_c, tau_c)
+    if not T41 > 0.0:
+        raise ValueError(f"the heat sink needs a positive gas temperature, got T41 = {T41!r} K")
+    return HeatSinkTimes(tct41 * math.sqrt(T41) / W41, maps.heat_sink(ngc) / (W41 / u.LBM))
 
 
 def gas_temperature(T41ss: float, T_metal: float, times: HeatSinkTimes) -> float:

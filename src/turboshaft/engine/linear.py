@@ -179,11 +179,12 @@ def _element(name, mine, theirs, scale, significant) -> dict:
             "error": err, "significant": bool(theirs) and abs(theirs) >= significant * scale}
 
 
-def fit_tct41(engine_trims, loads, bounds=(0.2, 10.0)) -> tuple[float, float]:
+def fit_tct41(engine_trims, loads, bounds=(0.02, 1.0)) -> tuple[float, float]:
     """TCT41 of Eq. (51) that brings this engine's 3-DOF T41 rows (A_T41,NG, A_T41,T41, b_T41,
     d_T41) closest to the report's at the given trims, in relative least squares. ``engine_trims``
     maps a Table B.1 name to (engine, state, cond); ``loads`` maps it to (J_load, slope).
-    Returns (TCT41, rms relative error)."""
+    Returns (TCT41 in the report's lbm/(s degR^0.5) x s, rms relative error): a check of the
+    report's printed 0.29 and of how Eq. 51 is read."""
     from scipy.optimize import minimize_scalar
 
     refs = {t: report_model(t, 3) for t in engine_trims}
@@ -191,11 +192,11 @@ def fit_tct41(engine_trims, loads, bounds=(0.2, 10.0)) -> tuple[float, float]:
     def cost(tct):
         errs = []
         for t, (eng, st, cond) in engine_trims.items():
-            m = linearize(eng, st, cond, *loads[t], dof=3, tct41=tct)
+            m = linearize(eng, st, cond, *loads[t], dof=3, tct41=tct * u.LBM / u.RANKINE**0.5)
             r = refs[t]
             for mine, theirs in ((m.A[2, 0], r.A[2, 0]), (m.A[2, 2], r.A[2, 2]), (m.b[2], r.b[2]), (m.d[2], r.d[2])):
                 errs.append((mine - theirs) / theirs)
         return float(np.mean(np.square(errs)))
 
-    res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 1e-3})
+    res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 1e-4})
     return float(res.x), float(np.sqrt(res.fun))

@@ -70,7 +70,7 @@ def volume_rates(engine: TurboshaftEngine, cond: FlightCondition, Ng: float, Np:
     if Tm is None:
         T41 = cb.T4
     else:
-        times = hs.time_constants(maps, cb.W4, ngc, tct41)
+        times = hs.time_constants(maps, cb.W4, ngc, cb.T4, tct41)
         T41 = hs.gas_temperature(cb.T4, Tm, times)
     W41 = gg_flow_capacity(T41, p41, hl)                                        # Eq. (28)
     gt = gas_generator_turbine(T41, p41, cb.far, p45, hl, maps)
