@@ -50,17 +50,17 @@ def test_the_report_models_are_read_in_si():
 
 
 def test_the_gas_generator_row_matches_the_report_at_every_trim(trims):
-    """Measured: A_NG,NG -15.2 / +0.3 / -4.9 %, b_NG +6.3 / +4.6 / +7.7 % (hover, level, descent)."""
+    """Measured: A_NG,NG -11.9 / +2.8 / -0.9 %, b_NG (hover, level, descent) within 6 %."""
     for trim in TABLE_B1:
         ours, ref = _model(trims, trim, 2), report_model(trim)
-        assert ours.A[0, 0] == pytest.approx(ref.A[0, 0], rel=0.16), trim
+        assert ours.A[0, 0] == pytest.approx(ref.A[0, 0], rel=0.13), trim
         assert ours.b[0] == pytest.approx(ref.b[0], rel=0.10), trim
         assert abs(ours.A[0, 1]) < 1e-6 * abs(ours.A[0, 0])         # Ng does not feel Np (choked GG nozzle)
 
 
 def test_with_the_report_load_identified_the_fuel_to_np_gain_is_predicted(trims):
     """The load's inertia and slope come from A_NP,NG and A_NP,NP; b_NP is then a prediction
-    (measured -12.7 / -2.6 / -10.4 %), and one dynamometer has one inertia at all three trims."""
+    (within 5.2 % measured), and one dynamometer has one inertia at all three trims."""
     for trim in TABLE_B1:
         ours, ref = _model(trims, trim, 2), report_model(trim)
         np.testing.assert_allclose(ours.A[1], ref.A[1], rtol=1e-6)
@@ -71,17 +71,16 @@ def test_with_the_report_load_identified_the_fuel_to_np_gain_is_predicted(trims)
 
 
 def test_the_heat_sink_model_matches_the_reports_three_state_models(trims):
-    """Figs B7, B9, B11 with the report's TCT41 (measured, hover / level / descent:
-    A_NG,T41 +13.6 / +5.5 / +5.6 %, A_NP,T41 (a prediction) -14.8 / -6.2 / -15.1 %,
-    A_T41,T41 -7.9 / -1.6 / -9.8 %, d_T41 -1.1 / +4.2 / +9.6 %, b_T41 -6.7 / +1.0 / +31 %;
-    slow eigenvalues -0.400 / -0.358 / -0.343 against -0.378 / -0.353 / -0.357)."""
+    """Figs B7, B9, B11 with the report's TCT41 (measured: the heat sink's pole A_T41,T41 and the
+    feed-through d_T41 within 10 %, b_T41 within 10 % but at descent, -24 %; slow eigenvalues
+    -0.398 / -0.357 / -0.343 against -0.378 / -0.353 / -0.357 at hover / level / descent)."""
     for trim in TABLE_B1:
         ours, ref = _model(trims, trim, 3), report_model(trim, 3)
         assert ours.A[0, 2] == pytest.approx(ref.A[0, 2], rel=0.15), trim      # turbine power per T41
         assert ours.A[1, 2] == pytest.approx(ref.A[1, 2], rel=0.16), trim      # PT torque per T41: predicted
         assert ours.A[2, 2] == pytest.approx(ref.A[2, 2], rel=0.10), trim      # the heat sink's own pole
         assert ours.d[2] == pytest.approx(ref.d[2], rel=0.10), trim            # the lead's direct feed-through
-        assert ours.b[2] == pytest.approx(ref.b[2], rel=0.10 if trim != "descent 80 kt" else 0.33), trim
+        assert ours.b[2] == pytest.approx(ref.b[2], rel=0.10 if trim != "descent 80 kt" else 0.26), trim
         assert abs(ours.A[2, 1]) < 1e-9 and not ours.d[:2].any()
         # the slow (heat-soak) mode within 6 % at every trim
         assert ours.eigenvalues[-1] == pytest.approx(ref.eigenvalues[-1], rel=0.06), trim
@@ -89,11 +88,12 @@ def test_the_heat_sink_model_matches_the_reports_three_state_models(trims):
 
 def test_the_printed_tct41_is_what_the_three_state_models_give(trims):
     """Fitting Eq. 51's constant to the report's T41 rows gives back Table A.1's 0.29 within 10 %
-    (0.270 measured): the check on how the illegible Eq. 51 is read."""
+    (0.275 measured; 0.272 / 0.295 / 0.265 trim by trim): the check on how the illegible Eq. 51
+    is read."""
     tct, rms = fit_tct41({t: v[:3] for t, v in trims.items()}, {t: v[3] for t, v in trims.items()})
     assert tct == pytest.approx(0.29, rel=0.10)
     assert k.TCT41 == pytest.approx(0.29 * u.LBM / u.RANKINE**0.5)
-    assert rms < 0.12
+    assert rms < 0.10
 
 
 def test_the_three_state_model_predicts_a_small_fuel_step_of_the_nonlinear_engine(trims):
@@ -155,21 +155,42 @@ def test_the_five_state_model_reduces_to_the_two_state_one(trims):
         np.testing.assert_allclose(b_red, m2.b, rtol=2e-3)
 
 
-def test_the_volume_dynamics_match_the_reports_five_and_six_state_models(trims):
-    """Figs B2, B4, B6 and B8, B10, B12. Measured: the P3 and P41 rows within 1.4 % everywhere;
-    the 5-DOF eigenvalues within 4 % at level flight and descent, the P45 mode 13 % and the Ng mode
-    12 % fast at hover. Off everywhere: A_P45,P3 (39-44 %) and b_P45 (30-43 %), both small
-    differences of cancelling flow terms."""
+#: the elements outside 15 % of the report's (measured): at hover the gas-generator turbine
+#: sits at P45/P41 = 0.2144, 0.0006 below a digitized f7 breakpoint where the map's slope halves;
+#: the report's A_NG,P45 implies -424 Btu/lbm per unit pressure ratio there, the interpolants of
+#: the six digitized points give -335 to -358 (PCHIP -339), linear interpolation -526
+KNOWN_OFF = {("hover", 3): {"A_NG,NG", "A_T41,NG"}, ("hover", 5): {"A_NG,P45"},
+             ("hover", 6): {"A_NG,P41", "A_NG,P45", "A_P45,P41"}, ("descent 80 kt", 3): {"b_T41"}}
+#: eigenvalues outside 10 % (measured): the gas-generator pole at hover, 12-15 % fast
+KNOWN_EIG_OFF = {("hover", 2): 1, ("hover", 3): 1, ("hover", 5): 1}
+
+
+@pytest.mark.parametrize("dof", [2, 3, 5, 6])
+def test_every_figure_meets_the_tolerances_but_the_known_exceptions(dof):
+    """Figs B1-B12: every element at least 5 % of its row's largest within 15 %, every eigenvalue
+    within 10 %, but for the exceptions listed (and the printed 6-DOF spectra, which have an
+    unstable or an oscillatory mode and are not the engine's)."""
+    from turboshaft.engine.linear import judge
+
+    for trim in TABLE_B1:
+        r = judge(trim, dof)
+        off = {e["element"] for e in r["elements"] if e["significant"] and "note" not in e and abs(e["error"]) > 0.15}
+        assert off <= KNOWN_OFF.get((trim, dof), set()), (trim, dof, off)
+        assert r["eigenvalues_judged"] - r["eigenvalues_within"] <= KNOWN_EIG_OFF.get((trim, dof), 0), (trim, dof, r)
+        assert r["eigenvalues_judged"] == (0 if dof == 6 else dof)
+
+
+def test_the_volume_dynamics_match_the_reports_pressure_rows(trims):
+    """Figs B2-B6 and B8-B12, the P3 and P41 rows within 2 % everywhere; the 5-DOF eigenvalues
+    within 4.1 % at level flight and descent, the P45 mode 14 % and the Ng mode 8 % fast at hover."""
     for trim in TABLE_B1:
         for dof in (5, 6):
             (A, _, _), (Ar, _, _) = _model(trims, trim, dof).in_report_units(), report_model(trim, dof).in_report_units()
             for i in (2, 3):                                    # the P3 and P41 rows, in the report's units
                 big = np.abs(Ar[i]) >= 0.05 * np.max(np.abs(Ar[i]))
                 np.testing.assert_allclose(A[i][big], Ar[i][big], rtol=0.02, err_msg=f"{trim} {dof} row {i}")
-            assert A[4, 4] == pytest.approx(Ar[4, 4], rel=0.14), (trim, dof)
-            assert A[0, 4] == pytest.approx(Ar[0, 4], rel=0.21), (trim, dof)   # Ng per P45
         ev, er = _model(trims, trim, 5).eigenvalues, report_model(trim, 5).eigenvalues
-        np.testing.assert_allclose(ev, er, rtol=0.14 if trim == "hover" else 0.045)
+        np.testing.assert_allclose(ev, er, rtol=0.14 if trim == "hover" else 0.041)
 
 
 def test_linearize_command_prints_every_model(capsys, tmp_path):

@@ -7,11 +7,6 @@ import sys
 
 from turboshaft.commands.common import add_json
 
-#: what a model is judged on (issue #11): significant elements within 15 %, eigenvalues within 10 %
-ELEMENT_TOLERANCE = 0.15
-EIGENVALUE_TOLERANCE = 0.10
-
-
 def add_parser(sub) -> None:
     from turboshaft.engine.report_tables import TABLE_B1
 
@@ -24,52 +19,21 @@ def add_parser(sub) -> None:
                        "identified from the 2-DOF A_NP,NG and A_NP,NP, so the rest of every NP row is a prediction.")
     p.add_argument("--trim", choices=(*TABLE_B1, "all"), default="all")
     p.add_argument("--dof", choices=("2", "3", "5", "6", "all"), default="all", help="which models (default all)")
+    p.add_argument("--gas", choices=("report", "real"), default="report",
+                   help="gas properties: the report's station fits (default) or real gas")
     p.add_argument("--markdown", metavar="FILE", help="also write the comparison as a Markdown report")
     add_json(p, "the models as JSON")
     p.set_defaults(func=run)
 
 
-def compare(trim: str, dof: int) -> dict:
-    """One model at one trim beside the report's, with the verdicts of the issue's criteria."""
-    import numpy as np
-
-    from turboshaft.engine import linear
-    from turboshaft.engine.report_tables import report_condition, trim_b1
-
-    eng, st = trim_b1(trim)
-    cond = report_condition()
-    J_load, slope = linear.identify_load(eng, st, cond, linear.report_model(trim, 2))
-    ref = linear.report_model(trim, dof)
-    ours = linear.linearize(eng, st, cond, J_load=J_load, load_slope=slope, dof=dof)
-    rows = linear.compare(ours, ref)
-    fitted = ("A_NP,NG", "A_NP,NP") if dof == 2 else ("A_NP,NP",)   # the load's slope sets A_NP,NP in both
-    for r in rows:
-        if r["element"] in fitted:
-            r["note"] = "fitted (the report's load)"
-    ev, er = ours.eigenvalues, ref.eigenvalues
-    ev_err = [(float(a) - float(b)) / abs(float(b)) for a, b in zip(ev, er)]
-    # the printed 6-DOF hover matrix has an unstable mode (A_T41,T41 = +778.5), the other two a
-    # complex pair: the figures' own spectra are then not the engine's, and are not judged
-    spectrum = np.linalg.eigvals(ref.A)
-    real_stable = bool(np.all(np.abs(spectrum.imag) < 1e-9) and np.all(spectrum.real < 0))
-    judged = [r for r in rows if r["significant"] and "note" not in r]
-    return {"trim": trim, "dof": dof, "source": ref.source, "elements": rows,
-            "eigenvalues": {"turboshaft": ev.tolist(), "report": er.tolist(), "error": ev_err,
-                            "report_real_and_stable": real_stable,
-                            "report_complex": [str(np.round(z, 3)) for z in spectrum if abs(z.imag) > 1e-9]},
-            "worst_element": max(judged, key=lambda r: abs(r["error"]))["element"] if judged else None,
-            "elements_within": sum(abs(r["error"]) <= ELEMENT_TOLERANCE for r in judged), "elements_judged": len(judged),
-            "eigenvalues_within": int(np.sum(np.abs(ev_err) <= EIGENVALUE_TOLERANCE)) if real_stable else 0,
-            "eigenvalues_judged": len(ev) if real_stable else 0,
-            "load": {"J_load_kg_m2": J_load, "slope_N_m_s_per_rad": slope}}
-
-
 def markdown(results: list[dict]) -> str:
     """The comparison as a Markdown report: a summary table and every element."""
+    from turboshaft.engine import linear
+
     lines = ["# Linear models against NASA TM-100991 Appendix B", "",
              "Written by `turboshaft linearize --markdown`. Report units (rpm, psia, degR, lbm/s). An element is "
              f"judged when it is at least 5 % of its row's largest in the report; the criteria are "
-             f"{ELEMENT_TOLERANCE:.0%} per element and {EIGENVALUE_TOLERANCE:.0%} per eigenvalue. The report's test "
+             f"{linear.ELEMENT_TOLERANCE:.0%} per element and {linear.EIGENVALUE_TOLERANCE:.0%} per eigenvalue. The report's test "
              "load (inertia, torque-speed slope) is identified from the 2-DOF A_NP,NG and A_NP,NP; those two are not "
              "judged. Eigenvalues are compared in order of their real parts; where the report's printed matrix "
              "has an unstable or oscillatory mode (its 6-DOF models), its spectrum is shown but not judged.", "",
@@ -95,13 +59,14 @@ def markdown(results: list[dict]) -> str:
 
 
 def run(args) -> int:
+    from turboshaft.engine.linear import judge
     from turboshaft.engine.report_tables import TABLE_B1
     from turboshaft.errors import TurboshaftError
 
     trims = list(TABLE_B1) if args.trim == "all" else [args.trim]
     dofs = (2, 3, 5, 6) if args.dof == "all" else (int(args.dof),)
     try:
-        out = [compare(t, d) for d in dofs for t in trims]
+        out = [judge(t, d, gas=args.gas) for d in dofs for t in trims]
     except (TurboshaftError, ValueError) as exc:
         print(f"turboshaft linearize: {exc}", file=sys.stderr)
         return 2

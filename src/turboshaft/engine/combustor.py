@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
+from turboshaft.engine.gas_model import REAL_GAS
 from turboshaft.engine.maps import T700Maps
 from turboshaft.errors import EnvelopeError
 from turboshaft.thermo import gas
@@ -27,16 +28,17 @@ class CombustorResult:
 
 
 def combustor(W31: float, T3: float, p3: float, h3: float, Wf: float, maps: T700Maps,
-              T4_guess: float | None = None) -> CombustorResult:
-    """Burn fuel flow ``Wf`` [kg/s] in air flow ``W31`` [kg/s] at ``T3`` [K], ``p3`` [Pa]."""
+              T4_guess: float | None = None, props=REAL_GAS) -> CombustorResult:
+    """Burn fuel flow ``Wf`` [kg/s] in air flow ``W31`` [kg/s] at ``T3`` [K], ``p3`` [Pa],
+    enthalpy ``h3`` [J/kg] on the scale of ``props`` (:mod:`.gas_model`)."""
     if W31 <= 0.0:
         raise EnvelopeError(f"combustor air flow {W31!r} kg/s is not positive")
     far = Wf / W31                                                     # Eq. (19)
     if not 0.0 <= far <= gas.FAR_STOICH:
         raise EnvelopeError(f"fuel-air ratio {far:.4f} is outside 0-{gas.FAR_STOICH:.4f}")
-    eta = maps.combustor_efficiency(far) * k.COMBUSTOR_EFFICIENCY_SCALE  # Eq. (20), calibrated
+    eta = maps.combustor_efficiency(far) * props.combustor_efficiency_scale  # Eq. (20)
     h4 = (h3 + eta * far * FUEL_LHV) / (1.0 + far)                     # Eq. (21)
-    T4 = gas.T_from_h(h4, far, T_guess=T4_guess or 1200.0)
+    T4 = props.T("41", h4, far, T_guess=T4_guess or 1200.0)                 # Eq. (22)
     p4 = p3 - k.K_D * T3 * W31 * W31 / p3                              # Eq. (18)
     if p4 <= 0.0:
         raise EnvelopeError(f"combustor pressure loss exceeds the inlet pressure (flow {W31:.3f} kg/s)")

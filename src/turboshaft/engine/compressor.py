@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from turboshaft.engine import constants as k
 from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.gas_model import REAL_GAS
 from turboshaft.engine.units import P_STD, T_STD
-from turboshaft.thermo import gas
 
 
 @dataclass
@@ -39,39 +39,26 @@ def corrected_speed_pct(Ng: float, T2: float) -> float:
     return 100.0 * Ng / math.sqrt(T2 / T_STD) / k.NG_RATED
 
 
-def compressor(T2: float, p2: float, ngc: float, pr: float, health: Health, maps: T700Maps) -> CompressorResult:
+def compressor(T2: float, p2: float, ngc: float, pr: float, health: Health, maps: T700Maps,
+               props=REAL_GAS) -> CompressorResult:
     """Compressor at inlet ``T2`` [K], ``p2`` [Pa], corrected speed ``ngc`` [%] and static
-    pressure ratio ``pr`` = Ps3/P2 [1]."""
+    pressure ratio ``pr`` = Ps3/P2 [1], enthalpies from ``props`` (:mod:`.gas_model`)."""
     cmap = maps.compressor
     wa2c_map, _ = cmap.flow(pr, ngc)
     wa2c = wa2c_map * (1.0 + health.D_com)
     W2 = wa2c * (p2 / P_STD) / math.sqrt(T2 / T_STD)                       # Eqs. (8)-(9)
     T3_map = T2 * maps.temperature_ratio(pr)                                # Eq. (10)
-    h2 = gas.h(T2)
-    h3_map = gas.h(T3_map)
+    h2 = props.h("2", T2)
+    h3_map = props.h("3", T3_map)
     if health.D_com_eff:
         h3 = h2 + (h3_map - h2) / (1.0 + health.D_com_eff)
-        T3 = gas.T_from_h(h3, 0.0, T_guess=T3_map)
+        T3 = props.T("3", h3, 0.0, T_guess=T3_map)
     else:
         h3, T3 = h3_map, T3_map
     ps3 = pr * p2
     p3 = ps3 / k.K_PS3                                                      # Eq. (4)
     smc = cmap.surge_pressure_ratio(wa2c / (1.0 + health.D_com)) / pr - 1.0
     return CompressorResult(wa2c, W2, T3, p3, ps3, h2, h3, smc, cmap.in_map(pr, ngc))
-
-
-def stage4_bleed_enthalpy(T2: float, T3: float, h2: float, h3: float) -> float:
-    """Sensible enthalpy [J/kg] of the stage-4 (station 2.4) bleed.
-
-    The report's compressor torque, Eq. (39), Qc ~ WA2 (KQC1 H3 - H2) + WA3 KQC2 H3 with
-    KQC1 + KQC2 = 1, is WA3 (H3 - H2) + WA24 (KQC1 H3 - H2): the bleed leaves with the
-    enthalpy KQC1 H3 on the report's enthalpy scale H3 = KH31 T3 + KH32. Its temperature
-    on that scale is placed on the real-gas curve.
-    """
-    H3_report = k.K_H31 * T3 + k.K_H32
-    T24 = (k.K_QC1 * H3_report - k.K_H32) / k.K_H31
-    T24 = min(max(T24, T2), T3)
-    return gas.h(T24)
 
 
 def compressor_power(W2: float, W24: float, h2: float, h3: float, h24: float) -> float:

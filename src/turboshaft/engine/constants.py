@@ -50,28 +50,21 @@ FLOW_PER_PSIA = u.LBM / u.PSI     # kg/(s Pa) per (lbm/s per psia), for the f9 m
 
 # Heating value of the fuel: thermo.species_data.FUEL_LHV (Table A.1 HVF = 18300 Btu/lbm).
 
+# Enthalpy ratio of the re-entry ahead of the power turbine, Eq. (29) H45 = KH45 H44 (Table A.1);
+# used by the report's gas relations (engine.gas_model.ReportGas); the real-gas model mixes
+# the cooling air instead, with STATION43_ENTHALPY_LOSS below. The report's other station fits
+# (KH2, KH41*, KT41*, KT45*, KT49*) live with ReportGas, their only user.
+K_H45 = 0.9623                    # 1
 
-# --- Calibrated (not in the report) -------------------------------------------------------
-# The report's cycle uses linear enthalpy fits (KH*, KT*); this model uses real-gas
-# properties (turboshaft.thermo.gas) with the report's maps. Two constants absorb the
-# difference; both were fitted to NASA TM-100991 Table B.1 (pdf p.67), all three trims
-# (test: tests/engine/test_calibration.py):
-#
-# Enthalpy lost at the cooling re-entry ahead of the power turbine (paper's station 43), as a
-# fraction of the adiabatically mixed sensible enthalpy. It plays the part of the report's
-# Eq. (29) H45 = KH45 H44 (KH45 = 0.9623), which removes more enthalpy than mixing in its
-# Kb1 B3 cooling air alone would. Fitted to T45 (the report's power-turbine inlet).
-STATION43_ENTHALPY_LOSS = 0.02    # 1
-# Scale on the combustor efficiency map f6: with real-gas enthalpies the same T41 needs less
-# fuel than with the report's fits. Fitted to the fuel flows.
-COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1
+
 # Heat-sink constant of Eq. (51), tau1 = c_m M / hA = TCT41 sqrt(T41) / W41 (T41 in degR, W41 in
 # lbm/s; Table A.1: TCT41 = 0.29). The scan of Eq. (51) is not legible beyond "TCT41 ... / W41";
 # the text says the time constant "is a function of mass flow and gas temperature", and the
 # square root of T41 is the form in which the printed constant fits the report's own
 # three-state models (Figs B7, B9, B11): fitting TCT41 to their T41 rows (A, b and d) gives
-# 0.280 / 0.291 / 0.255 at hover / level / descent, 0.270 over all three (rms 10 % over the 12
-# elements; engine.linear.fit_tct41, test: tests/engine/test_linear.py). The Eq. 53 reading
+# 0.272 / 0.295 / 0.265 at hover / level / descent, 0.275 over all three (rms 9 % over the 12
+# elements; with real gas 0.280 / 0.291 / 0.255; engine.linear.fit_tct41, test:
+# tests/engine/test_linear.py). The Eq. 53 reading
 # (f_hs / W41 in lbm/s is seconds) is checked the same way: fitting tau1 and tau2 freely at each
 # trim gives tau2 - tau1 = 0.83 / 1.23 / 1.64 s against f_hs / W41 = 1.01 / 1.21 / 1.46 s.
 TCT41 = 0.29 * u.LBM / u.RANKINE**0.5      # kg/(s K^0.5) x s: tau1 [s] = TCT41 sqrt(T41 [K]) / W41 [kg/s]
@@ -83,3 +76,20 @@ TCT41 = 0.29 * u.LBM / u.RANKINE**0.5      # kg/(s K^0.5) x s: tau1 [s] = TCT41 
 K_V3 = 0.97 * u.PSI / (u.LBM * u.RANKINE)     # Pa/(kg K)
 K_V41 = 6.17 * u.PSI / (u.LBM * u.RANKINE)    # Pa/(kg K)
 K_V45 = 13.63 * u.PSI / (u.LBM * u.RANKINE)   # Pa/(kg K)
+
+
+# --- Calibrated (not in the report): the real-gas model only --------------------------------
+# The report's cycle uses linear enthalpy fits (KH*, KT*: engine.gas_model.ReportGas, the
+# default, which needs nothing calibrated). The real-gas option (engine.gas_model.RealGas) uses
+# the report's maps with real-gas properties; two constants absorb the difference; both were
+# fitted to NASA TM-100991 Table B.1 (pdf p.67), all three trims
+# (test: tests/engine/test_calibration.py):
+#
+# Enthalpy lost at the cooling re-entry ahead of the power turbine (paper's station 43), as a
+# fraction of the adiabatically mixed sensible enthalpy. It plays the part of the report's
+# Eq. (29) H45 = KH45 H44 (KH45 = 0.9623), which removes more enthalpy than mixing in its
+# Kb1 B3 cooling air alone would. Fitted to T45 (the report's power-turbine inlet).
+STATION43_ENTHALPY_LOSS = 0.02    # 1
+# Scale on the combustor efficiency map f6: with real-gas enthalpies the same T41 needs less
+# fuel than with the report's fits. Fitted to the fuel flows.
+COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1

@@ -28,7 +28,8 @@ import numpy as np
 from turboshaft.engine import constants as k
 from turboshaft.engine.bleeds import bleeds
 from turboshaft.engine.combustor import combustor
-from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct, stage4_bleed_enthalpy
+from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct
+from turboshaft.engine.gas_model import GAS_MODELS
 from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps, load_t700_maps
 from turboshaft.engine.mixer import mix
@@ -117,11 +118,17 @@ class TurboshaftEngine:
 
     ``health`` holds the six map modifiers in force; the same class serves the host (the
     "real" engine) and the slave (the onboard model corrected with estimated health).
+    ``gas`` names the gas properties (:mod:`.gas_model`): "report" (default: the report's
+    station fits, no calibrated constant) or "real" (real gas, two constants calibrated on
+    Table B.1); ``turboshaft engine-report`` measures the two against the report.
     """
 
-    def __init__(self, health: Health | None = None, maps: T700Maps | None = None):
+    def __init__(self, health: Health | None = None, maps: T700Maps | None = None, gas: str = "report"):
+        if gas not in GAS_MODELS:
+            raise ValueError(f"unknown gas model {gas!r}; one of {', '.join(GAS_MODELS)}")
         self.health = health or Health()
         self.maps = maps or load_t700_maps()
+        self.gas = GAS_MODELS[gas]
         self._last_x: np.ndarray | None = None
         # last temperatures found at stations 4, 42, 44, 45: start guesses for the next pass's
         # enthalpy inversions (a cache only; results do not depend on it beyond 1e-10 K)
@@ -190,27 +197,27 @@ class TurboshaftEngine:
         temperature T41ss (no heat-sink lag: steady state), a number [K] to hold it (as the
         report does when it extracts the heat-sink model's derivatives, p. 17), or a function
         ``T41(T41ss [K], W41 [kg/s], NGc [%])`` giving it (the heat sink in a transient)."""
-        hl, maps = self.health, self.maps
-        c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps)
+        hl, maps, props = self.health, self.maps, self.gas
+        c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps, props)
         b = bleeds(c.W2, c.wa2c, ngc, maps)
         g = self._T_guess
-        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0])
+        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0], props=props)
         g[0] = cb.T4
         t41 = cb.T4 if T41 is None else (T41(cb.T4, cb.W4, ngc) if callable(T41) else float(T41))
         cap = gg_flow_capacity(t41, cb.p4, hl)
-        h24 = stage4_bleed_enthalpy(cond.T2, c.T3, c.h2, c.h3)
+        h24 = props.stage4_bleed(cond.T2, c.T3, c.h2, c.h3)
         return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24), t41)
 
     def back(self, cond: FlightCondition, f: "Front", ngc: float, pr_gt: float, np_pct: float) -> "Back":
         """Gas-generator turbine, cooling re-entry and power turbine behind a :meth:`front`, at
         turbine pressure ratio ``pr_gt`` = P44/P41, with the power-turbine flow residual."""
-        hl, maps = self.health, self.maps
+        hl, maps, props = self.health, self.maps, self.gas
         cb, b, c = f.combustor, f.bleeds, f.compressor
         p44 = pr_gt * cb.p4
         g = self._T_guess
-        gt = gas_generator_turbine(f.T41, cb.p4, cb.far, p44, hl, maps, T_guess=g[1])
-        W44, T44, far44 = mix(cb.W4, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS, T_guess=g[2])
-        pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps, T_guess=g[3])
+        gt = gas_generator_turbine(f.T41, cb.p4, cb.far, p44, hl, maps, T_guess=g[1], props=props)
+        W44, T44, far44 = props.mix43(cb.W4, gt.T_out, gt.h_out, cb.far, b.W_reentry_43, c.T3, T_guess=g[2])
+        pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps, T_guess=g[3], props=props)
         g[1], g[2], g[3] = gt.T_out, T44, pt.T_out
         w_p = np_pct / 100.0 * k.NP_RATED
         P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping

@@ -44,6 +44,10 @@ from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.stations import EngineState
 
+#: what a model is judged on (issue #11): elements at least 5 % of their row's largest within
+#: 15 %, eigenvalues within 10 %
+ELEMENT_TOLERANCE = 0.15
+EIGENVALUE_TOLERANCE = 0.10
 #: the report's figures by model and Table B.1 trim
 REPORT_FIGURES = {
     2: {"hover": "b01", "level 80 kt": "b03", "descent 80 kt": "b05"},
@@ -200,3 +204,37 @@ def fit_tct41(engine_trims, loads, bounds=(0.02, 1.0)) -> tuple[float, float]:
 
     res = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 1e-4})
     return float(res.x), float(np.sqrt(res.fun))
+
+
+def judge(trim: str, dof: int, gas: str | None = None) -> dict:
+    """The engine's ``dof``-state model at the Table B.1 trim ``trim`` beside the report's, element
+    by element and by eigenvalue, with the verdicts of :data:`ELEMENT_TOLERANCE` and
+    :data:`EIGENVALUE_TOLERANCE` (``gas``: a gas model name, None for the default)."""
+    from turboshaft.engine.report_tables import report_condition, trim_b1
+
+    eng, st = trim_b1(trim, TurboshaftEngine() if gas is None else TurboshaftEngine(gas=gas))
+    cond = report_condition()
+    J_load, slope = identify_load(eng, st, cond, report_model(trim, 2))
+    ref = report_model(trim, dof)
+    ours = linearize(eng, st, cond, J_load=J_load, load_slope=slope, dof=dof)
+    rows = compare(ours, ref)
+    fitted = ("A_NP,NG", "A_NP,NP") if dof == 2 else ("A_NP,NP",)   # the load's slope sets A_NP,NP in both
+    for r in rows:
+        if r["element"] in fitted:
+            r["note"] = "fitted (the report's load)"
+    ev, er = ours.eigenvalues, ref.eigenvalues
+    ev_err = [(float(a) - float(b)) / abs(float(b)) for a, b in zip(ev, er)]
+    # the printed 6-DOF hover matrix has an unstable mode (A_T41,T41 = +778.5), the other two a
+    # complex pair: the figures' own spectra are then not the engine's, and are not judged
+    spectrum = np.linalg.eigvals(ref.A)
+    real_stable = bool(np.all(np.abs(spectrum.imag) < 1e-9) and np.all(spectrum.real < 0))
+    judged = [r for r in rows if r["significant"] and "note" not in r]
+    return {"trim": trim, "dof": dof, "source": ref.source, "elements": rows,
+            "eigenvalues": {"turboshaft": ev.tolist(), "report": er.tolist(), "error": ev_err,
+                            "report_real_and_stable": real_stable,
+                            "report_complex": [str(np.round(z, 3)) for z in spectrum if abs(z.imag) > 1e-9]},
+            "worst_element": max(judged, key=lambda r: abs(r["error"]))["element"] if judged else None,
+            "elements_within": sum(abs(r["error"]) <= ELEMENT_TOLERANCE for r in judged), "elements_judged": len(judged),
+            "eigenvalues_within": int(np.sum(np.abs(ev_err) <= EIGENVALUE_TOLERANCE)) if real_stable else 0,
+            "eigenvalues_judged": len(ev) if real_stable else 0,
+            "load": {"J_load_kg_m2": J_load, "slope_N_m_s_per_rad": slope}}

@@ -4,7 +4,7 @@ between the turbines (paper's station 43) and behind the power turbine (46).
 Behind the power turbine the mixing is adiabatic. Between the turbines the report's own
 relation, Eq. (29) H45 = KH45 H44, carries more enthalpy away than adiabatic mixing of its
 Kb1 B3 cooling flow would; there a calibrated fraction of the mixed enthalpy is lost
-(``constants.STATION43_ENTHALPY_LOSS``).
+(``constants.STATION43_ENTHALPY_LOSS``, applied by :class:`.gas_model.RealGas`).
 
 Mass: W = W_gas + W_air; fuel-air ratio of the mixture = fuel / (all air);
 energy: W h(T, far_mix) = (1 - loss) [W_gas h(T_gas, far_gas) + W_air h(T_air, 0)].

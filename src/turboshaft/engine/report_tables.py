@@ -4,11 +4,24 @@ report's units as printed: sea-level standard day, Np = 20895 rpm, per engine.
 ``TABLE_B1[name] = (shp, (Ng rpm, Wf lbm/hr, Ps3 psia, T41 degR, P45 psia, T45 degR))``; the
 report takes P2 and T2 equal to ambient (Eqs. 1-2: no ram recovery)."""
 
+from turboshaft.engine import constants as k
+from turboshaft.engine import units as u
+
 TABLE_B1 = {
     "hover": (911.1, (41638.0, 476.3, 176.34, 2292.0, 37.42, 1632.0)),
     "level 80 kt": (552.6, (39768.0, 349.3, 142.13, 2102.0, 30.66, 1501.0)),
     "descent 80 kt": (302.6, (38072.0, 267.7, 114.27, 1982.0, 25.54, 1424.0)),
 }
+#: how each Table B.1 column is read off an EngineState: (name, unit, getter in the report's
+#: unit); the report's station 4.5 (power-turbine inlet) is the paper's 44
+B1_COLUMNS = (
+    ("Ng", "rpm", lambda s: s.Ng / 100.0 * k.NG_RATED / u.RPM),
+    ("Wf", "lbm/hr", lambda s: s.Wf / u.LB_PER_HR),
+    ("Ps3", "psia", lambda s: s.ps3 / u.PSI),
+    ("T41", "degR", lambda s: s.T41 / u.RANKINE),
+    ("P45", "psia", lambda s: s.p44 / u.PSI),
+    ("T45", "degR", lambda s: s.T44 / u.RANKINE),
+)
 #: the trims' power-turbine speed, % of the 20900 rpm rated
 NP_TABLE_B1 = 100.0 * 20895.0 / 20900.0
 

@@ -18,9 +18,9 @@ import math
 from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
+from turboshaft.engine.gas_model import REAL_GAS
 from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps
-from turboshaft.thermo import gas
 
 
 @dataclass
@@ -30,6 +30,7 @@ class TurbineResult:
     T_out: float          # exit total temperature [K]
     p_out: float          # exit total pressure [Pa]
     in_map: bool          # pressure ratio within the digitized map
+    h_out: float          # exit enthalpy [J/kg], on the gas model's scale
 
 
 def theta(T: float) -> float:
@@ -43,19 +44,20 @@ def gg_flow_capacity(T41: float, p41: float, health: Health) -> float:
 
 
 def gas_generator_turbine(T41: float, p41: float, far: float, p44: float, health: Health,
-                          maps: T700Maps, T_guess: float | None = None) -> TurbineResult:
+                          maps: T700Maps, T_guess: float | None = None, props=REAL_GAS) -> TurbineResult:
     """Gas-generator turbine from inlet ``T41`` [K], ``p41`` [Pa] to exit pressure ``p44`` [Pa]
     (the report's P45: the cooling re-entry behind it has no pressure loss)."""
     th = theta(T41)
     capacity = gg_flow_capacity(T41, p41, health)                                 # Eq. (28)
     pr = p44 / p41
     dh = th * maps.gg_turbine_energy(pr) * (1.0 + health.D_gas)                     # Eq. (26)
-    T_out = gas.T_from_h(gas.h(T41, far) - dh, far, T_guess=T_guess or T41 - dh / 1200.0)     # Eq. (27)
-    return TurbineResult(capacity, dh, T_out, p44, maps.gg_turbine_energy.in_range(pr))
+    h_out = props.h("41", T41, far) - dh                                            # Eq. (27)
+    T_out = props.T("42", h_out, far, T_guess=T_guess or T41 - dh / 1200.0)
+    return TurbineResult(capacity, dh, T_out, p44, maps.gg_turbine_energy.in_range(pr), h_out)
 
 
 def power_turbine(T44: float, p44: float, far: float, ps9: float, ngc: float, health: Health,
-                  maps: T700Maps, T_guess: float | None = None) -> TurbineResult:
+                  maps: T700Maps, T_guess: float | None = None, props=REAL_GAS) -> TurbineResult:
     """Power turbine from inlet ``T44`` [K], ``p44`` [Pa], exhausting to ambient static ``ps9`` [Pa]."""
     th = theta(T44)
     pr_flow = ps9 / p44
@@ -63,6 +65,7 @@ def power_turbine(T44: float, p44: float, far: float, ps9: float, ngc: float, he
     p49 = ps9 * maps.exhaust_loss(ngc)                                              # Eq. (38)
     pr = p49 / p44
     dh = th * maps.pt_energy(pr) * (1.0 + health.D_pow_eff)                         # Eq. (32)
-    T_out = gas.T_from_h(gas.h(T44, far) - dh, far, T_guess=T_guess or T44 - dh / 1150.0)     # Eqs. (35)-(36)
+    h_out = props.h("44", T44, far) - dh                                            # Eq. (35)
+    T_out = props.T("45", h_out, far, T_guess=T_guess or T44 - dh / 1150.0)          # Eq. (36)
     in_map = maps.pt_flow.in_range(pr_flow) and maps.pt_energy.in_range(pr)
-    return TurbineResult(capacity, dh, T_out, p49, in_map)
+    return TurbineResult(capacity, dh, T_out, p49, in_map, h_out)

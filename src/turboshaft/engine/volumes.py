@@ -31,9 +31,8 @@ from turboshaft.engine import constants as k
 from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.bleeds import bleeds
 from turboshaft.engine.combustor import combustor
-from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct, stage4_bleed_enthalpy
+from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
-from turboshaft.engine.mixer import mix
 from turboshaft.engine.turbines import gas_generator_turbine, gg_flow_capacity, power_turbine
 from turboshaft.errors import EnvelopeError
 
@@ -58,26 +57,26 @@ def volume_rates(engine: TurboshaftEngine, cond: FlightCondition, Ng: float, Np:
     [Pa] (compressor outlet, gas-generator turbine inlet, power-turbine inlet), fuel flow
     ``wf`` [kg/s], load torque ``load_torque`` [N m] on a power-turbine shaft carrying
     ``J_load`` [kg m^2] more, and heat-sink metal temperature ``Tm`` [K] (None: no heat sink)."""
-    hl, maps = engine.health, engine.maps
+    hl, maps, props = engine.health, engine.maps, engine.gas
     if not (p3 > p41 > p45 > 0.0):
         raise EnvelopeError(f"pressures must fall through the engine, got P3 {p3:.0f}, P41 {p41:.0f}, "
                             f"P45 {p45:.0f} Pa")
     ngc = corrected_speed_pct(Ng, cond.T2)
-    c = compressor(cond.T2, cond.p2, ngc, k.K_PS3 * p3 / cond.p2, hl, maps)
+    c = compressor(cond.T2, cond.p2, ngc, k.K_PS3 * p3 / cond.p2, hl, maps, props)
     b = bleeds(c.W2, c.wa2c, ngc, maps)
     WA31 = math.sqrt(p3 * (p3 - p41) / (k.K_D * c.T3))                         # Eq. (18)
-    cb = combustor(WA31, c.T3, c.p3, c.h3, wf, maps)                           # cb.p4 == p41
+    cb = combustor(WA31, c.T3, c.p3, c.h3, wf, maps, props=props)              # cb.p4 == p41
     if Tm is None:
         T41 = cb.T4
     else:
         times = hs.time_constants(maps, cb.W4, ngc, cb.T4, tct41)
         T41 = hs.gas_temperature(cb.T4, Tm, times)
     W41 = gg_flow_capacity(T41, p41, hl)                                        # Eq. (28)
-    gt = gas_generator_turbine(T41, p41, cb.far, p45, hl, maps)
-    W44, T44, far44 = mix(W41, gt.T_out, cb.far, b.W_reentry_43, c.T3, k.STATION43_ENTHALPY_LOSS)
-    pt = power_turbine(T44, p45, far44, cond.p0, ngc, hl, maps)
+    gt = gas_generator_turbine(T41, p41, cb.far, p45, hl, maps, props=props)
+    W44, T44, far44 = props.mix43(W41, gt.T_out, gt.h_out, cb.far, b.W_reentry_43, c.T3)
+    pt = power_turbine(T44, p45, far44, cond.p0, ngc, hl, maps, props=props)
     W45 = pt.flow_capacity                                                      # Eqs. (33)-(34)
-    P_c = compressor_power(c.W2, b.W24, c.h2, c.h3, stage4_bleed_enthalpy(cond.T2, c.T3, c.h2, c.h3))
+    P_c = compressor_power(c.W2, b.W24, c.h2, c.h3, props.stage4_bleed(cond.T2, c.T3, c.h2, c.h3))
     P_gt = W41 * gt.dh
     P_pt = W45 * pt.dh - k.K_DAMP * (Np - k.NP_RATED) * Np                      # Eq. (41)
     return VolumeRates(

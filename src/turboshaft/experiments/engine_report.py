@@ -22,6 +22,7 @@ from turboshaft.engine import units as u
 from turboshaft.engine.dynamics import run_fuel_schedule
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.report_tables import (
+    B1_COLUMNS,
     FUEL_STEP_TIME,
     FUEL_STEPS,
     NP_TABLE_B1,
@@ -38,11 +39,6 @@ from turboshaft.errors import TurboshaftError
 OPERATING_LINE_WF = tuple(float(w) for w in np.linspace(110.0, 900.0, 30))
 #: gas-generator speeds [%] of the trim-at-speed sweep, over the same line
 OPERATING_LINE_NG = tuple(float(n) for n in np.linspace(58.0, 101.0, 30))
-#: the report's Table B.1 columns (Ng rpm, Wf lbm/hr, Ps3 psia, T41 degR, P45 psia, T45 degR)
-_B1_COLUMNS = (("Ng", "rpm", lambda s: s.Ng / 100 * 44700.0), ("Wf", "lbm/hr", lambda s: s.Wf / u.LB_PER_HR),
-               ("Ps3", "psia", lambda s: s.ps3 / u.PSI), ("T41", "degR", lambda s: s.T41 / u.RANKINE),
-               ("P45", "psia", lambda s: s.p44 / u.PSI), ("T45", "degR", lambda s: s.T44 / u.RANKINE))
-
 
 def operating_line(wf_lb_hr=OPERATING_LINE_WF, ng_pct=OPERATING_LINE_NG) -> dict:
     """Cold-start trims along the line: by fuel flow and by gas-generator speed."""
@@ -111,15 +107,37 @@ def _merit(rows: list[dict], end, name: str) -> dict:
             "torque_zero_s": float(t[zero[0]]) if len(zero) else None}
 
 
-def table_b1() -> list[dict]:
-    """Each Table B.1 entry beside the engine's, error in per cent."""
+def table_b1(gas: str = "report") -> list[dict]:
+    """Each Table B.1 entry beside the engine's (gas model ``gas``), error in per cent."""
     cond = report_condition()
     out = []
     for name, (shp, values) in TABLE_B1.items():
-        s = TurboshaftEngine().trim(cond, power=shp * u.HP, np_pct=NP_TABLE_B1)
-        for (col, unit, f), ref in zip(_B1_COLUMNS, values):
+        s = TurboshaftEngine(gas=gas).trim(cond, power=shp * u.HP, np_pct=NP_TABLE_B1)
+        for (col, unit, f), ref in zip(B1_COLUMNS, values):
             out.append({"trim": name, "quantity": col, "unit": unit, "report": ref, "turboshaft": f(s),
                         "error_pct": 100.0 * (f(s) - ref) / ref})
+    return out
+
+
+#: calibrated constants each gas model needs (engine.constants, engine.gas_model)
+CALIBRATED = {"report": (), "real": ("STATION43_ENTHALPY_LOSS", "COMBUSTOR_EFFICIENCY_SCALE")}
+
+
+def gas_comparison() -> dict:
+    """The two gas models against the report: Table B.1, the twelve linear models, and their
+    calibrated constants."""
+    from turboshaft.engine.linear import judge
+
+    out = {}
+    for gas in ("report", "real"):
+        errs = np.array([r["error_pct"] for r in table_b1(gas)])
+        lin = {}
+        for dof in (2, 3, 5, 6):
+            rs = [judge(t, dof, gas=gas) for t in TABLE_B1]
+            lin[dof] = {k: sum(r[k] for r in rs) for k in ("elements_within", "elements_judged", "eigenvalues_within",
+                                                         "eigenvalues_judged")}
+        out[gas] = {"b1_max_pct": float(np.max(np.abs(errs))), "b1_rms_pct": float(np.sqrt(np.mean(errs**2))),
+                    "linear": lin, "calibrated": CALIBRATED[gas]}
     return out
 
 
@@ -176,7 +194,7 @@ def plot_operating_line(line: dict, path) -> None:
     plt.close(fig)
 
 
-def markdown(line: dict, steps: dict, b1: list[dict]) -> str:
+def markdown(line: dict, steps: dict, b1: list[dict], gases: dict | None = None) -> str:
     n_f, n_s = len(line["by_fuel"]), len(line["by_speed"])
     good = [r for r in line["by_fuel"] if r["ok"]]
     lines = ["# The engine over its operating line and in the report's fuel steps", "",
@@ -187,7 +205,22 @@ def markdown(line: dict, steps: dict, b1: list[dict]) -> str:
         lines.append(f"| {r['trim']} | {r['quantity']} [{r['unit']}] | {r['report']:.5g} | {r['turboshaft']:.5g} | "
                      f"{r['error_pct']:+.2f} % |")
     worst = max(b1, key=lambda r: abs(r["error_pct"]))
-    lines += ["", f"Largest error: {worst['quantity']} at {worst['trim']}, {worst['error_pct']:+.2f} %.", "",
+    lines += ["", f"Largest error: {worst['quantity']} at {worst['trim']}, {worst['error_pct']:+.2f} %.", ""]
+    if gases:
+        lines += ["## Gas properties: the report's relations or real gas", "",
+                  "Both models against the report: Table B.1 and the twelve linear models of Appendix B (elements at "
+                  "least 5 % of their row's largest within 15 %, eigenvalues within 10 %, summed over the three trims; "
+                  "the 6-DOF printed spectra are not judged). The default is the first row.", "",
+                  "| gas model | calibrated constants | Table B.1 max / rms | 2-DOF | 3-DOF | 5-DOF | 6-DOF | "
+                  "eigenvalues 2 / 3 / 5-DOF |", "|---|---|---|---|---|---|---|---|"]
+        for gas, g in gases.items():
+            el = " | ".join(f"{g['linear'][d]['elements_within']}/{g['linear'][d]['elements_judged']}" for d in (2, 3, 5, 6))
+            ev = " / ".join(f"{g['linear'][d]['eigenvalues_within']}/{g['linear'][d]['eigenvalues_judged']}"
+                            for d in (2, 3, 5))
+            cal = ", ".join(f"`{c}`" for c in g["calibrated"]) or "none"
+            lines.append(f"| {gas} | {cal} | {g['b1_max_pct']:.2f} / {g['b1_rms_pct']:.2f} % | {el} | {ev} |")
+        lines.append("")
+    lines += [
               "## Operating line", "", "![operating line](operating_line.png)", "",
               f"Cold starts converged: **{line['converged_fuel']}/{n_f}** by fuel flow "
               f"({OPERATING_LINE_WF[0]:.0f}-{OPERATING_LINE_WF[-1]:.0f} lb/hr), **{line['converged_speed']}/{n_s}** "
@@ -229,6 +262,8 @@ def run(out_dir="reports/engine", log=print) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     log("Table B.1 ...")
     b1 = table_b1()
+    log("the two gas models against Table B.1 and the twelve linear models ...")
+    gases = gas_comparison()
     log(f"operating line: {len(OPERATING_LINE_WF)} cold trims by fuel flow, {len(OPERATING_LINE_NG)} by speed ...")
     line = operating_line()
     plot_operating_line(line, out / "operating_line.png")
@@ -240,7 +275,7 @@ def run(out_dir="reports/engine", log=print) -> Path:
                           title=f"TM-100991 {name.replace('fig', 'Fig. ')} input: {a:.0f} -> {b:.0f} lb/hr, Np held",
                           labels=["heat sink", "no heat sink"], styles=["-", "--"])
     path = out / "engine.md"
-    path.write_text(markdown(line, steps, b1))
+    path.write_text(markdown(line, steps, b1, gases))
     log(f"wrote {path}")
     return path
 
