@@ -141,8 +141,7 @@ class AdaptiveModel:
         H, Vx, Ng, Np = x[0], x[1], x[2], x[3]
         inside = bool(in_flight_envelope(H, Vx) and self.estimator.in_envelope(x, margin=self.envelope_margin))
         # keep the onboard model's health physical even when the estimator extrapolates
-        clipped = {k: min(max(v, -HEALTH_CLIP), HEALTH_CLIP) for k, v in d.items()}
-        self.engine.health = Health(**clipped)
+        health = Health(**{k: min(max(v, -HEALTH_CLIP), HEALTH_CLIP) for k, v in d.items()})
         t0 = time.perf_counter()
         try:
             key = (round(H, 1), round(max(Vx, 0.0), 2))
@@ -150,7 +149,7 @@ class AdaptiveModel:
                 self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0)), key
             # two chord iterations per frame from the last frame's solution; what is left of the
             # correction (residual below 1e-4) is finished in the next frames
-            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4)
+            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health)
             result = AdaptiveResult({**_ZERO_HEALTH, **d}, st.Ng, st.Np, st.SMC, st.power,
                                     dt_est, time.perf_counter() - t0, inside, warnings=st.warnings, raw=raw)
         except (EnvelopeError, TurboshaftError) as exc:

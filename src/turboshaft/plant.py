@@ -53,7 +53,7 @@ def coupled_trim(altitude: float, speed: float, health: Health | None = None, cl
     drive = drive or DriveTrain()
     engine = engine or TurboshaftEngine(health or Health())
     _, P = drive.load(altitude, speed, climb_rate, k.NP_RATED)
-    return engine.trim(FlightCondition(altitude, speed), power=P), P
+    return engine.trim(FlightCondition(altitude, speed), power=P, health=health), P
 
 
 class Plant:
@@ -85,14 +85,16 @@ class Plant:
         self._cond_key = None
         self._cond = None
         H, V, climb = scenario.condition(0.0)
-        self.engine = TurboshaftEngine(scenario.health_at(0.0))
+        #: the simulated engine's condition now (a state of the plant, like its speeds)
+        self.health = scenario.health_at(0.0)
+        self.engine = TurboshaftEngine(self.health)
         state, P = coupled_trim(H, V, climb_rate=climb, drive=self.drive, engine=self.engine)
         # load anticipation from the engine's own fuel-power line at this condition
-        probe = TurboshaftEngine(self.engine.health).trim(FlightCondition(H, V), power=0.7 * P)
+        probe = TurboshaftEngine(self.health).trim(FlightCondition(H, V), power=0.7 * P)
         self.governor = Governor.from_trims(0.7 * P, probe.Wf, P, state.Wf)
         self.governor.integral = 0.0
         self.transient = EngineTransient(self.engine, state, FlightCondition(H, V), J_load=self.drive.J_load,
-                                         method=method, heat_sink=heat_sink)
+                                         method=method, heat_sink=heat_sink, health=self.health)
         self.frame = PlantFrame(0.0, state, P, climb, "none", self.sensors.measure(self._sensed(state)))
 
     @staticmethod
@@ -112,7 +114,7 @@ class Plant:
 
     def set_health(self, **values: float) -> None:
         """Change health parameters now (a deterioration event from outside the scenario)."""
-        self.engine.health = self.engine.health.replace(**values)
+        self.health = self.transient.health = self.health.replace(**values)
 
     def step(self) -> PlantFrame:
         """Advance one frame; returns the truth and measurements at its end."""
@@ -125,7 +127,7 @@ class Plant:
             V = self.hold[1]
         for te, values in self.scenario.health_events:   # events due in this frame
             if self.t + 1e-9 < te <= t1 + 1e-9:
-                self.engine.health = self.engine.health.replace(**values)
+                self.health = self.transient.health = self.health.replace(**values)
         if (H, V) != self._cond_key:  # ISA and the ram rise only when the condition moves
             self._cond, self._cond_key = FlightCondition(H, V), (H, V)
         cond = self._cond

@@ -12,7 +12,7 @@ def test_jacobian_matches_central_differences():
     eng = TurboshaftEngine()
     cond = FlightCondition(500.0, 20.0)
     eng.trim(cond, power=450e3)
-    x = eng._last_x
+    x = eng.solver.last_x
     fun = lambda z: eng.gas_path(cond, *z, 100.0, 450e3, full=False).residual  # noqa: E731
     typical = np.array([90.0, 10.0, 0.25, 0.05])
     J, _ = fd_jacobian(fun, x, fun(x), 1e-6 * typical)

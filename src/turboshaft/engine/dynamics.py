@@ -34,6 +34,7 @@ from turboshaft.engine import constants as k
 from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.compressor import corrected_speed_pct
 from turboshaft.engine.engine import FlightCondition, GasPath, TurboshaftEngine
+from turboshaft.engine.health import Health
 from turboshaft.engine.solver import secant
 from turboshaft.engine.stations import EngineState
 from turboshaft.errors import ConvergenceError, EnvelopeError
@@ -54,8 +55,9 @@ class SpoolRates:
 class EngineTransient:
     """Advance an engine in time from a trimmed state.
 
-    ``engine`` supplies maps and health (changing ``engine.health`` takes effect at the next
-    step: a deterioration event); ``J_load`` [kg m^2] is the load inertia reflected to the
+    ``engine`` supplies maps and gas properties; ``health`` is the simulated engine's condition
+    (default: the engine's own), a state of the transient like its speeds: assigning
+    ``transient.health`` takes effect at the next step (a deterioration event); ``J_load`` [kg m^2] is the load inertia reflected to the
     power-turbine shaft; ``hold_np`` holds the power-turbine speed where it is by suppressing
     its integration, as the report's open-loop validation does (TM-100991 p. 25): the load
     torque is then irrelevant and the shaft torque is the measure of power. ``heat_sink``
@@ -66,7 +68,7 @@ class EngineTransient:
     def __init__(self, engine: TurboshaftEngine, trimmed: EngineState, cond: FlightCondition,
                  J_load: float = 0.0, max_substep: float = 0.05, tol: float = 1e-7,
                  method: str = "heun", hold_np: bool = False, heat_sink: bool = True,
-                 tct41: float = k.TCT41):
+                 tct41: float = k.TCT41, health: Health | None = None):
         if J_load < 0 or not math.isfinite(J_load):
             raise ValueError(f"J_load must be a finite non-negative inertia in kg m^2, got {J_load!r}")
         if method not in ("heun", "euler"):
@@ -74,6 +76,7 @@ class EngineTransient:
         self.method = method
         self.hold_np = bool(hold_np)
         self.engine = engine
+        self.health = health if health is not None else engine.health
         self.cond = cond
         self.J_load = float(J_load)
         self.max_substep = float(max_substep)
@@ -107,7 +110,7 @@ class EngineTransient:
         maps, tct41 = eng.maps, self.tct41
         # A step's end state is the next step's start: the same point is not solved twice
         # (the load torque does not enter the gas path, only dNp).
-        key = (Ng, Np, wf, Tm, cond, eng.health)
+        key = (Ng, Np, wf, Tm, cond, self.health)
         if self._solved is not None and self._solved[0] == key:
             front, back, fx = self._solved[1:]
         else:
@@ -140,14 +143,14 @@ class EngineTransient:
         fronts = {}
 
         def r_front(pr):
-            fronts[pr] = eng.front(cond, ngc, pr, wf, T41)
+            fronts[pr] = eng.front(cond, ngc, pr, wf, T41, health=self.health)
             return fronts[pr].r_gg_flow
 
         a = secant(r_front, float(x0[0]), self._slopes[0], 10.0, self.tol)
         if not a.success:
             raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
                                    f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[0]}: {a.message}")
-        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf, T41)
+        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf, T41, health=self.health)
         backs = {}
 
         def r_back(pr_gt):

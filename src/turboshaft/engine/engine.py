@@ -76,6 +76,18 @@ class FlightCondition:
 
 
 @dataclass
+class SolverState:
+    """What an engine remembers between solves, to start the next one near its answer: the last
+    steady solution (NGc %, Ps3/P2, P44/P41, Wf kg/s), the trim-at-speed chord Jacobian, and the
+    last temperatures found at stations 41, 42, 43 and 45 (start guesses of the enthalpy
+    inversions). A cache only: results do not depend on it beyond the solver tolerances."""
+
+    last_x: np.ndarray | None = None
+    speed_jacobian: np.ndarray | None = None
+    T_guess: list = field(default_factory=lambda: [None, None, None, None])
+
+
+@dataclass
 class Front:
     """Stations 2 to 41 of one pass (see :meth:`TurboshaftEngine.front`)."""
 
@@ -86,6 +98,7 @@ class Front:
     compressor_power: float   # [W]
     T41: float                # gas-generator turbine inlet temperature [K] (the combustor's
                               # outlet T41ss less what the heat sink takes, see heat_sink)
+    health: Health            # the health this pass was computed with
 
 
 @dataclass
@@ -116,8 +129,11 @@ class GasPath:
 class TurboshaftEngine:
     """A T700-GE-700-class engine built on the maps of NASA TM-100991.
 
-    ``health`` holds the six map modifiers in force; the same class serves the host (the
-    "real" engine) and the slave (the onboard model corrected with estimated health).
+    ``health`` is the engine's own condition (six map modifiers), used by every solve that is
+    not given another: the host's plant, the slave's onboard model and the EKF pass the health
+    they mean with each call (``health=``) instead of writing it here. The same class serves
+    the host (the "real" engine) and the slave (the onboard model corrected with estimated
+    health). Warm starts live in ``solver`` (:class:`SolverState`); :meth:`reset` forgets them.
     ``gas`` names the gas properties (:mod:`.gas_model`): "report" (default: the report's
     station fits, no calibrated constant) or "real" (real gas, two constants calibrated on
     Table B.1); ``turboshaft engine-report`` measures the two against the report.
@@ -129,17 +145,18 @@ class TurboshaftEngine:
         self.health = health or Health()
         self.maps = maps or load_t700_maps()
         self.gas = GAS_MODELS[gas]
-        self._last_x: np.ndarray | None = None
-        # last temperatures found at stations 4, 42, 44, 45: start guesses for the next pass's
-        # enthalpy inversions (a cache only; results do not depend on it beyond 1e-10 K)
-        self._T_guess: list[float | None] = [None, None, None, None]
-        self._speed_jac: np.ndarray | None = None
+        self.solver = SolverState()
+
+    def reset(self) -> None:
+        """Forget every warm start (a new solve then starts cold)."""
+        self.solver = SolverState()
 
     # ------------------------------------------------------------------ one pass
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
                  np_pct: float = 100.0, load_power: float | None = None, full: bool = True,
-                 **solve_info) -> GasPath:
-        """One pass through the engine for guessed unknowns; residuals are scaled to ~1.
+                 health: Health | None = None, **solve_info) -> GasPath:
+        """One pass through the engine for guessed unknowns, with ``health`` (None: the engine's
+        own); residuals are scaled to ~1.
 
         With ``full=False`` (inside solver iterations) the stations behind the power turbine
         and the state record are skipped; ``state`` is then None.
@@ -147,7 +164,7 @@ class TurboshaftEngine:
         if not (pr > 1.0 and 0.0 < pr_gt < 1.0 and wf > 0.0 and ngc > 0.0):
             raise EnvelopeError(f"unphysical trial point NGc={ngc:.3f} %, Ps3/P2={pr:.4f}, "
                                 f"P44/P41={pr_gt:.4f}, Wf={wf:.5f} kg/s")
-        f = self.front(cond, ngc, pr, wf)
+        f = self.front(cond, ngc, pr, wf, health=health)
         bk = self.back(cond, f, ngc, pr_gt, np_pct)
         P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
         r = [f.r_gg_flow, bk.r_pt_flow, (P_gt - P_c) / P_c]
@@ -185,10 +202,11 @@ class TurboshaftEngine:
             ps3=c.ps3, NGc=ngc, W2=c.W2, WA2c=c.wa2c, W41=cb.W4, W44=W44, W8=W46, far=cb.far,
             compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
             converged=converged, iterations=iterations, residual_norm=residual_norm, warnings=warn,
-            health=self.health.as_dict(),
+            health=f.health.as_dict(),
         )
 
-    def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float, T41=None) -> "Front":
+    def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float, T41=None,
+              health: Health | None = None) -> "Front":
         """Compressor, bleeds and combustor at corrected speed ``ngc`` [%], pressure ratio ``pr``
         and fuel flow ``wf`` [kg/s], with the gas-generator turbine flow residual, which
         depends on nothing behind station 41 (its nozzle is choked, Eq. 28).
@@ -196,25 +214,27 @@ class TurboshaftEngine:
         ``T41`` is the turbine inlet temperature: None for the combustor's own outlet
         temperature T41ss (no heat-sink lag: steady state), a number [K] to hold it (as the
         report does when it extracts the heat-sink model's derivatives, p. 17), or a function
-        ``T41(T41ss [K], W41 [kg/s], NGc [%])`` giving it (the heat sink in a transient)."""
-        hl, maps, props = self.health, self.maps, self.gas
+        ``T41(T41ss [K], W41 [kg/s], NGc [%])`` giving it (the heat sink in a transient).
+        ``health``: the condition to compute with (None: the engine's own)."""
+        hl, maps, props = health if health is not None else self.health, self.maps, self.gas
         c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps, props)
         b = bleeds(c.W2, c.wa2c, ngc, maps)
-        g = self._T_guess
+        g = self.solver.T_guess
         cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0], props=props)
         g[0] = cb.T4
         t41 = cb.T4 if T41 is None else (T41(cb.T4, cb.W4, ngc) if callable(T41) else float(T41))
         cap = gg_flow_capacity(t41, cb.p4, hl)
         h24 = props.stage4_bleed(cond.T2, c.T3, c.h2, c.h3)
-        return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24), t41)
+        return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24), t41, hl)
 
     def back(self, cond: FlightCondition, f: "Front", ngc: float, pr_gt: float, np_pct: float) -> "Back":
         """Gas-generator turbine, cooling re-entry and power turbine behind a :meth:`front`, at
-        turbine pressure ratio ``pr_gt`` = P44/P41, with the power-turbine flow residual."""
-        hl, maps, props = self.health, self.maps, self.gas
+        turbine pressure ratio ``pr_gt`` = P44/P41, with the power-turbine flow residual, with the
+        health the front was computed with."""
+        hl, maps, props = f.health, self.maps, self.gas
         cb, b, c = f.combustor, f.bleeds, f.compressor
         p44 = pr_gt * cb.p4
-        g = self._T_guess
+        g = self.solver.T_guess
         gt = gas_generator_turbine(f.T41, cb.p4, cb.far, p44, hl, maps, T_guess=g[1], props=props)
         W44, T44, far44 = props.mix43(cb.W4, gt.T_out, gt.h_out, cb.far, b.W_reentry_43, c.T3, T_guess=g[2])
         pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps, T_guess=g[3], props=props)
@@ -225,9 +245,11 @@ class TurboshaftEngine:
 
     # ------------------------------------------------------------------ steady state
     def trim(self, cond: FlightCondition, power: float | None = None, wf: float | None = None,
-             np_pct: float = 100.0, guess: np.ndarray | None = None, tol: float = 1e-9) -> EngineState:
+             np_pct: float = 100.0, guess: np.ndarray | None = None, tol: float = 1e-9,
+             health: Health | None = None) -> EngineState:
         """Steady state at ``power`` [W] delivered by the power turbine, or at fuel flow ``wf``
-        [kg/s], with the power turbine at ``np_pct`` [%].
+        [kg/s], with the power turbine at ``np_pct`` [%] and the condition ``health`` (None:
+        the engine's own).
 
         Starts from ``guess`` (NGc %, Ps3/P2, P44/P41, Wf), else the last solution of this
         engine, else a cold start; a failed cold start continues from the report's hover trim
@@ -241,16 +263,16 @@ class TurboshaftEngine:
             raise ValueError(f"fuel flow must be a positive number of kg/s, got {wf!r}")
         if not (math.isfinite(np_pct) and 50.0 <= np_pct <= 130.0):
             raise EnvelopeError(f"power-turbine speed {np_pct!r} % is outside 50-130 %")
-        starts = [s for s in (guess, self._last_x) if s is not None] + [DEFAULT_GUESS]
+        starts = [s for s in (guess, self.solver.last_x) if s is not None] + [DEFAULT_GUESS]
         last = None
         for x0 in starts:
-            res = self._solve_steady(cond, power, wf, np_pct, np.asarray(x0, float), tol)
+            res = self._solve_steady(cond, power, wf, np_pct, np.asarray(x0, float), tol, health)
             if res.success:
-                return self._finish(cond, res, power, wf, np_pct)
+                return self._finish(cond, res, power, wf, np_pct, health)
             last = res
-        res = self._continuation(cond, power, wf, np_pct, tol)
+        res = self._continuation(cond, power, wf, np_pct, tol, health)
         if res is not None and res.success:
-            return self._finish(cond, res, power, wf, np_pct)
+            return self._finish(cond, res, power, wf, np_pct, health)
         res = res or last
         raise ConvergenceError(
             f"engine trim did not converge at H={cond.altitude:.0f} m, Vx={cond.speed:.1f} m/s, "
@@ -259,10 +281,11 @@ class TurboshaftEngine:
 
     def trim_at_speed(self, cond: FlightCondition, ng_pct: float, np_pct: float = 100.0,
                       guess: np.ndarray | None = None, tol: float = 1e-9, max_iter: int | None = None,
-                      accept: float | None = None) -> EngineState:
+                      accept: float | None = None, health: Health | None = None) -> EngineState:
         """Steady state at a given gas-generator speed ``ng_pct`` [%] and power-turbine speed
-        ``np_pct`` [%]: unknowns Ps3/P2, P44/P41 and Wf; the delivered power is an output.
-        This is how the onboard model follows measured speeds.
+        ``np_pct`` [%] with the condition ``health`` (None: the engine's own): unknowns Ps3/P2,
+        P44/P41 and Wf; the delivered power is an output. This is how the onboard model follows
+        measured speeds.
 
         ``max_iter`` and ``accept`` make it a frame-by-frame tracker: at most ``max_iter`` chord
         iterations from the last solution, and a result whose scaled residual is below
@@ -272,14 +295,16 @@ class TurboshaftEngine:
             if not (math.isfinite(v) and 30.0 <= v <= 130.0):
                 raise EnvelopeError(f"{name} = {v!r} % is outside 30-130 %")
         ngc = corrected_speed_pct(ng_pct / 100.0 * k.NG_RATED, cond.T2)
-        start = guess if guess is not None else (self._last_x if self._last_x is not None else self.speed_guess(cond, ngc))
+        sv = self.solver
+        start = guess if guess is not None else (
+            sv.last_x if sv.last_x is not None else self.speed_guess(cond, ngc, health))
         x0 = np.array([start[1], start[2], start[3]], dtype=float)
 
         def fun(x):
-            return self.gas_path(cond, ngc, x[0], x[1], x[2], np_pct, full=False).residual
+            return self.gas_path(cond, ngc, x[0], x[1], x[2], np_pct, full=False, health=health).residual
 
         # consecutive frames sit close together: keep the last Jacobian as a chord
-        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3], jacobian=self._speed_jac, chord=True,
+        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3], jacobian=sv.speed_jacobian, chord=True,
                      max_iter=max_iter or 40)
         tracked = not res.success and accept is not None and res.residual_norm < accept
         if tracked:
@@ -287,17 +312,17 @@ class TurboshaftEngine:
         if not res.success:
             res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
         if not res.success and guess is None:
-            res = newton(fun, self.speed_guess(cond, ngc)[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
-        self._speed_jac = res.jacobian if res.success else None
+            res = newton(fun, self.speed_guess(cond, ngc, health)[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+        sv.speed_jacobian = res.jacobian if res.success else None
         if not res.success:
             raise ConvergenceError(f"engine trim at Ng={ng_pct:.2f} % did not converge at H={cond.altitude:.0f} m, "
                                    f"Vx={cond.speed:.1f} m/s: {res.message}")
         pr, pr_gt, wf = res.x
-        self._last_x = np.array([ngc, pr, pr_gt, wf])
-        return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, converged=not tracked, iterations=res.n_iter,
-                             residual_norm=res.residual_norm).state
+        sv.last_x = np.array([ngc, pr, pr_gt, wf])
+        return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, health=health, converged=not tracked,
+                             iterations=res.n_iter, residual_norm=res.residual_norm).state
 
-    def speed_guess(self, cond: FlightCondition, ngc: float) -> np.ndarray:
+    def speed_guess(self, cond: FlightCondition, ngc: float, health: Health | None = None) -> np.ndarray:
         """A cold start (NGc %, Ps3/P2, P44/P41, Wf kg/s) at corrected speed ``ngc`` [%], read
         off the map rather than fixed: the compressor at its speed line's knee (where the
         steady operating line runs from idle to maximum power), the fuel for a fuel-air ratio
@@ -306,24 +331,26 @@ class TurboshaftEngine:
         x, w, _ = self.maps.compressor._line(ngc)
         pr = x[1]
         wa2c, _ = self.maps.compressor.flow(pr, ngc)
-        W2 = wa2c * (1.0 + self.health.D_com) * (cond.p2 / P_STD) / math.sqrt(cond.T2 / T_STD)
+        hl = health if health is not None else self.health
+        W2 = wa2c * (1.0 + hl.D_com) * (cond.p2 / P_STD) / math.sqrt(cond.T2 / T_STD)
         # at low power the power turbine needs P45 a little above ambient: keep the guess there
         p41 = 0.95 * pr * cond.p2 / k.K_PS3
         return np.array([ngc, pr, min(0.6, max(0.27, 1.25 * cond.p0 / p41)), 0.015 * 0.85 * W2])
 
-    def _solve_steady(self, cond, power, wf, np_pct, x0, tol):
+    def _solve_steady(self, cond, power, wf, np_pct, x0, tol, health=None):
         if power is not None:
-            fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, full=False).residual  # noqa: E731
+            fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, full=False,  # noqa: E731
+                                          health=health).residual
             return newton(fun, x0[:4], TYPICAL, tol=tol, names=STEADY_NAMES)
-        fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], wf, np_pct, full=False).residual  # noqa: E731
+        fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], wf, np_pct, full=False, health=health).residual  # noqa: E731
         res = newton(fun, x0[:3], TYPICAL[:3], tol=tol, names=STEADY_NAMES[:3])
         res.x = np.append(res.x, wf)
         return res
 
-    def _continuation(self, cond, power, wf, np_pct, tol, steps: int = 8):
+    def _continuation(self, cond, power, wf, np_pct, tol, health=None, steps: int = 8):
         """March from the report's hover trim (sea level, static, 679.4 kW) to the target."""
         anchor = FlightCondition(0.0, 0.0, 0.0, cond.ram_recovery)
-        res = self._solve_steady(anchor, 679.4e3, None, 100.0, DEFAULT_GUESS, tol)
+        res = self._solve_steady(anchor, 679.4e3, None, 100.0, DEFAULT_GUESS, tol, health)
         if not res.success:
             return res
         x = res.x
@@ -333,16 +360,16 @@ class TurboshaftEngine:
             ci = FlightCondition(s * cond.altitude, s * cond.speed, s * cond.delta_T, cond.ram_recovery)
             npi = 100.0 + s * (np_pct - 100.0)
             if p_target is not None:
-                res = self._solve_steady(ci, 679.4e3 + s * (p_target - 679.4e3), None, npi, x, tol)
+                res = self._solve_steady(ci, 679.4e3 + s * (p_target - 679.4e3), None, npi, x, tol, health)
             else:
-                res = self._solve_steady(ci, None, x[3] + s * (wf - x[3]), npi, x, tol)
+                res = self._solve_steady(ci, None, x[3] + s * (wf - x[3]), npi, x, tol, health)
             if not res.success:
                 return res
             x = res.x
         return res
 
-    def _finish(self, cond, res, power, wf, np_pct) -> EngineState:
+    def _finish(self, cond, res, power, wf, np_pct, health=None) -> EngineState:
         x = res.x
-        self._last_x = x.copy()
-        return self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, iterations=res.n_iter,
+        self.solver.last_x = x.copy()
+        return self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, health=health, iterations=res.n_iter,
                              residual_norm=res.residual_norm).state

@@ -52,12 +52,13 @@ class VolumeRates:
 
 def volume_rates(engine: TurboshaftEngine, cond: FlightCondition, Ng: float, Np: float, p3: float, p41: float,
                  p45: float, wf: float, load_torque: float, J_load: float = 0.0, Tm: float | None = None,
-                 tct41: float = k.TCT41) -> VolumeRates:
+                 tct41: float = k.TCT41, health=None) -> VolumeRates:
     """Rates at spool speeds ``Ng``, ``Np`` [rad/s], total pressures ``p3``, ``p41``, ``p45``
     [Pa] (compressor outlet, gas-generator turbine inlet, power-turbine inlet), fuel flow
     ``wf`` [kg/s], load torque ``load_torque`` [N m] on a power-turbine shaft carrying
-    ``J_load`` [kg m^2] more, and heat-sink metal temperature ``Tm`` [K] (None: no heat sink)."""
-    hl, maps, props = engine.health, engine.maps, engine.gas
+    ``J_load`` [kg m^2] more, and heat-sink metal temperature ``Tm`` [K] (None: no heat sink),
+    with ``health`` (None: the engine's own)."""
+    hl, maps, props = health if health is not None else engine.health, engine.maps, engine.gas
     if not (p3 > p41 > p45 > 0.0):
         raise EnvelopeError(f"pressures must fall through the engine, got P3 {p3:.0f}, P41 {p41:.0f}, "
                             f"P45 {p45:.0f} Pa")

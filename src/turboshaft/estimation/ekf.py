@@ -65,8 +65,8 @@ class ExtendedKalmanFilter(HealthEstimator):
         return self.predict(x)
 
     def _h(self, d: np.ndarray, cond: FlightCondition, ng: float, np_: float) -> np.ndarray:
-        self.engine.health = Health(D_com=float(d[0]), D_gas=float(d[1]), D_pow=float(d[2]))
-        s = self.engine.trim_at_speed(cond, ng, np_)
+        s = self.engine.trim_at_speed(cond, ng, np_, health=Health(D_com=float(d[0]), D_gas=float(d[1]),
+                                                                   D_pow=float(d[2])))
         self.n_solves += 1
         return np.array([s.p3, s.p44, s.T44, s.T45])
 

@@ -34,7 +34,7 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
     rng = np.random.default_rng(0)
 
     log(f"single gas-path passes ({repeats * 3}), the unit the other figures are compared with ...")
-    x0 = eng._last_x.copy()
+    x0 = eng.solver.last_x.copy()
     passes = []
     for i in range(repeats * 3):
         t0 = time.perf_counter()
@@ -44,12 +44,12 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
     log(f"warm trims ({repeats}) ...")
     warm = []
     for _ in range(repeats):
-        x = eng._last_x.copy()
+        x = eng.solver.last_x.copy()
         p = 400e3 * (1.0 + 0.01 * rng.choice([-1.0, 1.0]))
         t0 = time.perf_counter()
         eng.trim(cond, power=p, guess=x)
         warm.append(time.perf_counter() - t0)
-        eng._last_x = x
+        eng.solver.last_x = x
 
     log(f"cold trims ({repeats // 3}) ...")
     cold = []

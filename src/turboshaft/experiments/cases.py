@@ -87,7 +87,7 @@ def simulate(scenario: Scenario, seed: int = 0) -> PlantRun:
     col = lambda f: np.array([f(x) for x in frames])  # noqa: E731
     return PlantRun(scenario, seed, plant.dt, col(lambda x: x.t), [x.measurements for x in frames],
                     col(lambda x: x.state.SMC), col(lambda x: x.HPP), col(lambda x: x.state.Ng),
-                    col(lambda x: x.state.Np), np.array([plant.engine.health.as_dict()[k] for k in ESTIMATED]))
+                    col(lambda x: x.state.Np), np.array([plant.health.as_dict()[k] for k in ESTIMATED]))
 
 
 def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = False,

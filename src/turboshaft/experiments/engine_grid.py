@@ -57,7 +57,7 @@ def solve_condition(args: tuple[float, float, tuple]) -> list[GridPoint]:
         t0 = time.perf_counter()
         try:
             s = eng.trim(cond, power=power, guess=guess)
-            guess = eng._last_x
+            guess = eng.solver.last_x
             out.append(GridPoint(H, V, (dc, dg, dp), power, True, s.iterations, time.perf_counter() - t0,
                                  s.as_dict(), None))
         except TurboshaftError as exc:

@@ -43,8 +43,8 @@ def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
     d0 = np.array([health.get(k, 0.0) for k in ESTIMATED])
 
     def gas(d, ng, np_, h, vx):
-        eng.health = Health(**dict(zip(ESTIMATED, map(float, d))))
-        s = eng.trim_at_speed(FlightCondition(h, vx), ng, np_, tol=1e-10)
+        s = eng.trim_at_speed(FlightCondition(h, vx), ng, np_, tol=1e-10,
+                              health=Health(**dict(zip(ESTIMATED, map(float, d)))))
         return np.array([getattr(s, c) for c in GAS_CHANNELS])
 
     theta0 = np.r_[d0, st.Ng, st.Np, H, Vx]

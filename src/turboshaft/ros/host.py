@@ -184,7 +184,7 @@ class EnginePlantNode(Node):
         t = self.plant.t
         sH, sV, _ = self.scenario.condition(t)
         H, V = (sH if H is None or H < 0 else H), (sV if V is None or V < 0 else V)
-        health = self.plant.engine.health.replace(
+        health = self.plant.health.replace(
             **{_HEALTH_PARAMS[n]: v for n, v in changes.items() if n in _HEALTH_PARAMS})
         try:
             coupled_trim(H, V, health)
