@@ -59,3 +59,23 @@ def test_bad_inputs_and_failures_are_explained():
         FlightCondition(50000.0, 0.0)
     with pytest.raises(ConvergenceError, match="did not converge at H=0 m.*power=20000.0 kW"):
         eng.trim(cond, power=20e6)   # far beyond what the engine can give
+
+
+def test_one_residual_builder_serves_every_matching(hover, report_condition):
+    """The trims' residual functions come from one builder: at a solved trim every matching's
+    residuals vanish, whichever unknowns it frees."""
+    from turboshaft.engine.engine import TRANSIENT_STEP, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER, Matching
+
+    eng, st = hover
+    full = {"NGc": st.NGc, "PR": st.ps3 / st.p2, "PR_GT": st.p44 / st.p41, "Wf": st.Wf}
+    for m in (TRIM_BY_POWER, TRIM_BY_FUEL, TRIM_AT_SPEED, TRANSIENT_STEP):
+        held = {k: v for k, v in full.items() if k not in m.free}
+        fun = eng.residuals(m, report_condition, held, st.Np, load_power=st.power)
+        r = fun(np.array([full[k] for k in m.free]))
+        assert len(r) == len(m.free) and np.max(np.abs(r)) < 1e-7, (m, r)
+    with pytest.raises(ValueError, match="as many residuals"):
+        Matching(("PR", "Wf"), ("gg_flow",))
+    with pytest.raises(ValueError, match="neither free nor held"):
+        eng.residuals(TRIM_AT_SPEED, report_condition, {}, 100.0)
+    with pytest.raises(ValueError, match="load_power"):
+        eng.residuals(TRIM_BY_POWER, report_condition, {}, 100.0)

@@ -33,13 +33,13 @@ import numpy as np
 from turboshaft.engine import constants as k
 from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.compressor import corrected_speed_pct
-from turboshaft.engine.engine import FlightCondition, GasPath, TurboshaftEngine
+from turboshaft.engine.engine import TRANSIENT_STEP, FlightCondition, GasPath, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.solver import secant
 from turboshaft.engine.stations import EngineState
 from turboshaft.errors import ConvergenceError, EnvelopeError
 
-_FLOW_NAMES = ("gas-generator turbine flow continuity", "power-turbine flow continuity")
+_FLOW_NAMES = TRANSIENT_STEP.names
 
 
 @dataclass

@@ -11,11 +11,13 @@ values of the unknowns and returns the matching residuals:
   at equilibrium);
 * r_pt_power — power-turbine output against the demanded load (Eq. 47 at equilibrium).
 
-Steady state solves all four (unknowns NGc, Ps3/P2, P44/P41, Wf) or, at a given fuel flow,
-the first three. A transient step holds the spool speeds as states and solves only the two
-flow residuals for the pressures (the paper's quasi-steady gas path; the report's real-time
-frame makes the same volume-dynamics approximation, pdf p.26), then integrates the rotor
-dynamics, Eqs. (45)-(47).
+Which unknowns are free and which residuals close the system is a :class:`Matching`, one
+per use, all built on the same pass: a trim by power solves all four (unknowns NGc, Ps3/P2,
+P44/P41, Wf: :data:`TRIM_BY_POWER`), a trim by fuel and a trim at speed three
+(:data:`TRIM_BY_FUEL`, :data:`TRIM_AT_SPEED`), and a transient step holds the spool speeds
+and the fuel and solves the two flow residuals for the pressures (:data:`TRANSIENT_STEP`: the
+paper's quasi-steady gas path; the report's real-time frame makes the same volume-dynamics
+approximation, pdf p.26), then integrates the rotor dynamics, Eqs. (45)-(47).
 """
 
 from __future__ import annotations
@@ -40,12 +42,52 @@ from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
 from turboshaft.thermo.atmosphere import isa, ram_inlet
 
-STEADY_NAMES = ("gas-generator turbine flow continuity", "power-turbine flow continuity",
-                "gas-generator power balance", "power-turbine load power")
-#: Typical magnitudes of the unknowns (NGc %, Ps3/P2, P44/P41, Wf kg/s).
-TYPICAL = np.array([90.0, 10.0, 0.25, 0.05])
+#: The matching unknowns, in the order a solution vector holds them, with their typical
+#: magnitudes (Newton's scaling): NGc [%], Ps3/P2 [1], P44/P41 [1], Wf [kg/s].
+UNKNOWNS = {"NGc": 90.0, "PR": 10.0, "PR_GT": 0.25, "Wf": 0.05}
+#: The matching residuals, in the order a gas-path pass returns them, with what they say.
+RESIDUALS = {"gg_flow": "gas-generator turbine flow continuity", "pt_flow": "power-turbine flow continuity",
+             "gg_power": "gas-generator power balance", "pt_power": "power-turbine load power"}
+STEADY_NAMES = tuple(RESIDUALS.values())
+TYPICAL = np.array(list(UNKNOWNS.values()))
 #: A start point that converges at the report's hover trim (used for cold starts).
 DEFAULT_GUESS = np.array([93.0, 12.0, 0.215, 0.06])
+
+
+@dataclass(frozen=True)
+class Matching:
+    """One matching problem on the gas path: the unknowns it solves for (names of
+    :data:`UNKNOWNS`, the rest held) and the residuals that close it (names of
+    :data:`RESIDUALS`, as many)."""
+
+    free: tuple[str, ...]
+    residuals: tuple[str, ...]
+
+    def __post_init__(self):
+        if len(self.free) != len(self.residuals) or not set(self.free) <= set(UNKNOWNS) \
+                or not set(self.residuals) <= set(RESIDUALS):
+            raise ValueError(f"a matching needs as many residuals as unknowns, by name: {self}")
+
+    @property
+    def typical(self) -> np.ndarray:
+        return np.array([UNKNOWNS[n] for n in self.free])
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """What each residual says (for error messages)."""
+        return tuple(RESIDUALS[n] for n in self.residuals)
+
+    def pick(self, x_full) -> np.ndarray:
+        """The free unknowns out of a full (NGc, PR, PR_GT, Wf) vector."""
+        return np.array([x_full[list(UNKNOWNS).index(n)] for n in self.free], dtype=float)
+
+
+TRIM_BY_POWER = Matching(("NGc", "PR", "PR_GT", "Wf"), ("gg_flow", "pt_flow", "gg_power", "pt_power"))
+TRIM_BY_FUEL = Matching(("NGc", "PR", "PR_GT"), ("gg_flow", "pt_flow", "gg_power"))
+TRIM_AT_SPEED = Matching(("PR", "PR_GT", "Wf"), ("gg_flow", "pt_flow", "gg_power"))
+#: solved one residual after the other by the transient: the choked nozzle makes gg_flow depend
+#: on PR alone (:class:`.dynamics.EngineTransient`)
+TRANSIENT_STEP = Matching(("PR", "PR_GT"), ("gg_flow", "pt_flow"))
 
 
 @dataclass(frozen=True)
@@ -152,6 +194,32 @@ class TurboshaftEngine:
         self.solver = SolverState()
 
     # ------------------------------------------------------------------ one pass
+    def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
+                  load_power: float | None = None, health: Health | None = None):
+        """The residual function x -> r of ``matching``: ``x`` the free unknowns in its order,
+        ``held`` the values of the others (names of :data:`UNKNOWNS`), ``load_power`` [W] the
+        demand of a ``pt_power`` residual. One builder for every trim (and the names the
+        transient's solves report)."""
+        order = list(UNKNOWNS)
+        missing = set(order) - set(matching.free) - set(held)
+        if missing:
+            raise ValueError(f"{', '.join(sorted(missing))} neither free nor held")
+        if "pt_power" in matching.residuals and load_power is None:
+            raise ValueError("the load-power residual needs load_power [W]")
+        pick = [list(RESIDUALS).index(n) for n in matching.residuals]
+        base = [held.get(n, 0.0) for n in order]
+        slots = [order.index(n) for n in matching.free]
+        lp = load_power if "pt_power" in matching.residuals else None
+
+        def fun(x):
+            v = list(base)
+            for i, xi in zip(slots, x):
+                v[i] = xi
+            r = self.gas_path(cond, v[0], v[1], v[2], v[3], np_pct, lp, full=False, health=health).residual
+            return r[pick] if len(pick) != len(r) else r
+
+        return fun
+
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
                  np_pct: float = 100.0, load_power: float | None = None, full: bool = True,
                  health: Health | None = None, **solve_info) -> GasPath:
@@ -298,21 +366,19 @@ class TurboshaftEngine:
         sv = self.solver
         start = guess if guess is not None else (
             sv.last_x if sv.last_x is not None else self.speed_guess(cond, ngc, health))
-        x0 = np.array([start[1], start[2], start[3]], dtype=float)
-
-        def fun(x):
-            return self.gas_path(cond, ngc, x[0], x[1], x[2], np_pct, full=False, health=health).residual
-
+        m = TRIM_AT_SPEED
+        x0 = m.pick(start)
+        fun = self.residuals(m, cond, {"NGc": ngc}, np_pct, health=health)
         # consecutive frames sit close together: keep the last Jacobian as a chord
-        res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3], jacobian=sv.speed_jacobian, chord=True,
+        res = newton(fun, x0, m.typical, tol=tol, names=m.names, jacobian=sv.speed_jacobian, chord=True,
                      max_iter=max_iter or 40)
         tracked = not res.success and accept is not None and res.residual_norm < accept
         if tracked:
             res.success = True
         if not res.success:
-            res = newton(fun, x0, TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+            res = newton(fun, x0, m.typical, tol=tol, names=m.names)
         if not res.success and guess is None:
-            res = newton(fun, self.speed_guess(cond, ngc, health)[1:], TYPICAL[1:], tol=tol, names=STEADY_NAMES[:3])
+            res = newton(fun, m.pick(self.speed_guess(cond, ngc, health)), m.typical, tol=tol, names=m.names)
         sv.speed_jacobian = res.jacobian if res.success else None
         if not res.success:
             raise ConvergenceError(f"engine trim at Ng={ng_pct:.2f} % did not converge at H={cond.altitude:.0f} m, "
@@ -339,11 +405,12 @@ class TurboshaftEngine:
 
     def _solve_steady(self, cond, power, wf, np_pct, x0, tol, health=None):
         if power is not None:
-            fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, full=False,  # noqa: E731
-                                          health=health).residual
-            return newton(fun, x0[:4], TYPICAL, tol=tol, names=STEADY_NAMES)
-        fun = lambda x: self.gas_path(cond, x[0], x[1], x[2], wf, np_pct, full=False, health=health).residual  # noqa: E731
-        res = newton(fun, x0[:3], TYPICAL[:3], tol=tol, names=STEADY_NAMES[:3])
+            m = TRIM_BY_POWER
+            fun = self.residuals(m, cond, {}, np_pct, power, health=health)
+            return newton(fun, m.pick(x0), m.typical, tol=tol, names=m.names)
+        m = TRIM_BY_FUEL
+        fun = self.residuals(m, cond, {"Wf": wf}, np_pct, health=health)
+        res = newton(fun, m.pick(x0), m.typical, tol=tol, names=m.names)
         res.x = np.append(res.x, wf)
         return res
 
