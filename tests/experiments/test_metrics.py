@@ -61,8 +61,10 @@ def test_spread_over_seeds():
 @pytest.mark.slow
 @pytest.mark.parametrize("point", ["table2_2", "fig8"])
 def test_selected_mrr_is_at_the_sensors_information_bound(point):
-    """The shipped mrr's per-frame noise on every deterioration is within 15 % of the
-    Cramér-Rao bound computed independently from the engine model's Fisher information."""
+    """The shipped estimators' per-frame noise on every deterioration is within 15 % of the
+    Cramér-Rao bound computed independently from the engine model's Fisher information: mrr, and
+    mrr-paper trained with the noise level its cross-validation chose (0.3 x sensor; trained
+    without noise, its D_com noise was three times the bound)."""
     from turboshaft.control.scenario import get
     from turboshaft.estimation import create
     from turboshaft.experiments import information as inf
@@ -75,4 +77,4 @@ def test_selected_mrr_is_at_the_sensors_information_bound(point):
     assert np.all(own <= 1.15 * bound), (own, bound)
     assert np.all(own >= 0.85 * bound), (own, bound)   # not a biased, over-smoothed estimator either
     paper_own = inf.estimator_noise(create("mrr-paper"), x0)
-    assert paper_own[0] > 1.3 * bound[0]                # the paper's wide kernel is not efficient on D_com
+    assert np.all(paper_own <= 1.15 * bound) and np.all(paper_own >= 0.8 * bound), (paper_own, bound)

@@ -14,7 +14,16 @@ def test_gear_ratio_maps_100_percent_np_onto_the_nominal_rotor_speed():
     assert DriveTrain().rotor_speed(20900 * u.RPM) == pytest.approx(27.0)
 
 
-def test_reflected_rotor_inertia_reproduces_the_reports_np_response():
+def test_reflected_rotor_inertia_is_the_one_the_reports_linear_models_give():
+    """J_LOAD_PER_ENGINE within 5 % of the inertia each of Figs B1, B3, B5 implies, and the
+    fuel-to-Np gain at hover it gives within 3 % of Fig. B1's (measured -1 %)."""
+    from turboshaft.engine.linear import identify_load, report_model
+    from turboshaft.engine.report_tables import TABLE_B1, trim_b1
+
+    for trim in TABLE_B1:
+        eng, st = trim_b1(trim)
+        J, _ = identify_load(eng, st, FlightCondition(0.0, 0.0, ram_recovery=0.0), report_model(trim))
+        assert J_LOAD_PER_ENGINE == pytest.approx(J, rel=0.05), trim
     cond = FlightCondition(0.0, 0.0, ram_recovery=0.0)
     eng = TurboshaftEngine()
     s = eng.trim(cond, power=911.1 * u.HP)
@@ -23,7 +32,7 @@ def test_reflected_rotor_inertia_reproduces_the_reports_np_response():
     dwf = 1e-4 * s.Wf
     r1 = tr.rates(tr.Ng, tr.Np, s.Wf + dwf, s.torque, cond)
     b_np = (r1.dNp - r0.dNp) / dwf / u.RPM * u.LBM
-    assert b_np == pytest.approx(B_NP, rel=0.05)
+    assert b_np == pytest.approx(B_NP, rel=0.03)
 
 
 def test_rotor_torque_falls_with_rotor_speed_at_fixed_flight_condition():

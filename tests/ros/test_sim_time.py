@@ -28,5 +28,7 @@ def test_slave_and_recorder_follow_the_simulated_clock(tmp_path, ros_domain_id):
     # wall-clock times would be ~1.8e18 ns; simulated ones lie within the 40 s scenario
     for topic, times in log_times.items():
         assert 0 <= min(times) and max(times) <= duration_ns, topic
-    assert max(log_times["/clock"]) == duration_ns
+    # the recorder's own /clock callback and its time source's may run in either order for the
+    # last message: its log time is 40 s or the frame before (seen on a loaded machine: 39.95 s)
+    assert duration_ns - 50 * 10**6 <= max(log_times["/clock"]) <= duration_ns
     assert diag_stamps and all(0 <= t <= duration_ns for t in diag_stamps)

@@ -5,10 +5,13 @@ rotor's nominal 27.0 rad/s (UH-60A), so the reduction ratio is 20,900 rpm / 27.0
 Each of the ``engines`` identical engines carries an equal share of the rotor load and of its
 inertia (a symmetric twin: one engine is simulated, its partner is its mirror image).
 
-Rotor inertia reflected to one power-turbine shaft: ``J_LOAD_PER_ENGINE`` is calibrated against
-the report's linear model at hover (Figure B1, pdf p.68: dNP/dt per Wf, b = 0.2105e5 rpm/s per
-lbm/s, where the engine alone with JPT gives ~9.6 times more): 0.727 kg m^2, i.e. main and tail
-rotor together 2 x 0.727 x 81.06^2 = 9,550 kg m^2 at the rotor.
+Rotor inertia reflected to one power-turbine shaft: ``J_LOAD_PER_ENGINE`` is identified from the
+report's three 2-DOF linear models (Figures B1, B3, B5, pdf pp. 68-70; their NP row is the
+engine on the UH-60A's rotor load, J = JPT + Jload, Eq. 46): A_NP,NG = dQ_PT/dNG / J fixes J at
+each trim (:func:`turboshaft.engine.linear.identify_load`: 0.797 / 0.747 / 0.802 kg m^2 at
+hover / level 80 kt / descent 80 kt); their mean, 0.78 kg m^2, i.e. main and tail rotor
+together 2 x 0.78 x 81.06^2 = 10,250 kg m^2 at the rotor. The fuel-to-Np gain b_NP is then a
+prediction (hover: within 2 % of Figure B1's 0.2105e5 rpm/s per lbm/s; test).
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from turboshaft.engine.constants import NP_RATED
 from turboshaft.helicopter.rotor import UH60A, RotorcraftParameters, required_power
 
 GEAR_RATIO = NP_RATED / UH60A.omega       # power-turbine speed / main-rotor speed [1]
-J_LOAD_PER_ENGINE = 0.727                 # kg m^2 at the power-turbine shaft (calibrated, see above)
+J_LOAD_PER_ENGINE = 0.78                  # kg m^2 at the power-turbine shaft (identified, see above)
 
 
 @dataclass(frozen=True)
