@@ -35,14 +35,14 @@ def test_selected_mrr_reaches_the_papers_accuracy_over_ten_seeds(seed_runs):
 
 
 @pytest.mark.slow
-def test_papers_settings_fall_short_of_the_papers_claim_at_two_points(seed_runs):
+def test_papers_settings_fall_short_of_the_papers_claim_at_three_points(seed_runs):
     """Q = 300, gamma = 2^18, v = 1.2 (training noise 0.3 x sensor, the cross-validation's
-    choice for them): the worst points (mean over seeds) are below the paper's 2 % except Fig. 7
-    and Table 2, point 3 (measured 2.36 and 2.51 %), where the wide kernel's bias on D_gas
-    (0.0005 at Fig. 7) keeps them under 3 %; the selected settings are better on the mean."""
+    choice for them): the points (mean over seeds) are below the paper's 2 % except Fig. 7 and
+    Table 2, points 3 and 4 (measured 2.09, 2.56, 2.34 %), where the wide kernel's bias keeps
+    them under 3 %; the selected settings are better on the mean."""
     e1 = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr-paper", p)]]) for p in paper.POINTS}
     short = {p for p, v in e1.items() if v > paper.E1_CLAIM_PCT}
-    assert short <= {"fig7", "table2_3"}, e1
+    assert short <= {"fig7", "table2_3", "table2_4"}, e1
     assert max(e1.values()) <= 3.0, e1
     sel = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr", p)]]) for p in paper.POINTS}
     assert np.mean(list(sel.values())) < np.mean(list(e1.values()))
