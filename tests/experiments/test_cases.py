@@ -49,8 +49,10 @@ def test_papers_settings_fall_short_of_the_papers_claim_at_three_points(seed_run
 
 
 def test_short_case_runs_and_reports_every_key():
+    """15 s after the event (at 10 s the heat soak is still settling: E2 1.02 % measured; at 15 s
+    0.08 %)."""
     sc = get("table3_2")
-    sc = type(sc)(name="short", duration=15.0, altitude=sc.altitude, speed=sc.speed,
+    sc = type(sc)(name="short", duration=20.0, altitude=sc.altitude, speed=sc.speed,
                   health_events=sc.health_events)
     r = run_case(sc, "mrr")
     for key in ("H", "Vx", "method", "seed", "D_true", "D_est", "E1_max_pct", "E1_pct", "full_scale_err_pct", "SMC_r",
