@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from turboshaft.engine import constants as k
@@ -99,3 +100,17 @@ def test_engine_balances_at_a_trim(hover):
     assert s.p3 > s.p41 > s.p44 > s.p45 > s.p8
     assert s.T41 > s.T42 > s.T44 > s.T45 and s.T3 > s.T2
     assert 0.1 < s.SMC < 0.5
+
+
+def test_straight_segment_tables_are_the_report_lookups():
+    """kind="linear" is np.interp inside the points (the report's table lookups), linear beyond."""
+    from turboshaft.engine.tables import Table1D
+
+    x, y = [0.2, 0.215, 0.22, 0.35], [48.26, 40.41, 39.14, 24.61]
+    t = Table1D(x, y, "f7-like", "1", "Btu/lbm", kind="linear")
+    for q in np.linspace(0.2, 0.35, 37):
+        assert t(q) == pytest.approx(np.interp(q, x, y), rel=1e-12)
+    assert t.derivative(0.21) == pytest.approx((40.41 - 48.26) / 0.015)
+    assert t(0.4) == pytest.approx(24.61 + (24.61 - 39.14) / 0.13 * 0.05)
+    with pytest.raises(ValueError, match="kind"):
+        Table1D(x, y, "bad", "1", "1", kind="cubic")

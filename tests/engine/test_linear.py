@@ -180,6 +180,20 @@ def test_every_figure_meets_the_tolerances_but_the_known_exceptions(dof):
         assert r["eigenvalues_judged"] == (0 if dof == 6 else dof)
 
 
+@pytest.mark.parametrize("dof", [2, 3, 5, 6])
+def test_extracted_as_the_report_did_every_figure_meets_the_tolerances(dof):
+    """With the report's own method (straight-segment map lookups, 1 % central differences) the
+    hover exceptions above disappear: 140 of 141 judged elements within 15 % and every judged
+    eigenvalue within 10 % (measured); the one left is the descent's 3-DOF b_T41 (-22 %)."""
+    from turboshaft.engine.linear import REPORT_METHOD, judge
+
+    for trim in TABLE_B1:
+        r = judge(trim, dof, **REPORT_METHOD)
+        off = {e["element"] for e in r["elements"] if e["significant"] and "note" not in e and abs(e["error"]) > 0.15}
+        assert off <= ({"b_T41"} if (trim, dof) == ("descent 80 kt", 3) else set()), (trim, dof, off)
+        assert r["eigenvalues_within"] == r["eigenvalues_judged"], (trim, dof, r["eigenvalues"])
+
+
 def test_the_volume_dynamics_match_the_reports_pressure_rows(trims):
     """Figs B2-B6 and B8-B12, the P3 and P41 rows within 2 % everywhere; the 5-DOF eigenvalues
     within 4.1 % at level flight and descent, the P45 mode 14 % and the Ng mode 8 % fast at hover."""
@@ -205,13 +219,14 @@ def test_linearize_command_prints_every_model(capsys, tmp_path):
     assert "not judged: the printed matrix is unstable" in text          # the printed B8
 
 
-def test_the_committed_report_is_current(tmp_path):
-    """reports/linear.md is what `turboshaft linearize --markdown` writes from this engine."""
+@pytest.mark.parametrize("name,flags", [("linear.md", []), ("linear_report_method.md", ["--report-method"])])
+def test_the_committed_report_is_current(tmp_path, name, flags):
+    """reports/linear*.md are what `turboshaft linearize --markdown` writes from this engine."""
     from pathlib import Path
 
     from turboshaft.cli import main
 
-    md = tmp_path / "linear.md"
-    assert main(["linearize", "--markdown", str(md)]) == 0
-    committed = Path(__file__).parents[2] / "reports" / "linear.md"
-    assert md.read_text() == committed.read_text(), "regenerate: turboshaft linearize --markdown reports/linear.md"
+    md = tmp_path / name
+    assert main(["linearize", *flags, "--markdown", str(md)]) == 0
+    committed = Path(__file__).parents[2] / "reports" / name
+    assert md.read_text() == committed.read_text(), f"regenerate: turboshaft linearize {' '.join(flags)} --markdown reports/{name}"

@@ -21,22 +21,32 @@ def add_parser(sub) -> None:
     p.add_argument("--dof", choices=("2", "3", "5", "6", "all"), default="all", help="which models (default all)")
     p.add_argument("--gas", choices=("report", "real"), default="report",
                    help="gas properties: the report's station fits (default) or real gas")
+    p.add_argument("--report-method", action="store_true",
+                   help="extract as the report's numbers show it did: straight-segment map lookups and 1 %% "
+                   "central differences (default: the engine's smooth maps, 1e-4 differences)")
     p.add_argument("--markdown", metavar="FILE", help="also write the comparison as a Markdown report")
     add_json(p, "the models as JSON")
     p.set_defaults(func=run)
 
 
-def markdown(results: list[dict]) -> str:
+def markdown(results: list[dict], report_method: bool = False) -> str:
     """The comparison as a Markdown report: a summary table and every element."""
     from turboshaft.engine import linear
 
     lines = ["# Linear models against NASA TM-100991 Appendix B", "",
              "Written by `turboshaft linearize --markdown`. Report units (rpm, psia, degR, lbm/s). An element is "
              f"judged when it is at least 5 % of its row's largest in the report; the criteria are "
-             f"{linear.ELEMENT_TOLERANCE:.0%} per element and {linear.EIGENVALUE_TOLERANCE:.0%} per eigenvalue. The report's test "
-             "load (inertia, torque-speed slope) is identified from the 2-DOF A_NP,NG and A_NP,NP; those two are not "
+             f"{linear.ELEMENT_TOLERANCE:.0%} per element and {linear.EIGENVALUE_TOLERANCE:.0%} per eigenvalue. The "
+             "report's "
+             "load (the rotor's inertia, torque-speed slope) is identified from the 2-DOF A_NP,NG and A_NP,NP; those "
+             "two are not "
              "judged. Eigenvalues are compared in order of their real parts; where the report's printed matrix "
              "has an unstable or oscillatory mode (its 6-DOF models), its spectrum is shown but not judged.", "",
+             ("Extracted **as the report did** (`--report-method`): the 1-D maps as straight-segment lookups, 1 % "
+              "central differences." if report_method else
+              "Extracted from the engine as it runs (smooth PCHIP maps, 1e-4 central differences); "
+              "[linear_report_method.md](linear_report_method.md) extracts as the report did "
+              "(`--report-method`: straight-segment lookups, 1 % differences)."), "",
              "| model | figure | elements within 15 % | worst element | eigenvalues (ours / report) | within 10 % |",
              "|---|---|---|---|---|---|"]
     for r in results:
@@ -59,20 +69,21 @@ def markdown(results: list[dict]) -> str:
 
 
 def run(args) -> int:
-    from turboshaft.engine.linear import judge
+    from turboshaft.engine.linear import REPORT_METHOD, judge
     from turboshaft.engine.report_tables import TABLE_B1
     from turboshaft.errors import TurboshaftError
 
     trims = list(TABLE_B1) if args.trim == "all" else [args.trim]
     dofs = (2, 3, 5, 6) if args.dof == "all" else (int(args.dof),)
     try:
-        out = [judge(t, d, gas=args.gas) for d in dofs for t in trims]
+        how = REPORT_METHOD if args.report_method else {}
+        out = [judge(t, d, gas=args.gas, **how) for d in dofs for t in trims]
     except (TurboshaftError, ValueError) as exc:
         print(f"turboshaft linearize: {exc}", file=sys.stderr)
         return 2
     if args.markdown:
         with open(args.markdown, "w") as f:
-            f.write(markdown(out))
+            f.write(markdown(out, report_method=args.report_method))
     if args.json:
         print(json.dumps(out, indent=1))
         return 0

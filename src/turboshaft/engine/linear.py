@@ -44,6 +44,13 @@ from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.stations import EngineState
 
+#: How the report's own models behave (found by measurement; the report prints neither): its
+#: 1-D maps are straight-segment table lookups and its derivatives central differences of about
+#: 1 %. At hover its gas-generator turbine sits 0.0006 below an f7 breakpoint, so a 1 % secant
+#: across the kink (-427 Btu/lbm per unit P45/P41) is what its A_NG,P45 shows (-424), not the
+#: local slope of either segment (-526) nor of a smooth interpolant (-339). Extracted that way
+#: this engine meets the report at 140 of 141 judged elements and 30 of 30 eigenvalues.
+REPORT_METHOD = {"maps": "linear", "rel_step": 1e-2}
 #: what a model is judged on (issue #11): elements at least 5 % of their row's largest within
 #: 15 %, eigenvalues within 10 %
 ELEMENT_TOLERANCE = 0.15
@@ -206,17 +213,22 @@ def fit_tct41(engine_trims, loads, bounds=(0.02, 1.0)) -> tuple[float, float]:
     return float(res.x), float(np.sqrt(res.fun))
 
 
-def judge(trim: str, dof: int, gas: str | None = None) -> dict:
+def judge(trim: str, dof: int, gas: str | None = None, maps: str = "pchip", rel_step: float = 1e-4) -> dict:
     """The engine's ``dof``-state model at the Table B.1 trim ``trim`` beside the report's, element
     by element and by eigenvalue, with the verdicts of :data:`ELEMENT_TOLERANCE` and
-    :data:`EIGENVALUE_TOLERANCE` (``gas``: a gas model name, None for the default)."""
+    :data:`EIGENVALUE_TOLERANCE` (``gas``: a gas model name, None for the default; ``maps``: the
+    1-D maps' interpolation, "pchip" or the report's "linear" lookups; ``rel_step``: the central
+    differences' relative perturbation; :data:`REPORT_METHOD` is how the report extracted its
+    models)."""
+    from turboshaft.engine.maps import load_t700_maps
     from turboshaft.engine.report_tables import report_condition, trim_b1
 
-    eng, st = trim_b1(trim, TurboshaftEngine() if gas is None else TurboshaftEngine(gas=gas))
+    kw = {} if gas is None else {"gas": gas}
+    eng, st = trim_b1(trim, TurboshaftEngine(maps=load_t700_maps(maps), **kw))
     cond = report_condition()
     J_load, slope = identify_load(eng, st, cond, report_model(trim, 2))
     ref = report_model(trim, dof)
-    ours = linearize(eng, st, cond, J_load=J_load, load_slope=slope, dof=dof)
+    ours = linearize(eng, st, cond, J_load=J_load, load_slope=slope, dof=dof, rel_step=rel_step)
     rows = compare(ours, ref)
     fitted = ("A_NP,NG", "A_NP,NP") if dof == 2 else ("A_NP,NP",)   # the load's slope sets A_NP,NP in both
     for r in rows:

@@ -210,23 +210,26 @@ class T700Maps:
     heat_sink: Table1D              # f_hs: T41sgn [1] vs NGc [%]
 
 
-@lru_cache(maxsize=1)
-def load_t700_maps() -> T700Maps:
-    """Read and convert every map once (cached)."""
+@lru_cache(maxsize=2)
+def load_t700_maps(kind: str = "pchip") -> T700Maps:
+    """Read and convert every map once (cached). ``kind`` is the interpolation of the 1-D maps
+    f2-f10 and f_hs: "pchip" (default, C1) or "linear" (the report's own table lookups, with a
+    kink at every printed point; the compressor's f1 is PCHIP either way)."""
+    t = lambda *a, **kw: Table1D(*a, kind=kind, **kw)  # noqa: E731
     return T700Maps(
         compressor=CompressorMap(),
-        temperature_ratio=Table1D(*_xy("f2_compressor_temperature.csv"), "f2 T3/T2", "1", "1"),
-        seal_bleed=Table1D(*_xy("f3_seal_bleed_fraction.csv"), "f3 B1", "%", "1", extrapolate="hold"),
-        balance_bleed=Table1D(*_xy("f4_pt_balance_bleed_fraction.csv", xscale=u.LBM), "f4 B2", "kg/s", "1",
-                              extrapolate="hold"),
-        cooling_bleed=Table1D(*_xy("f5_tip_leak_cooling_bleed_fraction.csv", xscale=u.LBM), "f5 B3", "kg/s", "1",
-                              extrapolate="hold"),
-        combustor_efficiency=Table1D(*_xy("f6_combustor_efficiency.csv"), "f6 eta", "1", "1", extrapolate="hold"),
-        gg_turbine_energy=Table1D(*_xy("f7_gg_turbine_energy.csv", yscale=u.BTU_PER_LBM), "f7 dH_GT/theta41",
-                                  "1", "J/kg"),
-        pt_energy=Table1D(*_xy("f8_pt_energy.csv", yscale=u.BTU_PER_LBM), "f8 dH_PT/theta45", "1", "J/kg"),
-        pt_flow=PowerTurbineFlow(Table1D(*_xy("f9_pt_mass_flow.csv", yscale=u.LBM / u.PSI), "f9 W45c", "1",
-                                         "kg/(s Pa)", extrapolate="hold")),
-        exhaust_loss=Table1D(*_xy("f10_exhaust_pressure_loss.csv"), "f10 P49/Ps9", "%", "1", extrapolate="hold"),
-        heat_sink=Table1D(*_xy("fhs_heat_sink_constant.csv"), "f_hs T41sgn", "%", "1", extrapolate="hold"),
+        temperature_ratio=t(*_xy("f2_compressor_temperature.csv"), "f2 T3/T2", "1", "1"),
+        seal_bleed=t(*_xy("f3_seal_bleed_fraction.csv"), "f3 B1", "%", "1", extrapolate="hold"),
+        balance_bleed=t(*_xy("f4_pt_balance_bleed_fraction.csv", xscale=u.LBM), "f4 B2", "kg/s", "1",
+                        extrapolate="hold"),
+        cooling_bleed=t(*_xy("f5_tip_leak_cooling_bleed_fraction.csv", xscale=u.LBM), "f5 B3", "kg/s", "1",
+                        extrapolate="hold"),
+        combustor_efficiency=t(*_xy("f6_combustor_efficiency.csv"), "f6 eta", "1", "1", extrapolate="hold"),
+        gg_turbine_energy=t(*_xy("f7_gg_turbine_energy.csv", yscale=u.BTU_PER_LBM), "f7 dH_GT/theta41",
+                            "1", "J/kg"),
+        pt_energy=t(*_xy("f8_pt_energy.csv", yscale=u.BTU_PER_LBM), "f8 dH_PT/theta45", "1", "J/kg"),
+        pt_flow=PowerTurbineFlow(t(*_xy("f9_pt_mass_flow.csv", yscale=u.LBM / u.PSI), "f9 W45c", "1",
+                                   "kg/(s Pa)", extrapolate="hold")),
+        exhaust_loss=t(*_xy("f10_exhaust_pressure_loss.csv"), "f10 P49/Ps9", "%", "1", extrapolate="hold"),
+        heat_sink=t(*_xy("fhs_heat_sink_constant.csv"), "f_hs T41sgn", "%", "1", extrapolate="hold"),
     )

@@ -17,10 +17,12 @@ from scipy.interpolate import PchipInterpolator
 
 
 class Table1D:
-    """y = f(x) through digitized points, with a stated extrapolation rule."""
+    """y = f(x) through digitized points, with a stated extrapolation rule; ``kind`` "pchip"
+    (default: C1, what Newton wants) or "linear" (straight segments between the points, as the
+    report's table lookups are)."""
 
     def __init__(self, x: Sequence[float], y: Sequence[float], name: str, x_unit: str, y_unit: str,
-                 extrapolate: str = "linear"):
+                 extrapolate: str = "linear", kind: str = "pchip"):
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
         order = np.argsort(x)
@@ -29,13 +31,15 @@ class Table1D:
             raise ValueError(f"table {name}: needs at least 2 points with distinct x")
         if extrapolate not in ("linear", "hold"):
             raise ValueError(f"table {name}: extrapolate must be 'linear' or 'hold'")
+        if kind not in ("pchip", "linear"):
+            raise ValueError(f"table {name}: kind must be 'pchip' or 'linear'")
         self.name, self.x_unit, self.y_unit, self.extrapolate = name, x_unit, y_unit, extrapolate
         self.x = x
         self.y = y
-        if len(x) == 2:
-            slope = (y[1] - y[0]) / (x[1] - x[0])
-            coeffs = [(0.0, 0.0, slope, y[0])]
-            d_lo = d_hi = slope
+        if len(x) == 2 or kind == "linear":
+            slopes = np.diff(y) / np.diff(x)
+            coeffs = [(0.0, 0.0, float(s), float(y0)) for s, y0 in zip(slopes, y[:-1])]
+            d_lo, d_hi = float(slopes[0]), float(slopes[-1])
         else:
             p = PchipInterpolator(x, y, extrapolate=False)
             coeffs = [tuple(map(float, p.c[:, i])) for i in range(len(x) - 1)]
