@@ -19,8 +19,8 @@ most ``max_substep``; the flow residuals are solved to ``tol`` (1e-7).
 
 ``hold_np`` holds Np as the report's open-loop fuel-step validation does (p. 25); the fuel flow
 may be a schedule read within each step (:class:`FuelSchedule`, :func:`run_fuel_schedule`).
-``heat_sink=False`` gives the report's five-degree-of-freedom-less-volumes engine without it
-(T41 = T41ss at every instant), as its 2-DOF linear models are.
+``heat_sink=False`` leaves the heat sink out (T41 = T41ss at every instant), as the report's
+2-DOF linear models do.
 """
 
 from __future__ import annotations
@@ -57,8 +57,8 @@ class EngineTransient:
 
     ``engine`` supplies maps and gas properties; ``health`` is the simulated engine's condition
     (default: the engine's own), a state of the transient like its speeds: assigning
-    ``transient.health`` takes effect at the next step (a deterioration event); ``J_load`` [kg m^2] is the load inertia reflected to the
-    power-turbine shaft; ``hold_np`` holds the power-turbine speed where it is by suppressing
+    ``transient.health`` takes effect at the next step (a deterioration event); ``J_load``
+    [kg m^2] is the load inertia reflected to the power-turbine shaft; ``hold_np`` holds the power-turbine speed where it is by suppressing
     its integration, as the report's open-loop validation does (TM-100991 p. 25): the load
     torque is then irrelevant and the shaft torque is the measure of power. ``heat_sink``
     adds the station-4.1 heat sink (on by default; ``tct41`` is its Eq. 51 constant). The

@@ -48,8 +48,6 @@ UNKNOWNS = {"NGc": 90.0, "PR": 10.0, "PR_GT": 0.25, "Wf": 0.05}
 #: The matching residuals, in the order a gas-path pass returns them, with what they say.
 RESIDUALS = {"gg_flow": "gas-generator turbine flow continuity", "pt_flow": "power-turbine flow continuity",
              "gg_power": "gas-generator power balance", "pt_power": "power-turbine load power"}
-STEADY_NAMES = tuple(RESIDUALS.values())
-TYPICAL = np.array(list(UNKNOWNS.values()))
 #: A start point that converges at the report's hover trim (used for cold starts).
 DEFAULT_GUESS = np.array([93.0, 12.0, 0.215, 0.06])
 
@@ -279,10 +277,9 @@ class TurboshaftEngine:
         and fuel flow ``wf`` [kg/s], with the gas-generator turbine flow residual, which
         depends on nothing behind station 41 (its nozzle is choked, Eq. 28).
 
-        ``T41`` is the turbine inlet temperature: None for the combustor's own outlet
-        temperature T41ss (no heat-sink lag: steady state), a number [K] to hold it (as the
-        report does when it extracts the heat-sink model's derivatives, p. 17), or a function
-        ``T41(T41ss [K], W41 [kg/s], NGc [%])`` giving it (the heat sink in a transient).
+        ``T41`` gives the turbine inlet temperature: None for the combustor's own outlet
+        temperature T41ss (no heat-sink lag: steady state), or a function
+        ``T41(T41ss [K], W41 [kg/s], NGc [%])`` returning it [K] (the heat sink in a transient).
         ``health``: the condition to compute with (None: the engine's own)."""
         hl, maps, props = health if health is not None else self.health, self.maps, self.gas
         c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps, props)
@@ -290,7 +287,7 @@ class TurboshaftEngine:
         g = self.solver.T_guess
         cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0], props=props)
         g[0] = cb.T4
-        t41 = cb.T4 if T41 is None else (T41(cb.T4, cb.W4, ngc) if callable(T41) else float(T41))
+        t41 = cb.T4 if T41 is None else T41(cb.T4, cb.W4, ngc)
         cap = gg_flow_capacity(t41, cb.p4, hl)
         h24 = props.stage4_bleed(cond.T2, c.T3, c.h2, c.h3)
         return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24), t41, hl)
@@ -394,9 +391,7 @@ class TurboshaftEngine:
         steady operating line runs from idle to maximum power), the fuel for a fuel-air ratio
         of 0.015 and the gas-generator turbine at P44/P41 = 0.27 (both mid-range on the line), or
         higher where that would put P45 below 1.25 x ambient."""
-        x, w, _ = self.maps.compressor._line(ngc)
-        pr = x[1]
-        wa2c, _ = self.maps.compressor.flow(pr, ngc)
+        pr, wa2c = self.maps.compressor.knee(ngc)
         hl = health if health is not None else self.health
         W2 = wa2c * (1.0 + hl.D_com) * (cond.p2 / P_STD) / math.sqrt(cond.T2 / T_STD)
         # at low power the power turbine needs P45 a little above ambient: keep the guess there

@@ -70,7 +70,9 @@ class ReportGas:
     station43_loss = 0.0
 
     #: H = a T + b [Btu/lbm, degR] by station; the stations behind the gas-generator turbine use
-    #: the report's inverse fits T = c H + d, inverted here (H = (T - d) / c)
+    #: the report's inverse fits T = c H + d, inverted here (H = (T - d) / c). The report prints
+    #: no fit for the gas-generator turbine's exit (its cycle needs only H44 there): T42 is read
+    #: on the station-41 fit, and only reported, never fed back (the re-entry works on H).
     _H_OF_T = {"2": (0.239, 0.0), "3": (0.2496, -8.4), "41": (0.3010, -86.905)}
     _T_OF_H = {"41": (3.322, 288.7), "42": (3.322, 288.7), "44": (3.519, 179.1), "45": (3.516, 172.3)}
 

@@ -43,6 +43,7 @@ from turboshaft.engine import units as u
 from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.stations import EngineState
+from turboshaft.engine.volumes import volume_rates
 
 #: How the report's own models behave (found by measurement; the report prints neither): its
 #: 1-D maps are straight-segment table lookups and its derivatives central differences of about
@@ -126,8 +127,6 @@ def linearize(engine: TurboshaftEngine, trim: EngineState, cond: FlightCondition
             r = tr.rates(x[0], x[1], wf, q0 + load_slope * (x[1] - p0), cond, Tm=x[2] if heat else None)
             return np.array([r.dNg, r.dNp] + ([r.dTm, r.T41] if heat else []))
     else:
-        from turboshaft.engine.volumes import volume_rates
-
         x0 = np.array([w0, p0, trim.p3, trim.p41, trim.p44] + ([trim.T41] if heat else []))
 
         def f(x, wf):
@@ -175,7 +174,7 @@ def compare(ours: LinearModel, ref: LinearModel, significant: float = 0.05) -> l
     (A, b, d), (Ar, br, dr) = ours.in_report_units(), ref.in_report_units()
     rows = []
     for i, ni in enumerate(ref.states):
-        row_max = max(np.max(np.abs(Ar[i])), 0.0)
+        row_max = np.max(np.abs(Ar[i]))
         for j, nj in enumerate(ref.states):
             rows.append(_element(f"A_{ni},{nj}", A[i, j], Ar[i, j], row_max, significant))
         rows.append(_element(f"b_{ni}", b[i], br[i], abs(br[i]), significant))

@@ -21,6 +21,7 @@ from importlib import resources
 
 from turboshaft.engine import units as u
 from turboshaft.engine.tables import MultiTable1D, Table1D, hermite, pchip_slopes
+from turboshaft.errors import EnvelopeError
 
 
 def _read_csv(name: str) -> list[dict[str, str]]:
@@ -115,6 +116,12 @@ class CompressorMap:
                 pr[k] = pr[k - 1] + 1e-6
         return pr, w, pchip_slopes(pr, w)
 
+    def knee(self, ngc: float) -> tuple[float, float]:
+        """(Ps3/P2 [1], WA2c [kg/s]) of the speed line's knee (point k = 1) at ``ngc`` [%]: where
+        the steady operating line runs, a cold start's compressor guess."""
+        x, w, _ = self._line(ngc)
+        return x[1], w[1]
+
     def flow(self, pr: float, ngc: float) -> tuple[float, float]:
         """Corrected flow [kg/s] and its slope d WA2c / d(Ps3/P2) at (pr, ngc [%])."""
         x, y, d = self._line(ngc)
@@ -175,8 +182,6 @@ class PowerTurbineFlow:
         if x <= self._x1:
             return self.table(x)
         if x >= 1.0:
-            from turboshaft.errors import EnvelopeError
-
             raise EnvelopeError(f"power turbine at Ps9/P45 = {x:.4f}: no forward flow at or above 1")
         return self.C * math.sqrt(1.0 - x ** self.m)
 

@@ -68,13 +68,8 @@ def trim_b1(name: str, engine=None):
 #: an open-loop run's columns in the report's units (Figs 9-10: PCNG %, PS3 psia, T41 and T45
 #: degR, TORQ45 ft lbf, WF lb/hr): name -> (EngineState attribute, SI per report unit); the
 #: report's station 4.5 (power-turbine inlet) is the paper's 44
-def _report_columns():
-    from turboshaft.engine import units as u
-
-    return {"PCNG_pct": ("Ng", 1.0), "PS3_psia": ("ps3", u.PSI), "T41_R": ("T41", u.RANKINE),
-            "T45_R": ("T44", u.RANKINE), "TORQ45_ftlbf": ("torque", u.FT_LBF), "WF_lb_per_hr": ("Wf", u.LB_PER_HR)}
-
-
+REPORT_COLUMNS = {"PCNG_pct": ("Ng", 1.0), "PS3_psia": ("ps3", u.PSI), "T41_R": ("T41", u.RANKINE),
+                  "T45_R": ("T44", u.RANKINE), "TORQ45_ftlbf": ("torque", u.FT_LBF), "WF_lb_per_hr": ("Wf", u.LB_PER_HR)}
 REPORT_LABELS = {"PCNG_pct": "PCNG [%]", "PS3_psia": "PS3 [psia]", "T41_R": "T41 [°R]", "T45_R": "T45 [°R]",
                  "TORQ45_ftlbf": "TORQ45 [ft lbf]", "WF_lb_per_hr": "WF [lb/hr]"}
 
@@ -82,7 +77,7 @@ REPORT_LABELS = {"PCNG_pct": "PCNG [%]", "PS3_psia": "PS3 [psia]", "T41_R": "T41
 def report_row(t: float, st) -> dict:
     """One state of a run at time ``t`` [s] in the report's units, with the SI values beside."""
     r = {"t_s": t}
-    r.update({name: getattr(st, attr) / scale for name, (attr, scale) in _report_columns().items()})
+    r.update({name: getattr(st, attr) / scale for name, (attr, scale) in REPORT_COLUMNS.items()})
     r.update(Np_pct=st.Np, ps3_Pa=st.ps3, T41_K=st.T41, T44_K=st.T44, torque_Nm=st.torque, Wf_kg_s=st.Wf,
              power_W=st.power, SMC=st.SMC)
     return r

@@ -220,8 +220,7 @@ def markdown(line: dict, steps: dict, b1: list[dict], gases: dict | None = None)
             cal = ", ".join(f"`{c}`" for c in g["calibrated"]) or "none"
             lines.append(f"| {gas} | {cal} | {g['b1_max_pct']:.2f} / {g['b1_rms_pct']:.2f} % | {el} | {ev} |")
         lines.append("")
-    lines += [
-              "## Operating line", "", "![operating line](operating_line.png)", "",
+    lines += ["## Operating line", "", "![operating line](operating_line.png)", "",
               f"Cold starts converged: **{line['converged_fuel']}/{n_f}** by fuel flow "
               f"({OPERATING_LINE_WF[0]:.0f}-{OPERATING_LINE_WF[-1]:.0f} lb/hr), **{line['converged_speed']}/{n_s}** "
               f"by gas-generator speed ({OPERATING_LINE_NG[0]:.0f}-{OPERATING_LINE_NG[-1]:.0f} %). Monotone in Wf: "
