@@ -82,3 +82,41 @@ def test_a_failed_engine_step_holds_the_last_state_when_asked():
     with pytest.raises(ConvergenceError):
         strict.step()
     assert strict.n == 0 and strict.t == 0.0
+
+
+def test_available_power_sits_on_the_governors_limits():
+    """The engine's most at a condition is at Ng 101 % unless T45 would pass its limit first;
+    checked against direct trims at the two limits."""
+    from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+    from turboshaft.plant import available_power
+
+    e = TurboshaftEngine()
+    for H, V, dT in ((0.0, 0.0, 0.0), (1000.0, 40.0, 30.0), (500.0, 20.0, -20.0)):
+        cond = FlightCondition(H, V, dT)
+        p = available_power(e, cond)
+        at_ng = e.trim_at_speed(cond, NGREF)
+        if at_ng.T44 <= T45REF:
+            assert p == at_ng.power
+        else:
+            lim = e.trim(cond, power=p)
+            assert abs(lim.T44 - T45REF) < 0.5 and lim.Ng < NGREF
+            assert p < at_ng.power
+
+
+def test_preflight_refuses_what_the_rotor_or_engine_cannot_fly():
+    from turboshaft.control.scenario import Ramp, Scenario
+    from turboshaft.errors import EnvelopeError
+    from turboshaft.plant import preflight
+
+    def sc(*ramps, **kw):
+        return Scenario("x", 40.0, altitude=1000.0, ramps=list(ramps), **kw)
+
+    preflight(sc(Ramp(1.0, 10.0, "altitude", 1100.0)))             # 10 m/s: within the engines
+    with pytest.raises(EnvelopeError, match=r"t = 1\.\d s .*climb \+300\.0 m/s.*needs .* kW of each engine"):
+        preflight(sc(Ramp(1.0, 1.0, "altitude", 1300.0)))
+    with pytest.raises(EnvelopeError, match="vortex-ring"):
+        preflight(sc(Ramp(1.0, 20.0, "altitude", 0.0)))
+    with pytest.raises(EnvelopeError, match="needs"):                # heavy, hot and high: a level hover
+        preflight(Scenario("x", 10.0, altitude=6000.0, mass=9979.0, delta_T=40.0))
+    with pytest.raises(EnvelopeError):
+        Plant(sc(Ramp(1.0, 1.0, "altitude", 1300.0)))

@@ -15,14 +15,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from turboshaft.control.governor import Governor
+from turboshaft.control.governor import NGREF, T45REF, Governor
 from turboshaft.control.scenario import CONDITION, Scenario, check_value
 from turboshaft.engine import constants as k
 from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.stations import EngineState
-from turboshaft.errors import TurboshaftError
+from turboshaft.errors import EnvelopeError, TurboshaftError
 from turboshaft.helicopter.drivetrain import DriveTrain
 from turboshaft.helicopter.rotor import PAPER_MASS, gross_weight
 from turboshaft.sensors import SensorModel
@@ -77,6 +77,62 @@ def coupled_trim(altitude: float, speed: float, health: Health | None = None, cl
     return engine.trim(FlightCondition(altitude, speed, delta_T), power=P, health=health), P
 
 
+def available_power(engine: TurboshaftEngine, cond: FlightCondition, health: Health | None = None) -> float:
+    """The most one engine delivers steadily at ``cond`` [W], Np 100 %: at the governor's Ng
+    limiter (NGREF = 101 %) unless its T45 limiter (T45REF) holds it lower, then at the Ng where
+    T45 = T45REF (secant on Ng, from the Ng-limited state)."""
+    hi = engine.trim_at_speed(cond, NGREF, health=health)
+    if hi.T44 <= T45REF:
+        return hi.power
+    a, b = NGREF, NGREF - 5.0
+    fa, s = hi.T44 - T45REF, engine.trim_at_speed(cond, b, health=health)
+    fb = s.T44 - T45REF
+    for _ in range(8):
+        if abs(fb) < 0.5:
+            break
+        a, fa, b = b, fb, b - fb * (b - a) / (fb - fa)
+        s = engine.trim_at_speed(cond, b, health=health)
+        fb = s.T44 - T45REF
+    return s.power
+
+
+#: sampled along every ramp of the flight condition by :func:`preflight` (start, inside, end)
+PREFLIGHT_SAMPLES = 5
+
+
+def preflight(scenario: Scenario, drive: DriveTrain | None = None, engine: TurboshaftEngine | None = None) -> None:
+    """Refuse, before anything runs, a scenario the rotor and the engine cannot fly: at t = 0 and
+    along every ramp of altitude, speed, mass or ISA deviation (PREFLIGHT_SAMPLES points each) the
+    rotor's required power at the prescribed climb rate must be computable (a descent into the
+    vortex ring is not) and within :func:`available_power` at that condition and health.
+    EnvelopeError names the time, the condition and both powers (a climb of 300 m in 1 s asked
+    9 MW of each engine and ran until the rotor turned backwards)."""
+    drive = drive or DriveTrain()
+    engine = engine or TurboshaftEngine()
+    times = {0.0}
+    for r in scenario.ramps:
+        if r.quantity in CONDITION:
+            a, b = r.t0, min(r.t0 + r.duration, scenario.duration)
+            span = b - a
+            times.update(a + span * (i + 0.5) / PREFLIGHT_SAMPLES for i in range(PREFLIGHT_SAMPLES))
+            times.add(b)
+    for t in sorted(times):
+        fp = scenario.flight(t)
+        where = (f"scenario {scenario.name} at t = {t:.1f} s (H {fp.altitude:.0f} m, Vx {fp.speed:.1f} m/s, "
+                 f"climb {fp.climb_rate:+.1f} m/s, {fp.mass:.0f} kg, ISA{fp.delta_T:+.0f} K)")
+        try:
+            _, need = drive.load(fp.altitude, fp.speed, fp.climb_rate, k.NP_RATED, weight=gross_weight(fp.mass),
+                                 delta_T=fp.delta_T)
+        except TurboshaftError as exc:
+            raise EnvelopeError(f"{where}: the rotor cannot fly it: {exc}") from None
+        cond = FlightCondition(fp.altitude, fp.speed, fp.delta_T)
+        have = available_power(engine, cond, scenario.health_at(t))
+        if need > have:
+            raise EnvelopeError(f"{where}: the rotor needs {need / 1e3:,.0f} kW of each engine, which gives at most "
+                                f"{have / 1e3:,.0f} kW there (Ng {NGREF:g} %, T45 {T45REF:.0f} K limits); "
+                                "slow the climb or lighten the helicopter")
+
+
 class Plant:
     """The host's "real" helicopter and engine, stepped in frames of ``dt`` [s].
 
@@ -106,6 +162,7 @@ class Plant:
         self.hold: dict[str, float] = {}
         self._cond_key = None
         self._cond = None
+        preflight(scenario, self.drive)
         fp = scenario.flight(0.0)
         H, V, climb = fp.altitude, fp.speed, fp.climb_rate
         #: the simulated engine's condition now (a state of the plant, like its speeds)

@@ -35,6 +35,9 @@ CASES = [
     (["bench", "engine", "--repeats", "-3"], 2, "must be at least 1"),
     (["simulate", "--scenario", "/nonexistent.toml", "--out", "{tmp}/x.csv"], 2, "cannot read scenario"),
     (["simulate", "--scenario", "fig6", "--out", "{tmp}", "--dt", "0.05"], 2, "is a folder"),
+    (["simulate", "--scenario", "fig6", "--out", "{tmp}/x.csv", "--plot", "{tmp}/x.toml"], 2,
+     "a figure is written as one of"),
+    (["case", "--scenario", "hot_day", "--plot", "{tmp}/f.txt"], 2, "a figure is written as one of"),
     (["train", "--out-dir", "/proc/nope", "--no-ps"], 2, "cannot write model files"),
     (["simulate", "--fuel", "/nonexistent.csv", "--hold-np", "--out", "{tmp}/x.csv"], 2, "cannot read fuel schedule"),
     (["study", "--methods", "mrr,svm", "--out", "{tmp}/s"], 2, "unknown method(s) ['svm']"),
@@ -88,3 +91,21 @@ def test_commands_do_not_overwrite_their_own_inputs(tmp_path):
         assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
     assert {p: p.read_bytes() for p in before} == before
     assert not (tmp_path / "x.png").exists()
+
+
+def test_a_flight_the_rotor_and_engine_cannot_fly_is_refused_before_it_runs(tmp_path):
+    """A climb of 300 m in 1 s ran until the rotor turned backwards (Np -2135 % in the last CSV
+    row; launch showed HPP 84,700 kW); a fast descent hit the vortex ring mid-run. Both are now
+    refused by simulate and launch before anything starts, the time and the powers named."""
+    cases = {"climb.toml": ("duration = 20.0\n[initial]\naltitude = 100.0\n[[events]]\nt = 2.0\n"
+                            "ramp = { altitude = 400.0, duration = 1.0 }\n", "the rotor needs"),
+             "sink.toml": ("duration = 40.0\n[initial]\naltitude = 1000.0\n[[events]]\nt = 2.0\n"
+                           "ramp = { altitude = 0.0, duration = 20.0 }\n", "vortex-ring")}
+    for name, (text, message) in cases.items():
+        (tmp_path / name).write_text(text)
+        for args in (["simulate", "--scenario", str(tmp_path / name), "--out", str(tmp_path / "out.csv")],
+                     ["launch", "--scenario", str(tmp_path / name), "--record", str(tmp_path / "b.mcap")]):
+            r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True,
+                               timeout=120)
+            assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+            assert not (tmp_path / "out.csv").exists() and not (tmp_path / "b.mcap").exists()

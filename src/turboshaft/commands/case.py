@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds
+from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds, image_path
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.registry import METHODS
 
@@ -29,7 +29,7 @@ def add_parser(sub) -> None:
     p.add_argument("--model-file", metavar="NPZ",
                    help="a learned model file for --method (e.g. turboshaft train's build/estimators/estimator_mrr.npz) "
                    "instead of the shipped or cached one")
-    p.add_argument("--plot", metavar="PNG", help="--scenario: a figure of the first seed's flight (one method: "
+    p.add_argument("--plot", type=image_path, metavar="PNG", help="--scenario: a figure of the first seed's flight (one method: "
                    "PNG; several: one file per method, the method's name before the suffix)")
     p.add_argument("--method", default="mrr", choices=(*METHODS, "all"),
                    help="health estimator (default mrr: MRR-LSSVR with cross-validated settings; mrr-paper: the "

@@ -18,6 +18,21 @@ def positive_int(text: str) -> int:
     return v
 
 
+def image_path(text: str) -> str:
+    """argparse type: a file name whose suffix matplotlib can draw to (checked before any work, so
+    a run is never spent on a figure that cannot be written)."""
+    from pathlib import Path
+
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    suffix = Path(text).suffix.lower().lstrip(".")
+    if suffix not in kinds:
+        raise argparse.ArgumentTypeError(f"{text!r}: a figure is written as one of "
+                                         f"{', '.join('.' + k for k in sorted(kinds))}")
+    return text
+
+
 def add_domain(p) -> None:
     """--domain-id, for every command that starts ROS 2 nodes."""
     p.add_argument("--domain-id", type=int, help=DOMAIN_HELP)

@@ -135,8 +135,9 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     # child failure, exit 3, with the reason only in the host's log)
     from turboshaft.control.scenario import get
     from turboshaft.estimation.registry import method as registered
+    from turboshaft.plant import preflight
 
-    get(scenario)
+    preflight(get(scenario))                    # the file, its values, and what the rotor and engine can fly
     registered(method)
     if model_file is not None:
         from turboshaft.learning import load_model
