@@ -5,6 +5,7 @@ header cut short (struct.error: 381 of 748 cut points of one bag) — end the re
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from turboshaft.ros.bag import read_partial, recover
 
@@ -60,3 +61,108 @@ def test_files_that_are_not_bags_are_said_so(tmp_path):
                                timeout=120)
             assert r.returncode == 2 and "is not an MCAP bag" in r.stderr and "Traceback" not in r.stderr, (args, r)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty.mcap", "random.mcap"]
+
+
+def _demo_bag():
+    from pathlib import Path
+
+    return Path(__file__).resolve().parents[2] / "bags" / "demo.mcap"
+
+
+@pytest.mark.slow
+def test_the_recorded_sample_bag_recovers_at_every_97th_byte(tmp_path):
+    """The README's bag, recorded by launch (zstd chunks, six topics, summary and footer), cut at
+    every 97th byte where its structure lives — the header, schemas, channels and first chunks
+    (first 48 kB), the last chunk, message indexes, summary and footer (last 16 kB) — and at
+    every 1067th byte between: each prefix reads to exactly the messages complete in it, in
+    order; every fifth is recovered to a finalized bag holding the same messages."""
+    import io
+
+    data = _demo_bag().read_bytes()
+    full = [(t, rec.log_time, rec.data) for t, _s, rec in read_partial(io.BytesIO(data))]
+    assert len(full) == 4033
+    cuts = sorted({*range(0, 48_000, 97), *range(len(data) - 16_000, len(data) + 1, 97),
+                   *range(48_000, len(data) - 16_000, 1067), len(data)})
+    last = 0
+    for i, cut in enumerate(cuts):
+        got = [(t, rec.log_time, rec.data) for t, _s, rec in read_partial(io.BytesIO(data[:cut]))]
+        assert got == full[:len(got)] and len(got) >= last, cut
+        last = len(got)
+        if got and i % 5 == 0:
+            (tmp_path / "cut.mcap").write_bytes(data[:cut])
+            out = recover(tmp_path / "cut.mcap", tmp_path / "rec.mcap", log=lambda *a: None)
+            back = [(t, rec.log_time, rec.data) for t, _s, rec in read_partial(str(tmp_path / "rec.mcap"))]
+            assert out["messages"] == len(got) and back == got, cut
+    assert last == len(full)
+
+
+def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(tmp_path):
+    """A std_msgs/String bag on /engine/measurements was "replayed" (50 frames, rc 0), a bag
+    without it gave 0 frames and rc 0, duplicated or reversed frames were re-estimated
+    silently. Now the first two exit 2 naming what the bag holds; the third estimates each frame
+    once, in time order, and says how many it passed over."""
+    import subprocess
+    import sys
+
+    from mcap.reader import make_reader
+    from mcap.writer import CompressionType, Writer
+
+    from turboshaft.ros import topics
+
+    def cli(*args):
+        return subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True,
+                              timeout=300)
+
+    def write(path, messages, schema=None):
+        with open(path, "wb") as f:
+            w = Writer(f, compression=CompressionType.ZSTD)
+            w.start(profile="ros2", library="test")
+            chans = {}
+            for topic, sname, stext, log_time, payload in messages:
+                if topic not in chans:
+                    sid = w.register_schema(name=sname, encoding="ros2msg", data=stext)
+                    chans[topic] = w.register_channel(topic=topic, message_encoding="cdr", schema_id=sid)
+                w.add_message(chans[topic], log_time=log_time, publish_time=log_time, data=payload)
+            w.finish()
+
+    string = [(topics.MEASUREMENTS, "std_msgs/msg/String", b"string data", i, b"\x00\x01\x00\x00\x02\x00\x00\x00a\x00")
+              for i in range(50)]
+    write(tmp_path / "string.mcap", string)
+    write(tmp_path / "other.mcap", [("/chatter", *s[1:]) for s in string])
+    for name, message in (("string.mcap", "holds std_msgs/msg/String, not turboshaft_interfaces/msg/EngineMeasurements"),
+                          ("other.mcap", "holds no /engine/measurements (its topics: /chatter)")):
+        for args in (["replay", str(tmp_path / name), "--offline", "--out", str(tmp_path / "o.mcap")],
+                     ["replay", str(tmp_path / name)]):
+            r = cli(*args)
+            assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+            assert not (tmp_path / "o.mcap").exists()
+
+    # the sample bag's first 200 frames, then frames 150-179 again and 100 back to 91 (reversed)
+    with open(_demo_bag(), "rb") as f:
+        reader = make_reader(f)
+        msgs = [(ch.topic, sc.name, sc.data, m.log_time, m.data)
+                for sc, ch, m in reader.iter_messages(topics=list(topics.HOST))]
+    frames = [m for m in msgs if m[0] == topics.MEASUREMENTS][:200]
+    write(tmp_path / "clean.mcap", frames)
+    write(tmp_path / "messy.mcap", frames + frames[150:180] + frames[100:90:-1])
+    out = {}
+    for name in ("clean", "messy"):
+        r = cli("replay", str(tmp_path / f"{name}.mcap"), "--offline", "--out", str(tmp_path / f"{name}.out.mcap"))
+        assert r.returncode == 0, r.stderr
+        out[name] = r.stdout + r.stderr
+        with open(tmp_path / f"{name}.out.mcap", "rb") as f:
+            out[name + "_health"] = [_estimate(m.data) for _s, ch, m in make_reader(f).iter_messages(topics=[topics.HEALTH])]
+    assert "replayed 200 frames" in out["clean"] and "passed" not in out["clean"]
+    assert "replayed 200 frames" in out["messy"] and "40 frames repeated or stamped before" in out["messy"]
+    assert len(out["messy_health"]) == 200
+    assert out["messy_health"] == out["clean_health"]                   # the same estimates, bit for bit
+
+
+def _estimate(data: bytes) -> tuple:
+    """A HealthEstimate's stamp, estimate and envelope flag (not its wall-clock compute time)."""
+    from rclpy.serialization import deserialize_message
+    from turboshaft_interfaces.msg import HealthEstimate
+
+    m = deserialize_message(data, HealthEstimate)
+    h = m.health
+    return (m.header.stamp.sec, m.header.stamp.nanosec, h.d_com, h.d_gas, h.d_pow, m.in_envelope)

@@ -4,8 +4,10 @@ channels with ``cdr`` encoding. No rclpy here: schemas come from the installed .
 
 from __future__ import annotations
 
+import os
 import re
 import sys
+from contextlib import nullcontext
 from pathlib import Path
 
 from turboshaft.errors import TurboshaftError
@@ -65,16 +67,17 @@ def schema_text(type_name: str) -> str:
     return "\n".join(parts) + "\n"
 
 
-def read_partial(path: str):
+def read_partial(path):
     """Yield (topic, schema name, message record) from a bag that may have been cut short (its
     recorder killed): records are read in order up to the last complete chunk; the truncated
-    tail is ignored. Finalized bags read the same way."""
+    tail is ignored. Finalized bags read the same way. ``path``: a file name, or a binary file
+    object open for reading."""
     from mcap.exceptions import McapError
     from mcap.records import Channel, Message, Schema
     from mcap.stream_reader import StreamReader
 
     schemas, channels = {}, {}
-    with open(path, "rb") as f:
+    with (open(path, "rb") if isinstance(path, (str, os.PathLike)) else nullcontext(path)) as f:
         try:
             for rec in StreamReader(f, skip_magic=False, emit_chunks=False).records:
                 if isinstance(rec, Schema):
@@ -121,6 +124,46 @@ def resolve(path) -> Path:
             raise FileNotFoundError(f"{p} holds {len(files)} MCAP files ({', '.join(f.name for f in files)}): "
                                     "name the one to read")
     raise FileNotFoundError(f"no bag at {p} (a .mcap file, or a rosbag2 folder holding one)")
+
+
+def check_frames(path, topics=None) -> dict[str, int]:
+    """{topic: messages} of a finalized bag's ``topics`` (default: the measurement frames) after
+    checking that it is a project bag: each topic present, recorded with this package's message
+    definition (schema name and text), and not empty. :class:`BagError` otherwise, naming what
+    the bag holds instead (a std_msgs/String bag on /engine/measurements was "replayed" as 50
+    frames)."""
+    from mcap.reader import make_reader
+
+    from turboshaft.ros import qos
+    from turboshaft.ros import topics as names
+
+    wanted = tuple(topics or (names.MEASUREMENTS,))
+    with open(path, "rb") as f:
+        try:
+            summary = make_reader(f).get_summary()
+        except _torn_errors() as exc:
+            raise BagError(f"{path}: its summary cannot be read ({type(exc).__name__}): run turboshaft bag recover") from None
+    if summary is None:
+        raise BagError(f"{path} has no summary section: run turboshaft bag recover on it first")
+    by_topic = {c.topic: c for c in summary.channels.values()}
+    counts = summary.statistics.channel_message_counts if summary.statistics else {}
+    found = {}
+    for topic in wanted:
+        ch = by_topic.get(topic)
+        if ch is None:
+            raise BagError(f"{path} holds no {topic} (its topics: {', '.join(sorted(by_topic)) or 'none'}): "
+                           "not a turboshaft bag")
+        expected = qos.TOPICS[topic][0]
+        schema = summary.schemas.get(ch.schema_id)
+        if schema is None or schema.name != expected:
+            raise BagError(f"{path}: {topic} holds {schema.name if schema else 'schemaless messages'}, not {expected}")
+        if schema.data.decode(errors="replace") != schema_text(expected):
+            raise BagError(f"{path}: {topic} was recorded with another definition of {expected} than this "
+                           "package's (an older or newer turboshaft_interfaces): its fields would be misread")
+        found[topic] = counts.get(ch.id, 0)
+        if not found[topic]:
+            raise BagError(f"{path}: {topic} is empty: no frames to replay")
+    return found
 
 
 def is_finalized(path) -> bool:

@@ -23,7 +23,7 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     from turboshaft.adaptive import AdaptiveModel, MeasurementError
     from turboshaft.fileio import atomic_output
     from turboshaft.ros import convert
-    from turboshaft.ros.bag import is_finalized, recover, resolve
+    from turboshaft.ros.bag import check_frames, is_finalized, recover, resolve
 
     bag = str(resolve(bag))
     if Path(out).exists() and Path(out).resolve() == Path(bag).resolve():
@@ -33,9 +33,11 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
         recover(bag, fixed, log=log)
         log(f"{bag} was not finalized (its recorder was killed?): replaying the recovered copy {fixed}")
         bag = str(fixed)
+    check_frames(bag)
     model = AdaptiveModel(model_file)
     t0 = time.perf_counter()
-    counts = {"frames": 0, "refused": 0}
+    counts = {"frames": 0, "refused": 0, "out_of_order": 0}
+    last = None
     with open(bag, "rb") as fin, atomic_output(out, "wb", inputs=[bag]) as fout:
         reader = make_reader(fin)
         w = Writer(fout, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
@@ -56,6 +58,11 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
             if channel.topic != topics.MEASUREMENTS:
                 continue
             msg = deserialize_message(message.data, meas_cls)
+            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+            if last is not None and stamp <= last:
+                counts["out_of_order"] += 1       # a repeated or earlier frame: estimated once, in time order
+                continue
+            last = stamp
             try:
                 r = model.update(convert.measurements_from_msg(msg))
             except MeasurementError:
@@ -74,6 +81,9 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     counts.update(wall_s=wall, frames_per_s=counts["frames"] / wall if wall else 0.0)
     log(f"replayed {counts['frames']} frames offline in {wall:.2f} s ({counts['frames_per_s']:.0f} frames/s); "
         f"wrote {out}")
+    if counts["out_of_order"]:
+        log(f"replay: {counts['out_of_order']} frames repeated or stamped before the one ahead of them were copied "
+            "but not estimated (the adaptive model runs forward in time)")
     return counts
 
 
@@ -106,7 +116,7 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
     node.create_subscription(HealthEstimate, topics.HEALTH,
                              lambda m: answered.add(m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec),
                              qos.FRAMES)
-    n, unanswered, subscribed = 0, 0, False
+    n, unanswered, subscribed, skipped, last = 0, 0, False, 0, None
     try:
         deadline = time.monotonic() + wait_subscriber
         while pubs[topics.MEASUREMENTS].get_subscription_count() == 0 and time.monotonic() < deadline:
@@ -120,6 +130,11 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
             t_start = time.monotonic()
             for _s, channel, message in make_reader(f).iter_messages(topics=list(pubs)):
                 stamp = _stamp_ns(message.data)
+                if channel.topic == topics.MEASUREMENTS:
+                    if last is not None and stamp <= last:
+                        skipped += 1             # a repeated or earlier frame: not published again
+                        continue
+                    last = stamp
                 first = stamp if first is None else first
                 if rtf > 0:
                     due = t_start + (stamp - first) * 1e-9 / rtf
@@ -139,6 +154,8 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
         log(f"published {n} measurement frames from {bag}" + (f" in lockstep: {n - unanswered} answered, "
                                                               f"{unanswered} not within {answer_timeout:g} s"
                                                               if rtf == 0 and subscribed else ""))
+        if skipped:
+            log(f"replay: {skipped} frames repeated or stamped before the one ahead of them were not published")
     except KeyboardInterrupt:
         pass
     finally:
@@ -171,7 +188,7 @@ def main(args) -> int:
         return 0
     import tempfile
 
-    from turboshaft.ros.bag import BagError, is_finalized, recover, resolve
+    from turboshaft.ros.bag import BagError, check_frames, is_finalized, recover, resolve
 
     try:
         bag = resolve(args.bag)
@@ -181,6 +198,7 @@ def main(args) -> int:
                 recover(bag, fixed)
                 print(f"{bag} was not finalized (its recorder was killed?): replaying its recovered messages")
                 bag = fixed
+            check_frames(bag)
             return live(str(bag), args.rtf)
     except (FileNotFoundError, BagError) as exc:
         print(f"turboshaft replay: {exc}", file=sys.stderr)
