@@ -72,9 +72,11 @@ def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id):
     assert min(m.compute_time for m in health) > 1e-3          # four engine solves a frame, not a kernel sum
 
 
-def _publish_frames(domain_id, frames, tmp_path):
+def _publish_frames(domain_id, frames, tmp_path, stamps=None, between=None):
     """Run a publisher of EngineMeasurements and a listener in this process; returns what the
-    slave (another process) answered on /adaptive/health and /diagnostics."""
+    slave (another process) answered on /adaptive/health and /diagnostics. ``stamps`` [s]: the
+    frames' stamps (default 0.05 s apart; a frame whose stamp is not the largest so far, or more
+    than 60 s after the one before, is not waited for); ``between(i)``: called before frame i."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
     from turboshaft_interfaces.msg import EngineMeasurements, HealthEstimate
@@ -92,10 +94,16 @@ def _publish_frames(domain_id, frames, tmp_path):
     try:
         if not wait_for_slave(node, pub):
             raise RuntimeError("no slave answered on /adaptive/health within 30 s")
-        for i, m in enumerate(frames):
-            pub.publish(convert.measurements_msg(m, convert.stamp(i, 0.05)))
+        stamps = stamps or [i * 0.05 for i in range(len(frames))]
+        top, expected = None, 0
+        for i, (m, t) in enumerate(zip(frames, stamps)):
+            if between:
+                between(i)
+            pub.publish(convert.measurements_msg(m, convert.stamp(round(t / 0.05), 0.05)))
+            if top is None or top < t <= top + 60.0:
+                top, expected = t, expected + 1
             end = time.monotonic() + 5
-            while len(health) <= i and time.monotonic() < end:
+            while len(health) < expected and time.monotonic() < end:
                 rclpy.spin_once(node, timeout_sec=0.02)
         t_stop = time.monotonic()
         end = t_stop + 2.5
@@ -137,6 +145,48 @@ def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_dom
     stale = [t for t, lv, msg in levels if "stale input" in msg]
     assert stale and stale[0] - t_stop <= 1.6                  # stale within ~1 s of the last frame
     assert "frame refused" in log
+
+
+@pytest.mark.slow
+def test_a_paused_slave_does_not_blame_its_input_and_foreign_stamps_are_diagnosed(tmp_path, ros_domain_id):
+    """After SIGSTOP/SIGCONT the slave said "stale input"; a flood of frames stamped 100,000 s
+    ahead or repeating old stamps went by without a /diagnostics word and moved the filters. Now
+    the pause is named as the node's own, and out-of-order frames are refused with a WARN while
+    the run's frames go on being estimated."""
+    import signal as sig
+
+    from turboshaft.plant import coupled_trim
+    from turboshaft.ros.environment import ros_child_env
+    from turboshaft.signals import Measurements
+
+    s, _ = coupled_trim(300.0, 25.0)
+    good = Measurements.of_state(s).as_dict()
+    stamps = [0.0, 0.05, 0.10, 100_000.0, 100_000.05, 0.10, 0.05, 0.15, 0.20, 0.25]
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave"], env=env,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+    def pause(i):
+        if i == 8:                                 # stop the slave for 2.5 s between two frames
+            slave.send_signal(sig.SIGSTOP)
+            time.sleep(2.5)
+            slave.send_signal(sig.SIGCONT)
+
+    try:
+        health, diags, t_stop = _publish_frames(ros_domain_id, [good] * len(stamps), tmp_path, stamps=stamps,
+                                           between=pause)
+    finally:
+        slave.send_signal(2)
+        log, _ = slave.communicate(timeout=20)
+    assert slave.returncode == 0, log
+    got = [round(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, 3) for m in health]
+    assert got == [0.0, 0.05, 0.1, 0.15, 0.2, 0.25]           # the run's frames, each once, in order
+    messages = [st.message for _, arr in diags for st in arr.status]
+    assert any("frames out of order" in m and "99,999.9 s after the last" in m for m in messages), messages
+    assert "a repeated frame" in log and "0.050 s before the last one" in log   # (one WARN a second on /diagnostics)
+    assert any("node paused" in m for m in messages), messages
+    assert not any("stale input" in st.message for t, arr in diags for st in arr.status if t < t_stop), messages
+    assert log.count("not estimated") == 4
 
 
 @pytest.mark.slow

@@ -3,7 +3,10 @@
 Subscribes ``/engine/measurements``; publishes ``/adaptive/health`` and ``/adaptive/output``
 for every frame (stamped like the frame) and ``/diagnostics`` when the status changes and at
 most once a second otherwise (wall time; every fault is counted in its values): compute time, envelope status, input faults (NaN, infinite, malformed: ERROR, the last
-good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wall time: WARN).
+good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wall time: WARN),
+frames out of order (repeated, earlier than the last, or far ahead: WARN, not estimated; see
+:mod:`turboshaft.ros.ordering`), the node itself paused (stopped or starved of CPU: WARN, the
+input not blamed).
 Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper,
 rr, lssvr, bpnn, ekf; baselines are trained on first use), ``model_file`` (a model file for a
 learned method instead of the shipped or cached one), ``filter`` (the filter on the estimates:
@@ -31,8 +34,10 @@ from turboshaft.estimation.registry import METHODS
 from turboshaft.experiments.estimators import build
 from turboshaft.ros import convert, qos, topics
 from turboshaft.ros.lifecycle import run_node
+from turboshaft.ros.ordering import FrameOrder
 
 STALE_AFTER = 1.0  # s of wall time without a frame
+STALE_CHECK = 0.5  # s of wall time between checks
 DIAG_PERIOD = 1.0  # s of wall time between diagnostics of an unchanged status
 
 
@@ -63,7 +68,9 @@ class AdaptiveModelNode(Node):
         # /clock, which the host sends only once this node subscribed (a 30 s stall otherwise)
         steady = RosClock(clock_type=ClockType.STEADY_TIME)
         self._ready_timer = self.create_timer(0.01, self._check_ready, clock=steady)
-        self.create_timer(0.5, self._check_stale, clock=steady)
+        self.create_timer(STALE_CHECK, self._check_stale, clock=steady)
+        self._last_check = time.monotonic()
+        self.order = FrameOrder(new_run_after=STALE_AFTER)
         self.last_frame_wall = None
         self.last_stamp = Time()
         self.frames = 0
@@ -93,6 +100,14 @@ class AdaptiveModelNode(Node):
 
     def _on_frame(self, msg: EngineMeasurements) -> None:
         self.last_frame_wall = time.monotonic()
+        why = self.order.check(convert.stamp_seconds(msg.header.stamp), self.last_frame_wall)
+        if why is not None:
+            self.get_logger().warning(f"frame at t = {convert.stamp_seconds(msg.header.stamp):.3f} s not estimated: {why}")
+            self._diag(DiagnosticStatus.WARN, f"frames out of order: {why}", frames=self.frames,
+                       out_of_order=self.order.refused)
+            return
+        if self.order.new_run:
+            self.get_logger().info("frames started again from an earlier time after a silence: taken as a new run")
         self.last_stamp = msg.header.stamp
         try:
             result = self.model.update(convert.measurements_from_msg(msg))
@@ -142,6 +157,16 @@ class AdaptiveModelNode(Node):
             self.create_subscription(EngineMeasurements, topics.MEASUREMENTS, self._on_frame, qos.FRAMES)
 
     def _check_stale(self) -> None:
+        now = time.monotonic()
+        paused, self._last_check = now - self._last_check, now
+        if paused > STALE_AFTER + STALE_CHECK:
+            # this timer did not run: the node itself stood still (SIGSTOP, a starved CPU), not its
+            # input; frames queued meanwhile are on their way
+            if self.last_frame_wall is not None:
+                self.last_frame_wall = now
+            self._diag(DiagnosticStatus.WARN, f"node paused: it did not run for {paused:.1f} s (stopped, or "
+                       "starved of CPU); the input is not to blame", frames=self.frames)
+            return
         if self.last_frame_wall is not None and time.monotonic() - self.last_frame_wall > STALE_AFTER:
             self._diag(DiagnosticStatus.WARN, "stale input: no measurement for "
                        f"{time.monotonic() - self.last_frame_wall:.1f} s", frames=self.frames)
