@@ -50,9 +50,27 @@ def check_paths(outputs: dict, inputs: dict | None = None) -> None:
                 raise OutputError(f"{name} and {other} are the same file ({path}): each output needs its own")
 
 
+def partial_name(path) -> Path:
+    """Where :func:`atomic_output` keeps what was written before a failed write: ``NAME.partial.EXT``."""
+    path = Path(path)
+    return path.with_name(f"{path.stem}.partial{path.suffix}")
+
+
+def _close_quietly(f) -> None:
+    try:
+        f.close()          # on a full disk the close's own flush fails again
+    except OSError:
+        pass
+
+
 @contextmanager
-def atomic_output(path, mode: str = "w", inputs=(), **open_kwargs):
-    """Context manager yielding an open file that becomes ``path`` when the block ends."""
+def atomic_output(path, mode: str = "w", inputs=(), keep_partial: bool = False, **open_kwargs):
+    """Context manager yielding an open file that becomes ``path`` when the block ends.
+
+    ``keep_partial``: when writing fails (a full disk), what reached the disk is kept as
+    :func:`partial_name` (``NAME.partial.EXT``, its last record maybe cut) and the OutputError
+    names it — for outputs streamed as they are computed, where that is every frame computed
+    until then; otherwise the temporary file is removed. ``path`` is never half-written."""
     path = Path(path)
     for src in inputs:
         if src is not None and same_file(src, path):
@@ -70,10 +88,16 @@ def atomic_output(path, mode: str = "w", inputs=(), **open_kwargs):
         f.close()
         os.replace(tmp, path)
     except OSError as exc:
-        f.close()
+        _close_quietly(f)
+        kept = None
+        if keep_partial and tmp.exists() and tmp.stat().st_size > 0:
+            kept = partial_name(path)
+            os.replace(tmp, kept)          # a rename needs no space
         tmp.unlink(missing_ok=True)
-        raise OutputError(f"writing {path} failed: {exc.strerror or exc}; nothing was written there") from None
+        where = (f"what was written before it ({kept.stat().st_size:,} bytes, the last line maybe cut) is in {kept}"
+                 if kept else "nothing was written there")
+        raise OutputError(f"writing {path} failed: {exc.strerror or exc}; {where}") from None
     except BaseException:
-        f.close()
+        _close_quietly(f)
         tmp.unlink(missing_ok=True)
         raise

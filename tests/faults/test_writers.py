@@ -58,6 +58,68 @@ def test_a_full_disk_is_an_output_error_and_leaves_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_full_disk_keeps_what_a_streamed_output_wrote(tmp_path):
+    """keep_partial: the bytes that reached the disk stay, under a name that says so."""
+    import errno
+
+    with pytest.raises(OutputError, match=r"No space left on device; what was written before it \(100 bytes.*"
+                       r"is in .*x\.partial\.csv"):
+        with atomic_output(tmp_path / "x.csv", "wb", keep_partial=True) as f:
+            f.write(b"x" * 100)
+            f.flush()
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.partial.csv"]
+    assert (tmp_path / "x.partial.csv").read_bytes() == b"x" * 100
+
+
+def _limited_file_size(limit: int):
+    """preexec_fn: files of the child may not grow beyond ``limit`` bytes (EFBIG, as a full disk
+    gives ENOSPC), its SIGXFSZ ignored so that the write fails instead of killing it."""
+    import resource
+
+    def apply():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return apply
+
+
+def test_simulate_on_a_full_disk_keeps_every_frame_written(tmp_path):
+    """simulate --out on a full disk said "nothing was written there" and dropped every frame."""
+    out = tmp_path / "run.csv"
+    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "simulate", "--scenario", "fig7", "--out", str(out)],
+                       capture_output=True, text=True, timeout=300, preexec_fn=_limited_file_size(120_000))
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert "what was written before it (120,000 bytes" in r.stderr and "run.partial.csv" in r.stderr, r.stderr
+    lines = (tmp_path / "run.partial.csv").read_text().splitlines()
+    assert lines[0].startswith("t_s,") and len(lines) > 100
+    assert [float(x.split(",")[0]) for x in lines[1:-1]] == pytest.approx([0.05 * i for i in range(len(lines) - 2)])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.partial.csv"]
+
+
+@pytest.mark.slow
+@pytest.mark.ros
+def test_a_recorder_on_a_full_disk_still_gives_the_results(tmp_path):
+    """The recorder stopped on a full disk and launch said the bag "could not be recovered"
+    (the copy beside it needed space too); `bag recover` to another disk recovered 1179 messages.
+    Now launch recovers into the cache folder, says where, and prints the results from it."""
+    small = tmp_path / "small"
+    small.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=200k", "tmpfs", str(small)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a small tmpfs here (not root, or no CAP_SYS_ADMIN)")
+    try:
+        env = {**os.environ, "TURBOSHAFT_CACHE": str(tmp_path / "cache")}
+        r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "launch", "--scenario", "fig7", "--record",
+                            str(small / "b.mcap")], capture_output=True, text=True, timeout=600, env=env)
+    finally:
+        subprocess.run(["umount", str(small)], capture_output=True)
+    text = r.stdout + r.stderr
+    assert r.returncode == 3 and "No space left on device" in text and "Traceback" not in text, text
+    kept = list((tmp_path / "cache" / "recovered").glob("b-*.recovered.mcap"))
+    assert len(kept) == 1 and f"results from {kept[0]}" in text, text
+    assert "E1_max" in text and "frames: " in text
+
+
 def _cli(*args, **kw):
     return subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True, **kw)
 

@@ -127,7 +127,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     code, frames, note = 0, 0, ""
     try:
-        with atomic_output(args.out, "w", newline="") as f:
+        with atomic_output(args.out, "w", newline="", keep_partial=True) as f:
             # rows stream to the file as they are computed: memory stays flat, and an interrupted
             # or failed run still leaves every frame it computed (the file is renamed into place
             # when the block ends, also on Ctrl-C and on a solver failure)
@@ -149,7 +149,7 @@ def run(args) -> int:
             except KeyboardInterrupt:
                 code, note = 130, f"interrupted at t = {plant.t:.2f} s"
     except OutputError as exc:
-        print(f"turboshaft simulate: {exc}", file=sys.stderr)
+        print(f"turboshaft simulate: {exc} ({frames} frames had been computed)", file=sys.stderr)
         return 2
     wall = time.perf_counter() - t0
     if code:

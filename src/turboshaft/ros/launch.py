@@ -258,14 +258,23 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
             from turboshaft.ros.bag import is_finalized, recover
 
             if not is_finalized(path):     # the recorder died: read what it wrote, and say so
-                fixed = path.with_name(path.stem + ".recovered.mcap")
-                try:
-                    recover(path, fixed, log=log)
-                    log(f"the bag {path} was not finalized (recorder killed?); results from {fixed}")
+                from turboshaft.fileio import OutputError, cache_dir
+
+                # beside the bag, else (that disk full, read-only) in the cache folder, said where
+                for fixed in (path.with_name(path.stem + ".recovered.mcap"),
+                              cache_dir() / "recovered" / f"{path.stem}-{os.getpid()}.recovered.mcap"):
+                    try:
+                        recover(path, fixed, log=log)
+                    except OutputError as exc:
+                        log(f"the bag {path} could not be recovered into {fixed}: {exc}")
+                        continue
+                    except Exception as exc:
+                        log(f"the bag {path} was not finalized and could not be recovered: {exc}")
+                        break
+                    log(f"the bag {path} was not finalized (recorder killed? disk full?); results from {fixed}")
                     out["recovered_bag"] = str(fixed)
                     path = fixed
-                except Exception as exc:
-                    log(f"the bag {path} was not finalized and could not be recovered: {exc}")
+                    break
             expected = _expected_frames(scenario)
             try:
                 out["results"] = r = results_from_bag(str(path), expected_frames=expected)
