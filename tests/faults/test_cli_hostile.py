@@ -109,3 +109,64 @@ def test_a_flight_the_rotor_and_engine_cannot_fly_is_refused_before_it_runs(tmp_
                                timeout=120)
             assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
             assert not (tmp_path / "out.csv").exists() and not (tmp_path / "b.mcap").exists()
+
+
+def test_a_scheduler_address_where_no_scheduler_listens_is_refused_in_seconds(tmp_path):
+    """--scheduler tcp://127.0.0.1:18080 with an HTTP server there hung over 150 s despite the
+    10 s connect timeout: a server that accepts and waits is now refused within the timeout."""
+    import socket
+    import threading
+    import time
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+    port = srv.getsockname()[1]
+    held = []
+    threading.Thread(target=lambda: held.append(srv.accept()), daemon=True).start()   # accepts, says nothing
+    t0 = time.monotonic()
+    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "study", "--cases", "2", "--scheduler",
+                        f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "s")], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 2 and "said nothing for 10 s: not a Dask scheduler" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and time.monotonic() - t0 < 40
+    threading.Thread(target=lambda: held.append(srv.accept()), daemon=True).start()
+    p = subprocess.Popen([sys.executable, "-m", "turboshaft.cli", "study", "--cases", "2", "--scheduler",
+                          f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "s")], stderr=subprocess.PIPE, text=True)
+    time.sleep(4.0)
+    p.send_signal(2)                                            # Ctrl-C while it waits: one line, 130
+    err = p.communicate(timeout=60)[1]
+    srv.close()
+    assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err, err
+    assert not (tmp_path / "s").exists()
+
+
+@pytest.mark.slow
+def test_a_scheduler_without_workers_is_refused_not_waited_on_forever():
+    import os
+    import socket
+    import time
+
+    from turboshaft.experiments.executor import DaskExecutor
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    sched = subprocess.Popen([os.path.join(os.path.dirname(sys.executable), "dask"), "scheduler", "--port", str(port),
+                              "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                assert time.monotonic() < deadline, "the scheduler did not start"
+                time.sleep(0.3)
+        said = []
+        with pytest.raises(ConnectionError, match="has no worker after 3 s: start one with 'dask worker"):
+            DaskExecutor(address=f"tcp://127.0.0.1:{port}", worker_timeout=3.0, log=said.append)
+        assert "waiting up to 3 s" in said[0]
+    finally:
+        sched.terminate()
+        sched.wait(timeout=30)

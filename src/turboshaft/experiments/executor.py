@@ -49,10 +49,40 @@ class SerialExecutor:
         pass
 
 
+def _probe(address: str, timeout: float) -> None:
+    """Refuse in ``timeout`` [s] an address where no Dask scheduler listens. A scheduler speaks
+    first (its handshake, the moment a connection opens); an HTTP server, the dashboard's port
+    or anything else waits for a request, and Dask's own connect then hung for minutes whatever
+    its timeout. Only plain ``tcp://`` addresses are probed (TLS and in-process ones are not)."""
+    import socket
+    from urllib.parse import urlsplit
+
+    if not address.startswith("tcp://"):
+        return
+    u = urlsplit(address)
+    if u.hostname is None or u.port is None:
+        raise ValueError(f"a scheduler address is tcp://HOST:PORT, got {address!r}")
+    try:
+        with socket.create_connection((u.hostname, u.port), timeout=timeout) as sock:
+            sock.settimeout(timeout)
+            first = sock.recv(16)
+    except TimeoutError:
+        raise ConnectionError(f"{address} accepted the connection but said nothing for {timeout:g} s: not a Dask "
+                              "scheduler (an HTTP server? the dashboard listens on 8787, the scheduler on "
+                              "8786)") from None
+    except OSError as exc:
+        raise ConnectionError(f"cannot reach the Dask scheduler at {address}: {exc.strerror or exc}") from None
+    if not first:
+        raise ConnectionError(f"{address} closed the connection without a word: not a Dask scheduler")
+    if first.startswith((b"HTTP", b"SSH-", b"<")):
+        raise ConnectionError(f"{address} is not a Dask scheduler (it answered {first[:12]!r} to a new connection)")
+
+
 class DaskExecutor:
     """The tasks on a Dask cluster: an existing one at ``address``, or ``cluster`` (owned)."""
 
-    def __init__(self, address: str | None = None, cluster=None, log=print, connect_timeout: float = 10.0):
+    def __init__(self, address: str | None = None, cluster=None, log=print, connect_timeout: float = 10.0,
+                 worker_timeout: float = 30.0):
         try:
             from distributed import Client
         except ImportError as exc:   # the 'study' extra
@@ -60,11 +90,29 @@ class DaskExecutor:
         if (address is None) == (cluster is None):
             raise ValueError("give a scheduler address or a cluster, not both or neither")
         self.cluster = cluster
+        if address is not None:
+            _probe(address, connect_timeout)
         try:
             self.client = Client(address or cluster, timeout=connect_timeout)
         except (OSError, TimeoutError) as exc:
             raise ConnectionError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
         self.log = log
+        if address is not None:
+            self._wait_for_workers(address, worker_timeout)
+
+    def _wait_for_workers(self, address: str, timeout: float) -> None:
+        """A scheduler with no worker would take the tasks and never run them: wait up to
+        ``timeout`` [s] for one, saying so, then refuse."""
+        if self.workers():
+            return
+        self.log(f"the Dask scheduler at {address} has no worker yet: waiting up to {timeout:g} s for one "
+                 f"(dask worker {address})")
+        try:
+            self.client.wait_for_workers(1, timeout=timeout)
+        except (TimeoutError, OSError):
+            self.client.close()
+            raise ConnectionError(f"the Dask scheduler at {address} has no worker after {timeout:g} s: start one "
+                                  f"with 'dask worker {address}' (nothing was run)") from None
 
     def workers(self) -> dict:
         return self.client.scheduler_info().get("workers", {})
