@@ -14,3 +14,14 @@ _domain_counter = itertools.count()
 def ros_domain_id() -> int:
     """A ROS_DOMAIN_ID private to one test: spread by PID so parallel runs do not meet."""
     return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
+
+
+@pytest.fixture(scope="session")
+def grid(tmp_path_factory):
+    """The 121 x 64 grid, generated once per test session into a private cache folder."""
+    import os
+
+    from turboshaft.training.data import grid_data
+
+    os.environ["TURBOSHAFT_CACHE"] = str(tmp_path_factory.mktemp("cache"))
+    return grid_data(workers=2)

@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from turboshaft.adaptive import AdaptiveModel, MeasurementError
+from turboshaft.adaptive import AdaptiveModel
+from turboshaft.errors import MeasurementError
 from turboshaft.engine.health import Health
 from turboshaft.plant import coupled_trim
 from turboshaft.signals import Measurements

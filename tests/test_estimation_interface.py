@@ -5,7 +5,7 @@ import pytest
 
 from turboshaft.estimation import ESTIMATED, METHODS, EstimatorError, LearnedEstimator, LowPassFilter, create
 from turboshaft.learning import MRRLSSVR
-from turboshaft.sensors import CHANNELS
+from turboshaft.signals import CHANNELS
 
 
 def _model(inputs, outputs):
@@ -55,7 +55,7 @@ def test_registry_builds_the_shipped_and_model_based_methods():
     for name in ("mrr", "mrr-paper", "ekf"):
         est = create(name)
         assert est.name == name and est.outputs == ESTIMATED
-    with pytest.raises(EstimatorError, match="needs a trained model file"):
+    with pytest.raises(EstimatorError, match="needs its trained model file"):
         create("rr")
     with pytest.raises(EstimatorError, match="unknown estimation method 'svm'"):
         create("svm")

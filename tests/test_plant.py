@@ -7,7 +7,8 @@ from turboshaft.control.governor import NGREF, T45REF
 from turboshaft.control.scenario import Scenario, get
 from turboshaft.engine.health import Health
 from turboshaft.plant import Plant, coupled_trim
-from turboshaft.sensors import CHANNELS, SensorModel
+from turboshaft.sensors import SensorModel
+from turboshaft.signals import CHANNELS
 
 
 @pytest.mark.slow

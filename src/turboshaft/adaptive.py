@@ -34,7 +34,7 @@ import numpy as np
 
 from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
 from turboshaft.engine.health import Health
-from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError  # noqa: F401 (re-exported)
+from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import (
     ESTIMATED,
@@ -44,7 +44,7 @@ from turboshaft.estimation.interface import (
 )
 from turboshaft.learning import load_model
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
-from turboshaft.signals import (  # noqa: F401
+from turboshaft.signals import (
     CHANNELS,
     ENVELOPE,
     HEALTH_CLIP,

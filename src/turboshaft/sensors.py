@@ -14,16 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from turboshaft.signals import (  # noqa: F401
-    CHANNELS,
-    DEFAULT_NOISE,
-    LEGACY_CHANNELS,
-    PHYSICAL_RANGE,
-    RELATIVE,
-    Measurements,
-    noise_sd,
-    physical_fault,
-)
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, LEGACY_CHANNELS, Measurements, noise_sd
 
 
 @dataclass

@@ -14,7 +14,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.maps import load_t700_maps
 from turboshaft.engine.report_tables import FUEL_STEP_TIME, fuel_step, report_condition
 from turboshaft.errors import EnvelopeError
-from turboshaft.experiments.engine_report import OPERATING_LINE_NG, OPERATING_LINE_WF, operating_line
+from turboshaft.reports.engine_report import OPERATING_LINE_NG, OPERATING_LINE_WF, operating_line
 
 MAPS = load_t700_maps()
 

@@ -147,7 +147,7 @@ def test_a_scheduler_without_workers_is_refused_not_waited_on_forever():
     import socket
     import time
 
-    from turboshaft.experiments.executor import DaskExecutor
+    from turboshaft.parallel.executor import DaskExecutor
 
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

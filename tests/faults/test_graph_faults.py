@@ -178,3 +178,27 @@ def test_hidden_nodes_do_not_make_a_domain_busy(ros_domain_id, tmp_path):
     finally:
         p.kill()
         p.wait(timeout=10)
+
+
+def test_the_slave_never_trains_starts_fast_cold_and_names_the_command_for_a_missing_baseline(ros_domain_id, tmp_path):
+    """The slave imported the training layer and could solve the 121 x 64 grid inside its
+    start-up. Now, with an empty cache: mrr is ready in under 3 s; a baseline without its
+    model file refuses at once (exit 2) with the command that makes it, and nothing is trained."""
+    cache = tmp_path / "cache"
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path), "TURBOSHAFT_CACHE": str(cache)})
+    t0 = time.monotonic()
+    p = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave"], env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True)
+    try:
+        for line in p.stdout:
+            if "ready" in line:
+                break
+        ready = time.monotonic() - t0
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.communicate(timeout=20)
+    assert ready < 3.0, ready
+    r = subprocess.run([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "method:=rr"], env=env,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "turboshaft train --baselines rr" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert not any(cache.glob("grid-*")) and not any(cache.glob("estimator-*"))

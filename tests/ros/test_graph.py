@@ -283,7 +283,7 @@ def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id):
 
 @pytest.mark.slow
 def test_bench_ros_reports_latency_rate_and_memory():
-    from turboshaft.experiments.bench_ros import run
+    from turboshaft.bench.ros import run
 
     r = run(n_frames=60, log=lambda *a: None)
     assert r["frames_lost"] == 0 and r["latency_ms"]["frames"] == 40

@@ -90,11 +90,14 @@ def _flight_rows(results: list[dict], seeds: int) -> list[str]:
 
 
 def run_flights(args, methods, log) -> int:
-    """``case --scenario``: judge flights (see :mod:`turboshaft.experiments.flights`)."""
+    """``case --scenario``: judge flights (see :mod:`turboshaft.studies.flights`, judged by :mod:`turboshaft.evaluation.flights`)."""
     from pathlib import Path
 
     from turboshaft.control.scenario import get
-    from turboshaft.experiments import cases, flights
+    from turboshaft.studies import cases
+    from turboshaft.evaluation.flights import summarize, windows
+    from turboshaft.reports.flight_report import plot_flight
+    from turboshaft.studies import flights
 
     flown = flights.suite() if args.scenario == "suite" else [get(args.scenario)]
     seeds = range(args.seed, args.seed + args.seeds)
@@ -103,7 +106,7 @@ def run_flights(args, methods, log) -> int:
     for sc in flown:
         for w in cases.outside_paper_ranges(sc.altitude, sc.speed, {}):
             log(f"note: {sc.name}: {w}")
-        wins = flights.windows(sc)
+        wins = windows(sc)
         log(f"flying {sc.name} ({sc.duration:.0f} s; windows " + (", ".join(f"{a:g}-{b:g}" for a, b in wins) or "none")
             + f") x {args.seeds} seed(s), methods {', '.join(methods)} ...")
         for s in seeds:
@@ -116,14 +119,14 @@ def run_flights(args, methods, log) -> int:
         for m in methods:
             runs = [r for r in results if r["name"] == sc.name and r["method"] == m]
             grouped.append({"name": sc.name, "method": m, "seeds": list(seeds), "runs": runs,
-                            "summary": flights.summarize(runs)})
+                            "summary": summarize(runs)})
     if args.plot:
         for g in grouped:
             first = g["runs"][0]
             p = Path(args.plot)
             if len(methods) > 1 or len(flown) > 1:
                 p = p.with_name(f"{p.stem}_{g['name']}_{g['method']}{p.suffix or '.png'}")
-            flights.plot_flight(first, p)
+            plot_flight(first, p)
             log(f"figure: {p}")
             first.pop("history", None)
     if args.json:
@@ -136,8 +139,8 @@ def run_flights(args, methods, log) -> int:
 
 def run(args) -> int:
     from turboshaft.commands.trim import parse_health
-    from turboshaft.experiments import cases
-    from turboshaft.experiments.paper import POINTS
+    from turboshaft.studies import cases
+    from turboshaft.evaluation.paper import POINTS
 
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     try:
@@ -168,7 +171,7 @@ def run(args) -> int:
             points = cases.scenarios(args.name)
         methods = tuple(METHODS) if args.method == "all" else (args.method,)
         results = []
-        from turboshaft.experiments.executor import executor_for
+        from turboshaft.parallel.executor import executor_for
 
         executor = executor_for(args.scheduler, args.workers, log=log) if args.seeds > 1 else None
         if executor is not None:

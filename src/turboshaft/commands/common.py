@@ -52,7 +52,7 @@ def add_seeds(p, default: int = 1) -> None:
 
 
 def add_executor(p, what: str = "the work") -> None:
-    """--scheduler and --workers: where long batches run (see experiments.executor)."""
+    """--scheduler and --workers: where long batches run (see parallel.executor)."""
     p.add_argument("--scheduler", metavar="tcp://HOST:8786",
                    help=f"run {what} on an existing Dask cluster (dask scheduler / dask worker)")
     p.add_argument("--workers", type=positive_int,

@@ -23,7 +23,8 @@ def run(args) -> int:
     to an MCAP bag, the result table read back from the bag; then the paper's other case
     studies (in one process) beside its published errors."""
     from turboshaft.control.scenario import get
-    from turboshaft.experiments import cases, paper
+    from turboshaft.studies import cases
+    from turboshaft.evaluation import paper
     from turboshaft.ros.launch import exit_code_for
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results

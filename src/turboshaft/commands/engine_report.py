@@ -16,7 +16,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from turboshaft.errors import TurboshaftError
-    from turboshaft.experiments.engine_report import run as write
+    from turboshaft.reports.engine_report import run as write
 
     try:
         write(args.out, log=lambda m: print(m, file=sys.stderr, flush=True))

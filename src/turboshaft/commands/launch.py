@@ -22,7 +22,8 @@ def add_parser(sub) -> None:
     add_domain(p)
     p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
     p.add_argument("--method", default="mrr", choices=tuple(METHODS),
-                   help="the slave's health estimator (default mrr; baselines are trained on first use)")
+                   help="the slave's health estimator (default mrr; a baseline's model file is trained here, "
+                   "with progress, before the nodes start, or found in the cache)")
     p.add_argument("--model-file", metavar="NPZ",
                    help="a learned model file for the slave's --method (e.g. turboshaft train's output) instead of "
                    "the shipped or cached one")
@@ -41,11 +42,19 @@ def run(args) -> int:
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
+    log = (lambda m: print(m, file=sys.stderr, flush=True)) if args.json else print
     try:
+        model_file = args.model_file
+        if model_file is None and METHODS[args.method].kind == "baseline":
+            # the node never trains: the command makes (or finds) the file first
+            from turboshaft.control.scenario import get
+            from turboshaft.training.baselines import train_baseline
+
+            get(args.scenario)                  # a bad scenario is refused before minutes of training
+            model_file = str(train_baseline(args.method, log=log))
         out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method,
-                     sim_time=args.use_sim_time, install_base=args.install_base, model_file=args.model_file,
-                     replace=args.force,
-                     log=(lambda m: print(m, file=sys.stderr, flush=True)) if args.json else print)
+                     sim_time=args.use_sim_time, install_base=args.install_base, model_file=model_file,
+                     replace=args.force, log=log)
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 
 def add_parser(sub) -> None:
     p = sub.add_parser("replay", help="publish a bag's measurements again, or re-estimate it offline",
@@ -19,6 +22,43 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from turboshaft.ros.replay import main
+    if args.offline:
+        if not args.out:
+            print("turboshaft replay: --offline needs --out NEW.mcap", file=sys.stderr)
+            return 2
+        from turboshaft.errors import TurboshaftError
 
-    return main(args)
+        try:
+            from turboshaft.fileio import check_paths
+
+            check_paths({"--out": args.out}, {"BAG": args.bag, "--model-file": args.model_file})
+            from turboshaft.ros.replay import offline
+
+            offline(args.bag, args.out, args.model_file)
+        except (TurboshaftError, OSError) as exc:
+            print(f"turboshaft replay: {exc}", file=sys.stderr)
+            return 2
+        except Exception as exc:  # a bag the MCAP reader cannot read
+            print(f"turboshaft replay: cannot read {args.bag}: {type(exc).__name__}: {exc}", file=sys.stderr)
+            return 2
+        return 0
+    import tempfile
+
+    from turboshaft.ros.bag import BagError, check_frames, is_finalized, recover, resolve
+
+    try:
+        bag = resolve(args.bag)
+        with tempfile.TemporaryDirectory(prefix="turboshaft-replay-") as tmp:
+            if not is_finalized(bag):              # a killed recorder's bag: replay what it holds
+                fixed = Path(tmp) / "recovered.mcap"
+                recover(bag, fixed)
+                print(f"{bag} was not finalized (its recorder was killed?): replaying its recovered messages")
+                bag = fixed
+            check_frames(bag)
+            from turboshaft.ros.replay import live
+
+            return live(str(bag), args.rtf)
+    except (FileNotFoundError, BagError) as exc:
+        print(f"turboshaft replay: {exc}", file=sys.stderr)
+        return 2
+

@@ -36,13 +36,11 @@ def _run(args, log) -> int:
     from pathlib import Path
 
     if args.only != "flights":
-        from turboshaft.experiments.report import main
+        from turboshaft.reports.paper_report import run as paper_report
 
-        rc = main(args)
-        if rc:
-            return rc
+        print(f"wrote {paper_report(Path(args.out_dir), seeds=args.seeds, log=log)}")
     if args.only != "paper":
-        from turboshaft.experiments.flight_report import run as flights_report
+        from turboshaft.reports.flight_report import run as flights_report
 
         print(f"wrote {flights_report(Path(args.out_dir), seeds=args.flight_seeds, log=log)}")
     return 0

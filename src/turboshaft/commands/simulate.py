@@ -84,7 +84,7 @@ def run_fuel(args) -> int:
     print(f"{args.fuel}: {len(rows) - 1} steps of {args.dt * 1e3:.0f} ms in {wall:.2f} s, Np "
           f"{'held' if args.hold_np else 'free (no load)'}, {hs}; wrote {args.out}")
     if args.plot:
-        from turboshaft.experiments.engine_report import plot_report_units
+        from turboshaft.reports.engine_report import plot_report_units
 
         plot_report_units([rows], args.plot, title=f"fuel schedule {args.fuel}" + (", Np held" if args.hold_np else "")
                           + f", {hs}")
@@ -109,7 +109,8 @@ def run(args) -> int:
     from turboshaft.control.scenario import get
     from turboshaft.fileio import OutputError, atomic_output
     from turboshaft.plant import Plant
-    from turboshaft.sensors import CHANNELS, SensorModel
+    from turboshaft.sensors import SensorModel
+    from turboshaft.signals import CHANNELS
 
     try:
         if not (math.isfinite(args.dt) and DT_RANGE[0] <= args.dt <= DT_RANGE[1]):

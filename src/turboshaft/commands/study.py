@@ -8,7 +8,7 @@ from turboshaft.commands.common import positive_int
 
 
 def add_parser(sub) -> None:
-    from turboshaft.experiments.study import DEFAULT_METHODS, DESIGNS
+    from turboshaft.studies.study import DEFAULT_METHODS, DESIGNS
 
     p = sub.add_parser("study", help="accuracy of every estimator over the whole envelope (Dask; resumable)",
                        description="Draw --cases cases over H 0-1000 m, Vx 0-50 m/s and the trained deteriorations "
@@ -22,7 +22,7 @@ def add_parser(sub) -> None:
     p.add_argument("--methods", default=",".join(DEFAULT_METHODS),
                    help=f"comma-separated estimators (default {','.join(DEFAULT_METHODS)})")
     p.add_argument("--seeds", type=positive_int, default=3, help="sensor-noise seeds per case (default 3)")
-    from turboshaft.experiments.study import FLIGHT_DIMENSIONS
+    from turboshaft.studies.study import FLIGHT_DIMENSIONS
 
     p.add_argument("--flight", default="", metavar="DIMS",
                    help="real-flight dimensions added to the design, comma-separated: " + ", ".join(
@@ -40,8 +40,8 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from turboshaft.experiments.executor import make_executor
-    from turboshaft.experiments.study import StudyError, StudySpec, run_study
+    from turboshaft.parallel.executor import make_executor
+    from turboshaft.studies.study import StudyError, StudySpec, run_study
 
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     try:
@@ -68,7 +68,7 @@ def run(args) -> int:
     print(f"{out.folder}: {len(out.rows)} rows ({out.ran_rows} run now in {out.wall_s:.0f} s on {out.executor}, "
           f"{out.skipped_rows} already stored)")
     if args.report:
-        from turboshaft.experiments.study_report import write_report
+        from turboshaft.reports.study_report import write_report
 
         paths = write_report(out.rows, spec, args.report, args.out, out.wall_s if out.ran_rows else None,
                              out.executor if out.ran_rows else None)

@@ -1,6 +1,11 @@
-"""``turboshaft train``: the shipped health estimators from the plant's steady states."""
+"""``turboshaft train``: the shipped health estimators from the plant's steady states, and the
+baselines' model files."""
 
 from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
 
 from turboshaft.commands.common import add_executor
 
@@ -18,12 +23,63 @@ def add_parser(sub) -> None:
                    "selection.md/.png/.json to --report-dir")
     p.add_argument("--report-dir", default="reports", help="folder for the --select report (default reports)")
     p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
+    p.add_argument("--baselines", nargs="?", const="rr,lssvr,bpnn", metavar="rr,lssvr,bpnn",
+                   help="instead: train (or find in the cache) the baselines' model files, trained like mrr, and "
+                   "print their paths (default all three); the slave node needs one for a baseline method")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     add_executor(p, "the 121 x 64 training grid")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from turboshaft.experiments.train import main
+    from turboshaft.errors import TurboshaftError
 
-    return main(args)
+    try:
+        return _baselines(args) if args.baselines else _train(args)
+    except TurboshaftError as exc:
+        print(f"turboshaft train: {exc}", file=sys.stderr)
+        return 2
+
+
+def _baselines(args) -> int:
+    from turboshaft.estimation.registry import method
+    from turboshaft.training.baselines import train_baseline
+
+    names = [n.strip() for n in args.baselines.split(",") if n.strip()]
+    for n in names:
+        if method(n).kind != "baseline":           # an EstimatorError for an unknown name
+            raise ValueError(f"{n!r} is not a baseline (baselines: rr, lssvr, bpnn)")
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    paths = {n: str(train_baseline(n, log=log)) for n in names}
+    print(json.dumps(paths, indent=1) if args.json else "\n".join(f"{n:6} {p}" for n, p in paths.items()))
+    return 0
+
+
+def _train(args) -> int:
+    from turboshaft.estimation.registry import shipped_model_path
+    from turboshaft.fileio import OutputError
+    from turboshaft.parallel.executor import executor_for
+    from turboshaft.training.fit import format_report, run
+
+    out_dir = shipped_model_path("mrr").parent if args.ship else Path(args.out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / f".write-test-{__import__('os').getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise OutputError(f"cannot write model files into {out_dir}: {exc.strerror or exc}") from None
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    executor = executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log)
+    try:
+        r = run(out_dir, ps=not args.no_ps, select=args.select, log=log, executor=executor)
+    finally:
+        if executor is not None:
+            executor.close()
+    if "selection" in r:
+        from turboshaft.reports.selection_report import write_selection_report
+
+        sel = r["selection"]
+        sel["report"] = str(write_selection_report(sel.pop("rows"), sel["chosen"], Path(args.report_dir)))
+    print(json.dumps(r, indent=2) if args.json else format_report(r))
+    return 0

@@ -14,9 +14,11 @@ method          what it is
 ``ekf``         extended Kalman filter on the onboard engine model (no training)
 ==============  ===========================================================================
 
-:func:`create` builds any of them from a model file (shipped ones need none). Training the
-baselines needs the training grid, which lives a layer up: ``turboshaft.experiments.estimators``
-trains them into the cache and calls :func:`create` with the file.
+:func:`create` builds any of them from a model file (shipped ones need none): it is the one
+road to an estimator. It never trains: a baseline's model file is made by a command before
+anything runs (``turboshaft train --baselines``, or ``launch`` / ``case`` / ``study --method X``,
+which call ``turboshaft.training.baselines``), and a baseline without one is refused with the
+command that makes it.
 """
 
 from __future__ import annotations
@@ -66,6 +68,13 @@ def shipped_model_path(name: str = "mrr") -> Path:
     return Path(str(resources.files("turboshaft.data").joinpath(m.model_file)))
 
 
+def missing_model_file(name: str) -> str:
+    """Why a baseline cannot start without its model file, and the commands that make it."""
+    return (f"method {name!r} needs its trained model file (model_file): 'turboshaft train --baselines {name}' "
+            f"makes it and prints its path; 'turboshaft launch --method {name}' and 'turboshaft case --method "
+            f"{name}' make it themselves before they start")
+
+
 def create(name: str = "mrr", model_file: str | Path | None = None) -> HealthEstimator:
     """The estimator of method ``name``; learned ones from ``model_file`` (shipped methods
     default to their package file)."""
@@ -76,9 +85,7 @@ def create(name: str = "mrr", model_file: str | Path | None = None) -> HealthEst
         return ExtendedKalmanFilter()
     if model_file is None:
         if m.kind != "shipped":
-            raise EstimatorError(f"method {name!r} needs a trained model file: pass one, or let "
-                                 "turboshaft.experiments.estimators.build train it (turboshaft case ... --method "
-                                 f"{name} does)")
+            raise EstimatorError(missing_model_file(name))
         model_file = shipped_model_path(name)
     from turboshaft.learning import load_model
 

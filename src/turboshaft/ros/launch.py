@@ -138,7 +138,10 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     from turboshaft.plant import preflight
 
     preflight(get(scenario))                    # the file, its values, and what the rotor and engine can fly
-    registered(method)
+    if registered(method).kind == "baseline" and model_file is None:
+        from turboshaft.estimation.registry import missing_model_file
+
+        raise ValueError(missing_model_file(method))
     if model_file is not None:
         from turboshaft.learning import load_model
 

@@ -5,7 +5,6 @@ original host topics copied byte for byte, and fresh /adaptive/health and /adapt
 
 from __future__ import annotations
 
-import sys
 import time
 from pathlib import Path
 
@@ -20,7 +19,8 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     from mcap.writer import CompressionType, Writer
     from rclpy.serialization import deserialize_message, serialize_message
 
-    from turboshaft.adaptive import AdaptiveModel, MeasurementError
+    from turboshaft.adaptive import AdaptiveModel
+    from turboshaft.errors import MeasurementError
     from turboshaft.fileio import atomic_output
     from turboshaft.ros import convert
     from turboshaft.ros.bag import check_frames, is_finalized, recover, resolve
@@ -165,41 +165,3 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
         log("replay: nobody subscribed: the frames reached no one")
         return 3
     return 3 if unanswered else 0
-
-
-def main(args) -> int:
-    if args.offline:
-        if not args.out:
-            print("turboshaft replay: --offline needs --out NEW.mcap", file=sys.stderr)
-            return 2
-        from turboshaft.errors import TurboshaftError
-
-        try:
-            from turboshaft.fileio import check_paths
-
-            check_paths({"--out": args.out}, {"BAG": args.bag, "--model-file": args.model_file})
-            offline(args.bag, args.out, args.model_file)
-        except (TurboshaftError, OSError) as exc:
-            print(f"turboshaft replay: {exc}", file=sys.stderr)
-            return 2
-        except Exception as exc:  # a bag the MCAP reader cannot read
-            print(f"turboshaft replay: cannot read {args.bag}: {type(exc).__name__}: {exc}", file=sys.stderr)
-            return 2
-        return 0
-    import tempfile
-
-    from turboshaft.ros.bag import BagError, check_frames, is_finalized, recover, resolve
-
-    try:
-        bag = resolve(args.bag)
-        with tempfile.TemporaryDirectory(prefix="turboshaft-replay-") as tmp:
-            if not is_finalized(bag):              # a killed recorder's bag: replay what it holds
-                fixed = Path(tmp) / "recovered.mcap"
-                recover(bag, fixed)
-                print(f"{bag} was not finalized (its recorder was killed?): replaying its recovered messages")
-                bag = fixed
-            check_frames(bag)
-            return live(str(bag), args.rtf)
-    except (FileNotFoundError, BagError) as exc:
-        print(f"turboshaft replay: {exc}", file=sys.stderr)
-        return 2

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from turboshaft.experiments import metrics
+from turboshaft.evaluation import metrics
 from turboshaft.ros import topics
 
 

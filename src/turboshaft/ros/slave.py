@@ -8,8 +8,9 @@ frames out of order (repeated, earlier than the last, or far ahead: WARN, not es
 :mod:`turboshaft.ros.ordering`), the node itself paused (stopped or starved of CPU: WARN, the
 input not blamed).
 Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper,
-rr, lssvr, bpnn, ekf; baselines are trained on first use), ``model_file`` (a model file for a
-learned method instead of the shipped or cached one), ``filter`` (the filter on the estimates:
+rr, lssvr, bpnn, ekf), ``model_file`` (a model file for a learned method instead of the shipped
+one; a baseline needs one: the node never trains, and without it refuses to start with the
+command that makes it), ``filter`` (the filter on the estimates:
 none, lowpass:TAU, cusum; '' = the method's default).
 
 Run: ``python -m turboshaft.ros.slave``
@@ -29,9 +30,10 @@ from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 
-from turboshaft.adaptive import AdaptiveModel, MeasurementError
+from turboshaft.adaptive import AdaptiveModel
+from turboshaft.errors import MeasurementError
+from turboshaft.estimation import registry
 from turboshaft.estimation.registry import METHODS
-from turboshaft.experiments.estimators import build
 from turboshaft.ros import convert, qos, topics
 from turboshaft.ros.lifecycle import run_node
 from turboshaft.ros.ordering import FrameOrder
@@ -45,7 +47,7 @@ class AdaptiveModelNode(Node):
     def __init__(self):
         super().__init__("adaptive_model")
         self.declare_parameter("model_file", "", ParameterDescriptor(
-            description="model file of a learned method ('' = the shipped or cached one)", read_only=True))
+            description="model file of a learned method ('' = the shipped one; baselines need one)", read_only=True))
         self.declare_parameter("method", "mrr", ParameterDescriptor(
             description=f"health estimator: one of {', '.join(METHODS)}", read_only=True))
         self.declare_parameter("filter", "", ParameterDescriptor(
@@ -57,7 +59,7 @@ class AdaptiveModelNode(Node):
         path = self.get_parameter("model_file").value or None
         self.method = self.get_parameter("method").value
         spec = self.get_parameter("filter").value or None
-        estimator = build(self.method, path, log=self.get_logger().info)
+        estimator = registry.create(self.method, path)     # an EstimatorError says which command makes a file
         self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec)
         self.pub_health = self.create_publisher(HealthEstimate, topics.HEALTH, qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, topics.OUTPUT, qos.FRAMES)

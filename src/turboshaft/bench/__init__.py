@@ -1,0 +1,1 @@
+"""Benchmarks: they print figures and same-run ratios, and assert nothing."""

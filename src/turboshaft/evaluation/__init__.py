@@ -1,0 +1,1 @@
+"""Figures of merit and the paper's published numbers (numpy only; importable by ``ros``)."""

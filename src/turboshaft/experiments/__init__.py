@@ -1,1 +1,0 @@
-"""Experiments: benchmarks, training data, case studies, reports (may use matplotlib)."""

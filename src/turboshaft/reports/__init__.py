@@ -1,0 +1,1 @@
+"""Reports with figures (the package's matplotlib users besides ``commands``)."""

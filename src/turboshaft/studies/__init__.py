@@ -1,0 +1,1 @@
+"""Case studies, flights, envelope studies and the information bound."""

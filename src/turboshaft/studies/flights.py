@@ -1,0 +1,42 @@
+"""Flying any flight: a scenario flown by the host plant once per sensor seed, every method run on
+the same frames (:func:`.cases.simulate`, :func:`.cases.evaluate`) and judged by
+:mod:`turboshaft.evaluation.flights` (windows, and the onboard model frame by frame)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from turboshaft.control.scenario import Scenario, flight_names, get
+from turboshaft.evaluation.flights import judge, summarize
+from turboshaft.studies.cases import PlantRun, evaluate, simulate
+
+
+def fly(scenario: Scenario, method: str, model=None, seed: int = 0, record: bool = False,
+        run: PlantRun | None = None) -> dict:
+    """Fly ``scenario`` with sensor seed ``seed`` (or judge a given plant ``run``) and judge
+    ``method`` on it; with ``record``, the time histories under ``history``."""
+    run = run or simulate(scenario, seed)
+    r = evaluate(run, method, model, record=True)
+    h = r["history"]
+    out = judge(run, np.array(h["D_est"]), np.array(h["HPP"], float), np.array(h["SMC"], float),
+                np.array(h["valid"], bool))
+    out.update(method=method, outside=r["outside"], compute_us_median=r["compute_us_median"],
+               frames_outside_envelope=r["frames_outside_envelope"])
+    if record:
+        out["history"] = {**h, "D_true": run.D_r.tolist(), "power_r": run.power_r.tolist()}
+    return out
+
+
+def fly_seeds(scenario: Scenario, method: str, seeds, model=None, record_first: bool = False) -> dict:
+    """``scenario`` with every seed of ``seeds``: ``runs`` and their ``summary``."""
+    from turboshaft.studies.cases import estimator
+
+    seeds = list(seeds)
+    model = model if model is not None else estimator(method)
+    runs = [fly(scenario, method, model, s, record=record_first and i == 0) for i, s in enumerate(seeds)]
+    return {"name": scenario.name, "method": method, "seeds": seeds, "runs": runs, "summary": summarize(runs)}
+
+
+def suite() -> list[Scenario]:
+    """The built-in flight suite (``turboshaft/data/flights``)."""
+    return [get(n) for n in flight_names()]

@@ -1,0 +1,1 @@
+"""Training states (the engine grid), training sets, hyperparameter search, the shipped model and the baselines."""

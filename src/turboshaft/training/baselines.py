@@ -1,0 +1,80 @@
+"""Every registered estimation method, ready to run: the shipped ones from their files, the
+baselines trained on first use and cached, the EKF as it is.
+
+The baselines are trained like ``mrr`` so that the comparison is of methods, not of data:
+the same 2160 samples with the same training noise, the same input scaling and, for the
+kernel methods, the same kernel width and regularization (``mrr``'s, recorded in its shipped
+file); RR-LSSVR gets ``mrr``'s Q for each of its outputs. Cache files are keyed by the grid and
+by every setting (``$TURBOSHAFT_CACHE`` or ``~/.cache/turboshaft``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+from turboshaft.estimation import registry
+from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
+from turboshaft.training.fit import settings_of
+from turboshaft.training.data import grid_data, input_ranges, training_set, unit
+from turboshaft.fileio import cache_dir
+from turboshaft.signals import PAPER_INPUTS
+
+#: BP-NN baseline: one hidden layer of 20 neurons (the paper gives no architecture)
+BPNN_HIDDEN = (20,)
+
+
+def baseline_settings(method: str) -> dict:
+    s = settings_of("mrr")
+    if method == "bpnn":
+        return {"hidden_layer_sizes": list(BPNN_HIDDEN), "noise_scale": s["noise_scale"]}
+    if method == "lssvr":
+        return {"gamma": s["gamma"], "v": s["v"], "noise_scale": s["noise_scale"]}
+    return dict(s)
+
+
+def baseline_path(method: str):
+    grid = grid_data()
+    settings = {"method": method, "grid": grid.key, "n_train": 2160, "seed": 0, **baseline_settings(method)}
+    key = hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
+    return cache_dir() / f"estimator-{method}-{key}.npz", settings
+
+
+def train_baseline(method: str, log=print):
+    """Train (or load from the cache) the model file of baseline ``method``; returns its path."""
+    from turboshaft.learning import BPNN, LSSVR, RRLSSVR
+
+    path, settings = baseline_path(method)
+    if path.is_file():
+        return path
+    log(f"training the {method} baseline on the same data as mrr (cached in {path.parent}) ...")
+    import time
+
+    t0 = time.perf_counter()
+    grid = grid_data(log=log)
+    s = baseline_settings(method)
+    ts = training_set(grid=grid, noise_scale=s["noise_scale"])
+    kw = dict(input_ranges=input_ranges(grid))
+    if method == "rr":
+        model = RRLSSVR(Q=int(s["Q"]), epsilon=s["epsilon"], gamma=s["gamma"], v=s["v"], **kw)
+    elif method == "lssvr":
+        model = LSSVR(gamma=s["gamma"], v=s["v"], **kw)
+    elif method == "bpnn":
+        model = BPNN(hidden_layer_sizes=tuple(s["hidden_layer_sizes"]), **kw)
+    else:
+        raise registry.EstimatorError(f"{method!r} is not a baseline to train")
+    model.fit(ts.X, ts.Y, input_names=list(PAPER_INPUTS), output_names=list(ESTIMATED),
+              input_units=[unit(n) for n in PAPER_INPUTS], output_units=["1"] * 3)
+    tmp = path.with_name(path.stem + ".tmp.npz")
+    model.save(tmp, extra={"method": method, "settings": settings, "training": ts.settings})
+    tmp.replace(path)
+    log(f"trained the {method} baseline in {time.perf_counter() - t0:.0f} s")
+    return path
+
+
+def build(method: str = "mrr", model_file=None, log=print) -> HealthEstimator:
+    """The estimator of ``method`` (training a baseline first if it is not cached)."""
+    m = registry.method(method)
+    if model_file is None and m.kind == "baseline":
+        model_file = train_baseline(method, log=log)
+    return registry.create(method, model_file)
