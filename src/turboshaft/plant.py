@@ -26,7 +26,7 @@ from turboshaft.errors import EnvelopeError, TurboshaftError
 from turboshaft.helicopter.drivetrain import DriveTrain
 from turboshaft.helicopter.rotor import PAPER_MASS, gross_weight
 from turboshaft.sensors import SensorModel
-from turboshaft.signals import Measurements, measured
+from turboshaft.signals import FRAME_DT, Measurements, measured
 
 
 #: the units of the plant's own records in :meth:`PlantFrame.truth` (the state's: engine.stations.unit)
@@ -146,7 +146,7 @@ class Plant:
     """
 
     def __init__(self, scenario: Scenario, sensors: SensorModel | None = None, drive: DriveTrain | None = None,
-                 dt: float = 0.05, method: str = "euler", hold_on_failure: bool = False, heat_sink: bool = True):
+                 dt: float = FRAME_DT, method: str = "euler", hold_on_failure: bool = False, heat_sink: bool = True):
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"frame time must be positive, got {dt!r}")
         self.scenario = scenario

@@ -69,6 +69,8 @@ MSG_FIELD = {c.name: c.msg_field for c in CHANNEL_TABLE}
 #: the gas-path measurements (the flight condition and the spool speeds are the rest)
 GAS_CHANNELS = ("p3", "p44", "T44", "T45")
 
+#: one frame [s]: the host plant steps, measures and publishes every FRAME_DT (the paper's 50 ms)
+FRAME_DT = 0.05
 #: the estimated deteriorations, in this order everywhere (the paper's y = [D_com D_gas D_pow])
 ESTIMATED = PAPER_NAMES
 #: the training envelope of the paper (section 3.4): H [m], Vx [m/s]

@@ -50,6 +50,7 @@ from pathlib import Path
 
 from turboshaft.engine.health import LIMIT, NAMES, Health
 from turboshaft.helicopter.rotor import MASS_RANGE, PAPER_MASS
+from turboshaft.signals import FRAME_DT
 
 #: what a flight condition may be: quantity -> (lowest, highest, unit). Altitude and speed are
 #: the plant's limits (the rotor model and the ISA troposphere hold there), the mass the
@@ -58,7 +59,7 @@ from turboshaft.helicopter.rotor import MASS_RANGE, PAPER_MASS
 LIMITS = {"altitude": (-500.0, 6000.0, "m"), "speed": (0.0, 90.0, "m/s"), "mass": (*MASS_RANGE, "kg"),
           "delta_T": (-50.0, 50.0, "K")}
 #: the shortest scenario [s]: one 50 ms frame of the plant
-MIN_DURATION = 0.05
+MIN_DURATION = FRAME_DT
 #: the largest scenario file read [bytes] (a 50 MB file of events ran with 900 MB of memory)
 MAX_FILE_BYTES = 1_000_000
 #: the flight-condition quantities, in FlightPoint order

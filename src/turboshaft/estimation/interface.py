@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from turboshaft.errors import TurboshaftError
-from turboshaft.signals import CHANNELS, ESTIMATED, RELATIVE, UNITS, noise_sd
+from turboshaft.signals import CHANNELS, ESTIMATED, FRAME_DT, RELATIVE, UNITS, noise_sd
 
 
 class EstimatorError(TurboshaftError, ValueError):
@@ -125,7 +125,7 @@ class LowPassFilter:
     a = dt / (tau + dt): time constant ``tau`` [s] at frames ``dt`` [s] apart; ``tau`` = 0
     passes estimates through. The first frame after a reset starts the filter at its value."""
 
-    def __init__(self, tau: float, dt: float = 0.05):
+    def __init__(self, tau: float, dt: float = FRAME_DT):
         if not (math.isfinite(tau) and tau >= 0):
             raise ValueError(f"smoothing time constant must be >= 0 s, got {tau!r}")
         if not (math.isfinite(dt) and dt > 0):
@@ -164,7 +164,7 @@ class ChangeDetectingMean:
     3 s_j (an exponential mean over ``scatter_memory`` [s]), seeded from the first frames.
     """
 
-    def __init__(self, dt: float = 0.05, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
+    def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
                  scatter_memory: float = 10.0, warmup: int = 20):
         for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
             if not (math.isfinite(v) and v > 0):
@@ -219,7 +219,7 @@ class ChangeDetectingMean:
         return self.y
 
 
-def make_filter(spec: str | float | None, dt: float = 0.05):
+def make_filter(spec: str | float | None, dt: float = FRAME_DT):
     """A filter from its spec: ``"none"``, ``"lowpass:TAU"`` (TAU [s]), a number (the same as
     lowpass), or ``"cusum"`` (:class:`ChangeDetectingMean`; ``"cusum:H"`` sets its threshold,
     ``"cusum:H:MEMORY"`` its memory [s] too)."""

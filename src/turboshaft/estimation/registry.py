@@ -8,9 +8,9 @@ method          what it is
                 (shipped model file ``estimator_mrr.npz``)
 ``mrr-paper``   MRR-LSSVR with the paper's settings Q = 300, gamma = 2^18, v = 1.2
                 (shipped model file ``estimator_mrr_paper.npz``)
-``rr``          RR-LSSVR, one support set per output (baseline; trained on first use)
-``lssvr``       full LSSVR, every training sample a support vector (baseline; trained on first use)
-``bpnn``        BP neural network (baseline; trained on first use)
+``rr``          RR-LSSVR, one support set per output (baseline; its model file made by a command)
+``lssvr``       full LSSVR, every training sample a support vector (baseline; its model file made by a command)
+``bpnn``        BP neural network (baseline; its model file made by a command)
 ``ekf``         extended Kalman filter on the onboard engine model (no training)
 ==============  ===========================================================================
 

@@ -11,12 +11,16 @@ from turboshaft_interfaces.msg import (
     HealthParameters,
 )
 
-from turboshaft.signals import CHANNELS, MSG_FIELD, Measurements
+from turboshaft.engine.health import NAMES as HEALTH_NAMES
+from turboshaft.engine.stations import TABLE1
+from turboshaft.signals import CHANNELS, ESTIMATED, MSG_FIELD, Measurements
 
-_STATIONS = ("T2", "p2", "T3", "p3", "T4", "p4", "T41", "p41", "T42", "p42", "T43", "p43", "T44", "p44",
-             "T45", "p45", "T46", "p46", "T8", "p8")
-_HEALTH = {"D_com": "d_com", "D_com_eff": "d_com_eff", "D_gas_flow": "d_gas_flow", "D_gas": "d_gas",
-           "D_pow": "d_pow", "D_pow_eff": "d_pow_eff"}
+#: the station temperatures and pressures of Table 1 (after H, Vx, Ng, Np): EngineState fields
+_STATIONS = tuple(n for n in TABLE1 if n[0] in "Tp")
+#: health parameter -> HealthParameters field (the message spells them in lower case)
+_HEALTH = {n: n.lower() for n in HEALTH_NAMES}
+#: the HealthParameters fields of the estimated deteriorations, in ESTIMATED order
+ESTIMATED_FIELDS = tuple(_HEALTH[n] for n in ESTIMATED)
 _MEAS = MSG_FIELD            # channel -> EngineMeasurements field, from the signal contract
 
 
@@ -65,7 +69,7 @@ def state_msg(frame, t: Time) -> EngineState:
 
 
 def health_estimate_msg(result, t: Time, method: str) -> HealthEstimate:
-    msg = HealthEstimate(health=health_msg(result.health), estimated=["d_com", "d_gas", "d_pow"], method=method,
+    msg = HealthEstimate(health=health_msg(result.health), estimated=list(ESTIMATED_FIELDS), method=method,
                          compute_time=float(result.compute_time), in_envelope=bool(result.in_envelope))
     msg.header.stamp = t
     msg.header.frame_id = "engine"

@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from turboshaft.ros import topics
+from turboshaft.signals import FRAME_DT
 
 
 def echo_main() -> int:
@@ -67,7 +68,7 @@ def lockstep(domain: int, frames: list, slave_cmd: list[str], warm: int = 20) ->
         if i == warm:
             start["t"] = time.perf_counter()
         sent[i] = time.perf_counter()
-        pub.publish(convert.measurements_msg(frames[i], convert.stamp(i, 0.05)))
+        pub.publish(convert.measurements_msg(frames[i], convert.stamp(i, FRAME_DT)))
 
     def on_estimate(m) -> None:
         i = round(convert.stamp_seconds(m.header.stamp) * 20)
@@ -84,7 +85,7 @@ def lockstep(domain: int, frames: list, slave_cmd: list[str], warm: int = 20) ->
         if not wait_for_slave(node, pub):
             raise RuntimeError("no slave answered on /adaptive/health within 30 s")
         send(0)
-        rclpy.spin_until_future_complete(node, done, timeout_sec=5.0 + 0.05 * len(frames))
+        rclpy.spin_until_future_complete(node, done, timeout_sec=5.0 + FRAME_DT * len(frames))
         wall = time.perf_counter() - start["t"]
         timed = [i for i in sent if i >= warm]
         lat = np.array([(got[i][0] - sent[i]) * 1e3 for i in timed if i in got])

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from turboshaft.ros.domain import choose_domain
 from turboshaft.ros.environment import ros_child_env
+from turboshaft.signals import FRAME_DT
 
 
 def rss_mib(pid: int) -> float:
@@ -106,7 +107,7 @@ def _expected_frames(scenario: str) -> int | None:
     try:
         from turboshaft.control.scenario import get
 
-        return int(round(get(scenario).duration / 0.05)) + 1
+        return int(round(get(scenario).duration / FRAME_DT)) + 1
     except (ValueError, OSError):
         return None
 

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from turboshaft.signals import FRAME_DT
+
 #: the largest forward step between consecutive frames taken for the same run [s of frame time]
 #: (frames are 0.05 s apart; a slave that lost 100 frames of history is 5 s behind)
 MAX_JUMP = 60.0
@@ -45,7 +47,7 @@ class FrameOrder:
             reason = ("a repeated frame" if stamp == self.last else
                       f"a frame stamped {self.last - stamp:.3f} s before the last one")
         elif stamp - self.last > self.max_jump:
-            reason = f"a frame stamped {stamp - self.last:,.1f} s after the last one (frames are 0.05 s apart)"
+            reason = f"a frame stamped {stamp - self.last:,.1f} s after the last one (frames are {FRAME_DT:g} s apart)"
         else:
             self.last = stamp
             return None

@@ -8,6 +8,8 @@ import numpy as np
 
 from turboshaft.evaluation import metrics
 from turboshaft.ros import topics
+from turboshaft.ros.convert import ESTIMATED_FIELDS
+from turboshaft.signals import ESTIMATED, FRAME_DT
 
 
 def read_topics(path: str, topics) -> dict[str, list]:
@@ -29,7 +31,7 @@ def _frame(m, dt: float) -> int | None:
     return k if k >= 0 and abs(ns - k * dt * 1e9) < 1e3 else None
 
 
-def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float = 0.05,
+def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float = FRAME_DT,
                      expected_frames: int | None = None) -> dict:
     """The result table of a run from its bag, frame by frame: the host's frames are the
     ``/engine/state`` messages at frame instants (0 .. ``expected_frames`` - 1 when given), one per
@@ -60,7 +62,7 @@ def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float
                 "error": "no frames recorded"}
     k_end = max(st)
     last = [k for k in st if k * dt > k_end * dt - window + 1e-9]
-    names = ("d_com", "d_gas", "d_pow")
+    names = ESTIMATED_FIELDS
     truth = {n: getattr(st[k_end].health, n) for n in names}
     est_last = [he[k] for k in last if k in he]
     est = {n: float(np.mean([getattr(m.health, n) for m in est_last])) if est_last else float("nan") for n in names}
@@ -91,9 +93,9 @@ def format_results(r: dict) -> str:
              f"{r['missing_estimates']} frames without an estimate, "
              f"{r.get('frames_outside_envelope', 0)} estimated outside the trained envelope (extrapolated; "
              "/diagnostics names the channel)",
-             f"{'':12}{'D_com':>10}{'D_gas':>10}{'D_pow':>10}",
-             f"{'true':12}" + "".join(f"{r['D_true'][n]:10.4f}" for n in ("d_com", "d_gas", "d_pow")),
-             f"{'estimated':12}" + "".join(f"{r['D_est'][n]:10.4f}" for n in ("d_com", "d_gas", "d_pow")),
+             f"{'':12}" + "".join(f"{n:>10}" for n in ESTIMATED),
+             f"{'true':12}" + "".join(f"{r['D_true'][n]:10.4f}" for n in ESTIMATED_FIELDS),
+             f"{'estimated':12}" + "".join(f"{r['D_est'][n]:10.4f}" for n in ESTIMATED_FIELDS),
              f"E1_max {r['E1_max_pct']:.2f} % (paper's: relative to the true value)   "
              f"against full scale 0.03 {r['full_scale_err_pct']:.2f} %",
              f"SMC real {r['SMC_r']:.4f} adaptive {r['SMC']:.4f}   "

@@ -1,5 +1,7 @@
 """Every registered estimation method, ready to run: the shipped ones from their files, the
-baselines trained on first use and cached, the EKF as it is.
+baselines trained on first use by a command (``train --baselines``, ``launch``, ``case``,
+``study``, ``report``) and cached, the EKF as it is. Nodes never come here: they get their
+estimator from :func:`turboshaft.estimation.registry.create` and a model file.
 
 The baselines are trained like ``mrr`` so that the comparison is of methods, not of data:
 the same 2160 samples with the same training noise, the same input scaling and, for the
@@ -16,7 +18,8 @@ import json
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
 from turboshaft.training.fit import settings_of
-from turboshaft.training.data import grid_data, input_ranges, training_set, unit
+from turboshaft.engine.stations import unit
+from turboshaft.training.data import grid_data, input_ranges, training_set
 from turboshaft.fileio import cache_dir
 from turboshaft.signals import PAPER_INPUTS
 

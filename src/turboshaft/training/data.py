@@ -28,8 +28,6 @@ from turboshaft.signals import DEFAULT_NOISE, PAPER_INPUTS
 #: The paper's 20 measurable variables less T2, p2 and T8 (section 3.2): the PS candidates.
 CANDIDATES = ("H", "Vx", "Ng", "Np", "T3", "p3", "T42", "p42", "T43", "p43", "T44", "p44", "T45", "p45",
               "T46", "p46", "p8")
-OUTPUTS = ("D_com", "D_gas", "D_pow")
-UNITS = {"H": "m", "Vx": "m/s", "Ng": "%", "Np": "%"}
 #: noise of the PS candidates: the sensor model's levels by kind of signal
 _CANDIDATE_NOISE = {"H": DEFAULT_NOISE["H"], "Vx": DEFAULT_NOISE["Vx"], "Ng": DEFAULT_NOISE["Ng"],
                     "Np": DEFAULT_NOISE["Np"]}
@@ -42,10 +40,6 @@ def candidate_noise(name: str) -> tuple[float, bool]:
     if name.startswith("T"):
         return DEFAULT_NOISE["T44"], False
     return DEFAULT_NOISE["p3"], True
-
-
-def unit(name: str) -> str:
-    return UNITS.get(name, "K" if name.startswith("T") else "Pa")
 
 
 def _source_hash() -> str:

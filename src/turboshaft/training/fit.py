@@ -31,16 +31,15 @@ import numpy as np
 
 from turboshaft.estimation.registry import shipped_model_path
 from turboshaft.evaluation import paper
-from turboshaft.signals import FULL_SCALE
+from turboshaft.signals import ESTIMATED, FULL_SCALE
 from turboshaft.training.data import (
     CANDIDATES,
-    OUTPUTS,
     add_noise,
     grid_data,
     input_ranges,
     training_set,
-    unit,
 )
+from turboshaft.engine.stations import unit
 from turboshaft.learning import MRRLSSVR, load_model, select_parameters
 from turboshaft.signals import PAPER_INPUTS
 
@@ -64,7 +63,7 @@ def settings_of(method: str = "mrr") -> dict:
 def held_out_errors(model, X, Y) -> dict:
     err = np.abs(model.predict(X) - Y) / FULL_SCALE
     return {name: {"mean": float(err[:, i].mean()), "p95": float(np.percentile(err[:, i], 95)),
-                   "max": float(err[:, i].max())} for i, name in enumerate(OUTPUTS)}
+                   "max": float(err[:, i].max())} for i, name in enumerate(ESTIMATED)}
 
 
 def fit_mrr(settings: dict, grid=None, seed: int = 0) -> tuple[MRRLSSVR, object]:
@@ -73,7 +72,7 @@ def fit_mrr(settings: dict, grid=None, seed: int = 0) -> tuple[MRRLSSVR, object]
     ts = training_set(grid=grid, noise_scale=settings["noise_scale"], seed=seed)
     model = MRRLSSVR(Q=int(settings["Q"]), epsilon=settings["epsilon"], gamma=settings["gamma"], v=settings["v"],
                      input_ranges=input_ranges(grid)).fit(
-        ts.X, ts.Y, input_names=list(PAPER_INPUTS), output_names=list(OUTPUTS),
+        ts.X, ts.Y, input_names=list(PAPER_INPUTS), output_names=list(ESTIMATED),
         input_units=[unit(n) for n in PAPER_INPUTS], output_units=["1"] * 3)
     return model, ts
 
