@@ -27,10 +27,12 @@ $(STAMP): pyproject.toml constraints.txt $(IFACE_SOURCES)
 
 test: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
+	$(VENV)/bin/ruff check src tests
 	$(PY) -m pytest $(PYTEST_ARGS)
 
 test-fast: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
+	$(VENV)/bin/ruff check src tests
 	$(PY) -m pytest -m "not slow" $(PYTEST_ARGS)
 
 demo: $(STAMP)

@@ -5,8 +5,8 @@ import math
 import pytest
 
 from turboshaft.adaptive import AdaptiveModel
-from turboshaft.errors import MeasurementError
 from turboshaft.engine.health import Health
+from turboshaft.errors import MeasurementError
 from turboshaft.plant import coupled_trim
 from turboshaft.signals import Measurements
 

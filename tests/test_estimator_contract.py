@@ -7,10 +7,10 @@ import pytest
 
 from turboshaft.engine.health import Health
 from turboshaft.estimation import ESTIMATED, METHODS, LearnedEstimator
-from turboshaft.training.baselines import build
 from turboshaft.learning import load_model
 from turboshaft.plant import coupled_trim
 from turboshaft.signals import CHANNELS
+from turboshaft.training.baselines import build
 
 TRUTH = {"D_com": -0.02, "D_gas": -0.01, "D_pow": 0.03}
 

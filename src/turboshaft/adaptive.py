@@ -42,8 +42,6 @@ from turboshaft.estimation.interface import (
     LearnedEstimator,
     make_filter,
 )
-from turboshaft.learning import load_model
-from turboshaft.thermo.atmosphere import delta_T_from_inlet
 from turboshaft.signals import (
     CHANNELS,
     ENVELOPE,
@@ -53,7 +51,7 @@ from turboshaft.signals import (
     noise_sd,
     physical_fault,
 )
-
+from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
 #: the filter on the ISA deviation read from T2: the mean since the last change, up to 60 s (1 K
@@ -109,10 +107,8 @@ def check_frame(frame) -> np.ndarray:
 def as_estimator(estimator, method: str = "mrr") -> HealthEstimator:
     """A HealthEstimator from what a caller has: None (the registry's ``method``), a model
     file path, a fitted learning model, or a HealthEstimator."""
-    if estimator is None:
-        return registry.create(method)
-    if isinstance(estimator, (str, Path)):
-        return LearnedEstimator(load_model(estimator), name=method)
+    if estimator is None or isinstance(estimator, (str, Path)):
+        return registry.create(method, estimator)
     if isinstance(estimator, HealthEstimator):
         return estimator
     return LearnedEstimator(estimator, name=method)

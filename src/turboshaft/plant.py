@@ -28,7 +28,6 @@ from turboshaft.helicopter.rotor import PAPER_MASS, gross_weight
 from turboshaft.sensors import SensorModel
 from turboshaft.signals import FRAME_DT, Measurements, measured
 
-
 #: the units of the plant's own records in :meth:`PlantFrame.truth` (the state's: engine.stations.unit)
 TRUTH_UNITS = {"t": "s", "HPP": "W", "climb_rate": "m/s", "mass": "kg", "delta_T": "K", "limit": ""}
 

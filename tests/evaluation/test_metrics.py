@@ -5,8 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from turboshaft.evaluation import metrics
-from turboshaft.evaluation import paper
+from turboshaft.evaluation import metrics, paper
 
 
 @pytest.mark.parametrize("key", sorted(paper.TABLES))

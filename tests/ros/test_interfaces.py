@@ -39,8 +39,8 @@ def _fill(msg, counter=[0]):
 
 @pytest.mark.parametrize("type_name", TYPES)
 def test_round_trip(type_name):
-    from rclpy.serialization import deserialize_message, serialize_message
     import turboshaft_interfaces.msg as msgs
+    from rclpy.serialization import deserialize_message, serialize_message
 
     cls = getattr(msgs, type_name)
     msg = _fill(cls())
@@ -75,7 +75,7 @@ def test_every_field_documents_its_unit(type_name):
 
 def test_messages_with_header_put_it_first():
     for type_name in TYPES:
-        fields = [l.split("#")[0].split() for l in (MSG_DIR / f"{type_name}.msg").read_text().splitlines()]
+        fields = [ln.split("#")[0].split() for ln in (MSG_DIR / f"{type_name}.msg").read_text().splitlines()]
         fields = [f for f in fields if f]
         if any(f[0] == "std_msgs/Header" for f in fields):
             assert fields[0] == ["std_msgs/Header", "header"], type_name

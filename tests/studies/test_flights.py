@@ -14,11 +14,11 @@ import pytest
 from turboshaft.control.scenario import Ramp, Scenario, get
 from turboshaft.engine.engine import FlightCondition
 from turboshaft.evaluation import flights as judging
-from turboshaft.studies import flights
-from turboshaft.studies.cases import PlantRun
 from turboshaft.helicopter.rotor import G0, PAPER_MASS, required_power
 from turboshaft.plant import Plant
 from turboshaft.signals import CHANNELS, PAPER_INPUTS, Measurements
+from turboshaft.studies import flights
+from turboshaft.studies.cases import PlantRun
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 

@@ -192,8 +192,8 @@ def test_the_training_grid_and_case_seeds_run_on_the_same_executor_with_the_same
 
 
 def test_a_failing_case_is_a_row_with_its_reason_and_the_report_counts_it(serial_rows, tmp_path):
-    from turboshaft.studies.study import StudyCase, run_unit
     from turboshaft.reports.study_report import summarize, write_report
+    from turboshaft.studies.study import StudyCase, run_unit
 
     bad = run_unit(StudyCase(99, 1e5, 10.0, (-0.01, -0.01, 0.01)), 0, ("mrr",), 12.0)
     assert "altitude at t = 0 = 100000 is outside" in bad[0]["error"] and math.isnan(bad[0]["E1_max_pct"])

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from turboshaft.estimation.registry import shipped_model_path
-from turboshaft.training import fit as train
-from turboshaft.training.data import CANDIDATES, grid_data, input_ranges, training_set
 from turboshaft.learning import load_model
 from turboshaft.signals import PAPER_INPUTS
+from turboshaft.training import fit as train
+from turboshaft.training.data import CANDIDATES, grid_data, input_ranges, training_set
 
 
 @pytest.mark.slow
@@ -65,8 +65,8 @@ def test_train_regenerates_the_shipped_models(grid, tmp_path):
 
 @pytest.mark.slow
 def test_ps_ranks_the_candidates(grid):
-    from turboshaft.training.data import add_noise
     from turboshaft.learning import select_parameters
+    from turboshaft.training.data import add_noise
 
     rng = np.random.default_rng(1)
     X = np.column_stack([grid.variables[n] for n in CANDIDATES])
@@ -81,8 +81,8 @@ def test_ps_ranks_the_candidates(grid):
 def test_cross_validation_reads_every_q_off_one_path(grid):
     """The search scores smaller Q from the coefficients kept along the largest fit's path:
     they equal a fit made with that Q (the selection is greedy), so the table is exact."""
-    from turboshaft.training import search as selection
     from turboshaft.learning import MRRLSSVR
+    from turboshaft.training import search as selection
 
     clean = training_set(grid=grid, noise=False)
     ranges = input_ranges(grid)

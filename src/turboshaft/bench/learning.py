@@ -10,7 +10,6 @@ Ratios are against baselines measured in the same run.
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from turboshaft.bench.timing import latency_us, wall_s

@@ -37,9 +37,7 @@ def run_info(args) -> int:
     from collections import Counter
     from pathlib import Path
 
-    from turboshaft.ros.bag import is_finalized, read_partial, resolve
-
-    from turboshaft.ros.bag import BagError
+    from turboshaft.ros.bag import BagError, is_finalized, read_partial, resolve
 
     try:
         src = resolve(args.src)

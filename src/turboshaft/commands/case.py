@@ -94,15 +94,15 @@ def run_flights(args, methods, log) -> int:
     from pathlib import Path
 
     from turboshaft.control.scenario import get
-    from turboshaft.studies import cases
     from turboshaft.evaluation.flights import summarize, windows
     from turboshaft.reports.flight_report import plot_flight
-    from turboshaft.studies import flights
+    from turboshaft.studies import cases, flights
+    from turboshaft.training.baselines import build
 
     flown = flights.suite() if args.scenario == "suite" else [get(args.scenario)]
     seeds = range(args.seed, args.seed + args.seeds)
     results = []
-    models = {m: cases.estimator(m, log=log, model_file=args.model_file) for m in methods}
+    models = {m: build(m, args.model_file, log=log) for m in methods}
     for sc in flown:
         for w in cases.outside_paper_ranges(sc.altitude, sc.speed, {}):
             log(f"note: {sc.name}: {w}")
@@ -139,8 +139,9 @@ def run_flights(args, methods, log) -> int:
 
 def run(args) -> int:
     from turboshaft.commands.trim import parse_health
-    from turboshaft.studies import cases
     from turboshaft.evaluation.paper import POINTS
+    from turboshaft.studies import cases
+    from turboshaft.training.baselines import build
 
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     try:
@@ -187,7 +188,7 @@ def run(args) -> int:
                        for i, (m, sc) in enumerate(combos)]
             methods = ()
         for method in methods:
-            model = cases.estimator(method, log=log, model_file=args.model_file)
+            model = build(method, args.model_file, log=log)
             for sc in points:
                 log(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method}, "
                     f"{args.seeds} seed(s) ...")

@@ -23,11 +23,12 @@ def run(args) -> int:
     to an MCAP bag, the result table read back from the bag; then the paper's other case
     studies (in one process) beside its published errors."""
     from turboshaft.control.scenario import get
-    from turboshaft.studies import cases
     from turboshaft.evaluation import paper
     from turboshaft.ros.launch import exit_code_for
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
+    from turboshaft.studies import cases
+    from turboshaft.training.baselines import build
 
     bag = args.record
     print(f"== 1. Node graph: engine_plant (host) + adaptive_model (slave) + recorder, paper Fig. 7, lockstep; "
@@ -52,7 +53,7 @@ def run(args) -> int:
     ok = out["status"] == "ok"
 
     print("\n== 2. The paper's case studies (host plant + adaptive model in one process, MRR-LSSVR) ==", flush=True)
-    model = cases.estimator("mrr")
+    model = build("mrr")
     names = paper.POINTS
     print(f"  {'case':<9}{'H m':>6}{'Vx':>4} | {'D true':>20} | {'D estimated':>23} | {'E1 %':>5} {'paper':>5} | "
           f"{'SMC_r':>6} {'SMC':>6} | {'HPP_r kW':>8} {'HPP kW':>8} | {'E2 %':>5} | {'est. us':>7}")

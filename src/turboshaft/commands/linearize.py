@@ -7,6 +7,7 @@ import sys
 
 from turboshaft.commands.common import add_json
 
+
 def add_parser(sub) -> None:
     from turboshaft.engine.report_tables import TABLE_B1
 

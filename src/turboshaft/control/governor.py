@@ -64,7 +64,7 @@ def _accel_schedule() -> _Bilinear:
     """F_HM7 on a regular (T2 degR, Ng %) grid: each T2 curve resampled on common Ng points,
     the T2 curves resampled on a regular T2 grid (linear between curves)."""
     text = resources.files("turboshaft.data.t700").joinpath("schedules", "fhm7_accel_limit.csv").read_text()
-    rows = [r for r in csv.DictReader(io.StringIO("\n".join(l for l in text.splitlines() if l and not l.startswith("#"))))]
+    rows = [r for r in csv.DictReader(io.StringIO("\n".join(ln for ln in text.splitlines() if ln and not ln.startswith("#"))))]
     curves: dict[float, list[tuple[float, float]]] = {}
     for r in rows:
         curves.setdefault(float(r["t2_degR"]), []).append((float(r["pcnghl_pct"]), float(r["wfpac"])))

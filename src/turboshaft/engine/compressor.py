@@ -15,9 +15,9 @@ import math
 from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
+from turboshaft.engine.gas_model import REAL_GAS
 from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps
-from turboshaft.engine.gas_model import REAL_GAS
 from turboshaft.engine.units import P_STD, T_STD
 
 

@@ -28,22 +28,19 @@ FIGURE_METHODS = ("mrr", "ekf")
 #: E1 [%] a window must stay within to count as tracked (the paper's own claim is about 2 %)
 TRACKED = 2.0
 
-_MODELS: dict = {}
-
 
 def _task(args) -> list[dict]:
     """(flight name, seed, methods, record) -> one judged result per method, in order."""
     from turboshaft.control.scenario import get
-    from turboshaft.studies.cases import estimator, simulate
+    from turboshaft.studies.cases import simulate
+    from turboshaft.training.baselines import built
 
     name, seed, methods, record = args
     sc = get(name)
     run = simulate(sc, seed)
     out = []
     for m in methods:
-        if m not in _MODELS:
-            _MODELS[m] = estimator(m, log=lambda *_: None)
-        out.append(flights.fly(sc, m, _MODELS[m], seed, record=record and m in FIGURE_METHODS, run=run))
+        out.append(flights.fly(sc, m, built(m), seed, record=record and m in FIGURE_METHODS, run=run))
     return out
 
 
@@ -51,11 +48,11 @@ def fly_suite(methods, seeds: int, log=print, workers: int | None = None) -> dic
     """{(flight, method): [result per seed]} for the whole suite."""
     from concurrent.futures import ProcessPoolExecutor
 
-    from turboshaft.studies.cases import estimator
     from turboshaft.parallel.progress import Progress
+    from turboshaft.training.baselines import build
 
     for m in methods:                       # baselines trained (or found in the cache) once, here
-        estimator(m, log=log)
+        build(m, log=log)
     names = [s.name for s in flights.suite()]
     tasks = [(n, s, tuple(methods), s == 0 and n in FIGURE_FLIGHTS) for n in names for s in range(seeds)]
     progress = Progress(len(tasks), "flight suite", log=log, every=10.0, unit="flights")

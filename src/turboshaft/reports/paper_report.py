@@ -22,11 +22,12 @@ from turboshaft import signals
 from turboshaft.control.scenario import get
 from turboshaft.estimation.registry import METHODS, shipped_model_path
 from turboshaft.evaluation import metrics, paper
-from turboshaft.studies import cases
-from turboshaft.training.fit import fit_mrr, held_out_errors, settings_of
-from turboshaft.training.data import grid_data, training_set
 from turboshaft.fileio import cache_dir
 from turboshaft.learning import load_model
+from turboshaft.studies import cases
+from turboshaft.training.baselines import build
+from turboshaft.training.data import grid_data, training_set
+from turboshaft.training.fit import fit_mrr, held_out_errors, settings_of
 
 #: sensor seeds per point and method: the 5-seed mean of E1 at a -0.01 point still moves by
 #: about 0.4 points from one set of seeds to another (the estimates are at the sensors'
@@ -149,7 +150,7 @@ def _information_lines(table: dict, methods) -> list[str]:
     from turboshaft.studies import information as inf
 
     learned = [m for m in ("mrr", "mrr-paper", "rr", "lssvr", "bpnn") if m in methods]
-    ests = {m: cases.estimator(m, log=lambda *a: None) for m in learned}
+    ests = {m: build(m, log=lambda *a: None) for m in learned}
     lines = ["", "## The sensors' information limit", "",
              "Per-frame standard deviation (x 1e-4) of D_com / D_gas / D_pow: the Cramér-Rao bound of one frame (the "
              "engine model linearized at the point, p3, p44, T44, T45, Ng, Np, H, Vx measured with the sensor model's "

@@ -72,7 +72,6 @@ def read_partial(path):
     recorder killed): records are read in order up to the last complete chunk; the truncated
     tail is ignored. Finalized bags read the same way. ``path``: a file name, or a binary file
     object open for reading."""
-    from mcap.exceptions import McapError
     from mcap.records import Channel, Message, Schema
     from mcap.stream_reader import StreamReader
 
@@ -181,7 +180,6 @@ def recover(src, dst, log=print) -> dict:
     """Rewrite a bag whose recorder was killed (no footer, maybe a torn last chunk) as a
     finalized bag with every complete record it holds: the same schemas, channels (with their
     metadata) and messages in order. ``dst`` must not be ``src``; it appears only when complete."""
-    from mcap.exceptions import McapError
     from mcap.records import Channel, Message, Schema
     from mcap.stream_reader import StreamReader
     from mcap.writer import CompressionType, Writer

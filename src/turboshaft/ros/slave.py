@@ -21,12 +21,11 @@ from __future__ import annotations
 import sys
 import time
 
-from rclpy.clock import Clock as RosClock
-from rclpy.clock import ClockType
-
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
+from rclpy.clock import Clock as RosClock
+from rclpy.clock import ClockType
 from rclpy.node import Node
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 

@@ -25,9 +25,9 @@ from turboshaft.adaptive import AdaptiveModel
 from turboshaft.control.scenario import GROUPS, Scenario, get
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation import metrics
-from turboshaft.training.baselines import build
 from turboshaft.plant import Plant
 from turboshaft.sensors import SensorModel
+from turboshaft.training.baselines import build, built
 
 EVENT_TIME = 5.0
 #: the deteriorations of the training grid (section 3.4): D_com, D_gas in [-0.03, 0], D_pow in [0, 0.03]
@@ -52,12 +52,6 @@ def outside_paper_ranges(H: float, Vx: float, health: dict) -> list[str]:
     return out
 #: the figures summarized over seeds
 SUMMARIZED = ("E1_max_pct", "full_scale_err_pct", "E2_max_pct", "response_time_s", "compute_us_median")
-
-
-def estimator(method: str, log=print, model_file=None):
-    """The estimator of ``method`` (see :mod:`.estimators`), from ``model_file`` when given (a
-    learned model file, e.g. what ``turboshaft train`` wrote)."""
-    return build(method, model_file, log=log)
 
 
 def custom_scenario(name: str, H: float, Vx: float, health: dict, duration: float = 40.0, mass: float | None = None,
@@ -117,7 +111,7 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
     """The adaptive model of ``method`` over a plant run; returns the JSON object of the
     module's docstring (and the time histories when ``record``)."""
     scenario = run.scenario
-    am = AdaptiveModel(model if model is not None else estimator(method), method=method,
+    am = AdaptiveModel(model if model is not None else build(method), method=method,
                        estimate_filter=estimate_filter)
     am.reset()
     est, raw, smc, hpp, comp, mod, ng, np_, valid, inside = [], [], [], [], [], [], [], [], [], []
@@ -176,7 +170,7 @@ def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=Non
     seeds = list(seeds)
     if not seeds:
         raise ValueError("at least one seed is needed")
-    model = model if model is not None else estimator(method)
+    model = model if model is not None else build(method)
     runs = [run_case(scenario, method, model=model, seed=s, estimate_filter=estimate_filter,
                      record=record_first and i == 0)
             for i, s in enumerate(seeds)]
@@ -189,18 +183,14 @@ def seeds_result(scenario: Scenario, method: str, seeds, runs: list[dict]) -> di
             "seeds": list(seeds), "D_true": runs[0]["D_true"], "runs": runs, "summary": summarize(runs)}
 
 
-_WORKER_MODELS: dict = {}
 
 
 def _job(args) -> dict:
     """One (point, method, seed, filter spec, model file, record) run in a worker process; estimators
     are built once per process (the EKF is reset by run_case)."""
     name, method, seed, filt, model_file, record = args
-    key = (method, model_file)
-    if key not in _WORKER_MODELS:
-        _WORKER_MODELS[key] = build(method, model_file, log=lambda *_: None)
     scenario = name if isinstance(name, Scenario) else get(name)
-    return run_case(scenario, method, model=_WORKER_MODELS[key], seed=seed, estimate_filter=filt, record=record)
+    return run_case(scenario, method, model=built(method, model_file), seed=seed, estimate_filter=filt, record=record)
 
 
 def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: str = "case studies",

@@ -29,10 +29,10 @@ def fly(scenario: Scenario, method: str, model=None, seed: int = 0, record: bool
 
 def fly_seeds(scenario: Scenario, method: str, seeds, model=None, record_first: bool = False) -> dict:
     """``scenario`` with every seed of ``seeds``: ``runs`` and their ``summary``."""
-    from turboshaft.studies.cases import estimator
+    from turboshaft.training.baselines import build
 
     seeds = list(seeds)
-    model = model if model is not None else estimator(method)
+    model = model if model is not None else build(method)
     runs = [fly(scenario, method, model, s, record=record_first and i == 0) for i, s in enumerate(seeds)]
     return {"name": scenario.name, "method": method, "seeds": seeds, "runs": runs, "summary": summarize(runs)}
 

@@ -27,7 +27,6 @@ from turboshaft.evaluation.metrics import e1_components
 from turboshaft.signals import CHANNELS, GAS_CHANNELS, noise_sd
 
 
-
 def operating_point(H: float, Vx: float, health: dict):
     """The steady state of the coupled plant (engine at the rotor's power) and its channels."""
     from turboshaft.plant import coupled_trim

@@ -170,16 +170,13 @@ def design(spec: StudySpec) -> list[StudyCase]:
 
 
 # ---------------------------------------------------------------------------- one unit
-_MODELS: dict = {}
 
 
 def _model(method: str):
     """The estimator of ``method``, built once per process (workers keep theirs)."""
-    if method not in _MODELS:
-        from turboshaft.training.baselines import build
+    from turboshaft.training.baselines import built
 
-        _MODELS[method] = build(method, log=lambda *_: None)
-    return _MODELS[method]
+    return built(method)
 
 
 #: the result columns of a row (NaN in a row whose case or method failed)

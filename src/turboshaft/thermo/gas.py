@@ -24,7 +24,12 @@ from functools import lru_cache
 
 from turboshaft.errors import EnvelopeError
 from turboshaft.thermo.species_data import (
-    AIR_MOLE_FRACTIONS, FUEL_C, FUEL_H, R_UNIVERSAL, SPECIES, T_MID,
+    AIR_MOLE_FRACTIONS,
+    FUEL_C,
+    FUEL_H,
+    R_UNIVERSAL,
+    SPECIES,
+    T_MID,
 )
 
 T_MIN, T_MAX = 200.0, 2200.0   # K, range of validity

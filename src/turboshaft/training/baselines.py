@@ -15,13 +15,13 @@ from __future__ import annotations
 import hashlib
 import json
 
+from turboshaft.engine.stations import unit
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
-from turboshaft.training.fit import settings_of
-from turboshaft.engine.stations import unit
-from turboshaft.training.data import grid_data, input_ranges, training_set
 from turboshaft.fileio import cache_dir
 from turboshaft.signals import PAPER_INPUTS
+from turboshaft.training.data import grid_data, input_ranges, training_set
+from turboshaft.training.fit import settings_of
 
 #: BP-NN baseline: one hidden layer of 20 neurons (the paper gives no architecture)
 BPNN_HIDDEN = (20,)
@@ -76,8 +76,21 @@ def train_baseline(method: str, log=print):
 
 
 def build(method: str = "mrr", model_file=None, log=print) -> HealthEstimator:
-    """The estimator of ``method`` (training a baseline first if it is not cached)."""
+    """The estimator of ``method`` through the registry, from ``model_file`` when given (e.g.
+    what ``turboshaft train`` wrote), training a baseline's file first if it is not cached."""
     m = registry.method(method)
     if model_file is None and m.kind == "baseline":
         model_file = train_baseline(method, log=log)
     return registry.create(method, model_file)
+
+
+_BUILT: dict = {}
+
+
+def built(method: str = "mrr", model_file=None) -> HealthEstimator:
+    """:func:`build` once per process and (method, model file): what workers running many cases
+    keep (an EKF is reset by the case runner before each run)."""
+    key = (method, None if model_file is None else str(model_file))
+    if key not in _BUILT:
+        _BUILT[key] = build(method, model_file, log=lambda *_: None)
+    return _BUILT[key]

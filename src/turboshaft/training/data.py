@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from turboshaft._version import __version__
-from turboshaft.training import grid as engine_grid
 from turboshaft.fileio import cache_dir
 from turboshaft.signals import DEFAULT_NOISE, PAPER_INPUTS
+from turboshaft.training import grid as engine_grid
 
 #: The paper's 20 measurable variables less T2, p2 and T8 (section 3.2): the PS candidates.
 CANDIDATES = ("H", "Vx", "Ng", "Np", "T3", "p3", "T42", "p42", "T43", "p43", "T44", "p44", "T45", "p45",

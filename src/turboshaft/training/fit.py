@@ -29,9 +29,11 @@ from pathlib import Path
 
 import numpy as np
 
+from turboshaft.engine.stations import unit
 from turboshaft.estimation.registry import shipped_model_path
 from turboshaft.evaluation import paper
-from turboshaft.signals import ESTIMATED, FULL_SCALE
+from turboshaft.learning import MRRLSSVR, load_model, select_parameters
+from turboshaft.signals import ESTIMATED, FULL_SCALE, PAPER_INPUTS
 from turboshaft.training.data import (
     CANDIDATES,
     add_noise,
@@ -39,9 +41,6 @@ from turboshaft.training.data import (
     input_ranges,
     training_set,
 )
-from turboshaft.engine.stations import unit
-from turboshaft.learning import MRRLSSVR, load_model, select_parameters
-from turboshaft.signals import PAPER_INPUTS
 
 #: Fallback settings when no shipped file records any: the paper's, with the training noise
 #: at 0.3 x the sensor level

@@ -26,12 +26,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from turboshaft.evaluation.metrics import e1_components
-from turboshaft.signals import FULL_SCALE
-from turboshaft.parallel.progress import Progress
-from turboshaft.training.data import add_noise, grid_data, input_ranges, training_set
 from turboshaft.learning import MRRLSSVR
 from turboshaft.learning.kernels import gaussian_kernel
-from turboshaft.signals import PAPER_INPUTS
+from turboshaft.parallel.progress import Progress
+from turboshaft.signals import FULL_SCALE, PAPER_INPUTS
+from turboshaft.training.data import add_noise, grid_data, input_ranges, training_set
 
 #: The search grid (the paper's values are on it)
 V_GRID = (0.3, 0.45, 0.6, 0.8, 1.2)
