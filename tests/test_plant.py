@@ -88,7 +88,8 @@ def test_a_failed_engine_step_holds_the_last_state_when_asked():
 def test_available_power_sits_on_the_governors_limits():
     """The engine's most at a condition is at Ng 101 % unless T45 would pass its limit first;
     checked against direct trims at the two limits."""
-    from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+    from turboshaft.engine.condition import FlightCondition
+    from turboshaft.engine.engine import TurboshaftEngine
     from turboshaft.plant import available_power
 
     e = TurboshaftEngine()

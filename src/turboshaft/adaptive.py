@@ -32,7 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import registry

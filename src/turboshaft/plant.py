@@ -18,8 +18,9 @@ from dataclasses import dataclass
 from turboshaft.control.governor import NGREF, T45REF, Governor
 from turboshaft.control.scenario import CONDITION, Scenario, check_value
 from turboshaft.engine import constants as k
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.stations import EngineState
 from turboshaft.errors import EnvelopeError, TurboshaftError

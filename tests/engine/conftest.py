@@ -1,7 +1,8 @@
 import pytest
 
 from turboshaft.engine import units as u
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.report_tables import NP_TABLE_B1, TABLE_B1  # the published numbers' one home
 
 

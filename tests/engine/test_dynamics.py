@@ -6,8 +6,9 @@ import math
 import pytest
 
 from turboshaft.engine import constants as k
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.engine import TurboshaftEngine
 
 # the linearization against the report's Figures B1, B3, B5 is tests/engine/test_linear.py
 

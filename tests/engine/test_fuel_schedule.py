@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from turboshaft.engine import units as u
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient, FuelSchedule, run_fuel_schedule
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.engine import TurboshaftEngine
 
 SLS = FlightCondition(0.0, 0.0)
 WF_MID = 400.0 * u.LB_PER_HR

@@ -3,7 +3,8 @@
 import pytest
 
 from turboshaft.engine.compressor import compressor
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import NAMES, Health
 from turboshaft.engine.maps import load_t700_maps
 

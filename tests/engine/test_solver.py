@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.solver import fd_jacobian
 from turboshaft.errors import ConvergenceError, EnvelopeError
 
@@ -64,7 +65,7 @@ def test_bad_inputs_and_failures_are_explained():
 def test_one_residual_builder_serves_every_matching(hover, report_condition):
     """The trims' residual functions come from one builder: at a solved trim every matching's
     residuals vanish, whichever unknowns it frees."""
-    from turboshaft.engine.engine import TRANSIENT_STEP, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER, Matching
+    from turboshaft.engine.matching import TRANSIENT_STEP, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER, Matching
 
     eng, st = hover
     full = {"NGc": st.NGc, "PR": st.ps3 / st.p2, "PR_GT": st.p44 / st.p41, "Wf": st.Wf}

@@ -1,8 +1,9 @@
 import pytest
 
 from turboshaft.engine import units as u
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.helicopter.drivetrain import GEAR_RATIO, J_LOAD_PER_ENGINE, DriveTrain
 
 # NASA TM-100991 Figure B1 (pdf p.68), hover: dNP/dt per Wf, rpm/s per lbm/s

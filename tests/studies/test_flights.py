@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from turboshaft.control.scenario import Ramp, Scenario, get
-from turboshaft.engine.engine import FlightCondition
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.evaluation import flights as judging
 from turboshaft.helicopter.rotor import G0, PAPER_MASS, required_power
 from turboshaft.plant import Plant

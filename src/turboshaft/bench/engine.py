@@ -15,8 +15,9 @@ import time
 
 import numpy as np
 
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.training import grid as engine_grid
 
 

@@ -51,8 +51,9 @@ PLOT_ROWS = 20000
 
 def run_fuel(args) -> int:
     """Open loop: the engine alone on a fuel schedule (see the --fuel help)."""
+    from turboshaft.engine.condition import FlightCondition
     from turboshaft.engine.dynamics import FuelSchedule, run_fuel_schedule
-    from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+    from turboshaft.engine.engine import TurboshaftEngine
     from turboshaft.engine.report_tables import FUEL_STEPS, fuel_step, report_row
     from turboshaft.fileio import OutputError, atomic_output
 

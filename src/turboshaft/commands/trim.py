@@ -10,7 +10,8 @@ import math
 import sys
 
 from turboshaft.commands.common import add_health
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import NAMES, Health
 from turboshaft.engine.stations import TABLE1, unit
 from turboshaft.errors import TurboshaftError

@@ -7,7 +7,8 @@ uses need; the modules hold the rest (:mod:`.engine`, :mod:`.dynamics`, :mod:`.l
 ``packages.find`` carries it.)
 """
 
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.stations import EngineState
 

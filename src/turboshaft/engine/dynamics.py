@@ -33,8 +33,11 @@ import numpy as np
 from turboshaft.engine import constants as k
 from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.compressor import corrected_speed_pct
-from turboshaft.engine.engine import TRANSIENT_STEP, FlightCondition, GasPath, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
+from turboshaft.engine.matching import TRANSIENT_STEP
+from turboshaft.engine.passes import GasPath
 from turboshaft.engine.solver import secant
 from turboshaft.engine.stations import EngineState
 from turboshaft.errors import ConvergenceError, EnvelopeError

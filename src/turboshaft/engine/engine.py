@@ -23,150 +23,24 @@ approximation, pdf p.26), then integrates the rotor dynamics, Eqs. (45)-(47).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from turboshaft.engine import constants as k
-from turboshaft.engine.bleeds import bleeds
-from turboshaft.engine.combustor import combustor
-from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct
+from turboshaft.engine.compressor import corrected_speed_pct
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.gas_model import GAS_MODELS
 from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps, load_t700_maps
-from turboshaft.engine.mixer import mix
+from turboshaft.engine.matching import DEFAULT_GUESS, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER
+from turboshaft.engine.passes import GasPathPasses, SolverState
 from turboshaft.engine.solver import newton
 from turboshaft.engine.stations import EngineState
-from turboshaft.engine.turbines import gas_generator_turbine, gg_flow_capacity, power_turbine
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
-from turboshaft.thermo.atmosphere import isa, ram_inlet
-
-#: The matching unknowns, in the order a solution vector holds them, with their typical
-#: magnitudes (Newton's scaling): NGc [%], Ps3/P2 [1], P44/P41 [1], Wf [kg/s].
-UNKNOWNS = {"NGc": 90.0, "PR": 10.0, "PR_GT": 0.25, "Wf": 0.05}
-#: The matching residuals, in the order a gas-path pass returns them, with what they say.
-RESIDUALS = {"gg_flow": "gas-generator turbine flow continuity", "pt_flow": "power-turbine flow continuity",
-             "gg_power": "gas-generator power balance", "pt_power": "power-turbine load power"}
-#: A start point that converges at the report's hover trim (used for cold starts).
-DEFAULT_GUESS = np.array([93.0, 12.0, 0.215, 0.06])
 
 
-@dataclass(frozen=True)
-class Matching:
-    """One matching problem on the gas path: the unknowns it solves for (names of
-    :data:`UNKNOWNS`, the rest held) and the residuals that close it (names of
-    :data:`RESIDUALS`, as many)."""
-
-    free: tuple[str, ...]
-    residuals: tuple[str, ...]
-
-    def __post_init__(self):
-        if len(self.free) != len(self.residuals) or not set(self.free) <= set(UNKNOWNS) \
-                or not set(self.residuals) <= set(RESIDUALS):
-            raise ValueError(f"a matching needs as many residuals as unknowns, by name: {self}")
-
-    @property
-    def typical(self) -> np.ndarray:
-        return np.array([UNKNOWNS[n] for n in self.free])
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """What each residual says (for error messages)."""
-        return tuple(RESIDUALS[n] for n in self.residuals)
-
-    def pick(self, x_full) -> np.ndarray:
-        """The free unknowns out of a full (NGc, PR, PR_GT, Wf) vector."""
-        return np.array([x_full[list(UNKNOWNS).index(n)] for n in self.free], dtype=float)
-
-
-TRIM_BY_POWER = Matching(("NGc", "PR", "PR_GT", "Wf"), ("gg_flow", "pt_flow", "gg_power", "pt_power"))
-TRIM_BY_FUEL = Matching(("NGc", "PR", "PR_GT"), ("gg_flow", "pt_flow", "gg_power"))
-TRIM_AT_SPEED = Matching(("PR", "PR_GT", "Wf"), ("gg_flow", "pt_flow", "gg_power"))
-#: solved one residual after the other by the transient: the choked nozzle makes gg_flow depend
-#: on PR alone (:class:`.dynamics.EngineTransient`)
-TRANSIENT_STEP = Matching(("PR", "PR_GT"), ("gg_flow", "pt_flow"))
-
-
-@dataclass(frozen=True)
-class FlightCondition:
-    """Ambient and inlet conditions for the engine.
-
-    ``altitude`` [m], ``speed`` [m/s] (forward speed Vx), ``delta_T`` [K] ISA offset,
-    ``ram_recovery`` [1]: fraction of the isentropic ram pressure rise recovered by the inlet
-    (1; the report's Table B.1 trims use 0, P2 = ambient).
-    """
-
-    altitude: float = 0.0
-    speed: float = 0.0
-    delta_T: float = 0.0
-    ram_recovery: float = 1.0
-    T0: float = field(init=False)
-    p0: float = field(init=False)
-    T2: float = field(init=False)
-    p2: float = field(init=False)
-
-    def __post_init__(self):
-        atm = isa(self.altitude, self.delta_T)
-        T2, p2 = ram_inlet(atm.T, atm.p, self.speed, self.ram_recovery)
-        object.__setattr__(self, "T0", atm.T)
-        object.__setattr__(self, "p0", atm.p)
-        object.__setattr__(self, "T2", T2)
-        object.__setattr__(self, "p2", p2)
-
-
-@dataclass
-class SolverState:
-    """What an engine remembers between solves, to start the next one near its answer: the last
-    steady solution (NGc %, Ps3/P2, P44/P41, Wf kg/s), the trim-at-speed chord Jacobian, and the
-    last temperatures found at stations 41, 42, 43 and 45 (start guesses of the enthalpy
-    inversions). A cache only: results do not depend on it beyond the solver tolerances."""
-
-    last_x: np.ndarray | None = None
-    speed_jacobian: np.ndarray | None = None
-    T_guess: list = field(default_factory=lambda: [None, None, None, None])
-
-
-@dataclass
-class Front:
-    """Stations 2 to 41 of one pass (see :meth:`TurboshaftEngine.front`)."""
-
-    compressor: object
-    bleeds: object
-    combustor: object
-    r_gg_flow: float          # gas-generator turbine flow residual [1]
-    compressor_power: float   # [W]
-    T41: float                # gas-generator turbine inlet temperature [K] (the combustor's
-                              # outlet T41ss less what the heat sink takes, see heat_sink)
-    health: Health            # the health this pass was computed with
-
-
-@dataclass
-class Back:
-    """Stations 41 to 45 of one pass (see :meth:`TurboshaftEngine.back`)."""
-
-    gg_turbine: object
-    power_turbine: object
-    W44: float
-    T44: float
-    far44: float
-    r_pt_flow: float          # power-turbine flow residual [1]
-    gg_power: float           # [W]
-    pt_power: float           # damping included [W]
-
-
-@dataclass
-class GasPath:
-    """Everything one gas-path pass computes (internal to the engine; see EngineState)."""
-
-    residual: np.ndarray
-    state: EngineState | None
-    gg_power: float          # gas-generator turbine power [W]
-    pt_power: float          # power-turbine shaft power, damping included [W]
-    compressor_power: float  # [W]
-
-
-class TurboshaftEngine:
+class TurboshaftEngine(GasPathPasses):
     """A T700-GE-700-class engine built on the maps of NASA TM-100991.
 
     ``health`` is the engine's own condition (six map modifiers), used by every solve that is
@@ -190,123 +64,6 @@ class TurboshaftEngine:
     def reset(self) -> None:
         """Forget every warm start (a new solve then starts cold)."""
         self.solver = SolverState()
-
-    # ------------------------------------------------------------------ one pass
-    def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
-                  load_power: float | None = None, health: Health | None = None):
-        """The residual function x -> r of ``matching``: ``x`` the free unknowns in its order,
-        ``held`` the values of the others (names of :data:`UNKNOWNS`), ``load_power`` [W] the
-        demand of a ``pt_power`` residual. One builder for every trim (and the names the
-        transient's solves report)."""
-        order = list(UNKNOWNS)
-        missing = set(order) - set(matching.free) - set(held)
-        if missing:
-            raise ValueError(f"{', '.join(sorted(missing))} neither free nor held")
-        if "pt_power" in matching.residuals and load_power is None:
-            raise ValueError("the load-power residual needs load_power [W]")
-        pick = [list(RESIDUALS).index(n) for n in matching.residuals]
-        base = [held.get(n, 0.0) for n in order]
-        slots = [order.index(n) for n in matching.free]
-        lp = load_power if "pt_power" in matching.residuals else None
-
-        def fun(x):
-            v = list(base)
-            for i, xi in zip(slots, x):
-                v[i] = xi
-            r = self.gas_path(cond, v[0], v[1], v[2], v[3], np_pct, lp, full=False, health=health).residual
-            return r[pick] if len(pick) != len(r) else r
-
-        return fun
-
-    def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
-                 np_pct: float = 100.0, load_power: float | None = None, full: bool = True,
-                 health: Health | None = None, **solve_info) -> GasPath:
-        """One pass through the engine for guessed unknowns, with ``health`` (None: the engine's
-        own); residuals are scaled to ~1.
-
-        With ``full=False`` (inside solver iterations) the stations behind the power turbine
-        and the state record are skipped; ``state`` is then None.
-        """
-        if not (pr > 1.0 and 0.0 < pr_gt < 1.0 and wf > 0.0 and ngc > 0.0):
-            raise EnvelopeError(f"unphysical trial point NGc={ngc:.3f} %, Ps3/P2={pr:.4f}, "
-                                f"P44/P41={pr_gt:.4f}, Wf={wf:.5f} kg/s")
-        f = self.front(cond, ngc, pr, wf, health=health)
-        bk = self.back(cond, f, ngc, pr_gt, np_pct)
-        P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
-        r = [f.r_gg_flow, bk.r_pt_flow, (P_gt - P_c) / P_c]
-        if load_power is not None:
-            r.append((P_pt - load_power) / max(P_c, 1.0))
-        state = self.state_from(cond, ngc, pr, pr_gt, wf, np_pct, f, bk, **solve_info) if full else None
-        return GasPath(np.array(r), state, P_gt, P_pt, P_c)
-
-    def state_from(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float, np_pct: float,
-                   f: "Front", bk: "Back", converged: bool = True, iterations: int = 0,
-                   residual_norm: float = 0.0) -> EngineState:
-        """The full state record of a solved pass, complete when built: adds the stations behind
-        the power turbine, reports every map left, and carries the health in force and how the
-        solve ended (``converged``, ``iterations``, ``residual_norm``)."""
-        c, b, cb = f.compressor, f.bleeds, f.combustor
-        gt, pt, W44, T44, far44 = bk.gg_turbine, bk.power_turbine, bk.W44, bk.T44, bk.far44
-        P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
-        T2, p2, ps9 = cond.T2, cond.p2, cond.p0
-        p44 = pr_gt * cb.p4
-        w_p = np_pct / 100.0 * k.NP_RATED
-        warn: list[str] = []
-        if not c.in_map:
-            warn.append(f"compressor outside the f1 map (NGc {ngc:.1f} %, Ps3/P2 {pr:.2f})")
-        if not gt.in_map:
-            warn.append(f"gas-generator turbine outside the f7 map (P44/P41 {pr_gt:.3f})")
-        if not pt.in_map:
-            warn.append(f"power turbine outside the f8/f9 maps (Ps9/P45 {ps9 / p44:.3f})")
-        W46, T46, _ = mix(W44, pt.T_out, far44, b.W_reentry_46, c.T3)
-        w_g = ngc / 100.0 * k.NG_RATED * math.sqrt(T2 / T_STD)
-        return EngineState(
-            H=cond.altitude, Vx=cond.speed, Ng=100.0 * w_g / k.NG_RATED, Np=np_pct,
-            T2=T2, p2=p2, T3=c.T3, p3=c.p3, T4=cb.T4, p4=cb.p4, T41=f.T41, p41=cb.p4,
-            T42=gt.T_out, p42=p44, T43=T44, p43=p44, T44=T44, p44=p44, T45=pt.T_out, p45=pt.p_out,
-            T46=T46, p46=pt.p_out, T8=T46, p8=ps9, Wf=wf, power=P_pt, torque=P_pt / w_p, SMC=c.smc,
-            ps3=c.ps3, NGc=ngc, W2=c.W2, WA2c=c.wa2c, W41=cb.W4, W44=W44, W8=W46, far=cb.far,
-            compressor_power=P_c, gg_turbine_power=P_gt, gg_net_torque=(P_gt - P_c) / w_g,
-            converged=converged, iterations=iterations, residual_norm=residual_norm, warnings=warn,
-            health=f.health.as_dict(),
-        )
-
-    def front(self, cond: FlightCondition, ngc: float, pr: float, wf: float, T41=None,
-              health: Health | None = None) -> "Front":
-        """Compressor, bleeds and combustor at corrected speed ``ngc`` [%], pressure ratio ``pr``
-        and fuel flow ``wf`` [kg/s], with the gas-generator turbine flow residual, which
-        depends on nothing behind station 41 (its nozzle is choked, Eq. 28).
-
-        ``T41`` gives the turbine inlet temperature: None for the combustor's own outlet
-        temperature T41ss (no heat-sink lag: steady state), or a function
-        ``T41(T41ss [K], W41 [kg/s], NGc [%])`` returning it [K] (the heat sink in a transient).
-        ``health``: the condition to compute with (None: the engine's own)."""
-        hl, maps, props = health if health is not None else self.health, self.maps, self.gas
-        c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps, props)
-        b = bleeds(c.W2, c.wa2c, ngc, maps)
-        g = self.solver.T_guess
-        cb = combustor(b.W31, c.T3, c.p3, c.h3, wf, maps, T4_guess=g[0], props=props)
-        g[0] = cb.T4
-        t41 = cb.T4 if T41 is None else T41(cb.T4, cb.W4, ngc)
-        cap = gg_flow_capacity(t41, cb.p4, hl)
-        h24 = props.stage4_bleed(cond.T2, c.T3, c.h2, c.h3)
-        return Front(c, b, cb, (cb.W4 - cap) / cap, compressor_power(c.W2, b.W24, c.h2, c.h3, h24), t41, hl)
-
-    def back(self, cond: FlightCondition, f: "Front", ngc: float, pr_gt: float, np_pct: float) -> "Back":
-        """Gas-generator turbine, cooling re-entry and power turbine behind a :meth:`front`, at
-        turbine pressure ratio ``pr_gt`` = P44/P41, with the power-turbine flow residual, with the
-        health the front was computed with."""
-        hl, maps, props = f.health, self.maps, self.gas
-        cb, b, c = f.combustor, f.bleeds, f.compressor
-        p44 = pr_gt * cb.p4
-        g = self.solver.T_guess
-        gt = gas_generator_turbine(f.T41, cb.p4, cb.far, p44, hl, maps, T_guess=g[1], props=props)
-        W44, T44, far44 = props.mix43(cb.W4, gt.T_out, gt.h_out, cb.far, b.W_reentry_43, c.T3, T_guess=g[2])
-        pt = power_turbine(T44, p44, far44, cond.p0, ngc, hl, maps, T_guess=g[3], props=props)
-        g[1], g[2], g[3] = gt.T_out, T44, pt.T_out
-        w_p = np_pct / 100.0 * k.NP_RATED
-        P_pt = W44 * pt.dh - k.K_DAMP * (w_p - k.NP_RATED) * w_p        # Eq. (41) damping
-        return Back(gt, pt, W44, T44, far44, (W44 - pt.flow_capacity) / pt.flow_capacity, cb.W4 * gt.dh, P_pt)
 
     # ------------------------------------------------------------------ steady state
     def trim(self, cond: FlightCondition, power: float | None = None, wf: float | None = None,

@@ -40,8 +40,9 @@ import numpy as np
 
 from turboshaft.engine import constants as k
 from turboshaft.engine import units as u
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.volumes import volume_rates
 

@@ -37,7 +37,7 @@ FUEL_STEP_TIME = 0.2       # s
 
 def report_condition():
     """The flight condition of the Table B.1 trims (sea level, static, no ram recovery)."""
-    from turboshaft.engine.engine import FlightCondition
+    from turboshaft.engine.condition import FlightCondition
 
     return FlightCondition(0.0, 0.0, ram_recovery=0.0)
 

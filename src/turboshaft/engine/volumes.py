@@ -32,7 +32,8 @@ from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.bleeds import bleeds
 from turboshaft.engine.combustor import combustor
 from turboshaft.engine.compressor import compressor, compressor_power, corrected_speed_pct
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.turbines import gas_generator_turbine, gg_flow_capacity, power_turbine
 from turboshaft.errors import EnvelopeError
 

@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation.metrics import e1_components

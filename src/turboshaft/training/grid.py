@@ -42,7 +42,8 @@ class GridPoint:
 
 def solve_condition(args: tuple[float, float, tuple]) -> list[GridPoint]:
     """All health combinations at one flight condition (runs in a worker process)."""
-    from turboshaft.engine.engine import FlightCondition, TurboshaftEngine
+    from turboshaft.engine.condition import FlightCondition
+    from turboshaft.engine.engine import TurboshaftEngine
     from turboshaft.engine.health import Health
     from turboshaft.errors import TurboshaftError
     from turboshaft.helicopter.rotor import required_power

@@ -1,0 +1,34 @@
+"""The flight condition an engine runs at: ambient (ISA with an offset) and the inlet's ram rise."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from turboshaft.thermo.atmosphere import isa, ram_inlet
+
+
+@dataclass(frozen=True)
+class FlightCondition:
+    """Ambient and inlet conditions for the engine.
+
+    ``altitude`` [m], ``speed`` [m/s] (forward speed Vx), ``delta_T`` [K] ISA offset,
+    ``ram_recovery`` [1]: fraction of the isentropic ram pressure rise recovered by the inlet
+    (1; the report's Table B.1 trims use 0, P2 = ambient).
+    """
+
+    altitude: float = 0.0
+    speed: float = 0.0
+    delta_T: float = 0.0
+    ram_recovery: float = 1.0
+    T0: float = field(init=False)
+    p0: float = field(init=False)
+    T2: float = field(init=False)
+    p2: float = field(init=False)
+
+    def __post_init__(self):
+        atm = isa(self.altitude, self.delta_T)
+        T2, p2 = ram_inlet(atm.T, atm.p, self.speed, self.ram_recovery)
+        object.__setattr__(self, "T0", atm.T)
+        object.__setattr__(self, "p0", atm.p)
+        object.__setattr__(self, "T2", T2)
+        object.__setattr__(self, "p2", p2)
