@@ -35,17 +35,26 @@ def test_maps_pass_through_the_digitized_points_in_si():
     assert MAPS.exhaust_loss(200.0) == MAPS.exhaust_loss(100.0908)  # f10 holds its end value
 
 
-def test_maps_are_smooth_for_newton():
-    """C1: slopes just left and right of every breakpoint agree (no kinks)."""
-    for table in (MAPS.temperature_ratio, MAPS.gg_turbine_energy, MAPS.pt_energy, MAPS.pt_flow, MAPS.seal_bleed):
+def test_the_maps_are_the_reports_lookups_and_their_smooth_variant_is_c1():
+    """The default maps are straight segments between the printed points (the report's table
+    lookups): continuous, straight between breakpoints. The "pchip" variant is C1: slopes just
+    left and right of every breakpoint agree (no kinks), across the compressor's speed lines too."""
+    for table in (MAPS.temperature_ratio, MAPS.gg_turbine_energy, MAPS.pt_energy, MAPS.seal_bleed):
+        for xa, xb, ya, yb in zip(table.x, table.x[1:], table.y, table.y[1:]):
+            mid = 0.5 * (xa + xb)
+            assert table(mid) == pytest.approx(0.5 * (ya + yb), rel=1e-12), table.name
+            assert table(xb - 1e-12) == pytest.approx(table(xb + 1e-12), rel=1e-9, abs=1e-9), table.name
+    smooth = load_t700_maps("pchip")
+    for table in (smooth.temperature_ratio, smooth.gg_turbine_energy, smooth.pt_energy, smooth.pt_flow,
+                  smooth.seal_bleed):
         for xb in table.x[1:-1]:
             left, right = table.derivative(xb - 1e-9), table.derivative(xb + 1e-9)
             assert left == pytest.approx(right, rel=1e-5, abs=1e-9 * max(1.0, abs(left))), table.name
     # across speed lines: the flow is continuous and its speed derivative has no jump
     for ngc in (80.0, 89.0, 94.0):
         h = 1e-6
-        below = (MAPS.compressor.flow(10.0, ngc) [0] - MAPS.compressor.flow(10.0, ngc - h)[0]) / h
-        above = (MAPS.compressor.flow(10.0, ngc + h)[0] - MAPS.compressor.flow(10.0, ngc)[0]) / h
+        below = (smooth.compressor.flow(10.0, ngc)[0] - smooth.compressor.flow(10.0, ngc - h)[0]) / h
+        above = (smooth.compressor.flow(10.0, ngc + h)[0] - smooth.compressor.flow(10.0, ngc)[0]) / h
         assert below == pytest.approx(above, rel=1e-3)
 
 

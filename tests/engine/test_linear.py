@@ -17,10 +17,15 @@ from turboshaft.engine.report_tables import TABLE_B1, report_condition, trim_b1
 
 @pytest.fixture(scope="module")
 def trims():
-    """name -> (engine, state, cond, (J_load, slope)), the load identified from the 2-DOF NP row."""
+    """name -> (engine, state, cond, (J_load, slope)), the load identified from the 2-DOF NP row:
+    the engine's smooth variant (PCHIP maps), whose 1e-4 central differences are local slopes
+    (the report's own extraction, from the engine as it runs, is judged below)."""
+    from turboshaft.engine.engine import TurboshaftEngine
+    from turboshaft.engine.maps import load_t700_maps
+
     out = {}
     for trim in TABLE_B1:
-        eng, st = trim_b1(trim)
+        eng, st = trim_b1(trim, TurboshaftEngine(maps=load_t700_maps("pchip")))
         out[trim] = (eng, st, report_condition(), identify_load(eng, st, report_condition(), report_model(trim)))
     return out
 

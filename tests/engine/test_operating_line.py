@@ -24,14 +24,38 @@ def line():
     return operating_line()
 
 
+#: the whole-range rms [%] each of the report's steady curves must be met within (issue #24:
+#: 0.5 / 1.0 / 1.0; an independent replication of the report reaches 0.24 / 0.64 / 0.43), and
+#: the upper range's (Wf >= 250 lb/hr, Ng >= 80 %: no worse than 0.05 point above the 0.27 /
+#: 0.75 / 0.63 % of the smooth maps before)
+CURVE_RMS = {"fig6": 0.5, "fig7": 1.0, "fig8": 1.0}
+UPPER_RMS = {"fig6": 0.32, "fig7": 0.80, "fig8": 0.68}
+
+
+@pytest.mark.parametrize("fig", ["fig6", "fig7", "fig8"])
+def test_the_reports_steady_curves_from_ground_idle_to_maximum(fig):
+    """Figs 6-8 (the report's real-time model, sea level static, Np 100 %) at every digitized
+    point: Ng and shaft power against fuel flow by cold-start trims by fuel, Ps3 against Ng by
+    trims at speed. Measured: rms 0.29 / 0.60 / 0.41 % whole range, 0.09 / 0.22 / 0.48 % upper."""
+    from turboshaft.engine.report_tables import UPPER_RANGE, steady_curve_errors
+
+    pts = np.array(steady_curve_errors(fig))
+    assert len(pts) >= 15
+    rms = float(np.sqrt(np.mean(pts[:, 2] ** 2)))
+    up = pts[pts[:, 0] >= UPPER_RANGE[fig]]
+    assert rms <= CURVE_RMS[fig], (fig, rms, pts.tolist())
+    assert float(np.sqrt(np.mean(up[:, 2] ** 2))) <= UPPER_RMS[fig]
+    assert np.abs(pts[:, 2]).max() < 2.0                  # no point far off (Fig. 7's 250 lb/hr: -1.7 %)
+
+
 def test_every_cold_start_on_the_operating_line_converges_and_the_line_is_monotone(line):
-    """30 fuel flows 110-900 lb/hr and 30 speeds 58-101 %, each from a fresh engine."""
+    """30 fuel flows 120-900 lb/hr and 30 speeds 63-101 %, each from a fresh engine."""
     assert len(OPERATING_LINE_WF) == 30 and len(OPERATING_LINE_NG) == 30
     assert line["converged_fuel"] == 30, [r for r in line["by_fuel"] if not r["ok"]]
     assert line["converged_speed"] == 30, [r for r in line["by_speed"] if not r["ok"]]
     assert all(line["monotone"].values()), line["monotone"]
     ng = [r["Ng_pct"] for r in line["by_fuel"]]
-    assert ng[0] < 60.0 and ng[-1] > 100.0                # below ground idle to maximum
+    assert ng[0] < 65.0 and ng[-1] > 100.0                # below ground idle (Fig. 6: 70 %) to maximum
     # below about 165 lb/hr the power turbine, held at 100 %, absorbs power: negative torque
     assert line["by_fuel"][0]["shp"] < 0 < line["by_fuel"][-1]["shp"]
 
@@ -54,11 +78,14 @@ def test_points_off_the_printed_maps_are_counted(line):
 def test_the_compressor_map_continues_below_its_lowest_line_smoothly():
     cmap = MAPS.compressor
     assert cmap.ngc_range == (65.0, 100.0) and not cmap.in_map(3.0, 60.0)
-    # C1 across the lowest printed line, and the flow keeps falling with speed down to 30 %
-    h = 1e-5
+    # continuous across the lowest printed line (C1 with the smooth variant), and the flow keeps
+    # falling with speed down to 30 %
+    h = 1e-7
+    smooth = load_t700_maps("pchip").compressor
     for pr in (2.0, 3.0, 3.3):
-        below = (cmap.flow(pr, 65.0)[0] - cmap.flow(pr, 65.0 - h)[0]) / h
-        above = (cmap.flow(pr, 65.0 + h)[0] - cmap.flow(pr, 65.0)[0]) / h
+        assert cmap.flow(pr, 65.0 - h)[0] == pytest.approx(cmap.flow(pr, 65.0 + h)[0], rel=1e-6)
+        below = (smooth.flow(pr, 65.0)[0] - smooth.flow(pr, 65.0 - 1e-5)[0]) / 1e-5
+        above = (smooth.flow(pr, 65.0 + 1e-5)[0] - smooth.flow(pr, 65.0)[0]) / 1e-5
         assert below == pytest.approx(above, rel=1e-3)
     knee_flow = [cmap._line(n)[1][1] for n in (30.0, 40.0, 50.0, 60.0, 65.0)]
     assert all(w > 0 for w in knee_flow) and np.all(np.diff(knee_flow) > 0)

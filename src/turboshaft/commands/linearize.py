@@ -23,8 +23,9 @@ def add_parser(sub) -> None:
     p.add_argument("--gas", choices=("report", "real"), default="report",
                    help="gas properties: the report's station fits (default) or real gas")
     p.add_argument("--report-method", action="store_true",
-                   help="extract as the report's numbers show it did: straight-segment map lookups and 1 %% "
-                   "central differences (default: the engine's smooth maps, 1e-4 differences)")
+                   help="extract as the report's numbers show it did, from the engine as it runs: straight-segment "
+                   "map lookups and 1 %% central differences (default: the engine's smooth variant, PCHIP maps, "
+                   "1e-4 differences)")
     p.add_argument("--markdown", metavar="FILE", help="also write the comparison as a Markdown report")
     add_json(p, "the models as JSON")
     p.set_defaults(func=run)
@@ -43,9 +44,9 @@ def markdown(results: list[dict], report_method: bool = False) -> str:
              "two are not "
              "judged. Eigenvalues are compared in order of their real parts; where the report's printed matrix "
              "has an unstable or oscillatory mode (its 6-DOF models), its spectrum is shown but not judged.", "",
-             ("Extracted **as the report did** (`--report-method`): the 1-D maps as straight-segment lookups, 1 % "
-              "central differences." if report_method else
-              "Extracted from the engine as it runs (smooth PCHIP maps, 1e-4 central differences); "
+             ("Extracted **as the report did** (`--report-method`), from the engine as it runs: the maps as "
+              "straight-segment lookups, 1 % central differences." if report_method else
+              "Extracted from the engine's smooth variant (PCHIP maps, 1e-4 central differences); "
               "[linear_report_method.md](linear_report_method.md) extracts as the report did "
               "(`--report-method`: straight-segment lookups, 1 % differences)."), "",
              "| model | figure | elements within 15 % | worst element | eigenvalues (ours / report) | within 10 % |",

@@ -217,7 +217,9 @@ def judge(trim: str, dof: int, gas: str | None = None, maps: str = "pchip", rel_
     """The engine's ``dof``-state model at the Table B.1 trim ``trim`` beside the report's, element
     by element and by eigenvalue, with the verdicts of :data:`ELEMENT_TOLERANCE` and
     :data:`EIGENVALUE_TOLERANCE` (``gas``: a gas model name, None for the default; ``maps``: the
-    1-D maps' interpolation, "pchip" or the report's "linear" lookups; ``rel_step``: the central
+    maps' interpolation, "pchip" (default: the engine's C1 variant, whose small-step derivatives
+    are local slopes of smooth maps) or the report's "linear" lookups (the engine as it runs, see
+    :data:`turboshaft.engine.maps.DEFAULT_KIND`); ``rel_step``: the central
     differences' relative perturbation; :data:`REPORT_METHOD` is how the report extracted its
     models)."""
     from turboshaft.engine.maps import load_t700_maps

@@ -41,9 +41,10 @@ class CompressorMap:
 
     Each speed line's 7 points are indexed k = 0..6: k = 0-1 the flat left extension (the flow
     does not depend on pressure ratio there), k = 1 the knee, k = 6 the right end of the
-    printed line. Between speed lines every point k moves smoothly with speed (PCHIP across
-    the 11 lines, separately for its pressure ratio and its flow), so the speed line at any
-    NGc is built from 7 interpolated points and read by PCHIP in pressure ratio. Beyond k = 6
+    printed line. Between speed lines every point k moves with speed (``across``: "linear",
+    straight between neighbouring lines as the report's table lookup, or "pchip", smoothly
+    across the 11 lines; separately for its pressure ratio and its flow), so the speed line at
+    any NGc is built from 7 interpolated points and read by PCHIP in pressure ratio. Beyond k = 6
     the line continues linearly with its end slope; below 65 % or above 100 % NGc the points
     extrapolate linearly.
 
@@ -64,7 +65,7 @@ class CompressorMap:
     #: corrected speeds [%] of the similarity lines built below the lowest printed one
     SUB_IDLE_SPEEDS = (30.0, 40.0, 50.0, 57.5)
 
-    def __init__(self):
+    def __init__(self, across: str = "linear"):
         rows = _read_csv("f1_compressor_mass_flow.csv")
         lines: dict[float, list[tuple[int, float, float]]] = {}
         for r in rows:
@@ -83,7 +84,7 @@ class CompressorMap:
             self.speeds,
             [[pts[s][k][1] for s in self.speeds] for k in range(7)]
             + [[pts[s][k][2] for s in self.speeds] for k in range(7)],
-            "f1 speed-line points")
+            "f1 speed-line points", kind=across)
         self._surge = Table1D([pts[s][6][2] for s in self.speeds], [pts[s][6][1] for s in self.speeds],
                               "surge line PR(WA2c)", "kg/s", "1")
 
@@ -215,14 +216,27 @@ class T700Maps:
     heat_sink: Table1D              # f_hs: T41sgn [1] vs NGc [%]
 
 
-@lru_cache(maxsize=2)
-def load_t700_maps(kind: str = "pchip") -> T700Maps:
+#: how the maps are read between their printed points, by default: "linear", straight segments,
+#: as the report's function-table lookups are (its figures are polylines between the printed
+#: points). Measured against the report's own steady curves (Figs 6-8, sea level static, Np 100 %,
+#: ground idle to maximum): rms 0.29 / 0.60 / 0.41 % over the whole range, where the C1 "pchip"
+#: reading gives 1.60 / 1.47 / 1.30 % — PCHIP bows between sparse points: f7's 0.23-0.35 span of
+#: P45/P41 (the low-power turbine, most of Figs 6-7's miss) and f1's 65-80 % gap between speed
+#: lines (Fig. 8's). Table B.1 0.31 % worst (pchip 0.40 %). No constant was calibrated on them.
+DEFAULT_KIND = "linear"
+
+
+@lru_cache(maxsize=4)
+def load_t700_maps(kind: str = DEFAULT_KIND) -> T700Maps:
     """Read and convert every map once (cached). ``kind`` is the interpolation of the 1-D maps
-    f2-f10 and f_hs: "pchip" (default, C1) or "linear" (the report's own table lookups, with a
-    kink at every printed point; the compressor's f1 is PCHIP either way)."""
-    t = lambda *a, **kw: Table1D(*a, kind=kind, **kw)  # noqa: E731
+    f2-f10 and f_hs and of the compressor's f1 across its speed lines: "linear" (default,
+    :data:`DEFAULT_KIND`: the report's own table lookups, a kink at every printed point) or
+    "pchip" (C1 everywhere); along each f1 speed line the reading is PCHIP either way."""
+    def t(*a, **kw):
+        return Table1D(*a, kind=kind, **kw)
+
     return T700Maps(
-        compressor=CompressorMap(),
+        compressor=CompressorMap(kind),
         temperature_ratio=t(*_xy("f2_compressor_temperature.csv"), "f2 T3/T2", "1", "1"),
         seal_bleed=t(*_xy("f3_seal_bleed_fraction.csv"), "f3 B1", "%", "1", extrapolate="hold"),
         balance_bleed=t(*_xy("f4_pt_balance_bleed_fraction.csv", xscale=u.LBM), "f4 B2", "kg/s", "1",

@@ -81,3 +81,48 @@ def report_row(t: float, st) -> dict:
     r.update(Np_pct=st.Np, ps3_Pa=st.ps3, T41_K=st.T41, T44_K=st.T44, torque_Nm=st.torque, Wf_kg_s=st.Wf,
              power_W=st.power, SMC=st.SMC)
     return r
+
+
+#: the report's Figures 6-8 (its real-time model's steady curves, sea level static, Np 100 %):
+#: name -> (file, x column, y column, what is trimmed, x in SI per printed unit, y per printed unit)
+STEADY_CURVES = {
+    "fig6": ("fig06_realtime.csv", "wf_pph", "ng_pct", "fuel", u.LB_PER_HR, 1.0),
+    "fig7": ("fig07_realtime.csv", "wf_pph", "shp", "fuel", u.LB_PER_HR, u.HP),
+    "fig8": ("fig08_realtime.csv", "ng_pct", "ps3_psia", "speed", 1.0, u.PSI),
+}
+#: where each figure's upper range starts (printed units: lb/hr of fuel, % Ng), as in issue #24
+UPPER_RANGE = {"fig6": 250.0, "fig7": 250.0, "fig8": 80.0}
+
+
+def steady_curve(name: str) -> tuple[list[float], list[float]]:
+    """The digitized points of Figure 6, 7 or 8 (``name`` fig6/fig7/fig8) in SI: fuel flow [kg/s]
+    -> Ng [%] or shaft power [W]; Ng [%] -> Ps3 [Pa]."""
+    from importlib import resources
+
+    file, xc, yc, _, xs, ys = STEADY_CURVES[name]
+    text = resources.files("turboshaft.data.t700").joinpath("figures", file).read_text()
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
+    head = [c.strip() for c in lines[0].split(",")]
+    i, j = head.index(xc), head.index(yc)
+    rows = [[float(v) for v in ln.split(",")] for ln in lines[1:]]
+    return [r[i] * xs for r in rows], [r[j] * ys for r in rows]
+
+
+def steady_curve_errors(name: str, engine_factory=None) -> list[tuple[float, float, float]]:
+    """(x in printed units, the report's y, per cent error of the engine's) at every point of
+    Figure 6, 7 or 8: a fresh engine (cold start) trimmed by fuel flow (Figs 6, 7) or at speed
+    (Fig. 8) at sea level static, no ram recovery, Np 100 %."""
+    from turboshaft.engine.engine import TurboshaftEngine
+
+    make = engine_factory or TurboshaftEngine
+    _, _, _, by, xs, ys = STEADY_CURVES[name]
+    cond = report_condition()
+    out = []
+    for x, y in zip(*steady_curve(name)):
+        if by == "fuel":
+            s = make().trim(cond, wf=x, np_pct=100.0)
+            got = s.Ng if name == "fig6" else s.power
+        else:
+            got = make().trim_at_speed(cond, x, 100.0).ps3
+        out.append((x / xs, y / ys, 100.0 * (got / y - 1.0)))
+    return out

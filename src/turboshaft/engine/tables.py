@@ -84,11 +84,11 @@ class Table1D:
 
 
 class MultiTable1D:
-    """Several PCHIP tables sharing one set of breakpoints, evaluated together (one bisection),
-    linear beyond the ends."""
+    """Several tables sharing one set of breakpoints, evaluated together (one bisection), linear
+    beyond the ends; ``kind`` as :class:`Table1D`'s."""
 
-    def __init__(self, x: Sequence[float], columns: Sequence[Sequence[float]], name: str):
-        self.tables = [Table1D(x, col, f"{name}[{j}]", "", "") for j, col in enumerate(columns)]
+    def __init__(self, x: Sequence[float], columns: Sequence[Sequence[float]], name: str, kind: str = "pchip"):
+        self.tables = [Table1D(x, col, f"{name}[{j}]", "", "", kind=kind) for j, col in enumerate(columns)]
         self._xs = self.tables[0]._xs
         self._c = list(zip(*[t._c for t in self.tables]))     # per segment: one tuple per column
         self._lo, self._hi = self._xs[0], self._xs[-1]

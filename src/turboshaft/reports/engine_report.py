@@ -34,11 +34,13 @@ from turboshaft.engine.report_tables import (
 )
 from turboshaft.errors import TurboshaftError
 
-#: fuel flows of the operating line [lb/hr]: below ground idle (about 140 lb/hr here, 65-69 %
-#: Ng) to the maps' top (100 % NGc near 850 lb/hr)
-OPERATING_LINE_WF = tuple(float(w) for w in np.linspace(110.0, 900.0, 30))
+#: fuel flows of the operating line [lb/hr]: from the least fuel that holds a steady state with
+#: the power turbine held at 100 % (119 lb/hr at 61 % Ng here: below it the power turbine,
+#: motored, needs more fuel at lower speed, and no steady state exists), through ground idle
+#: (Fig. 6's 136 lb/hr at 70 %), to the maps' top (100 % NGc near 850 lb/hr)
+OPERATING_LINE_WF = tuple(float(w) for w in np.linspace(120.0, 900.0, 30))
 #: gas-generator speeds [%] of the trim-at-speed sweep, over the same line
-OPERATING_LINE_NG = tuple(float(n) for n in np.linspace(58.0, 101.0, 30))
+OPERATING_LINE_NG = tuple(float(n) for n in np.linspace(63.0, 101.0, 30))
 
 def operating_line(wf_lb_hr=OPERATING_LINE_WF, ng_pct=OPERATING_LINE_NG) -> dict:
     """Cold-start trims along the line: by fuel flow and by gas-generator speed."""
