@@ -35,16 +35,10 @@ def test_maps_pass_through_the_digitized_points_in_si():
     assert MAPS.exhaust_loss(200.0) == MAPS.exhaust_loss(100.0908)  # f10 holds its end value
 
 
-def test_the_maps_are_the_reports_lookups_and_their_smooth_variant_is_c1():
-    """The default maps are straight segments between the printed points (the report's table
-    lookups): continuous, straight between breakpoints. The "pchip" variant is C1: slopes just
-    left and right of every breakpoint agree (no kinks), across the compressor's speed lines too."""
-    for table in (MAPS.temperature_ratio, MAPS.gg_turbine_energy, MAPS.pt_energy, MAPS.seal_bleed):
-        for xa, xb, ya, yb in zip(table.x, table.x[1:], table.y, table.y[1:]):
-            mid = 0.5 * (xa + xb)
-            assert table(mid) == pytest.approx(0.5 * (ya + yb), rel=1e-12), table.name
-            assert table(xb - 1e-12) == pytest.approx(table(xb + 1e-12), rel=1e-9, abs=1e-9), table.name
-    smooth = load_t700_maps("pchip")
+def test_maps_are_smooth_for_newton():
+    """C1: slopes just left and right of every breakpoint agree (no kinks), in the bridged gaps'
+    joints too, across the compressor's speed lines too."""
+    smooth = MAPS
     for table in (smooth.temperature_ratio, smooth.gg_turbine_energy, smooth.pt_energy, smooth.pt_flow,
                   smooth.seal_bleed):
         for xb in table.x[1:-1]:
@@ -56,6 +50,29 @@ def test_the_maps_are_the_reports_lookups_and_their_smooth_variant_is_c1():
         below = (smooth.compressor.flow(10.0, ngc)[0] - smooth.compressor.flow(10.0, ngc - h)[0]) / h
         above = (smooth.compressor.flow(10.0, ngc + h)[0] - smooth.compressor.flow(10.0, ngc)[0]) / h
         assert below == pytest.approx(above, rel=1e-3)
+
+
+def test_the_maps_follow_the_printed_straight_segment_across_their_sparse_gaps():
+    """f7 has no printed point between P45/P41 0.23 and 0.35: the figure is straight there, and
+    the default reading follows the straight segment (within its joint) where PCHIP bows away;
+    f1 likewise between its 65 and 80 % speed lines. Where the points are dense, the default is
+    PCHIP to the last bit; "linear" is straight between every pair of points."""
+    pchip, linear = load_t700_maps("pchip"), load_t700_maps("linear")
+    f7, f7p = MAPS.gg_turbine_energy, pchip.gg_turbine_energy
+    (xa, xb), (ya, yb) = f7.x[-2:], f7.y[-2:]
+    chord = lambda x: ya + (yb - ya) * (x - xa) / (xb - xa)  # noqa: E731
+    mid = np.linspace(xa + 0.01, xb, 20)
+    assert max(abs(f7(x) - chord(x)) for x in mid) < 1e-9 * abs(ya)
+    assert max(abs(f7p(x) - chord(x)) for x in mid) > 0.01 * abs(ya - yb)           # PCHIP's bow
+    for x in np.linspace(f7.x[0], xa, 30):                                           # the dense side
+        assert f7(x) == f7p(x)
+    for ngc in (82.0, 90.5, 97.0):
+        assert MAPS.compressor.flow(8.0, ngc) == pchip.compressor.flow(8.0, ngc)
+    w65, w80 = MAPS.compressor.knee(65.0)[1], MAPS.compressor.knee(80.0)[1]
+    assert MAPS.compressor.knee(72.5)[1] == pytest.approx(0.5 * (w65 + w80), rel=1e-9)
+    for table in (linear.temperature_ratio, linear.gg_turbine_energy, linear.pt_energy, linear.seal_bleed):
+        for xa, xb, ya, yb in zip(table.x, table.x[1:], table.y, table.y[1:]):
+            assert table(0.5 * (xa + xb)) == pytest.approx(0.5 * (ya + yb), rel=1e-12), table.name
 
 
 def test_compressor_flow_and_temperature_from_the_maps():

@@ -82,15 +82,14 @@ K_V45 = 13.63 * u.PSI / (u.LBM * u.RANKINE)   # Pa/(kg K)
 # The report's cycle uses linear enthalpy fits (KH*, KT*: engine.gas_model.ReportGas, the
 # default, which needs nothing calibrated). The real-gas option (engine.gas_model.RealGas) uses
 # the report's maps with real-gas properties; two constants absorb the difference; both were
-# fitted to NASA TM-100991 Table B.1 (pdf p.67), all three trims, with the maps read as the
-# report's straight-segment lookups (engine.maps.DEFAULT_KIND; grid search, worst entry 0.42 %,
-# rms 0.17 %) (test: tests/engine/test_calibration.py):
+# fitted to NASA TM-100991 Table B.1 (pdf p.67), all three trims
+# (test: tests/engine/test_calibration.py):
 #
 # Enthalpy lost at the cooling re-entry ahead of the power turbine (paper's station 43), as a
 # fraction of the adiabatically mixed sensible enthalpy. It plays the part of the report's
 # Eq. (29) H45 = KH45 H44 (KH45 = 0.9623), which removes more enthalpy than mixing in its
 # Kb1 B3 cooling air alone would. Fitted to T45 (the report's power-turbine inlet).
-STATION43_ENTHALPY_LOSS = 0.0175  # 1
+STATION43_ENTHALPY_LOSS = 0.02    # 1
 # Scale on the combustor efficiency map f6: with real-gas enthalpies the same T41 needs less
 # fuel than with the report's fits. Fitted to the fuel flows.
-COMBUSTOR_EFFICIENCY_SCALE = 0.983  # 1
+COMBUSTOR_EFFICIENCY_SCALE = 0.985  # 1

@@ -41,10 +41,11 @@ class CompressorMap:
 
     Each speed line's 7 points are indexed k = 0..6: k = 0-1 the flat left extension (the flow
     does not depend on pressure ratio there), k = 1 the knee, k = 6 the right end of the
-    printed line. Between speed lines every point k moves with speed (``across``: "linear",
-    straight between neighbouring lines as the report's table lookup, or "pchip", smoothly
-    across the 11 lines; separately for its pressure ratio and its flow), so the speed line at
-    any NGc is built from 7 interpolated points and read by PCHIP in pressure ratio. Beyond k = 6
+    printed line. Between speed lines every point k moves with speed (``across``, a
+    :class:`~turboshaft.engine.tables.Table1D` kind: "bridged", smoothly across the 11 lines but
+    straight across the 65-80 % gap; "pchip"; or "linear", straight between neighbouring lines as
+    the report's table lookup; separately for its pressure ratio and its flow), so the speed line
+    at any NGc is built from 7 interpolated points and read by PCHIP in pressure ratio. Beyond k = 6
     the line continues linearly with its end slope; below 65 % or above 100 % NGc the points
     extrapolate linearly.
 
@@ -65,7 +66,7 @@ class CompressorMap:
     #: corrected speeds [%] of the similarity lines built below the lowest printed one
     SUB_IDLE_SPEEDS = (30.0, 40.0, 50.0, 57.5)
 
-    def __init__(self, across: str = "linear"):
+    def __init__(self, across: str = "bridged"):
         rows = _read_csv("f1_compressor_mass_flow.csv")
         lines: dict[float, list[tuple[int, float, float]]] = {}
         for r in rows:
@@ -216,22 +217,28 @@ class T700Maps:
     heat_sink: Table1D              # f_hs: T41sgn [1] vs NGc [%]
 
 
-#: how the maps are read between their printed points, by default: "linear", straight segments,
-#: as the report's function-table lookups are (its figures are polylines between the printed
-#: points). Measured against the report's own steady curves (Figs 6-8, sea level static, Np 100 %,
-#: ground idle to maximum): rms 0.29 / 0.60 / 0.41 % over the whole range, where the C1 "pchip"
-#: reading gives 1.60 / 1.47 / 1.30 % — PCHIP bows between sparse points: f7's 0.23-0.35 span of
-#: P45/P41 (the low-power turbine, most of Figs 6-7's miss) and f1's 65-80 % gap between speed
-#: lines (Fig. 8's). Table B.1 0.31 % worst (pchip 0.40 %). No constant was calibrated on them.
-DEFAULT_KIND = "linear"
+#: how the maps are read between their printed points, by default: "bridged" (see
+#: :mod:`turboshaft.engine.tables`): PCHIP where the printed points are dense, straight across
+#: the two sparse gaps where PCHIP bows away from the printed straight segment — f7's 0.23-0.35
+#: span of P45/P41 (the low-power gas-generator turbine: most of Figs 6-7's miss) and f1's
+#: 65-80 % gap between speed lines (Fig. 8's) —, C1 everywhere. Measured against the report's
+#: own steady curves (Figs 6-8, sea level static, Np 100 %, ground idle to maximum): rms 0.34 /
+#: 0.93 / 0.54 % over the whole range, where "pchip" gives 1.60 / 1.47 / 1.30 %; the flown range
+#: (the training grid, Table B.1's trims) is pchip's to the last bit. "linear" (every map straight
+#: between its points, the report's own lookups, kinks included) meets the curves closer still
+#: (0.29 / 0.60 / 0.41 %), but its kinks, inside the flown range, raise the learned estimators'
+#: noise-free held-out error three- to tenfold (D_com 2.8 -> 9.5 permille, D_gas 1.5 -> 16.9 of
+#: full scale, measured): it serves the report-method linear models. No constant was calibrated
+#: on these curves.
+DEFAULT_KIND = "bridged"
 
 
 @lru_cache(maxsize=4)
 def load_t700_maps(kind: str = DEFAULT_KIND) -> T700Maps:
     """Read and convert every map once (cached). ``kind`` is the interpolation of the 1-D maps
-    f2-f10 and f_hs and of the compressor's f1 across its speed lines: "linear" (default,
-    :data:`DEFAULT_KIND`: the report's own table lookups, a kink at every printed point) or
-    "pchip" (C1 everywhere); along each f1 speed line the reading is PCHIP either way."""
+    f2-f10 and f_hs and of the compressor's f1 across its speed lines: "bridged" (default,
+    :data:`DEFAULT_KIND`), "pchip" (C1 everywhere) or "linear" (the report's own table lookups,
+    a kink at every printed point); along each f1 speed line the reading is PCHIP either way."""
     def t(*a, **kw):
         return Table1D(*a, kind=kind, **kw)
 

@@ -5,6 +5,14 @@ PCHIP passes through every digitized point, keeps monotone data monotone (no ove
 between points) and is C1, so Newton's method sees no kinks. Outside the digitized range a
 table either continues linearly with its end slope (C1 across the end) or holds its end
 value; either way :meth:`Table1D.in_range` tells the caller, who reports it.
+
+Three readings (``kind``): "pchip"; "linear", straight segments between the points (the
+report's own table lookups); and "bridged", PCHIP where the printed points are dense and a
+straight bridge across every gap longer than :data:`GAP_FACTOR` times the median spacing where
+PCHIP bows more than :data:`BOW` of the table's range away from the straight segment (the
+printed figure is straight there, and PCHIP, matching the steep dense side's slope, bows away
+from it), joined C1 to its neighbours within :data:`BLEND` of the gap. Outside the bridged gaps
+"bridged" is "pchip" to the last bit.
 """
 
 from __future__ import annotations
@@ -15,6 +23,69 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+#: a gap between printed points this many times the median spacing is bridged straight
+GAP_FACTOR = 4.0
+#: ... and where PCHIP departs from the straight segment by more than this fraction of the
+#: table's range (a nearly flat gap, f3's 89-100 % NGc, is left as it is)
+BOW = 0.005
+#: the C1 joints of a bridge take at most this fraction of the gap at each end (and at most
+#: the neighbouring segment's width)
+BLEND = 0.25
+
+
+def bowed_gaps(x, y) -> np.ndarray:
+    """Which segments of the PCHIP fit of (x, y) are bridged (see the module docstring)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    h = np.diff(x)
+    if len(h) < 2:
+        return np.zeros(len(h), bool)
+    p = PchipInterpolator(x, y, extrapolate=False)
+    span = max(float(np.ptp(y)), 1e-300)
+    out = np.zeros(len(h), bool)
+    for i in np.nonzero(h > GAP_FACTOR * float(np.median(h)))[0]:
+        s = np.linspace(x[i], x[i + 1], 41)
+        chord = y[i] + (y[i + 1] - y[i]) * (s - x[i]) / h[i]
+        out[i] = float(np.abs(p(s) - chord).max()) > BOW * span
+    return out
+
+
+def _hermite_coeffs(w: float, y0: float, s0: float, y1: float, s1: float) -> tuple:
+    """Cubic a t^3 + b t^2 + c t + d on [0, w] from (y0, slope s0) to (y1, slope s1)."""
+    dy = (y1 - y0) / w
+    return ((s0 + s1 - 2.0 * dy) / w**2, (3.0 * dy - 2.0 * s0 - s1) / w, s0, y0)
+
+
+def _bridge(x, y, coeffs, slopes, wide):
+    """The "bridged" reading: (breakpoints, per-segment coefficients, left and right end slopes)
+    with the segments ``wide`` of the PCHIP fit replaced by joint - straight line - joint."""
+    h = np.diff(x)
+    xs, cs = [], []
+    n = len(h)
+    d_lo, d_hi = slopes[0], slopes[-1]
+    for i in range(n):
+        if not wide[i]:
+            xs.append(float(x[i]))
+            cs.append(coeffs[i])
+            continue
+        m = float((y[i + 1] - y[i]) / h[i])
+        dl = 0.0 if i == 0 else min(BLEND * h[i], h[i - 1])
+        dr = 0.0 if i == n - 1 else min(BLEND * h[i], h[i + 1])
+        a, b = float(x[i]), float(x[i + 1])
+        if dl:
+            xs.append(a)
+            cs.append(_hermite_coeffs(dl, float(y[i]), float(slopes[i]), float(y[i]) + m * dl, m))
+        else:
+            d_lo = m if i == 0 else d_lo
+        xs.append(a + dl)
+        cs.append((0.0, 0.0, m, float(y[i]) + m * dl))
+        if dr:
+            xs.append(b - dr)
+            cs.append(_hermite_coeffs(dr, float(y[i + 1]) - m * dr, m, float(y[i + 1]), float(slopes[i + 1])))
+        else:
+            d_hi = m if i == n - 1 else d_hi
+    xs.append(float(x[-1]))                # the breakpoints end with the last point, as PCHIP's
+    return xs, cs, d_lo, d_hi
+
 
 class Table1D:
     """y = f(x) through digitized points, with a stated extrapolation rule; ``kind`` "pchip"
@@ -22,7 +93,7 @@ class Table1D:
     report's table lookups are)."""
 
     def __init__(self, x: Sequence[float], y: Sequence[float], name: str, x_unit: str, y_unit: str,
-                 extrapolate: str = "linear", kind: str = "pchip"):
+                 extrapolate: str = "linear", kind: str = "pchip", bridge=None):
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
         order = np.argsort(x)
@@ -31,8 +102,8 @@ class Table1D:
             raise ValueError(f"table {name}: needs at least 2 points with distinct x")
         if extrapolate not in ("linear", "hold"):
             raise ValueError(f"table {name}: extrapolate must be 'linear' or 'hold'")
-        if kind not in ("pchip", "linear"):
-            raise ValueError(f"table {name}: kind must be 'pchip' or 'linear'")
+        if kind not in ("pchip", "linear", "bridged"):
+            raise ValueError(f"table {name}: kind must be 'pchip', 'linear' or 'bridged'")
         self.name, self.x_unit, self.y_unit, self.extrapolate = name, x_unit, y_unit, extrapolate
         self.x = x
         self.y = y
@@ -45,7 +116,12 @@ class Table1D:
             coeffs = [tuple(map(float, p.c[:, i])) for i in range(len(x) - 1)]
             dp = p.derivative()
             d_lo, d_hi = float(dp(x[0])), float(dp(x[-1]))
-        self._xs = [float(v) for v in x]
+        xs = [float(v) for v in x]
+        if kind == "bridged" and len(x) > 2:
+            wide = bowed_gaps(x, y) if bridge is None else np.asarray(bridge, bool)
+            if wide.any():
+                xs, coeffs, d_lo, d_hi = _bridge(x, y, coeffs, [float(v) for v in dp(x)], wide)
+        self._xs = xs
         self._c = coeffs
         self._lo, self._hi = float(x[0]), float(x[-1])
         self._ylo, self._yhi = float(y[0]), float(y[-1])
@@ -88,7 +164,11 @@ class MultiTable1D:
     beyond the ends; ``kind`` as :class:`Table1D`'s."""
 
     def __init__(self, x: Sequence[float], columns: Sequence[Sequence[float]], name: str, kind: str = "pchip"):
-        self.tables = [Table1D(x, col, f"{name}[{j}]", "", "", kind=kind) for j, col in enumerate(columns)]
+        # "bridged": the same gaps in every column (a gap any column bows across), so that the
+        # columns keep one set of breakpoints
+        bridge = np.any([bowed_gaps(x, col) for col in columns], axis=0) if kind == "bridged" else None
+        self.tables = [Table1D(x, col, f"{name}[{j}]", "", "", kind=kind, bridge=bridge)
+                       for j, col in enumerate(columns)]
         self._xs = self.tables[0]._xs
         self._c = list(zip(*[t._c for t in self.tables]))     # per segment: one tuple per column
         self._lo, self._hi = self._xs[0], self._xs[-1]

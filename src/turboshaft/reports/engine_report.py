@@ -169,7 +169,23 @@ def plot_report_units(runs: list[list[dict]], path, title: str = "", labels=None
     plt.close(fig)
 
 
-def plot_operating_line(line: dict, path) -> None:
+def report_curves() -> dict:
+    """The report's Figs 6-8 (its real-time model's steady curves) and the engine's error at
+    each printed point: {fig: {"points": [(x, y, error %)], "rms_pct", "upper_rms_pct"}}."""
+    from turboshaft.engine.report_tables import STEADY_CURVES, UPPER_RANGE, steady_curve_errors
+
+    out = {}
+    for fig in STEADY_CURVES:
+        pts = np.array(steady_curve_errors(fig))
+        up = pts[pts[:, 0] >= UPPER_RANGE[fig]]
+        out[fig] = {"points": pts.tolist(), "rms_pct": float(np.sqrt(np.mean(pts[:, 2] ** 2))),
+                    "upper_rms_pct": float(np.sqrt(np.mean(up[:, 2] ** 2))), "max_pct": float(np.abs(pts[:, 2]).max())}
+    return out
+
+
+def plot_operating_line(line: dict, path, curves: dict | None = None) -> None:
+    """The engine's steady line (cold starts) in the manner of the report's Figs 6-8, with the
+    report's own points (``curves``: :func:`report_curves`) beside it."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -178,13 +194,20 @@ def plot_operating_line(line: dict, path) -> None:
     good = [r for r in line["by_fuel"] if r["ok"]]
     wf = [r["Wf_lb_hr"] for r in good]
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
-    ax[0].plot(wf, [r["Ng_pct"] for r in good], "o-", ms=3)
-    ax[0].set(xlabel="WF [lb/hr]", ylabel="PCNG [%]")
-    ax[1].plot(wf, [r["shp"] for r in good], "o-", ms=3)
+    ax[0].plot(wf, [r["Ng_pct"] for r in good], "o-", ms=3, label="turboshaft")
+    ax[0].set(xlabel="WF [lb/hr]", ylabel="PCNG [%]", title="Fig. 6")
+    ax[1].plot(wf, [r["shp"] for r in good], "o-", ms=3, label="turboshaft")
     ax[1].axhline(0.0, color="k", lw=0.6)
-    ax[1].set(xlabel="WF [lb/hr]", ylabel="shaft power [shp]")
-    ax[2].plot([r["Ng_pct"] for r in good], [r["Ps3_psia"] for r in good], "o-", ms=3)
-    ax[2].set(xlabel="PCNG [%]", ylabel="PS3 [psia]")
+    ax[1].set(xlabel="WF [lb/hr]", ylabel="shaft power [shp]", title="Fig. 7")
+    ax[2].plot([r["Ng_pct"] for r in good], [r["Ps3_psia"] for r in good], "o-", ms=3, label="turboshaft")
+    ax[2].set(xlabel="PCNG [%]", ylabel="PS3 [psia]", title="Fig. 8")
+    for a, fig_name in zip(ax, ("fig6", "fig7", "fig8")):
+        if curves and fig_name in curves:
+            c = curves[fig_name]
+            p = np.array(c["points"])
+            a.plot(p[:, 0], p[:, 1], "k^", ms=4, mfc="none",
+                   label=f"TM-100991 real-time model (rms {c['rms_pct']:.2f} %)")
+        a.legend(fontsize=7, loc="upper left" if fig_name != "fig7" else "lower right")
     for a in ax:
         a.grid(alpha=0.3)
     ax[2].axvspan(min(r["Ng_pct"] for r in good), 65.0, color="0.9")
@@ -196,7 +219,7 @@ def plot_operating_line(line: dict, path) -> None:
     plt.close(fig)
 
 
-def markdown(line: dict, steps: dict, b1: list[dict], gases: dict | None = None) -> str:
+def markdown(line: dict, steps: dict, b1: list[dict], gases: dict | None = None, curves: dict | None = None) -> str:
     n_f, n_s = len(line["by_fuel"]), len(line["by_speed"])
     good = [r for r in line["by_fuel"] if r["ok"]]
     lines = ["# The engine over its operating line and in the report's fuel steps", "",
@@ -221,6 +244,23 @@ def markdown(line: dict, steps: dict, b1: list[dict], gases: dict | None = None)
                             for d in (2, 3, 5))
             cal = ", ".join(f"`{c}`" for c in g["calibrated"]) or "none"
             lines.append(f"| {gas} | {cal} | {g['b1_max_pct']:.2f} / {g['b1_rms_pct']:.2f} % | {el} | {ev} |")
+        lines.append("")
+    if curves:
+        from turboshaft.engine.maps import DEFAULT_KIND
+        from turboshaft.engine.report_tables import UPPER_RANGE
+
+        lines += ["## The report's steady curves (Figs 6-8)", "",
+                  "The report's real-time model, digitized from its Figures 6-8 (sea level static, Np 100 %, ground "
+                  "idle to maximum), against a cold-start trim of this engine at every printed point: by fuel flow "
+                  f"for Figs 6 and 7, at speed for Fig. 8. The maps are read as {DEFAULT_KIND} lookups "
+                  "(`engine.maps.DEFAULT_KIND`); no constant was calibrated on these curves.", "",
+                  "| figure | points | rms, whole range | rms, upper range | worst point |", "|---|---|---|---|---|"]
+        label = {"fig6": "6, Ng(Wf)", "fig7": "7, shp(Wf)", "fig8": "8, Ps3(Ng)"}
+        unit = {"fig6": "lb/hr", "fig7": "lb/hr", "fig8": "% Ng"}
+        for f, c in curves.items():
+            worst = max(c["points"], key=lambda q: abs(q[2]))
+            lines.append(f"| {label[f]} | {len(c['points'])} | {c['rms_pct']:.2f} % | {c['upper_rms_pct']:.2f} % "
+                         f"(from {UPPER_RANGE[f]:g} {unit[f]}) | {worst[2]:+.2f} % at {worst[0]:.0f} {unit[f]} |")
         lines.append("")
     lines += ["## Operating line", "", "![operating line](operating_line.png)", "",
               f"Cold starts converged: **{line['converged_fuel']}/{n_f}** by fuel flow "
@@ -267,7 +307,9 @@ def run(out_dir="reports/engine", log=print) -> Path:
     gases = gas_comparison()
     log(f"operating line: {len(OPERATING_LINE_WF)} cold trims by fuel flow, {len(OPERATING_LINE_NG)} by speed ...")
     line = operating_line()
-    plot_operating_line(line, out / "operating_line.png")
+    log("the report's steady curves (Figs 6-8) ...")
+    curves = report_curves()
+    plot_operating_line(line, out / "operating_line.png", curves)
     log("fuel steps of Figs 9 and 10, with and without the heat sink ...")
     steps = fuel_steps()
     for name in FUEL_STEPS:
@@ -276,7 +318,7 @@ def run(out_dir="reports/engine", log=print) -> Path:
                           title=f"TM-100991 {name.replace('fig', 'Fig. ')} input: {a:.0f} -> {b:.0f} lb/hr, Np held",
                           labels=["heat sink", "no heat sink"], styles=["-", "--"])
     path = out / "engine.md"
-    path.write_text(markdown(line, steps, b1, gases))
+    path.write_text(markdown(line, steps, b1, gases, curves))
     log(f"wrote {path}")
     return path
 
