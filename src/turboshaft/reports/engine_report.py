@@ -207,7 +207,7 @@ def plot_operating_line(line: dict, path, curves: dict | None = None) -> None:
             p = np.array(c["points"])
             a.plot(p[:, 0], p[:, 1], "k^", ms=4, mfc="none",
                    label=f"TM-100991 real-time model (rms {c['rms_pct']:.2f} %)")
-        a.legend(fontsize=7, loc="upper left" if fig_name != "fig7" else "lower right")
+        a.legend(fontsize=7, loc="upper left" if fig_name == "fig6" else "lower right")
     for a in ax:
         a.grid(alpha=0.3)
     ax[2].axvspan(min(r["Ng_pct"] for r in good), 65.0, color="0.9")
