@@ -9,15 +9,19 @@ look alike (H is measured, the temperature is not); with it the filter separates
 frame costs one solve for h and four more for its Jacobian by forward differences (Kalman
 1960; the textbook form as in Simon, *Optimal State Estimation*, 2006, ch. 13):
 
-    x- = x,  P- = P + Q                       # predict (random walk)
-    H = dh/dx (finite differences)
-    S = H P- H' + R                           # innovation covariance
-    K = P- H' S^-1                            # gain
-    x = x- + K (z - h(x-)),  P = (I - K H) P-  # update
+    predict():    x- = x,  P- = P + Q                       (random walk)
+    update(z):    H = dh/dx (finite differences)
+                  S = H P- H' + R                           (innovation covariance)
+                  K = P- H' S^-1                            (gain)
+                  x = x- + K (z - h(x-))
+                  P = (I - K H) P- (I - K H)' + K R K'      (Joseph form: symmetric and positive
+                                                             definite whatever the round-off)
 
-It is a :class:`~turboshaft.estimation.interface.HealthEstimator` (``estimate`` one frame,
-``reset``), so the adaptive model, the case studies and the slave node run it like the learned
-estimators.
+as filterpy's filters are shaped (``predict()``, then ``update(z)``). The measured channels
+are the signal contract's gas-path channels and T2, R their sensor noise from the contract.
+It is a :class:`~turboshaft.estimation.interface.HealthEstimator` (``estimate`` one frame:
+predict then update; ``reset``), so the adaptive model, the case studies and the slave node
+run it like the learned estimators.
 """
 
 from __future__ import annotations
@@ -78,8 +82,11 @@ class ExtendedKalmanFilter(HealthEstimator):
         """The filter's estimate of the day's ISA deviation [K] (NaN before the first frame)."""
         return math.nan if self.x is None else float(self.x[3])
 
-    def estimate(self, x: np.ndarray) -> np.ndarray:
-        return self.predict(x)
+    def estimate(self, frame: np.ndarray) -> np.ndarray:
+        """One frame (CHANNELS order): :meth:`predict` then :meth:`update`; the updated D_com,
+        D_gas, D_pow."""
+        self.predict()
+        return self.update(frame)
 
     def _cond(self, H: float, V: float, dT: float) -> FlightCondition:
         key = (round(H, 1), round(max(V, 0.0), 2), dT)
@@ -97,8 +104,16 @@ class ExtendedKalmanFilter(HealthEstimator):
         self.n_solves += 1
         return np.array([st.p3, st.p44, st.T44, st.T45, cond.T2])
 
-    def predict(self, frame: np.ndarray) -> np.ndarray:
-        """Filter one frame (CHANNELS order); returns the updated D_com, D_gas, D_pow."""
+    def predict(self) -> None:
+        """The time update of the random walk: P- = P + Q (x- = x). Before the first frame the
+        state is not known yet (its ISA deviation comes from that frame's T2): nothing to do."""
+        if self.x is not None:
+            self.P = self.P + self._Q
+
+    def update(self, frame: np.ndarray) -> np.ndarray:
+        """The measurement update with one frame (CHANNELS order: H, Vx, Ng, Np are the model's
+        inputs, the measured channels its outputs); returns the updated D_com, D_gas, D_pow.
+        The first frame sets the ISA deviation from its T2 and starts from P0 + Q."""
         f = np.asarray(frame, dtype=float)
         if f.shape != (len(CHANNELS),) or not np.all(np.isfinite(f)):
             raise ValueError(f"EKF frame must be {len(CHANNELS)} finite values ({', '.join(CHANNELS)}), got {f!r}")
@@ -108,9 +123,9 @@ class ExtendedKalmanFilter(HealthEstimator):
             except TurboshaftError:
                 dT0 = 0.0
             self.x = np.array([0.0, 0.0, 0.0, dT0])
+            self.P = self.P + self._Q
         z = f[_IDX]
-        # predict: x- = x, P- = P + Q
-        P = self.P + self._Q
+        P = self.P
         x = self.x.copy()
         x[:3] = np.clip(x[:3], -HEALTH_CLIP, HEALTH_CLIP)
         try:
@@ -124,13 +139,11 @@ class ExtendedKalmanFilter(HealthEstimator):
         except TurboshaftError:
             return self.x[:3].copy()  # the model cannot be solved here: keep the last estimate
         R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(MEASURED, z)])
-        # S = H P- H' + R
         S = Hj @ P @ Hj.T + R
-        # K = P- H' S^-1
         K = np.linalg.solve(S, Hj @ P).T
-        # x = x- + K (z - h(x-)),  P = (I - K H) P-
         self.x = x + K @ (z - hx)
-        self.P = (np.eye(4) - K @ Hj) @ P
+        A = np.eye(4) - K @ Hj
+        self.P = A @ P @ A.T + K @ R @ K.T
         return self.x[:3].copy()
 
     def in_envelope(self, frame, margin: float = 0.0) -> bool:

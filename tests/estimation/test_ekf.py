@@ -1,0 +1,63 @@
+"""The EKF in the filterpy shape: predict() (time update) apart from update(z) (measurement
+update, Joseph form), estimate() both; against a direct re-computation of one update."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from turboshaft.control.scenario import get
+from turboshaft.estimation.ekf import MEASURED, ExtendedKalmanFilter
+from turboshaft.plant import Plant
+from turboshaft.sensors import SensorModel
+from turboshaft.signals import DEFAULT_NOISE, noise_sd
+
+
+@pytest.fixture(scope="module")
+def frames():
+    p = Plant(get("fig7"), SensorModel(seed=4))
+    return [p.frame.measurements.as_array()] + [f.measurements.as_array() for f, _ in zip(p.run(), range(60))]
+
+
+def test_estimate_is_predict_then_update(frames):
+    a, b = ExtendedKalmanFilter(), ExtendedKalmanFilter()
+    for f in frames[:20]:
+        ya = a.estimate(f)
+        b.predict()
+        yb = b.update(f)
+        assert np.array_equal(ya, yb) and np.array_equal(a.P, b.P)
+
+
+def test_predict_grows_the_covariance_by_q_and_moves_nothing(frames):
+    ekf = ExtendedKalmanFilter()
+    ekf.predict()                                       # before the first frame: nothing known yet
+    assert ekf.x is None
+    ekf.estimate(frames[0])
+    x, P = ekf.x.copy(), ekf.P.copy()
+    ekf.predict()
+    assert np.array_equal(ekf.x, x) and np.allclose(ekf.P - P, np.diag([ekf.q**2] * 3 + [ekf.q_T**2]), atol=0)
+
+
+def test_one_update_against_a_direct_computation_and_the_covariance_stays_symmetric_positive(frames):
+    """x+ = x- + K (z - h), K = P- H' (H P- H' + R)^-1, Joseph P+ = (I-KH) P- (I-KH)' + K R K' —
+    recomputed here from the filter's own h and Jacobian; equal to (I - K H) P- within round-off."""
+    ekf = ExtendedKalmanFilter()
+    for f in frames[:10]:
+        ekf.estimate(f)
+    f = frames[10]
+    ekf.predict()
+    x0, P0 = ekf.x.copy(), ekf.P.copy()
+    twin = copy.deepcopy(ekf)                   # the same warm starts: the same solves as the filter's
+    hx = twin._h(x0, f)
+    Hj = np.column_stack([(twin._h(x0 + np.eye(4)[j] * twin._steps[j], f) - hx) / twin._steps[j] for j in range(4)])
+    z = np.asarray(f)[[list(ExtendedKalmanFilter.input_names_).index(c) for c in MEASURED]]
+    R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(MEASURED, z)])
+    K = P0 @ Hj.T @ np.linalg.inv(Hj @ P0 @ Hj.T + R)
+    ekf.update(f)
+    np.testing.assert_allclose(ekf.x, x0 + K @ (z - hx), rtol=0, atol=1e-12)
+    simple = (np.eye(4) - K @ Hj) @ P0
+    np.testing.assert_allclose(ekf.P, simple, rtol=1e-6, atol=1e-14)
+    for g in frames[11:]:
+        ekf.estimate(g)
+        assert np.array_equal(ekf.P, ekf.P.T) or np.allclose(ekf.P, ekf.P.T, rtol=1e-12, atol=0)
+        assert np.all(np.linalg.eigvalsh(0.5 * (ekf.P + ekf.P.T)) > 0)
