@@ -3,7 +3,6 @@ points run as the node graph, and the launch file's nodes checked against them."
 
 from __future__ import annotations
 
-import ast
 import importlib.util
 import subprocess
 import sys
@@ -25,19 +24,64 @@ def install_base(tmp_path_factory):
     return mod.build(tmp_path_factory.mktemp("colcon"), log=lambda *a: None)
 
 
-def launch_nodes() -> list[dict]:
-    """The Node(...) actions of the launch file, read from its syntax tree (the launch system
-    is not on PyPI): package, executable, name and the names of the parameters it sets."""
-    nodes = []
-    for call in ast.walk(ast.parse(LAUNCH_FILE.read_text())):
-        if isinstance(call, ast.Call) and getattr(call.func, "id", None) == "Node":
-            kw = {k.arg: k.value for k in call.keywords}
-            params = []
-            for d in getattr(kw.get("parameters"), "elts", []):
-                params += [k.value for k in d.keys]
-            nodes.append({"package": kw["package"].value, "executable": kw["executable"].value,
-                          "name": kw["name"].value, "parameters": params})
+def launch_nodes(arguments: dict | None = None) -> list[dict]:
+    """The Node(...) actions of the launch file, from running its generate_launch_description
+    with recording stand-ins for the launch system (not on PyPI): package, executable, name, the
+    names of the parameters it sets and its arguments; ``arguments`` collects the declared
+    launch arguments (name -> default)."""
+    import types
+
+    nodes, declared = [], {} if arguments is None else arguments
+
+    class Recorded:
+        def __init__(self, *args, **kw):
+            self.args, self.kw = args, kw
+
+    class Node(Recorded):
+        def __init__(self, **kw):
+            super().__init__(**kw)
+            nodes.append({"package": kw["package"], "executable": kw["executable"], "name": kw["name"],
+                          "parameters": [k for d in kw.get("parameters") or [] for k in d],
+                          "arguments": kw.get("arguments")})
+
+    class Declare(Recorded):
+        def __init__(self, name, default_value=None, **kw):
+            super().__init__(name, **kw)
+            declared[name] = default_value
+
+    fakes = {"launch": {"LaunchDescription": lambda actions: list(actions)}, "launch.actions": {"DeclareLaunchArgument": Declare},
+             "launch.substitutions": {"LaunchConfiguration": Recorded}, "launch_ros": {},
+             "launch_ros.actions": {"Node": Node}, "launch_ros.parameter_descriptions": {"ParameterValue": Recorded}}
+    saved = {m: sys.modules.get(m) for m in fakes}
+    try:
+        for m, attrs in fakes.items():
+            sys.modules[m] = types.SimpleNamespace(**attrs)
+        spec = importlib.util.spec_from_file_location("turboshaft_launch_file", LAUNCH_FILE)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        mod.generate_launch_description()
+    finally:
+        for m, old in saved.items():
+            if old is None:
+                sys.modules.pop(m, None)
+            else:
+                sys.modules[m] = old
     return nodes
+
+
+def test_the_launch_file_builds_the_graph_turboshaft_launch_builds():
+    """One spec (turboshaft.ros.launch.node_parameters) for both: the same nodes, the same
+    parameter names, the recorder given the bag, and a model_file argument for baselines."""
+    from turboshaft.ros.launch import NODES, node_parameters
+
+    args: dict = {}
+    nodes = {n["executable"]: n for n in launch_nodes(args)}
+    spec = node_parameters("fig7", 0.0, "mrr", "", record=True)
+    assert set(nodes) == {NODES[n][1] for n in spec}
+    for n, params in spec.items():
+        assert nodes[NODES[n][1]]["parameters"] == list(params), n
+    assert nodes["recorder"]["arguments"] is not None and nodes["engine_plant"]["arguments"] is None
+    assert {"scenario", "rtf", "record", "method", "model_file", "use_sim_time"} <= set(args)
 
 
 def test_the_install_tree_holds_every_entry_point_and_the_launch_file(install_base):

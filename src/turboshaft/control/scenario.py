@@ -37,6 +37,10 @@ of the same parameter. Health events set the named parameters (others keep their
 controller is this schedule: the rotor's power demand follows the flight condition, the mass
 and the day's density; the engine breathes the day's air. Every value is range-checked
 (:data:`LIMITS`, the health parameters' +-LIMIT); a refused key names the closest valid one.
+
+Why one file of some 370 lines: the file format, its validation (one range table, one check
+of every key) and the built-in scenarios are the scenario contract; every reader (plant,
+host, case, study) goes through :func:`get` and :class:`Scenario`.
 """
 
 from __future__ import annotations

@@ -50,6 +50,10 @@ stops the selection. Cost per step: one N x N matrix-vector product plus O((N + 
 Before the first pattern, S is empty and the model is the bias alone. Eq. (19) writes
 r^0 = -ŷ, which is the same thing when the outputs are centred (the default output scaling
 standardizes them).
+
+Why one file of 400 lines: MRR-LSSVR and RR-LSSVR are one algorithm (RR is MRR with one
+output per support set); the greedy selection and its stable QR update serve both, and the
+notation above is what their code reads by.
 """
 
 from __future__ import annotations

@@ -9,6 +9,9 @@ fuel steps, as figures and a Markdown report (``reports/engine/``).
    heat sink, in the report's units: T41 and T45 against their new steady values, Ng at the
    times the report's text discusses, and when the torque crosses zero on the deceleration.
 3. Table B.1 at its three trims, each entry's error.
+
+Why one file of some 320 lines: one report (Table B.1, the steady curves, the operating
+line, the fuel steps), its figures beside the numbers they draw.
 """
 
 from __future__ import annotations

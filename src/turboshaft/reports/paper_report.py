@@ -7,6 +7,9 @@ Sections: the paper's own numbers re-checked with :mod:`.metrics`; the summary p
 (mean over points and seeds, worst point, worst run); every point with every method; the
 held-out test of Fig. 4; the adaptive loop's filter (E1, E2, response time against its time
 constant); the sensitivity to the training draw; the figures; the targets.
+
+Why one file of some 370 lines: one report, its sections in order; the figures and the
+tables read the same per-point results.
 """
 
 from __future__ import annotations

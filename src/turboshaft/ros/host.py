@@ -12,11 +12,14 @@ defaults are the scenario's values at t = 0; a start-up value that differs, or a
 while running, is held from then on).
 
 Run: ``python -m turboshaft.ros.host --ros-args -p scenario:=fig7 -p rtf:=0.0``
+
+Why one file of some 350 lines: the node's parameter declarations and its event-driven run
+(timers, callbacks); the rules and the lockstep bookkeeping live in
+:mod:`.host_parameters` and :mod:`.pacing`, tested without rclpy.
 """
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 
@@ -35,43 +38,28 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
 
-from turboshaft.control.scenario import LIMITS, get
+from turboshaft.control.scenario import get
 from turboshaft.engine.health import LIMIT
 from turboshaft.plant import Plant
 from turboshaft.ros import convert, qos, topics
+from turboshaft.ros.host_parameters import (
+    ALT,
+    CONDITION_PARAMS,
+    DT,
+    HEALTH_PARAMS,
+    MASS,
+    SPD,
+    check,
+    condition_change,
+    held_at_start,
+    unsolvable,
+)
 from turboshaft.ros.lifecycle import run_node
+from turboshaft.ros.pacing import Pacing
 from turboshaft.sensors import SensorModel
 
-_HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
-#: the flight-condition parameters and the plant's quantity each holds
-_CONDITION_PARAMS = {"condition.altitude": "altitude", "condition.speed": "speed", "condition.mass": "mass",
-                     "condition.delta_T": "delta_T"}
-_ALT, _SPD, _MASS, _DT = (LIMITS[q] for q in ("altitude", "speed", "mass", "delta_T"))
 #: frames the host holds its last state for when the engine cannot be solved, before it stops
 MAX_HELD_FRAMES = 100
-
-
-#: (what is valid, the test) of every parameter that changes the run
-_RULES = {
-    "rtf": ("a finite float >= 0 (0 = lockstep)", lambda v: v >= 0),
-    "lockstep_timeout": ("a finite float > 0 [s]", lambda v: v > 0),
-    "condition.altitude": (f"a finite float <= {_ALT[1]:g} m (negative: follow the scenario)", lambda v: v <= _ALT[1]),
-    "condition.speed": (f"a finite float <= {_SPD[1]:g} m/s (negative: follow the scenario)", lambda v: v <= _SPD[1]),
-    "condition.mass": (f"a gross mass within the airframe's {_MASS[0]:.0f}..{_MASS[1]:.0f} kg",
-                       lambda v: _MASS[0] <= v <= _MASS[1]),
-    "condition.delta_T": (f"an ISA deviation within {_DT[0]:g}..{_DT[1]:g} K", lambda v: _DT[0] <= v <= _DT[1]),
-    **{n: (f"a finite float with |value| <= {LIMIT}", lambda v: abs(v) <= LIMIT) for n in _HEALTH_PARAMS},
-}
-
-
-def _check(name: str, value) -> str | None:
-    """None, or why ``value`` is not valid for parameter ``name``."""
-    if name not in _RULES:
-        return None
-    what, ok = _RULES[name]
-    if not isinstance(value, float) or not math.isfinite(value) or not ok(value):
-        return f"must be {what}, got {value!r}"
-    return None
 
 
 class EnginePlantNode(Node):
@@ -97,45 +85,43 @@ class EnginePlantNode(Node):
             read_only=True, integer_range=[IntegerRange(from_value=-1, to_value=90, step=1)]))
         self.declare_parameter("lockstep_timeout", 2.0, ParameterDescriptor(
             description="lockstep: seconds to wait for an estimate", floating_point_range=fr(0.01, 600.0)))
-        for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", _ALT[1]),
-                               ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario", _SPD[1])):
+        for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", ALT[1]),
+                               ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario", SPD[1])):
             self.declare_parameter(name, -1.0, ParameterDescriptor(description=what, floating_point_range=fr(-1.0, hi)))
         self.declare_parameter("condition.mass", float(self.scenario.mass), ParameterDescriptor(
             description="helicopter gross mass to hold [kg]; default the scenario's at t = 0 (a different start-up "
-            "value, or a value set while running, is held)", floating_point_range=fr(_MASS[0], _MASS[1])))
+            "value, or a value set while running, is held)", floating_point_range=fr(MASS[0], MASS[1])))
         self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), ParameterDescriptor(
             description="ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a "
-            "different start-up value, or a value set while running, is held)", floating_point_range=fr(_DT[0], _DT[1])))
-        for name in _HEALTH_PARAMS:
+            "different start-up value, or a value set while running, is held)", floating_point_range=fr(DT[0], DT[1])))
+        for name in HEALTH_PARAMS:
             self.declare_parameter(name, 0.0, ParameterDescriptor(
-                description=f"{_HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a "
+                description=f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a "
                 "deterioration now; follows the scenario's events and ramps within a simulated second",
                 floating_point_range=fr(-LIMIT, LIMIT)))
         p = self.get_parameter
         # start-up values (-p name:=value) pass the same checks as later changes, then apply
-        for name in ("rtf", "lockstep_timeout", *_CONDITION_PARAMS, *_HEALTH_PARAMS):
-            err = _check(name, p(name).value)
+        for name in ("rtf", "lockstep_timeout", *CONDITION_PARAMS, *HEALTH_PARAMS):
+            err = check(name, p(name).value)
             if err:
                 raise ValueError(f"parameter {name}: {err}")
         self.rtf = float(p("rtf").value)
         self.plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)),
                            hold_on_failure=True)
-        initial = {_HEALTH_PARAMS[n]: float(p(n).value) for n in _HEALTH_PARAMS if p(n).value != 0.0}
+        initial = {HEALTH_PARAMS[n]: float(p(n).value) for n in HEALTH_PARAMS if p(n).value != 0.0}
         if initial:
             self.plant.set_health(**initial)
-        H, V, M, dT = (float(p(n).value) for n in _CONDITION_PARAMS)
-        held = {q: v for q, v in (("altitude", H), ("speed", V)) if v >= 0}
-        held.update({q: v for q, v in (("mass", M), ("delta_T", dT)) if v != getattr(self.scenario, q)})
+        held = held_at_start(self.scenario, *(float(p(n).value) for n in CONDITION_PARAMS))
         if held:
             self.plant.set_condition(**held)
         if initial or held:
             self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; held "
                                    f"{held or 'nothing (the scenario flies)'}")
         self._appliers = {"rtf": self._apply_rtf, "lockstep_timeout": self._apply_timeout,
-                          **dict.fromkeys(_CONDITION_PARAMS, self._apply_condition),
-                          **dict.fromkeys(_HEALTH_PARAMS, self._apply_health)}
-        self._timeout = float(p("lockstep_timeout").value)
-        self._synced = {n: float(p(n).value) for n in _HEALTH_PARAMS}
+                          **dict.fromkeys(CONDITION_PARAMS, self._apply_condition),
+                          **dict.fromkeys(HEALTH_PARAMS, self._apply_health)}
+        self.pacing = Pacing(recorder_lag=int(p("recorder_lag").value), timeout=float(p("lockstep_timeout").value))
+        self._synced = {n: float(p(n).value) for n in HEALTH_PARAMS}
         self._synced_at = 0
         self.add_on_set_parameters_callback(self._on_parameters)
         self._sync_health(force=True)                  # a scenario's initial health is in force now
@@ -144,23 +130,25 @@ class EnginePlantNode(Node):
         self.failed = ""
         self.pub_meas = self.create_publisher(EngineMeasurements, topics.MEASUREMENTS, qos.FRAMES)
         self.pub_state = self.create_publisher(EngineState, topics.STATE, qos.FRAMES)
-        self.answered = -1
         self.create_subscription(HealthEstimate, topics.HEALTH, self._on_estimate, qos.FRAMES)
         from std_msgs.msg import UInt64
 
-        self.recorded = 0
-        self.recorder_lag = int(p("recorder_lag").value)
         self.create_subscription(UInt64, qos.PROGRESS_TOPIC, self._on_progress, qos.PROGRESS)
         self.finished = False
+        self._syncing = False
         self._steady = RosClock(clock_type=ClockType.STEADY_TIME)
-        self._watchdog = self._pace = self._last_advance = self._ending_at = None
+        self._watchdog = self._pace = self._end_timer = self._startup = None
+        self.done = Future()
+        self.held = 0
+        self._want = int(p("wait_subscribers").value)
+        self._graph_deadline = self._settle_until = None
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
                                f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
 
     def _sync_health(self, force: bool = False) -> None:
         """Keep the ``health.*`` parameters telling the health in force when the scenario changes
         it (an event, a ramp): at most once a simulated second, and at the end of the run."""
-        values = {n: float(getattr(self.plant.health, q)) for n, q in _HEALTH_PARAMS.items()}
+        values = {n: float(getattr(self.plant.health, q)) for n, q in HEALTH_PARAMS.items()}
         if values == self._synced or not (force or self.plant.n - self._synced_at >= 20):
             return
         from rclpy.parameter import Parameter
@@ -173,13 +161,13 @@ class EnginePlantNode(Node):
         self._synced, self._synced_at = values, self.plant.n
 
     def _on_parameters(self, params):
-        if getattr(self, "_syncing", False):          # the host itself, telling what is in force
+        if self._syncing:                              # the host itself, telling what is in force
             return SetParametersResult(successful=True)
         for prm in params:
-            err = _check(prm.name, prm.value)
+            err = check(prm.name, prm.value)
             if err:
                 return SetParametersResult(successful=False, reason=f"{prm.name}: {err}")
-        err = self._solvable(params)
+        err = unsolvable(self.plant, {prm.name: prm.value for prm in params})
         if err:
             return SetParametersResult(successful=False, reason=err)
         for prm in params:
@@ -190,48 +178,23 @@ class EnginePlantNode(Node):
 
     # what a change of each run-time parameter does (the read-only ones have none)
     def _apply_health(self, name: str, value: float) -> None:
-        self.plant.set_health(**{_HEALTH_PARAMS[name]: value})
-        self.get_logger().info(f"{_HEALTH_PARAMS[name]} set to {value}")
+        self.plant.set_health(**{HEALTH_PARAMS[name]: value})
+        self.get_logger().info(f"{HEALTH_PARAMS[name]} set to {value}")
 
     def _apply_rtf(self, name: str, value: float) -> None:
         self.rtf = value
-        if self._last_advance is not None and self._ending_at is None:
+        if self.pacing.last_advance is not None and not self.pacing.ending:
             self._set_mode()        # from the next frame on, at the new pace (or lockstep)
 
     def _apply_condition(self, name: str, value: float) -> None:
-        q = _CONDITION_PARAMS[name]
-        follows = q in ("altitude", "speed") and value < 0
-        self.plant.set_condition(**{q: None if follows else value})
-        self.get_logger().info(f"{q}: {'following the scenario' if follows else f'holding {value:g}'}; "
+        change = condition_change(name, value)
+        self.plant.set_condition(**change)
+        (q, v), = change.items()
+        self.get_logger().info(f"{q}: {'following the scenario' if v is None else f'holding {v:g}'}; "
                                f"held now: {self.plant.hold or 'nothing'}")
 
     def _apply_timeout(self, name: str, value: float) -> None:
-        self._timeout = value
-
-    def _solvable(self, params) -> str | None:
-        """None, or why the plant would have no steady state with the new flight condition or
-        health (a coupled trim there fails): such a change is refused, not run into."""
-        changes = {prm.name: prm.value for prm in params}
-        if not any(n.startswith(("condition.", "health.")) for n in changes):
-            return None
-        from turboshaft.errors import TurboshaftError
-        from turboshaft.plant import coupled_trim
-
-        fp = self.plant.flight_at(self.plant.t)
-        sfp = self.scenario.flight(self.plant.t)
-        cond = {q: getattr(fp, q) for q in ("altitude", "speed", "mass", "delta_T")}
-        for n, q in _CONDITION_PARAMS.items():
-            if n in changes:
-                v = changes[n]
-                cond[q] = getattr(sfp, q) if q in ("altitude", "speed") and v < 0 else v
-        health = self.plant.health.replace(
-            **{_HEALTH_PARAMS[n]: v for n, v in changes.items() if n in _HEALTH_PARAMS})
-        try:
-            coupled_trim(cond["altitude"], cond["speed"], health, mass=cond["mass"], delta_T=cond["delta_T"])
-        except (TurboshaftError, ValueError) as exc:
-            return (f"the plant has no steady state at {cond['altitude']:g} m, {cond['speed']:g} m/s, "
-                    f"{cond['mass']:.0f} kg, ISA{cond['delta_T']:+g} K with that health: {exc}")
-        return None
+        self.pacing.timeout = value
 
     def _diag(self, level, message: str) -> None:
         st = DiagnosticStatus(level=level, name="engine_plant", message=message, hardware_id="host")
@@ -240,20 +203,12 @@ class EnginePlantNode(Node):
         self.pub_diag.publish(arr)
 
     def _on_progress(self, msg) -> None:
-        self.recorded = max(self.recorded, int(msg.data))
+        self.pacing.on_progress(int(msg.data))
         self._advance_if_answered()
 
-    def _behind(self, n: int) -> bool:
-        """Lockstep: frame n-1 not yet estimated, or the recorder more than recorder_lag frames
-        behind (it holds every topic of ``recorded`` frames, 0 .. recorded-1)."""
-        if self.answered < n:
-            return True
-        return self.recorder_lag >= 0 and self.recorded < n - self.recorder_lag
-
     def _on_estimate(self, msg: HealthEstimate) -> None:
-        n = round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt)
-        self.answered = max(self.answered, n)
-        if self._ending_at is not None:
+        self.pacing.on_estimate(round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt))
+        if self.pacing.ending:
             self._check_end()
         else:
             self._advance_if_answered()
@@ -276,11 +231,7 @@ class EnginePlantNode(Node):
 
     def start(self) -> Future:
         """Begin the run; the returned future completes when it is over (spin until then)."""
-        self.done = Future()
-        self._want = int(self.get_parameter("wait_subscribers").value)
         self._graph_deadline = time.monotonic() + 30.0
-        self._settle_until = None
-        self.n, self.held = 0, 0
         self._startup = self.create_timer(0.05, self._check_graph, clock=self._steady)
         return self.done
 
@@ -306,9 +257,9 @@ class EnginePlantNode(Node):
             return
         if now < self._settle_until:
             return
-        self.destroy_timer(self._startup)
+        self._stop_timers("_startup")
         self.publish(self.plant.frame, 0)
-        self._last_advance = time.monotonic()
+        self.pacing.last_advance = time.monotonic()
         self._set_mode()
 
     def _stop_timers(self, *names: str) -> None:
@@ -324,34 +275,30 @@ class EnginePlantNode(Node):
         if self.rtf > 0.0:
             self._pace = self.create_timer(self.plant.dt / self.rtf, self._advance, clock=self._steady)
         else:
-            self._watchdog = self.create_timer(min(0.05, self._timeout / 4), self._check_lockstep, clock=self._steady)
+            self._watchdog = self.create_timer(min(0.05, self.pacing.timeout / 4), self._check_lockstep,
+                                               clock=self._steady)
             self._advance_if_answered()
 
     def _advance_if_answered(self) -> None:
-        if self._watchdog is not None and self._ending_at is None and not self._behind(self.n):
+        if self._watchdog is not None and not self.pacing.ending and not self.pacing.behind():
             self._advance()
 
     def _check_lockstep(self) -> None:
-        if self._ending_at is not None or time.monotonic() - self._last_advance < self._timeout:
-            return
-        if self.answered < self.n:
-            self.get_logger().warn(f"no estimate for frame {self.n} within {self._timeout} s; going on")
-        else:
-            self.get_logger().warn(f"the recorder holds {self.recorded} frames at frame {self.n} after "
-                                   f"{self._timeout} s; going on")
-        self._advance()
+        why = self.pacing.overdue(time.monotonic())
+        if why:
+            self.get_logger().warn(why)
+            self._advance()
 
     def _advance(self) -> None:
         """Step the plant one frame and publish it (or, at the end, wait for the last estimate)."""
-        if self._ending_at is not None:
+        if self.pacing.ending:
             self._check_end()
             return
         if self.plant.t >= self.scenario.duration - 1e-9:
             self._begin_end()
             return
         frame = self.plant.step()
-        self.n += 1
-        self._last_advance = time.monotonic()
+        self.pacing.advanced(time.monotonic())
         if frame.fault:
             self.held += 1
             if self.held == 1 or self.held % 20 == 0:
@@ -366,7 +313,7 @@ class EnginePlantNode(Node):
         elif self.held:
             self._diag(DiagnosticStatus.OK, f"engine solved again after {self.held} held frame(s)")
             self.held = 0
-        self.publish(frame, self.n)
+        self.publish(frame, self.pacing.n)
         self._sync_health(force=self.plant.t >= self.scenario.duration - 1e-9)
         if self.plant.t >= self.scenario.duration - 1e-9:
             self._begin_end()
@@ -374,21 +321,21 @@ class EnginePlantNode(Node):
     def _begin_end(self) -> None:
         """The last frame is out: give its estimate up to lockstep_timeout to arrive."""
         self._stop_timers("_pace", "_watchdog")
-        self._ending_at = time.monotonic() + self._timeout
+        self.pacing.begin_end(time.monotonic())
         self._end_timer = self.create_timer(0.01, self._check_end, clock=self._steady)
         self._check_end()
 
     def _check_end(self) -> None:
-        if self.answered >= self.n or time.monotonic() >= self._ending_at:
+        if self.pacing.ended(time.monotonic()):
             self._finish()
 
     def _finish(self) -> None:
         if self.done.done():
             return
         self._stop_timers("_pace", "_watchdog", "_end_timer")
-        self.get_logger().info(f"scenario done: {self.n} frames, {self.plant.t:.2f} s simulated")
+        self.get_logger().info(f"scenario done: {self.pacing.n} frames, {self.plant.t:.2f} s simulated")
         self.finished = True
-        self.done.set_result(self.n)
+        self.done.set_result(self.pacing.n)
 
 
 def main(args=None) -> int:

@@ -2,6 +2,10 @@
 environment each, on a private ROS_DOMAIN_ID; Ctrl-C/SIGTERM are forwarded; they are stopped
 in order (host done -> recorder and slave interrupted), their exit codes reported, and the
 result table (true against estimated health, SMC, HPP over the last 5 s) printed from the bag.
+
+Why one file of some 330 lines: the graph's spec (:func:`node_parameters`, shared with the
+colcon launch file) and the supervisor that starts, watches and stops the three processes
+and reads the bag: the supervisor is most of it, and it is one state machine.
 """
 
 from __future__ import annotations
@@ -36,6 +40,34 @@ RECORDER_LAG = 20
 #: exit codes of ``turboshaft launch`` (and ``demo``) by outcome
 EXIT_CODES = {"ok": 0, "child-failed": 3, "truncated": 4, "lost-frames": 5, "domain": 6, "bad-input": 2,
               "foreign-frames": 7, "interrupted": 130}
+
+
+def node_parameters(scenario, rtf, method="mrr", model_file=None, seed=None, sim_time=False,
+                    record: bool = True) -> dict[str, dict]:
+    """The parameters of each node of a graph, the one home of that spec: ``turboshaft launch``
+    turns them into ``-p name:=value`` and the colcon launch file (ros_ws turboshaft_ros) into
+    its Node actions (where the values are launch substitutions). The slave and the recorder
+    follow the host's /clock with ``sim_time``; with ``record`` every node waits for the
+    recorder too and the host stays within RECORDER_LAG frames of it."""
+    slave = {"wait_subscribers": 2 if record else 1, "method": method, "use_sim_time": sim_time}
+    if model_file is not None:
+        slave["model_file"] = model_file
+    host = {"scenario": scenario, "rtf": rtf, "wait_subscribers": 2 if record else 1,
+            "recorder_lag": RECORDER_LAG if record else -1}
+    if seed is not None:
+        host["seed"] = seed
+    out = {"slave": slave, "host": host}
+    if record:
+        out["recorder"] = {"use_sim_time": sim_time}
+    return out
+
+
+def ros_args(params: dict) -> list[str]:
+    """``--ros-args -p name:=value ...`` of a node's parameters (booleans as ROS spells them)."""
+    def text(v):
+        return str(v).lower() if isinstance(v, bool) else str(v)
+
+    return ["--ros-args", *[a for k, v in params.items() for a in ("-p", f"{k}:={text(v)}")]]
 
 
 def exit_code_for(exc: Exception) -> int:
@@ -170,7 +202,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         install_base = Path(install_base).resolve()
         extra.update(sourced_env(install_base))
     env = ros_child_env(domain_id, extra=extra)
-    sim = ["-p", "use_sim_time:=true"] if sim_time else []
+    params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=bool(record))
     procs: dict[str, subprocess.Popen] = {}
     stopping = {"flag": False}
 
@@ -184,16 +216,11 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     t0 = time.monotonic()
     status, reason = "ok", ""
     try:
-        cmds = {"slave": command("slave", ["--ros-args", "-p", f"wait_subscribers:={2 if record else 1}",
-                                            "-p", f"method:={method}", *sim,
-                                            *(["-p", f"model_file:={model_file}"] if model_file else [])],
-                                    install_base)}
+        cmds = {"slave": command("slave", ros_args(params["slave"]), install_base)}
         if record:
-            cmds["recorder"] = command("recorder", [record, *recorder_args, *(["--ros-args", *sim] if sim else [])],
+            cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"])],
                                        install_base)
-        cmds["host"] = command("host", ["--ros-args", "-p", f"scenario:={scenario}", "-p", f"rtf:={float(rtf)}",
-                                        "-p", f"seed:={seed}", "-p", f"wait_subscribers:={len(cmds)}", "-p",
-                                        f"recorder_lag:={RECORDER_LAG if record else -1}"], install_base)
+        cmds["host"] = command("host", ros_args(params["host"]), install_base)
         for name, cmd in cmds.items():
             procs[name] = _start(cmd, env, logs, name)
         log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")

@@ -20,6 +20,10 @@ pandas and DuckDB read the folder as it is) and ``part-NNNNN.parquet`` files, ea
 An interrupted study resumes: the parts present say which rows are done; only the missing ones
 run. Parquet rather than npz: the rows are a table that pandas, polars, DuckDB and Arrow read
 directly, with column names and types, and the folder of parts is the usual appendable layout.
+
+Why one file of some 450 lines: the spec, its design, the row store and the runner share
+the rows' identity (the spec's key in every part, the (case, method, seed) key) and the lock;
+split, each would import the others' private helpers.
 """
 
 from __future__ import annotations

@@ -15,28 +15,29 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 from launch_ros.parameter_descriptions import ParameterValue
 
-from turboshaft.ros.launch import RECORDER_LAG
+from turboshaft.ros.launch import NODES, node_parameters
 
 
 def generate_launch_description():
-    scenario = LaunchConfiguration("scenario")
-    rtf = ParameterValue(LaunchConfiguration("rtf"), value_type=float)
     record = LaunchConfiguration("record")
-    method = LaunchConfiguration("method")
-    sim = ParameterValue(LaunchConfiguration("use_sim_time"), value_type=bool)
+    # the same spec as turboshaft launch's (turboshaft.ros.launch.node_parameters), with launch
+    # substitutions for values
+    params = node_parameters(scenario=LaunchConfiguration("scenario"),
+                             rtf=ParameterValue(LaunchConfiguration("rtf"), value_type=float),
+                             method=LaunchConfiguration("method"), model_file=LaunchConfiguration("model_file"),
+                             sim_time=ParameterValue(LaunchConfiguration("use_sim_time"), value_type=bool))
     return LaunchDescription([
         DeclareLaunchArgument("scenario", default_value="fig7", description="built-in scenario or TOML file"),
         DeclareLaunchArgument("rtf", default_value="0.0", description="real-time factor; 0 = lockstep"),
         DeclareLaunchArgument("record", default_value="bags/turboshaft",
                               description="rosbag2 bag directory (or a .mcap file) to write"),
         DeclareLaunchArgument("method", default_value="mrr", description="the slave's health estimator"),
+        DeclareLaunchArgument("model_file", default_value="",
+                              description="the slave's model file ('' = the shipped one; a baseline needs one: "
+                              "turboshaft train --baselines METHOD prints its path)"),
         DeclareLaunchArgument("use_sim_time", default_value="true",
                               description="slave and recorder follow the host's /clock"),
-        Node(package="turboshaft_ros", executable="adaptive_model", name="adaptive_model",
-             parameters=[{"wait_subscribers": 2, "method": method, "use_sim_time": sim}]),
-        Node(package="turboshaft_ros", executable="recorder", name="recorder", arguments=[record],
-             parameters=[{"use_sim_time": sim}]),
-        Node(package="turboshaft_ros", executable="engine_plant", name="engine_plant",
-             parameters=[{"scenario": scenario, "rtf": rtf, "wait_subscribers": 2,
-                          "recorder_lag": RECORDER_LAG}]),
+        *[Node(package="turboshaft_ros", executable=NODES[n][1], name=NODES[n][1], parameters=[params[n]],
+               arguments=[record] if n == "recorder" else None)
+          for n in ("slave", "recorder", "host")],
     ])
