@@ -37,14 +37,14 @@ def test_gas_generator_time_constant_from_a_small_step():
     eng = TurboshaftEngine()
     s0 = eng.trim(cond, power=600e3)
     tr = EngineTransient(eng, s0, cond, J_load=1e9)  # huge load inertia: Np stays put
-    w0 = tr.Ng
+    w0 = tr.w_gg
     history = [tr.step(0.05, 1.01 * s0.Wf, s0.torque).Ng for _ in range(200)]
     final = history[-1]
     target = s0.Ng + (1 - math.exp(-1)) * (final - s0.Ng)
     t63 = 0.05 * next(i + 1 for i, v in enumerate(history) if v >= target)
-    r0 = tr.rates(w0 * 1.0, tr.Np, s0.Wf, s0.torque, cond)
+    r0 = tr.rates(w0 * 1.0, tr.w_pt, s0.Wf, s0.torque, cond)
     assert 0.15 < t63 < 0.8, t63
-    assert tr.Np == pytest.approx(s0.Np / 100 * k.NP_RATED, rel=1e-4)
+    assert tr.w_pt == pytest.approx(s0.Np / 100 * k.NP_RATED, rel=1e-4)
     assert r0 is not None
 
 

@@ -44,5 +44,5 @@ def test_a_trimmed_transient_is_at_rest_with_the_metal_at_t41(hover, report_cond
     eng, st = hover
     tr = EngineTransient(eng, st, report_condition, J_load=1e12)
     s = tr.step(0.5, st.Wf, load_torque=st.torque)
-    assert tr.Tm == pytest.approx(st.T41, abs=1e-3) and s.T41 == pytest.approx(st.T41, abs=1e-3)
+    assert tr.T_metal == pytest.approx(st.T41, abs=1e-3) and s.T41 == pytest.approx(st.T41, abs=1e-3)
     assert s.Ng == pytest.approx(st.Ng, abs=1e-5)

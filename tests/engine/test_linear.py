@@ -108,10 +108,10 @@ def test_the_three_state_model_predicts_a_small_fuel_step_of_the_nonlinear_engin
     lin = _model(trims, "level 80 kt", 3)
     tr = EngineTransient(eng, st, cond, J_load=J, max_substep=0.01)
     dwf, dt, n = 0.01 * st.Wf, 0.01, 300
-    p0, q0 = tr.Np, st.torque
+    p0, q0 = tr.w_pt, st.torque
     got = []
     for _ in range(n):
-        s = tr.step(dt, st.Wf + dwf, load_torque=q0 + slope * (tr.Np - p0))
+        s = tr.step(dt, st.Wf + dwf, load_torque=q0 + slope * (tr.w_pt - p0))
         got.append((s.Ng / 100 * k.NG_RATED - st.Ng / 100 * k.NG_RATED, s.T41 - st.T41))
     got = np.array(got)
     # exact zero-order-hold discretisation of the linear model

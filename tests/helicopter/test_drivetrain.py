@@ -29,9 +29,9 @@ def test_reflected_rotor_inertia_is_the_one_the_reports_linear_models_give():
     eng = TurboshaftEngine()
     s = eng.trim(cond, power=911.1 * u.HP)
     tr = EngineTransient(eng, s, cond, J_load=J_LOAD_PER_ENGINE)
-    r0 = tr.rates(tr.Ng, tr.Np, s.Wf, s.torque, cond)
+    r0 = tr.rates(tr.w_gg, tr.w_pt, s.Wf, s.torque, cond)
     dwf = 1e-4 * s.Wf
-    r1 = tr.rates(tr.Ng, tr.Np, s.Wf + dwf, s.torque, cond)
+    r1 = tr.rates(tr.w_gg, tr.w_pt, s.Wf + dwf, s.torque, cond)
     b_np = (r1.dNp - r0.dNp) / dwf / u.RPM * u.LBM
     assert b_np == pytest.approx(B_NP, rel=0.03)
 

@@ -36,6 +36,7 @@ from turboshaft.engine.compressor import corrected_speed_pct
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
+from turboshaft.engine.integrate import METHODS
 from turboshaft.engine.matching import TRANSIENT_STEP
 from turboshaft.engine.passes import GasPath
 from turboshaft.engine.solver import secant
@@ -74,8 +75,8 @@ class EngineTransient:
                  tct41: float = k.TCT41, health: Health | None = None):
         if J_load < 0 or not math.isfinite(J_load):
             raise ValueError(f"J_load must be a finite non-negative inertia in kg m^2, got {J_load!r}")
-        if method not in ("heun", "euler"):
-            raise ValueError(f"method must be 'heun' or 'euler', got {method!r}")
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, got {method!r}")
         self.method = method
         self.hold_np = bool(hold_np)
         self.engine = engine
@@ -84,12 +85,12 @@ class EngineTransient:
         self.J_load = float(J_load)
         self.max_substep = float(max_substep)
         self.tol = tol
-        self.Ng = trimmed.Ng / 100.0 * k.NG_RATED     # rad/s
-        self.Np = trimmed.Np / 100.0 * k.NP_RATED     # rad/s
+        self.w_gg = trimmed.Ng / 100.0 * k.NG_RATED     # rad/s (the state's Ng is in %)
+        self.w_pt = trimmed.Np / 100.0 * k.NP_RATED     # rad/s
         self.Wf = trimmed.Wf
         self.heat_sink = bool(heat_sink)
         self.tct41 = float(tct41)
-        self.Tm = trimmed.T41 if self.heat_sink else None   # metal temperature [K]
+        self.T_metal = trimmed.T41 if self.heat_sink else None   # heat-sink metal temperature [K]
         self.time = 0.0
         self._x = np.array([trimmed.ps3 / trimmed.p2, trimmed.p44 / trimmed.p41])
         self._slopes: list[float | None] = [None, None]
@@ -98,9 +99,9 @@ class EngineTransient:
         self._history: dict[int, tuple] = {}
         self._solved: tuple | None = None   # (inputs, front, back, residuals) of the last gas-path solve
 
-    def rates(self, Ng: float, Np: float, wf: float, load_torque: float, cond: FlightCondition,
+    def rates(self, w_gg: float, w_pt: float, wf: float, load_torque: float, cond: FlightCondition,
               slot: int | None = None, Tm: float | None = None) -> SpoolRates:
-        """Spool accelerations at speeds ``Ng``, ``Np`` [rad/s], fuel flow ``wf`` [kg/s] and load
+        """Spool accelerations at speeds ``w_gg``, ``w_pt`` [rad/s], fuel flow ``wf`` [kg/s] and load
         torque ``load_torque`` [N m] on the power-turbine shaft, and the heat sink's metal
         temperature rate at metal temperature ``Tm`` [K] (None: no heat sink, T41 = T41ss).
 
@@ -108,12 +109,12 @@ class EngineTransient:
         start guess extrapolates linearly from that slot's last two solutions, which in a
         smooth transient leaves one chord iteration to do."""
         eng = self.engine
-        ngc = corrected_speed_pct(Ng, cond.T2)
-        np_pct = 100.0 * Np / k.NP_RATED
+        ngc = corrected_speed_pct(w_gg, cond.T2)
+        np_pct = 100.0 * w_pt / k.NP_RATED
         maps, tct41 = eng.maps, self.tct41
         # A step's end state is the next step's start: the same point is not solved twice
         # (the load torque does not enter the gas path, only dNp).
-        key = (Ng, Np, wf, Tm, cond, self.health)
+        key = (w_gg, w_pt, wf, Tm, cond, self.health)
         if self._solved is not None and self._solved[0] == key:
             front, back, fx = self._solved[1:]
         else:
@@ -124,8 +125,8 @@ class EngineTransient:
         a_x, b_x = self._x
         gp = GasPath(fx, None, back.gg_power, back.pt_power, front.compressor_power)
         self._last = (cond, ngc, a_x, b_x, wf, np_pct, front, back)
-        dNg = (gp.gg_power - gp.compressor_power) / Ng / k.J_GG
-        dNp = (gp.pt_power / Np - load_torque) / (k.J_PT + self.J_load)
+        dNg = (gp.gg_power - gp.compressor_power) / w_gg / k.J_GG
+        dNp = (gp.pt_power / w_pt - load_torque) / (k.J_PT + self.J_load)
         dTm = 0.0 if Tm is None else hs.metal_rate(
             front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, front.combustor.T4, tct41))
         return SpoolRates(dNg, dNp, gp, self._x, dTm, front.T41)
@@ -193,26 +194,23 @@ class EngineTransient:
         self.cond = cond
         n = max(1, math.ceil(dt / self.max_substep - 1e-9))
         h = dt / n
-        keep = 0.0 if self.hold_np else 1.0
+        integrate = METHODS[self.method]
+
+        def f(t: float, y: np.ndarray, stage: int) -> np.ndarray:
+            # the state vector: spool speeds [rad/s] (and the heat sink's metal temperature [K])
+            r = self.rates(y[0], y[1], fuel_at(t), load_torque, cond, slot=stage, Tm=y[2] if self.heat_sink else None)
+            dnp = 0.0 if self.hold_np else r.dNp       # Np held: its integration suppressed
+            return np.array([r.dNg, dnp, r.dTm] if self.heat_sink else [r.dNg, dnp])
+
+        y = np.array([self.w_gg, self.w_pt, self.T_metal] if self.heat_sink else [self.w_gg, self.w_pt])
         for _ in range(n):
-            wf_a = fuel_at(self.time)
-            r1 = self.rates(self.Ng, self.Np, wf_a, load_torque, cond, slot=0, Tm=self.Tm)
-            if self.method == "euler":
-                self.Ng += h * r1.dNg
-                self.Np += keep * h * r1.dNp
-                self.Tm = self.Tm + h * r1.dTm if self.heat_sink else None
-            else:
-                wf_b = fuel_at(self.time + h)
-                Tm_b = self.Tm + h * r1.dTm if self.heat_sink else None
-                r2 = self.rates(self.Ng + h * r1.dNg, self.Np + keep * h * r1.dNp, wf_b, load_torque, cond, slot=1,
-                                Tm=Tm_b)
-                self.Ng += 0.5 * h * (r1.dNg + r2.dNg)
-                self.Np += keep * 0.5 * h * (r1.dNp + r2.dNp)
-                self.Tm = self.Tm + 0.5 * h * (r1.dTm + r2.dTm) if self.heat_sink else None
+            y = integrate(f, self.time, y, h)
             self.time += h
+        self.w_gg, self.w_pt = float(y[0]), float(y[1])
+        self.T_metal = float(y[2]) if self.heat_sink else None
         self.Wf = fuel_at(self.time)
         # the state reported at the end of the step: one more solve at the new state
-        self.rates(self.Ng, self.Np, self.Wf, load_torque, cond, slot=2, Tm=self.Tm)
+        self.rates(self.w_gg, self.w_pt, self.Wf, load_torque, cond, slot=2, Tm=self.T_metal)
         self.state = self.engine.state_from(*self._last)
         return self.state
 
