@@ -165,18 +165,19 @@ class Plant:
         preflight(scenario, self.drive)
         fp = scenario.flight(0.0)
         H, V, climb = fp.altitude, fp.speed, fp.climb_rate
-        #: the simulated engine's condition now (a state of the plant, like its speeds)
-        self.health = scenario.health_at(0.0)
-        self.engine = TurboshaftEngine(self.health)
-        state, P = coupled_trim(H, V, climb_rate=climb, drive=self.drive, engine=self.engine, mass=fp.mass,
+        health = scenario.health_at(0.0)
+        # the maps and gas of the simulated engine; its condition is the transient's (one copy:
+        # :attr:`health`), passed to every solve
+        self.engine = TurboshaftEngine()
+        state, P = coupled_trim(H, V, health, climb_rate=climb, drive=self.drive, engine=self.engine, mass=fp.mass,
                                 delta_T=fp.delta_T)
         # load anticipation from the engine's own fuel-power line at this condition
-        probe = TurboshaftEngine(self.health).trim(FlightCondition(H, V, fp.delta_T), power=0.7 * P)
+        probe = TurboshaftEngine().trim(FlightCondition(H, V, fp.delta_T), power=0.7 * P, health=health)
         self.governor = Governor.from_trims(0.7 * P, probe.Wf, P, state.Wf)
         self.governor.integral = 0.0
         self.transient = EngineTransient(self.engine, state, FlightCondition(H, V, fp.delta_T),
                                          J_load=self.drive.J_load, method=method, heat_sink=heat_sink,
-                                         health=self.health)
+                                         health=health)
         self.frame = PlantFrame(0.0, state, P, climb, "none", self.sensors.measure(self._sensed(state)),
                                 mass=fp.mass, delta_T=fp.delta_T)
 
@@ -217,9 +218,15 @@ class Plant:
             fp = replace(fp, climb_rate=0.0)
         return replace(fp, **self.hold)
 
+    @property
+    def health(self) -> Health:
+        """The simulated engine's condition now (a state of the plant, like its speeds): the
+        transient's, the one copy."""
+        return self.transient.health
+
     def set_health(self, **values: float) -> None:
         """Change health parameters now (a deterioration event from outside the scenario)."""
-        self.health = self.transient.health = self.health.replace(**values)
+        self.transient.health = self.transient.health.replace(**values)
 
     def step(self) -> PlantFrame:
         """Advance one frame; returns the truth and measurements at its end."""
@@ -229,7 +236,7 @@ class Plant:
         H, V, climb, dT = fp.altitude, fp.speed, fp.climb_rate, fp.delta_T
         changes = self.scenario.health_changes(self.t, t1)     # events due and ramps running in this frame
         if changes:
-            self.health = self.transient.health = self.health.replace(**changes)
+            self.transient.health = self.transient.health.replace(**changes)
         if (H, V, dT) != self._cond_key:  # ISA and the ram rise only when the condition moves
             self._cond, self._cond_key = FlightCondition(H, V, dT), (H, V, dT)
         cond = self._cond
