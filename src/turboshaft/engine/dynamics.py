@@ -80,7 +80,7 @@ class EngineTransient:
         self.method = method
         self.hold_np = bool(hold_np)
         self.engine = engine
-        self.health = health if health is not None else engine.health
+        self.health = engine.health_of(health)
         self.cond = cond
         self.J_load = float(J_load)
         self.max_substep = float(max_substep)

@@ -149,7 +149,7 @@ class TurboshaftEngine(GasPathPasses):
         of 0.015 and the gas-generator turbine at P44/P41 = 0.27 (both mid-range on the line), or
         higher where that would put P45 below 1.25 x ambient."""
         pr, wa2c = self.maps.compressor.knee(ngc)
-        hl = health if health is not None else self.health
+        hl = self.health_of(health)
         W2 = wa2c * (1.0 + hl.D_com) * (cond.p2 / P_STD) / math.sqrt(cond.T2 / T_STD)
         # at low power the power turbine needs P45 a little above ambient: keep the guess there
         p41 = 0.95 * pr * cond.p2 / k.K_PS3

@@ -84,6 +84,11 @@ class GasPathPasses:
     """The gas-path pass of an engine with ``health``, ``maps``, ``gas`` properties and a
     ``solver`` (:class:`SolverState`) — the attributes :class:`~turboshaft.engine.engine.TurboshaftEngine` sets."""
 
+    def health_of(self, health: Health | None) -> Health:
+        """The condition a solve computes with: ``health`` when given, else the engine's own (the
+        one place that default is resolved)."""
+        return health if health is not None else self.health
+
     def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
                   load_power: float | None = None, health: Health | None = None):
         """The residual function x -> r of ``matching``: ``x`` the free unknowns in its order,
@@ -173,7 +178,7 @@ class GasPathPasses:
         temperature T41ss (no heat-sink lag: steady state), or a function
         ``T41(T41ss [K], W41 [kg/s], NGc [%])`` returning it [K] (the heat sink in a transient).
         ``health``: the condition to compute with (None: the engine's own)."""
-        hl, maps, props = health if health is not None else self.health, self.maps, self.gas
+        hl, maps, props = self.health_of(health), self.maps, self.gas
         c = compressor(cond.T2, cond.p2, ngc, pr, hl, maps, props)
         b = bleeds(c.W2, c.wa2c, ngc, maps)
         g = self.solver.T_guess

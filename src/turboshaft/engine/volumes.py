@@ -59,7 +59,7 @@ def volume_rates(engine: TurboshaftEngine, cond: FlightCondition, Ng: float, Np:
     ``wf`` [kg/s], load torque ``load_torque`` [N m] on a power-turbine shaft carrying
     ``J_load`` [kg m^2] more, and heat-sink metal temperature ``Tm`` [K] (None: no heat sink),
     with ``health`` (None: the engine's own)."""
-    hl, maps, props = health if health is not None else engine.health, engine.maps, engine.gas
+    hl, maps, props = engine.health_of(health), engine.maps, engine.gas
     if not (p3 > p41 > p45 > 0.0):
         raise EnvelopeError(f"pressures must fall through the engine, got P3 {p3:.0f}, P41 {p41:.0f}, "
                             f"P45 {p45:.0f} Pa")
