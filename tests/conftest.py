@@ -16,6 +16,12 @@ def ros_domain_id() -> int:
     return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
 
 
+@pytest.fixture(scope="module")
+def ros_domain_id_module() -> int:
+    """The same, for a module-scoped fixture (e.g. one recorded bag shared by a module's tests)."""
+    return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
+
+
 @pytest.fixture(scope="session")
 def grid(tmp_path_factory):
     """The 121 x 64 grid, generated once per test session into a private cache folder."""

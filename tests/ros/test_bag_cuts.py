@@ -63,26 +63,35 @@ def test_files_that_are_not_bags_are_said_so(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty.mcap", "random.mcap"]
 
 
-def _demo_bag():
-    from pathlib import Path
+@pytest.fixture(scope="module")
+def recorded_bag(tmp_path_factory, ros_domain_id_module):
+    """A bag recorded by the graph as launch records it (lockstep, zstd chunks, six topics,
+    summary and footer): 8 s of hover with a deterioration at 2 s, 161 frames."""
+    from turboshaft.ros.launch import run as launch
 
-    return Path(__file__).resolve().parents[2] / "bags" / "demo.mcap"
+    d = tmp_path_factory.mktemp("recorded")
+    (d / "short.toml").write_text("duration = 8.0\n[[events]]\nt = 2.0\nhealth = { D_com = -0.01 }\n")
+    out = launch(str(d / "short.toml"), str(d / "run.mcap"), 0.0, domain_id=ros_domain_id_module, log_dir=str(d),
+                 log=lambda *a: None, timeout=300)
+    assert out["status"] == "ok", out
+    return d / "run.mcap"
 
 
 @pytest.mark.slow
-def test_the_recorded_sample_bag_recovers_at_every_97th_byte(tmp_path):
-    """The README's bag, recorded by launch (zstd chunks, six topics, summary and footer), cut at
-    every 97th byte where its structure lives — the header, schemas, channels and first chunks
-    (first 48 kB), the last chunk, message indexes, summary and footer (last 16 kB) — and at
-    every 1067th byte between: each prefix reads to exactly the messages complete in it, in
-    order; every fifth is recovered to a finalized bag holding the same messages."""
+@pytest.mark.ros
+def test_a_recorded_bag_recovers_at_every_97th_byte(tmp_path, recorded_bag):
+    """A bag the graph recorded, cut at every 97th byte (header, schemas, channels, chunks,
+    message indexes, summary, footer): each prefix reads to exactly the messages complete in it,
+    in order; every fifth is recovered to a finalized bag holding the same messages."""
     import io
 
-    data = _demo_bag().read_bytes()
+    from mcap.reader import make_reader
+
+    data = recorded_bag.read_bytes()
     full = [(t, rec.log_time, rec.data) for t, _s, rec in read_partial(io.BytesIO(data))]
-    assert len(full) == 4033
-    cuts = sorted({*range(0, 48_000, 97), *range(len(data) - 16_000, len(data) + 1, 97),
-                   *range(48_000, len(data) - 16_000, 1067), len(data)})
+    with open(recorded_bag, "rb") as f:
+        assert len(full) == make_reader(f).get_summary().statistics.message_count > 800
+    cuts = sorted({*range(0, len(data), 97), len(data)})
     last = 0
     for i, cut in enumerate(cuts):
         got = [(t, rec.log_time, rec.data) for t, _s, rec in read_partial(io.BytesIO(data[:cut]))]
@@ -96,7 +105,8 @@ def test_the_recorded_sample_bag_recovers_at_every_97th_byte(tmp_path):
     assert last == len(full)
 
 
-def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(tmp_path):
+@pytest.mark.ros
+def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(tmp_path, recorded_bag):
     """A std_msgs/String bag on /engine/measurements was "replayed" (50 frames, rc 0), a bag
     without it gave 0 frames and rc 0, duplicated or reversed frames were re-estimated
     silently. Now the first two exit 2 naming what the bag holds; the third estimates each frame
@@ -137,14 +147,15 @@ def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(t
             assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
             assert not (tmp_path / "o.mcap").exists()
 
-    # the sample bag's first 200 frames, then frames 150-179 again and 100 back to 91 (reversed)
-    with open(_demo_bag(), "rb") as f:
+    # the recorded bag's frames, then frames 100-129 again and 100 back to 91 (reversed)
+    with open(recorded_bag, "rb") as f:
         reader = make_reader(f)
         msgs = [(ch.topic, sc.name, sc.data, m.log_time, m.data)
                 for sc, ch, m in reader.iter_messages(topics=list(topics.HOST))]
-    frames = [m for m in msgs if m[0] == topics.MEASUREMENTS][:200]
+    frames = [m for m in msgs if m[0] == topics.MEASUREMENTS][:161]
+    assert len(frames) == 161
     write(tmp_path / "clean.mcap", frames)
-    write(tmp_path / "messy.mcap", frames + frames[150:180] + frames[100:90:-1])
+    write(tmp_path / "messy.mcap", frames + frames[100:130] + frames[100:90:-1])
     out = {}
     for name in ("clean", "messy"):
         r = cli("replay", str(tmp_path / f"{name}.mcap"), "--offline", "--out", str(tmp_path / f"{name}.out.mcap"))
@@ -152,9 +163,9 @@ def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(t
         out[name] = r.stdout + r.stderr
         with open(tmp_path / f"{name}.out.mcap", "rb") as f:
             out[name + "_health"] = [_estimate(m.data) for _s, ch, m in make_reader(f).iter_messages(topics=[topics.HEALTH])]
-    assert "replayed 200 frames" in out["clean"] and "passed" not in out["clean"]
-    assert "replayed 200 frames" in out["messy"] and "40 frames repeated or stamped before" in out["messy"]
-    assert len(out["messy_health"]) == 200
+    assert "replayed 161 frames" in out["clean"] and "passed" not in out["clean"]
+    assert "replayed 161 frames" in out["messy"] and "40 frames repeated or stamped before" in out["messy"]
+    assert len(out["messy_health"]) == 161
     assert out["messy_health"] == out["clean_health"]                   # the same estimates, bit for bit
 
 
