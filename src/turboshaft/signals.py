@@ -1,6 +1,6 @@
 """The signal contract: what the host measures, what the slave estimates, and the envelope
 both work in — defined once; every other module (plant, sensors, estimators, ROS conversions,
-experiments) imports it.
+training, studies) imports it.
 
 Channels are the paper's PS choice (section 3.2): H [m], Vx [m/s], Ng [%], Np [%], p3 [Pa],
 p44 [Pa], T44 [K], T45 [K] (:data:`PAPER_INPUTS`, what the paper's estimators read), and the
