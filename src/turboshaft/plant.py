@@ -88,7 +88,7 @@ def available_power(engine: TurboshaftEngine, cond: FlightCondition, health: Hea
     fa, s = hi.T44 - T45REF, engine.trim_at_speed(cond, b, health=health)
     fb = s.T44 - T45REF
     for _ in range(8):
-        if abs(fb) < 0.5:
+        if abs(fb) < 0.5 or fb == fa:
             break
         a, fa, b = b, fb, b - fb * (b - a) / (fb - fa)
         s = engine.trim_at_speed(cond, b, health=health)

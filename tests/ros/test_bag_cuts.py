@@ -164,7 +164,7 @@ def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(t
         with open(tmp_path / f"{name}.out.mcap", "rb") as f:
             out[name + "_health"] = [_estimate(m.data) for _s, ch, m in make_reader(f).iter_messages(topics=[topics.HEALTH])]
     assert "replayed 161 frames" in out["clean"] and "passed" not in out["clean"]
-    assert "replayed 161 frames" in out["messy"] and "40 frames repeated or stamped before" in out["messy"]
+    assert "replayed 161 frames" in out["messy"] and "40 frames out of order (repeated, stamped before" in out["messy"]
     assert len(out["messy_health"]) == 161
     assert out["messy_health"] == out["clean_health"]                   # the same estimates, bit for bit
 

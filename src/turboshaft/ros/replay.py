@@ -5,13 +5,22 @@ original host topics copied byte for byte, and fresh /adaptive/health and /adapt
 
 from __future__ import annotations
 
+import math
 import time
 from pathlib import Path
 
 from turboshaft.ros import qos, topics
 from turboshaft.ros.bag import schema_text
+from turboshaft.ros.ordering import MAX_JUMP, FrameOrder
 
 HOST_TOPICS = topics.HOST
+#: what a replay leaves out, in the slave's own terms (:mod:`turboshaft.ros.ordering`)
+OUT_OF_ORDER = f"repeated, stamped before the one ahead of them, or over {MAX_JUMP:g} s ahead"
+
+
+def in_time_order() -> FrameOrder:
+    """The slave's frame gate for a bag: one run, so a silence never starts a new one."""
+    return FrameOrder(new_run_after=math.inf)
 
 
 def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dict:
@@ -37,7 +46,7 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     model = AdaptiveModel(model_file)
     t0 = time.perf_counter()
     counts = {"frames": 0, "refused": 0, "out_of_order": 0}
-    last = None
+    order = in_time_order()
     with open(bag, "rb") as fin, atomic_output(out, "wb", inputs=[bag]) as fout:
         reader = make_reader(fin)
         w = Writer(fout, chunk_size=64 * 1024, compression=CompressionType.ZSTD)
@@ -58,11 +67,9 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
             if channel.topic != topics.MEASUREMENTS:
                 continue
             msg = deserialize_message(message.data, meas_cls)
-            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-            if last is not None and stamp <= last:
-                counts["out_of_order"] += 1       # a repeated or earlier frame: estimated once, in time order
+            if order.check(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, 0.0) is not None:
+                counts["out_of_order"] += 1       # estimated once, in time order, as the slave does
                 continue
-            last = stamp
             try:
                 r = model.update(convert.measurements_from_msg(msg))
             except MeasurementError:
@@ -82,8 +89,8 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
     log(f"replayed {counts['frames']} frames offline in {wall:.2f} s ({counts['frames_per_s']:.0f} frames/s); "
         f"wrote {out}")
     if counts["out_of_order"]:
-        log(f"replay: {counts['out_of_order']} frames repeated or stamped before the one ahead of them were copied "
-            "but not estimated (the adaptive model runs forward in time)")
+        log(f"replay: {counts['out_of_order']} frames out of order ({OUT_OF_ORDER}) were copied but not estimated "
+            "(the adaptive model runs forward in time)")
     return counts
 
 
@@ -116,7 +123,7 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
     node.create_subscription(HealthEstimate, topics.HEALTH,
                              lambda m: answered.add(m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec),
                              qos.FRAMES)
-    n, unanswered, subscribed, skipped, last = 0, 0, False, 0, None
+    n, unanswered, subscribed, skipped, order = 0, 0, False, 0, in_time_order()
     try:
         deadline = time.monotonic() + wait_subscriber
         while pubs[topics.MEASUREMENTS].get_subscription_count() == 0 and time.monotonic() < deadline:
@@ -130,11 +137,9 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
             t_start = time.monotonic()
             for _s, channel, message in make_reader(f).iter_messages(topics=list(pubs)):
                 stamp = _stamp_ns(message.data)
-                if channel.topic == topics.MEASUREMENTS:
-                    if last is not None and stamp <= last:
-                        skipped += 1             # a repeated or earlier frame: not published again
-                        continue
-                    last = stamp
+                if channel.topic == topics.MEASUREMENTS and order.check(stamp * 1e-9, 0.0) is not None:
+                    skipped += 1                 # out of order: not published again
+                    continue
                 first = stamp if first is None else first
                 if rtf > 0:
                     due = t_start + (stamp - first) * 1e-9 / rtf
@@ -155,7 +160,7 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
                                                               f"{unanswered} not within {answer_timeout:g} s"
                                                               if rtf == 0 and subscribed else ""))
         if skipped:
-            log(f"replay: {skipped} frames repeated or stamped before the one ahead of them were not published")
+            log(f"replay: {skipped} frames out of order ({OUT_OF_ORDER}) were not published")
     except KeyboardInterrupt:
         pass
     finally:
