@@ -48,9 +48,10 @@ def run(args) -> int:
         if model_file is None and METHODS[args.method].kind == "baseline":
             # the node never trains: the command makes (or finds) the file first
             from turboshaft.control.scenario import get
+            from turboshaft.plant import preflight
             from turboshaft.training.baselines import train_baseline
 
-            get(args.scenario)                  # a bad scenario is refused before minutes of training
+            preflight(get(args.scenario))       # a bad scenario is refused before minutes of training
             model_file = str(train_baseline(args.method, log=log))
         out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method,
                      sim_time=args.use_sim_time, install_base=args.install_base, model_file=model_file,
