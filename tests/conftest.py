@@ -16,9 +16,9 @@ def ros_domain_id() -> int:
     return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
 
 
-@pytest.fixture(scope="module")
-def ros_domain_id_module() -> int:
-    """The same, for a module-scoped fixture (e.g. one recorded bag shared by a module's tests)."""
+@pytest.fixture(scope="session")
+def ros_domain_id_session() -> int:
+    """The same, for a session-scoped fixture (e.g. one recorded bag shared by several modules)."""
     return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
 
 
@@ -31,3 +31,22 @@ def grid(tmp_path_factory):
 
     os.environ["TURBOSHAFT_CACHE"] = str(tmp_path_factory.mktemp("cache"))
     return grid_data(workers=2)
+
+
+@pytest.fixture
+def cli(capsys):
+    """Run ``turboshaft ARGS`` in this process as the console script runs it: returns (exit code,
+    stdout, stderr). An exception the command lets through fails the test (where a subprocess
+    would print a traceback); argparse's own exits are caught as their codes."""
+    from turboshaft.cli import main
+
+    def run(*args: str) -> tuple[int, str, str]:
+        capsys.readouterr()
+        try:
+            rc = main(list(args))
+        except SystemExit as exc:   # argparse: usage errors exit 2
+            rc = exc.code if isinstance(exc.code, int) else 1
+        out, err = capsys.readouterr()
+        return rc, out, err
+
+    return run

@@ -22,6 +22,8 @@ CASES = [
     (["study", "--design-seed", "-1", "--out", "{tmp}/s"], 2, "design seed must be >= 0"),
     (["study", "--cases", "1000000000", "--out", "{tmp}/s"], 2, "beyond 100,000"),
     (["study", "--cases", "2", "--scheduler", "nonsense", "--out", "{tmp}/s"], 2, "nonsense"),
+    (["study", "--cases", "2", "--scheduler-timeout", "0", "--out", "{tmp}/s"], 2, "above 0"),
+    (["train", "--scheduler-timeout", "nan"], 2, "above 0"),
     (["echo", "/adaptive/health", "--domain-id", "500"], 2, "0-101"),
     (["launch", "--model-file", "/nonexistent.npz"], 2, "no such model file"),
     (["case", "fig7", "--method", "ekf", "--model-file", "/nonexistent.npz"], 2, "for one learned method"),
@@ -48,11 +50,10 @@ CASES = [
 
 
 @pytest.mark.parametrize("args,code,message", CASES, ids=[" ".join(c[0]) for c in CASES])
-def test_hostile_command_lines_get_a_reason_not_a_traceback(tmp_path, args, code, message):
-    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
-    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True, timeout=300)
-    assert r.returncode == code, (r.returncode, r.stderr[-1500:])
-    assert message in r.stderr + r.stdout and "Traceback" not in r.stderr + r.stdout
+def test_hostile_command_lines_get_a_reason_not_a_traceback(tmp_path, cli, args, code, message):
+    rc, out, err = cli(*(a.replace("{tmp}", str(tmp_path)) for a in args))
+    assert rc == code, (rc, err[-1500:])
+    assert message in err + out and "Traceback" not in err + out
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
@@ -68,7 +69,7 @@ def test_launch_does_not_replace_a_bag_without_force(tmp_path):
         assert bag.read_bytes() == b"x" * 1000
 
 
-def test_commands_do_not_overwrite_their_own_inputs(tmp_path):
+def test_commands_do_not_overwrite_their_own_inputs(tmp_path, cli):
     """simulate --scenario s.toml --out s.toml, --fuel step.csv --out step.csv, --out x.png --plot
     x.png, replay --out m.npz --model-file m.npz: refused before anything runs, inputs intact."""
     scen = tmp_path / "s.toml"
@@ -87,13 +88,13 @@ def test_commands_do_not_overwrite_their_own_inputs(tmp_path):
               model)]
     before = {p: p.read_bytes() for p in (scen, step, model, bag)}
     for args, message, _ in cases:
-        r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True, timeout=120)
-        assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+        rc, _out, err = cli(*args)
+        assert rc == 2 and message in err, (args, err)
     assert {p: p.read_bytes() for p in before} == before
     assert not (tmp_path / "x.png").exists()
 
 
-def test_a_flight_the_rotor_and_engine_cannot_fly_is_refused_before_it_runs(tmp_path):
+def test_a_flight_the_rotor_and_engine_cannot_fly_is_refused_before_it_runs(tmp_path, cli):
     """A climb of 300 m in 1 s ran until the rotor turned backwards (Np -2135 % in the last CSV
     row; launch showed HPP 84,700 kW); a fast descent hit the vortex ring mid-run. Both are now
     refused by simulate and launch before anything starts, the time and the powers named."""
@@ -105,9 +106,8 @@ def test_a_flight_the_rotor_and_engine_cannot_fly_is_refused_before_it_runs(tmp_
         (tmp_path / name).write_text(text)
         for args in (["simulate", "--scenario", str(tmp_path / name), "--out", str(tmp_path / "out.csv")],
                      ["launch", "--scenario", str(tmp_path / name), "--record", str(tmp_path / "b.mcap")]):
-            r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True,
-                               timeout=120)
-            assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+            rc, _out, err = cli(*args)
+            assert rc == 2 and message in err, (args, err)
             assert not (tmp_path / "out.csv").exists() and not (tmp_path / "b.mcap").exists()
 
 
@@ -126,10 +126,10 @@ def test_a_scheduler_address_where_no_scheduler_listens_is_refused_in_seconds(tm
     threading.Thread(target=lambda: held.append(srv.accept()), daemon=True).start()   # accepts, says nothing
     t0 = time.monotonic()
     r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "study", "--cases", "2", "--scheduler",
-                        f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "s")], capture_output=True, text=True,
-                       timeout=120)
-    assert r.returncode == 2 and "said nothing for 10 s: not a Dask scheduler" in r.stderr, r.stderr
-    assert "Traceback" not in r.stderr and time.monotonic() - t0 < 40
+                        f"tcp://127.0.0.1:{port}", "--scheduler-timeout", "1.5", "--out", str(tmp_path / "s")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "said nothing for 1.5 s: not a Dask scheduler" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr and time.monotonic() - t0 < 30
     threading.Thread(target=lambda: held.append(srv.accept()), daemon=True).start()
     p = subprocess.Popen([sys.executable, "-m", "turboshaft.cli", "study", "--cases", "2", "--scheduler",
                           f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "s")], stderr=subprocess.PIPE, text=True)

@@ -45,11 +45,12 @@ def test_any_prefix_of_a_bag_recovers_its_complete_messages(tmp_path):
     assert counts == sorted(counts) and counts[-1] == 400   # more bag, never fewer messages
 
 
-def test_files_that_are_not_bags_are_said_so(tmp_path):
+def test_files_that_are_not_bags_are_said_so(tmp_path, capsys):
     """Empty or random files: `bag info` said "NOT finalized (bag recover repairs it)" with exit 0,
-    `bag recover` and live `replay` gave tracebacks. Now each says it is not an MCAP bag, exit 2."""
-    import subprocess
-    import sys
+    `bag recover` and live `replay` gave tracebacks. Now each says it is not an MCAP bag, exit 2
+    (the commands run in this process, as the console script runs them: a traceback would fail
+    the test)."""
+    from turboshaft.cli import main
 
     (tmp_path / "empty.mcap").write_bytes(b"")
     (tmp_path / "random.mcap").write_bytes(np.random.default_rng(0).bytes(5000))
@@ -57,24 +58,10 @@ def test_files_that_are_not_bags_are_said_so(tmp_path):
         f = str(tmp_path / name)
         for args in (["bag", "info", f], ["bag", "recover", f, str(tmp_path / "out.mcap")],
                      ["replay", f, "--offline", "--out", str(tmp_path / "o.mcap")], ["replay", f]):
-            r = subprocess.run([sys.executable, "-m", "turboshaft.cli", *args], capture_output=True, text=True,
-                               timeout=120)
-            assert r.returncode == 2 and "is not an MCAP bag" in r.stderr and "Traceback" not in r.stderr, (args, r)
+            rc = main(args)
+            err = capsys.readouterr().err
+            assert rc == 2 and "is not an MCAP bag" in err, (args, rc, err)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty.mcap", "random.mcap"]
-
-
-@pytest.fixture(scope="module")
-def recorded_bag(tmp_path_factory, ros_domain_id_module):
-    """A bag recorded by the graph as launch records it (lockstep, zstd chunks, six topics,
-    summary and footer): 8 s of hover with a deterioration at 2 s, 161 frames."""
-    from turboshaft.ros.launch import run as launch
-
-    d = tmp_path_factory.mktemp("recorded")
-    (d / "short.toml").write_text("duration = 8.0\n[[events]]\nt = 2.0\nhealth = { D_com = -0.01 }\n")
-    out = launch(str(d / "short.toml"), str(d / "run.mcap"), 0.0, domain_id=ros_domain_id_module, log_dir=str(d),
-                 log=lambda *a: None, timeout=300)
-    assert out["status"] == "ok", out
-    return d / "run.mcap"
 
 
 @pytest.mark.slow
@@ -87,9 +74,9 @@ def test_a_recorded_bag_recovers_at_every_97th_byte(tmp_path, recorded_bag):
 
     from mcap.reader import make_reader
 
-    data = recorded_bag.read_bytes()
+    data = recorded_bag["file"].read_bytes()
     full = [(t, rec.log_time, rec.data) for t, _s, rec in read_partial(io.BytesIO(data))]
-    with open(recorded_bag, "rb") as f:
+    with open(recorded_bag["file"], "rb") as f:
         assert len(full) == make_reader(f).get_summary().statistics.message_count > 800
     cuts = sorted({*range(0, len(data), 97), len(data)})
     last = 0
@@ -148,7 +135,7 @@ def test_bags_of_other_schemas_are_refused_and_repeated_frames_not_reestimated(t
             assert not (tmp_path / "o.mcap").exists()
 
     # the recorded bag's frames, then frames 100-129 again and 100 back to 91 (reversed)
-    with open(recorded_bag, "rb") as f:
+    with open(recorded_bag["file"], "rb") as f:
         reader = make_reader(f)
         msgs = [(ch.topic, sc.name, sc.data, m.log_time, m.data)
                 for sc, ch, m in reader.iter_messages(topics=list(topics.HOST))]

@@ -251,15 +251,13 @@ def test_bag_of_a_killed_recorder_is_still_readable(tmp_path, ros_domain_id, sto
 
 
 @pytest.mark.slow
-def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id):
+def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id, recorded_bag):
     from turboshaft.ros.replay import offline
 
-    bag = tmp_path / "live.mcap"
-    out = launch("table3_2", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None)
-    live = out["results"]
+    bag, live, frames = recorded_bag["file"], recorded_bag["results"], recorded_bag["frames"]
     counts = offline(str(bag), str(tmp_path / "offline.mcap"), log=lambda *a: None)
     again = results_from_bag(str(tmp_path / "offline.mcap"))
-    assert counts["frames"] == 801 and again["frames_estimate"] == 801
+    assert counts["frames"] == frames and again["frames_estimate"] == frames
     for k in ("d_com", "d_gas", "d_pow"):
         assert again["D_est"][k] == pytest.approx(live["D_est"][k], abs=1e-12)
     # live replay: nobody listening is said and exits 3; in lockstep a live slave answers every frame
@@ -278,7 +276,8 @@ def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id):
         slave.send_signal(2)
         slave.wait(timeout=20)
     assert rep.returncode == 0, rep.stdout + rep.stderr
-    assert "published 801 measurement frames" in rep.stdout and "801 answered, 0 not" in rep.stdout
+    assert f"published {frames} measurement frames" in rep.stdout, rep.stdout
+    assert f"{frames} answered, 0 not" in rep.stdout, rep.stdout
 
 
 @pytest.mark.slow
@@ -399,21 +398,19 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
 
 
 @pytest.mark.slow
-def test_rosbag2_directory_layout_reads_with_the_rosbag2_reader(tmp_path, ros_domain_id):
+def test_rosbag2_directory_layout_reads_with_the_rosbag2_reader(tmp_path, recorded_bag):
     from rosbags.rosbag2 import Reader
 
-    bag_dir = tmp_path / "fig6bag"
-    out = launch("table3_2", str(bag_dir), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None)
-    assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
-    assert (bag_dir / "metadata.yaml").is_file() and (bag_dir / "fig6bag_0.mcap").is_file()
+    bag_dir, frames = recorded_bag["folder"], recorded_bag["frames"]   # launch --record short: rosbag2's layout
+    assert (bag_dir / "metadata.yaml").is_file() and (bag_dir / "short_0.mcap").is_file()
     with Reader(bag_dir) as reader:        # reads metadata.yaml, then the MCAP storage
         counts = {c.topic: c.msgcount for c in reader.connections}
-        assert counts["/engine/measurements"] == 801 and counts["/adaptive/health"] == 801
+        assert counts["/engine/measurements"] == frames and counts["/adaptive/health"] == frames
         assert reader.message_count == sum(counts.values())
     # the project's own bag tools take the folder as they take a file (they said "no bag at")
     info = subprocess.run([sys.executable, "-m", "turboshaft.cli", "bag", "info", str(bag_dir)], capture_output=True,
                           text=True, timeout=120)
-    assert info.returncode == 0 and "finalized" in info.stdout and "801 messages" in info.stdout, info.stderr
+    assert info.returncode == 0 and "finalized" in info.stdout and f"{frames} messages" in info.stdout, info.stdout
     again = tmp_path / "again.mcap"
     rep = subprocess.run([sys.executable, "-m", "turboshaft.cli", "replay", str(bag_dir), "--offline", "--out",
                           str(again)], capture_output=True, text=True, timeout=300)

@@ -174,7 +174,7 @@ def run(args) -> int:
         results = []
         from turboshaft.parallel.executor import executor_for
 
-        executor = executor_for(args.scheduler, args.workers, log=log) if args.seeds > 1 else None
+        executor = executor_for(args.scheduler, args.workers, log=log, timeout=args.scheduler_timeout) if args.seeds > 1 else None
         if executor is not None:
             seeds = range(args.seed, args.seed + args.seeds)
             combos = [(m, sc) for m in methods for sc in points]

@@ -18,6 +18,19 @@ def positive_int(text: str) -> int:
     return v
 
 
+def positive_float(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    import math
+
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number above 0, got {text}")
+    return v
+
+
 def image_path(text: str) -> str:
     """argparse type: a file name whose suffix matplotlib can draw to (checked before any work, so
     a run is never spent on a figure that cannot be written)."""
@@ -58,4 +71,13 @@ def add_executor(p, what: str = "the work") -> None:
     p.add_argument("--workers", type=positive_int,
                    help="worker processes of a local Dask cluster started for the run (default: no Dask, "
                    "this machine's processes)")
+    add_scheduler_timeout(p)
+
+
+def add_scheduler_timeout(p) -> None:
+    """--scheduler-timeout: how long a scheduler address has to answer before it is refused."""
+    from turboshaft.parallel.executor import CONNECT_TIMEOUT
+
+    p.add_argument("--scheduler-timeout", type=positive_float, default=CONNECT_TIMEOUT, metavar="SECONDS",
+                   help=f"refuse a --scheduler address that has not answered in SECONDS (default {CONNECT_TIMEOUT:g})")
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from turboshaft.commands.common import positive_int
+from turboshaft.commands.common import add_scheduler_timeout, positive_int
 
 
 def add_parser(sub) -> None:
@@ -34,6 +34,7 @@ def add_parser(sub) -> None:
     where.add_argument("--scheduler", metavar="tcp://HOST:8786", help="an existing Dask scheduler")
     where.add_argument("--workers", type=positive_int, help="local cluster: worker processes (default: cores)")
     where.add_argument("--serial", action="store_true", help="run in this process, no Dask")
+    add_scheduler_timeout(p)
     p.add_argument("--report", nargs="?", const="reports/study", metavar="DIR",
                    help="write the maps and tables of the study to DIR (default reports/study) once it is complete")
     p.set_defaults(func=run)
@@ -49,7 +50,8 @@ def run(args) -> int:
                          methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()),
                          seeds=args.seeds, duration=args.duration,
                          flight=tuple(f.strip() for f in args.flight.split(",") if f.strip()))
-        executor = make_executor(args.scheduler, args.workers, args.serial, log=log)
+        executor = make_executor(args.scheduler, args.workers, args.serial, log=log,
+                                 timeout=args.scheduler_timeout)
     except (StudyError, ConnectionError, RuntimeError, ValueError, OSError) as exc:
         print(f"turboshaft study: {exc}", file=sys.stderr)
         return 2

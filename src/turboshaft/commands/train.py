@@ -58,7 +58,7 @@ def _baselines(args) -> int:
 def _train(args) -> int:
     from turboshaft.estimation.registry import shipped_model_path
     from turboshaft.fileio import OutputError
-    from turboshaft.parallel.executor import executor_for
+    from turboshaft.parallel.executor import CONNECT_TIMEOUT, executor_for
     from turboshaft.training.fit import format_report, run
 
     out_dir = shipped_model_path("mrr").parent if args.ship else Path(args.out_dir)
@@ -70,7 +70,8 @@ def _train(args) -> int:
     except OSError as exc:
         raise OutputError(f"cannot write model files into {out_dir}: {exc.strerror or exc}") from None
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
-    executor = executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log)
+    executor = executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log,
+                            timeout=getattr(args, "scheduler_timeout", CONNECT_TIMEOUT))
     try:
         r = run(out_dir, ps=not args.no_ps, select=args.select, log=log, executor=executor)
     finally:

@@ -78,11 +78,15 @@ def _probe(address: str, timeout: float) -> None:
         raise ConnectionError(f"{address} is not a Dask scheduler (it answered {first[:12]!r} to a new connection)")
 
 
+CONNECT_TIMEOUT = 10.0   # [s] for a scheduler to answer a new connection (--scheduler-timeout)
+WORKER_TIMEOUT = 30.0    # [s] for a scheduler without workers to get one
+
+
 class DaskExecutor:
     """The tasks on a Dask cluster: an existing one at ``address``, or ``cluster`` (owned)."""
 
-    def __init__(self, address: str | None = None, cluster=None, log=print, connect_timeout: float = 10.0,
-                 worker_timeout: float = 30.0):
+    def __init__(self, address: str | None = None, cluster=None, log=print, connect_timeout: float = CONNECT_TIMEOUT,
+                 worker_timeout: float = WORKER_TIMEOUT):
         try:
             from distributed import Client
         except ImportError as exc:   # the 'study' extra
@@ -157,18 +161,21 @@ class LocalDaskExecutor(DaskExecutor):
         super().__init__(cluster=cluster, log=log)
 
 
-def make_executor(scheduler: str | None = None, workers: int | None = None, serial: bool = False, log=print):
-    """The executor a command line asks for: ``serial``, a scheduler address, or a local cluster."""
+def make_executor(scheduler: str | None = None, workers: int | None = None, serial: bool = False, log=print,
+                  timeout: float = CONNECT_TIMEOUT):
+    """The executor a command line asks for: ``serial``, a scheduler address (``timeout`` [s] for
+    it to answer), or a local cluster."""
     if serial:
         return SerialExecutor()
     if scheduler:
-        return DaskExecutor(address=scheduler, log=log)
+        return DaskExecutor(address=scheduler, log=log, connect_timeout=timeout)
     return LocalDaskExecutor(workers, log=log)
 
 
-def executor_for(scheduler: str | None = None, workers: int | None = None, log=print):
+def executor_for(scheduler: str | None = None, workers: int | None = None, log=print,
+                 timeout: float = CONNECT_TIMEOUT):
     """A Dask executor when a scheduler or a worker count is given, else None (the caller's
     default: its own local processes)."""
     if scheduler or workers:
-        return make_executor(scheduler, workers, log=log)
+        return make_executor(scheduler, workers, log=log, timeout=timeout)
     return None
