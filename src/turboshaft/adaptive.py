@@ -138,6 +138,7 @@ class AdaptiveModel:
         self._cond_key = None
         self._cond = None
         self._inlet = make_filter(INLET_FILTER, frame_period)
+        self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
 
     def reset(self) -> None:
         """Forget the estimator's and the filter's state, the onboard model's warm starts and the
@@ -147,6 +148,7 @@ class AdaptiveModel:
         self.engine = TurboshaftEngine()
         self._cond_key = self._cond = None
         self._inlet.reset()
+        self._tracked = np.zeros(len(ESTIMATED))
         self.last = None
 
     def estimate(self, x: np.ndarray) -> tuple[np.ndarray, float]:
@@ -157,9 +159,11 @@ class AdaptiveModel:
     def update(self, frame) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result."""
         x = check_frame(frame)
-        y, dt_est = self.estimate(x)
-        raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
-        d = {n: float(v) for n, v in zip(ESTIMATED, self.filter(y))}
+        tracking = getattr(self.estimator, "tracks_onboard", False)
+        if not tracking:
+            y, dt_est = self.estimate(x)
+            raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
+            d = {n: float(v) for n, v in zip(ESTIMATED, self.filter(y))}
         H, Vx, Ng, Np = x[_H], x[_VX], x[_NG], x[_NP]
         inside = bool(in_flight_envelope(H, Vx) and self.estimator.in_envelope(x, margin=self.envelope_margin))
         outside = [] if inside else _outside(H, Vx) + self.estimator.outside(x, margin=self.envelope_margin)
@@ -175,6 +179,10 @@ class AdaptiveModel:
             inside = False
             outside.append(f"the day: ISA{dT:+.1f} K from T2 (the estimator was built for ISA{day[0]:+g}.."
                            f"{day[1]:+g} K; beyond {margin:.1f} K of it a hot or cold day reads as deterioration)")
+        if tracking:
+            # the onboard model is solved with the health it holds (the last frame's filtered
+            # estimate); its gas path against the measured one gives this frame's estimate
+            d = dict(zip(ESTIMATED, self._tracked))
         # keep the onboard model's health physical even when the estimator extrapolates
         health = Health(**{k: min(max(v, -HEALTH_CLIP), HEALTH_CLIP) for k, v in d.items()})
         t0 = time.perf_counter()
@@ -187,14 +195,30 @@ class AdaptiveModel:
             # two chord iterations per frame from the last frame's solution; what is left of the
             # correction (residual below 1e-4) is finished in the next frames
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health)
+            model_time = time.perf_counter() - t0
+            if tracking:
+                d, raw, dt_est = self._track(x, st, health)
             result = AdaptiveResult({**_ZERO_HEALTH, **d}, st.Ng, st.Np, st.SMC, st.power,
-                                    dt_est, time.perf_counter() - t0, inside, warnings=st.warnings, raw=raw,
+                                    dt_est, model_time, inside, warnings=st.warnings, raw=raw,
                                     outside=outside)
         except (EnvelopeError, TurboshaftError) as exc:
             prev = self.last
+            if tracking:     # no model, no residual: the health held, nothing new learned
+                raw, dt_est = dict(d), 0.0
             result = AdaptiveResult({**_ZERO_HEALTH, **d}, Ng, Np,
                                     prev.SMC if prev else math.nan, prev.HPP if prev else math.nan,
                                     dt_est, time.perf_counter() - t0, inside, valid=False, message=str(exc), raw=raw,
                                     outside=outside)
         self.last = result
         return result
+
+    def _track(self, x: np.ndarray, state, health: Health) -> tuple[dict, dict, float]:
+        """A tracking estimator's frame: its estimate from the onboard model's residuals at
+        ``health``, filtered, and kept as the health of the next frame's solve."""
+        t0 = time.perf_counter()
+        D_model = np.array([getattr(health, n) for n in ESTIMATED])
+        model_values = np.array([getattr(state, c) for c in self.estimator.channels])
+        y = self.estimator.correct(x, model_values, D_model)
+        dt_est = time.perf_counter() - t0
+        self._tracked = self.filter(y)
+        return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y))), dt_est)

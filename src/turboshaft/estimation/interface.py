@@ -60,7 +60,38 @@ class HealthEstimator:
     day_range: tuple[float, float] | None = None
 
 
-class LearnedEstimator(HealthEstimator):
+class TrainedRanges:
+    """The envelope test of an estimator built on a fitted model: each of the model's input
+    channels against its training range (``model.input_min_`` .. ``input_max_``). Needs
+    ``self.model`` and ``self._in_idx`` (the model's channels in a frame, None: all, in order)."""
+
+    def _init_ranges(self, model, in_names) -> None:
+        # the envelope test runs every frame: its constants once, in the model's input order
+        lo, hi = np.asarray(model.input_min_, float), np.asarray(model.input_max_, float)
+        self._envelope = (lo, hi, hi - lo, np.array([noise_sd(n, 0.0) if n not in RELATIVE else 0.0 for n in in_names]),
+                          np.array([noise_sd(n, 1.0) if n in RELATIVE else 0.0 for n in in_names]))
+
+    def in_envelope(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> bool:
+        """Every channel within its training range widened by the larger of ``margin`` x its
+        span and ``noise_margin`` standard deviations of its sensor noise (so that ordinary
+        noise on a channel the training held constant, Np at 100 %, is not 'outside')."""
+        xm, lo, hi, widen = self._bounds(x, margin, noise_margin)
+        return bool(np.all((xm >= lo - widen) & (xm <= hi + widen)))
+
+    def _bounds(self, x: np.ndarray, margin: float, noise_margin: float):
+        """(the model's channels of ``x``, training lows, highs, allowance) of the envelope test."""
+        xm = x if self._in_idx is None else x[self._in_idx]
+        lo, hi, span, sd_abs, sd_rel = self._envelope
+        return xm, lo, hi, np.maximum(margin * span, noise_margin * (sd_abs + sd_rel * np.abs(xm)))
+
+    def outside(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> list[str]:
+        xm, lo, hi, widen = self._bounds(x, margin, noise_margin)
+        names = list(getattr(self.model, "input_names_", CHANNELS))
+        return [f"{n} = {v:.6g} {UNITS.get(n, '')} (trained {a:.6g}..{b:.6g}, allowed {a - w:.6g}..{b + w:.6g})".replace(
+                "  ", " ") for n, v, a, b, w in zip(names, xm, lo, hi, widen) if not a - w <= v <= b + w]
+
+
+class LearnedEstimator(TrainedRanges, HealthEstimator):
     """A fitted learning model as a health estimator (stateless)."""
 
     def __init__(self, model, name: str = "learned"):
@@ -89,35 +120,13 @@ class LearnedEstimator(HealthEstimator):
             self.day_range = tuple(float(v) for v in env["delta_T_K"])
         elif "T2" not in in_names:
             self.day_range = (0.0, 0.0)
-        # the envelope test runs every frame: its constants once, in the model's input order
-        lo, hi = np.asarray(model.input_min_, float), np.asarray(model.input_max_, float)
-        self._envelope = (lo, hi, hi - lo, np.array([noise_sd(n, 0.0) if n not in RELATIVE else 0.0 for n in in_names]),
-                          np.array([noise_sd(n, 1.0) if n in RELATIVE else 0.0 for n in in_names]))
+        self._init_ranges(model, in_names)
 
     def estimate(self, x: np.ndarray) -> np.ndarray:
         if self._in_idx is not None:
             x = x[self._in_idx]
         y = self.model.predict(x)
         return y if self._out_idx is None else y[self._out_idx]
-
-    def in_envelope(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> bool:
-        """Every channel within its training range widened by the larger of ``margin`` x its
-        span and ``noise_margin`` standard deviations of its sensor noise (so that ordinary
-        noise on a channel the training held constant, Np at 100 %, is not 'outside')."""
-        xm, lo, hi, widen = self._bounds(x, margin, noise_margin)
-        return bool(np.all((xm >= lo - widen) & (xm <= hi + widen)))
-
-    def _bounds(self, x: np.ndarray, margin: float, noise_margin: float):
-        """(the model's channels of ``x``, training lows, highs, allowance) of the envelope test."""
-        xm = x if self._in_idx is None else x[self._in_idx]
-        lo, hi, span, sd_abs, sd_rel = self._envelope
-        return xm, lo, hi, np.maximum(margin * span, noise_margin * (sd_abs + sd_rel * np.abs(xm)))
-
-    def outside(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> list[str]:
-        xm, lo, hi, widen = self._bounds(x, margin, noise_margin)
-        names = list(getattr(self.model, "input_names_", CHANNELS))
-        return [f"{n} = {v:.6g} {UNITS.get(n, '')} (trained {a:.6g}..{b:.6g}, allowed {a - w:.6g}..{b + w:.6g})".replace(
-                "  ", " ") for n, v, a, b, w in zip(names, xm, lo, hi, widen) if not a - w <= v <= b + w]
 
 
 class LowPassFilter:

@@ -8,6 +8,8 @@ method          what it is
                 (shipped model file ``estimator_mrr.npz``)
 ``mrr-paper``   MRR-LSSVR with the paper's settings Q = 300, gamma = 2^18, v = 1.2
                 (shipped model file ``estimator_mrr_paper.npz``)
+``mrr-track``   MRR-LSSVR learning the gain on the onboard model's residuals over the engine's
+                operating range (:mod:`turboshaft.estimation.tracking`; ``estimator_mrr_track.npz``)
 ``rr``          RR-LSSVR, one support set per output (baseline; its model file made by a command)
 ``lssvr``       full LSSVR, every training sample a support vector (baseline; its model file made by a command)
 ``bpnn``        BP neural network (baseline; its model file made by a command)
@@ -46,6 +48,7 @@ LEARNED_FILTER = "cusum"
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_FILTER),
     Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
+    Method("mrr-track", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr_track.npz", LEARNED_FILTER),
     Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
     Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER),
     Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER),
@@ -87,6 +90,10 @@ def create(name: str = "mrr", model_file: str | Path | None = None) -> HealthEst
         if m.kind != "shipped":
             raise EstimatorError(missing_model_file(name))
         model_file = shipped_model_path(name)
+    from turboshaft.estimation.tracking import KIND, TrackingEstimator
     from turboshaft.learning import load_model
 
-    return LearnedEstimator(load_model(model_file), name=name)
+    model = load_model(model_file)
+    if (getattr(model, "metadata_", None) or {}).get("extra", {}).get("kind") == KIND:
+        return TrackingEstimator(model, name=name)
+    return LearnedEstimator(model, name=name)

@@ -1,0 +1,104 @@
+"""Health estimation that tracks the onboard model: a learned gain on its residuals.
+
+The paper's estimator maps the measurements to the deteriorations directly, so the operating
+line it was trained on is built into it: a power, a weight or a day it never saw reads as
+deterioration (issue 20 measured 38-70 % E1 at +-10 % gross weight, 410-550 % at ISA +-15 K).
+This estimator asks a better-posed question of the same learning machine. The adaptive model
+already solves its onboard engine every frame at the measured flight condition and spool
+speeds, with the health it believes; what the engine measures against what that model says,
+
+    r = ln(y_measured) - ln(y_model(D_model)),    y = (p3, p44, T44, T45),
+
+is what is left to explain, and to first order r = J (D - D_model) with J the sensitivity of the
+gas path to the health at that operating point. The estimate is one weighted least-squares
+(Gauss-Newton) step from the model's health,
+
+    D_raw = D_model + G(op) r,    G = (J' W J)^-1 J' W,
+
+W the inverse covariance of r: the sensors' noise, and the noise of the measured Ng and Np that
+the model is solved at, carried through its sensitivity to them. The gain G (3 x 4) depends on
+the operating point op = (H, Vx, Ng, Np, T2) only — a smooth function of five inputs, which a
+multi-output MRR-LSSVR (the paper's Eqs. 11-20) learns once over the engine's operating range
+(:mod:`turboshaft.training.tracking`), 12 outputs sharing one support set.
+
+Why this holds in any flight: G only sets how fast and how quietly the loop converges, not where.
+At the fixed point r = 0 — the model's gas path equals the engine's — and with four residuals
+and three unknowns that is the true health whatever the errors of the learned G (as long as
+G J is non-singular and I - G J a contraction, which the training checks). The flight condition,
+the power, the weight and the day enter through the onboard model's physics, not through a
+regression that must have seen them. What G does not know is what the steady model cannot
+say: a transient, where the engine is not in balance; the adaptive loop holds the estimate
+there (:class:`turboshaft.adaptive.QuasiSteady`).
+
+The gain's model file is an ordinary MRR-LSSVR model file (:mod:`turboshaft.learning.model_file`)
+whose outputs are named ``G:D_com/p3`` ... and whose ``extra`` names ``"kind": "tracking-gain"``,
+the residual channels and the days it was built for.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from turboshaft.estimation.interface import EstimatorError, HealthEstimator, TrainedRanges
+from turboshaft.signals import CHANNELS, ESTIMATED, GAS_CHANNELS
+
+#: the model-file marker of a tracking gain
+KIND = "tracking-gain"
+#: the operating point the gain is a function of (the channels the onboard model is solved at)
+GAIN_INPUTS = ("H", "Vx", "Ng", "Np", "T2")
+
+
+def gain_names(channels=GAS_CHANNELS) -> tuple[str, ...]:
+    """Output names of a gain model: row-major G[i, j] = d D_i / d ln y_j."""
+    return tuple(f"G:{d}/{c}" for d in ESTIMATED for c in channels)
+
+
+class TrackingEstimator(TrainedRanges, HealthEstimator):
+    """The gain model as an estimator of the adaptive loop: :meth:`correct` needs the onboard
+    model's gas path at the health it was solved with (``tracks_onboard``)."""
+
+    tracks_onboard = True
+
+    def __init__(self, model, name: str = "mrr"):
+        self.model = model
+        self.name = name
+        extra = (getattr(model, "metadata_", None) or {}).get("extra", {})
+        if extra.get("kind") != KIND:
+            raise EstimatorError(f"{name}: the model file is not a tracking gain (its extra.kind is "
+                                 f"{extra.get('kind')!r}, not {KIND!r})")
+        self.channels = tuple(extra.get("residual_channels", GAS_CHANNELS))
+        in_names = list(getattr(model, "input_names_", ()))
+        out_names = list(getattr(model, "output_names_", ()))
+        unknown = [c for c in in_names + list(self.channels) if c not in CHANNELS]
+        if unknown or not in_names:
+            raise EstimatorError(f"{name}: the gain's inputs {in_names} and residual channels {list(self.channels)} "
+                                 f"must be channels of the signal contract ({', '.join(CHANNELS)}; unknown: {unknown})")
+        if out_names != list(gain_names(self.channels)):
+            raise EstimatorError(f"{name}: the gain's outputs {out_names[:4]}... are not "
+                                 f"{list(gain_names(self.channels))[:4]}... (3 x {len(self.channels)}, row-major)")
+        self._in_idx = np.array([CHANNELS.index(c) for c in in_names])
+        self._ch_idx = np.array([CHANNELS.index(c) for c in self.channels])
+        env = extra.get("envelope", {})
+        if "delta_T_K" in env:
+            self.day_range = tuple(float(v) for v in env["delta_T_K"])
+        self._init_ranges(model, in_names)
+        self.shape = (len(ESTIMATED), len(self.channels))
+
+    def gain(self, x: np.ndarray) -> np.ndarray:
+        """G at the operating point of frame ``x`` (CHANNELS order): (3, len(channels))."""
+        return self.model.predict(x[self._in_idx]).reshape(self.shape)
+
+    def residual(self, x: np.ndarray, model_values: np.ndarray) -> np.ndarray:
+        """ln(measured / model) of the residual channels; ``model_values`` in their order
+        (their units: Pa, K)."""
+        return np.log(x[self._ch_idx] / model_values)
+
+    def correct(self, x: np.ndarray, model_values: np.ndarray, D_model: np.ndarray) -> np.ndarray:
+        """The estimate of frame ``x``: one weighted least-squares step from ``D_model`` [1]
+        (ESTIMATED order), the health the onboard model was solved with to give
+        ``model_values`` (the residual channels at the frame's flight condition and speeds)."""
+        return D_model + self.gain(x) @ self.residual(x, model_values)
+
+    def estimate(self, x: np.ndarray) -> np.ndarray:
+        raise EstimatorError(f"{self.name} estimates from the onboard model's residuals: run it in the adaptive "
+                             "model (turboshaft.adaptive.AdaptiveModel), which solves that model every frame")

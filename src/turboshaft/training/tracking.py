@@ -1,0 +1,221 @@
+"""Training the tracking gain (:mod:`turboshaft.estimation.tracking`) over the engine's
+operating range.
+
+The operating points are drawn with a scrambled Sobol design over :data:`DOMAIN` — the flight
+condition (H, Vx, the day's ISA deviation) and the spool speeds the engine runs at (Ng from
+descents at light mass to climbs at 8,000 kg on a hot day, Np where the governor lets it swing
+in manoeuvres) — not over the helicopter's level line: the gain is a property of the engine at
+an operating point, whatever flight put it there. At each point the nominal engine is solved at
+the point's speeds (:meth:`~turboshaft.engine.engine.TurboshaftEngine.trim_at_speed`, as the
+onboard model is) and perturbed in each health parameter and each speed (one-sided differences
+of ln y, steps :data:`HEALTH_STEP` and :data:`SPEED_STEP`): J (4 x 3) and J_op (4 x 2). The
+weighted least-squares gain G = (J' W J)^-1 J' W, W^-1 = S_y + J_op S_op J_op' (the sensors'
+noise of :data:`turboshaft.signals.DEFAULT_NOISE`, relative, and that of Ng and Np), is the
+target: 12 outputs of one MRR-LSSVR on the five inputs of :data:`GAIN_INPUTS`.
+
+Each point also records the contraction of the loop, the spectral radius of I - G J with the
+*learned* G at the perturbed health: where it reaches 1 the loop would not converge, and the
+fit is refused (:func:`check_contraction`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from turboshaft._version import __version__
+from turboshaft.estimation.tracking import GAIN_INPUTS, KIND, gain_names
+from turboshaft.fileio import cache_dir
+from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, GAS_CHANNELS, RELATIVE, UNITS
+
+#: the operating range drawn: name -> (low, high); H [m], Vx [m/s], delta_T [K], Ng [%], Np [%]
+DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng": (76.0, 100.0), "Np": (97.0, 103.0)}
+#: finite-difference steps: health [1] (D_com and D_gas down, D_pow up: into the deteriorated
+#: side, where the maps are defined), speeds [%]
+HEALTH_STEP = 0.002
+SPEED_STEP = 0.1
+#: the training settings, chosen by cross-validation on the training points (see :func:`search`)
+SETTINGS = {"n_points": 4096, "Q": 300, "gamma": 2.0**18, "v": 1.2, "seed": 1}
+
+
+@dataclass
+class GainData:
+    """The operating points and their sensitivities."""
+
+    X: np.ndarray        # (n, 5) GAIN_INPUTS: H [m], Vx [m/s], Ng [%], Np [%], T2 [K]
+    J: np.ndarray        # (n, 4, 3) d ln y / d D
+    J_op: np.ndarray     # (n, 4, 2) d ln y / d (Ng, Np) [1/%]
+    y: np.ndarray        # (n, 4) the nominal gas path: p3 [Pa], p44 [Pa], T44 [K], T45 [K]
+    delta_T: np.ndarray  # (n,) the day [K]
+    key: str
+
+
+def _ln_gas(state) -> np.ndarray:
+    return np.log([getattr(state, c) for c in GAS_CHANNELS])
+
+
+_ENGINE: dict = {}
+
+
+def sensitivity(point) -> list[float] | None:
+    """J, J_op, y, T2 at one operating point (H, Vx, delta_T, Ng, Np), flattened; None where the
+    engine has no steady state there (a corner beyond the maps)."""
+    from turboshaft.engine.condition import FlightCondition
+    from turboshaft.engine.engine import TurboshaftEngine
+    from turboshaft.engine.health import Health
+    from turboshaft.errors import TurboshaftError
+
+    H, Vx, dT, ng, np_ = (float(v) for v in point)
+    engine = _ENGINE.setdefault("engine", TurboshaftEngine())
+    try:
+        cond = FlightCondition(H, Vx, dT)
+        base = engine.trim_at_speed(cond, ng, np_, health=Health())
+        y0 = _ln_gas(base)
+        J = []
+        for name in ESTIMATED:
+            step = HEALTH_STEP if name == "D_pow" else -HEALTH_STEP
+            J.append((_ln_gas(engine.trim_at_speed(cond, ng, np_, health=Health(**{name: step}))) - y0) / step)
+        J_op = [(_ln_gas(engine.trim_at_speed(cond, ng + SPEED_STEP, np_, health=Health())) - y0) / SPEED_STEP,
+                (_ln_gas(engine.trim_at_speed(cond, ng, np_ + SPEED_STEP, health=Health())) - y0) / SPEED_STEP]
+        engine.trim_at_speed(cond, ng, np_, health=Health())   # leave the warm start at the point
+    except (TurboshaftError, ValueError):
+        return None
+    return [*np.array(J).T.ravel(), *np.array(J_op).T.ravel(), *np.exp(y0), base.T2]
+
+
+def residual_covariance(y: np.ndarray, J_op: np.ndarray) -> np.ndarray:
+    """Covariance of r = ln(y_measured / y_model) from sensor noise: the gas-path sensors'
+    (relative ones as they are, absolute ones over the reading) and the measured Ng and Np the
+    model is solved at, through ``J_op`` [1/%]. ``y`` in GAS_CHANNELS order (Pa, K)."""
+    sd = np.array([DEFAULT_NOISE[c] if c in RELATIVE else DEFAULT_NOISE[c] / v for c, v in zip(GAS_CHANNELS, y)])
+    S_op = np.diag([DEFAULT_NOISE["Ng"] ** 2, DEFAULT_NOISE["Np"] ** 2])
+    return np.diag(sd**2) + J_op @ S_op @ J_op.T
+
+
+def gains(data: GainData) -> np.ndarray:
+    """The weighted least-squares gain at every point: (n, 3, 4)."""
+    out = np.empty((len(data.X), len(ESTIMATED), len(GAS_CHANNELS)))
+    for i, (J, J_op, y) in enumerate(zip(data.J, data.J_op, data.y)):
+        W = np.linalg.inv(residual_covariance(y, J_op))
+        out[i] = np.linalg.solve(J.T @ W @ J, J.T @ W)
+    return out
+
+
+def _key(n: int, seed: int) -> str:
+    from turboshaft.training.data import _source_hash
+
+    spec = {"domain": DOMAIN, "n": n, "seed": seed, "steps": [HEALTH_STEP, SPEED_STEP], "version": __version__,
+            "source": _source_hash()}
+    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def design(n: int, seed: int) -> np.ndarray:
+    """``n`` operating points (H, Vx, delta_T, Ng, Np), a scrambled Sobol sequence over DOMAIN."""
+    from scipy.stats import qmc
+
+    lo, hi = (np.array([DOMAIN[k][i] for k in DOMAIN]) for i in (0, 1))
+    return lo + qmc.Sobol(len(DOMAIN), seed=seed).random(n) * (hi - lo)
+
+
+def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], workers: int | None = None,
+              use_cache: bool = True, log=None) -> GainData:
+    """The sensitivities at ``n`` Sobol points (cached under the code's hash), on ``workers``
+    processes, progress shown with ``log``."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from turboshaft.parallel.progress import Progress
+
+    key = _key(n, seed)
+    path = cache_dir() / f"gain-{key}.npz"
+    if use_cache and path.is_file():
+        with np.load(path, allow_pickle=False) as z:
+            return GainData(z["X"], z["J"], z["J_op"], z["y"], z["delta_T"], key)
+    points = design(n, seed)
+    workers = max(1, min(workers or os.cpu_count() or 1, n))
+    progress = Progress(n, "operating points", log=log or (lambda *_: None), every=5.0, unit="points")
+    rows = []
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for r in pool.map(sensitivity, points, chunksize=16):
+            rows.append(r)
+            progress.advance()
+    progress.done()
+    ok = np.array([r is not None for r in rows])
+    if ok.mean() < 0.95:
+        raise RuntimeError(f"only {ok.sum()} of {n} operating points have a steady state: the domain "
+                           f"{DOMAIN} reaches beyond the engine's maps")
+    R = np.array([r for r in rows if r is not None])
+    P = points[ok]
+    X = np.column_stack([P[:, 0], P[:, 1], P[:, 3], P[:, 4], R[:, 24]])
+    data = GainData(X, R[:, :12].reshape(-1, 4, 3), R[:, 12:20].reshape(-1, 4, 2), R[:, 20:24], P[:, 2], key)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, X=data.X, J=data.J, J_op=data.J_op, y=data.y, delta_T=data.delta_T)
+    tmp.replace(path)
+    return data
+
+
+def fit_gain(data: GainData, Q: int = SETTINGS["Q"], v: float = SETTINGS["v"], gamma: float = SETTINGS["gamma"],
+             rows=None):
+    """MRR-LSSVR from the operating point to the 12 entries of G (on ``rows`` of the data, all
+    by default)."""
+    from turboshaft.learning import MRRLSSVR
+
+    rows = np.arange(len(data.X)) if rows is None else rows
+    X, G = data.X[rows], gains(data)[rows].reshape(len(rows), -1)
+    lo, hi = X.min(axis=0), X.max(axis=0)
+    return MRRLSSVR(Q=int(Q), gamma=float(gamma), v=float(v), input_ranges=list(zip(lo, hi))).fit(
+        X, G, input_names=list(GAIN_INPUTS), output_names=list(gain_names()),
+        input_units=[UNITS[c] for c in GAIN_INPUTS], output_units=["1"] * G.shape[1])
+
+
+def contraction(model, data: GainData, rows=None) -> np.ndarray:
+    """Spectral radius of I - G_learned J at each point: below 1 the loop converges there, and
+    the smaller, the faster (0: one step)."""
+    rows = np.arange(len(data.X)) if rows is None else rows
+    G = model.predict(data.X[rows]).reshape(len(rows), len(ESTIMATED), len(GAS_CHANNELS))
+    M = np.eye(len(ESTIMATED)) - G @ data.J[rows]
+    return np.abs(np.linalg.eigvals(M)).max(axis=1)
+
+
+def check_contraction(model, data: GainData, limit: float = 0.5) -> float:
+    """The worst contraction over the points; refuse a gain that would not converge fast."""
+    rho = contraction(model, data)
+    if rho.max() >= limit:
+        i = int(np.argmax(rho))
+        raise RuntimeError(f"the learned gain converges too slowly at {dict(zip(GAIN_INPUTS, data.X[i].round(2)))}: "
+                           f"spectral radius of I - G J {rho[i]:.3f} (limit {limit})")
+    return float(rho.max())
+
+
+def gain_errors(model, data: GainData, rows) -> dict:
+    """Held-out relative error of the learned G (each entry against the mean size of that
+    entry) and the loop's contraction there."""
+    G = gains(data)[rows].reshape(len(rows), -1)
+    err = np.abs(model.predict(data.X[rows]) - G) / np.abs(G).mean(axis=0)
+    rho = contraction(model, data, rows)
+    return {"G_rel_mean": float(err.mean()), "G_rel_p95": float(np.percentile(err, 95)),
+            "contraction_max": float(rho.max()), "contraction_mean": float(rho.mean())}
+
+
+def train(out_path, data: GainData | None = None, log=print, **settings) -> dict:
+    """Fit the gain with :data:`SETTINGS` (overridden by ``settings``) on the whole design, check
+    it, save it as a model file; returns what was measured."""
+    from turboshaft.learning import save_model
+
+    s = {**SETTINGS, **settings}
+    data = data or gain_data(s["n_points"], s["seed"], log=log)
+    t0 = time.perf_counter()
+    model = fit_gain(data, s["Q"], s["v"], s["gamma"])
+    fit_s = time.perf_counter() - t0
+    rho = check_contraction(model, data)
+    extra = {"kind": KIND, "residual_channels": list(GAS_CHANNELS), "settings": s, "domain": DOMAIN,
+             "envelope": {"delta_T_K": list(DOMAIN["delta_T"])}, "data_key": data.key,
+             "contraction_max": rho, "fit_seconds": fit_s}
+    path = save_model(model, out_path, extra=extra)
+    log(f"tracking gain: {len(data.X)} operating points, Q = {s['Q']}, v = {s['v']}: fitted in {fit_s:.1f} s, "
+        f"worst contraction {rho:.3f}; wrote {path}")
+    return {"path": str(path), "fit_seconds": fit_s, "contraction_max": rho, "points": len(data.X)}
