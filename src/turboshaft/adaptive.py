@@ -43,6 +43,7 @@ from turboshaft.estimation.interface import (
     LearnedEstimator,
     make_filter,
 )
+from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.signals import (
     CHANNELS,
     ENVELOPE,
@@ -139,6 +140,7 @@ class AdaptiveModel:
         self._cond = None
         self._inlet = make_filter(INLET_FILTER, frame_period)
         self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
+        self.quasi_steady = QuasiSteady(frame_period)
 
     def reset(self) -> None:
         """Forget the estimator's and the filter's state, the onboard model's warm starts and the
@@ -149,6 +151,7 @@ class AdaptiveModel:
         self._cond_key = self._cond = None
         self._inlet.reset()
         self._tracked = np.zeros(len(ESTIMATED))
+        self.quasi_steady.reset()
         self.last = None
 
     def estimate(self, x: np.ndarray) -> tuple[np.ndarray, float]:
@@ -214,11 +217,16 @@ class AdaptiveModel:
 
     def _track(self, x: np.ndarray, state, health: Health) -> tuple[dict, dict, float]:
         """A tracking estimator's frame: its estimate from the onboard model's residuals at
-        ``health``, filtered, and kept as the health of the next frame's solve."""
+        ``health``, filtered, and kept as the health of the next frame's solve — in quasi-steady
+        operation only (:class:`~turboshaft.estimation.quasi_steady.QuasiSteady`); through a
+        manoeuvre the health is held and the model runs on with it."""
         t0 = time.perf_counter()
         D_model = np.array([getattr(health, n) for n in ESTIMATED])
         model_values = np.array([getattr(state, c) for c in self.estimator.channels])
         y = self.estimator.correct(x, model_values, D_model)
         dt_est = time.perf_counter() - t0
-        self._tracked = self.filter(y)
+        if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
+            self._tracked = self.filter(y)
+        elif self.filter.y is not None:
+            self._tracked = np.array(self.filter.y, float)    # held (or put back)
         return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y))), dt_est)

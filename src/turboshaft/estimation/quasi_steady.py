@@ -1,0 +1,120 @@
+"""Quasi-steady operation, read from the measured spool speeds: where the health estimate is held.
+
+Deterioration does not change within a manoeuvre, but a steady-state onboard model read during
+one does: while a spool accelerates, its turbine and its load are out of balance and the gas
+path is not the steady one at those speeds. Measured on the flight suite (`mrr-track`, seed 0,
+28,360 frames; the per-frame estimate's worst error in per mille of full scale, median):
+
+=====================  ======  ======  ======  ======  ======  ======
+|dNg/dt| [%/s]         < 0.1   0.1-.2  0.2-.4  0.4-.8  0.8-1.6  > 1.6
+median error           55-57   65      84      120     254      591
+=====================  ======  ======  ======  ======  ======  ======
+
+and the same shape in |dNp/dt| (the governor's swings). Below 0.2 %/s the error is the sensors'
+noise; above, the transient's. :class:`QuasiSteady` estimates both rates by least squares over
+the last :data:`WINDOW` [s] of frames (the slope's standard deviation from the 0.02 % speed
+noise is 0.04 %/s there) and calls the engine quasi-steady when both stay below
+:data:`RATE_LIMIT` and have done so for :data:`SETTLE` [s] — the spools' rates fall before
+the gas path has settled (the governor's last swing, the heat soaking into the metal). When a
+manoeuvre is first seen, what the estimate filter learned in the :data:`LOOK_AHEAD` [s] before
+is taken back (:meth:`QuasiSteady.guard`).
+
+The limits were chosen on the flight suite (seeds 1-3, the worst judged window's E1 per flight,
+mean over seeds): without a hold a manoeuvre's first frames restarted the change detector on a
+transient (cold_light_descent 30.6 %); holding on the rates alone, late, held the wrong value
+(the same); with the look-back, 0.2 %/s and 2 s held too long after a health step (fig7 7.3 %,
+climb_hover 5.5 % on seed 0: the governor swings for 10 s); 0.3 %/s with 1 s and 0.4 %/s with
+2 s are alike over three seeds (fig7 5.3 / 4.9 %, climb_hover 2.7 / 2.8 %, hot_heavy_climb
+4.8 / 4.6 %, level flights 0.4-1.6 % both): 0.4 %/s and 2 s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from turboshaft.signals import FRAME_DT
+
+#: the window [s] of the rate estimates
+WINDOW = 0.5
+#: the largest |dNg/dt| and |dNp/dt| [%/s] of quasi-steady operation
+RATE_LIMIT = 0.4
+#: how long [s] the rates must have stayed below the limit
+SETTLE = 2.0
+#: how far back [s] the estimate filter is put when a manoeuvre is seen (the rates are seen
+#: late: a manoeuvre's first frames pass the window before their slope does, and one of them
+#: restarted the change detector on a transient)
+LOOK_AHEAD = 0.5
+
+
+def _snapshot(filt) -> dict:
+    """A filter's state, its arrays and lists copied (a deep copy cost 40 us a frame)."""
+    return {k: v.copy() if isinstance(v, (np.ndarray, list)) else v for k, v in filt.__dict__.items()}
+
+
+class QuasiSteady:
+    """Fed one frame's Ng and Np [%] at a time; ``steady`` says whether to learn from it.
+
+    ``dt`` [s]: the frame period; ``window``, ``rate_limit``, ``settle``: see the module.
+    """
+
+    def __init__(self, dt: float = FRAME_DT, window: float = WINDOW, rate_limit: float = RATE_LIMIT,
+                 settle: float = SETTLE, look_ahead: float = LOOK_AHEAD):
+        for name, v in (("dt", dt), ("window", window), ("rate_limit", rate_limit)):
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be > 0, got {v!r}")
+        if not (math.isfinite(settle) and settle >= 0):
+            raise ValueError(f"settle must be >= 0 s, got {settle!r}")
+        self.n = max(3, int(round(window / dt)) + 1)
+        t = (np.arange(self.n) - (self.n - 1) / 2) * dt
+        w = t / np.dot(t, t)                  # slope = w . samples, oldest first (least squares)
+        # a ring buffer: with the newest sample at slot i, the weights rolled to match
+        self._w = np.array([np.roll(w, i + 1) for i in range(self.n)])
+        self.rate_limit = float(rate_limit)
+        self.settle_frames = int(round(settle / dt))
+        self.look_ahead = max(0, int(round(look_ahead / dt)))
+        self.reset()
+
+    def reset(self) -> None:
+        self._buf = np.zeros((self.n, 2))
+        self._count = 0
+        self._calm = 0
+        self.rates = (math.nan, math.nan)
+        self.steady = False
+        self.held = 0                           # frames held since the last reset
+        self._pending: list = []                # the filter's states before each of the last look_ahead frames
+
+    def guard(self, filt, ng: float, np_: float) -> bool:
+        """Run the detector on a frame and keep ``filt`` (the estimate filter) to it: returns
+        True where the frame is to be learned from. On the frame a manoeuvre is first seen, the
+        filter is put back to its state of ``look_ahead`` frames before (what it learned from the
+        manoeuvre's first frames, before their slope showed, is forgotten); then it is held."""
+        steady = self(ng, np_)
+        if not steady:
+            if self._pending:
+                filt.__dict__.update(self._pending[0])      # the oldest kept state
+                self._pending.clear()
+            return False
+        self._pending.append(_snapshot(filt))
+        if len(self._pending) > self.look_ahead:
+            self._pending.pop(0)
+        return True
+
+    def __call__(self, ng: float, np_: float) -> bool:
+        """Add a frame; True where it is quasi-steady (learn from it), False to hold."""
+        i = self._count % self.n
+        self._buf[i] = (ng, np_)
+        self._count += 1
+        if self._count < self.n:                # the first half second: no rate yet, held
+            self.steady = False
+        else:
+            rg, rp = self._w[i] @ self._buf
+            self.rates = (float(rg), float(rp))
+            calm = abs(rg) <= self.rate_limit and abs(rp) <= self.rate_limit
+            self._calm = self._calm + 1 if calm else 0
+            # settled for long enough, or calm ever since the first rate (a run that starts steady)
+            self.steady = self._calm > self.settle_frames or self._calm == self._count - self.n + 1
+        if not self.steady:
+            self.held += 1
+        return self.steady

@@ -1,0 +1,131 @@
+"""The tracking estimator (mrr-track): its learned gain against a direct solve, the loop's fixed
+point at the true health off the level line (another power, another day), the hold through a
+manoeuvre, the envelope of its training domain, and refused model files."""
+
+import numpy as np
+import pytest
+
+from turboshaft.adaptive import AdaptiveModel
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.engine import TurboshaftEngine
+from turboshaft.engine.health import Health
+from turboshaft.estimation.interface import ChangeDetectingMean, EstimatorError
+from turboshaft.estimation.quasi_steady import QuasiSteady
+from turboshaft.estimation.registry import create
+from turboshaft.signals import CHANNELS, ESTIMATED
+from turboshaft.training import tracking
+
+
+def _measure(cond, state) -> dict:
+    return {"H": cond.altitude, "Vx": cond.speed, "Ng": state.Ng, "Np": state.Np, "p3": state.p3,
+            "p44": state.p44, "T44": state.T44, "T45": state.T45, "T2": cond.T2}
+
+
+def test_the_learned_gain_is_the_weighted_least_squares_step_of_a_direct_solve():
+    """At operating points the training never saw, G from the shipped model file against G from
+    the engine's own finite-difference sensitivities there: within 10 % of its size, and
+    I - G J a contraction."""
+    est = create("mrr-track")
+    pts = tracking.design(8, seed=99)
+    for p in pts:
+        row = tracking.sensitivity(p)
+        assert row is not None
+        data = tracking.GainData(np.array([[p[0], p[1], p[3], p[4], row[24]]]), np.array(row[:12]).reshape(1, 4, 3),
+                                 np.array(row[12:20]).reshape(1, 4, 2), np.array([row[20:24]]), np.array([p[2]]), "t")
+        G = tracking.gains(data)[0]
+        x = np.zeros(len(CHANNELS))
+        for name, v in zip(("H", "Vx", "Ng", "Np", "T2"), data.X[0]):
+            x[CHANNELS.index(name)] = v
+        G_learned = est.gain(x)
+        assert np.abs(G_learned - G).max() <= 0.1 * np.abs(G).max(), (p, G_learned, G)
+        assert np.abs(np.linalg.eigvals(np.eye(3) - G_learned @ data.J[0])).max() < 0.5
+
+
+@pytest.mark.parametrize("H,Vx,dT,power_kW,health", [
+    (700.0, 35.0, 25.0, 950.0, {"D_com": -0.015, "D_gas": -0.02, "D_pow": 0.01}),    # hot, heavy
+    (200.0, 10.0, -15.0, 520.0, {"D_com": -0.005, "D_gas": -0.01, "D_pow": 0.025}),  # cold, light
+])
+def test_the_loop_converges_to_the_true_health_off_the_level_line(H, Vx, dT, power_kW, health):
+    """Noise-free measurements of an engine trimmed directly (its power and day chosen freely,
+    not the rotor's): the adaptive loop, starting from a new engine, reads the health to 2e-5
+    (0.2 % E1 at 0.01) within 20 s of frames — where the paper's direct estimator reads 400 %.
+    (The change detector's mean weighs the first frames, linearized far from the truth, as much
+    as the last: what is left of them falls as 1/n.)"""
+    cond = FlightCondition(H, Vx, dT)
+    st = TurboshaftEngine().trim(cond, power=power_kW * 1e3, health=Health(**health))
+    am = AdaptiveModel(method="mrr-track")
+    frame = _measure(cond, st)
+    for _ in range(400):
+        r = am.update(frame)
+    assert r.valid and r.in_envelope
+    for k in ESTIMATED:
+        assert r.health[k] == pytest.approx(health[k], abs=2e-5), (k, r.health)
+    assert r.HPP == pytest.approx(st.power, rel=2e-4) and r.SMC == pytest.approx(st.SMC, rel=2e-3)
+
+
+def test_a_manoeuvre_is_held_and_what_its_first_frames_taught_is_taken_back():
+    """Ng steady, then a ramp of 2 %/s for 2 s, then steady: the filter learns before, is put back
+    to its state of half a second before the ramp was seen, holds through it and for 2 s after,
+    then learns again."""
+    q, f = QuasiSteady(), ChangeDetectingMean()
+    ng = np.r_[np.full(60, 90.0), 90.0 + 0.1 * np.arange(1, 41), np.full(100, 94.0)]
+    learned, values = [], []
+    for i, g in enumerate(ng):
+        ok = q.guard(f, g, 100.0)
+        learned.append(ok)
+        if ok:
+            f(np.array([1e-3 * i, 0.0, 0.0]))     # what the estimator says: a value per frame
+        values.append(None if f.y is None else float(f.y[0]))
+    learned = np.array(learned)
+    n = q.n                                                # frames of the rate window
+    assert not learned[:n - 1].any() and learned[n - 1:60].all()   # no rate yet, then calm since the start
+    first_held = int(np.argmin(learned[60:])) + 60
+    assert 61 <= first_held <= 64                          # the ramp seen within a few frames
+    resumed = int(np.argmax(learned[first_held:])) + first_held
+    assert not learned[first_held:resumed].any() and learned[resumed:].all()
+    settle = q.settle_frames
+    assert 100 + settle <= resumed <= 100 + settle + n     # 2 s after the rates fell, not before
+    # put back: the mean is what it was before the frames just ahead of the detection, then held
+    assert values[first_held] == values[first_held - 1 - q.look_ahead]
+    assert all(v == values[first_held] for v in values[first_held:resumed])
+
+
+def test_a_state_outside_the_training_domain_is_flagged_not_silently_extrapolated():
+    est = create("mrr-track")
+    x = np.array([300.0, 20.0, 88.0, 100.0, 1.1e6, 3.0e5, 1050.0, 1000.0, 290.0])
+    assert est.in_envelope(x) and not est.outside(x)
+    for name, value in (("Ng", 65.0), ("Np", 90.0), ("H", 2500.0)):
+        y = x.copy()
+        y[CHANNELS.index(name)] = value
+        assert not est.in_envelope(y)
+        assert any(o.startswith(f"{name} = ") for o in est.outside(y)), est.outside(y)
+    assert est.day_range == tracking.DOMAIN["delta_T"]
+
+
+def test_it_needs_the_onboard_model_and_refuses_a_model_file_that_is_not_a_gain(tmp_path):
+    est = create("mrr-track")
+    with pytest.raises(EstimatorError, match="onboard model's residuals"):
+        est.estimate(np.zeros(len(CHANNELS)))
+    from turboshaft.estimation.registry import shipped_model_path
+    from turboshaft.estimation.tracking import TrackingEstimator
+    from turboshaft.learning import load_model
+
+    with pytest.raises(EstimatorError, match="not a tracking gain"):
+        TrackingEstimator(load_model(shipped_model_path("mrr")))
+
+
+@pytest.mark.slow
+def test_training_the_gain_end_to_end_on_a_small_design(tmp_path):
+    """The pipeline on 256 points: the data cached, a model file written that the registry reads
+    as a tracking estimator, its contraction checked."""
+    import os
+
+    os.environ["TURBOSHAFT_CACHE"] = str(tmp_path / "cache")
+    data = tracking.gain_data(256, seed=5, workers=2)
+    assert data.X.shape[1] == 5 and len(data.X) >= 250
+    again = tracking.gain_data(256, seed=5)
+    assert np.array_equal(again.J, data.J)                     # from the cache, identical
+    out = tracking.train(tmp_path / "g.npz", data=data, log=lambda *a: None, Q=60)
+    assert out["contraction_max"] < 0.5
+    est = create("mrr-track", model_file=out["path"])
+    assert est.shape == (3, 4)
