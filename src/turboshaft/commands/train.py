@@ -26,6 +26,9 @@ def add_parser(sub) -> None:
     p.add_argument("--baselines", nargs="?", const="rr,lssvr,bpnn", metavar="rr,lssvr,bpnn",
                    help="instead: train (or find in the cache) the baselines' model files, trained like mrr, and "
                    "print their paths (default all three); the slave node needs one for a baseline method")
+    p.add_argument("--tracking", action="store_true",
+                   help="instead: the mrr-track gain over the engine's operating range (4,096 Sobol operating "
+                   "points, a minute on two cores; estimator_mrr_track.npz in --out-dir, or the package with --ship)")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     add_executor(p, "the 121 x 64 training grid")
     p.set_defaults(func=run)
@@ -35,7 +38,9 @@ def run(args) -> int:
     from turboshaft.errors import TurboshaftError
 
     try:
-        return _baselines(args) if args.baselines else _train(args)
+        if args.baselines:
+            return _baselines(args)
+        return _tracking(args) if args.tracking else _train(args)
     except TurboshaftError as exc:
         print(f"turboshaft train: {exc}", file=sys.stderr)
         return 2
@@ -52,6 +57,17 @@ def _baselines(args) -> int:
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     paths = {n: str(train_baseline(n, log=log)) for n in names}
     print(json.dumps(paths, indent=1) if args.json else "\n".join(f"{n:6} {p}" for n, p in paths.items()))
+    return 0
+
+
+def _tracking(args) -> int:
+    from turboshaft.estimation.registry import shipped_model_path
+    from turboshaft.training.tracking import train
+
+    path = shipped_model_path("mrr-track") if args.ship else Path(args.out_dir) / shipped_model_path("mrr-track").name
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    r = train(path, log=log)
+    print(json.dumps(r, indent=2) if args.json else r["path"])
     return 0
 
 

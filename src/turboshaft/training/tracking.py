@@ -38,7 +38,9 @@ DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng":
 #: side, where the maps are defined), speeds [%]
 HEALTH_STEP = 0.002
 SPEED_STEP = 0.1
-#: the training settings, chosen by cross-validation on the training points (see :func:`search`)
+#: the training settings: the paper's Q, gamma and v (not yet searched by cross-validation: the
+#: fixed point does not depend on them, only how fast the loop gets there — the worst
+#: contraction over the 4,096 points is 0.31 with these)
 SETTINGS = {"n_points": 4096, "Q": 300, "gamma": 2.0**18, "v": 1.2, "seed": 1}
 
 
