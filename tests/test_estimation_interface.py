@@ -51,8 +51,8 @@ def test_a_model_with_other_channels_or_outputs_is_refused():
 
 
 def test_registry_builds_the_shipped_and_model_based_methods():
-    assert set(METHODS) == {"mrr", "mrr-paper", "rr", "lssvr", "bpnn", "ekf"}
-    for name in ("mrr", "mrr-paper", "ekf"):
+    assert set(METHODS) == {"mrr", "mrr-paper", "mrr-track", "rr", "lssvr", "bpnn", "ekf"}
+    for name in ("mrr", "mrr-paper", "mrr-track", "ekf"):
         est = create(name)
         assert est.name == name and est.outputs == ESTIMATED
     with pytest.raises(EstimatorError, match="needs its trained model file"):
