@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from turboshaft.estimation import ESTIMATED, METHODS, EstimatorError, LearnedEstimator, LowPassFilter, create
+from turboshaft.estimation.interface import make_filter
 from turboshaft.learning import MRRLSSVR
 from turboshaft.signals import CHANNELS
 
@@ -108,3 +109,24 @@ def test_filter_specs():
     for bad in ("kalman", "lowpass:x", "lowpass:-1", "cusum:0"):
         with pytest.raises(EstimatorError):
             make_filter(bad)
+
+
+def test_a_clipped_cusum_ignores_one_wild_frame_but_follows_a_step():
+    """cusum:H:MEMORY:CLIP: one frame 50 standard deviations off restarted the plain detector's
+    mean at that frame (the day read from T2 jumped 2.8 K on one reading); clipped at 3, an
+    alarm needs at least two frames and at most ceil(8 / 2.5) = 4, and a real step takes no more."""
+    rng = np.random.default_rng(1)
+    for spec, restarted in (("cusum", True), ("cusum:8:30:3", False)):
+        f = make_filter(spec)
+        for x in rng.normal(0.0, 1.0, 400):
+            f(np.array([x]))
+        before = f.alarms
+        y = f(np.array([50.0]))[0]
+        assert (f.alarms > before) == restarted and (y == 50.0) == restarted, spec
+    f = make_filter("cusum:8:30:3")
+    for x in rng.normal(0.0, 1.0, 400):
+        f(np.array([x]))
+    frames = next(i for i, x in enumerate(rng.normal(10.0, 1.0, 20), 1) if f(np.array([x]))[0] > 5.0)
+    assert 2 <= frames <= 4          # 4 from a statistic at 0; fewer where noise had raised it
+    with pytest.raises(EstimatorError, match="bad filter spec"):
+        make_filter("cusum:8:30:0.2")

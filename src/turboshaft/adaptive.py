@@ -59,6 +59,12 @@ _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
 #: the filter on the ISA deviation read from T2: the mean since the last change, up to 60 s (1 K
 #: of sensor noise per frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP, measured)
 INLET_FILTER = "cusum:8:60"
+#: the same for an estimator that tracks the onboard model (:mod:`turboshaft.estimation.tracking`),
+#: whose health estimate moves 0.0076 per kelvin the model's day is wrong (D_com at fixed speeds,
+#: measured): up to 300 s of memory (0.015 K), and innovations clipped at 3 standard deviations,
+#: so that no single reading restarts the mean (one 2.2 K reading did, at 420 s of a drift: the
+#: day jumped 2.8 K and D_com 0.02 for a frame)
+TRACKING_INLET_FILTER = "cusum:12:300:3"
 #: how far [K] the day read from T2 may lie outside the days an estimator was built for before its
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
@@ -138,7 +144,8 @@ class AdaptiveModel:
         self.last: AdaptiveResult | None = None
         self._cond_key = None
         self._cond = None
-        self._inlet = make_filter(INLET_FILTER, frame_period)
+        self._inlet = make_filter(TRACKING_INLET_FILTER if getattr(self.estimator, "tracks_onboard", False)
+                                  else INLET_FILTER, frame_period)
         self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
         self.quasi_steady = QuasiSteady(frame_period)
 

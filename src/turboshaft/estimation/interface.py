@@ -174,7 +174,7 @@ class ChangeDetectingMean:
     """
 
     def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
-                 scatter_memory: float = 10.0, warmup: int = 20):
+                 scatter_memory: float = 10.0, warmup: int = 20, clip: float | None = None):
         for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
@@ -184,6 +184,9 @@ class ChangeDetectingMean:
         self.n_max = max(1, int(round(memory / dt)))
         self.b = dt / scatter_memory
         self.warmup = int(warmup)
+        if clip is not None and not (math.isfinite(clip) and clip > k):
+            raise ValueError(f"clip must be a number above k = {k}, got {clip!r}")
+        self.clip = None if clip is None else float(clip)
         self.tau = memory                      # reported as the filter's time scale
         self.reset()
 
@@ -214,6 +217,8 @@ class ChangeDetectingMean:
             return self.y
         s = np.sqrt(self.var)
         e = (x - self.y) / s
+        if self.clip is not None:              # one wild frame cannot raise the alarm alone
+            e = np.clip(e, -self.clip, self.clip)
         self.gp = np.maximum(0.0, self.gp + e - self.k)
         self.gm = np.maximum(0.0, self.gm - e - self.k)
         if (self.gp > self.h).any() or (self.gm > self.h).any():
@@ -231,7 +236,8 @@ class ChangeDetectingMean:
 def make_filter(spec: str | float | None, dt: float = FRAME_DT):
     """A filter from its spec: ``"none"``, ``"lowpass:TAU"`` (TAU [s]), a number (the same as
     lowpass), or ``"cusum"`` (:class:`ChangeDetectingMean`; ``"cusum:H"`` sets its threshold,
-    ``"cusum:H:MEMORY"`` its memory [s] too)."""
+    ``"cusum:H:MEMORY"`` its memory [s] too, ``"cusum:H:MEMORY:CLIP"`` clips each standardized
+    innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row)."""
     if spec is None or spec == "none":
         return LowPassFilter(0.0, dt)
     if isinstance(spec, (int, float)):
@@ -241,8 +247,10 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT):
         if name == "lowpass":
             return LowPassFilter(float(arg or 1.0), dt)
         if name == "cusum":
-            h, _, memory = arg.partition(":")
-            return ChangeDetectingMean(dt, h=float(h or 8.0), memory=float(memory or 30.0))
+            h, _, rest = arg.partition(":")
+            memory, _, clip = rest.partition(":")
+            return ChangeDetectingMean(dt, h=float(h or 8.0), memory=float(memory or 30.0),
+                                       clip=float(clip) if clip else None)
     except ValueError as exc:
         raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
     raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")
