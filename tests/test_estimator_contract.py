@@ -5,6 +5,7 @@ of a non-finite frame, and — for learned ones — a model-file round trip that
 import numpy as np
 import pytest
 
+from turboshaft.adaptive import AdaptiveModel
 from turboshaft.engine.health import Health
 from turboshaft.estimation import ESTIMATED, METHODS, LearnedEstimator
 from turboshaft.learning import load_model
@@ -21,13 +22,29 @@ def frame():
     return np.array([getattr(s, c) for c in CHANNELS])
 
 
+def _mapping(x):
+    return dict(zip(CHANNELS, map(float, x)))
+
+
+def _estimates(est, frame) -> np.ndarray:
+    """The estimate after 30 frames (a filter, the EKF, needs frames); a tracking estimator reads
+    the onboard model's residuals, so it runs in the adaptive model (200 frames: its loop and
+    its change detector's mean)."""
+    if getattr(est, "tracks_onboard", False):
+        am = AdaptiveModel(est, method=est.name)
+        for _ in range(200):
+            r = am.update(_mapping(frame))
+        return np.array([r.health[k] for k in ESTIMATED])
+    return np.array([est.estimate(frame) for _ in range(30)])[-1]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("method", list(METHODS))
 def test_every_registered_estimator_keeps_the_contract(method, frame, tmp_path):
     est = build(method, log=lambda *a: None)
     assert est.name == method and tuple(est.outputs) == ESTIMATED and tuple(est.inputs) == CHANNELS
     est.reset()
-    y = np.array([est.estimate(frame) for _ in range(30)])[-1]     # a filter (the EKF) needs frames
+    y = _estimates(est, frame)
     assert y.shape == (3,) and np.isfinite(y).all()
     truth = np.array([TRUTH[k] for k in ESTIMATED])
     assert np.abs(y - truth).max() < 0.004, (method, y)            # a noise-free steady state inside the grid
@@ -38,9 +55,9 @@ def test_every_registered_estimator_keeps_the_contract(method, frame, tmp_path):
     bad = frame.copy()
     bad[6] = np.nan
     with pytest.raises(ValueError):
-        est.estimate(bad)
+        est.estimate(bad) if not getattr(est, "tracks_onboard", False) else AdaptiveModel(est).update(_mapping(bad))
     est.reset()
-    again = np.array([est.estimate(frame) for _ in range(30)])[-1]
+    again = _estimates(est, frame)
     # reset forgets everything (the EKF's onboard solves restart warm, so equal to their tolerance)
     np.testing.assert_allclose(again, y, rtol=0, atol=1e-7 if method == "ekf" else 1e-12)
     if isinstance(est, LearnedEstimator):

@@ -89,9 +89,28 @@ def run(N: int = PAPER["N"], Q: int = PAPER["Q"], repeats: int = 2000, seed: int
         k: v["median_us"] / out["numpy_call_us"]["median_us"] for k, v in out["predict_one_us"].items()}
     out["predict_one_ratio_lssvr_over_mrr"] = (
         out["predict_one_us"]["lssvr"]["median_us"] / out["predict_one_us"]["mrr"]["median_us"])
+    log("the shipped estimators, one frame each ...")
+    out["shipped_frame_us"] = shipped_frame_us(repeats)
     log("batch throughput (1000 samples per call) ...")
     out["batch_samples_per_s"] = {
         k: len(Xt) / wall_s(lambda m=m: m.predict(Xt), repeats=5)["best_s"] for k, m in models.items()}
+    return out
+
+
+def shipped_frame_us(repeats: int = 2000) -> dict:
+    """One frame's estimator cost of the shipped methods on a frame of the fig7 case: ``mrr`` and
+    ``mrr-paper`` (``estimate``: the learned map), ``mrr-track`` (``correct``: its learned gain at
+    the operating point and the step on the onboard model's residuals; the onboard solve it
+    shares with every method is not counted)."""
+    from turboshaft.estimation.registry import create
+    from turboshaft.signals import CHANNELS, GAS_CHANNELS
+
+    x = np.array([300.0, 20.0, 91.6, 100.0, 1.10e6, 3.05e5, 1050.0, 1010.0, 289.0])
+    out = {name: latency_us(lambda e=create(name): e.estimate(x), repeats=repeats) for name in ("mrr", "mrr-paper")}
+    track = create("mrr-track")
+    model = x[[CHANNELS.index(c) for c in GAS_CHANNELS]] * 1.001
+    D = np.zeros(3)
+    out["mrr-track"] = latency_us(lambda: track.correct(x, model, D), repeats=repeats)
     return out
 
 
@@ -119,4 +138,8 @@ def format_table(r: dict) -> str:
               f"1-sample latency ratio LSSVR/MRR = {r['predict_one_ratio_lssvr_over_mrr']:.1f}; one MRR-LSSVR "
               f"prediction = {r['predict_one_in_numpy_calls']['mrr']:.1f} x one np.exp(300) call "
               f"({r['numpy_call_us']['median_us']:.2f} µs on this machine now)"]
+    if "shipped_frame_us" in r:
+        lines.append("shipped estimators, one frame (median / p99 µs): " + ", ".join(
+            f"{k} {v['median_us']:.1f} / {v['p99_us']:.1f}" for k, v in r["shipped_frame_us"].items())
+            + f"; the full LSSVR above {r['predict_one_us']['lssvr']['median_us']:.1f}")
     return "\n".join(lines)
