@@ -130,3 +130,23 @@ def test_a_clipped_cusum_ignores_one_wild_frame_but_follows_a_step():
     assert 2 <= frames <= 4          # 4 from a statistic at 0; fewer where noise had raised it
     with pytest.raises(EstimatorError, match="bad filter spec"):
         make_filter("cusum:8:30:0.2")
+
+
+def test_an_onset_restart_starts_the_mean_where_the_change_began():
+    """cusum:H:MEMORY::onset: the mean after an alarm is that of the frames since the alarming
+    sum last stood at zero (Page's onset), not the last frame alone as the plain detector's."""
+    rng = np.random.default_rng(2)
+    plain, onset = make_filter("cusum"), make_filter("cusum:8:30::onset")
+    fed = list(rng.normal(0.0, 1.0, 400))
+    for x in fed:
+        plain(np.array([x, -x]))
+        onset(np.array([x, -x]))
+    for x in rng.normal(3.0, 1.0, 12):
+        fed.append(x)
+        a, b = plain(np.array([x, -x])), onset(np.array([x, -x]))
+        if onset.alarms:
+            break
+    assert onset.alarms == 1 and plain.alarms == 1 and a[0] == fed[-1]     # the plain one: the last frame
+    assert onset.n >= 2 and b[0] == pytest.approx(np.mean(fed[-onset.n:])) and b[1] == pytest.approx(-b[0])
+    with pytest.raises(EstimatorError, match="bad filter spec"):
+        make_filter("cusum:8:30:4:later")

@@ -174,7 +174,7 @@ class ChangeDetectingMean:
     """
 
     def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
-                 scatter_memory: float = 10.0, warmup: int = 20, clip: float | None = None):
+                 scatter_memory: float = 10.0, warmup: int = 20, clip: float | None = None, onset: bool = False):
         for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
@@ -187,6 +187,11 @@ class ChangeDetectingMean:
         if clip is not None and not (math.isfinite(clip) and clip > k):
             raise ValueError(f"clip must be a number above k = {k}, got {clip!r}")
         self.clip = None if clip is None else float(clip)
+        # onset: an alarm restarts the mean at the mean of the frames since the alarming sum last
+        # stood at zero (Page's estimate of when the change began), not at the one frame that
+        # raised it: a restart then costs no single-frame noise (needed where one frame's
+        # scatter is large against the mean's: a tracking estimator's D_gas, 2e-3 a frame)
+        self.onset = bool(onset)
         self.tau = memory                      # reported as the filter's time scale
         self.reset()
 
@@ -196,6 +201,7 @@ class ChangeDetectingMean:
         self.frames = 0
         self.var: np.ndarray | None = None
         self.gp = self.gm = None
+        self._sums = None       # onset: per output and side, the sum of every output since its sum left 0
         self.alarms = 0
         self._first: list[np.ndarray] = []
 
@@ -221,9 +227,18 @@ class ChangeDetectingMean:
             e = np.clip(e, -self.clip, self.clip)
         self.gp = np.maximum(0.0, self.gp + e - self.k)
         self.gm = np.maximum(0.0, self.gm - e - self.k)
+        if self.onset:
+            self._add_onset(x)
         if (self.gp > self.h).any() or (self.gm > self.h).any():
             self.alarms += 1
-            self.y, self.n = x, 1
+            if self.onset:
+                g = np.concatenate([self.gp, self.gm])
+                S, N = self._sums
+                j = int(np.argmax(g))
+                self.y, self.n = S[j] / N[j], int(N[j])
+                self._sums = None
+            else:
+                self.y, self.n = x, 1
             self.gp[:], self.gm[:] = 0.0, 0.0
             return self.y
         ec = np.clip(x - self.y, -3 * s, 3 * s)
@@ -233,11 +248,24 @@ class ChangeDetectingMean:
         return self.y
 
 
+    def _add_onset(self, x: np.ndarray) -> None:
+        """Keep, for each output's upper and lower sum, the frames since it last stood at 0."""
+        m = len(x)
+        if self._sums is None:
+            self._sums = (np.zeros((2 * m, m)), np.zeros(2 * m))
+        S, N = self._sums
+        live = np.concatenate([self.gp, self.gm]) > 0.0
+        S[~live], N[~live] = 0.0, 0.0
+        S[live] += x
+        N[live] += 1
+
+
 def make_filter(spec: str | float | None, dt: float = FRAME_DT):
     """A filter from its spec: ``"none"``, ``"lowpass:TAU"`` (TAU [s]), a number (the same as
     lowpass), or ``"cusum"`` (:class:`ChangeDetectingMean`; ``"cusum:H"`` sets its threshold,
     ``"cusum:H:MEMORY"`` its memory [s] too, ``"cusum:H:MEMORY:CLIP"`` clips each standardized
-    innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row)."""
+    innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row;
+    ``"cusum:H:MEMORY:CLIP:onset"`` restarts the mean at the change's onset, not its last frame)."""
     if spec is None or spec == "none":
         return LowPassFilter(0.0, dt)
     if isinstance(spec, (int, float)):
@@ -248,9 +276,12 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT):
             return LowPassFilter(float(arg or 1.0), dt)
         if name == "cusum":
             h, _, rest = arg.partition(":")
-            memory, _, clip = rest.partition(":")
+            memory, _, rest = rest.partition(":")
+            clip, _, onset = rest.partition(":")
+            if onset not in ("", "onset"):
+                raise ValueError(f"the fifth field is 'onset' or nothing, got {onset!r}")
             return ChangeDetectingMean(dt, h=float(h or 8.0), memory=float(memory or 30.0),
-                                       clip=float(clip) if clip else None)
+                                       clip=float(clip) if clip else None, onset=onset == "onset")
     except ValueError as exc:
         raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
     raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")

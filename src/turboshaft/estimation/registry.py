@@ -44,11 +44,16 @@ class Method:
 #: The filter on learned estimates before they correct the onboard model, chosen on the case
 #: studies' E1, E2 and response time (the report's filter table).
 LEARNED_FILTER = "cusum"
+#: mrr-track's: the same change detector, restarting at a change's onset (the mean of the frames
+#: since its sum left zero) rather than at the one frame that raised the alarm: its per-frame
+#: scatter is larger (the drift case of issue 20, 5 seeds: worst error from 60 s on 3.1e-3 with a
+#: one-frame restart, 2.1e-3 with this)
+TRACKING_FILTER = "cusum:8:30::onset"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_FILTER),
     Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
-    Method("mrr-track", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr_track.npz", LEARNED_FILTER),
+    Method("mrr-track", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr_track.npz", TRACKING_FILTER),
     Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
     Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER),
     Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER),
