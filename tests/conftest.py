@@ -50,3 +50,18 @@ def cli(capsys):
         return rc, out, err
 
     return run
+
+
+def _sigint_default() -> None:
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.fixture
+def ctrl_c_reaches_it():
+    """``preexec_fn`` of a child a test will Ctrl-C: SIGINT back to its default, so that Python
+    turns it into KeyboardInterrupt. A test run started in the background (``nohup make test &``)
+    inherits SIGINT ignored, as the shell's background jobs do, and so would the child (both
+    Ctrl-C tests failed so: the child never saw the signal)."""
+    return _sigint_default

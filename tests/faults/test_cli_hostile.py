@@ -111,7 +111,7 @@ def test_a_flight_the_rotor_and_engine_cannot_fly_is_refused_before_it_runs(tmp_
             assert not (tmp_path / "out.csv").exists() and not (tmp_path / "b.mcap").exists()
 
 
-def test_a_scheduler_address_where_no_scheduler_listens_is_refused_in_seconds(tmp_path):
+def test_a_scheduler_address_where_no_scheduler_listens_is_refused_in_seconds(tmp_path, ctrl_c_reaches_it):
     """--scheduler tcp://127.0.0.1:18080 with an HTTP server there hung over 150 s despite the
     10 s connect timeout: a server that accepts and waits is now refused within the timeout."""
     import socket
@@ -132,8 +132,13 @@ def test_a_scheduler_address_where_no_scheduler_listens_is_refused_in_seconds(tm
     assert "Traceback" not in r.stderr and time.monotonic() - t0 < 30
     threading.Thread(target=lambda: held.append(srv.accept()), daemon=True).start()
     p = subprocess.Popen([sys.executable, "-m", "turboshaft.cli", "study", "--cases", "2", "--scheduler",
-                          f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "s")], stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)
+                          f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "s")], stderr=subprocess.PIPE, text=True,
+                         preexec_fn=ctrl_c_reaches_it)
+    deadline = time.monotonic() + 120
+    while len(held) < 2 and time.monotonic() < deadline:     # until it is connected and waiting (a
+        time.sleep(0.05)                                       # fixed sleep caught it importing, under load)
+    assert len(held) == 2, "the command never connected"
+    time.sleep(0.5)
     p.send_signal(2)                                            # Ctrl-C while it waits: one line, 130
     err = p.communicate(timeout=60)[1]
     srv.close()

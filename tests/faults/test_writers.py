@@ -131,14 +131,19 @@ def test_simulate_refuses_frame_times_it_cannot_integrate(tmp_path, dt):
     assert not (tmp_path / "x.csv").exists()
 
 
-def test_simulate_interrupted_keeps_every_frame_computed(tmp_path):
+def test_simulate_interrupted_keeps_every_frame_computed(tmp_path, ctrl_c_reaches_it):
     """Ctrl-C in a long run: the CSV holds the frames computed so far (it held nothing)."""
     out = tmp_path / "long.csv"
     scen = tmp_path / "long.toml"
     scen.write_text("duration = 3000.0\n")
     p = subprocess.Popen([sys.executable, "-m", "turboshaft.cli", "simulate", "--scenario", str(scen), "--out",
-                          str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(6.0)
+                          str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=ctrl_c_reaches_it)
+    deadline = time.monotonic() + 120          # until frames are being written (a fixed 6 s caught it
+    while time.monotonic() < deadline:         # still importing on a loaded machine)
+        if any(f.name != "long.toml" and f.stat().st_size > 40_000 for f in tmp_path.iterdir()):
+            break
+        time.sleep(0.1)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 130 and "interrupted at t =" in err
