@@ -144,8 +144,8 @@ class AdaptiveModel:
         self.last: AdaptiveResult | None = None
         self._cond_key = None
         self._cond = None
-        self._inlet = make_filter(TRACKING_INLET_FILTER if getattr(self.estimator, "tracks_onboard", False)
-                                  else INLET_FILTER, frame_period)
+        self._tracking = bool(getattr(self.estimator, "tracks_onboard", False))
+        self._inlet = make_filter(TRACKING_INLET_FILTER if self._tracking else INLET_FILTER, frame_period)
         self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
         self.quasi_steady = QuasiSteady(frame_period)
 
@@ -169,7 +169,7 @@ class AdaptiveModel:
     def update(self, frame) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result."""
         x = check_frame(frame)
-        tracking = getattr(self.estimator, "tracks_onboard", False)
+        tracking = self._tracking
         if not tracking:
             y, dt_est = self.estimate(x)
             raw = {n: float(v) for n, v in zip(ESTIMATED, y)}

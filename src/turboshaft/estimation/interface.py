@@ -129,7 +129,18 @@ class LearnedEstimator(TrainedRanges, HealthEstimator):
         return y if self._out_idx is None else y[self._out_idx]
 
 
-class LowPassFilter:
+class FilterState:
+    """What the adaptive loop may take back: a filter's whole state, copied (arrays and lists
+    copied, the rest immutable; a deep copy cost 40 us a frame), and restored."""
+
+    def state(self) -> dict:
+        return {k: v.copy() if isinstance(v, (np.ndarray, list)) else v for k, v in self.__dict__.items()}
+
+    def restore(self, state: dict) -> None:
+        self.__dict__.update(state)
+
+
+class LowPassFilter(FilterState):
     """First-order low-pass on the estimates, y_k = y_k-1 + a (x_k - y_k-1),
     a = dt / (tau + dt): time constant ``tau`` [s] at frames ``dt`` [s] apart; ``tau`` = 0
     passes estimates through. The first frame after a reset starts the filter at its value."""
@@ -154,7 +165,7 @@ class LowPassFilter:
         return self.y
 
 
-class ChangeDetectingMean:
+class ChangeDetectingMean(FilterState):
     """Mean of the estimates since the last detected change (CUSUM), for deteriorations that
     are piecewise constant or drift slowly.
 
@@ -246,7 +257,6 @@ class ChangeDetectingMean:
         self.n = min(self.n + 1, self.n_max)
         self.y = self.y + (x - self.y) / self.n
         return self.y
-
 
     def _add_onset(self, x: np.ndarray) -> None:
         """Keep, for each output's upper and lower sum, the frames since it last stood at 0."""

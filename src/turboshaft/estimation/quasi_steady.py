@@ -48,11 +48,6 @@ SETTLE = 2.0
 LOOK_AHEAD = 0.5
 
 
-def _snapshot(filt) -> dict:
-    """A filter's state, its arrays and lists copied (a deep copy cost 40 us a frame)."""
-    return {k: v.copy() if isinstance(v, (np.ndarray, list)) else v for k, v in filt.__dict__.items()}
-
-
 class QuasiSteady:
     """Fed one frame's Ng and Np [%] at a time; ``steady`` says whether to learn from it.
 
@@ -86,17 +81,18 @@ class QuasiSteady:
         self._pending: list = []                # the filter's states before each of the last look_ahead frames
 
     def guard(self, filt, ng: float, np_: float) -> bool:
-        """Run the detector on a frame and keep ``filt`` (the estimate filter) to it: returns
+        """Run the detector on a frame and keep ``filt`` (the estimate filter, a
+        :class:`~turboshaft.estimation.interface.FilterState`) to it: returns
         True where the frame is to be learned from. On the frame a manoeuvre is first seen, the
         filter is put back to its state of ``look_ahead`` frames before (what it learned from the
         manoeuvre's first frames, before their slope showed, is forgotten); then it is held."""
         steady = self(ng, np_)
         if not steady:
             if self._pending:
-                filt.__dict__.update(self._pending[0])      # the oldest kept state
+                filt.restore(self._pending[0])              # the oldest kept state
                 self._pending.clear()
             return False
-        self._pending.append(_snapshot(filt))
+        self._pending.append(filt.state())
         if len(self._pending) > self.look_ahead:
             self._pending.pop(0)
         return True
