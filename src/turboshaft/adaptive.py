@@ -37,6 +37,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
+from turboshaft.estimation.fuel import FUEL_STEP, match_fuel
 from turboshaft.estimation.interface import (
     ESTIMATED,
     HealthEstimator,
@@ -47,6 +48,7 @@ from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.signals import (
     CHANNELS,
     ENVELOPE,
+    GAS_CHANNELS,
     HEALTH_CLIP,
     Measurements,
     in_flight_envelope,
@@ -69,6 +71,14 @@ TRACKING_INLET_FILTER = "cusum:12:300:3"
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
+_GAS = np.array([CHANNELS.index(c) for c in GAS_CHANNELS])
+#: how the onboard model is solved at the measured speeds: "steady" (both spools in balance: the
+#: paper's onboard model) or "gas-path" (its fuel matched to the measured gas path each frame, so
+#: that SMC and HPP follow a manoeuvre: :mod:`turboshaft.estimation.fuel`)
+ONBOARD = ("steady", "gas-path")
+#: a "gas-path" onboard model matches its fuel once the day is read from this many frames of T2
+#: since the reading's last restart (1 K / sqrt(20) = 0.22 K): before, a day error reads as fuel
+DAY_FRAMES = 20
 
 
 @dataclass
@@ -87,6 +97,7 @@ class AdaptiveResult:
     message: str = ""
     warnings: list[str] = field(default_factory=list)
     raw: dict[str, float] = field(default_factory=dict)   # the estimator's D_com, D_gas, D_pow before the filter
+    fuel_offset: float = 0.0          # ln(matched fuel / steady fuel) of a "gas-path" onboard model [1]
     outside: list[str] = field(default_factory=list)      # out of the trained envelope: what, its value and range
 
 
@@ -127,16 +138,22 @@ class AdaptiveModel:
 
     ``estimate_filter``: the filter on the estimates, a spec of
     :func:`~turboshaft.estimation.interface.make_filter` ("none", "lowpass:TAU", "cusum"; None:
-    the method's default in :data:`turboshaft.estimation.registry.METHODS`); ``frame_period``
+    the method's default in :data:`turboshaft.estimation.registry.METHODS`); ``onboard``: how the
+    onboard model is solved, one of :data:`ONBOARD` (None: the method's default); ``frame_period``
     [s]: the time between frames (the paper's 50 ms step).
     """
 
     def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05,
-                 estimate_filter: str | float | None = None, frame_period: float = 0.05):
+                 estimate_filter: str | float | None = None, frame_period: float = 0.05,
+                 onboard: str | None = None):
         self.estimator = as_estimator(estimator, method)
         self.method = method
+        known = registry.METHODS.get(method)
         if estimate_filter is None:
-            estimate_filter = registry.METHODS[method].filter if method in registry.METHODS else "none"
+            estimate_filter = known.filter if known else "none"
+        self.onboard = onboard if onboard is not None else (known.onboard if known else "steady")
+        if self.onboard not in ONBOARD:
+            raise ValueError(f"onboard model {self.onboard!r}: one of {', '.join(ONBOARD)}")
         self.filter_spec = str(estimate_filter)
         self.filter = make_filter(estimate_filter, frame_period)
         self.envelope_margin = envelope_margin
@@ -205,12 +222,19 @@ class AdaptiveModel:
             # two chord iterations per frame from the last frame's solution; what is left of the
             # correction (residual below 1e-4) is finished in the next frames
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health)
+            smc, hpp, offset, warnings = st.SMC, st.power, 0.0, list(st.warnings)
+            if self.onboard == "gas-path" and getattr(self._inlet, "n", 0) >= DAY_FRAMES:
+                fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health=health))
+                smc, hpp, offset = fm.SMC, fm.HPP, fm.offset
+                if fm.clipped:
+                    warnings.append(f"the gas path asks for the fuel flow x{math.exp(offset):.2f} of the steady "
+                                    f"fuel at these speeds or more (clipped there): a sensor or the health is off")
             model_time = time.perf_counter() - t0
             if tracking:
                 d, raw, dt_est = self._track(x, st, health)
-            result = AdaptiveResult({**_ZERO_HEALTH, **d}, st.Ng, st.Np, st.SMC, st.power,
-                                    dt_est, model_time, inside, warnings=st.warnings, raw=raw,
-                                    outside=outside)
+            result = AdaptiveResult({**_ZERO_HEALTH, **d}, st.Ng, st.Np, smc, hpp,
+                                    dt_est, model_time, inside, warnings=warnings, raw=raw,
+                                    outside=outside, fuel_offset=offset)
         except (EnvelopeError, TurboshaftError) as exc:
             prev = self.last
             if tracking:     # no model, no residual: the health held, nothing new learned

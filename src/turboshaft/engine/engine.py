@@ -34,7 +34,7 @@ from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps, load_t700_maps
 from turboshaft.engine.matching import DEFAULT_GUESS, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER
 from turboshaft.engine.passes import GasPathPasses, SolverState
-from turboshaft.engine.solver import newton
+from turboshaft.engine.solver import fd_jacobian, newton
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
@@ -141,6 +141,33 @@ class TurboshaftEngine(GasPathPasses):
         sv.last_x = np.array([ngc, pr, pr_gt, wf])
         return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, health=health, converged=not tracked,
                              iterations=res.n_iter, residual_norm=res.residual_norm).state
+
+    def along_fuel(self, cond: FlightCondition, state: EngineState, step: float = 0.01,
+                   health: Health | None = None) -> EngineState:
+        """The engine at the spool speeds of ``state`` (a :meth:`trim_at_speed` solution with
+        ``health``) burning (1 + ``step``) times its fuel flow: the two flow balances kept, the
+        gas generator's power balance let go, as in a transient where the extra fuel
+        accelerates the spool (Eq. 45). To first order, from the trim's own Jacobian (one
+        gas-path pass; three more when the trim left none): the pressures move along
+        dx = -J_flow,x^-1 J_flow,Wf dWf. What the gas path's sensitivity to fuel at fixed
+        speeds is, for matching the fuel to a measured gas path
+        (:mod:`turboshaft.estimation.fuel`)."""
+        if not (math.isfinite(step) and 0.0 < abs(step) < 0.5):
+            raise ValueError(f"the fuel step must be a fraction between 0 and 0.5, got {step!r}")
+        m = TRIM_AT_SPEED
+        x = np.array([state.ps3 / state.p2, state.p44 / state.p41, state.Wf])
+        J = self.solver.speed_jacobian
+        if J is None:
+            fun = self.residuals(m, cond, {"NGc": state.NGc}, state.Np, health=health)
+            J, _ = fd_jacobian(fun, x, fun(x), 1e-6 * m.typical)
+        dwf = step * state.Wf
+        try:
+            dp = np.linalg.solve(J[:2, :2], -J[:2, 2] * dwf)
+        except np.linalg.LinAlgError:
+            raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel "
+                                   "sensitivity") from None
+        return self.gas_path(cond, state.NGc, x[0] + dp[0], x[1] + dp[1], state.Wf + dwf, state.Np,
+                             health=health).state
 
     def speed_guess(self, cond: FlightCondition, ngc: float, health: Health | None = None) -> np.ndarray:
         """A cold start (NGc %, Ps3/P2, P44/P41, Wf kg/s) at corrected speed ``ngc`` [%], read

@@ -39,6 +39,7 @@ class Method:
     kind: str                        # "shipped" | "baseline" | "model-based"
     model_file: str | None = None    # package data file of a shipped method
     filter: str = "none"             # default filter of the adaptive loop (interface.make_filter)
+    onboard: str = "steady"          # how the onboard model is solved (turboshaft.adaptive.ONBOARD)
 
 
 #: The filter on learned estimates before they correct the onboard model, chosen on the case
@@ -53,7 +54,8 @@ TRACKING_FILTER = "cusum:8:30::onset"
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_FILTER),
     Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
-    Method("mrr-track", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr_track.npz", TRACKING_FILTER),
+    Method("mrr-track", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr_track.npz", TRACKING_FILTER,
+           "gas-path"),
     Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
     Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER),
     Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER),

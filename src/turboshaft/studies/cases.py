@@ -107,12 +107,13 @@ def simulate(scenario: Scenario, seed: int = 0) -> PlantRun:
 
 
 def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = False,
-             estimate_filter: str | None = None) -> dict:
+             estimate_filter: str | None = None, onboard: str | None = None) -> dict:
     """The adaptive model of ``method`` over a plant run; returns the JSON object of the
-    module's docstring (and the time histories when ``record``)."""
+    module's docstring (and the time histories when ``record``). ``onboard``: how its onboard
+    model is solved (:data:`turboshaft.adaptive.ONBOARD`; None: the method's default)."""
     scenario = run.scenario
     am = AdaptiveModel(model if model is not None else build(method), method=method,
-                       estimate_filter=estimate_filter)
+                       estimate_filter=estimate_filter, onboard=onboard)
     am.reset()
     est, raw, smc, hpp, comp, mod, ng, np_, valid, inside = [], [], [], [], [], [], [], [], [], []
     for m in run.measurements:

@@ -12,11 +12,12 @@ from turboshaft.studies.cases import PlantRun, evaluate, simulate
 
 
 def fly(scenario: Scenario, method: str, model=None, seed: int = 0, record: bool = False,
-        run: PlantRun | None = None) -> dict:
+        run: PlantRun | None = None, onboard: str | None = None) -> dict:
     """Fly ``scenario`` with sensor seed ``seed`` (or judge a given plant ``run``) and judge
-    ``method`` on it; with ``record``, the time histories under ``history``."""
+    ``method`` on it (its onboard model solved as ``onboard`` says: None, the method's default);
+    with ``record``, the time histories under ``history``."""
     run = run or simulate(scenario, seed)
-    r = evaluate(run, method, model, record=True)
+    r = evaluate(run, method, model, record=True, onboard=onboard)
     h = r["history"]
     out = judge(run, np.array(h["D_est"]), np.array(h["HPP"], float), np.array(h["SMC"], float),
                 np.array(h["valid"], bool))

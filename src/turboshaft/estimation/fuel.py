@@ -1,0 +1,85 @@
+"""The onboard model's fuel flow, matched to the measured gas path: its SMC and HPP through manoeuvres.
+
+The onboard model is solved at the measured spool speeds with both spools in balance — the
+steady state at those speeds. In a manoeuvre the engine is not there: the governor's fuel runs
+ahead of the gas generator, and the turbine's excess power is what accelerates the spool (TM-100991
+Eq. 45). The host's gas path is quasi-steady (the report's real-time frame, pdf p. 26: no volume
+dynamics), so at the measured speeds the engine *is* the model with another fuel flow; a fuel step
+moves p3, p44, T44 and T45 in the same frame, long before the speeds' slope shows it.
+
+Measured on the flight suite (seed 0, the true health in the onboard model, the sensors' noise on
+everything it reads; the per-frame error's max, HPP / SMC, %):
+
+======================  ===================  =====================  ========================
+flight                  steady HPP / SMC     spool accelerations    fuel from the gas path
+                                             (0.5 s slope of Ng)
+======================  ===================  =====================  ========================
+descent_cruise          13.8 / 24.1          12.7 / 22.5            1.3 / 1.8
+cold_light_descent      10.3 / 12.0          9.8 / 11.5             1.1 / 1.3
+climb_hover             3.3 / 4.6            3.0 / 4.3              0.6 / 0.8
+heavy (level)           0.7 / 0.2            1.0 / 1.4              0.6 / 0.8
+======================  ===================  =====================  ========================
+
+The spool acceleration put into the gas generator's power balance (J_GG w dw/dt) fixes the slow
+part of a manoeuvre but not its onset: the fuel steps within a frame (187 to 229 kW of power at a
+descent's level-off), the slope of the noisy speed lags it (a 0.5 s slope) or is noise (a
+two-frame slope: 0.57 %/s, 3 % of HPP at low power). The gas path has no lag: one unknown, the
+fuel's offset from the steady fuel at these speeds, from four residuals by weighted least squares,
+
+    d = (s' W r) / (s' W s),   r = ln y_measured - ln y_model,   s = d ln y / d ln Wf at fixed speeds,
+
+W the sensors' inverse variances (:func:`turboshaft.signals.noise_sd`), s from one gas-path pass
+along the fuel (:meth:`turboshaft.engine.engine.TurboshaftEngine.along_fuel`), and SMC and HPP
+moved by their own sensitivities times d (to first order: a full re-solve at the matched fuel gave
+the same HPP, and SMC's worst frame 1.2 % against 1.8 % at a 20 % fuel step). In steady flight d is the sensors' noise (sd 0.6 %
+of fuel in level flight) and costs nothing measurable in HPP. The health estimate is not moved by
+it: what the fuel cannot explain of the residuals is the estimator's business.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from turboshaft.signals import GAS_CHANNELS, noise_sd
+
+#: the fuel step [1, fraction of the fuel flow] of the sensitivity pass
+FUEL_STEP = 0.01
+#: the largest fuel offset [1, ln Wf] believed from one frame: beyond it the residuals say something
+#: else (a sensor fault, health far off) and the offset is clipped there and reported
+MAX_OFFSET = 0.5
+
+
+@dataclass
+class FuelMatch:
+    """One frame's fuel matched to the gas path: ``offset`` [1, ln of the fuel ratio], the
+    matched ``SMC`` [1] and ``HPP`` [W], and ``clipped`` when the offset hit :data:`MAX_OFFSET`."""
+
+    offset: float
+    SMC: float
+    HPP: float
+    clipped: bool = False
+
+
+def match_fuel(y_measured, model, along) -> FuelMatch:
+    """The fuel offset that best explains the measured gas path ``y_measured`` (GAS_CHANNELS
+    order: Pa, K) against the onboard model's state ``model`` at the measured speeds, with
+    ``along`` the same model at (1 + :data:`FUEL_STEP`) times its fuel
+    (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`); SMC and HPP moved with it."""
+    y = np.asarray(y_measured, float)
+    y0 = np.array([getattr(model, c) for c in GAS_CHANNELS])
+    y1 = np.array([getattr(along, c) for c in GAS_CHANNELS])
+    if y.shape != y0.shape or not (np.all(y > 0) and np.all(y0 > 0) and np.all(y1 > 0)):
+        raise ValueError(f"the gas path ({', '.join(GAS_CHANNELS)}) must be positive readings, got {y.tolist()}")
+    unit = math.log1p(FUEL_STEP)
+    s = np.log(y1 / y0) / unit
+    w = 1.0 / np.array([noise_sd(c, v) for c, v in zip(GAS_CHANNELS, y)]) ** 2
+    r = np.log(y / y0)
+    ss = float(np.sum(w * s * s))
+    d = float(np.sum(w * s * r)) / ss if ss > 0.0 else 0.0
+    clipped = abs(d) > MAX_OFFSET
+    d = max(-MAX_OFFSET, min(MAX_OFFSET, d))
+    k = d / unit
+    return FuelMatch(d, model.SMC + (along.SMC - model.SMC) * k, model.power + (along.power - model.power) * k, clipped)
