@@ -38,6 +38,7 @@ from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
 from turboshaft.estimation.fuel import FUEL_STEP, match_fuel
+from turboshaft.estimation.fuel import REFINE as FUEL_REFINE
 from turboshaft.estimation.interface import (
     ESTIMATED,
     HealthEstimator,
@@ -224,7 +225,9 @@ class AdaptiveModel:
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health)
             smc, hpp, offset, warnings = st.SMC, st.power, 0.0, list(st.warnings)
             if self.onboard == "gas-path" and getattr(self._inlet, "n", 0) >= DAY_FRAMES:
-                fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health=health))
+                fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health, corrected=False))
+                if abs(fm.offset) > FUEL_REFINE:      # a manoeuvre: the step along the fuel made exact
+                    fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health))
                 smc, hpp, offset = fm.SMC, fm.HPP, fm.offset
                 if fm.clipped:
                     warnings.append(f"the gas path asks for the fuel flow x{math.exp(offset):.2f} of the steady "

@@ -23,6 +23,7 @@ approximation, pdf p.26), then integrates the rotor dynamics, Eqs. (45)-(47).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,6 +39,21 @@ from turboshaft.engine.solver import fd_jacobian, newton
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
+
+
+@dataclass(frozen=True)
+class FuelStep:
+    """What :meth:`TurboshaftEngine.along_fuel` gives: the gas path at another fuel flow (the
+    measured channels p3, p44 [Pa], T44, T45 [K]; the power turbine's ``power`` [W], the
+    compressor's ``SMC`` [1]; the fuel flow ``Wf`` [kg/s])."""
+
+    p3: float
+    p44: float
+    T44: float
+    T45: float
+    power: float
+    SMC: float
+    Wf: float
 
 
 class TurboshaftEngine(GasPathPasses):
@@ -134,6 +150,7 @@ class TurboshaftEngine(GasPathPasses):
         if not res.success and guess is None:
             res = newton(fun, m.pick(self.speed_guess(cond, ngc, health)), m.typical, tol=tol, names=m.names)
         sv.speed_jacobian = res.jacobian if res.success else None
+        sv.speed_residual = res.residual if res.success else None
         if not res.success:
             raise ConvergenceError(f"engine trim at Ng={ng_pct:.2f} % did not converge at H={cond.altitude:.0f} m, "
                                    f"Vx={cond.speed:.1f} m/s: {res.message}")
@@ -143,15 +160,20 @@ class TurboshaftEngine(GasPathPasses):
                              iterations=res.n_iter, residual_norm=res.residual_norm).state
 
     def along_fuel(self, cond: FlightCondition, state: EngineState, step: float = 0.01,
-                   health: Health | None = None) -> EngineState:
+                   health: Health | None = None, corrected: bool = True) -> "FuelStep":
         """The engine at the spool speeds of ``state`` (a :meth:`trim_at_speed` solution with
         ``health``) burning (1 + ``step``) times its fuel flow: the two flow balances kept, the
         gas generator's power balance let go, as in a transient where the extra fuel
-        accelerates the spool (Eq. 45). To first order, from the trim's own Jacobian (one
-        gas-path pass; three more when the trim left none): the pressures move along
-        dx = -J_flow,x^-1 J_flow,Wf dWf. What the gas path's sensitivity to fuel at fixed
-        speeds is, for matching the fuel to a measured gas path
-        (:mod:`turboshaft.estimation.fuel`)."""
+        accelerates the spool (Eq. 45) — the gas path's sensitivity to fuel at fixed speeds, for
+        matching the fuel to a measured gas path (:mod:`turboshaft.estimation.fuel`).
+
+        From the trim's own Jacobian J (differenced here when the trim left none): the pressures
+        predicted along dx = -J_flow,x^-1 J_flow,Wf dWf (one pass without the stations behind the
+        power turbine); ``corrected``: then one chord correction of the flow residuals there back
+        to those the trim was left with (a tracking trim stops at 1e-4), so that the step is
+        parallel to the trim's own error instead of carrying it — a second pass. A chord is
+        seldom fresh: a cold-start trim's moved p3 5.6 % too far, within 1 % corrected; in flight
+        the predicted residuals are off by 1e-4-3e-4 at a 1 % step, the same as there."""
         if not (math.isfinite(step) and 0.0 < abs(step) < 0.5):
             raise ValueError(f"the fuel step must be a fraction between 0 and 0.5, got {step!r}")
         m = TRIM_AT_SPEED
@@ -160,14 +182,29 @@ class TurboshaftEngine(GasPathPasses):
         if J is None:
             fun = self.residuals(m, cond, {"NGc": state.NGc}, state.Np, health=health)
             J, _ = fd_jacobian(fun, x, fun(x), 1e-6 * m.typical)
-        dwf = step * state.Wf
-        try:
-            dp = np.linalg.solve(J[:2, :2], -J[:2, 2] * dwf)
-        except np.linalg.LinAlgError:
-            raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel "
-                                   "sensitivity") from None
-        return self.gas_path(cond, state.NGc, x[0] + dp[0], x[1] + dp[1], state.Wf + dwf, state.Np,
-                             health=health).state
+        wf = state.Wf * (1.0 + step)
+        (a, b), (c, d) = J[0, :2], J[1, :2]
+        det = a * d - b * c
+        if not (math.isfinite(det) and abs(det) > 0.0):
+            raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel sensitivity")
+
+        def flow_step(r0: float, r1: float) -> tuple[float, float]:   # J_flow,x^-1 r (2 x 2, by hand: 20 us less)
+            return (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
+
+        r_trim = self.solver.speed_residual
+        r0, r1 = (0.0, 0.0) if r_trim is None else (float(r_trim[0]), float(r_trim[1]))
+        u0, u1 = flow_step(J[0, 2] * (wf - state.Wf), J[1, 2] * (wf - state.Wf))
+        xp = [x[0] - u0, x[1] - u1]
+        for i in range(2):
+            f = self.front(cond, state.NGc, xp[0], wf, health=health)
+            bk = self.back(cond, f, state.NGc, xp[1], state.Np)
+            e0, e1 = f.r_gg_flow - r0, bk.r_pt_flow - r1
+            if i == 1 or not corrected:
+                break
+            u0, u1 = flow_step(e0, e1)
+            xp = [xp[0] - u0, xp[1] - u1]
+        return FuelStep(p3=f.compressor.p3, p44=xp[1] * f.combustor.p4, T44=bk.T44, T45=bk.power_turbine.T_out,
+                        power=bk.pt_power, SMC=f.compressor.smc, Wf=wf)
 
     def speed_guess(self, cond: FlightCondition, ngc: float, health: Health | None = None) -> np.ndarray:
         """A cold start (NGc %, Ps3/P2, P44/P41, Wf kg/s) at corrected speed ``ngc`` [%], read

@@ -32,12 +32,14 @@ from turboshaft.errors import EnvelopeError
 @dataclass
 class SolverState:
     """What an engine remembers between solves, to start the next one near its answer: the last
-    steady solution (NGc %, Ps3/P2, P44/P41, Wf kg/s), the trim-at-speed chord Jacobian, and the
+    steady solution (NGc %, Ps3/P2, P44/P41, Wf kg/s), the trim-at-speed chord Jacobian and the
+    residuals that trim was left with (a frame-by-frame tracker stops short of zero), and the
     last temperatures found at stations 41, 42, 43 and 45 (start guesses of the enthalpy
     inversions). A cache only: results do not depend on it beyond the solver tolerances."""
 
     last_x: np.ndarray | None = None
     speed_jacobian: np.ndarray | None = None
+    speed_residual: np.ndarray | None = None
     T_guess: list = field(default_factory=lambda: [None, None, None, None])
 
 

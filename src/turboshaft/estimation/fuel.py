@@ -41,12 +41,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from turboshaft.signals import GAS_CHANNELS, noise_sd
 
 #: the fuel step [1, fraction of the fuel flow] of the sensitivity pass
 FUEL_STEP = 0.01
+#: a fuel offset [1, ln Wf] beyond which the match is done again from the corrected step along
+#: the fuel (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`): the first, from the
+#: trim's chord alone, is a few per cent off in its sensitivity — nothing at the 0.6 % of sensor
+#: noise in steady flight, 1 % of HPP at a 20 % fuel step
+REFINE = 0.02
 #: the largest fuel offset [1, ln Wf] believed from one frame: beyond it the residuals say something
 #: else (a sensor fault, health far off) and the offset is clipped there and reported
 MAX_OFFSET = 0.5
@@ -68,17 +71,20 @@ def match_fuel(y_measured, model, along) -> FuelMatch:
     order: Pa, K) against the onboard model's state ``model`` at the measured speeds, with
     ``along`` the same model at (1 + :data:`FUEL_STEP`) times its fuel
     (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`); SMC and HPP moved with it."""
-    y = np.asarray(y_measured, float)
-    y0 = np.array([getattr(model, c) for c in GAS_CHANNELS])
-    y1 = np.array([getattr(along, c) for c in GAS_CHANNELS])
-    if y.shape != y0.shape or not (np.all(y > 0) and np.all(y0 > 0) and np.all(y1 > 0)):
-        raise ValueError(f"the gas path ({', '.join(GAS_CHANNELS)}) must be positive readings, got {y.tolist()}")
+    y = [float(v) for v in y_measured]
+    y0 = [getattr(model, c) for c in GAS_CHANNELS]
+    y1 = [getattr(along, c) for c in GAS_CHANNELS]
+    if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0, *y1)):   # NaN fails too
+        raise ValueError(f"the gas path must be {len(GAS_CHANNELS)} positive readings ({', '.join(GAS_CHANNELS)}), got {y}")
+    # four numbers: plain floats (numpy's call overhead was 50 us of a 60 us frame)
     unit = math.log1p(FUEL_STEP)
-    s = np.log(y1 / y0) / unit
-    w = 1.0 / np.array([noise_sd(c, v) for c, v in zip(GAS_CHANNELS, y)]) ** 2
-    r = np.log(y / y0)
-    ss = float(np.sum(w * s * s))
-    d = float(np.sum(w * s * r)) / ss if ss > 0.0 else 0.0
+    num = den = 0.0
+    for c, v, v0, v1 in zip(GAS_CHANNELS, y, y0, y1):
+        w = noise_sd(c, v) ** -2
+        si = math.log(v1 / v0) / unit
+        num += w * si * math.log(v / v0)
+        den += w * si * si
+    d = num / den if den > 0.0 else 0.0
     clipped = abs(d) > MAX_OFFSET
     d = max(-MAX_OFFSET, min(MAX_OFFSET, d))
     k = d / unit

@@ -1,0 +1,107 @@
+"""The onboard model's fuel matched to the measured gas path (estimation/fuel.py): the engine's
+sensitivity along the fuel against a direct solve, the matched fuel and power against a direct
+solve at another fuel, and the adaptive model through a fuel step of the engine's own transient
+(with its heat sink) against the steady onboard model."""
+
+import math
+
+import numpy as np
+import pytest
+
+from turboshaft.adaptive import DAY_FRAMES, AdaptiveModel
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.dynamics import EngineTransient
+from turboshaft.engine.engine import TurboshaftEngine
+from turboshaft.engine.health import Health
+from turboshaft.engine.matching import TRANSIENT_STEP
+from turboshaft.engine.solver import newton
+from turboshaft.estimation.fuel import FUEL_STEP, MAX_OFFSET, match_fuel
+from turboshaft.estimation.interface import HealthEstimator
+from turboshaft.signals import GAS_CHANNELS
+
+COND = FlightCondition(400.0, 25.0, 10.0)
+HEALTH = Health(D_com=-0.01, D_gas=-0.015, D_pow=0.01)
+
+
+def _at_fuel(eng, cond, st, wf, health):
+    """The engine at the speeds of ``st`` burning ``wf`` [kg/s]: the two flow balances solved
+    directly (Newton from a cold start at the trim's pressures), the power balance let go."""
+    fun = eng.residuals(TRANSIENT_STEP, cond, {"NGc": st.NGc, "Wf": wf}, st.Np, health=health)
+    res = newton(fun, np.array([st.ps3 / st.p2, st.p44 / st.p41]), TRANSIENT_STEP.typical, tol=1e-11)
+    assert res.success
+    return eng.gas_path(cond, st.NGc, res.x[0], res.x[1], wf, st.Np, health=health).state
+
+
+@pytest.mark.parametrize("with_chord", [True, False])
+def test_the_step_along_the_fuel_is_a_direct_solve_at_that_fuel(with_chord):
+    eng = TurboshaftEngine()
+    st = eng.trim_at_speed(COND, 92.0, 100.0, health=HEALTH)
+    if not with_chord:
+        eng.solver.speed_jacobian = None          # a trim that left no Jacobian: differenced here
+    along = eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH)
+    direct = _at_fuel(TurboshaftEngine(), COND, st, st.Wf * (1 + FUEL_STEP), HEALTH)
+    for c in (*GAS_CHANNELS, "power", "SMC"):
+        moved = getattr(direct, c) - getattr(st, c)
+        assert getattr(along, c) - getattr(st, c) == pytest.approx(moved, rel=0.02), c
+    assert abs(along.power / st.power - 1) > 0.005    # the fuel moves the power: the check has teeth
+    with pytest.raises(ValueError, match="fuel step"):
+        eng.along_fuel(COND, st, 0.0)
+
+
+@pytest.mark.parametrize("ratio", [0.85, 1.0, 1.12])
+def test_the_matched_fuel_explains_a_gas_path_at_another_fuel(ratio):
+    """The 'measured' gas path an engine gives at ``ratio`` times the steady fuel at its speeds
+    (a direct solve): the offset found is ln(ratio), the power and stall margin those of the
+    direct solve (to first order: 1 % and 2 % at a 15 % fuel step, exact at none)."""
+    eng = TurboshaftEngine()
+    st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
+    real = _at_fuel(TurboshaftEngine(), COND, st, st.Wf * ratio, HEALTH)
+    fm = match_fuel([getattr(real, c) for c in GAS_CHANNELS], st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH))
+    assert fm.offset == pytest.approx(math.log(ratio), abs=0.1 * abs(math.log(ratio)) + 1e-9)
+    assert fm.HPP == pytest.approx(real.power, rel=0.01 if ratio != 1.0 else 1e-9)
+    assert fm.SMC == pytest.approx(real.SMC, rel=0.02 if ratio != 1.0 else 1e-9)
+    assert not fm.clipped
+
+
+def test_a_gas_path_no_fuel_explains_is_clipped_and_bad_readings_refused():
+    eng = TurboshaftEngine()
+    st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
+    along = eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH)
+    y = np.array([getattr(st, c) for c in GAS_CHANNELS])
+    fm = match_fuel(y * 3.0, st, along)
+    assert fm.clipped and fm.offset == MAX_OFFSET
+    with pytest.raises(ValueError, match="positive"):
+        match_fuel(np.r_[y[:3], -1.0], st, along)
+    with pytest.raises(ValueError, match="positive"):
+        match_fuel(y[:3], st, along)
+
+
+class KnownHealth(HealthEstimator):
+    """An estimator that knows the engine's health: the onboard model alone is judged."""
+
+    def estimate(self, x):
+        return np.array([HEALTH.D_com, HEALTH.D_gas, HEALTH.D_pow])
+
+
+def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_steady_one_does_not():
+    """The engine's own transient (heat sink on, Np held, noise-free) after a +12 % fuel step: the
+    onboard model with the true health, solved at its speeds frame by frame. The 'gas-path'
+    model's power is within 0.5 % of the engine's in every frame from the step on (measured:
+    0.26 % in its first frame, the heat sink's lag what is left); the steady model's is 5 % off
+    in the step's first frame."""
+    eng = TurboshaftEngine()
+    st0 = eng.trim(COND, power=700e3, health=HEALTH)
+    tr = EngineTransient(TurboshaftEngine(), st0, COND, hold_np=True, health=HEALTH)
+    models = {m: AdaptiveModel(KnownHealth(), estimate_filter="none", onboard=m) for m in ("steady", "gas-path")}
+    err = {m: [] for m in models}
+    for i in range(DAY_FRAMES + 60):
+        s = st0 if i == 0 else tr.step(0.05, st0.Wf * (1.12 if i > DAY_FRAMES else 1.0))
+        frame = {"H": COND.altitude, "Vx": COND.speed, "Ng": s.Ng, "Np": s.Np, "T2": COND.T2,
+                 **{c: getattr(s, c) for c in GAS_CHANNELS}}
+        for m, am in models.items():
+            r = am.update(frame)
+            if i > DAY_FRAMES:
+                err[m].append(abs(r.HPP / s.power - 1))
+    assert max(err["gas-path"]) < 0.005, max(err["gas-path"])
+    assert max(err["steady"][:3]) > 0.05
+    assert models["gas-path"].last.fuel_offset > 0.0
