@@ -37,7 +37,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
-from turboshaft.estimation.fuel import FUEL_STEP, match_fuel
+from turboshaft.estimation.fuel import DAY_SD_MIN, FUEL_STEP, ONBOARD, match_fuel
 from turboshaft.estimation.fuel import REFINE as FUEL_REFINE
 from turboshaft.estimation.interface import (
     ESTIMATED,
@@ -73,13 +73,6 @@ TRACKING_INLET_FILTER = "cusum:12:300:3"
 DAY_MARGIN = 2.0
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 _GAS = np.array([CHANNELS.index(c) for c in GAS_CHANNELS])
-#: how the onboard model is solved at the measured speeds: "steady" (both spools in balance: the
-#: paper's onboard model) or "gas-path" (its fuel matched to the measured gas path each frame, so
-#: that SMC and HPP follow a manoeuvre: :mod:`turboshaft.estimation.fuel`)
-ONBOARD = ("steady", "gas-path")
-#: a "gas-path" onboard model matches its fuel once the day is read from this many frames of T2
-#: since the reading's last restart (1 K / sqrt(20) = 0.22 K): before, a day error reads as fuel
-DAY_FRAMES = 20
 
 
 @dataclass
@@ -159,6 +152,8 @@ class AdaptiveModel:
         self.filter = make_filter(estimate_filter, frame_period)
         self.envelope_margin = envelope_margin
         self.engine = TurboshaftEngine()
+        self._warm_engine = TurboshaftEngine()     # the onboard model on a day 1 K warmer (gas-path)
+        self._warm_key = self._warm_cond = None
         self.last: AdaptiveResult | None = None
         self._cond_key = None
         self._cond = None
@@ -173,7 +168,8 @@ class AdaptiveModel:
         self.estimator.reset()
         self.filter.reset()
         self.engine = TurboshaftEngine()
-        self._cond_key = self._cond = None
+        self._warm_engine = TurboshaftEngine()
+        self._cond_key = self._cond = self._warm_key = self._warm_cond = None
         self._inlet.reset()
         self._tracked = np.zeros(len(ESTIMATED))
         self.quasi_steady.reset()
@@ -224,10 +220,8 @@ class AdaptiveModel:
             # correction (residual below 1e-4) is finished in the next frames
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health)
             smc, hpp, offset, warnings = st.SMC, st.power, 0.0, list(st.warnings)
-            if self.onboard == "gas-path" and getattr(self._inlet, "n", 0) >= DAY_FRAMES:
-                fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health, corrected=False))
-                if abs(fm.offset) > FUEL_REFINE:      # a manoeuvre: the step along the fuel made exact
-                    fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health))
+            if self.onboard == "gas-path":
+                fm = self._match_fuel(x, st, health)
                 smc, hpp, offset = fm.SMC, fm.HPP, fm.offset
                 if fm.clipped:
                     warnings.append(f"the gas path asks for the fuel flow x{math.exp(offset):.2f} of the steady "
@@ -248,6 +242,24 @@ class AdaptiveModel:
                                     outside=outside)
         self.last = result
         return result
+
+    def _match_fuel(self, x: np.ndarray, st, health: Health):
+        """A "gas-path" onboard model's frame (:mod:`turboshaft.estimation.fuel`): the fuel, and
+        while the day is read from few frames of T2 the day too, that best explain the measured
+        gas path at the measured speeds."""
+        day_sd = noise_sd("T2", x[_T2]) / math.sqrt(max(1, getattr(self._inlet, "n", 1)))
+        warmer = None
+        if day_sd > DAY_SD_MIN:       # the first seconds: the same model on a day 1 K warmer
+            c = self._cond
+            if self._warm_key != self._cond_key:
+                self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._cond_key
+            warmer = self._warm_engine.trim_at_speed(self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4,
+                                                     health=health)
+        fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health, corrected=False),
+                        warmer, day_sd)
+        if abs(fm.offset) > FUEL_REFINE:      # a manoeuvre: the step along the fuel made exact
+            fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health), warmer, day_sd)
+        return fm
 
     def _track(self, x: np.ndarray, state, health: Health) -> tuple[dict, dict, float]:
         """A tracking estimator's frame: its estimate from the onboard model's residuals at

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from turboshaft.adaptive import DAY_FRAMES, AdaptiveModel
+from turboshaft.adaptive import AdaptiveModel
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import TurboshaftEngine
@@ -20,6 +20,7 @@ from turboshaft.estimation.interface import HealthEstimator
 from turboshaft.signals import GAS_CHANNELS
 
 COND = FlightCondition(400.0, 25.0, 10.0)
+STEP_AT = 20          # frames before the fuel step
 HEALTH = Health(D_com=-0.01, D_gas=-0.015, D_pow=0.01)
 
 
@@ -94,13 +95,13 @@ def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_stead
     tr = EngineTransient(TurboshaftEngine(), st0, COND, hold_np=True, health=HEALTH)
     models = {m: AdaptiveModel(KnownHealth(), estimate_filter="none", onboard=m) for m in ("steady", "gas-path")}
     err = {m: [] for m in models}
-    for i in range(DAY_FRAMES + 60):
-        s = st0 if i == 0 else tr.step(0.05, st0.Wf * (1.12 if i > DAY_FRAMES else 1.0))
+    for i in range(STEP_AT + 60):
+        s = st0 if i == 0 else tr.step(0.05, st0.Wf * (1.12 if i > STEP_AT else 1.0))
         frame = {"H": COND.altitude, "Vx": COND.speed, "Ng": s.Ng, "Np": s.Np, "T2": COND.T2,
                  **{c: getattr(s, c) for c in GAS_CHANNELS}}
         for m, am in models.items():
             r = am.update(frame)
-            if i > DAY_FRAMES:
+            if i > STEP_AT:
                 err[m].append(abs(r.HPP / s.power - 1))
     assert max(err["gas-path"]) < 0.005, max(err["gas-path"])
     assert max(err["steady"][:3]) > 0.05

@@ -7,6 +7,7 @@ import sys
 
 from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds, image_path
 from turboshaft.errors import TurboshaftError
+from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.registry import METHODS
 
 NAMES = ("fig6", "fig7", "fig8", "table2", "table3", "all", "custom")
@@ -46,6 +47,10 @@ def add_parser(sub) -> None:
     add_seeds(p)
     p.add_argument("--filter", metavar="SPEC", help="the adaptive loop's filter on the estimates: none, "
                    "lowpass:TAU (TAU in s) or cusum (mean since the last detected change; default: the method's)")
+    p.add_argument("--onboard", choices=ONBOARD, help="how the onboard model is solved at the measured speeds: "
+                   "steady (both spools in balance, the paper's) or gas-path (its fuel matched to the measured gas "
+                   "path every frame, so that SMC and HPP follow a manoeuvre); default: the method's (gas-path for "
+                   "mrr-track, steady for the others)")
     add_executor(p, "the seeds' runs (with --seeds K)")
     add_json(p, "a JSON list, one object per point and method")
     p.set_defaults(func=run)
@@ -112,7 +117,8 @@ def run_flights(args, methods, log) -> int:
         for s in seeds:
             run = cases.simulate(sc, s)
             for m in methods:
-                r = flights.fly(sc, m, models[m], s, record=bool(args.plot) and s == args.seed, run=run)
+                r = flights.fly(sc, m, models[m], s, record=bool(args.plot) and s == args.seed, run=run,
+                                onboard=args.onboard)
                 results.append(r)
     grouped = []
     for sc in flown:
@@ -180,7 +186,8 @@ def run(args) -> int:
             combos = [(m, sc) for m in methods for sc in points]
             try:
                 log(f"running {len(combos)} point(s) x {args.seeds} seeds on {executor.describe()} ...")
-                runs = cases.run_many([(sc, m, s, args.filter, args.model_file, False) for m, sc in combos for s in seeds],
+                runs = cases.run_many([(sc, m, s, args.filter, args.model_file, False, args.onboard)
+                                       for m, sc in combos for s in seeds],
                                       log=log, executor=executor)
             finally:
                 executor.close()
@@ -194,10 +201,10 @@ def run(args) -> int:
                     f"{args.seeds} seed(s) ...")
                 if args.seeds == 1:
                     results.append(cases.run_case(sc, method, model=model, seed=args.seed,
-                                                  estimate_filter=args.filter))
+                                                  estimate_filter=args.filter, onboard=args.onboard))
                 else:
                     results.append(cases.run_seeds(sc, method, range(args.seed, args.seed + args.seeds), model=model,
-                                                   estimate_filter=args.filter))
+                                                   estimate_filter=args.filter, onboard=args.onboard))
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft case: {exc}", file=sys.stderr)
         return 2

@@ -43,6 +43,10 @@ from dataclasses import dataclass
 
 from turboshaft.signals import GAS_CHANNELS, noise_sd
 
+#: how the adaptive model's onboard engine is solved at the measured speeds: "steady" (both spools
+#: in balance: the paper's onboard model) or "gas-path" (its fuel matched to the measured gas path
+#: each frame, as this module does)
+ONBOARD = ("steady", "gas-path")
 #: the fuel step [1, fraction of the fuel flow] of the sensitivity pass
 FUEL_STEP = 0.01
 #: a fuel offset [1, ln Wf] beyond which the match is done again from the corrected step along
@@ -55,37 +59,68 @@ REFINE = 0.02
 MAX_OFFSET = 0.5
 
 
+#: the day's prior standard deviation [K] above which a match also moves the model's day (the first
+#: seconds after the day's reading started or restarted: 1 K / sqrt(frames)); below it the day's
+#: own reading is left alone (0.1 K is 0.14 % of HPP at fixed speeds)
+DAY_SD_MIN = 0.1
+
+
 @dataclass
 class FuelMatch:
     """One frame's fuel matched to the gas path: ``offset`` [1, ln of the fuel ratio], the
-    matched ``SMC`` [1] and ``HPP`` [W], and ``clipped`` when the offset hit :data:`MAX_OFFSET`."""
+    day's correction ``day_offset`` [K] (0 unless the day was matched too), the matched ``SMC``
+    [1] and ``HPP`` [W], and ``clipped`` when the offset hit :data:`MAX_OFFSET`."""
 
     offset: float
     SMC: float
     HPP: float
     clipped: bool = False
+    day_offset: float = 0.0
 
 
-def match_fuel(y_measured, model, along) -> FuelMatch:
+def match_fuel(y_measured, model, along, warmer=None, day_sd: float = 0.0) -> FuelMatch:
     """The fuel offset that best explains the measured gas path ``y_measured`` (GAS_CHANNELS
     order: Pa, K) against the onboard model's state ``model`` at the measured speeds, with
     ``along`` the same model at (1 + :data:`FUEL_STEP`) times its fuel
-    (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`); SMC and HPP moved with it."""
+    (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`); SMC and HPP moved with it.
+
+    ``warmer``: the same model on a day 1 K warmer (a trim at the same speeds), and ``day_sd``
+    [K] the uncertainty of the model's day: the day's error is then a second unknown with that
+    prior, and SMC and HPP move with it too."""
     y = [float(v) for v in y_measured]
     y0 = [getattr(model, c) for c in GAS_CHANNELS]
     y1 = [getattr(along, c) for c in GAS_CHANNELS]
-    if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0, *y1)):   # NaN fails too
+    y2 = [getattr(warmer, c) for c in GAS_CHANNELS] if warmer is not None else y0
+    if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0, *y1, *y2)):   # NaN fails too
         raise ValueError(f"the gas path must be {len(GAS_CHANNELS)} positive readings ({', '.join(GAS_CHANNELS)}), got {y}")
-    # four numbers: plain floats (numpy's call overhead was 50 us of a 60 us frame)
+    day = warmer is not None and day_sd > 0.0
+    # four numbers: plain floats (numpy's call overhead was 50 us of a 60 us frame); the normal
+    # equations of at most two unknowns, the day's prior precision on its diagonal
     unit = math.log1p(FUEL_STEP)
-    num = den = 0.0
-    for c, v, v0, v1 in zip(GAS_CHANNELS, y, y0, y1):
-        w = noise_sd(c, v) ** -2
-        si = math.log(v1 / v0) / unit
-        num += w * si * math.log(v / v0)
-        den += w * si * si
-    d = num / den if den > 0.0 else 0.0
+    aff = aft = att = bf = bt = 0.0
+    for c, v, v0, v1, v2 in zip(GAS_CHANNELS, y, y0, y1, y2):
+        w = (v / noise_sd(c, v)) ** 2          # of a log residual: the relative noise
+        sf, st, r = math.log(v1 / v0) / unit, math.log(v2 / v0), math.log(v / v0)
+        aff += w * sf * sf
+        bf += w * sf * r
+        if day:
+            aft += w * sf * st
+            att += w * st * st
+            bt += w * st * r
+    dT = 0.0
+    if day:
+        att += day_sd ** -2
+        det = aff * att - aft * aft
+        d, dT = ((att * bf - aft * bt) / det, (aff * bt - aft * bf) / det) if det > 0.0 else (0.0, 0.0)
+    else:
+        d = bf / aff if aff > 0.0 else 0.0
     clipped = abs(d) > MAX_OFFSET
-    d = max(-MAX_OFFSET, min(MAX_OFFSET, d))
+    if clipped:                                # the day's share is not believed either
+        d, dT = max(-MAX_OFFSET, min(MAX_OFFSET, d)), 0.0
     k = d / unit
-    return FuelMatch(d, model.SMC + (along.SMC - model.SMC) * k, model.power + (along.power - model.power) * k, clipped)
+    smc = model.SMC + (along.SMC - model.SMC) * k
+    hpp = model.power + (along.power - model.power) * k
+    if day:
+        smc += (warmer.SMC - model.SMC) * dT
+        hpp += (warmer.power - model.power) * dT
+    return FuelMatch(d, smc, hpp, clipped, dT)

@@ -39,7 +39,7 @@ class Method:
     kind: str                        # "shipped" | "baseline" | "model-based"
     model_file: str | None = None    # package data file of a shipped method
     filter: str = "none"             # default filter of the adaptive loop (interface.make_filter)
-    onboard: str = "steady"          # how the onboard model is solved (turboshaft.adaptive.ONBOARD)
+    onboard: str = "steady"          # how the onboard model is solved (turboshaft.estimation.fuel.ONBOARD)
 
 
 #: The filter on learned estimates before they correct the onboard model, chosen on the case

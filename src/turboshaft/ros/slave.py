@@ -7,11 +7,13 @@ good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wa
 frames out of order (repeated, earlier than the last, or far ahead: WARN, not estimated; see
 :mod:`turboshaft.ros.ordering`), the node itself paused (stopped or starved of CPU: WARN, the
 input not blamed).
-Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper,
+Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper, mrr-track,
 rr, lssvr, bpnn, ekf), ``model_file`` (a model file for a learned method instead of the shipped
 one; a baseline needs one: the node never trains, and without it refuses to start with the
 command that makes it), ``filter`` (the filter on the estimates:
-none, lowpass:TAU, cusum; '' = the method's default).
+none, lowpass:TAU, cusum; '' = the method's default), ``onboard`` (how the onboard model is
+solved at the measured speeds: steady, or gas-path — its fuel matched to the measured gas path,
+so that SMC and HPP follow a manoeuvre; '' = the method's default).
 
 Run: ``python -m turboshaft.ros.slave``
 """
@@ -32,6 +34,7 @@ from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, Health
 from turboshaft.adaptive import AdaptiveModel
 from turboshaft.errors import MeasurementError
 from turboshaft.estimation import registry
+from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.registry import METHODS
 from turboshaft.ros import convert, qos, topics
 from turboshaft.ros.lifecycle import run_node
@@ -52,14 +55,18 @@ class AdaptiveModelNode(Node):
         self.declare_parameter("filter", "", ParameterDescriptor(
             description="filter on the estimates: none, lowpass:TAU [s], cusum; '' = the method's default",
             read_only=True))
+        self.declare_parameter("onboard", "", ParameterDescriptor(
+            description=f"how the onboard model is solved: {', '.join(ONBOARD)}; '' = the method's default",
+            read_only=True))
         self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
             description="subscribe to the measurements only once /adaptive/health has this many subscribers "
             "(up to 10 s)", read_only=True, integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
         path = self.get_parameter("model_file").value or None
         self.method = self.get_parameter("method").value
         spec = self.get_parameter("filter").value or None
+        onboard = self.get_parameter("onboard").value or None
         estimator = registry.create(self.method, path)     # an EstimatorError says which command makes a file
-        self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec)
+        self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec, onboard=onboard)
         self.pub_health = self.create_publisher(HealthEstimate, topics.HEALTH, qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, topics.OUTPUT, qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
@@ -80,7 +87,7 @@ class AdaptiveModelNode(Node):
         self.status = (DiagnosticStatus.OK, "waiting for measurements")
         self._last_diag, self._diag_key = -1e9, None
         self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
-                               f"{self.model.filter_spec}) ready")
+                               f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready")
 
     def _diag(self, level: bytes, message: str, **values) -> None:
         """Publish a status if it differs from the last one published (level and the kind of

@@ -110,7 +110,7 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
              estimate_filter: str | None = None, onboard: str | None = None) -> dict:
     """The adaptive model of ``method`` over a plant run; returns the JSON object of the
     module's docstring (and the time histories when ``record``). ``onboard``: how its onboard
-    model is solved (:data:`turboshaft.adaptive.ONBOARD`; None: the method's default)."""
+    model is solved (:data:`turboshaft.estimation.fuel.ONBOARD`; None: the method's default)."""
     scenario = run.scenario
     am = AdaptiveModel(model if model is not None else build(method), method=method,
                        estimate_filter=estimate_filter, onboard=onboard)
@@ -156,15 +156,16 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
 
 
 def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0, record: bool = False,
-             estimate_filter: str | None = None) -> dict:
+             estimate_filter: str | None = None, onboard: str | None = None) -> dict:
     """Run one point with sensor seed ``seed``; returns the JSON object (and the time
     histories when ``record``). ``model``: an estimator to reuse (it is reset first);
-    ``estimate_filter``: the adaptive loop's filter spec (None: the method's default)."""
-    return evaluate(simulate(scenario, seed), method, model, record, estimate_filter)
+    ``estimate_filter``: the adaptive loop's filter spec, ``onboard`` how its onboard model is
+    solved (None: the method's defaults)."""
+    return evaluate(simulate(scenario, seed), method, model, record, estimate_filter, onboard)
 
 
 def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=None, estimate_filter: str | None = None,
-              record_first: bool = False) -> dict:
+              record_first: bool = False, onboard: str | None = None) -> dict:
     """One point with every sensor seed of ``seeds``: ``runs`` (one object per seed) and
     ``summary`` (mean, std, worst, best of each figure of :data:`SUMMARIZED` and of each
     estimate)."""
@@ -173,7 +174,7 @@ def run_seeds(scenario: Scenario, method: str = "mrr", seeds=range(5), model=Non
         raise ValueError("at least one seed is needed")
     model = model if model is not None else build(method)
     runs = [run_case(scenario, method, model=model, seed=s, estimate_filter=estimate_filter,
-                     record=record_first and i == 0)
+                     record=record_first and i == 0, onboard=onboard)
             for i, s in enumerate(seeds)]
     return seeds_result(scenario, method, seeds, runs)
 
@@ -187,17 +188,18 @@ def seeds_result(scenario: Scenario, method: str, seeds, runs: list[dict]) -> di
 
 
 def _job(args) -> dict:
-    """One (point, method, seed, filter spec, model file, record) run in a worker process; estimators
-    are built once per process (the EKF is reset by run_case)."""
-    name, method, seed, filt, model_file, record = args
+    """One (point, method, seed, filter spec, model file, record[, onboard]) run in a worker process;
+    estimators are built once per process (the EKF is reset by run_case)."""
+    name, method, seed, filt, model_file, record, *rest = args
     scenario = name if isinstance(name, Scenario) else get(name)
-    return run_case(scenario, method, model=built(method, model_file), seed=seed, estimate_filter=filt, record=record)
+    return run_case(scenario, method, model=built(method, model_file), seed=seed, estimate_filter=filt, record=record,
+                    onboard=rest[0] if rest else None)
 
 
 def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: str = "case studies",
              executor=None) -> list[dict]:
-    """Run ``jobs`` of (point name, method, seed, filter spec or None, model file or None, record)
-    on ``executor`` (:mod:`.executor`) when given, else on ``workers`` processes (default: every
+    """Run ``jobs`` of (point name, method, seed, filter spec or None, model file or None, record,
+    and optionally how the onboard model is solved: :data:`turboshaft.estimation.fuel.ONBOARD` or None) on ``executor`` (:mod:`.executor`) when given, else on ``workers`` processes (default: every
     core), in order, with progress shown. Baselines are trained (or found in the cache) first,
     once. A point name may also be a Scenario (a custom point)."""
     import os
