@@ -12,7 +12,11 @@ breathes the day's air: its ISA deviation is what the measured inlet temperature
 (:func:`turboshaft.thermo.atmosphere.delta_T_from_inlet`), averaged since its last change
 (the CUSUM mean of :data:`INLET_FILTER`: the day's temperature is piecewise steady, T2's
 sensor noise is not, and at fixed spool speeds the onboard HPP moves 1.4 % per kelvin of T2).
-Nothing here reads the host's truth.
+The onboard model is solved one of two ways (``onboard``, :data:`~turboshaft.estimation.fuel.ONBOARD`):
+"steady", both spools in balance at the measured speeds (the paper's), or "gas-path", its fuel
+(and in the first seconds its day) matched each frame to the measured gas path, so that SMC and
+HPP follow a manoeuvre and a deterioration the estimate has not caught up with
+(:mod:`turboshaft.estimation.fuel`). Nothing here reads the host's truth.
 
 A malformed frame (missing or extra channel, NaN, not a number) or a physically impossible
 one (a reading no working sensor gives: p3 = -1 Pa, Ng = 0, T44 = 0 K, H = 1e6 m;

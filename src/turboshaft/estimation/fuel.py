@@ -28,12 +28,22 @@ fuel's offset from the steady fuel at these speeds, from four residuals by weigh
 
     d = (s' W r) / (s' W s),   r = ln y_measured - ln y_model,   s = d ln y / d ln Wf at fixed speeds,
 
-W the sensors' inverse variances (:func:`turboshaft.signals.noise_sd`), s from one gas-path pass
-along the fuel (:meth:`turboshaft.engine.engine.TurboshaftEngine.along_fuel`), and SMC and HPP
-moved by their own sensitivities times d (to first order: a full re-solve at the matched fuel gave
-the same HPP, and SMC's worst frame 1.2 % against 1.8 % at a 20 % fuel step). In steady flight d is the sensors' noise (sd 0.6 %
-of fuel in level flight) and costs nothing measurable in HPP. The health estimate is not moved by
-it: what the fuel cannot explain of the residuals is the estimator's business.
+W the inverse variances of the log residuals (the sensors' relative noise,
+:func:`turboshaft.signals.noise_sd`), s from one gas-path pass along the fuel
+(:meth:`turboshaft.engine.engine.TurboshaftEngine.along_fuel`), and SMC and HPP moved by their own
+sensitivities times d (to first order: a full re-solve at the matched fuel gave the same HPP,
+and SMC's worst frame 1.2 % against 1.8 % at a 20 % fuel step). In steady flight d is the
+sensors' noise (sd 0.6 % of fuel in level flight). The health estimate is not moved by it: what
+the fuel cannot explain of the residuals is the estimator's business.
+
+**The day, in the first seconds.** The onboard model's day is read from T2 (1 K of noise a frame),
+and at fixed spool speeds one kelvin moves HPP 1.4 %: a cold slave's first frames were 1.5-3.5 %
+off in HPP (heavy, seeds 0-3; 0.5 % with T2's noise set to zero). The gas path knows the day far
+better than one reading (p3 moves 0.8 % per kelvin at fixed speeds, its noise is 0.1 %), so while
+the day's own uncertainty 1 K / sqrt(frames) is above :data:`DAY_SD_MIN` the day's error is a
+second unknown, with that uncertainty as its prior, and its sensitivity from the model trimmed on
+a day 1 K warmer: the first seconds' HPP error fell to 0.36-0.49 % (the same four seeds). After
+the first 5 s of a reading the day is T2's alone again (and the extra trim is not paid).
 """
 
 from __future__ import annotations
