@@ -106,3 +106,10 @@ def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_stead
     assert max(err["gas-path"]) < 0.005, max(err["gas-path"])
     assert max(err["steady"][:3]) > 0.05
     assert models["gas-path"].last.fuel_offset > 0.0
+
+
+def test_an_unknown_onboard_model_is_refused_and_each_method_has_its_own():
+    with pytest.raises(ValueError, match="one of steady, gas-path"):
+        AdaptiveModel(KnownHealth(), onboard="dynamic")
+    assert AdaptiveModel(method="mrr-track").onboard == "gas-path"
+    assert AdaptiveModel(method="mrr-paper").onboard == "steady"      # the paper's reproduction, unchanged

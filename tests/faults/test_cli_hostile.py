@@ -29,6 +29,7 @@ CASES = [
     (["case", "fig7", "--method", "ekf", "--model-file", "/nonexistent.npz"], 2, "for one learned method"),
     (["doctor", "--domain-id", "300"], 1, "ROS_DOMAIN_ID must be 0-101"),
     (["case", "fig7", "--seeds", "0"], 2, "must be at least 1"),
+    (["case", "fig7", "--onboard", "dynamic"], 2, "invalid choice: 'dynamic'"),
     (["case", "custom", "--altitude", "nan", "--speed", "3"], 2, "altitude must be a finite number"),
     (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_com=abc"], 2, "is not a number"),
     (["case", "custom", "--altitude", "100", "--speed", "3", "--health", "D_cmo=-0.01"], 2, "unknown health parameter"),

@@ -55,21 +55,26 @@ def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_doma
 
 
 @pytest.mark.slow
-def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id):
-    """method:=ekf — the model-based baseline — in the node graph, lockstep Fig. 7: every frame
-    estimated, the estimates labelled with the method, the paper's E1 level reached."""
+@pytest.mark.parametrize("method,e1_max,compute_min", [("ekf", 2.0, 1e-3), ("mrr-track", 8.0, 1e-5)])
+def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id, method, e1_max, compute_min):
+    """method:=ekf — the model-based baseline — and mrr-track (a gain on the onboard model's
+    residuals, its onboard model matched to the gas path) in the node graph, lockstep Fig. 7:
+    every frame estimated, the estimates labelled with the method, E1 at the level the case
+    studies measured for the method (ekf within the paper's 2 %; mrr-track 4.0 % mean over 5
+    seeds, it reads the day from T2), the onboard model's SMC and HPP over the last 5 s within
+    0.5 % of the engine's."""
     from turboshaft.ros.results import read_topics
 
-    bag = tmp_path / "ekf.mcap"
+    bag = tmp_path / f"{method}.mcap"
     out = launch("fig7", str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
-                 timeout=300, method="ekf")
+                 timeout=300, method=method)
     assert out["exit_codes"] == {"slave": 0, "recorder": 0, "host": 0}
     r = out["results"]
     assert r["frames_estimate"] == 801 and r["missing_estimates"] == 0
-    assert r["E1_max_pct"] <= 2.0
+    assert r["E1_max_pct"] <= e1_max and r["E2_max_pct"] <= 0.5
     health = read_topics(str(bag), ["/adaptive/health"])["/adaptive/health"]
-    assert {m.method for m in health} == {"ekf"}
-    assert min(m.compute_time for m in health) > 1e-3          # four engine solves a frame, not a kernel sum
+    assert {m.method for m in health} == {method}
+    assert min(m.compute_time for m in health) > compute_min   # ekf: four engine solves a frame, not a kernel sum
 
 
 def _publish_frames(domain_id, frames, tmp_path, stamps=None, between=None):
