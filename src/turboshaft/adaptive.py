@@ -41,8 +41,8 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
-from turboshaft.estimation.fuel import DAY_SD_MIN, FUEL_STEP, ONBOARD, match_fuel
-from turboshaft.estimation.fuel import REFINE as FUEL_REFINE
+from turboshaft.estimation import fuel
+from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.interface import (
     ESTIMATED,
     HealthEstimator,
@@ -158,6 +158,7 @@ class AdaptiveModel:
         self.engine = TurboshaftEngine()
         self._warm_engine = TurboshaftEngine()     # the onboard model on a day 1 K warmer (gas-path)
         self._warm_key = self._warm_cond = None
+        self._fuel_sens, self._fuel_age = None, 0        # the fuel's sensitivity, and how many frames it served
         self.last: AdaptiveResult | None = None
         self._cond_key = None
         self._cond = None
@@ -174,6 +175,7 @@ class AdaptiveModel:
         self.engine = TurboshaftEngine()
         self._warm_engine = TurboshaftEngine()
         self._cond_key = self._cond = self._warm_key = self._warm_cond = None
+        self._fuel_sens, self._fuel_age = None, 0
         self._inlet.reset()
         self._tracked = np.zeros(len(ESTIMATED))
         self.quasi_steady.reset()
@@ -250,19 +252,27 @@ class AdaptiveModel:
     def _match_fuel(self, x: np.ndarray, st, health: Health):
         """A "gas-path" onboard model's frame (:mod:`turboshaft.estimation.fuel`): the fuel, and
         while the day is read from few frames of T2 the day too, that best explain the measured
-        gas path at the measured speeds."""
+        gas path at the measured speeds. The fuel's sensitivity is used again for up to
+        :data:`~turboshaft.estimation.fuel.REUSE` frames while the offset is small; a large one
+        (a manoeuvre, the health behind) is matched again from a fresh, corrected step."""
         day_sd = noise_sd("T2", x[_T2]) / math.sqrt(max(1, getattr(self._inlet, "n", 1)))
-        warmer = None
-        if day_sd > DAY_SD_MIN:       # the first seconds: the same model on a day 1 K warmer
+        day = None
+        if day_sd > fuel.DAY_SD_MIN:       # the first seconds: the same model on a day 1 K warmer
             c = self._cond
             if self._warm_key != self._cond_key:
                 self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._cond_key
-            warmer = self._warm_engine.trim_at_speed(self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4,
-                                                     health=health)
-        fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health, corrected=False),
-                        warmer, day_sd)
-        if abs(fm.offset) > FUEL_REFINE:      # a manoeuvre: the step along the fuel made exact
-            fm = match_fuel(x[_GAS], st, self.engine.along_fuel(self._cond, st, FUEL_STEP, health), warmer, day_sd)
+            day = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
+                self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4, health=health), 1.0)
+        if self._fuel_sens is None or self._fuel_age >= fuel.REUSE:
+            self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self._cond, st, fuel.FUEL_STEP, health,
+                                                                              corrected=False))
+            self._fuel_age = 0
+        fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd)
+        self._fuel_age += 1
+        if abs(fm.offset) > fuel.REFINE:      # a manoeuvre: the step along the fuel made fresh and exact
+            self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self._cond, st, fuel.FUEL_STEP, health))
+            self._fuel_age = 1
+            fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd)
         return fm
 
     def _track(self, x: np.ndarray, state, health: Health) -> tuple[dict, dict, float]:

@@ -15,7 +15,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.matching import TRANSIENT_STEP
 from turboshaft.engine.solver import newton
-from turboshaft.estimation.fuel import FUEL_STEP, MAX_OFFSET, match_fuel
+from turboshaft.estimation.fuel import FUEL_STEP, MAX_OFFSET, fuel_sensitivity, match_fuel, sensitivity
 from turboshaft.estimation.interface import HealthEstimator
 from turboshaft.signals import GAS_CHANNELS
 
@@ -57,7 +57,8 @@ def test_the_matched_fuel_explains_a_gas_path_at_another_fuel(ratio):
     eng = TurboshaftEngine()
     st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
     real = _at_fuel(TurboshaftEngine(), COND, st, st.Wf * ratio, HEALTH)
-    fm = match_fuel([getattr(real, c) for c in GAS_CHANNELS], st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH))
+    fm = match_fuel([getattr(real, c) for c in GAS_CHANNELS], st,
+                    fuel_sensitivity(st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH)))
     assert fm.offset == pytest.approx(math.log(ratio), abs=0.1 * abs(math.log(ratio)) + 1e-9)
     assert fm.HPP == pytest.approx(real.power, rel=0.01 if ratio != 1.0 else 1e-9)
     assert fm.SMC == pytest.approx(real.SMC, rel=0.02 if ratio != 1.0 else 1e-9)
@@ -67,7 +68,7 @@ def test_the_matched_fuel_explains_a_gas_path_at_another_fuel(ratio):
 def test_a_gas_path_no_fuel_explains_is_clipped_and_bad_readings_refused():
     eng = TurboshaftEngine()
     st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
-    along = eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH)
+    along = fuel_sensitivity(st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH))
     y = np.array([getattr(st, c) for c in GAS_CHANNELS])
     fm = match_fuel(y * 3.0, st, along)
     assert fm.clipped and fm.offset == MAX_OFFSET
@@ -75,6 +76,29 @@ def test_a_gas_path_no_fuel_explains_is_clipped_and_bad_readings_refused():
         match_fuel(np.r_[y[:3], -1.0], st, along)
     with pytest.raises(ValueError, match="positive"):
         match_fuel(y[:3], st, along)
+    with pytest.raises(ValueError, match="positive"):
+        sensitivity(st, st, 0.0)
+
+
+def test_a_day_error_is_read_from_the_gas_path_while_the_day_is_uncertain():
+    """The model solved on a day 1.5 K too cold (what one 1 K reading of T2 can give) against the
+    engine's gas path at the same speeds (a direct trim on the true day): with the day a second
+    unknown under a 1 K prior, the day's error comes back to 0.1 K and HPP to 0.1 % of the
+    engine's; with the fuel alone HPP stays over 1 % off (measured 1.8 %); with a tight prior (a well-read day)
+    the day is left alone."""
+    eng, warm_eng = TurboshaftEngine(), TurboshaftEngine()
+    real = TurboshaftEngine().trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
+    cold = FlightCondition(COND.altitude, COND.speed, COND.delta_T - 1.5)
+    st = eng.trim_at_speed(cold, 90.0, 100.0, health=HEALTH)
+    fuel = fuel_sensitivity(st, eng.along_fuel(cold, st, FUEL_STEP, health=HEALTH))
+    day = sensitivity(st, warm_eng.trim_at_speed(FlightCondition(cold.altitude, cold.speed, cold.delta_T + 1.0),
+                                                  90.0, 100.0, health=HEALTH), 1.0)
+    y = [getattr(real, c) for c in GAS_CHANNELS]
+    both = match_fuel(y, st, fuel, day, day_sd=1.0)
+    assert both.day_offset == pytest.approx(1.5, abs=0.1)          # measured 1.48 K
+    assert both.HPP == pytest.approx(real.power, rel=1e-3)           # measured 0.02 %
+    assert abs(match_fuel(y, st, fuel).HPP / real.power - 1) > 0.01
+    assert abs(match_fuel(y, st, fuel, day, day_sd=1e-3).day_offset) < 1e-3
 
 
 class KnownHealth(HealthEstimator):

@@ -59,20 +59,51 @@ from turboshaft.signals import GAS_CHANNELS, noise_sd
 ONBOARD = ("steady", "gas-path")
 #: the fuel step [1, fraction of the fuel flow] of the sensitivity pass
 FUEL_STEP = 0.01
-#: a fuel offset [1, ln Wf] beyond which the match is done again from the corrected step along
-#: the fuel (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`): the first, from the
-#: trim's chord alone, is a few per cent off in its sensitivity — nothing at the 0.6 % of sensor
-#: noise in steady flight, 1 % of HPP at a 20 % fuel step
+#: a fuel offset [1, ln Wf] beyond which the match is done again from a fresh, corrected step along
+#: the fuel (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`): below it the
+#: sensitivity may be a few frames old (:data:`REUSE`) and from the trim's chord alone, a few per
+#: cent off — nothing at the 0.6 % of sensor noise in steady flight, 1 % of HPP at a 20 % fuel step
 REFINE = 0.02
+#: for how many frames the fuel sensitivity is used again while the offset stays below
+#: :data:`REFINE` (it moves with the operating point, slowly: a pass saved in seven frames of eight;
+#: the flight suite's HPP and SMC figures the same as with a fresh one every frame)
+REUSE = 8
 #: the largest fuel offset [1, ln Wf] believed from one frame: beyond it the residuals say something
 #: else (a sensor fault, health far off) and the offset is clipped there and reported
 MAX_OFFSET = 0.5
-
 
 #: the day's prior standard deviation [K] above which a match also moves the model's day (the first
 #: seconds after the day's reading started or restarted: 1 K / sqrt(frames)); below it the day's
 #: own reading is left alone (0.1 K is 0.14 % of HPP at fixed speeds)
 DAY_SD_MIN = 0.1
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """What one unknown u does to the onboard model at fixed speeds: ``gas`` d ln y / du of the
+    gas path (GAS_CHANNELS order), ``hpp`` d HPP / du relative to HPP, ``smc`` d SMC / du (a
+    margin: not relative)."""
+
+    gas: tuple[float, ...]
+    hpp: float
+    smc: float
+
+
+def sensitivity(model, moved, du: float) -> Sensitivity:
+    """The :class:`Sensitivity` from the model's state ``model`` and the same model with the
+    unknown moved by ``du`` (``moved``: any record with GAS_CHANNELS, ``power`` and ``SMC``)."""
+    y0 = [getattr(model, c) for c in GAS_CHANNELS]
+    y1 = [getattr(moved, c) for c in GAS_CHANNELS]
+    if not all(v > 0.0 for v in (*y0, *y1, model.power, moved.power)) or not du:   # NaN fails too
+        raise ValueError(f"a sensitivity needs positive gas-path readings and powers and a step, got {y0}, {y1}, {du}")
+    return Sensitivity(tuple(math.log(b / a) / du for a, b in zip(y0, y1)), (moved.power / model.power - 1.0) / du,
+                       (moved.SMC - model.SMC) / du)
+
+
+def fuel_sensitivity(model, along) -> Sensitivity:
+    """The fuel's :class:`Sensitivity` per unit of ln Wf, from ``along`` the model at (1 +
+    :data:`FUEL_STEP`) times its fuel (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`)."""
+    return sensitivity(model, along, math.log1p(FUEL_STEP))
 
 
 @dataclass
@@ -88,37 +119,34 @@ class FuelMatch:
     day_offset: float = 0.0
 
 
-def match_fuel(y_measured, model, along, warmer=None, day_sd: float = 0.0) -> FuelMatch:
+def match_fuel(y_measured, model, fuel: Sensitivity, day: Sensitivity | None = None,
+               day_sd: float = 0.0) -> FuelMatch:
     """The fuel offset that best explains the measured gas path ``y_measured`` (GAS_CHANNELS
-    order: Pa, K) against the onboard model's state ``model`` at the measured speeds, with
-    ``along`` the same model at (1 + :data:`FUEL_STEP`) times its fuel
-    (:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel`); SMC and HPP moved with it.
+    order: Pa, K) against the onboard model's state ``model`` at the measured speeds, given the
+    fuel's :class:`Sensitivity` there (:func:`fuel_sensitivity`); SMC and HPP moved with it.
 
-    ``warmer``: the same model on a day 1 K warmer (a trim at the same speeds), and ``day_sd``
-    [K] the uncertainty of the model's day: the day's error is then a second unknown with that
-    prior, and SMC and HPP move with it too."""
+    ``day``: the sensitivity to the day [per K] (:func:`sensitivity` of the model trimmed on a
+    day 1 K warmer), and ``day_sd`` [K] the uncertainty of the model's day: the day's error is
+    then a second unknown with that prior, and SMC and HPP move with it too."""
     y = [float(v) for v in y_measured]
     y0 = [getattr(model, c) for c in GAS_CHANNELS]
-    y1 = [getattr(along, c) for c in GAS_CHANNELS]
-    y2 = [getattr(warmer, c) for c in GAS_CHANNELS] if warmer is not None else y0
-    if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0, *y1, *y2)):   # NaN fails too
+    if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0)):   # NaN fails too
         raise ValueError(f"the gas path must be {len(GAS_CHANNELS)} positive readings ({', '.join(GAS_CHANNELS)}), got {y}")
-    day = warmer is not None and day_sd > 0.0
+    use_day = day is not None and day_sd > 0.0
+    st_gas = day.gas if use_day else fuel.gas
     # four numbers: plain floats (numpy's call overhead was 50 us of a 60 us frame); the normal
     # equations of at most two unknowns, the day's prior precision on its diagonal
-    unit = math.log1p(FUEL_STEP)
     aff = aft = att = bf = bt = 0.0
-    for c, v, v0, v1, v2 in zip(GAS_CHANNELS, y, y0, y1, y2):
+    for c, v, v0, sf, st in zip(GAS_CHANNELS, y, y0, fuel.gas, st_gas):
         w = (v / noise_sd(c, v)) ** 2          # of a log residual: the relative noise
-        sf, st, r = math.log(v1 / v0) / unit, math.log(v2 / v0), math.log(v / v0)
+        r = math.log(v / v0)
         aff += w * sf * sf
         bf += w * sf * r
-        if day:
-            aft += w * sf * st
-            att += w * st * st
-            bt += w * st * r
+        aft += w * sf * st
+        att += w * st * st
+        bt += w * st * r
     dT = 0.0
-    if day:
+    if use_day:
         att += day_sd ** -2
         det = aff * att - aft * aft
         d, dT = ((att * bf - aft * bt) / det, (aff * bt - aft * bf) / det) if det > 0.0 else (0.0, 0.0)
@@ -127,10 +155,8 @@ def match_fuel(y_measured, model, along, warmer=None, day_sd: float = 0.0) -> Fu
     clipped = abs(d) > MAX_OFFSET
     if clipped:                                # the day's share is not believed either
         d, dT = max(-MAX_OFFSET, min(MAX_OFFSET, d)), 0.0
-    k = d / unit
-    smc = model.SMC + (along.SMC - model.SMC) * k
-    hpp = model.power + (along.power - model.power) * k
-    if day:
-        smc += (warmer.SMC - model.SMC) * dT
-        hpp += (warmer.power - model.power) * dT
-    return FuelMatch(d, smc, hpp, clipped, dT)
+    rel, smc = fuel.hpp * d, model.SMC + fuel.smc * d
+    if use_day:
+        rel += day.hpp * dT
+        smc += day.smc * dT
+    return FuelMatch(d, smc, model.power * (1.0 + rel), clipped, dT)
