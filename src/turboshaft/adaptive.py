@@ -40,8 +40,7 @@ from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
-from turboshaft.estimation import registry
-from turboshaft.estimation import fuel
+from turboshaft.estimation import fuel, registry
 from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.interface import (
     ESTIMATED,
