@@ -115,18 +115,32 @@ def test_it_needs_the_onboard_model_and_refuses_a_model_file_that_is_not_a_gain(
 
 
 @pytest.mark.slow
-def test_training_the_gain_end_to_end_on_a_small_design(tmp_path):
-    """The pipeline on 256 points: the data cached, a model file written that the registry reads
-    as a tracking estimator, its contraction checked."""
-    import os
+def test_training_the_gain_end_to_end_on_a_small_design(tmp_path, monkeypatch):
+    """The pipeline on 256 points: the data cached, the settings cross-validated (rows scored
+    and sorted, the one-standard-error choice, its edge reported), a model file written that
+    records the search and that the registry reads as a tracking estimator, its contraction
+    checked."""
+    from turboshaft.learning import load_model
+    from turboshaft.training import tracking_search as ts
 
-    os.environ["TURBOSHAFT_CACHE"] = str(tmp_path / "cache")
+    monkeypatch.setenv("TURBOSHAFT_CACHE", str(tmp_path / "cache"))
     data = tracking.gain_data(256, seed=5, workers=2)
     assert data.X.shape[1] == 5 and len(data.X) >= 250
     again = tracking.gain_data(256, seed=5)
     assert np.array_equal(again.J, data.J)                     # from the cache, identical
-    out = tracking.train(tmp_path / "g.npz", data=data, log=lambda *a: None, Q=60)
+    rows = ts.search(data, v_grid=(0.9, 1.8), gamma_grid=(2.0**18,), q_grid=(20, 40, 60), workers=1,
+                     log=lambda *a: None)
+    assert len(rows) == 6 and all(r["cv_G_rel_pct"] > 0 for r in rows)
+    ok = [r["cv_G_rel_pct"] for r in rows if r["contraction_max"] < ts.CONTRACTION_LIMIT]
+    assert ok == sorted(ok)
+    chosen = ts.choose(rows)
+    assert chosen["cv_G_rel_pct"] <= min(ok) + chosen["cv_G_rel_fold_std_pct"] + rows[0]["cv_G_rel_fold_std_pct"]
+    assert ts.on_edge({"v": 0.9, "gamma": 2.0**18, "Q": 40}, (0.9, 1.8), (2.0**18,), (20, 40, 60)) == [
+        "v = 0.9 (searched 0.9..1.8)"]
+    out = tracking.train(tmp_path / "g.npz", data=data, log=lambda *a: None, Q=chosen["Q"], v=chosen["v"],
+                         selection={"chosen": chosen, "rows": rows, "on_edge": ts.on_edge(chosen)})
     assert out["contraction_max"] < 0.5
+    assert load_model(out["path"]).metadata_["extra"]["selection"]["chosen"]["Q"] == chosen["Q"]
     est = create("mrr-track", model_file=out["path"])
     assert est.shape == (3, 4)
 

@@ -20,7 +20,8 @@ def add_parser(sub) -> None:
     p.add_argument("--ship", action="store_true", help="replace the shipped estimators in the package instead")
     p.add_argument("--select", action="store_true", help="choose v, gamma, Q and the training-noise level anew by "
                    "3-fold cross-validation on the training grid (minutes); prints the search table and writes "
-                   "selection.md/.png/.json to --report-dir")
+                   "selection.md/.png/.json to --report-dir. With --tracking: v, gamma and Q of the gain by 3-fold "
+                   "cross-validation on its operating points (about 8 minutes on two cores), the table printed")
     p.add_argument("--report-dir", default="reports", help="folder for the --select report (default reports)")
     p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
     p.add_argument("--baselines", nargs="?", const="rr,lssvr,bpnn", metavar="rr,lssvr,bpnn",
@@ -62,11 +63,25 @@ def _baselines(args) -> int:
 
 def _tracking(args) -> int:
     from turboshaft.estimation.registry import shipped_model_path
-    from turboshaft.training.tracking import train
+    from turboshaft.training.tracking import gain_data, train
 
     path = shipped_model_path("mrr-track") if args.ship else Path(args.out_dir) / shipped_model_path("mrr-track").name
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
-    r = train(path, log=log)
+    settings, selection = {}, None
+    data = gain_data(log=log)
+    if args.select:
+        from turboshaft.training import tracking_search as ts
+
+        rows = ts.search(data, log=log)
+        chosen = ts.choose(rows)
+        log(ts.format_table(rows))
+        edge = ts.on_edge(chosen)
+        log(f"chosen (smallest Q within one fold sd of the best): v = {chosen['v']:g}, gamma = 2^"
+            f"{__import__('math').log2(chosen['gamma']):.0f}, Q = {chosen['Q']}"
+            + (f"; on the edge of the searched range: {', '.join(edge)}" if edge else ""))
+        settings = {"v": chosen["v"], "gamma": chosen["gamma"], "Q": chosen["Q"]}
+        selection = {"chosen": chosen, "rows": rows, "on_edge": edge}
+    r = train(path, data=data, log=log, selection=selection, **settings)
     print(json.dumps(r, indent=2) if args.json else r["path"])
     return 0
 

@@ -203,9 +203,10 @@ def gain_errors(model, data: GainData, rows) -> dict:
             "contraction_max": float(rho.max()), "contraction_mean": float(rho.mean())}
 
 
-def train(out_path, data: GainData | None = None, log=print, **settings) -> dict:
+def train(out_path, data: GainData | None = None, log=print, selection: dict | None = None, **settings) -> dict:
     """Fit the gain with :data:`SETTINGS` (overridden by ``settings``) on the whole design, check
-    it, save it as a model file; returns what was measured."""
+    it, save it as a model file (with ``selection``, the cross-validation that chose the settings:
+    :mod:`turboshaft.training.tracking_search`); returns what was measured."""
     from turboshaft.learning import save_model
 
     s = {**SETTINGS, **settings}
@@ -217,6 +218,8 @@ def train(out_path, data: GainData | None = None, log=print, **settings) -> dict
     extra = {"kind": KIND, "residual_channels": list(GAS_CHANNELS), "settings": s, "domain": DOMAIN,
              "envelope": {"delta_T_K": list(DOMAIN["delta_T"])}, "data_key": data.key,
              "contraction_max": rho, "fit_seconds": fit_s}
+    if selection is not None:
+        extra["selection"] = {"chosen": selection["chosen"], "on_edge": selection["on_edge"], "rows": selection["rows"]}
     path = save_model(model, out_path, extra=extra)
     log(f"tracking gain: {len(data.X)} operating points, Q = {s['Q']}, v = {s['v']}: fitted in {fit_s:.1f} s, "
         f"worst contraction {rho:.3f}; wrote {path}")
