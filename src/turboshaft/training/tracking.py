@@ -38,9 +38,13 @@ DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng":
 #: side, where the maps are defined), speeds [%]
 HEALTH_STEP = 0.002
 SPEED_STEP = 0.1
-#: the training settings: the paper's Q, gamma and v (not yet searched by cross-validation: the
-#: fixed point does not depend on them, only how fast the loop gets there — the worst
-#: contraction over the 4,096 points is 0.31 with these)
+#: the training settings: the paper's Q, gamma and v. Cross-validated (``train --tracking --select``,
+#: :mod:`.tracking_search`, 15 settings x Q 100-600, 11 min): held-out G error 3.62 % with these,
+#: 3.29 % at the best (v 0.9, gamma 2^18, Q 600 — the largest Q searched, the error flattening:
+#: 3.49 % at 450). Flown with that gain (the suite, 5 seeds) every flight's E1 and HPP/SMC figures
+#: stayed within their seed spread (fig7 3.95 -> 4.37 %, cold_day 1.45 -> 1.26 %): the fixed point
+#: does not depend on G, only how fast and quietly the loop gets there (worst contraction 0.31
+#: here, 0.21 there), and Q 600 doubles the predict's kernel. Kept.
 SETTINGS = {"n_points": 4096, "Q": 300, "gamma": 2.0**18, "v": 1.2, "seed": 1}
 
 
