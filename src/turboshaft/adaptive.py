@@ -71,6 +71,12 @@ INLET_FILTER = "cusum:8:60"
 #: so that no single reading restarts the mean (one 2.2 K reading did, at 420 s of a drift: the
 #: day jumped 2.8 K and D_com 0.02 for a frame)
 TRACKING_INLET_FILTER = "cusum:12:300:3"
+#: the onboard model's day is kept to this many decimals of a kelvin (a new flight condition only
+#: when it moves by that much): 0.1 K is 0.14 % of HPP at fixed speeds; a tracking estimator's
+#: health moves 0.0076 per kelvin of it, so its model keeps 0.01 K (at 0.1 K the day snapped to the
+#: suite's whole-kelvin days, a flattery, and on another day left up to 0.05 K: 3.8e-4 of D_com)
+DAY_DIGITS = 1
+TRACKING_DAY_DIGITS = 2
 #: how far [K] the day read from T2 may lie outside the days an estimator was built for before its
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
@@ -162,6 +168,7 @@ class AdaptiveModel:
         self._cond_key = None
         self._cond = None
         self._tracking = bool(getattr(self.estimator, "tracks_onboard", False))
+        self._day_digits = TRACKING_DAY_DIGITS if self._tracking else DAY_DIGITS
         self._inlet = make_filter(TRACKING_INLET_FILTER if self._tracking else INLET_FILTER, frame_period)
         self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
         self.quasi_steady = QuasiSteady(frame_period)
@@ -218,7 +225,7 @@ class AdaptiveModel:
         try:
             if not math.isfinite(dT):
                 raise EnvelopeError(f"inlet temperature T2 = {x[_T2]:.6g} K gives no ISA deviation at H = {H:.6g} m")
-            key = (round(H, 1), round(max(Vx, 0.0), 2), round(dT, 1))
+            key = (round(H, 1), round(max(Vx, 0.0), 2), round(dT, self._day_digits))
             if key != self._cond_key:
                 self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0), key[2]), key
             # two chord iterations per frame from the last frame's solution; what is left of the

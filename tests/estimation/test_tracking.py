@@ -149,9 +149,9 @@ def test_training_the_gain_end_to_end_on_a_small_design(tmp_path, monkeypatch):
 def test_a_slow_drift_is_followed_and_not_taken_for_noise():
     """The issue's drift case (level at 300 m, 25 m/s; D_com 0 -> -0.02 over 600 s; sensor seed 0)
     through the adaptive model: from 60 s on the estimate follows the truth — worst error under
-    2.5e-3 (measured 1.64e-3 on this seed, 2.09e-3 the worst of seeds 0-4; the issue's bar of 1e-3
+    2.5e-3 (measured 1.57e-3 on this seed, 2.16e-3 the worst of seeds 0-4; the issue's bar of 1e-3
     is not met yet), mean error under 0.5e-3 (measured 0.27e-3) — and D_gas, D_pow, which do not
-    drift, stay within 2e-3 of 0 (measured 1.35e-3). A change detector that took the drift for
+    drift, stay within 2e-3 of 0 (measured 1.32e-3; 3.35e-3 on seed 1). A change detector that took the drift for
     noise would lag it by more than the whole bar (0.02 in 600 s is 1e-3 every 30 s)."""
     from turboshaft.control.scenario import Ramp, Scenario
     from turboshaft.studies.cases import evaluate, simulate
