@@ -4,6 +4,7 @@ baselines' model files."""
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -77,7 +78,7 @@ def _tracking(args) -> int:
         log(ts.format_table(rows))
         edge = ts.on_edge(chosen)
         log(f"chosen (smallest Q within one fold sd of the best): v = {chosen['v']:g}, gamma = 2^"
-            f"{__import__('math').log2(chosen['gamma']):.0f}, Q = {chosen['Q']}"
+            f"{math.log2(chosen['gamma']):.0f}, Q = {chosen['Q']}"
             + (f"; on the edge of the searched range: {', '.join(edge)}" if edge else ""))
         settings = {"v": chosen["v"], "gamma": chosen["gamma"], "Q": chosen["Q"]}
         selection = {"chosen": chosen, "rows": rows, "on_edge": edge}

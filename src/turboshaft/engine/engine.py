@@ -195,14 +195,13 @@ class TurboshaftEngine(GasPathPasses):
         r0, r1 = (0.0, 0.0) if r_trim is None else (float(r_trim[0]), float(r_trim[1]))
         u0, u1 = flow_step(J[0, 2] * (wf - state.Wf), J[1, 2] * (wf - state.Wf))
         xp = [x[0] - u0, x[1] - u1]
-        for i in range(2):
+        passes = 2 if corrected else 1
+        for i in range(passes):
             f = self.front(cond, state.NGc, xp[0], wf, health=health)
             bk = self.back(cond, f, state.NGc, xp[1], state.Np)
-            e0, e1 = f.r_gg_flow - r0, bk.r_pt_flow - r1
-            if i == 1 or not corrected:
-                break
-            u0, u1 = flow_step(e0, e1)
-            xp = [xp[0] - u0, xp[1] - u1]
+            if i + 1 < passes:       # back onto the trim's own flow residuals
+                u0, u1 = flow_step(f.r_gg_flow - r0, bk.r_pt_flow - r1)
+                xp = [xp[0] - u0, xp[1] - u1]
         return FuelStep(p3=f.compressor.p3, p44=xp[1] * f.combustor.p4, T44=bk.T44, T45=bk.power_turbine.T_out,
                         power=bk.pt_power, SMC=f.compressor.smc, Wf=wf)
 

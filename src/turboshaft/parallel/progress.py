@@ -40,3 +40,29 @@ class Progress:
     def done(self) -> None:
         if self.log is not None and self.done_n < self.total:
             self.log(self.line())
+
+
+def map_with_progress(fn, jobs, label: str, log=print, workers: int | None = None, every: float = 1.0,
+                      unit: str = "jobs", chunksize: int = 1) -> list:
+    """``fn`` over ``jobs``, results in order, on ``workers`` local processes (None: every core;
+    1, or a single job: in this process), with a :class:`Progress` line at most every ``every``
+    seconds (``log`` None: silent). ``fn`` must be picklable (a module-level function) when
+    more than one process runs it."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = list(jobs)
+    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
+    progress = Progress(len(jobs), label, log=log, every=every, unit=unit)
+    out = []
+    if workers == 1:
+        for j in jobs:
+            out.append(fn(j))
+            progress.advance()
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for r in pool.map(fn, jobs, chunksize=chunksize):
+                out.append(r)
+                progress.advance()
+    progress.done()
+    return out

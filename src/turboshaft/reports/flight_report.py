@@ -9,7 +9,6 @@ do not act on the plant), spread over the machine's cores.
 from __future__ import annotations
 
 import math
-import os
 import time
 from pathlib import Path
 
@@ -46,24 +45,18 @@ def _task(args) -> list[dict]:
 
 def fly_suite(methods, seeds: int, log=print, workers: int | None = None) -> dict:
     """{(flight, method): [result per seed]} for the whole suite."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    from turboshaft.parallel.progress import Progress
+    from turboshaft.parallel.progress import map_with_progress
     from turboshaft.training.baselines import build
 
     for m in methods:                       # baselines trained (or found in the cache) once, here
         build(m, log=log)
     names = [s.name for s in flights.suite()]
     tasks = [(n, s, tuple(methods), s == 0 and n in FIGURE_FLIGHTS) for n in names for s in range(seeds)]
-    progress = Progress(len(tasks), "flight suite", log=log, every=10.0, unit="flights")
     by: dict = {}
-    workers = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        for (n, _s, _m, _r), res in zip(tasks, pool.map(_task, tasks, chunksize=1)):
-            for r in res:
-                by.setdefault((n, r["method"]), []).append(r)
-            progress.advance()
-    progress.done()
+    for (n, _s, _m, _r), res in zip(tasks, map_with_progress(_task, tasks, "flight suite", log, workers, every=10.0,
+                                                            unit="flights")):
+        for r in res:
+            by.setdefault((n, r["method"]), []).append(r)
     return by
 
 

@@ -18,6 +18,7 @@ mean, spread and worst over the seeds: one seed cannot rank two methods.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -187,45 +188,44 @@ def seeds_result(scenario: Scenario, method: str, seeds, runs: list[dict]) -> di
 
 
 
+class CaseJob(NamedTuple):
+    """One run of :func:`run_many` (a plain tuple in this order works too; the last fields may be
+    left out)."""
+
+    point: str | Scenario              # a point name, or a Scenario (a custom point)
+    method: str
+    seed: int
+    filter: str | None = None          # the adaptive loop's filter spec (None: the method's)
+    model_file: str | None = None      # a learned model file (None: shipped or cached)
+    record: bool = False
+    onboard: str | None = None         # how the onboard model is solved (None: the method's)
+
+
 def _job(args) -> dict:
-    """One (point, method, seed, filter spec, model file, record[, onboard]) run in a worker process;
-    estimators are built once per process (the EKF is reset by run_case)."""
-    name, method, seed, filt, model_file, record, *rest = args
-    scenario = name if isinstance(name, Scenario) else get(name)
-    return run_case(scenario, method, model=built(method, model_file), seed=seed, estimate_filter=filt, record=record,
-                    onboard=rest[0] if rest else None)
+    """One :class:`CaseJob` run in a worker process; estimators are built once per process (the
+    EKF is reset by run_case)."""
+    j = CaseJob(*args)
+    scenario = j.point if isinstance(j.point, Scenario) else get(j.point)
+    return run_case(scenario, j.method, model=built(j.method, j.model_file), seed=j.seed, estimate_filter=j.filter,
+                    record=j.record, onboard=j.onboard)
 
 
 def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: str = "case studies",
              executor=None) -> list[dict]:
-    """Run ``jobs`` of (point name, method, seed, filter spec or None, model file or None, record,
-    and optionally how the onboard model is solved: :data:`turboshaft.estimation.fuel.ONBOARD` or None) on ``executor`` (:mod:`.executor`) when given, else on ``workers`` processes (default: every
-    core), in order, with progress shown. Baselines are trained (or found in the cache) first,
+    """Run ``jobs`` (:class:`CaseJob`, or tuples in its order) on ``executor`` (:mod:`.executor`)
+    when given, else on ``workers`` processes (default: every core), in order, with progress shown. Baselines are trained (or found in the cache) first,
     once. A point name may also be a Scenario (a custom point)."""
-    import os
-    from concurrent.futures import ProcessPoolExecutor
+    from turboshaft.parallel.progress import Progress, map_with_progress
 
-    from turboshaft.parallel.progress import Progress
-
-    for method, model_file in sorted({(j[1], j[4]) for j in jobs}, key=str):
+    for method, model_file in sorted({(CaseJob(*j).method, CaseJob(*j).model_file) for j in jobs}, key=str):
         if model_file is None:
             build(method, log=log or (lambda *_: None))
-    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
-    progress = Progress(len(jobs), label, log=log, every=5.0, unit="runs")
-    out = []
-    if executor is not None:
-        from turboshaft.parallel.executor import map_ordered
+    if executor is None:
+        return map_with_progress(_job, jobs, label, log, workers, every=5.0, unit="runs")
+    from turboshaft.parallel.executor import map_ordered
 
-        out = map_ordered(executor, _job, [(j,) for j in jobs], lambda i, n: progress.advance())
-    elif workers == 1:
-        for j in jobs:
-            out.append(_job(j))
-            progress.advance()
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for r in pool.map(_job, jobs, chunksize=1):
-                out.append(r)
-                progress.advance()
+    progress = Progress(len(jobs), label, log=log, every=5.0, unit="runs")
+    out = map_ordered(executor, _job, [(j,) for j in jobs], lambda i, n: progress.advance())
     progress.done()
     return out
 

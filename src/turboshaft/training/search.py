@@ -18,9 +18,7 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +26,7 @@ import numpy as np
 from turboshaft.evaluation.metrics import e1_components
 from turboshaft.learning import MRRLSSVR
 from turboshaft.learning.kernels import gaussian_kernel
-from turboshaft.parallel.progress import Progress
+from turboshaft.parallel.progress import map_with_progress
 from turboshaft.signals import FULL_SCALE, PAPER_INPUTS
 from turboshaft.training.data import add_noise, grid_data, input_ranges, training_set
 
@@ -100,19 +98,7 @@ def search(v_grid=V_GRID, gamma_grid=GAMMA_GRID, noise_grid=NOISE_GRID, q_grid=Q
     ranges = input_ranges(grid)
     cands = [Candidate(v, g, s) for v, g, s in itertools.product(v_grid, gamma_grid, noise_grid)]
     jobs = [(c, tuple(q_grid), fold_idx, draws, seed, ranges) for c in cands]
-    workers = workers or min(len(jobs), os.cpu_count() or 1)
-    rows: list[dict] = []
-    progress = Progress(len(jobs), "cross-validation", log=log)
-    if workers <= 1:
-        for job in jobs:
-            rows += _score_candidate(job)
-            progress.advance()
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for out in pool.map(_score_candidate, jobs):
-                rows += out
-                progress.advance()
-    progress.done()
+    rows = [r for out in map_with_progress(_score_candidate, jobs, "cross-validation", log, workers) for r in out]
     return sorted(rows, key=lambda r: r["cv_e1_pct"])
 
 

@@ -131,10 +131,7 @@ def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], worke
               use_cache: bool = True, log=None) -> GainData:
     """The sensitivities at ``n`` Sobol points (cached under the code's hash), on ``workers``
     processes, progress shown with ``log``."""
-    import os
-    from concurrent.futures import ProcessPoolExecutor
-
-    from turboshaft.parallel.progress import Progress
+    from turboshaft.parallel.progress import map_with_progress
 
     key = _key(n, seed)
     path = cache_dir() / f"gain-{key}.npz"
@@ -142,14 +139,8 @@ def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], worke
         with np.load(path, allow_pickle=False) as z:
             return GainData(z["X"], z["J"], z["J_op"], z["y"], z["delta_T"], key)
     points = design(n, seed)
-    workers = max(1, min(workers or os.cpu_count() or 1, n))
-    progress = Progress(n, "operating points", log=log or (lambda *_: None), every=5.0, unit="points")
-    rows = []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        for r in pool.map(sensitivity, points, chunksize=16):
-            rows.append(r)
-            progress.advance()
-    progress.done()
+    rows = map_with_progress(sensitivity, points, "operating points", log, workers, every=5.0, unit="points",
+                             chunksize=16)
     ok = np.array([r is not None for r in rows])
     if ok.mean() < 0.95:
         raise RuntimeError(f"only {ok.sum()} of {n} operating points have a steady state: the domain "

@@ -17,15 +17,13 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
 from turboshaft.estimation.tracking import GAIN_INPUTS, gain_names
 from turboshaft.learning import MRRLSSVR
 from turboshaft.learning.kernels import gaussian_kernel
-from turboshaft.parallel.progress import Progress
+from turboshaft.parallel.progress import map_with_progress
 from turboshaft.signals import ESTIMATED, GAS_CHANNELS, UNITS
 from turboshaft.training.tracking import SETTINGS, GainData, gains
 
@@ -45,8 +43,7 @@ def _folds(n: int, k: int, seed: int) -> list[np.ndarray]:
 
 def _score(args) -> list[dict]:
     """All folds of one (v, gamma); one row per Q."""
-    v, gamma, q_grid, folds, data = args
-    G_all = gains(data).reshape(len(data.X), -1)
+    v, gamma, q_grid, folds, data, G_all = args
     lo, hi = data.X.min(axis=0), data.X.max(axis=0)
     err = {q: [] for q in q_grid}
     rho = {q: [] for q in q_grid}
@@ -75,20 +72,10 @@ def search(data: GainData, v_grid=V_GRID, gamma_grid=GAMMA_GRID, q_grid=Q_GRID, 
     """Score every setting on ``data``; rows sorted best first (lowest held-out G error among
     those within :data:`CONTRACTION_LIMIT`, then the rest)."""
     fold_idx = _folds(len(data.X), folds, seed)
-    jobs = [(v, g, tuple(q_grid), fold_idx, data) for v, g in itertools.product(v_grid, gamma_grid)]
-    workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
-    rows: list[dict] = []
-    progress = Progress(len(jobs), "tracking-gain cross-validation", log=log, unit="settings")
-    if workers == 1:
-        for job in jobs:
-            rows += _score(job)
-            progress.advance()
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for out in pool.map(_score, jobs):
-                rows += out
-                progress.advance()
-    progress.done()
+    G = gains(data).reshape(len(data.X), -1)            # the targets, once (not once per setting)
+    jobs = [(v, g, tuple(q_grid), fold_idx, data, G) for v, g in itertools.product(v_grid, gamma_grid)]
+    rows = [r for out in map_with_progress(_score, jobs, "tracking-gain cross-validation", log, workers,
+                                           unit="settings") for r in out]
     return sorted(rows, key=lambda r: (r["contraction_max"] >= CONTRACTION_LIMIT, r["cv_G_rel_pct"]))
 
 
