@@ -14,6 +14,16 @@ respect to the eight channels (central differences at a tenth of each channel's 
 Averaged over n independent frames the bound falls as 1 / sqrt(n): :func:`e1_floor` gives the
 E1 (paper's definition) an estimator at the bound would show, in expectation, for a mean of n
 frames.
+
+**The day.** An estimator that reads the day from T2 (any estimator that holds off the level
+line it was trained on) pays for it: :func:`window_bound` adds the day's ISA deviation to the
+unknowns and T2 to the measurements, and a flight's time structure — the health is constant
+since its last change (``health_frames``), the day over the whole flight (``day_frames``, the
+frames before the change carrying another, unknown health). Measured with it (issue 20): the
+gas path says almost nothing of the day (its own per-frame information on it is that of a
+sensor of 9 to 2,700 K of noise, the health being unknown), so the day comes from T2 alone, and
+at a fixed spool speed one kelvin of it is 0.008-0.012 of D_com: that, not the estimator, is what
+an E1 relative to a true -0.01 is limited by.
 """
 
 from __future__ import annotations
@@ -25,7 +35,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation.metrics import e1_components
-from turboshaft.signals import CHANNELS, GAS_CHANNELS, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, noise_sd
 
 
 def operating_point(H: float, Vx: float, health: dict):
@@ -68,6 +78,80 @@ def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
     sig = np.array([noise_sd(n, x0[CHANNELS.index(n)]) for n in z_names])
     fisher = G.T @ (G / sig[:, None] ** 2)
     return np.sqrt(np.diag(np.linalg.inv(fisher))[:3])
+
+
+#: the unknowns of :func:`window_bound`'s linearization, then the nuisances measured directly each frame
+_THETA = (*ESTIMATED, "delta_T", "Ng", "Np", "H", "Vx")
+#: finite-difference steps: health [1], day [K], Ng, Np [%], H [m], Vx [m/s]
+_STEPS = (1e-4, 1e-4, 1e-4, 0.05, 0.01, 0.01, 1.0, 0.1)
+
+
+def gas_path_jacobian(H: float, Vx: float, delta_T: float, Ng: float, Np: float, health: dict,
+                      engine: TurboshaftEngine | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The onboard model (steady, at the spool speeds) linearized: ``(z0, J)``, z = (ln p3, ln p44,
+    ln T44, ln T45, T2 [K]) and J = dz / d theta for theta = (D_com, D_gas, D_pow [1], delta_T [K],
+    Ng, Np [%], H [m], Vx [m/s]) (:data:`_THETA`), by central differences (one-sided at H or Vx = 0).
+    At H [m], Vx [m/s], delta_T [K] (the ISA deviation), Ng, Np [%] and ``health`` (D_* [1])."""
+    eng = engine or TurboshaftEngine()
+    theta0 = np.array([*(health.get(k, 0.0) for k in ESTIMATED), delta_T, Ng, Np, H, Vx], float)
+
+    def z(theta):
+        cond = FlightCondition(theta[6], theta[7], theta[3])
+        s = eng.trim_at_speed(cond, theta[4], theta[5], tol=1e-10,
+                              health=Health(**dict(zip(ESTIMATED, map(float, theta[:3])))))
+        return np.array([*np.log([getattr(s, c) for c in GAS_CHANNELS]), cond.T2])
+
+    z0 = z(theta0)
+    J = np.zeros((len(z0), len(theta0)))
+    for j, h in enumerate(_STEPS):
+        e = np.zeros(len(theta0))
+        e[j] = h
+        if j >= 6 and theta0[j] - h < 0:
+            J[:, j] = (z(theta0 + e) - z0) / h
+        else:
+            J[:, j] = (z(theta0 + e) - z(theta0 - e)) / (2 * h)
+    return z0, J
+
+
+def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_frames: int, delta_T: float = 0.0,
+                 Ng: float | None = None, Np: float | None = None, noise: dict | None = None,
+                 jacobian=None) -> tuple[np.ndarray, float]:
+    """Cramér-Rao bound [1] on the standard deviation of D_com, D_gas, D_pow estimated from
+    ``health_frames`` frames with that health and ``day_frames`` >= health_frames frames of the
+    same day, the day read from T2 like everything else (not given); and the bound on the day
+    itself [K]. The frames before the health's change carry an unknown other health (their T2 and
+    what their gas path says of the day count). At the operating point H [m], Vx [m/s], delta_T [K]
+    with spool speeds Ng, Np [%] (None: the coupled plant's trim there, at ISA + delta_T's health
+    given); ``noise``: the sensors' standard deviations (None: the contract's), e.g. to ask what a
+    better T2 sensor would buy; ``jacobian``: a (z0, J) of :func:`gas_path_jacobian` to reuse."""
+    if not (1 <= health_frames <= day_frames):
+        raise ValueError(f"need 1 <= health_frames ({health_frames}) <= day_frames ({day_frames})")
+    if jacobian is None:
+        if Ng is None or Np is None:
+            from turboshaft.plant import coupled_trim
+
+            st, _ = coupled_trim(H, Vx, Health(**health), delta_T=delta_T)
+            Ng, Np = st.Ng, st.Np
+        jacobian = gas_path_jacobian(H, Vx, delta_T, Ng, Np, health)
+    z0, J = jacobian
+    Ng, Np = (float(v) for v in (Ng, Np)) if Ng is not None and Np is not None else (100.0, 100.0)
+    values = np.exp(z0[:4])
+    noise = {**DEFAULT_NOISE, **(noise or {})}
+    sd_z = np.array([*(noise_sd(c, v, noise) / v for c, v in zip(GAS_CHANNELS, values)), noise_sd("T2", z0[4], noise)])
+    sd_nu = np.array([noise_sd(c, v, noise) for c, v in zip(("Ng", "Np", "H", "Vx"), (Ng, Np, H, Vx))])
+    # the nuisances (measured directly once a frame) marginalized: the per-frame covariance of z
+    J_nu = J[:, 4:]
+    S = np.diag(np.maximum(sd_z, 1e-12) ** 2) + J_nu @ np.diag(sd_nu**2) @ J_nu.T
+    A = J[:, :4]                                   # on (D_com, D_gas, D_pow, delta_T)
+    M = A.T @ np.linalg.solve(S, A)                # one frame's Fisher information
+    n_h, n_o = int(health_frames), int(day_frames) - int(health_frames)
+    F = np.zeros((7, 7))                           # (D of the window, D before it, the day)
+    for rows, n in ((np.r_[0:3, 6], n_h), (np.r_[3:6, 6], n_o)):
+        F[np.ix_(rows, rows)] += n * M
+    if n_o == 0:                                   # no frames before: the other health is not in the problem
+        F[3:6, 3:6] = np.eye(3)
+    C = np.linalg.inv(F)
+    return np.sqrt(np.diag(C)[:3]), float(np.sqrt(C[6, 6]))
 
 
 def estimator_noise(estimator, x0: np.ndarray) -> np.ndarray:
