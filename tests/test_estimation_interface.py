@@ -150,3 +150,27 @@ def test_an_onset_restart_starts_the_mean_where_the_change_began():
     assert onset.n >= 2 and b[0] == pytest.approx(np.mean(fed[-onset.n:])) and b[1] == pytest.approx(-b[0])
     with pytest.raises(EstimatorError, match="bad filter spec"):
         make_filter("cusum:8:30:4:later")
+
+
+def test_a_trend_is_followed_without_lag_and_a_constant_is_still_a_mean():
+    """cusum:...:trend: on a ramp of 0.02 in 600 s (issue 20's drift) under white noise of
+    1.4e-3 a frame, the plain mean lags by about the ramp's change in its 30 s memory and its
+    alarms restart it from few frames (worst error from 60 s on near 1e-3); the line follows
+    it within 3e-4 (the plain one 9.6e-4 worst, measured). On a constant the slope test keeps out of the way: the output is the mean
+    (errors as small as without the line)."""
+    t = np.arange(12000) * 0.05
+    late = t >= 60.0
+    for truth, bar_plain, bar_trend in ((-0.02 * t / 600.0, 8e-4, 3e-4), (np.full(len(t), -0.01), None, 2e-4)):
+        worst = {}
+        for spec in ("cusum:12:30:3:onset", "cusum:12:30:3:onset,trend"):
+            rng = np.random.default_rng(3)
+            f = make_filter(spec)
+            out = np.array([f(np.array([v + 1.4e-3 * rng.standard_normal()]))[0] for v in truth])
+            worst[spec] = np.abs(out[late] - truth[late]).max()
+        if bar_plain is not None:
+            assert worst["cusum:12:30:3:onset"] > bar_plain, worst
+        assert worst["cusum:12:30:3:onset,trend"] < bar_trend, worst
+    f = make_filter("cusum:8:30::trend,onset")
+    assert f.trend and f.onset
+    with pytest.raises(EstimatorError, match="bad filter spec"):
+        make_filter("cusum:8:30::trend,later")

@@ -7,16 +7,18 @@ from turboshaft.commands.common import positive_int
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("report", help="write reports/paper_reproduction.md and reports/flights.md: every case and "
-                       "every suite flight, every method, figures",
+    p = sub.add_parser("report", help="write reports/paper_reproduction.md, reports/flights.md and reports/bound.md: "
+                       "every case and every suite flight, every method, the sensors' floor, figures",
                        description="Run every case study of the paper with every method and write the reproduction "
                        "report with the paper's numbers beside ours and figures in the manner of Figs 4, 6, 7, 8; then "
-                       "fly the built-in flight suite with every method and write reports/flights.md.")
+                       "fly the built-in flight suite with every method and write reports/flights.md; then the E1 floor the sensors "
+                       "allow (the window bound with the day read from T2) beside mrr-track's, reports/bound.md.")
     p.add_argument("--out-dir", default="reports", help="folder for the reports and their figures (default reports)")
     p.add_argument("--seeds", type=positive_int, default=10, help="sensor-noise seeds per point and method (default 10)")
     p.add_argument("--flight-seeds", type=positive_int, default=5,
                    help="sensor-noise seeds per suite flight and method (default 5)")
-    p.add_argument("--only", choices=("paper", "flights"), help="write one of the two reports only")
+    p.add_argument("--only", choices=("paper", "flights", "bound"),
+                   help="write one report only (bound: reports/bound.md, the E1 the sensors allow against mrr-track's)")
     p.set_defaults(func=run)
 
 
@@ -35,12 +37,16 @@ def run(args) -> int:
 def _run(args, log) -> int:
     from pathlib import Path
 
-    if args.only != "flights":
+    if args.only in (None, "paper"):
         from turboshaft.reports.paper_report import run as paper_report
 
         print(f"wrote {paper_report(Path(args.out_dir), seeds=args.seeds, log=log)}")
-    if args.only != "paper":
+    if args.only in (None, "flights"):
         from turboshaft.reports.flight_report import run as flights_report
 
         print(f"wrote {flights_report(Path(args.out_dir), seeds=args.flight_seeds, log=log)}")
+    if args.only in (None, "bound"):
+        from turboshaft.reports.bound_report import run as bound_report
+
+        print(f"wrote {bound_report(Path(args.out_dir), seeds=args.seeds, flight_seeds=args.flight_seeds, log=log)}")
     return 0

@@ -46,10 +46,13 @@ class Method:
 #: studies' E1, E2 and response time (the report's filter table).
 LEARNED_FILTER = "cusum"
 #: mrr-track's: the same change detector, restarting at a change's onset (the mean of the frames
-#: since its sum left zero) rather than at the one frame that raised the alarm: its per-frame
-#: scatter is larger (the drift case of issue 20, 5 seeds: worst error from 60 s on 3.1e-3 with a
-#: one-frame restart, 2.1e-3 with this)
-TRACKING_FILTER = "cusum:8:30::onset"
+#: since its sum left zero) rather than at the one frame that raised the alarm, its threshold 12
+#: and each innovation clipped at 3 standard deviations (at 8, unclipped, white noise alone raised
+#: 12 alarms in 600 s, each restarting the mean from few frames), and a significant drift followed
+#: by a line (``trend``). Issue 20's drift case (D_com 0 -> -0.02 over 600 s, seeds 0-4), worst
+#: error from 60 s on: 1.57-2.16e-3 with "cusum:8:30::onset", 0.20-0.34e-3 with this; the nine
+#: points (10 seeds) mean / worst E1 2.09 / 3.89 % -> 1.88 / 3.49 %
+TRACKING_FILTER = "cusum:12:30:3:onset,trend"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_FILTER),

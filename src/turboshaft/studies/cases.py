@@ -28,6 +28,7 @@ from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation import metrics
 from turboshaft.plant import Plant
 from turboshaft.sensors import SensorModel
+from turboshaft.signals import DEFAULT_NOISE
 from turboshaft.training.baselines import build, built
 
 EVENT_TIME = 5.0
@@ -95,9 +96,11 @@ class PlantRun:
     Vx_r: np.ndarray | None = None    # forward speed [m/s]
 
 
-def simulate(scenario: Scenario, seed: int = 0) -> PlantRun:
-    """Run the host plant of ``scenario`` with sensor seed ``seed``."""
-    plant = Plant(scenario, SensorModel(seed=seed))
+def simulate(scenario: Scenario, seed: int = 0, noise: dict | None = None) -> PlantRun:
+    """Run the host plant of ``scenario`` with sensor seed ``seed``; ``noise``: sensors' standard
+    deviations that differ from the contract's (:data:`turboshaft.signals.DEFAULT_NOISE`, each
+    in its channel's unit), e.g. ``{"T2": 0.25}`` to ask what a better sensor buys."""
+    plant = Plant(scenario, SensorModel(noise={**DEFAULT_NOISE, **(noise or {})}, seed=seed))
     frames = list(plant.run())
     col = lambda f: np.array([f(x) for x in frames])  # noqa: E731
     return PlantRun(scenario, seed, plant.dt, col(lambda x: x.t), [x.measurements for x in frames],

@@ -154,6 +154,41 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
     return np.sqrt(np.diag(C)[:3]), float(np.sqrt(C[6, 6]))
 
 
+def flight_floors(run, noise: dict | None = None) -> list[dict]:
+    """The E1 floor [%] of every judged window of a plant run (``studies.cases.PlantRun``, the
+    windows of :func:`turboshaft.evaluation.flights.windows`): :func:`window_bound` at the window's
+    mean operating point and true health, with every frame since the health's last change and
+    every frame since the day's last change (the flight's start but for an ISA-deviation ramp) —
+    the most an estimator could have used, whatever it does in manoeuvres. A window whose health
+    drifts has no floor here (NaN): its health is not one unknown. ``noise`` as in window_bound."""
+    from turboshaft.evaluation.flights import windows
+
+    sc, t = run.scenario, run.t
+    day_from = max([r.t0 + r.duration for r in sc.ramps if r.quantity == "delta_T"], default=0.0)
+    out = []
+    for a, b in windows(sc):
+        m = (t >= a - 1e-9) & (t <= b + 1e-9)
+        if not m.any():
+            continue
+        k = int(np.flatnonzero(m)[-1])
+        D = run.D_r[m].mean(axis=0)
+        row = {"from": float(a), "to": float(b), "D_true": dict(zip(ESTIMATED, map(float, D)))}
+        if np.ptp(run.D_r[m], axis=0).max() > 1e-12:
+            out.append({**row, "E1_floor_pct": float("nan"), "health_frames": 0, "day_frames": 0})
+            continue
+        changed = np.flatnonzero(np.abs(run.D_r[: k + 1] - run.D_r[k]).max(axis=1) > 1e-12)
+        n_h = k - (int(changed[-1]) if len(changed) else -1)
+        n_d = int(np.sum(t[: k + 1] >= day_from - 1e-9))
+        H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
+        health = dict(zip(ESTIMATED, map(float, D)))
+        jac = gas_path_jacobian(H, Vx, sc.flight(b).delta_T, float(run.Ng_r[m].mean()), float(run.Np_r[m].mean()),
+                                health)
+        sd, sd_day = window_bound(H, Vx, health, min(n_h, n_d), n_d, noise=noise, jacobian=jac)
+        out.append({**row, "E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n_h), "day_frames": int(n_d),
+                    "sd": sd.tolist(), "day_sd_K": sd_day})
+    return out
+
+
 def estimator_noise(estimator, x0: np.ndarray) -> np.ndarray:
     """Per-frame standard deviation [1] of a HealthEstimator's D_com, D_gas, D_pow at channels
     ``x0`` (CHANNELS order) from its local Jacobian and the sensor noise."""

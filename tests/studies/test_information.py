@@ -1,0 +1,107 @@
+"""The window bound with the day read from T2 (turboshaft.studies.information.window_bound),
+against a direct solve of the same estimation problem written out frame by frame, and against
+the per-frame bound where the day is known."""
+
+import numpy as np
+import pytest
+
+from turboshaft.signals import DEFAULT_NOISE, GAS_CHANNELS
+from turboshaft.studies import information as inf
+
+H, VX, HEALTH = 400.0, 30.0, {"D_com": -0.01, "D_gas": -0.02, "D_pow": 0.01}
+
+
+@pytest.fixture(scope="module")
+def point():
+    from turboshaft.engine.health import Health
+    from turboshaft.plant import coupled_trim
+
+    st, _ = coupled_trim(H, VX, Health(**HEALTH))
+    return st, inf.gas_path_jacobian(H, VX, 0.0, st.Ng, st.Np, HEALTH)
+
+
+def _stacked_bound(jac, n_h: int, n_o: int, Ng: float, Np: float) -> tuple[np.ndarray, float]:
+    """The same problem as one weighted least squares over every frame's own unknowns: the
+    window's health, the other frames' health, the day, and each frame's Ng, Np, H, Vx, these
+    measured directly besides the gas path and T2; the covariance of its solution, inverted whole."""
+    z0, J = jac
+    n = n_h + n_o
+    n_par = 7 + 4 * n
+    rows, sig = [], []
+    values = np.exp(z0[:4])
+    sd_z = [DEFAULT_NOISE[c] if c in ("p3", "p44") else DEFAULT_NOISE[c] / v for c, v in zip(GAS_CHANNELS, values)]
+    sd_z.append(DEFAULT_NOISE["T2"])
+    for k in range(n):
+        health_cols = np.r_[0:3] if k < n_h else np.r_[3:6]
+        for i in range(5):
+            r = np.zeros(n_par)
+            r[health_cols] = J[i, :3]
+            r[6] = J[i, 3]
+            r[7 + 4 * k: 11 + 4 * k] = J[i, 4:]
+            rows.append(r)
+            sig.append(sd_z[i])
+        for j, c in enumerate(("Ng", "Np", "H", "Vx")):
+            r = np.zeros(n_par)
+            r[7 + 4 * k + j] = 1.0
+            rows.append(r)
+            sig.append(DEFAULT_NOISE[c])
+    A, w = np.array(rows), 1.0 / np.array(sig)
+    if n_o == 0:
+        A = np.delete(A, np.r_[3:6], axis=1)
+    C = np.linalg.inv((A * w[:, None] ** 2).T @ A)
+    day = 6 if n_o else 3
+    return np.sqrt(np.diag(C)[:3]), float(np.sqrt(C[day, day]))
+
+
+@pytest.mark.parametrize("n_h, n_o", [(3, 2), (4, 0)])
+def test_the_window_bound_is_the_direct_solve_of_every_frame(point, n_h, n_o):
+    st, jac = point
+    sd, day = inf.window_bound(H, VX, HEALTH, n_h, n_h + n_o, Ng=st.Ng, Np=st.Np, jacobian=jac)
+    sd_ref, day_ref = _stacked_bound(jac, n_h, n_o, st.Ng, st.Np)
+    assert sd == pytest.approx(sd_ref, rel=1e-6) and day == pytest.approx(day_ref, rel=1e-6)
+
+
+def test_with_the_day_known_it_is_the_per_frame_bound_over_the_frames(point):
+    """T2 (nearly) exact and every frame with the window's health: the per-frame Cramér-Rao
+    bound of :func:`information_bound` (its own linearization, at the coupled trim) over sqrt(n)."""
+    st, jac = point
+    sd, _ = inf.window_bound(H, VX, HEALTH, 400, 400, Ng=st.Ng, Np=st.Np, jacobian=jac, noise={"T2": 1e-6})
+    per_frame = inf.information_bound(H, VX, HEALTH)
+    assert sd == pytest.approx(per_frame / np.sqrt(400), rel=0.03)
+
+
+def test_the_day_comes_from_t2_and_costs_the_health(point):
+    """What issue 20 measured: the gas path adds next to nothing to what T2 says of the day (its
+    bound is T2's noise over sqrt(frames) within 1 %), and reading the day from a 1 K sensor for
+    40 s (800 frames) costs D_com over twice what 35 s of the health's frames alone would."""
+    st, jac = point
+    sd, day = inf.window_bound(H, VX, HEALTH, 700, 800, Ng=st.Ng, Np=st.Np, jacobian=jac)
+    assert day == pytest.approx(DEFAULT_NOISE["T2"] / np.sqrt(800), rel=0.01)
+    known, _ = inf.window_bound(H, VX, HEALTH, 700, 800, Ng=st.Ng, Np=st.Np, jacobian=jac, noise={"T2": 1e-6})
+    assert sd[0] > 2.0 * known[0]
+    with pytest.raises(ValueError):
+        inf.window_bound(H, VX, HEALTH, 10, 5, jacobian=jac)
+
+
+@pytest.mark.slow
+def test_the_bound_report_on_one_point_and_one_flight(tmp_path, monkeypatch):
+    """``report --only bound`` end to end, cut to one point, one flight and one seed: the report and
+    its figure are written, the floor falls as T2's noise does, and mrr-track, flown with the
+    contract's T2, does not beat the floor by more than one seed's luck allows (the floor is an
+    expectation: one seed may fall below it, not to a tenth of it)."""
+    from turboshaft.evaluation import paper
+    from turboshaft.reports import bound_report
+    from turboshaft.studies import flights
+
+    monkeypatch.setattr(paper, "POINTS", ("fig7",))
+    monkeypatch.setattr(flights, "suite", lambda: [flights.get("heavy")])
+    path = bound_report.run(tmp_path, seeds=1, flight_seeds=1, log=None, workers=1)
+    text = path.read_text()
+    assert (tmp_path / "bound.png").stat().st_size > 10_000
+    row = next(line for line in text.splitlines() if line.startswith("| fig7 |"))
+    cells = [float(c) for c in row.strip("|").split("|")[1:]]
+    floors, flown_1k = cells[: len(bound_report.T2_LEVELS)], cells[len(bound_report.T2_LEVELS)]
+    assert all(a >= b for a, b in zip(floors, floors[1:])), floors
+    assert floors[0] > 2 * floors[-1]               # at fig7 the day is most of the floor
+    assert flown_1k > 0.1 * floors[0]
+    assert "| heavy |" in text
