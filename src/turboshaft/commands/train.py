@@ -25,6 +25,9 @@ def add_parser(sub) -> None:
                    "cross-validation on its operating points (about 8 minutes on two cores), the table printed")
     p.add_argument("--report-dir", default="reports", help="folder for the --select report (default reports)")
     p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
+    p.add_argument("--ps-range", action="store_true",
+                   help="only rank the PS candidates and T2 over the engine's operating range (1000 Sobol states: "
+                   "H, Vx, ISA -20..+30 K, Ng, Np and the health; the paper's Eqs. 6-10), print it; about a minute")
     p.add_argument("--baselines", nargs="?", const="rr,lssvr,bpnn", metavar="rr,lssvr,bpnn",
                    help="instead: train (or find in the cache) the baselines' model files, trained like mrr, and "
                    "print their paths (default all three); the slave node needs one for a baseline method")
@@ -42,6 +45,8 @@ def run(args) -> int:
     try:
         if args.baselines:
             return _baselines(args)
+        if args.ps_range:
+            return _ps_range(args)
         return _tracking(args) if args.tracking else _train(args)
     except TurboshaftError as exc:
         print(f"turboshaft train: {exc}", file=sys.stderr)
@@ -59,6 +64,18 @@ def _baselines(args) -> int:
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     paths = {n: str(train_baseline(n, log=log)) for n in names}
     print(json.dumps(paths, indent=1) if args.json else "\n".join(f"{n:6} {p}" for n, p in paths.items()))
+    return 0
+
+
+def _ps_range(args) -> int:
+    from turboshaft.training.fit import format_ps, rank_candidates
+    from turboshaft.training.tracking import range_states
+
+    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    variables, health = range_states(log=log)
+    log(f"PS over {len(variables)} candidates (the paper's 17 and T2), {len(health)} operating-range states ...")
+    r = rank_candidates(variables, health, n_keep=9, log=log)
+    print(json.dumps(r, indent=2) if args.json else format_ps(r))
     return 0
 
 

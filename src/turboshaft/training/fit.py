@@ -88,6 +88,35 @@ def selected_settings(rows: list[dict]) -> dict[str, dict]:
             "mrr-paper": {"epsilon": 0.0, **{k: pap[k] for k in keys}}}
 
 
+def rank_candidates(variables: dict, health: np.ndarray, n_samples: int = 1000, n_keep: int = 8, seed: int = 1,
+                    log=print) -> dict:
+    """The paper's PS (Eqs. 6-10, :func:`turboshaft.learning.select_parameters`, its gamma and v)
+    over the candidate variables ``variables`` (name -> truth per state, in their units), each
+    with its sensor noise (:func:`~turboshaft.training.data.add_noise`), against the states'
+    ``health`` (n x 3) on ``n_samples`` of them drawn at random (``seed``); the ranking, what it
+    keeps (``n_keep``), each candidate's first-round Delta, and where the paper's eight rank."""
+    from turboshaft.parallel.progress import Progress
+
+    names = tuple(variables)
+    rng = np.random.default_rng(seed)
+    Xc = np.column_stack([variables[n] for n in names])
+    idx = rng.choice(len(Xc), size=min(n_samples, len(Xc)), replace=False)
+    bar: dict = {}
+
+    def ps_progress(done: int, total: int, _message: str) -> None:
+        if log is not None:
+            bar.setdefault("p", Progress(total, "PS", log=log, every=10.0, unit="LSSVR solves")).advance()
+
+    res = select_parameters(add_noise(Xc[idx], names, rng), health[idx], names, n_keep=n_keep,
+                            gamma=paper.SETTINGS["gamma"], v=paper.SETTINGS["v"], progress=ps_progress)
+    if "p" in bar:
+        bar["p"].done()
+    pap = set(PAPER_INPUTS)
+    return {"ranking": res.ranking, "kept": res.kept, "delta_first_round": res.delta_first_round,
+            "keeps_paper_eight": set(res.kept) == pap,
+            "paper_eight_in_ranking": {n: res.ranking.index(n) + 1 for n in sorted(pap) if n in res.ranking}}
+
+
 def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, log=print, executor=None) -> dict:
     """Train the shipped estimators (into ``out_dir``; None: don't write) and return the report
     (with ``select``, the whole search table under ``selection.rows``: the command writes its
@@ -98,25 +127,8 @@ def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, log=
     grid = grid_data(executor=executor, log=log)
     report: dict = {"grid_seconds": time.perf_counter() - t0}
     if ps:
-        log("PS over the 17 candidates (1000 samples) ...")
-        rng = np.random.default_rng(1)
-        Xc = np.column_stack([grid.variables[n] for n in CANDIDATES])
-        idx = rng.choice(len(Xc), size=1000, replace=False)
-        from turboshaft.parallel.progress import Progress
-
-        bar: dict = {}
-
-        def ps_progress(done: int, total: int, _message: str) -> None:
-            bar.setdefault("p", Progress(total, "PS", log=log, every=10.0, unit="LSSVR solves")).advance()
-
-        res = select_parameters(add_noise(Xc[idx], CANDIDATES, rng), grid.health[idx], CANDIDATES, n_keep=8,
-                                gamma=paper.SETTINGS["gamma"], v=paper.SETTINGS["v"], progress=ps_progress)
-        if "p" in bar:
-            bar["p"].done()
-        pap = set(PAPER_INPUTS)
-        report["ps"] = {"ranking": res.ranking, "kept": res.kept, "delta_first_round": res.delta_first_round,
-                        "keeps_paper_eight": set(res.kept) == pap,
-                        "paper_eight_in_ranking": {n: res.ranking.index(n) + 1 for n in sorted(pap)}}
+        log(f"PS over the {len(CANDIDATES)} candidates (1000 samples) ...")
+        report["ps"] = rank_candidates({n: grid.variables[n] for n in CANDIDATES}, grid.health, log=log)
     if select:
         from turboshaft.training.search import format_table, search
 
@@ -148,18 +160,22 @@ def run(out_dir: Path | None = None, ps: bool = True, select: bool = False, log=
     return report
 
 
+def format_ps(ps: dict) -> str:
+    """A PS result of :func:`rank_candidates` as lines of text."""
+    missed = sorted(set(PAPER_INPUTS) - set(ps["kept"]))
+    return "\n".join([
+        f"PS ranking (best first): {', '.join(ps['ranking'])}",
+        f"  kept {len(ps['kept'])}: {', '.join(ps['kept'])}"
+        + ("; the paper's eight exactly" if ps["keeps_paper_eight"] else
+           f"; the paper's eight less {', '.join(missed)}" if missed else "; the paper's eight and more"),
+        "  the paper's eight rank " + ", ".join(f"{n} {k}" for n, k in
+                                                 sorted(ps["paper_eight_in_ranking"].items(), key=lambda nk: nk[1]))])
+
+
 def format_report(r: dict) -> str:
     lines = []
     if "ps" in r:
-        ps = r["ps"]
-        lines.append(f"PS ranking (best first): {', '.join(ps['ranking'])}")
-        missed = sorted(set(PAPER_INPUTS) - set(ps["kept"]))
-        lines.append(f"  kept {len(ps['kept'])}: {', '.join(ps['kept'])}"
-                     + ("; the paper's eight exactly" if ps["keeps_paper_eight"] else
-                        f"; the paper's eight less {', '.join(missed)}"))
-        lines.append("  the paper's eight rank " + ", ".join(f"{n} {k}" for n, k in
-                                                             sorted(ps["paper_eight_in_ranking"].items(),
-                                                                    key=lambda nk: nk[1])))
+        lines.append(format_ps(r["ps"]))
     for method, e in r["estimators"].items():
         s, d = e["settings"], e["data"]
         lines.append(f"{method}: {e['n_support']} support vectors (Q={s['Q']}, gamma=2^{round(math.log2(s['gamma']))}, "

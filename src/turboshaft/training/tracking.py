@@ -219,3 +219,47 @@ def train(out_path, data: GainData | None = None, log=print, selection: dict | N
     log(f"tracking gain: {len(data.X)} operating points, Q = {s['Q']}, v = {s['v']}: fitted in {fit_s:.1f} s, "
         f"worst contraction {rho:.3f}; wrote {path}")
     return {"path": str(path), "fit_seconds": fit_s, "contraction_max": rho, "points": len(data.X)}
+
+
+#: the health drawn beside the operating range for PS over it: D_com, D_gas [1] down, D_pow up
+RANGE_HEALTH = {"D_com": (-0.03, 0.0), "D_gas": (-0.03, 0.0), "D_pow": (0.0, 0.03)}
+
+
+def range_state(point) -> list[float] | None:
+    """The PS candidates and T2 (their units) of the engine at one operating point with a
+    health, (H, Vx, delta_T, Ng, Np, D_com, D_gas, D_pow); None where it has no steady state."""
+    from turboshaft.engine.condition import FlightCondition
+    from turboshaft.engine.engine import TurboshaftEngine
+    from turboshaft.engine.health import Health
+    from turboshaft.errors import TurboshaftError
+    from turboshaft.training.data import CANDIDATES
+
+    H, Vx, dT, ng, np_, *d = (float(v) for v in point)
+    engine = _ENGINE.setdefault("engine", TurboshaftEngine())
+    try:
+        st = engine.trim_at_speed(FlightCondition(H, Vx, dT), ng, np_, health=Health(**dict(zip(ESTIMATED, d))))
+    except (TurboshaftError, ValueError):
+        return None
+    values = st.as_dict()
+    return [float(values[n]) for n in (*CANDIDATES, "T2")]
+
+
+def range_states(n: int = 1000, seed: int = 2, workers: int | None = None, log=None) -> tuple[dict, np.ndarray]:
+    """``n`` steady states over the engine's operating range (:data:`DOMAIN`) and the health
+    (:data:`RANGE_HEALTH`), a scrambled Sobol design over both: (the PS candidates and T2 by
+    name, the health n x 3), the states without a steady state left out."""
+    from scipy.stats import qmc
+
+    from turboshaft.parallel.progress import map_with_progress
+    from turboshaft.training.data import CANDIDATES
+
+    box = {**DOMAIN, **RANGE_HEALTH}
+    lo, hi = (np.array([box[k][i] for k in box]) for i in (0, 1))
+    points = lo + qmc.Sobol(len(box), seed=seed).random(n) * (hi - lo)
+    rows = map_with_progress(range_state, points, "operating-range states", log, workers, every=5.0, unit="states",
+                             chunksize=16)
+    ok = [i for i, r in enumerate(rows) if r is not None]
+    if len(ok) < 0.9 * n:
+        raise RuntimeError(f"only {len(ok)} of {n} operating-range states have a steady state")
+    V = np.array([rows[i] for i in ok])
+    return {name: V[:, j] for j, name in enumerate((*CANDIDATES, "T2"))}, points[ok][:, len(DOMAIN):]
