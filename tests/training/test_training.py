@@ -100,3 +100,23 @@ def test_cross_validation_reads_every_q_off_one_path(grid):
     chosen = train.selected_settings(rows + [dict(rows[-1], v=1.2, Q=300, cv_e1_pct=99.0)])
     assert chosen["mrr"]["v"] == rows[0]["v"] and chosen["mrr"]["Q"] == rows[0]["Q"]
     assert (chosen["mrr-paper"]["v"], chosen["mrr-paper"]["Q"]) == (1.2, 300)
+
+
+@pytest.mark.slow
+def test_ps_over_the_operating_range_with_t2():
+    """``train --ps-range``: PS over the paper's 17 candidates and T2 on 512 operating-range states
+    (H, Vx, ISA -20..+30 K, Ng, Np, the health; Sobol). Every candidate is ranked once; the
+    operating point the gain is learned on (H, Vx, Ng, Np) and p3 are kept, as on the level line
+    (on 1024 states, two noise draws: T45 or T46 first, T3, p3, p43 or p44, Ng, H, p45, Vx, Np
+    kept, T2 tenth). The engine model's stations 4.2-4.4 carry one pressure (p42 = p43 = p44 exactly, as
+    in the report's model: no loss there), so which of them a draw keeps is the noise's choice."""
+    from turboshaft.training.fit import rank_candidates
+    from turboshaft.training.tracking import range_states
+
+    variables, health = range_states(512, workers=1)
+    assert len(health) >= 480 and set(variables) == {*CANDIDATES, "T2"}
+    np.testing.assert_array_equal(variables["p43"], variables["p44"])
+    r = rank_candidates(variables, health, n_samples=512, n_keep=9, log=None)
+    assert sorted(r["ranking"]) == sorted(variables) and len(r["kept"]) == 9
+    assert {"H", "Vx", "Ng", "p3"} <= set(r["kept"]), r["ranking"]
+    assert r["ranking"].index("T2") < len(r["ranking"]) - 3, r["ranking"]   # it carries the day: not among the last

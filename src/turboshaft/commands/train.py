@@ -26,7 +26,7 @@ def add_parser(sub) -> None:
     p.add_argument("--report-dir", default="reports", help="folder for the --select report (default reports)")
     p.add_argument("--no-ps", action="store_true", help="skip the PS ranking")
     p.add_argument("--ps-range", action="store_true",
-                   help="only rank the PS candidates and T2 over the engine's operating range (1000 Sobol states: "
+                   help="only rank the PS candidates and T2 over the engine's operating range (1024 Sobol states: "
                    "H, Vx, ISA -20..+30 K, Ng, Np and the health; the paper's Eqs. 6-10), print it; about a minute")
     p.add_argument("--baselines", nargs="?", const="rr,lssvr,bpnn", metavar="rr,lssvr,bpnn",
                    help="instead: train (or find in the cache) the baselines' model files, trained like mrr, and "

@@ -244,7 +244,7 @@ def range_state(point) -> list[float] | None:
     return [float(values[n]) for n in (*CANDIDATES, "T2")]
 
 
-def range_states(n: int = 1000, seed: int = 2, workers: int | None = None, log=None) -> tuple[dict, np.ndarray]:
+def range_states(n: int = 1024, seed: int = 2, workers: int | None = None, log=None) -> tuple[dict, np.ndarray]:
     """``n`` steady states over the engine's operating range (:data:`DOMAIN`) and the health
     (:data:`RANGE_HEALTH`), a scrambled Sobol design over both: (the PS candidates and T2 by
     name, the health n x 3), the states without a steady state left out."""
