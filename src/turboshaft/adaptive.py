@@ -52,8 +52,8 @@ from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.signals import (
     CHANNELS,
     ENVELOPE,
-    GAS_CHANNELS,
     HEALTH_CLIP,
+    RESIDUAL_CHANNELS,
     Measurements,
     in_flight_envelope,
     noise_sd,
@@ -71,6 +71,9 @@ INLET_FILTER = "cusum:8:60"
 #: so that no single reading restarts the mean (one 2.2 K reading did, at 420 s of a drift: the
 #: day jumped 2.8 K and D_com 0.02 for a frame)
 TRACKING_INLET_FILTER = "cusum:12:300:3"
+#: the filter on the day a gain tracks (its fourth unknown: T2's reading and what T3 says of the
+#: day, combined each frame): the same as the inlet's, up to 300 s of memory
+TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
 #: the onboard model's day is kept to this many decimals of a kelvin (a new flight condition only
 #: when it moves by that much): 0.1 K is 0.14 % of HPP at fixed speeds; a tracking estimator's
 #: health moves 0.0076 per kelvin of it, so its model keeps 0.01 K (at 0.1 K the day snapped to the
@@ -81,7 +84,7 @@ TRACKING_DAY_DIGITS = 2
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
-_GAS = np.array([CHANNELS.index(c) for c in GAS_CHANNELS])
+_GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])   # what the fuel match reads
 
 
 @dataclass
@@ -171,6 +174,11 @@ class AdaptiveModel:
         self._day_digits = TRACKING_DAY_DIGITS if self._tracking else DAY_DIGITS
         self._inlet = make_filter(TRACKING_INLET_FILTER if self._tracking else INLET_FILTER, frame_period)
         self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
+        # a gain that tracks the day too: the onboard model's day is its filtered estimate, started
+        # from the first frame's T2 (:data:`TRACKING_DAY_FILTER`)
+        self._tracks_day = bool(getattr(self.estimator, "tracks_day", False))
+        self._day_filter = make_filter(TRACKING_DAY_FILTER, frame_period)
+        self._day: float | None = None
         self.quasi_steady = QuasiSteady(frame_period)
 
     def reset(self) -> None:
@@ -184,6 +192,8 @@ class AdaptiveModel:
         self._fuel_sens, self._fuel_age = None, 0
         self._inlet.reset()
         self._tracked = np.zeros(len(ESTIMATED))
+        self._day_filter.reset()
+        self._day = None
         self.quasi_steady.reset()
         self.last = None
 
@@ -225,6 +235,10 @@ class AdaptiveModel:
         try:
             if not math.isfinite(dT):
                 raise EnvelopeError(f"inlet temperature T2 = {x[_T2]:.6g} K gives no ISA deviation at H = {H:.6g} m")
+            if self._tracks_day:
+                if self._day is None:
+                    self._day = dT
+                dT = self._day
             key = (round(H, 1), round(max(Vx, 0.0), 2), round(dT, self._day_digits))
             if key != self._cond_key:
                 self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0), key[2]), key
@@ -288,11 +302,15 @@ class AdaptiveModel:
         manoeuvre the health is held and the model runs on with it."""
         t0 = time.perf_counter()
         D_model = np.array([getattr(health, n) for n in ESTIMATED])
+        if self._tracks_day:
+            D_model = np.r_[D_model, self._cond.delta_T]
         model_values = np.array([getattr(state, c) for c in self.estimator.channels])
         y = self.estimator.correct(x, model_values, D_model)
         dt_est = time.perf_counter() - t0
         if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
-            self._tracked = self.filter(y)
+            self._tracked = self.filter(y[:3])
+            if self._tracks_day:
+                self._day = float(self._day_filter(y[3:4])[0])
         elif self.filter.y is not None:
             self._tracked = np.array(self.filter.y, float)    # held (or put back)
         return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y))), dt_est)

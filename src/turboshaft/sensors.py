@@ -5,7 +5,9 @@ The channels, their units and default noise levels are the signal contract's
 pressures, 1.0 K for the gas-path and inlet temperatures. Biases default to zero. Same seed,
 same noise; ``noise=False`` gives the truth exactly. The paper's eight channels draw their
 noise from the seed's stream exactly as before T2 was added (a run of an earlier version
-reproduces bit for bit); channels added since draw from a second stream of the same seed.
+reproduces bit for bit); each channel added since draws from a stream of its own of the same seed
+(T2 from the first, as when it was the only one; T3 from the second), so adding one changes no
+other channel's noise.
 """
 
 from __future__ import annotations
@@ -33,13 +35,12 @@ class SensorModel:
                 if not np.isfinite(v) or (what == "noise" and v < 0):
                     raise ValueError(f"sensor {what} of {k} must be a finite{' non-negative' if what == 'noise' else ''} number")
         self._rng = np.random.default_rng(self.seed)
-        self._rng_added = np.random.default_rng([self.seed, 1])
+        self._rng_added = [np.random.default_rng([self.seed, 1 + i]) for i in range(len(CHANNELS) - LEGACY_CHANNELS)]
 
     def measure(self, truth) -> Measurements:
         """The signals for one frame of truth (a Measurements or a mapping of CHANNELS)."""
         # drawn every frame, so runs stay aligned
-        z = np.concatenate([self._rng.standard_normal(LEGACY_CHANNELS),
-                            self._rng_added.standard_normal(len(CHANNELS) - LEGACY_CHANNELS)])
+        z = np.concatenate([self._rng.standard_normal(LEGACY_CHANNELS), [r.standard_normal() for r in self._rng_added]])
         x = Measurements.from_mapping(truth).as_array().copy()
         for i, ch in enumerate(CHANNELS):
             true = x[i]

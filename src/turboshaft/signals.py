@@ -6,7 +6,11 @@ Channels are the paper's PS choice (section 3.2): H [m], Vx [m/s], Ng [%], Np [%
 p44 [Pa], T44 [K], T45 [K] (:data:`PAPER_INPUTS`, what the paper's estimators read), and the
 engine inlet total temperature T2 [K], which a real T700's control measures (its HMU schedules
 on T2) and without which no estimator can tell a hot day from a deteriorated engine: H is
-measured, the day's temperature is not. Each row says its unit, the engine-state attribute it reads (the
+measured, the day's temperature is not; and the compressor outlet total temperature T3 [K], one of
+the paper's candidate measurable variables (section 3.2), which carries the day too (T3 is T2
+times the compressor's temperature ratio): with it the window bound on the day halves and the E1
+floor of the paper's nine points falls from 1.29 / 2.34 % (mean / worst) to 0.70 / 1.08 % (issue
+20, :mod:`turboshaft.studies.information`). Each row says its unit, the engine-state attribute it reads (the
 paper's T44 and T45 are the power-turbine inlet and outlet), its sensor noise (standard
 deviation; pressures as a fraction of the reading — of the order of flight-test
 instrumentation, an assumption: the paper only says "white noise"), what a working sensor can
@@ -53,6 +57,7 @@ CHANNEL_TABLE = (
     Channel("T44", "K", "T44", 1.0, False, (150.0, 2000.0), "t44"),
     Channel("T45", "K", "T45", 1.0, False, (150.0, 2000.0), "t45"),
     Channel("T2", "K", "T2", 1.0, False, (150.0, 400.0), "t2"),
+    Channel("T3", "K", "T3", 1.0, False, (150.0, 1500.0), "t3"),
 )
 CHANNELS = tuple(c.name for c in CHANNEL_TABLE)
 #: the paper's eight inputs (its PS choice, section 3.2): what the paper's estimators are trained on
@@ -66,8 +71,11 @@ DEFAULT_NOISE = {c.name: c.noise for c in CHANNEL_TABLE}
 RELATIVE = tuple(c.name for c in CHANNEL_TABLE if c.relative)
 PHYSICAL_RANGE = {c.name: c.physical_range for c in CHANNEL_TABLE}
 MSG_FIELD = {c.name: c.msg_field for c in CHANNEL_TABLE}
-#: the gas-path measurements (the flight condition and the spool speeds are the rest)
+#: the gas-path measurements of the paper's eight (the flight condition and the spool speeds are the rest)
 GAS_CHANNELS = ("p3", "p44", "T44", "T45")
+#: the gas-path channels a model-based estimator compares with its onboard model (the tracking
+#: gain's residuals, the EKF's measurements, the onboard model's fuel match): the paper's four and T3
+RESIDUAL_CHANNELS = (*GAS_CHANNELS, "T3")
 
 #: one frame [s]: the host plant steps, measures and publishes every FRAME_DT (the paper's 50 ms)
 FRAME_DT = 0.05

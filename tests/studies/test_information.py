@@ -5,7 +5,7 @@ the per-frame bound where the day is known."""
 import numpy as np
 import pytest
 
-from turboshaft.signals import DEFAULT_NOISE, GAS_CHANNELS
+from turboshaft.signals import DEFAULT_NOISE, GAS_CHANNELS, RESIDUAL_CHANNELS
 from turboshaft.studies import information as inf
 
 H, VX, HEALTH = 400.0, 30.0, {"D_com": -0.01, "D_gas": -0.02, "D_pow": 0.01}
@@ -28,12 +28,13 @@ def _stacked_bound(jac, n_h: int, n_o: int, Ng: float, Np: float) -> tuple[np.nd
     n = n_h + n_o
     n_par = 7 + 4 * n
     rows, sig = [], []
-    values = np.exp(z0[:4])
-    sd_z = [DEFAULT_NOISE[c] if c in ("p3", "p44") else DEFAULT_NOISE[c] / v for c, v in zip(GAS_CHANNELS, values)]
+    m = len(RESIDUAL_CHANNELS)
+    values = np.exp(z0[:m])
+    sd_z = [DEFAULT_NOISE[c] if c in ("p3", "p44") else DEFAULT_NOISE[c] / v for c, v in zip(RESIDUAL_CHANNELS, values)]
     sd_z.append(DEFAULT_NOISE["T2"])
     for k in range(n):
         health_cols = np.r_[0:3] if k < n_h else np.r_[3:6]
-        for i in range(5):
+        for i in range(m + 1):
             r = np.zeros(n_par)
             r[health_cols] = J[i, :3]
             r[6] = J[i, 3]
@@ -62,23 +63,33 @@ def test_the_window_bound_is_the_direct_solve_of_every_frame(point, n_h, n_o):
 
 
 def test_with_the_day_known_it_is_the_per_frame_bound_over_the_frames(point):
-    """T2 (nearly) exact and every frame with the window's health: the per-frame Cramér-Rao
-    bound of :func:`information_bound` (its own linearization, at the coupled trim) over sqrt(n)."""
-    st, jac = point
-    sd, _ = inf.window_bound(H, VX, HEALTH, 400, 400, Ng=st.Ng, Np=st.Np, jacobian=jac, noise={"T2": 1e-6})
+    """The paper's gas path, T2 (nearly) exact and every frame with the window's health: the
+    per-frame Cramér-Rao bound of :func:`information_bound` (its own linearization, at the coupled
+    trim) over sqrt(n)."""
+    st, _ = point
+    paper4 = inf.gas_path_jacobian(H, VX, 0.0, st.Ng, st.Np, HEALTH, channels=GAS_CHANNELS)
+    sd, _ = inf.window_bound(H, VX, HEALTH, 400, 400, jacobian=paper4, channels=GAS_CHANNELS, noise={"T2": 1e-6})
     per_frame = inf.information_bound(H, VX, HEALTH)
     assert sd == pytest.approx(per_frame / np.sqrt(400), rel=0.03)
 
 
-def test_the_day_comes_from_t2_and_costs_the_health(point):
-    """What issue 20 measured: the gas path adds next to nothing to what T2 says of the day (its
-    bound is T2's noise over sqrt(frames) within 1 %), and reading the day from a 1 K sensor for
-    40 s (800 frames) costs D_com over twice what 35 s of the health's frames alone would."""
+def test_the_day_comes_from_t2_or_t3_and_costs_the_health(point):
+    """What issue 20 measured: the paper's gas path adds next to nothing to what T2 says of the day
+    (its bound is T2's noise over sqrt(frames) within 1 %), and reading the day from a 1 K sensor
+    for 40 s (800 frames) costs D_com over twice what 35 s of the health's frames alone would;
+    T3 (T2 times the compressor's temperature ratio) reads the day too: with it the day's bound and
+    D_com's are under 0.6 of what they are without (measured 0.015 / 0.035 K, 1.2e-4 / 2.8e-4)."""
     st, jac = point
-    sd, day = inf.window_bound(H, VX, HEALTH, 700, 800, Ng=st.Ng, Np=st.Np, jacobian=jac)
+    paper4 = inf.gas_path_jacobian(H, VX, 0.0, st.Ng, st.Np, HEALTH, channels=GAS_CHANNELS)
+    sd, day = inf.window_bound(H, VX, HEALTH, 700, 800, jacobian=paper4, channels=GAS_CHANNELS)
     assert day == pytest.approx(DEFAULT_NOISE["T2"] / np.sqrt(800), rel=0.01)
-    known, _ = inf.window_bound(H, VX, HEALTH, 700, 800, Ng=st.Ng, Np=st.Np, jacobian=jac, noise={"T2": 1e-6})
+    known, _ = inf.window_bound(H, VX, HEALTH, 700, 800, jacobian=paper4, channels=GAS_CHANNELS, noise={"T2": 1e-6})
     assert sd[0] > 2.0 * known[0]
+    sd3, day3 = inf.window_bound(H, VX, HEALTH, 700, 800, jacobian=jac)
+    known3, _ = inf.window_bound(H, VX, HEALTH, 700, 800, jacobian=jac, noise={"T2": 1e-6, "T3": 1e-6})
+    assert day3 < 0.6 * day and sd3[0] < 0.6 * sd[0] and sd3[0] > known3[0], (day3, day, sd3, sd)
+    with pytest.raises(ValueError, match="gas-path channels"):
+        inf.window_bound(H, VX, HEALTH, 700, 800, jacobian=jac, channels=GAS_CHANNELS)
     with pytest.raises(ValueError):
         inf.window_bound(H, VX, HEALTH, 10, 5, jacobian=jac)
 

@@ -44,13 +44,14 @@ from turboshaft.errors import ConvergenceError, EnvelopeError
 @dataclass(frozen=True)
 class FuelStep:
     """What :meth:`TurboshaftEngine.along_fuel` gives: the gas path at another fuel flow (the
-    measured channels p3, p44 [Pa], T44, T45 [K]; the power turbine's ``power`` [W], the
+    measured channels p3, p44 [Pa], T44, T45, T3 [K]; the power turbine's ``power`` [W], the
     compressor's ``SMC`` [1]; the fuel flow ``Wf`` [kg/s])."""
 
     p3: float
     p44: float
     T44: float
     T45: float
+    T3: float
     power: float
     SMC: float
     Wf: float
@@ -203,7 +204,7 @@ class TurboshaftEngine(GasPathPasses):
                 u0, u1 = flow_step(f.r_gg_flow - r0, bk.r_pt_flow - r1)
                 xp = [xp[0] - u0, xp[1] - u1]
         return FuelStep(p3=f.compressor.p3, p44=xp[1] * f.combustor.p4, T44=bk.T44, T45=bk.power_turbine.T_out,
-                        power=bk.pt_power, SMC=f.compressor.smc, Wf=wf)
+                        T3=f.compressor.T3, power=bk.pt_power, SMC=f.compressor.smc, Wf=wf)
 
     def speed_guess(self, cond: FlightCondition, ngc: float, health: Health | None = None) -> np.ndarray:
         """A cold start (NGc %, Ps3/P2, P44/P41, Wf kg/s) at corrected speed ``ngc`` [%], read

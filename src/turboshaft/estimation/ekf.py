@@ -1,7 +1,7 @@
 """Extended Kalman filter on the onboard engine model: the baseline the paper calls too slow.
 
 State x = [D_com, D_gas, D_pow, dT] as a random walk — the three deteriorations and the day's
-ISA deviation dT [K]; measurements z = [p3, p44, T44, T45, T2]; the measurement function h(x)
+ISA deviation dT [K]; measurements z = [p3, p44, T44, T45, T3, T2]; the measurement function h(x)
 is the onboard engine with health x[:3] solved at the frame's measured altitude, forward
 speed and spool speeds on a day dT off ISA (H, Vx, Ng, Np are inputs, not states), its T2
 the inlet's total temperature on that day. Without T2 a hot day and a deteriorated engine
@@ -18,7 +18,7 @@ frame costs one solve for h and four more for its Jacobian by forward difference
                                                              definite whatever the round-off)
 
 as filterpy's filters are shaped (``predict()``, then ``update(z)``). The measured channels
-are the signal contract's gas-path channels and T2, R their sensor noise from the contract.
+are the signal contract's residual channels (the gas path and T3) and T2, R their sensor noise from the contract.
 It is a :class:`~turboshaft.estimation.interface.HealthEstimator` (``estimate`` one frame:
 predict then update; ``reset``), so the adaptive model, the case studies and the slave node
 run it like the learned estimators.
@@ -35,10 +35,10 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, HEALTH_CLIP, in_flight_envelope, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, HEALTH_CLIP, RESIDUAL_CHANNELS, in_flight_envelope, noise_sd
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
-MEASURED = (*GAS_CHANNELS, "T2")
+MEASURED = (*RESIDUAL_CHANNELS, "T2")
 _IDX = [CHANNELS.index(c) for c in MEASURED]
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 
@@ -102,7 +102,7 @@ class ExtendedKalmanFilter(HealthEstimator):
         st = self.engine.trim_at_speed(cond, f[_NG], f[_NP], health=Health(D_com=float(s[0]), D_gas=float(s[1]),
                                                                            D_pow=float(s[2])))
         self.n_solves += 1
-        return np.array([st.p3, st.p44, st.T44, st.T45, cond.T2])
+        return np.array([*(getattr(st, c) for c in RESIDUAL_CHANNELS), cond.T2])
 
     def predict(self) -> None:
         """The time update of the random walk: P- = P + Q (x- = x). Before the first frame the

@@ -51,7 +51,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from turboshaft.signals import GAS_CHANNELS, noise_sd
+from turboshaft.signals import RESIDUAL_CHANNELS, noise_sd
 
 #: how the adaptive model's onboard engine is solved at the measured speeds: "steady" (both spools
 #: in balance: the paper's onboard model) or "gas-path" (its fuel matched to the measured gas path
@@ -81,7 +81,7 @@ DAY_SD_MIN = 0.1
 @dataclass(frozen=True)
 class Sensitivity:
     """What one unknown u does to the onboard model at fixed speeds: ``gas`` d ln y / du of the
-    gas path (GAS_CHANNELS order), ``hpp`` d HPP / du relative to HPP, ``smc`` d SMC / du (a
+    gas path (RESIDUAL_CHANNELS order), ``hpp`` d HPP / du relative to HPP, ``smc`` d SMC / du (a
     margin: not relative)."""
 
     gas: tuple[float, ...]
@@ -91,9 +91,9 @@ class Sensitivity:
 
 def sensitivity(model, moved, du: float) -> Sensitivity:
     """The :class:`Sensitivity` from the model's state ``model`` and the same model with the
-    unknown moved by ``du`` (``moved``: any record with GAS_CHANNELS, ``power`` and ``SMC``)."""
-    y0 = [getattr(model, c) for c in GAS_CHANNELS]
-    y1 = [getattr(moved, c) for c in GAS_CHANNELS]
+    unknown moved by ``du`` (``moved``: any record with RESIDUAL_CHANNELS, ``power`` and ``SMC``)."""
+    y0 = [getattr(model, c) for c in RESIDUAL_CHANNELS]
+    y1 = [getattr(moved, c) for c in RESIDUAL_CHANNELS]
     if not all(v > 0.0 for v in (*y0, *y1, model.power, moved.power)) or not du:   # NaN fails too
         raise ValueError(f"a sensitivity needs positive gas-path readings and powers and a step, got {y0}, {y1}, {du}")
     return Sensitivity(tuple(math.log(b / a) / du for a, b in zip(y0, y1)), (moved.power / model.power - 1.0) / du,
@@ -121,7 +121,7 @@ class FuelMatch:
 
 def match_fuel(y_measured, model, fuel: Sensitivity, day: Sensitivity | None = None,
                day_sd: float = 0.0) -> FuelMatch:
-    """The fuel offset that best explains the measured gas path ``y_measured`` (GAS_CHANNELS
+    """The fuel offset that best explains the measured gas path ``y_measured`` (RESIDUAL_CHANNELS
     order: Pa, K) against the onboard model's state ``model`` at the measured speeds, given the
     fuel's :class:`Sensitivity` there (:func:`fuel_sensitivity`); SMC and HPP moved with it.
 
@@ -129,15 +129,15 @@ def match_fuel(y_measured, model, fuel: Sensitivity, day: Sensitivity | None = N
     day 1 K warmer), and ``day_sd`` [K] the uncertainty of the model's day: the day's error is
     then a second unknown with that prior, and SMC and HPP move with it too."""
     y = [float(v) for v in y_measured]
-    y0 = [getattr(model, c) for c in GAS_CHANNELS]
+    y0 = [getattr(model, c) for c in RESIDUAL_CHANNELS]
     if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0)):   # NaN fails too
-        raise ValueError(f"the gas path must be {len(GAS_CHANNELS)} positive readings ({', '.join(GAS_CHANNELS)}), got {y}")
+        raise ValueError(f"the gas path must be {len(RESIDUAL_CHANNELS)} positive readings ({', '.join(RESIDUAL_CHANNELS)}), got {y}")
     use_day = day is not None and day_sd > 0.0
     st_gas = day.gas if use_day else fuel.gas
     # four numbers: plain floats (numpy's call overhead was 50 us of a 60 us frame); the normal
     # equations of at most two unknowns, the day's prior precision on its diagonal
     aff = aft = att = bf = bt = 0.0
-    for c, v, v0, sf, st in zip(GAS_CHANNELS, y, y0, fuel.gas, st_gas):
+    for c, v, v0, sf, st in zip(RESIDUAL_CHANNELS, y, y0, fuel.gas, st_gas):
         w = (v / noise_sd(c, v)) ** 2          # of a log residual: the relative noise
         r = math.log(v / v0)
         aff += w * sf * sf

@@ -7,7 +7,7 @@ This estimator asks a better-posed question of the same learning machine. The ad
 already solves its onboard engine every frame at the measured flight condition and spool
 speeds, with the health it believes; what the engine measures against what that model says,
 
-    r = ln(y_measured) - ln(y_model(D_model)),    y = (p3, p44, T44, T45),
+    r = ln(y_measured) - ln(y_model(D_model)),    y = (p3, p44, T44, T45, T3),
 
 is what is left to explain, and to first order r = J (D - D_model) with J the sensitivity of the
 gas path to the health at that operating point. The estimate is one weighted least-squares
@@ -16,13 +16,20 @@ gas path to the health at that operating point. The estimate is one weighted lea
     D_raw = D_model + G(op) r,    G = (J' W J)^-1 J' W,
 
 W the inverse covariance of r: the sensors' noise, and the noise of the measured Ng and Np that
-the model is solved at, carried through its sensitivity to them. The gain G (3 x 4) depends on
+the model is solved at, carried through its sensitivity to them. The gain G (3 x 5) depends on
 the operating point op = (H, Vx, Ng, Np, T2) only — a smooth function of five inputs, which a
 multi-output MRR-LSSVR (the paper's Eqs. 11-20) learns once over the engine's operating range
-(:mod:`turboshaft.training.tracking`), 12 outputs sharing one support set.
+(:mod:`turboshaft.training.tracking`), 15 outputs sharing one support set. T3 joined the paper's
+gas path because it reads the day (issue 20: the E1 floor of the nine points 1.29 -> 0.70 % mean;
+:mod:`turboshaft.studies.information`) — but only to an estimator that asks it: the shipped gain
+has the onboard model's day as a fourth unknown and T2 as a sixth residual (ln of the measured
+over the model's inlet temperature), so T2's reading and what T3 says of the day are combined in
+the same weighted step, and the adaptive model solves its onboard model on the day so tracked
+(:data:`UNKNOWNS`, :data:`GAIN_RESIDUALS`). Model files from before name their channels and
+unknowns (the paper's four, the health), and still load.
 
 Why this holds in any flight: G only sets how fast and how quietly the loop converges, not where.
-At the fixed point r = 0 — the model's gas path equals the engine's — and with four residuals
+At the fixed point r = 0 — the model's gas path equals the engine's — and with five residuals
 and three unknowns that is the true health whatever the errors of the learned G (as long as
 G J is non-singular and I - G J a contraction, which the training checks). The flight condition,
 the power, the weight and the day enter through the onboard model's physics, not through a
@@ -40,17 +47,21 @@ from __future__ import annotations
 import numpy as np
 
 from turboshaft.estimation.interface import EstimatorError, HealthEstimator, TrainedRanges
-from turboshaft.signals import CHANNELS, ESTIMATED, GAS_CHANNELS
+from turboshaft.signals import CHANNELS, ESTIMATED, GAS_CHANNELS, RESIDUAL_CHANNELS
 
 #: the model-file marker of a tracking gain
 KIND = "tracking-gain"
 #: the operating point the gain is a function of (the channels the onboard model is solved at)
 GAIN_INPUTS = ("H", "Vx", "Ng", "Np", "T2")
+#: what the shipped gain corrects: the health and the onboard model's day (ISA deviation [K])
+UNKNOWNS = (*ESTIMATED, "delta_T")
+#: the residuals it reads: the gas path, T3 and T2 (T2 against the model's inlet on its day)
+GAIN_RESIDUALS = (*RESIDUAL_CHANNELS, "T2")
 
 
-def gain_names(channels=GAS_CHANNELS) -> tuple[str, ...]:
-    """Output names of a gain model: row-major G[i, j] = d D_i / d ln y_j."""
-    return tuple(f"G:{d}/{c}" for d in ESTIMATED for c in channels)
+def gain_names(channels=GAIN_RESIDUALS, unknowns=UNKNOWNS) -> tuple[str, ...]:
+    """Output names of a gain model: row-major G[i, j] = d u_i / d ln y_j (u the unknowns)."""
+    return tuple(f"G:{d}/{c}" for d in unknowns for c in channels)
 
 
 class TrackingEstimator(TrainedRanges, HealthEstimator):
@@ -66,26 +77,34 @@ class TrackingEstimator(TrainedRanges, HealthEstimator):
         if extra.get("kind") != KIND:
             raise EstimatorError(f"{name}: the model file is not a tracking gain (its extra.kind is "
                                  f"{extra.get('kind')!r}, not {KIND!r})")
-        self.channels = tuple(extra.get("residual_channels", GAS_CHANNELS))
+        self.channels = tuple(extra.get("residual_channels", GAS_CHANNELS))   # a file from before T3: the paper's four
+        self.unknowns = tuple(extra.get("unknowns", ESTIMATED))              # a file from before the day: the health
+        if tuple(self.unknowns[:3]) != tuple(ESTIMATED) or not set(self.unknowns[3:]) <= {"delta_T"}:
+            raise EstimatorError(f"{name}: the gain's unknowns {list(self.unknowns)} are not {list(ESTIMATED)} "
+                                 "(and optionally delta_T)")
+        #: the gain corrects the onboard model's day too (its last row): the adaptive model then
+        #: solves its onboard model on that day, not on the one T2 alone says
+        self.tracks_day = "delta_T" in self.unknowns
         in_names = list(getattr(model, "input_names_", ()))
         out_names = list(getattr(model, "output_names_", ()))
         unknown = [c for c in in_names + list(self.channels) if c not in CHANNELS]
         if unknown or not in_names:
             raise EstimatorError(f"{name}: the gain's inputs {in_names} and residual channels {list(self.channels)} "
                                  f"must be channels of the signal contract ({', '.join(CHANNELS)}; unknown: {unknown})")
-        if out_names != list(gain_names(self.channels)):
+        if out_names != list(gain_names(self.channels, self.unknowns)):
             raise EstimatorError(f"{name}: the gain's outputs {out_names[:4]}... are not "
-                                 f"{list(gain_names(self.channels))[:4]}... (3 x {len(self.channels)}, row-major)")
+                                 f"{list(gain_names(self.channels, self.unknowns))[:4]}... "
+                                 f"({len(self.unknowns)} x {len(self.channels)}, row-major)")
         self._in_idx = np.array([CHANNELS.index(c) for c in in_names])
         self._ch_idx = np.array([CHANNELS.index(c) for c in self.channels])
         env = extra.get("envelope", {})
         if "delta_T_K" in env:
             self.day_range = tuple(float(v) for v in env["delta_T_K"])
         self._init_ranges(model, in_names)
-        self.shape = (len(ESTIMATED), len(self.channels))
+        self.shape = (len(self.unknowns), len(self.channels))
 
     def gain(self, x: np.ndarray) -> np.ndarray:
-        """G at the operating point of frame ``x`` (CHANNELS order): (3, len(channels))."""
+        """G at the operating point of frame ``x`` (CHANNELS order): (len(unknowns), len(channels))."""
         return self.model.predict(x[self._in_idx]).reshape(self.shape)
 
     def residual(self, x: np.ndarray, model_values: np.ndarray) -> np.ndarray:
@@ -94,9 +113,10 @@ class TrackingEstimator(TrainedRanges, HealthEstimator):
         return np.log(x[self._ch_idx] / model_values)
 
     def correct(self, x: np.ndarray, model_values: np.ndarray, D_model: np.ndarray) -> np.ndarray:
-        """The estimate of frame ``x``: one weighted least-squares step from ``D_model`` [1]
-        (ESTIMATED order), the health the onboard model was solved with to give
-        ``model_values`` (the residual channels at the frame's flight condition and speeds)."""
+        """The estimate of frame ``x``: one weighted least-squares step from ``D_model`` (the
+        unknowns' order: D_com, D_gas, D_pow [1], and the day [K] when the gain tracks it), what
+        the onboard model was solved with to give ``model_values`` (the residual channels at the
+        frame's flight condition and speeds, their units)."""
         return D_model + self.gain(x) @ self.residual(x, model_values)
 
     def estimate(self, x: np.ndarray) -> np.ndarray:

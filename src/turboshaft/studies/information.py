@@ -35,7 +35,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation.metrics import e1_components
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, RESIDUAL_CHANNELS, noise_sd
 
 
 def operating_point(H: float, Vx: float, health: dict):
@@ -47,7 +47,8 @@ def operating_point(H: float, Vx: float, health: dict):
 
 
 def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
-    """Per-frame Cramér-Rao bound [1] on the standard deviation of D_com, D_gas, D_pow."""
+    """Per-frame Cramér-Rao bound [1] on the standard deviation of D_com, D_gas, D_pow from the
+    paper's eight channels (its gas path p3, p44, T44, T45; what its estimators read)."""
     st, x0 = operating_point(H, Vx, health)
     eng = TurboshaftEngine()
     d0 = np.array([health.get(k, 0.0) for k in ESTIMATED])
@@ -87,9 +88,9 @@ _STEPS = (1e-4, 1e-4, 1e-4, 0.05, 0.01, 0.01, 1.0, 0.1)
 
 
 def gas_path_jacobian(H: float, Vx: float, delta_T: float, Ng: float, Np: float, health: dict,
-                      engine: TurboshaftEngine | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """The onboard model (steady, at the spool speeds) linearized: ``(z0, J)``, z = (ln p3, ln p44,
-    ln T44, ln T45, T2 [K]) and J = dz / d theta for theta = (D_com, D_gas, D_pow [1], delta_T [K],
+                      engine: TurboshaftEngine | None = None, channels=RESIDUAL_CHANNELS) -> tuple[np.ndarray, np.ndarray]:
+    """The onboard model (steady, at the spool speeds) linearized: ``(z0, J)``, z = (ln y for y in
+    ``channels`` — by default p3, p44, T44, T45, T3 —, then T2 [K]) and J = dz / d theta for theta = (D_com, D_gas, D_pow [1], delta_T [K],
     Ng, Np [%], H [m], Vx [m/s]) (:data:`_THETA`), by central differences (one-sided at H or Vx = 0).
     At H [m], Vx [m/s], delta_T [K] (the ISA deviation), Ng, Np [%] and ``health`` (D_* [1])."""
     eng = engine or TurboshaftEngine()
@@ -99,7 +100,7 @@ def gas_path_jacobian(H: float, Vx: float, delta_T: float, Ng: float, Np: float,
         cond = FlightCondition(theta[6], theta[7], theta[3])
         s = eng.trim_at_speed(cond, theta[4], theta[5], tol=1e-10,
                               health=Health(**dict(zip(ESTIMATED, map(float, theta[:3])))))
-        return np.array([*np.log([getattr(s, c) for c in GAS_CHANNELS]), cond.T2])
+        return np.array([*np.log([getattr(s, c) for c in channels]), cond.T2])
 
     z0 = z(theta0)
     J = np.zeros((len(z0), len(theta0)))
@@ -115,7 +116,7 @@ def gas_path_jacobian(H: float, Vx: float, delta_T: float, Ng: float, Np: float,
 
 def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_frames: int, delta_T: float = 0.0,
                  Ng: float | None = None, Np: float | None = None, noise: dict | None = None,
-                 jacobian=None) -> tuple[np.ndarray, float]:
+                 jacobian=None, channels=RESIDUAL_CHANNELS) -> tuple[np.ndarray, float]:
     """Cramér-Rao bound [1] on the standard deviation of D_com, D_gas, D_pow estimated from
     ``health_frames`` frames with that health and ``day_frames`` >= health_frames frames of the
     same day, the day read from T2 like everything else (not given); and the bound on the day
@@ -123,7 +124,9 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
     what their gas path says of the day count). At the operating point H [m], Vx [m/s], delta_T [K]
     with spool speeds Ng, Np [%] (None: the coupled plant's trim there, at ISA + delta_T's health
     given); ``noise``: the sensors' standard deviations (None: the contract's), e.g. to ask what a
-    better T2 sensor would buy; ``jacobian``: a (z0, J) of :func:`gas_path_jacobian` to reuse."""
+    better T2 sensor would buy; ``channels``: the gas-path channels measured besides T2 (those of
+    :data:`~turboshaft.signals.RESIDUAL_CHANNELS`, or e.g. the paper's four); ``jacobian``: a
+    (z0, J) of :func:`gas_path_jacobian` over those channels, to reuse."""
     if not (1 <= health_frames <= day_frames):
         raise ValueError(f"need 1 <= health_frames ({health_frames}) <= day_frames ({day_frames})")
     if jacobian is None:
@@ -132,12 +135,15 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
 
             st, _ = coupled_trim(H, Vx, Health(**health), delta_T=delta_T)
             Ng, Np = st.Ng, st.Np
-        jacobian = gas_path_jacobian(H, Vx, delta_T, Ng, Np, health)
+        jacobian = gas_path_jacobian(H, Vx, delta_T, Ng, Np, health, channels=channels)
     z0, J = jacobian
     Ng, Np = (float(v) for v in (Ng, Np)) if Ng is not None and Np is not None else (100.0, 100.0)
-    values = np.exp(z0[:4])
+    m = len(channels)
+    if len(z0) != m + 1:
+        raise ValueError(f"the jacobian has {len(z0) - 1} gas-path channels, not those of {channels}")
+    values = np.exp(z0[:m])
     noise = {**DEFAULT_NOISE, **(noise or {})}
-    sd_z = np.array([*(noise_sd(c, v, noise) / v for c, v in zip(GAS_CHANNELS, values)), noise_sd("T2", z0[4], noise)])
+    sd_z = np.array([*(noise_sd(c, v, noise) / v for c, v in zip(channels, values)), noise_sd("T2", z0[m], noise)])
     sd_nu = np.array([noise_sd(c, v, noise) for c, v in zip(("Ng", "Np", "H", "Vx"), (Ng, Np, H, Vx))])
     # the nuisances (measured directly once a frame) marginalized: the per-frame covariance of z
     J_nu = J[:, 4:]
@@ -154,13 +160,14 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
     return np.sqrt(np.diag(C)[:3]), float(np.sqrt(C[6, 6]))
 
 
-def flight_floors(run, noise: dict | None = None) -> list[dict]:
+def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) -> list[dict]:
     """The E1 floor [%] of every judged window of a plant run (``studies.cases.PlantRun``, the
     windows of :func:`turboshaft.evaluation.flights.windows`): :func:`window_bound` at the window's
     mean operating point and true health, with every frame since the health's last change and
     every frame since the day's last change (the flight's start but for an ISA-deviation ramp) —
     the most an estimator could have used, whatever it does in manoeuvres. A window whose health
-    drifts has no floor here (NaN): its health is not one unknown. ``noise`` as in window_bound."""
+    drifts has no floor here (NaN): its health is not one unknown. ``noise``, ``channels`` as in
+    window_bound."""
     from turboshaft.evaluation.flights import windows
 
     sc, t = run.scenario, run.t
@@ -182,8 +189,8 @@ def flight_floors(run, noise: dict | None = None) -> list[dict]:
         H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
         health = dict(zip(ESTIMATED, map(float, D)))
         jac = gas_path_jacobian(H, Vx, sc.flight(b).delta_T, float(run.Ng_r[m].mean()), float(run.Np_r[m].mean()),
-                                health)
-        sd, sd_day = window_bound(H, Vx, health, min(n_h, n_d), n_d, noise=noise, jacobian=jac)
+                                health, channels=channels)
+        sd, sd_day = window_bound(H, Vx, health, min(n_h, n_d), n_d, noise=noise, jacobian=jac, channels=channels)
         out.append({**row, "E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n_h), "day_frames": int(n_d),
                     "sd": sd.tolist(), "day_sd_K": sd_day})
     return out

@@ -8,10 +8,12 @@ in manoeuvres) — not over the helicopter's level line: the gain is a property 
 an operating point, whatever flight put it there. At each point the nominal engine is solved at
 the point's speeds (:meth:`~turboshaft.engine.engine.TurboshaftEngine.trim_at_speed`, as the
 onboard model is) and perturbed in each health parameter and each speed (one-sided differences
-of ln y, steps :data:`HEALTH_STEP` and :data:`SPEED_STEP`): J (4 x 3) and J_op (4 x 2). The
+of ln y, y the residual channels p3, p44, T44, T45, T3 and T2
+(:data:`~turboshaft.estimation.tracking.GAIN_RESIDUALS`), steps :data:`HEALTH_STEP`, :data:`DAY_STEP`
+and :data:`SPEED_STEP`): J (6 x 4: the health and the day) and J_op (6 x 2). The
 weighted least-squares gain G = (J' W J)^-1 J' W, W^-1 = S_y + J_op S_op J_op' (the sensors'
 noise of :data:`turboshaft.signals.DEFAULT_NOISE`, relative, and that of Ng and Np), is the
-target: 12 outputs of one MRR-LSSVR on the five inputs of :data:`GAIN_INPUTS`.
+target: 24 outputs of one MRR-LSSVR on the five inputs of :data:`GAIN_INPUTS`.
 
 Each point also records the contraction of the loop, the spectral radius of I - G J with the
 *learned* G at the perturbed health: where it reaches 1 the loop would not converge, and the
@@ -28,9 +30,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from turboshaft._version import __version__
-from turboshaft.estimation.tracking import GAIN_INPUTS, KIND, gain_names
+from turboshaft.estimation.tracking import GAIN_INPUTS, GAIN_RESIDUALS, KIND, UNKNOWNS, gain_names
 from turboshaft.fileio import cache_dir
-from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, GAS_CHANNELS, RELATIVE, UNITS
+from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, RELATIVE, UNITS
+
+CH = GAIN_RESIDUALS
 
 #: the operating range drawn: name -> (low, high); H [m], Vx [m/s], delta_T [K], Ng [%], Np [%]
 DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng": (76.0, 100.0), "Np": (97.0, 103.0)}
@@ -38,6 +42,8 @@ DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng":
 #: side, where the maps are defined), speeds [%]
 HEALTH_STEP = 0.002
 SPEED_STEP = 0.1
+#: the day's finite-difference step [K]
+DAY_STEP = 0.5
 #: the training settings: the paper's Q, gamma and v. Cross-validated (``train --tracking --select``,
 #: :mod:`.tracking_search`, 15 settings x Q 100-600, 11 min): held-out G error 3.62 % with these,
 #: 3.29 % at the best (v 0.9, gamma 2^18, Q 600 — the largest Q searched, the error flattening:
@@ -53,15 +59,15 @@ class GainData:
     """The operating points and their sensitivities."""
 
     X: np.ndarray        # (n, 5) GAIN_INPUTS: H [m], Vx [m/s], Ng [%], Np [%], T2 [K]
-    J: np.ndarray        # (n, 4, 3) d ln y / d D
-    J_op: np.ndarray     # (n, 4, 2) d ln y / d (Ng, Np) [1/%]
-    y: np.ndarray        # (n, 4) the nominal gas path: p3 [Pa], p44 [Pa], T44 [K], T45 [K]
+    J: np.ndarray        # (n, 6, 4) d ln y / d (D_com, D_gas, D_pow [1], delta_T [K])
+    J_op: np.ndarray     # (n, 6, 2) d ln y / d (Ng, Np) [1/%]
+    y: np.ndarray        # (n, 6) the nominal residual channels: p3 [Pa], p44 [Pa], T44, T45, T3, T2 [K]
     delta_T: np.ndarray  # (n,) the day [K]
     key: str
 
 
 def _ln_gas(state) -> np.ndarray:
-    return np.log([getattr(state, c) for c in GAS_CHANNELS])
+    return np.log([getattr(state, c) for c in CH])
 
 
 _ENGINE: dict = {}
@@ -85,6 +91,8 @@ def sensitivity(point) -> list[float] | None:
         for name in ESTIMATED:
             step = HEALTH_STEP if name == "D_pow" else -HEALTH_STEP
             J.append((_ln_gas(engine.trim_at_speed(cond, ng, np_, health=Health(**{name: step}))) - y0) / step)
+        J.append((_ln_gas(engine.trim_at_speed(FlightCondition(H, Vx, dT + DAY_STEP), ng, np_, health=Health()))
+                  - y0) / DAY_STEP)
         J_op = [(_ln_gas(engine.trim_at_speed(cond, ng + SPEED_STEP, np_, health=Health())) - y0) / SPEED_STEP,
                 (_ln_gas(engine.trim_at_speed(cond, ng, np_ + SPEED_STEP, health=Health())) - y0) / SPEED_STEP]
         engine.trim_at_speed(cond, ng, np_, health=Health())   # leave the warm start at the point
@@ -96,15 +104,15 @@ def sensitivity(point) -> list[float] | None:
 def residual_covariance(y: np.ndarray, J_op: np.ndarray) -> np.ndarray:
     """Covariance of r = ln(y_measured / y_model) from sensor noise: the gas-path sensors'
     (relative ones as they are, absolute ones over the reading) and the measured Ng and Np the
-    model is solved at, through ``J_op`` [1/%]. ``y`` in GAS_CHANNELS order (Pa, K)."""
-    sd = np.array([DEFAULT_NOISE[c] if c in RELATIVE else DEFAULT_NOISE[c] / v for c, v in zip(GAS_CHANNELS, y)])
+    model is solved at, through ``J_op`` [1/%]. ``y`` in RESIDUAL_CHANNELS order (Pa, K)."""
+    sd = np.array([DEFAULT_NOISE[c] if c in RELATIVE else DEFAULT_NOISE[c] / v for c, v in zip(CH, y)])
     S_op = np.diag([DEFAULT_NOISE["Ng"] ** 2, DEFAULT_NOISE["Np"] ** 2])
     return np.diag(sd**2) + J_op @ S_op @ J_op.T
 
 
 def gains(data: GainData) -> np.ndarray:
-    """The weighted least-squares gain at every point: (n, 3, 4)."""
-    out = np.empty((len(data.X), len(ESTIMATED), len(GAS_CHANNELS)))
+    """The weighted least-squares gain at every point: (n, 4, 6)."""
+    out = np.empty((len(data.X), len(UNKNOWNS), len(CH)))
     for i, (J, J_op, y) in enumerate(zip(data.J, data.J_op, data.y)):
         W = np.linalg.inv(residual_covariance(y, J_op))
         out[i] = np.linalg.solve(J.T @ W @ J, J.T @ W)
@@ -115,6 +123,7 @@ def _key(n: int, seed: int) -> str:
     from turboshaft.training.data import _source_hash
 
     spec = {"domain": DOMAIN, "n": n, "seed": seed, "steps": [HEALTH_STEP, SPEED_STEP], "version": __version__,
+            "channels": list(CH), "unknowns": list(UNKNOWNS), "day_step": DAY_STEP,
             "source": _source_hash()}
     return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -147,8 +156,10 @@ def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], worke
                            f"{DOMAIN} reaches beyond the engine's maps")
     R = np.array([r for r in rows if r is not None])
     P = points[ok]
-    X = np.column_stack([P[:, 0], P[:, 1], P[:, 3], P[:, 4], R[:, 24]])
-    data = GainData(X, R[:, :12].reshape(-1, 4, 3), R[:, 12:20].reshape(-1, 4, 2), R[:, 20:24], P[:, 2], key)
+    m, u = len(CH), len(UNKNOWNS)
+    X = np.column_stack([P[:, 0], P[:, 1], P[:, 3], P[:, 4], R[:, m * u + 3 * m]])
+    data = GainData(X, R[:, :m * u].reshape(-1, m, u), R[:, m * u:m * u + 2 * m].reshape(-1, m, 2),
+                    R[:, m * u + 2 * m:m * u + 3 * m], P[:, 2], key)
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, X=data.X, J=data.J, J_op=data.J_op, y=data.y, delta_T=data.delta_T)
     tmp.replace(path)
@@ -157,7 +168,7 @@ def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], worke
 
 def fit_gain(data: GainData, Q: int = SETTINGS["Q"], v: float = SETTINGS["v"], gamma: float = SETTINGS["gamma"],
              rows=None):
-    """MRR-LSSVR from the operating point to the 12 entries of G (on ``rows`` of the data, all
+    """MRR-LSSVR from the operating point to the 24 entries of G (on ``rows`` of the data, all
     by default)."""
     from turboshaft.learning import MRRLSSVR
 
@@ -173,8 +184,8 @@ def contraction(model, data: GainData, rows=None) -> np.ndarray:
     """Spectral radius of I - G_learned J at each point: below 1 the loop converges there, and
     the smaller, the faster (0: one step)."""
     rows = np.arange(len(data.X)) if rows is None else rows
-    G = model.predict(data.X[rows]).reshape(len(rows), len(ESTIMATED), len(GAS_CHANNELS))
-    M = np.eye(len(ESTIMATED)) - G @ data.J[rows]
+    G = model.predict(data.X[rows]).reshape(len(rows), len(UNKNOWNS), len(CH))
+    M = np.eye(len(UNKNOWNS)) - G @ data.J[rows]
     return np.abs(np.linalg.eigvals(M)).max(axis=1)
 
 
@@ -210,7 +221,7 @@ def train(out_path, data: GainData | None = None, log=print, selection: dict | N
     model = fit_gain(data, s["Q"], s["v"], s["gamma"])
     fit_s = time.perf_counter() - t0
     rho = check_contraction(model, data)
-    extra = {"kind": KIND, "residual_channels": list(GAS_CHANNELS), "settings": s, "domain": DOMAIN,
+    extra = {"kind": KIND, "residual_channels": list(CH), "unknowns": list(UNKNOWNS), "settings": s, "domain": DOMAIN,
              "envelope": {"delta_T_K": list(DOMAIN["delta_T"])}, "data_key": data.key,
              "contraction_max": rho, "fit_seconds": fit_s}
     if selection is not None:

@@ -24,7 +24,7 @@ from turboshaft.estimation.tracking import GAIN_INPUTS, gain_names
 from turboshaft.learning import MRRLSSVR
 from turboshaft.learning.kernels import gaussian_kernel
 from turboshaft.parallel.progress import map_with_progress
-from turboshaft.signals import ESTIMATED, GAS_CHANNELS, UNITS
+from turboshaft.signals import UNITS
 from turboshaft.training.tracking import SETTINGS, GainData, gains
 
 #: the searched values (the paper's v = 1.2, gamma = 2^18, Q = 300 inside each range, not on an edge)
@@ -60,7 +60,8 @@ def _score(args) -> list[dict]:
                 continue
             pred = m.y_scaler_.inverse(K[:, :q] @ thetas[q][1:] + thetas[q][0])
             err[q].append(float((np.abs(pred - G_all[val]) / scale).mean()))
-            M = np.eye(len(ESTIMATED)) - pred.reshape(len(val), len(ESTIMATED), len(GAS_CHANNELS)) @ data.J[val]
+            u, m = data.J.shape[2], data.J.shape[1]
+            M = np.eye(u) - pred.reshape(len(val), u, m) @ data.J[val]
             rho[q].append(float(np.abs(np.linalg.eigvals(M)).max()))
     return [{"v": v, "gamma": gamma, "Q": q, "cv_G_rel_pct": 100 * float(np.mean(err[q])),
              "cv_G_rel_fold_std_pct": 100 * float(np.std(err[q])), "contraction_max": float(max(rho[q]))}
