@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from turboshaft.estimation import ESTIMATED, METHODS, EstimatorError, LearnedEstimator, LowPassFilter, create
-from turboshaft.estimation.interface import make_filter
+from turboshaft.estimation.filters import make_filter
 from turboshaft.learning import MRRLSSVR
 from turboshaft.signals import CHANNELS
 
@@ -78,7 +78,7 @@ def test_low_pass_filter_is_the_discrete_first_order_lag():
 def test_change_detecting_mean_averages_since_the_last_change():
     """White noise around a piecewise-constant level: no alarm in 2000 steady frames, an alarm
     within a few frames of a 4-sigma step, and then the plain mean of the frames since it."""
-    from turboshaft.estimation.interface import ChangeDetectingMean
+    from turboshaft.estimation.filters import ChangeDetectingMean
 
     rng = np.random.default_rng(3)
     sd = np.array([0.001, 0.003])
@@ -102,7 +102,7 @@ def test_change_detecting_mean_averages_since_the_last_change():
 
 
 def test_filter_specs():
-    from turboshaft.estimation.interface import ChangeDetectingMean, make_filter
+    from turboshaft.estimation.filters import ChangeDetectingMean, make_filter
 
     assert isinstance(make_filter("cusum"), ChangeDetectingMean) and make_filter("cusum:12").h == 12.0
     assert make_filter("lowpass:2").tau == 2.0 and make_filter(0.5).tau == 0.5 and make_filter("none").tau == 0.0

@@ -4,7 +4,7 @@ One measurement frame at a time: the signals of the contract (H, Vx, Ng, Np, p3,
 T45, T2) go to the health estimator (any method of :mod:`turboshaft.estimation.registry`;
 MRR-LSSVR by default; a learned model reads the channels it was trained on, by name); its
 estimates of D_com, D_gas, D_pow pass a filter (the loop of the paper's Fig. 5;
-:func:`turboshaft.estimation.interface.make_filter`, the method's default unless given) and become
+:func:`turboshaft.estimation.filters.make_filter`, the method's default unless given) and become
 the health of the onboard engine model (a second instance of
 :class:`~turboshaft.engine.engine.TurboshaftEngine`), which is solved at the measured flight
 condition and spool speeds and gives SMC and HPP (the power it delivers). The onboard model
@@ -25,6 +25,9 @@ estimate in place. A frame outside the trained envelope (the flight condition ou
 paper's H <= 1000 m, Vx <= 50 m/s with 50 m and 2.5 m/s of margin, or a channel outside its
 training range by more than 5 % of the range and four standard deviations of its sensor noise)
 is still estimated but flagged (``in_envelope`` False) — the estimator is then extrapolating.
+
+Why one file of some 320 lines: one class, the frame's steps in order (check, envelope, the
+day, the onboard solve, the fuel match, the tracking step) and the state they share.
 """
 
 from __future__ import annotations
@@ -41,12 +44,12 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import fuel, registry
+from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.interface import (
     ESTIMATED,
     HealthEstimator,
     LearnedEstimator,
-    make_filter,
 )
 from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.signals import (
@@ -143,7 +146,7 @@ class AdaptiveModel:
     """Estimator + filter + onboard engine model, fed one measurement frame at a time.
 
     ``estimate_filter``: the filter on the estimates, a spec of
-    :func:`~turboshaft.estimation.interface.make_filter` ("none", "lowpass:TAU", "cusum"; None:
+    :func:`~turboshaft.estimation.filters.make_filter` ("none", "lowpass:TAU", "cusum"; None:
     the method's default in :data:`turboshaft.estimation.registry.METHODS`); ``onboard``: how the
     onboard model is solved, one of :data:`ONBOARD` (None: the method's default); ``frame_period``
     [s]: the time between frames (the paper's 50 ms step).
@@ -277,7 +280,7 @@ class AdaptiveModel:
         (a manoeuvre, the health behind) is matched again from a fresh, corrected step."""
         day_sd = noise_sd("T2", x[_T2]) / math.sqrt(max(1, getattr(self._inlet, "n", 1)))
         day = None
-        if day_sd > fuel.DAY_SD_MIN:       # the first seconds: the same model on a day 1 K warmer
+        if day_sd > fuel.DAY_SD_MIN and not self._tracks_day:       # the first seconds: the same model on a day 1 K warmer
             c = self._cond
             if self._warm_key != self._cond_key:
                 self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._cond_key

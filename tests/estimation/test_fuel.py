@@ -17,7 +17,7 @@ from turboshaft.engine.matching import TRANSIENT_STEP
 from turboshaft.engine.solver import newton
 from turboshaft.estimation.fuel import FUEL_STEP, MAX_OFFSET, fuel_sensitivity, match_fuel, sensitivity
 from turboshaft.estimation.interface import HealthEstimator
-from turboshaft.signals import GAS_CHANNELS
+from turboshaft.signals import RESIDUAL_CHANNELS
 
 COND = FlightCondition(400.0, 25.0, 10.0)
 STEP_AT = 20          # frames before the fuel step
@@ -41,7 +41,7 @@ def test_the_step_along_the_fuel_is_a_direct_solve_at_that_fuel(with_chord):
         eng.solver.speed_jacobian = None          # a trim that left no Jacobian: differenced here
     along = eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH)
     direct = _at_fuel(TurboshaftEngine(), COND, st, st.Wf * (1 + FUEL_STEP), HEALTH)
-    for c in (*GAS_CHANNELS, "power", "SMC"):
+    for c in (*RESIDUAL_CHANNELS, "power", "SMC"):
         moved = getattr(direct, c) - getattr(st, c)
         assert getattr(along, c) - getattr(st, c) == pytest.approx(moved, rel=0.02), c
     assert abs(along.power / st.power - 1) > 0.005    # the fuel moves the power: the check has teeth
@@ -57,7 +57,7 @@ def test_the_matched_fuel_explains_a_gas_path_at_another_fuel(ratio):
     eng = TurboshaftEngine()
     st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
     real = _at_fuel(TurboshaftEngine(), COND, st, st.Wf * ratio, HEALTH)
-    fm = match_fuel([getattr(real, c) for c in GAS_CHANNELS], st,
+    fm = match_fuel([getattr(real, c) for c in RESIDUAL_CHANNELS], st,
                     fuel_sensitivity(st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH)))
     assert fm.offset == pytest.approx(math.log(ratio), abs=0.1 * abs(math.log(ratio)) + 1e-9)
     assert fm.HPP == pytest.approx(real.power, rel=0.01 if ratio != 1.0 else 1e-9)
@@ -69,7 +69,7 @@ def test_a_gas_path_no_fuel_explains_is_clipped_and_bad_readings_refused():
     eng = TurboshaftEngine()
     st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
     along = fuel_sensitivity(st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH))
-    y = np.array([getattr(st, c) for c in GAS_CHANNELS])
+    y = np.array([getattr(st, c) for c in RESIDUAL_CHANNELS])
     fm = match_fuel(y * 3.0, st, along)
     assert fm.clipped and fm.offset == MAX_OFFSET
     with pytest.raises(ValueError, match="positive"):
@@ -93,7 +93,7 @@ def test_a_day_error_is_read_from_the_gas_path_while_the_day_is_uncertain():
     fuel = fuel_sensitivity(st, eng.along_fuel(cold, st, FUEL_STEP, health=HEALTH))
     day = sensitivity(st, warm_eng.trim_at_speed(FlightCondition(cold.altitude, cold.speed, cold.delta_T + 1.0),
                                                   90.0, 100.0, health=HEALTH), 1.0)
-    y = [getattr(real, c) for c in GAS_CHANNELS]
+    y = [getattr(real, c) for c in RESIDUAL_CHANNELS]
     both = match_fuel(y, st, fuel, day, day_sd=1.0)
     assert both.day_offset == pytest.approx(1.5, abs=0.1)          # measured 1.48 K
     assert both.HPP == pytest.approx(real.power, rel=1e-3)           # measured 0.02 %
@@ -122,7 +122,7 @@ def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_stead
     for i in range(STEP_AT + 60):
         s = st0 if i == 0 else tr.step(0.05, st0.Wf * (1.12 if i > STEP_AT else 1.0))
         frame = {"H": COND.altitude, "Vx": COND.speed, "Ng": s.Ng, "Np": s.Np, "T2": COND.T2,
-                 **{c: getattr(s, c) for c in GAS_CHANNELS}}
+                 **{c: getattr(s, c) for c in RESIDUAL_CHANNELS}}
         for m, am in models.items():
             r = am.update(frame)
             if i > STEP_AT:

@@ -9,7 +9,8 @@ from turboshaft.adaptive import AdaptiveModel
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
-from turboshaft.estimation.interface import ChangeDetectingMean, EstimatorError
+from turboshaft.estimation.filters import ChangeDetectingMean
+from turboshaft.estimation.interface import EstimatorError
 from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.estimation.registry import create
 from turboshaft.signals import CHANNELS, ESTIMATED
@@ -18,7 +19,7 @@ from turboshaft.training import tracking
 
 def _measure(cond, state) -> dict:
     return {"H": cond.altitude, "Vx": cond.speed, "Ng": state.Ng, "Np": state.Np, "p3": state.p3,
-            "p44": state.p44, "T44": state.T44, "T45": state.T45, "T2": cond.T2}
+            "p44": state.p44, "T44": state.T44, "T45": state.T45, "T2": cond.T2, "T3": state.T3}
 
 
 def test_the_learned_gain_is_the_weighted_least_squares_step_of_a_direct_solve():
@@ -30,15 +31,14 @@ def test_the_learned_gain_is_the_weighted_least_squares_step_of_a_direct_solve()
     for p in pts:
         row = tracking.sensitivity(p)
         assert row is not None
-        data = tracking.GainData(np.array([[p[0], p[1], p[3], p[4], row[24]]]), np.array(row[:12]).reshape(1, 4, 3),
-                                 np.array(row[12:20]).reshape(1, 4, 2), np.array([row[20:24]]), np.array([p[2]]), "t")
+        data = tracking.as_gain_data(p, row)
         G = tracking.gains(data)[0]
         x = np.zeros(len(CHANNELS))
         for name, v in zip(("H", "Vx", "Ng", "Np", "T2"), data.X[0]):
             x[CHANNELS.index(name)] = v
         G_learned = est.gain(x)
         assert np.abs(G_learned - G).max() <= 0.1 * np.abs(G).max(), (p, G_learned, G)
-        assert np.abs(np.linalg.eigvals(np.eye(3) - G_learned @ data.J[0])).max() < 0.5
+        assert np.abs(np.linalg.eigvals(np.eye(len(est.unknowns)) - G_learned @ data.J[0])).max() < 0.5
 
 
 @pytest.mark.parametrize("H,Vx,dT,power_kW,health", [

@@ -103,13 +103,13 @@ def shipped_frame_us(repeats: int = 2000) -> dict:
     the operating point and the step on the onboard model's residuals; the onboard solve it
     shares with every method is not counted)."""
     from turboshaft.estimation.registry import create
-    from turboshaft.signals import CHANNELS, GAS_CHANNELS
+    from turboshaft.signals import CHANNELS
 
-    x = np.array([300.0, 20.0, 91.6, 100.0, 1.10e6, 3.05e5, 1050.0, 1010.0, 289.0])
+    x = np.array([300.0, 20.0, 91.6, 100.0, 1.10e6, 3.05e5, 1050.0, 1010.0, 289.0, 640.0])
     out = {name: latency_us(lambda e=create(name): e.estimate(x), repeats=repeats) for name in ("mrr", "mrr-paper")}
     track = create("mrr-track")
-    model = x[[CHANNELS.index(c) for c in GAS_CHANNELS]] * 1.001
-    D = np.zeros(3)
+    model = x[[CHANNELS.index(c) for c in track.channels]] * 1.001
+    D = np.zeros(len(track.unknowns))
     out["mrr-track"] = latency_us(lambda: track.correct(x, model, D), repeats=repeats)
     return out
 

@@ -2,7 +2,8 @@
 model-based baseline (the extended Kalman filter)."""
 
 from turboshaft.estimation.ekf import ExtendedKalmanFilter
-from turboshaft.estimation.interface import ESTIMATED, EstimatorError, HealthEstimator, LearnedEstimator, LowPassFilter
+from turboshaft.estimation.filters import LowPassFilter
+from turboshaft.estimation.interface import ESTIMATED, EstimatorError, HealthEstimator, LearnedEstimator
 from turboshaft.estimation.registry import METHODS, create, method, shipped_model_path
 
 __all__ = ["ExtendedKalmanFilter", "ESTIMATED", "EstimatorError", "HealthEstimator", "LearnedEstimator",

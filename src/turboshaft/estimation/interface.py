@@ -2,7 +2,7 @@
 
 A health estimator turns one measurement frame — the signals of
 :data:`turboshaft.signals.CHANNELS` (H [m], Vx [m/s], Ng [%], Np [%], p3 [Pa], p44 [Pa],
-T44 [K], T45 [K], T2 [K]) as an array in that order — into the three deteriorations of
+T44 [K], T45 [K], T2 [K], T3 [K]) as an array in that order — into the three deteriorations of
 :data:`ESTIMATED` [1]. It may have state (the Kalman filter does); :meth:`reset` forgets it.
 
 - :class:`LearnedEstimator` adapts a fitted model of :mod:`turboshaft.learning`
@@ -10,18 +10,16 @@ T44 [K], T45 [K], T2 [K]) as an array in that order — into the three deteriora
   file whose columns are in another order is used correctly, and one that lacks a channel or
   an output is refused.
 - :class:`~turboshaft.estimation.ekf.ExtendedKalmanFilter` is the model-based baseline.
-- :class:`LowPassFilter` smooths estimates frame by frame before they correct the onboard
-  model (the loop of the paper's Fig. 5).
+- The filters on the estimates before they correct the onboard model (the loop of the
+  paper's Fig. 5) are in :mod:`turboshaft.estimation.filters`.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from turboshaft.errors import TurboshaftError
-from turboshaft.signals import CHANNELS, ESTIMATED, FRAME_DT, RELATIVE, UNITS, noise_sd
+from turboshaft.signals import CHANNELS, ESTIMATED, RELATIVE, UNITS, noise_sd
 
 
 class EstimatorError(TurboshaftError, ValueError):
@@ -127,225 +125,3 @@ class LearnedEstimator(TrainedRanges, HealthEstimator):
             x = x[self._in_idx]
         y = self.model.predict(x)
         return y if self._out_idx is None else y[self._out_idx]
-
-
-class FilterState:
-    """What the adaptive loop may take back: a filter's whole state, copied (arrays and lists
-    copied, the rest immutable; a deep copy cost 40 us a frame), and restored."""
-
-    def state(self) -> dict:
-        return {k: v.copy() if isinstance(v, (np.ndarray, list)) else v for k, v in self.__dict__.items()}
-
-    def restore(self, state: dict) -> None:
-        self.__dict__.update(state)
-
-
-class LowPassFilter(FilterState):
-    """First-order low-pass on the estimates, y_k = y_k-1 + a (x_k - y_k-1),
-    a = dt / (tau + dt): time constant ``tau`` [s] at frames ``dt`` [s] apart; ``tau`` = 0
-    passes estimates through. The first frame after a reset starts the filter at its value."""
-
-    def __init__(self, tau: float, dt: float = FRAME_DT):
-        if not (math.isfinite(tau) and tau >= 0):
-            raise ValueError(f"smoothing time constant must be >= 0 s, got {tau!r}")
-        if not (math.isfinite(dt) and dt > 0):
-            raise ValueError(f"frame period must be > 0 s, got {dt!r}")
-        self.tau, self.dt = float(tau), float(dt)
-        self.a = dt / (tau + dt)
-        self.y: np.ndarray | None = None
-
-    def reset(self) -> None:
-        self.y = None
-
-    def __call__(self, x: np.ndarray) -> np.ndarray:
-        if self.y is None or self.a == 1.0:
-            self.y = np.array(x, dtype=float)
-        else:
-            self.y = self.y + self.a * (x - self.y)
-        return self.y
-
-
-class ChangeDetectingMean(FilterState):
-    """Mean of the estimates since the last detected change (CUSUM), for deteriorations that
-    are piecewise constant or drift slowly.
-
-    Per output j, with m_j the mean so far and s_j a robust running estimate of the per-frame
-    scatter of the estimates, the two-sided CUSUM of the standardized innovations
-    e = (x_j - m_j) / s_j,
-
-        g+ = max(0, g+ + e - k),   g- = max(0, g- - e - k),
-
-    raises an alarm when either passes ``h`` (Page 1954; a delay of h / (delta - k) frames for a
-    shift of delta standard deviations; k = 0.5, h = 8 on three outputs of white noise, measured:
-    12 false alarms in 12,000 frames, none at h = 12 with innovations clipped at 3). An alarm on any output restarts every mean at the
-    current frame; otherwise m <- m + (x - m) / min(n, n_max), the plain mean since the
-    restart up to ``memory`` [s] of frames, an exponential memory of that length beyond, so a
-    slow drift is still followed. The scatter s_j is learned from innovations clipped at
-    3 s_j (an exponential mean over ``scatter_memory`` [s]), seeded from the first frames.
-
-    ``trend``: a slow drift is followed without lag. Beside the mean, a weighted least-squares
-    line through the frames since the restart (weights the mean's memory, exponential over
-    ``memory``) gives a level and a slope per output; where the slope differs from zero by more
-    than ``trend_z`` of its standard deviation (the scatter s_j through the weights, sandwich
-    form) after at least ``trend_min`` [s] of frames, the output is the line's level now, not the
-    mean, and the innovations are taken against it (so the CUSUM does not alarm on a ramp the
-    line follows). Why: the mean of ``memory`` seconds lags a ramp by about the ramp's change in
-    ``memory`` — D_com 0 -> -0.02 over 600 s is 1e-3 in 30 s, the whole of issue 20's bar — and
-    its alarms every few tens of seconds restart it from few frames. A constant health almost
-    never passes the test, and then the output is the mean, as without ``trend``.
-    """
-
-    def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
-                 scatter_memory: float = 10.0, warmup: int = 20, clip: float | None = None, onset: bool = False,
-                 trend: bool = False, trend_z: float = 4.0, trend_min: float = 10.0):
-        for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be > 0, got {v!r}")
-        if not (math.isfinite(k) and k >= 0):
-            raise ValueError(f"k must be >= 0, got {k!r}")
-        self.dt, self.h, self.k = float(dt), float(h), float(k)
-        self.n_max = max(1, int(round(memory / dt)))
-        self.b = dt / scatter_memory
-        self.warmup = int(warmup)
-        if clip is not None and not (math.isfinite(clip) and clip > k):
-            raise ValueError(f"clip must be a number above k = {k}, got {clip!r}")
-        self.clip = None if clip is None else float(clip)
-        # onset: an alarm restarts the mean at the mean of the frames since the alarming sum last
-        # stood at zero (Page's estimate of when the change began), not at the one frame that
-        # raised it: a restart then costs no single-frame noise (needed where one frame's
-        # scatter is large against the mean's: a tracking estimator's D_gas, 2e-3 a frame)
-        self.onset = bool(onset)
-        self.trend = bool(trend)
-        if not (math.isfinite(trend_z) and trend_z > 0 and math.isfinite(trend_min) and trend_min > 0):
-            raise ValueError(f"trend_z and trend_min must be > 0, got {trend_z!r}, {trend_min!r}")
-        self.trend_z, self.trend_min = float(trend_z), max(3, int(round(trend_min / dt)))
-        self.lam = 1.0 - 1.0 / self.n_max      # the line's forgetting factor per frame
-        self.tau = memory                      # reported as the filter's time scale
-        self.reset()
-
-    def reset(self) -> None:
-        self.y: np.ndarray | None = None
-        self.n = 0
-        self.frames = 0
-        self.var: np.ndarray | None = None
-        self.gp = self.gm = None
-        self._sums = None       # onset: per output and side, the sum of every output since its sum left 0
-        self._line = None       # trend: the weighted sums of the line through the frames since the restart
-        self.trending = None    # trend: per output, whether the line's level is the output
-        self.alarms = 0
-        self._first: list[np.ndarray] = []
-
-    def __call__(self, x: np.ndarray) -> np.ndarray:
-        x = np.array(x, dtype=float)
-        self.frames += 1
-        if self.y is None:
-            self.y, self.n = x, 1
-            self.gp, self.gm = np.zeros_like(x), np.zeros_like(x)
-            self._first = [x]
-            return self.y
-        if self.var is None:                   # seed the scatter from the first frames
-            self._first.append(x)
-            self.n += 1
-            self.y = self.y + (x - self.y) / self.n
-            if len(self._first) >= self.warmup:
-                self.var = np.maximum(np.var(np.array(self._first), axis=0, ddof=1), 1e-30)
-                self._first = []
-            return self.y
-        s = np.sqrt(self.var)
-        e = (x - self.y) / s
-        if self.clip is not None:              # one wild frame cannot raise the alarm alone
-            e = np.clip(e, -self.clip, self.clip)
-        self.gp = np.maximum(0.0, self.gp + e - self.k)
-        self.gm = np.maximum(0.0, self.gm - e - self.k)
-        if self.onset:
-            self._add_onset(x)
-        if (self.gp > self.h).any() or (self.gm > self.h).any():
-            self.alarms += 1
-            if self.onset:
-                g = np.concatenate([self.gp, self.gm])
-                S, N = self._sums
-                j = int(np.argmax(g))
-                self.y, self.n = S[j] / N[j], int(N[j])
-                self._sums = None
-            else:
-                self.y, self.n = x, 1
-            self.gp[:], self.gm[:] = 0.0, 0.0
-            self._line = None
-            return self.y
-        ec = np.clip(x - self.y, -3 * s, 3 * s)
-        self.var = self.var + self.b * (ec * ec - self.var)
-        self.n = min(self.n + 1, self.n_max)
-        self.y = self.y + (x - self.y) / self.n
-        if self.trend:
-            self._follow_trend(x)
-        return self.y
-
-    def _follow_trend(self, x: np.ndarray) -> None:
-        """Add frame ``x`` to the line; where its slope is significant, its level becomes the output."""
-        lam = self.lam
-        if self._line is None:
-            # ages a >= 0 of the frames (0: now); weights w = lam^a and their squares:
-            # sums of w, w a, w a^2 (the same for every output), w x, w a x; of w^2, w^2 a, w^2 a^2
-            self._line = [0.0, 0.0, 0.0, np.zeros_like(x), np.zeros_like(x), 0.0, 0.0, 0.0, 0]
-        L = self._line
-        s0, s1, s2, sy, say, q0, q1, q2, n = L
-        # every frame one older (a -> a + 1), then the new one at age 0
-        s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
-        say, sy = lam * (say + sy), lam * sy
-        l2 = lam * lam
-        q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
-        s0, sy, q0 = lam * s0 + 1.0, sy + x, q0 + 1.0
-        self._line = [s0, s1, s2, sy, say, q0, q1, q2, n + 1]
-        det = s0 * s2 - s1 * s1
-        if n + 1 < self.trend_min or det <= 0.0:
-            self.trending = np.zeros(len(x), bool)
-            return
-        level = (s2 * sy - s1 * say) / det          # fit x = level - slope * age
-        slope = (s1 * sy - s0 * say) / det          # per frame
-        # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
-        v_slope = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 * self.var
-        self.trending = np.abs(slope) > self.trend_z * np.sqrt(v_slope)
-        self.y = np.where(self.trending, level, self.y)
-
-    def _add_onset(self, x: np.ndarray) -> None:
-        """Keep, for each output's upper and lower sum, the frames since it last stood at 0."""
-        m = len(x)
-        if self._sums is None:
-            self._sums = (np.zeros((2 * m, m)), np.zeros(2 * m))
-        S, N = self._sums
-        live = np.concatenate([self.gp, self.gm]) > 0.0
-        S[~live], N[~live] = 0.0, 0.0
-        S[live] += x
-        N[live] += 1
-
-
-def make_filter(spec: str | float | None, dt: float = FRAME_DT):
-    """A filter from its spec: ``"none"``, ``"lowpass:TAU"`` (TAU [s]), a number (the same as
-    lowpass), or ``"cusum"`` (:class:`ChangeDetectingMean`; ``"cusum:H"`` sets its threshold,
-    ``"cusum:H:MEMORY"`` its memory [s] too, ``"cusum:H:MEMORY:CLIP"`` clips each standardized
-    innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row;
-    ``"cusum:H:MEMORY:CLIP:onset"`` restarts the mean at the change's onset, not its last frame;
-    ``...:trend`` follows a significant drift with a line, ``...:onset,trend`` both)."""
-    if spec is None or spec == "none":
-        return LowPassFilter(0.0, dt)
-    if isinstance(spec, (int, float)):
-        return LowPassFilter(float(spec), dt)
-    name, _, arg = str(spec).partition(":")
-    try:
-        if name == "lowpass":
-            return LowPassFilter(float(arg or 1.0), dt)
-        if name == "cusum":
-            h, _, rest = arg.partition(":")
-            memory, _, rest = rest.partition(":")
-            clip, _, flags = rest.partition(":")
-            flags = set(flags.split(",")) - {""}
-            if flags - {"onset", "trend"}:
-                raise ValueError(f"the fifth field is 'onset', 'trend', both (comma-separated) or nothing, "
-                                 f"got {','.join(sorted(flags))!r}")
-            return ChangeDetectingMean(dt, h=float(h or 8.0), memory=float(memory or 30.0),
-                                       clip=float(clip) if clip else None, onset="onset" in flags,
-                                       trend="trend" in flags)
-    except ValueError as exc:
-        raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
-    raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")
-

@@ -38,7 +38,7 @@ class Method:
     label: str                       # for tables and figures
     kind: str                        # "shipped" | "baseline" | "model-based"
     model_file: str | None = None    # package data file of a shipped method
-    filter: str = "none"             # default filter of the adaptive loop (interface.make_filter)
+    filter: str = "none"             # default filter of the adaptive loop (filters.make_filter)
     onboard: str = "steady"          # how the onboard model is solved (turboshaft.estimation.fuel.ONBOARD)
 
 

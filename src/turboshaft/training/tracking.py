@@ -154,16 +154,20 @@ def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], worke
     if ok.mean() < 0.95:
         raise RuntimeError(f"only {ok.sum()} of {n} operating points have a steady state: the domain "
                            f"{DOMAIN} reaches beyond the engine's maps")
-    R = np.array([r for r in rows if r is not None])
-    P = points[ok]
-    m, u = len(CH), len(UNKNOWNS)
-    X = np.column_stack([P[:, 0], P[:, 1], P[:, 3], P[:, 4], R[:, m * u + 3 * m]])
-    data = GainData(X, R[:, :m * u].reshape(-1, m, u), R[:, m * u:m * u + 2 * m].reshape(-1, m, 2),
-                    R[:, m * u + 2 * m:m * u + 3 * m], P[:, 2], key)
+    data = as_gain_data(points[ok], [r for r in rows if r is not None], key)
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, X=data.X, J=data.J, J_op=data.J_op, y=data.y, delta_T=data.delta_T)
     tmp.replace(path)
     return data
+
+
+def as_gain_data(points: np.ndarray, rows, key: str = "") -> GainData:
+    """GainData from operating points (H, Vx, delta_T, Ng, Np) and their :func:`sensitivity` rows."""
+    P, R = np.atleast_2d(np.asarray(points, float)), np.atleast_2d(np.asarray(rows, float))
+    m, u = len(CH), len(UNKNOWNS)
+    X = np.column_stack([P[:, 0], P[:, 1], P[:, 3], P[:, 4], R[:, m * u + 3 * m]])
+    return GainData(X, R[:, :m * u].reshape(-1, m, u), R[:, m * u:m * u + 2 * m].reshape(-1, m, 2),
+                    R[:, m * u + 2 * m:m * u + 3 * m], P[:, 2], key)
 
 
 def fit_gain(data: GainData, Q: int = SETTINGS["Q"], v: float = SETTINGS["v"], gamma: float = SETTINGS["gamma"],
