@@ -97,7 +97,7 @@ def test_the_day_comes_from_t2_or_t3_and_costs_the_health(point):
 @pytest.mark.slow
 def test_the_bound_report_on_one_point_and_one_flight(tmp_path, monkeypatch):
     """``report --only bound`` end to end, cut to one point, one flight and one seed: the report and
-    its figure are written, the floor falls as T2's noise does, and mrr-track, flown with the
+    its figure are written, the floor falls as T2's noise does and is higher without T3, and mrr-track, flown with the
     contract's T2, does not beat the floor by more than one seed's luck allows (the floor is an
     expectation: one seed may fall below it, not to a tenth of it)."""
     from turboshaft.evaluation import paper
@@ -111,8 +111,9 @@ def test_the_bound_report_on_one_point_and_one_flight(tmp_path, monkeypatch):
     assert (tmp_path / "bound.png").stat().st_size > 10_000
     row = next(line for line in text.splitlines() if line.startswith("| fig7 |"))
     cells = [float(c) for c in row.strip("|").split("|")[1:]]
-    floors, flown_1k = cells[: len(bound_report.T2_LEVELS)], cells[len(bound_report.T2_LEVELS)]
+    n = len(bound_report.T2_LEVELS)
+    floors, without_t3, flown_1k = cells[:n], cells[n], cells[n + 1]
     assert all(a >= b for a, b in zip(floors, floors[1:])), floors
-    assert floors[0] > 2 * floors[-1]               # at fig7 the day is most of the floor
+    assert without_t3 > 1.5 * floors[0]             # at fig7 the day is most of the floor, and T3 reads it
     assert flown_1k > 0.1 * floors[0]
     assert "| heavy |" in text
