@@ -280,7 +280,7 @@ class AdaptiveModel:
         (a manoeuvre, the health behind) is matched again from a fresh, corrected step."""
         day_sd = noise_sd("T2", x[_T2]) / math.sqrt(max(1, getattr(self._inlet, "n", 1)))
         day = None
-        if day_sd > fuel.DAY_SD_MIN and not self._tracks_day:       # the first seconds: the same model on a day 1 K warmer
+        if day_sd > fuel.DAY_SD_MIN:       # the first seconds: the same model on a day 1 K warmer
             c = self._cond
             if self._warm_key != self._cond_key:
                 self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._cond_key
