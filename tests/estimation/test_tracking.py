@@ -142,7 +142,7 @@ def test_training_the_gain_end_to_end_on_a_small_design(tmp_path, monkeypatch):
     assert out["contraction_max"] < 0.5
     assert load_model(out["path"]).metadata_["extra"]["selection"]["chosen"]["Q"] == chosen["Q"]
     est = create("mrr-track", model_file=out["path"])
-    assert est.shape == (3, 4)
+    assert est.shape == (4, 6) and est.tracks_day          # the health and the day, from the gas path, T3 and T2
 
 
 @pytest.mark.slow

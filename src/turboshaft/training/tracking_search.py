@@ -60,8 +60,8 @@ def _score(args) -> list[dict]:
                 continue
             pred = m.y_scaler_.inverse(K[:, :q] @ thetas[q][1:] + thetas[q][0])
             err[q].append(float((np.abs(pred - G_all[val]) / scale).mean()))
-            u, m = data.J.shape[2], data.J.shape[1]
-            M = np.eye(u) - pred.reshape(len(val), u, m) @ data.J[val]
+            n_unknowns, n_residuals = data.J.shape[2], data.J.shape[1]
+            M = np.eye(n_unknowns) - pred.reshape(len(val), n_unknowns, n_residuals) @ data.J[val]
             rho[q].append(float(np.abs(np.linalg.eigvals(M)).max()))
     return [{"v": v, "gamma": gamma, "Q": q, "cv_G_rel_pct": 100 * float(np.mean(err[q])),
              "cv_G_rel_fold_std_pct": 100 * float(np.std(err[q])), "contraction_max": float(max(rho[q]))}
