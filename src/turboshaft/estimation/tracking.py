@@ -7,7 +7,7 @@ This estimator asks a better-posed question of the same learning machine. The ad
 already solves its onboard engine every frame at the measured flight condition and spool
 speeds, with the health it believes; what the engine measures against what that model says,
 
-    r = ln(y_measured) - ln(y_model(D_model)),    y = (p3, p44, T44, T45, T3),
+    r = ln(y_measured) - ln(y_model(D_model)),    y = (p3, p44, T44, T45, T3, T2),
 
 is what is left to explain, and to first order r = J (D - D_model) with J the sensitivity of the
 gas path to the health at that operating point. The estimate is one weighted least-squares
@@ -16,10 +16,11 @@ gas path to the health at that operating point. The estimate is one weighted lea
     D_raw = D_model + G(op) r,    G = (J' W J)^-1 J' W,
 
 W the inverse covariance of r: the sensors' noise, and the noise of the measured Ng and Np that
-the model is solved at, carried through its sensitivity to them. The gain G (3 x 5) depends on
-the operating point op = (H, Vx, Ng, Np, T2) only — a smooth function of five inputs, which a
-multi-output MRR-LSSVR (the paper's Eqs. 11-20) learns once over the engine's operating range
-(:mod:`turboshaft.training.tracking`), 15 outputs sharing one support set. T3 joined the paper's
+the model is solved at, carried through its sensitivity to them. The gain G (4 x 6: the health
+and the day, from p3, p44, T44, T45, T3, T2; below) depends on the operating point
+op = (H, Vx, Ng, Np, T2) only — a smooth function of five inputs, which a multi-output MRR-LSSVR
+(the paper's Eqs. 11-20) learns once over the engine's operating range
+(:mod:`turboshaft.training.tracking`), 24 outputs sharing one support set. T3 joined the paper's
 gas path because it reads the day (issue 20: the E1 floor of the nine points 1.29 -> 0.70 % mean;
 :mod:`turboshaft.studies.information`) — but only to an estimator that asks it: the shipped gain
 has the onboard model's day as a fourth unknown and T2 as a sixth residual (ln of the measured
@@ -29,8 +30,8 @@ the same weighted step, and the adaptive model solves its onboard model on the d
 unknowns (the paper's four, the health), and still load.
 
 Why this holds in any flight: G only sets how fast and how quietly the loop converges, not where.
-At the fixed point r = 0 — the model's gas path equals the engine's — and with five residuals
-and three unknowns that is the true health whatever the errors of the learned G (as long as
+At the fixed point r = 0 — the model's gas path equals the engine's — and with six residuals
+and four unknowns that is the true health and day whatever the errors of the learned G (as long as
 G J is non-singular and I - G J a contraction, which the training checks). The flight condition,
 the power, the weight and the day enter through the onboard model's physics, not through a
 regression that must have seen them. What G does not know is what the steady model cannot

@@ -21,9 +21,12 @@ unknowns and T2 to the measurements, and a flight's time structure — the healt
 since its last change (``health_frames``), the day over the whole flight (``day_frames``, the
 frames before the change carrying another, unknown health). Measured with it (issue 20): the
 gas path says almost nothing of the day (its own per-frame information on it is that of a
-sensor of 9 to 2,700 K of noise, the health being unknown), so the day comes from T2 alone, and
-at a fixed spool speed one kelvin of it is 0.008-0.012 of D_com: that, not the estimator, is what
-an E1 relative to a true -0.01 is limited by.
+sensor of 9 to 2,700 K of noise, the health being unknown), so with it the day comes from T2
+alone, and at a fixed spool speed one kelvin of it is 0.008-0.012 of D_com: that, not the
+estimator, is what an E1 relative to a true -0.01 is limited by. T3 (T2 times the compressor's
+temperature ratio) reads the day: with it (``channels``, by default the contract's
+:data:`~turboshaft.signals.RESIDUAL_CHANNELS`) the day's bound over 40 s falls from 0.035 to 0.015 K
+and the nine points' floor from 1.29 / 2.34 % (mean / worst) to 0.70 / 1.08 %.
 """
 
 from __future__ import annotations
@@ -137,14 +140,14 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
             Ng, Np = st.Ng, st.Np
         jacobian = gas_path_jacobian(H, Vx, delta_T, Ng, Np, health, channels=channels)
     z0, J = jacobian
-    Ng, Np = (float(v) for v in (Ng, Np)) if Ng is not None and Np is not None else (100.0, 100.0)
     m = len(channels)
     if len(z0) != m + 1:
         raise ValueError(f"the jacobian has {len(z0) - 1} gas-path channels, not those of {channels}")
     values = np.exp(z0[:m])
     noise = {**DEFAULT_NOISE, **(noise or {})}
     sd_z = np.array([*(noise_sd(c, v, noise) / v for c, v in zip(channels, values)), noise_sd("T2", z0[m], noise)])
-    sd_nu = np.array([noise_sd(c, v, noise) for c, v in zip(("Ng", "Np", "H", "Vx"), (Ng, Np, H, Vx))])
+    # the speeds' noise is absolute (their reading does not enter it), the flight condition's too
+    sd_nu = np.array([noise_sd(c, v, noise) for c, v in zip(("Ng", "Np", "H", "Vx"), (0.0, 0.0, H, Vx))])
     # the nuisances (measured directly once a frame) marginalized: the per-frame covariance of z
     J_nu = J[:, 4:]
     S = np.diag(np.maximum(sd_z, 1e-12) ** 2) + J_nu @ np.diag(sd_nu**2) @ J_nu.T

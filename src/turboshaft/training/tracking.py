@@ -32,8 +32,9 @@ import numpy as np
 from turboshaft._version import __version__
 from turboshaft.estimation.tracking import GAIN_INPUTS, GAIN_RESIDUALS, KIND, UNKNOWNS, gain_names
 from turboshaft.fileio import cache_dir
-from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, RELATIVE, UNITS
+from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, FULL_SCALE, RELATIVE, UNITS
 
+#: the residual channels the gain is trained on (its columns), in this order everywhere here
 CH = GAIN_RESIDUALS
 
 #: the operating range drawn: name -> (low, high); H [m], Vx [m/s], delta_T [K], Ng [%], Np [%]
@@ -104,7 +105,7 @@ def sensitivity(point) -> list[float] | None:
 def residual_covariance(y: np.ndarray, J_op: np.ndarray) -> np.ndarray:
     """Covariance of r = ln(y_measured / y_model) from sensor noise: the gas-path sensors'
     (relative ones as they are, absolute ones over the reading) and the measured Ng and Np the
-    model is solved at, through ``J_op`` [1/%]. ``y`` in RESIDUAL_CHANNELS order (Pa, K)."""
+    model is solved at, through ``J_op`` [1/%]. ``y`` in :data:`CH` order (Pa, K)."""
     sd = np.array([DEFAULT_NOISE[c] if c in RELATIVE else DEFAULT_NOISE[c] / v for c, v in zip(CH, y)])
     S_op = np.diag([DEFAULT_NOISE["Ng"] ** 2, DEFAULT_NOISE["Np"] ** 2])
     return np.diag(sd**2) + J_op @ S_op @ J_op.T
@@ -128,12 +129,13 @@ def _key(n: int, seed: int) -> str:
     return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def design(n: int, seed: int) -> np.ndarray:
-    """``n`` operating points (H, Vx, delta_T, Ng, Np), a scrambled Sobol sequence over DOMAIN."""
+def design(n: int, seed: int, box: dict = DOMAIN) -> np.ndarray:
+    """``n`` points of a scrambled Sobol sequence over ``box`` (name -> (low, high), its order):
+    by default operating points (H, Vx, delta_T, Ng, Np) over :data:`DOMAIN`."""
     from scipy.stats import qmc
 
-    lo, hi = (np.array([DOMAIN[k][i] for k in DOMAIN]) for i in (0, 1))
-    return lo + qmc.Sobol(len(DOMAIN), seed=seed).random(n) * (hi - lo)
+    lo, hi = (np.array([box[k][i] for k in box]) for i in (0, 1))
+    return lo + qmc.Sobol(len(box), seed=seed).random(n) * (hi - lo)
 
 
 def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], workers: int | None = None,
@@ -236,8 +238,9 @@ def train(out_path, data: GainData | None = None, log=print, selection: dict | N
     return {"path": str(path), "fit_seconds": fit_s, "contraction_max": rho, "points": len(data.X)}
 
 
-#: the health drawn beside the operating range for PS over it: D_com, D_gas [1] down, D_pow up
-RANGE_HEALTH = {"D_com": (-0.03, 0.0), "D_gas": (-0.03, 0.0), "D_pow": (0.0, 0.03)}
+#: the health drawn beside the operating range for PS over it: D_com, D_gas [1] down, D_pow up,
+#: to the training grid's full scale
+RANGE_HEALTH = {"D_com": (-FULL_SCALE, 0.0), "D_gas": (-FULL_SCALE, 0.0), "D_pow": (0.0, FULL_SCALE)}
 
 
 def range_state(point) -> list[float] | None:
@@ -263,14 +266,10 @@ def range_states(n: int = 1024, seed: int = 2, workers: int | None = None, log=N
     """``n`` steady states over the engine's operating range (:data:`DOMAIN`) and the health
     (:data:`RANGE_HEALTH`), a scrambled Sobol design over both: (the PS candidates and T2 by
     name, the health n x 3), the states without a steady state left out."""
-    from scipy.stats import qmc
-
     from turboshaft.parallel.progress import map_with_progress
     from turboshaft.training.data import CANDIDATES
 
-    box = {**DOMAIN, **RANGE_HEALTH}
-    lo, hi = (np.array([box[k][i] for k in box]) for i in (0, 1))
-    points = lo + qmc.Sobol(len(box), seed=seed).random(n) * (hi - lo)
+    points = design(n, seed, {**DOMAIN, **RANGE_HEALTH})
     rows = map_with_progress(range_state, points, "operating-range states", log, workers, every=5.0, unit="states",
                              chunksize=16)
     ok = [i for i, r in enumerate(rows) if r is not None]
