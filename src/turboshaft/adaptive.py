@@ -13,7 +13,9 @@ breathes the day's air: its ISA deviation is what the measured inlet temperature
 (the CUSUM mean of :data:`INLET_FILTER`: the day's temperature is piecewise steady, T2's
 sensor noise is not, and at fixed spool speeds the onboard HPP moves 1.4 % per kelvin of T2).
 The onboard model is solved one of two ways (``onboard``, :data:`~turboshaft.estimation.fuel.ONBOARD`):
-"steady", both spools in balance at the measured speeds (the paper's), or "gas-path", its fuel
+"steady", both spools in balance at the measured speeds (the paper's) — but for the gas
+generator's measured acceleration, which its turbine's power carries too (:data:`ACCEL_WINDOW`) —
+or "gas-path", its fuel
 (and in the first seconds its day) matched each frame to the measured gas path, so that SMC and
 HPP follow a manoeuvre and a deterioration the estimate has not caught up with
 (:mod:`turboshaft.estimation.fuel`). Nothing here reads the host's truth.
@@ -51,7 +53,7 @@ from turboshaft.estimation.interface import (
     HealthEstimator,
     LearnedEstimator,
 )
-from turboshaft.estimation.quasi_steady import QuasiSteady
+from turboshaft.estimation.quasi_steady import QuasiSteady, TrailingSlope
 from turboshaft.signals import (
     CHANNELS,
     ENVELOPE,
@@ -86,6 +88,13 @@ TRACKING_DAY_DIGITS = 2
 #: how far [K] the day read from T2 may lie outside the days an estimator was built for before its
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
+#: the window [s] of the least-squares slope of the measured Ng that the onboard model's gas
+#: generator balance takes as its acceleration (:meth:`AdaptiveModel._accel_of`). Chosen on the
+#: flight suite (mrr-track, seeds 0-9, climb_hover / hot_heavy_climb / cold_light_descent, the
+#: worst window's E1, mean over seeds): in balance 2.23 / 2.52 / 2.18 %; 0.5 s 1.96 / 2.01 / 1.58 %;
+#: 1 s 1.97 / 2.02 / 1.90 % (the slope lags by half its window: a governor's swing of 8-10 s is
+#: followed late); 0.5 s slope noise 0.04 %/s from Ng's 0.02 % is 0.05 % of HPP
+ACCEL_WINDOW = 0.5
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 _GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])   # what the fuel match reads
 
@@ -154,7 +163,7 @@ class AdaptiveModel:
 
     def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05,
                  estimate_filter: str | float | None = None, frame_period: float = 0.05,
-                 onboard: str | None = None):
+                 onboard: str | None = None, accel_window: float | None = ACCEL_WINDOW):
         self.estimator = as_estimator(estimator, method)
         self.method = method
         known = registry.METHODS.get(method)
@@ -183,6 +192,10 @@ class AdaptiveModel:
         self._day_filter = make_filter(TRACKING_DAY_FILTER, frame_period)
         self._day: float | None = None
         self.quasi_steady = QuasiSteady(frame_period)
+        #: the measured gas generator's acceleration, from the last ``accel_window`` [s] of Ng
+        #: (None or 0: the onboard model's spool is in balance)
+        self._ng_rate = TrailingSlope(accel_window, frame_period) if accel_window else None
+        self._accel = 0.0
 
     def reset(self) -> None:
         """Forget the estimator's and the filter's state, the onboard model's warm starts and the
@@ -198,6 +211,9 @@ class AdaptiveModel:
         self._day_filter.reset()
         self._day = None
         self.quasi_steady.reset()
+        if self._ng_rate is not None:
+            self._ng_rate.reset()
+        self._accel = 0.0
         self.last = None
 
     def estimate(self, x: np.ndarray) -> tuple[np.ndarray, float]:
@@ -247,7 +263,9 @@ class AdaptiveModel:
                 self._cond, self._cond_key = FlightCondition(H, max(Vx, 0.0), key[2]), key
             # two chord iterations per frame from the last frame's solution; what is left of the
             # correction (residual below 1e-4) is finished in the next frames
-            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health)
+            self._accel = self._accel_of(Ng)
+            st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
+                                           gg_accel=self._accel)
             smc, hpp, offset, warnings = st.SMC, st.power, 0.0, list(st.warnings)
             if self.onboard == "gas-path":
                 fm = self._match_fuel(x, st, health)
@@ -272,6 +290,20 @@ class AdaptiveModel:
         self.last = result
         return result
 
+    def _accel_of(self, Ng: float) -> float:
+        """The gas generator's acceleration [%/s] the onboard model is solved with: the slope of
+        the last :data:`ACCEL_WINDOW` of measured Ng (0 until it is full, or when off). Why: after
+        a step of health or power the governor swings for 10-20 s, slowly enough to pass as
+        quasi-steady (|dNg/dt| 0.03-0.1 %/s), and the spool's J omega domega/dt, a few hundred
+        watts, moves the gas path at given speeds by 3-14e-4 of T44 — measured on climb_hover,
+        noise-free, the health held at the truth: the steady model's residuals read D_gas
+        0.30e-3 wrong 10 s after the step (3 % of it), 0.016e-3 with the true acceleration in the
+        balance."""
+        if self._ng_rate is None:
+            return 0.0
+        rate = self._ng_rate(Ng)
+        return rate if math.isfinite(rate) else 0.0
+
     def _match_fuel(self, x: np.ndarray, st, health: Health):
         """A "gas-path" onboard model's frame (:mod:`turboshaft.estimation.fuel`): the fuel, and
         while the day is read from few frames of T2 the day too, that best explain the measured
@@ -285,7 +317,8 @@ class AdaptiveModel:
             if self._warm_key != self._cond_key:
                 self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._cond_key
             day = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
-                self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4, health=health), 1.0)
+                self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
+                gg_accel=self._accel), 1.0)
         if self._fuel_sens is None or self._fuel_age >= fuel.REUSE:
             self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self._cond, st, fuel.FUEL_STEP, health,
                                                                               corrected=False))

@@ -119,6 +119,7 @@ def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_stead
     tr = EngineTransient(TurboshaftEngine(), st0, COND, hold_np=True, health=HEALTH)
     models = {m: AdaptiveModel(KnownHealth(), estimate_filter="none", onboard=m) for m in ("steady", "gas-path")}
     err = {m: [] for m in models}
+    offsets = []
     for i in range(STEP_AT + 60):
         s = st0 if i == 0 else tr.step(0.05, st0.Wf * (1.12 if i > STEP_AT else 1.0))
         frame = {"H": COND.altitude, "Vx": COND.speed, "Ng": s.Ng, "Np": s.Np, "T2": COND.T2,
@@ -127,9 +128,13 @@ def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_stead
             r = am.update(frame)
             if i > STEP_AT:
                 err[m].append(abs(r.HPP / s.power - 1))
+                offsets += [r.fuel_offset] if m == "gas-path" else []
     assert max(err["gas-path"]) < 0.005, max(err["gas-path"])
     assert max(err["steady"][:3]) > 0.05
-    assert models["gas-path"].last.fuel_offset > 0.0
+    # the step's first frame burns more than the balance at its speeds (measured 0.063; 0.067 with the
+    # spool in balance); 3 s on, the measured acceleration in the model's balance leaves almost
+    # nothing to match (measured -5e-4)
+    assert offsets[0] > 0.05 and abs(offsets[-1]) < 2e-3
 
 
 def test_an_unknown_onboard_model_is_refused_and_each_method_has_its_own():

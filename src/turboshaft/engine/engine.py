@@ -120,11 +120,15 @@ class TurboshaftEngine(GasPathPasses):
 
     def trim_at_speed(self, cond: FlightCondition, ng_pct: float, np_pct: float = 100.0,
                       guess: np.ndarray | None = None, tol: float = 1e-9, max_iter: int | None = None,
-                      accept: float | None = None, health: Health | None = None) -> EngineState:
+                      accept: float | None = None, health: Health | None = None,
+                      gg_accel: float = 0.0) -> EngineState:
         """Steady state at a given gas-generator speed ``ng_pct`` [%] and power-turbine speed
         ``np_pct`` [%] with the condition ``health`` (None: the engine's own): unknowns Ps3/P2,
         P44/P41 and Wf; the delivered power is an output. This is how the onboard model follows
         measured speeds.
+        ``gg_accel`` [%/s]: the gas generator's measured acceleration dNg/dt — its turbine then
+        gives the compressor's power and J_GG omega domega/dt more (Eq. 45), the gas path of a
+        spool that is speeding up or slowing down at that speed; 0: in balance.
 
         ``max_iter`` and ``accept`` make it a frame-by-frame tracker: at most ``max_iter`` chord
         iterations from the last solution, and a result whose scaled residual is below
@@ -139,7 +143,9 @@ class TurboshaftEngine(GasPathPasses):
             sv.last_x if sv.last_x is not None else self.speed_guess(cond, ngc, health))
         m = TRIM_AT_SPEED
         x0 = m.pick(start)
-        fun = self.residuals(m, cond, {"NGc": ngc}, np_pct, health=health)
+        w_g = ng_pct / 100.0 * k.NG_RATED
+        excess = k.J_GG * w_g * gg_accel / 100.0 * k.NG_RATED
+        fun = self.residuals(m, cond, {"NGc": ngc}, np_pct, health=health, gg_excess=excess)
         # consecutive frames sit close together: keep the last Jacobian as a chord
         res = newton(fun, x0, m.typical, tol=tol, names=m.names, jacobian=sv.speed_jacobian, chord=True,
                      max_iter=max_iter or 40)
@@ -157,7 +163,8 @@ class TurboshaftEngine(GasPathPasses):
                                    f"Vx={cond.speed:.1f} m/s: {res.message}")
         pr, pr_gt, wf = res.x
         sv.last_x = np.array([ngc, pr, pr_gt, wf])
-        return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, health=health, converged=not tracked,
+        return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, health=health, gg_excess=excess,
+                             converged=not tracked,
                              iterations=res.n_iter, residual_norm=res.residual_norm).state
 
     def along_fuel(self, cond: FlightCondition, state: EngineState, step: float = 0.01,

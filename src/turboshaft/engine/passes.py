@@ -92,10 +92,12 @@ class GasPathPasses:
         return health if health is not None else self.health
 
     def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
-                  load_power: float | None = None, health: Health | None = None):
+                  load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0):
         """The residual function x -> r of ``matching``: ``x`` the free unknowns in its order,
         ``held`` the values of the others (names of :data:`UNKNOWNS`), ``load_power`` [W] the
-        demand of a ``pt_power`` residual. One builder for every trim (and the names the
+        demand of a ``pt_power`` residual, ``gg_excess`` [W] what the
+        gas-generator turbine gives beyond the compressor's need (0 in balance; J omega domega/dt
+        while the spool accelerates, Eq. 45). One builder for every trim (and the names the
         transient's solves report)."""
         order = list(UNKNOWNS)
         missing = set(order) - set(matching.free) - set(held)
@@ -112,16 +114,18 @@ class GasPathPasses:
             v = list(base)
             for i, xi in zip(slots, x):
                 v[i] = xi
-            r = self.gas_path(cond, v[0], v[1], v[2], v[3], np_pct, lp, full=False, health=health).residual
+            r = self.gas_path(cond, v[0], v[1], v[2], v[3], np_pct, lp, full=False, health=health,
+                              gg_excess=gg_excess).residual
             return r[pick] if len(pick) != len(r) else r
 
         return fun
 
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
                  np_pct: float = 100.0, load_power: float | None = None, full: bool = True,
-                 health: Health | None = None, **solve_info) -> GasPath:
+                 health: Health | None = None, gg_excess: float = 0.0, **solve_info) -> GasPath:
         """One pass through the engine for guessed unknowns, with ``health`` (None: the engine's
-        own); residuals are scaled to ~1.
+        own) and ``gg_excess`` [W] (the gas-generator
+        turbine's power beyond the compressor's, as :meth:`residuals` says); residuals are scaled to ~1.
 
         With ``full=False`` (inside solver iterations) the stations behind the power turbine
         and the state record are skipped; ``state`` is then None.
@@ -132,7 +136,7 @@ class GasPathPasses:
         f = self.front(cond, ngc, pr, wf, health=health)
         bk = self.back(cond, f, ngc, pr_gt, np_pct)
         P_c, P_gt, P_pt = f.compressor_power, bk.gg_power, bk.pt_power
-        r = [f.r_gg_flow, bk.r_pt_flow, (P_gt - P_c) / P_c]
+        r = [f.r_gg_flow, bk.r_pt_flow, (P_gt - P_c - gg_excess) / P_c]
         if load_power is not None:
             r.append((P_pt - load_power) / max(P_c, 1.0))
         state = self.state_from(cond, ngc, pr, pr_gt, wf, np_pct, f, bk, **solve_info) if full else None

@@ -48,6 +48,36 @@ SETTLE = 2.0
 LOOK_AHEAD = 0.5
 
 
+class TrailingSlope:
+    """The least-squares slope of the last ``window`` [s] of a signal sampled every ``dt`` [s]
+    (its unit per second; NaN until the window is full): the rate ``lag`` [s] before the newest
+    sample. A ring buffer with the weights rolled to match: one dot product a frame."""
+
+    def __init__(self, window: float, dt: float = FRAME_DT):
+        for name, v in (("window", window), ("dt", dt)):
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be > 0, got {v!r}")
+        self.n = max(3, int(round(window / dt)) + 1)
+        t = (np.arange(self.n) - (self.n - 1) / 2) * dt
+        w = t / np.dot(t, t)                  # slope = w . samples, oldest first
+        # with the newest sample at slot i, the weights rolled to match
+        self._w = np.array([np.roll(w, i + 1) for i in range(self.n)])
+        self.lag = (self.n - 1) / 2 * dt      # the slope is the rate this long [s] before the newest sample
+        self.reset()
+
+    def reset(self) -> None:
+        self._buf = np.zeros(self.n)
+        self._count = 0
+        self.slope = math.nan
+
+    def __call__(self, value: float) -> float:
+        i = self._count % self.n
+        self._buf[i] = value
+        self._count += 1
+        self.slope = float(self._w[i] @ self._buf) if self._count >= self.n else math.nan
+        return self.slope
+
+
 class QuasiSteady:
     """Fed one frame's Ng and Np [%] at a time; ``steady`` says whether to learn from it.
 
@@ -61,18 +91,16 @@ class QuasiSteady:
                 raise ValueError(f"{name} must be > 0, got {v!r}")
         if not (math.isfinite(settle) and settle >= 0):
             raise ValueError(f"settle must be >= 0 s, got {settle!r}")
-        self.n = max(3, int(round(window / dt)) + 1)
-        t = (np.arange(self.n) - (self.n - 1) / 2) * dt
-        w = t / np.dot(t, t)                  # slope = w . samples, oldest first (least squares)
-        # a ring buffer: with the newest sample at slot i, the weights rolled to match
-        self._w = np.array([np.roll(w, i + 1) for i in range(self.n)])
+        self._slopes = (TrailingSlope(window, dt), TrailingSlope(window, dt))
+        self.n = self._slopes[0].n
         self.rate_limit = float(rate_limit)
         self.settle_frames = int(round(settle / dt))
         self.look_ahead = max(0, int(round(look_ahead / dt)))
         self.reset()
 
     def reset(self) -> None:
-        self._buf = np.zeros((self.n, 2))
+        for sl in self._slopes:
+            sl.reset()
         self._count = 0
         self._calm = 0
         self.rates = (math.nan, math.nan)
@@ -99,14 +127,12 @@ class QuasiSteady:
 
     def __call__(self, ng: float, np_: float) -> bool:
         """Add a frame; True where it is quasi-steady (learn from it), False to hold."""
-        i = self._count % self.n
-        self._buf[i] = (ng, np_)
+        rg, rp = self._slopes[0](ng), self._slopes[1](np_)
         self._count += 1
         if self._count < self.n:                # the first half second: no rate yet, held
             self.steady = False
         else:
-            rg, rp = self._w[i] @ self._buf
-            self.rates = (float(rg), float(rp))
+            self.rates = (rg, rp)
             calm = abs(rg) <= self.rate_limit and abs(rp) <= self.rate_limit
             self._calm = self._calm + 1 if calm else 0
             # settled for long enough, or calm ever since the first rate (a run that starts steady)
