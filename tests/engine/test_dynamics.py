@@ -55,3 +55,27 @@ def test_step_rejects_bad_inputs(hover, report_condition):
         tr.step(0.0, s.Wf, s.torque)
     with pytest.raises(ValueError, match="fuel flow"):
         tr.step(0.05, float("nan"), s.torque)
+
+
+def test_trim_at_speed_with_the_spools_acceleration_is_the_transients_gas_path():
+    """An independent reference for ``trim_at_speed(gg_accel=)``: the transient itself (heat sink
+    off, Np held) after a fuel step, where the gas generator accelerates. Solved at each frame's
+    speeds with its acceleration (from the transient's own net torque, Eq. 45), the steady model
+    gives the transient's fuel flow and T44; in balance it does not (measured, the worst of both
+    from the fourth frame on: 6.4e-7 relative with the acceleration, 3.8e-2 without)."""
+    cond = FlightCondition(500.0, 20.0)
+    eng = TurboshaftEngine()
+    s0 = eng.trim(cond, power=700e3)
+    tr = EngineTransient(TurboshaftEngine(), s0, cond, hold_np=True, heat_sink=False)
+    onboard = TurboshaftEngine()
+    worst = {"with": 0.0, "without": 0.0}
+    for i in range(40):
+        st = tr.step(0.05, 1.08 * s0.Wf)
+        accel = st.gg_net_torque / k.J_GG / k.NG_RATED * 100.0          # [%/s]
+        if i < 3:
+            continue
+        for key, a in (("with", accel), ("without", 0.0)):
+            m = onboard.trim_at_speed(cond, st.Ng, st.Np, gg_accel=a)
+            worst[key] = max(worst[key], abs(m.Wf / st.Wf - 1), abs(m.T44 / st.T44 - 1))
+    assert worst["with"] < 1e-4, worst
+    assert worst["without"] > 1e-2, worst
