@@ -26,6 +26,15 @@ transient (cold_light_descent 30.6 %); holding on the rates alone, late, held th
 climb_hover 5.5 % on seed 0: the governor swings for 10 s); 0.3 %/s with 1 s and 0.4 %/s with
 2 s are alike over three seeds (fig7 5.3 / 4.9 %, climb_hover 2.7 / 2.8 %, hot_heavy_climb
 4.8 / 4.6 %, level flights 0.4-1.6 % both): 0.4 %/s and 2 s.
+
+Since the onboard model carries the gas generator's measured acceleration in its balance
+(:data:`turboshaft.adaptive.ACCEL_WINDOW`), a governor's slow swing no longer biases what is
+learned, and the limit was chosen again (the suite, seeds 0-4, the worst window's E1, mean over
+seeds, climb_hover / hot_heavy_climb / cold_light_descent / accel_decel): 0.4 %/s and 2 s
+2.21 / 1.21 / 1.37 / 0.84 %; 0.4 and 1 s 2.02 / 1.17 / 1.02 / 0.83; 0.8 and 1 s 1.41 / 2.26 /
+1.26 / 0.83 (hot_heavy_climb's seed 0 4.99: learning in the climb's onset); **0.8 %/s and 2 s
+1.61 / 1.26 / 1.26 / 0.83**, the whole suite's mean 1.29 -> 1.24 %, the paper's nine points
+(10 seeds) 0.82 / 1.36 -> 0.83 / 1.36 % (mean / worst point).
 """
 
 from __future__ import annotations
@@ -39,7 +48,7 @@ from turboshaft.signals import FRAME_DT
 #: the window [s] of the rate estimates
 WINDOW = 0.5
 #: the largest |dNg/dt| and |dNp/dt| [%/s] of quasi-steady operation
-RATE_LIMIT = 0.4
+RATE_LIMIT = 0.8
 #: how long [s] the rates must have stayed below the limit
 SETTLE = 2.0
 #: how far back [s] the estimate filter is put when a manoeuvre is seen (the rates are seen
