@@ -173,7 +173,10 @@ class AdaptiveModel:
         if self.onboard not in ONBOARD:
             raise ValueError(f"onboard model {self.onboard!r}: one of {', '.join(ONBOARD)}")
         self.filter_spec = str(estimate_filter)
-        self.filter = make_filter(estimate_filter, frame_period)
+        #: a gain that refers the health to the day (:attr:`TrackingEstimator.refers_day`): its
+        #: filter carries, beside the health, the day each frame's health was referred to
+        self._refers_day = bool(getattr(self.estimator, "refers_day", False))
+        self.filter = make_filter(estimate_filter, frame_period, carry=1 if self._refers_day else 0)
         self.envelope_margin = envelope_margin
         self.engine = TurboshaftEngine()
         self._warm_engine = TurboshaftEngine()     # the onboard model on a day 1 K warmer (gas-path)
@@ -186,6 +189,7 @@ class AdaptiveModel:
         self._day_digits = TRACKING_DAY_DIGITS if self._tracking else DAY_DIGITS
         self._inlet = make_filter(TRACKING_INLET_FILTER if self._tracking else INLET_FILTER, frame_period)
         self._tracked = np.zeros(len(ESTIMATED))   # a tracking estimator's health (the model's)
+        self._S = np.zeros(len(ESTIMATED))         # its health's sensitivity to the day [1/K] (the last frame's)
         # a gain that tracks the day too: the onboard model's day is its filtered estimate, started
         # from the first frame's T2 (:data:`TRACKING_DAY_FILTER`)
         self._tracks_day = bool(getattr(self.estimator, "tracks_day", False))
@@ -208,6 +212,7 @@ class AdaptiveModel:
         self._fuel_sens, self._fuel_age = None, 0
         self._inlet.reset()
         self._tracked = np.zeros(len(ESTIMATED))
+        self._S = np.zeros(len(ESTIMATED))
         self._day_filter.reset()
         self._day = None
         self.quasi_steady.reset()
@@ -335,18 +340,35 @@ class AdaptiveModel:
         """A tracking estimator's frame: its estimate from the onboard model's residuals at
         ``health``, filtered, and kept as the health of the next frame's solve — in quasi-steady
         operation only (:class:`~turboshaft.estimation.quasi_steady.QuasiSteady`); through a
-        manoeuvre the health is held and the model runs on with it."""
+        manoeuvre the health is held and the model runs on with it.
+
+        A gain that refers the health to the day (:mod:`turboshaft.estimation.tracking`): the
+        frame's health is taken on the best day known now, D + S (day_best - day_frame), and the
+        filter carries day_best beside it; its mean D_mean, averaged over frames whose day_best
+        was day_carried, is referred to today's, D_mean + S (day_best - day_carried)."""
         t0 = time.perf_counter()
         D_model = np.array([getattr(health, n) for n in ESTIMATED])
         if self._tracks_day:
             D_model = np.r_[D_model, self._cond.delta_T]
         model_values = np.array([getattr(state, c) for c in self.estimator.channels])
-        y = self.estimator.correct(x, model_values, D_model)
+        y, S = self.estimator.correct_all(x, model_values, D_model)
         dt_est = time.perf_counter() - t0
         if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
-            self._tracked = self.filter(y[:3])
             if self._tracks_day:
                 self._day = float(self._day_filter(y[3:4])[0])
+            if S is None:
+                self._tracked = self.filter(y[:3])
+            else:
+                self._S = S
+                self.filter(np.r_[y[:3] + S * (self._day - y[3]), self._day])
+                self._tracked = self._referred()
         elif self.filter.y is not None:
-            self._tracked = np.array(self.filter.y, float)    # held (or put back)
-        return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y))), dt_est)
+            self._tracked = self._referred() if self._refers_day else np.array(self.filter.y, float)    # held (or put back)
+        return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt_est)
+
+    def _referred(self) -> np.ndarray:
+        """The filter's health referred to today's best day (see :meth:`_track`)."""
+        f = self.filter
+        carried = getattr(f, "carried", None)
+        day_then = np.asarray(f.y[3:4] if carried is None else carried[:, 0], float)
+        return np.asarray(f.y[:3], float) + self._S * (self._day - day_then)

@@ -79,11 +79,18 @@ class ChangeDetectingMean(FilterState):
     ``memory`` — D_com 0 -> -0.02 over 600 s is 1e-3 in 30 s, the whole of issue 20's bar — and
     its alarms every few tens of seconds restart it from few frames. A constant health almost
     never passes the test, and then the output is the mean, as without ``trend``.
+
+    ``carry``: the last ``carry`` components of each frame are carried, not judged: averaged
+    with the same weights as the others (the mean's, and the line's where an output trends) but
+    never tested for a change or a trend, and never the cause of a restart. What each judged
+    output was averaged with is :attr:`carried` (outputs x carry): the adaptive loop carries the
+    day each frame's health was referred to, so that the mean can be referred to today's day
+    (:meth:`turboshaft.adaptive.AdaptiveModel._track`).
     """
 
     def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
                  scatter_memory: float = 10.0, warmup: int = 20, clip: float | None = None, onset: bool = False,
-                 trend: bool = False, trend_z: float = 4.0, trend_min: float = 10.0):
+                 trend: bool = False, trend_z: float = 4.0, trend_min: float = 10.0, carry: int = 0):
         for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
@@ -105,6 +112,9 @@ class ChangeDetectingMean(FilterState):
         if not (math.isfinite(trend_z) and trend_z > 0 and math.isfinite(trend_min) and trend_min > 0):
             raise ValueError(f"trend_z and trend_min must be > 0, got {trend_z!r}, {trend_min!r}")
         self.trend_z, self.trend_min = float(trend_z), max(3, int(round(trend_min / dt)))
+        self.carry = int(carry)
+        if self.carry < 0:
+            raise ValueError(f"carry must be >= 0, got {carry!r}")
         self.lam = 1.0 - 1.0 / self.n_max      # the line's forgetting factor per frame
         self.tau = memory                      # reported as the filter's time scale
         self.reset()
@@ -118,17 +128,21 @@ class ChangeDetectingMean(FilterState):
         self._sums = None       # onset: per output and side, the sum of every output since its sum left 0
         self._line = None       # trend: the weighted sums of the line through the frames since the restart
         self.trending = None    # trend: per output, whether the line's level is the output
+        self.carried: np.ndarray | None = None   # carry: per judged output, what it was averaged with
         self.alarms = 0
         self._first: list[np.ndarray] = []
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         x = np.array(x, dtype=float)
+        m = len(x) - self.carry                # the judged outputs; the rest carried
+        if m < 1:
+            raise ValueError(f"a frame of {len(x)} values cannot carry {self.carry}")
         self.frames += 1
         if self.y is None:
             self.y, self.n = x, 1
-            self.gp, self.gm = np.zeros_like(x), np.zeros_like(x)
+            self.gp, self.gm = np.zeros(m), np.zeros(m)
             self._first = [x]
-            return self.y
+            return self._out(m)
         if self.var is None:                   # seed the scatter from the first frames
             self._first.append(x)
             self.n += 1
@@ -136,9 +150,9 @@ class ChangeDetectingMean(FilterState):
             if len(self._first) >= self.warmup:
                 self.var = np.maximum(np.var(np.array(self._first), axis=0, ddof=1), 1e-30)
                 self._first = []
-            return self.y
+            return self._out(m)
         s = np.sqrt(self.var)
-        e = (x - self.y) / s
+        e = (x[:m] - self.y[:m]) / s[:m]
         if self.clip is not None:              # one wild frame cannot raise the alarm alone
             e = np.clip(e, -self.clip, self.clip)
         self.gp = np.maximum(0.0, self.gp + e - self.k)
@@ -157,17 +171,30 @@ class ChangeDetectingMean(FilterState):
                 self.y, self.n = x, 1
             self.gp[:], self.gm[:] = 0.0, 0.0
             self._line = None
-            return self.y
+            self.trending = None
+            return self._out(m)
         ec = np.clip(x - self.y, -3 * s, 3 * s)
         self.var = self.var + self.b * (ec * ec - self.var)
         self.n = min(self.n + 1, self.n_max)
         self.y = self.y + (x - self.y) / self.n
         if self.trend:
-            self._follow_trend(x)
+            return self._follow_trend(x, m)
+        return self._out(m)
+
+    def _out(self, m: int, level: np.ndarray | None = None) -> np.ndarray:
+        """The output (the judged outputs, then the carried means), and :attr:`carried`: per
+        judged output, the carried components averaged as that output was (the line's level where
+        it trends)."""
+        mean_c = self.y[m:]
+        if level is None or self.trending is None or not self.trending.any():
+            self.carried = np.tile(mean_c, (m, 1))
+        else:
+            self.carried = np.where(self.trending[:, None], level[m:][None, :], mean_c[None, :])
         return self.y
 
-    def _follow_trend(self, x: np.ndarray) -> None:
-        """Add frame ``x`` to the line; where its slope is significant, its level becomes the output."""
+    def _follow_trend(self, x: np.ndarray, m: int) -> np.ndarray:
+        """Add frame ``x`` to the line; where the slope of a judged output is significant, its
+        level becomes the output. Returns the output."""
         lam = self.lam
         if self._line is None:
             # ages a >= 0 of the frames (0: now); weights w = lam^a and their squares:
@@ -184,20 +211,21 @@ class ChangeDetectingMean(FilterState):
         self._line = [s0, s1, s2, sy, say, q0, q1, q2, n + 1]
         det = s0 * s2 - s1 * s1
         if n + 1 < self.trend_min or det <= 0.0:
-            self.trending = np.zeros(len(x), bool)
-            return
+            self.trending = np.zeros(m, bool)
+            return self._out(m)
         level = (s2 * sy - s1 * say) / det          # fit x = level - slope * age
         slope = (s1 * sy - s0 * say) / det          # per frame
         # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
-        v_slope = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 * self.var
-        self.trending = np.abs(slope) > self.trend_z * np.sqrt(v_slope)
-        self.y = np.where(self.trending, level, self.y)
+        v_slope = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 * self.var[:m]
+        self.trending = np.abs(slope[:m]) > self.trend_z * np.sqrt(v_slope)
+        self.y = np.r_[np.where(self.trending, level[:m], self.y[:m]), self.y[m:]]
+        return self._out(m, level)
 
     def _add_onset(self, x: np.ndarray) -> None:
         """Keep, for each output's upper and lower sum, the frames since it last stood at 0."""
-        m = len(x)
+        m = len(self.gp)
         if self._sums is None:
-            self._sums = (np.zeros((2 * m, m)), np.zeros(2 * m))
+            self._sums = (np.zeros((2 * m, len(x))), np.zeros(2 * m))
         S, N = self._sums
         live = np.concatenate([self.gp, self.gm]) > 0.0
         S[~live], N[~live] = 0.0, 0.0
@@ -205,13 +233,15 @@ class ChangeDetectingMean(FilterState):
         N[live] += 1
 
 
-def make_filter(spec: str | float | None, dt: float = FRAME_DT):
+def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
     """A filter from its spec: ``"none"``, ``"lowpass:TAU"`` (TAU [s]), a number (the same as
     lowpass), or ``"cusum"`` (:class:`ChangeDetectingMean`; ``"cusum:H"`` sets its threshold,
     ``"cusum:H:MEMORY"`` its memory [s] too, ``"cusum:H:MEMORY:CLIP"`` clips each standardized
     innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row;
     ``"cusum:H:MEMORY:CLIP:onset"`` restarts the mean at the change's onset, not its last frame;
-    ``...:trend`` follows a significant drift with a line, ``...:onset,trend`` both)."""
+    ``...:trend`` follows a significant drift with a line, ``...:onset,trend`` both). ``carry``:
+    the last components of each frame carried, not judged (:class:`ChangeDetectingMean`; a
+    low-pass filters them as the others, which is the same)."""
     if spec is None or spec == "none":
         return LowPassFilter(0.0, dt)
     if isinstance(spec, (int, float)):
@@ -230,7 +260,7 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT):
                                  f"got {','.join(sorted(flags))!r}")
             return ChangeDetectingMean(dt, h=float(h or 8.0), memory=float(memory or 30.0),
                                        clip=float(clip) if clip else None, onset="onset" in flags,
-                                       trend="trend" in flags)
+                                       trend="trend" in flags, carry=carry)
     except ValueError as exc:
         raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
     raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")

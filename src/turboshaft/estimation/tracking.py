@@ -41,6 +41,15 @@ there (:class:`turboshaft.adaptive.QuasiSteady`).
 The gain's model file is an ordinary MRR-LSSVR model file (:mod:`turboshaft.learning.model_file`)
 whose outputs are named ``G:D_com/p3`` ... and whose ``extra`` names ``"kind": "tracking-gain"``,
 the residual channels and the days it was built for.
+
+**The day each frame's health is read on.** The joint step gives each frame's health with the
+day free in that frame: D_com's per-frame scatter is then 3.2e-3 at a hover where, given the day,
+it is 1.2e-3 (climb_hover at 200 m) — the day is one number for the whole flight, and the mean of
+many frames knows it far better than one. A gain with :data:`DAY_SENSITIVITY` outputs gives
+S = -(J_h' W J_h)^-1 J_h' W J_d (J_h, J_d: J's health and day columns), and the adaptive loop
+refers each frame's health to the best day known then, D + S (day_best - day_frame) — the health
+given that day, at the scatter of the day known — and the filter's mean to the best day known now
+(:meth:`turboshaft.adaptive.AdaptiveModel._track`).
 """
 
 from __future__ import annotations
@@ -63,6 +72,11 @@ GAIN_RESIDUALS = (*RESIDUAL_CHANNELS, "T2")
 def gain_names(channels=GAIN_RESIDUALS, unknowns=UNKNOWNS) -> tuple[str, ...]:
     """Output names of a gain model: row-major G[i, j] = d u_i / d ln y_j (u the unknowns)."""
     return tuple(f"G:{d}/{c}" for d in unknowns for c in channels)
+
+
+#: the further outputs of a gain that refers the health to the day: S_i = d D_i / d delta_T [1/K],
+#: how the health the gas path says moves with the day it is read on, the day held (below)
+DAY_SENSITIVITY = tuple(f"S:{d}/delta_T" for d in ESTIMATED)
 
 
 class TrackingEstimator(TrainedRanges, HealthEstimator):
@@ -92,7 +106,10 @@ class TrackingEstimator(TrainedRanges, HealthEstimator):
         if unknown or not in_names:
             raise EstimatorError(f"{name}: the gain's inputs {in_names} and residual channels {list(self.channels)} "
                                  f"must be channels of the signal contract ({', '.join(CHANNELS)}; unknown: {unknown})")
-        if out_names != list(gain_names(self.channels, self.unknowns)):
+        names = list(gain_names(self.channels, self.unknowns))
+        #: the gain also gives the health's sensitivity to the day (:data:`DAY_SENSITIVITY`)
+        self.refers_day = self.tracks_day and out_names == names + list(DAY_SENSITIVITY)
+        if out_names != names and not self.refers_day:
             raise EstimatorError(f"{name}: the gain's outputs {out_names[:4]}... are not "
                                  f"{list(gain_names(self.channels, self.unknowns))[:4]}... "
                                  f"({len(self.unknowns)} x {len(self.channels)}, row-major)")
@@ -106,7 +123,14 @@ class TrackingEstimator(TrainedRanges, HealthEstimator):
 
     def gain(self, x: np.ndarray) -> np.ndarray:
         """G at the operating point of frame ``x`` (CHANNELS order): (len(unknowns), len(channels))."""
-        return self.model.predict(x[self._in_idx]).reshape(self.shape)
+        return self.predict(x)[0]
+
+    def predict(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """G and, for a gain that refers the health to the day, S [1/K] (None otherwise) at the
+        operating point of frame ``x``: one predict."""
+        out = self.model.predict(x[self._in_idx])
+        k = self.shape[0] * self.shape[1]
+        return out[:k].reshape(self.shape), (out[k:] if self.refers_day else None)
 
     def residual(self, x: np.ndarray, model_values: np.ndarray) -> np.ndarray:
         """ln(measured / model) of the residual channels; ``model_values`` in their order
@@ -118,7 +142,13 @@ class TrackingEstimator(TrainedRanges, HealthEstimator):
         unknowns' order: D_com, D_gas, D_pow [1], and the day [K] when the gain tracks it), what
         the onboard model was solved with to give ``model_values`` (the residual channels at the
         frame's flight condition and speeds, their units)."""
-        return D_model + self.gain(x) @ self.residual(x, model_values)
+        return self.correct_all(x, model_values, D_model)[0]
+
+    def correct_all(self, x: np.ndarray, model_values: np.ndarray, D_model: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """:meth:`correct`'s estimate and S (:meth:`predict`) from the same predict."""
+        G, S = self.predict(x)
+        return D_model + G @ self.residual(x, model_values), S
 
     def estimate(self, x: np.ndarray) -> np.ndarray:
         raise EstimatorError(f"{self.name} estimates from the onboard model's residuals: run it in the adaptive "

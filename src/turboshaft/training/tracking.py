@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from turboshaft._version import __version__
-from turboshaft.estimation.tracking import GAIN_INPUTS, GAIN_RESIDUALS, KIND, UNKNOWNS, gain_names
+from turboshaft.estimation.tracking import DAY_SENSITIVITY, GAIN_INPUTS, GAIN_RESIDUALS, KIND, UNKNOWNS, gain_names
 from turboshaft.fileio import cache_dir
 from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, FULL_SCALE, RELATIVE, UNITS
 
@@ -120,6 +120,17 @@ def gains(data: GainData) -> np.ndarray:
     return out
 
 
+def day_sensitivities(data: GainData) -> np.ndarray:
+    """S = dD/d delta_T [1/K] with the day held (the conditional least-squares health's
+    sensitivity to the day it is read on) at every point: (n, 3)."""
+    out = np.empty((len(data.X), len(ESTIMATED)))
+    for i, (J, J_op, y) in enumerate(zip(data.J, data.J_op, data.y)):
+        W = np.linalg.inv(residual_covariance(y, J_op))
+        Jh, Jd = J[:, :len(ESTIMATED)], J[:, len(ESTIMATED)]
+        out[i] = -np.linalg.solve(Jh.T @ W @ Jh, Jh.T @ W @ Jd)
+    return out
+
+
 def _key(n: int, seed: int) -> str:
     from turboshaft.training.data import _source_hash
 
@@ -174,23 +185,26 @@ def as_gain_data(points: np.ndarray, rows, key: str = "") -> GainData:
 
 def fit_gain(data: GainData, Q: int = SETTINGS["Q"], v: float = SETTINGS["v"], gamma: float = SETTINGS["gamma"],
              rows=None):
-    """MRR-LSSVR from the operating point to the 24 entries of G (on ``rows`` of the data, all
-    by default)."""
+    """MRR-LSSVR from the operating point to the 24 entries of G and the 3 of S
+    (:func:`day_sensitivities`; on ``rows`` of the data, all by default)."""
     from turboshaft.learning import MRRLSSVR
 
     rows = np.arange(len(data.X)) if rows is None else rows
-    X, G = data.X[rows], gains(data)[rows].reshape(len(rows), -1)
+    X = data.X[rows]
+    G = np.column_stack([gains(data)[rows].reshape(len(rows), -1), day_sensitivities(data)[rows]])
     lo, hi = X.min(axis=0), X.max(axis=0)
     return MRRLSSVR(Q=int(Q), gamma=float(gamma), v=float(v), input_ranges=list(zip(lo, hi))).fit(
-        X, G, input_names=list(GAIN_INPUTS), output_names=list(gain_names()),
-        input_units=[UNITS[c] for c in GAIN_INPUTS], output_units=["1"] * G.shape[1])
+        X, G, input_names=list(GAIN_INPUTS), output_names=[*gain_names(), *DAY_SENSITIVITY],
+        input_units=[UNITS[c] for c in GAIN_INPUTS],
+        output_units=["1"] * (G.shape[1] - len(DAY_SENSITIVITY)) + ["1/K"] * len(DAY_SENSITIVITY))
 
 
 def contraction(model, data: GainData, rows=None) -> np.ndarray:
     """Spectral radius of I - G_learned J at each point: below 1 the loop converges there, and
     the smaller, the faster (0: one step)."""
     rows = np.arange(len(data.X)) if rows is None else rows
-    G = model.predict(data.X[rows]).reshape(len(rows), len(UNKNOWNS), len(CH))
+    k = len(UNKNOWNS) * len(CH)
+    G = model.predict(data.X[rows])[:, :k].reshape(len(rows), len(UNKNOWNS), len(CH))
     M = np.eye(len(UNKNOWNS)) - G @ data.J[rows]
     return np.abs(np.linalg.eigvals(M)).max(axis=1)
 
@@ -209,7 +223,7 @@ def gain_errors(model, data: GainData, rows) -> dict:
     """Held-out relative error of the learned G (each entry against the mean size of that
     entry) and the loop's contraction there."""
     G = gains(data)[rows].reshape(len(rows), -1)
-    err = np.abs(model.predict(data.X[rows]) - G) / np.abs(G).mean(axis=0)
+    err = np.abs(model.predict(data.X[rows])[:, :G.shape[1]] - G) / np.abs(G).mean(axis=0)
     rho = contraction(model, data, rows)
     return {"G_rel_mean": float(err.mean()), "G_rel_p95": float(np.percentile(err, 95)),
             "contraction_max": float(rho.max()), "contraction_mean": float(rho.mean())}
