@@ -174,3 +174,41 @@ def test_a_trend_is_followed_without_lag_and_a_constant_is_still_a_mean():
     assert f.trend and f.onset
     with pytest.raises(EstimatorError, match="bad filter spec"):
         make_filter("cusum:8:30::trend,later")
+
+
+def test_a_carried_component_is_averaged_as_the_outputs_are_and_never_judged():
+    """cusum ``carry``: the judged outputs are what they are without the carried component (the
+    same filter without it, bit for bit); the carried component, which here steps by 100 of the
+    outputs' scatter, raises no alarm; ``carried`` is its mean since the start (numpy's) where the
+    output is a mean, and the level of the same weighted line (numpy's polyfit, weights lam^age)
+    where the output trends."""
+    from turboshaft.estimation.filters import ChangeDetectingMean
+
+    rng = np.random.default_rng(5)
+    n = 500                                               # within the 30 s memory: a plain mean
+    judged = rng.normal(0.0, 1e-3, (n, 2))
+    carried = np.where(np.arange(n) < 250, 0.0, 0.1) + rng.normal(0.0, 1e-4, n)
+    plain, with_carry = ChangeDetectingMean(h=12, clip=3), ChangeDetectingMean(h=12, clip=3, carry=1)
+    for j, c in zip(judged, carried):
+        a, b = plain(j), with_carry(np.r_[j, c])
+        np.testing.assert_array_equal(a, b[:2])
+    assert with_carry.alarms == 0
+    np.testing.assert_allclose(with_carry.carried[:, 0], np.mean(carried), rtol=1e-12)
+    # a slow ramp in the first output: it trends, the second does not (800 frames: beyond the
+    # memory, exponential weights; the line starts after the 20 frames that seed the scatter)
+    rng = np.random.default_rng(1)
+    n = 800
+    k = np.arange(n)
+    ramp = np.column_stack([-1.5e-6 * k, np.zeros(n)]) + rng.normal(0.0, 1e-3, (n, 2))
+    day = 0.3 / np.sqrt(1.0 + k) + rng.normal(0.0, 1e-3, n)     # a day estimate that converges
+    f = ChangeDetectingMean(h=12, clip=3, trend=True, carry=1)
+    for j, c in zip(ramp, day):
+        f(np.r_[j, c])
+    assert f.alarms == 0 and f.trending.tolist() == [True, False]
+    age = (n - 1 - k)[20:]
+    level = np.polyfit(-age, day[20:], 1, w=np.sqrt(f.lam ** age))[1]    # the line's value now (age 0)
+    assert f.carried[0, 0] == pytest.approx(level, rel=1e-9)
+    mean = day[0]
+    for i in range(1, n):                                       # the mean, its memory f.n_max frames
+        mean += (day[i] - mean) / min(i + 1, f.n_max)
+    assert f.carried[1, 0] == pytest.approx(mean, rel=1e-9)

@@ -142,19 +142,19 @@ def test_training_the_gain_end_to_end_on_a_small_design(tmp_path, monkeypatch):
     assert out["contraction_max"] < 0.5
     assert load_model(out["path"]).metadata_["extra"]["selection"]["chosen"]["Q"] == chosen["Q"]
     est = create("mrr-track", model_file=out["path"])
-    assert est.shape == (4, 6) and est.tracks_day          # the health and the day, from the gas path, T3 and T2
+    assert est.shape == (4, 6) and est.tracks_day and est.refers_day   # the health and the day (and S), from the gas path, T3 and T2
 
 
 @pytest.mark.slow
 def test_a_slow_drift_is_followed_and_not_taken_for_noise():
     """The issue's drift case (level at 300 m, 25 m/s; D_com 0 -> -0.02 over 600 s; sensor seed 0)
-    through the adaptive model: from 60 s on the estimate follows the truth — worst error under
-    1.5e-3 (measured 1.10e-3 on this seed, at 68 s while the trend is not yet significant, 0.4e-3
-    or less from 90 s; 0.50-0.66e-3 on seeds 1-4: the issue's bar of 1e-3 met on four seeds of
-    five; 1.57-2.16e-3 before the filter followed a trend), mean error under 0.3e-3 (measured
-    0.14e-3) — and D_gas, D_pow, which do not drift, stay within 1e-3 of 0 (measured 0.14e-3;
-    0.26e-3 the worst of seeds 0-4). A change detector that took the drift for noise would lag it
-    by more than the whole bar (0.02 in 600 s is 1e-3 every 30 s)."""
+    through the adaptive model: from 60 s on the estimate follows the truth within the issue's bar
+    of 1e-3 (measured 0.23e-3 on this seed, 0.18-0.28e-3 on seeds 0-4, since each frame's health is
+    referred to the day known from the whole flight; 0.50-1.10e-3 before, 1.57-2.16e-3 before the
+    filter followed a trend), mean error under 0.2e-3 (measured 0.06e-3) — and D_gas, D_pow, which
+    do not drift, stay within 1e-3 of 0 (measured 0.10e-3; 0.32e-3 the worst of seeds 0-4). A change
+    detector that took the drift for noise would lag it by more than the whole bar (0.02 in 600 s is
+    1e-3 every 30 s)."""
     from turboshaft.control.scenario import Ramp, Scenario
     from turboshaft.studies.cases import evaluate, simulate
 
@@ -165,6 +165,6 @@ def test_a_slow_drift_is_followed_and_not_taken_for_noise():
     t, est = np.array(h["t"]), np.array(h["D_est"])
     late = t >= 60.0
     err = np.abs(est[late, 0] - run.D_r[late, 0])
-    assert err.max() < 1.5e-3 and err.mean() < 0.3e-3, (err.max(), err.mean())
+    assert err.max() < 1e-3 and err.mean() < 0.2e-3, (err.max(), err.mean())
     assert np.abs(est[late, 1:]).max() < 1e-3
     assert run.D_r[-1, 0] == pytest.approx(-0.02, abs=1e-4)       # the plant did drift
