@@ -109,8 +109,9 @@ def test_the_judge_on_a_hand_computed_window_and_per_frame_errors():
     assert (w["from"], w["to"]) == (15.0, 20.0)
     assert w["D_est"]["D_gas"] == pytest.approx(-0.0103) and w["D_true"]["D_gas"] == pytest.approx(-0.01)
     assert w["E1_max_pct"] == pytest.approx(3.0) and r["E1_max_pct"] == pytest.approx(3.0)
-    kept = ~((t >= 5.0) & (t < 20.0))
+    kept = ~((t >= 5.0) & (t < 20.0)) & (t >= 15.0)      # after the step, and the start-up
     assert r["judged_frames"] == int(kept.sum())
+    assert r["HPP_err_start_max_pct"] == pytest.approx(1.0) and r["SMC_err_start_max_pct"] == pytest.approx(2.0)
     assert r["HPP_err_max_pct"] == pytest.approx(3.0) and r["HPP_err_p95_pct"] == pytest.approx(1.0)
     assert r["SMC_err_max_pct"] == pytest.approx(2.0) and r["SMC_err_p95_pct"] == pytest.approx(2.0)
     # a declared window replaces the found ones

@@ -20,7 +20,7 @@ the model is solved at, carried through its sensitivity to them. The gain G (4 x
 and the day, from p3, p44, T44, T45, T3, T2; below) depends on the operating point
 op = (H, Vx, Ng, Np, T2) only — a smooth function of five inputs, which a multi-output MRR-LSSVR
 (the paper's Eqs. 11-20) learns once over the engine's operating range
-(:mod:`turboshaft.training.tracking`), 24 outputs sharing one support set. T3 joined the paper's
+(:mod:`turboshaft.training.tracking`), 24 outputs (and the 3 of :data:`DAY_SENSITIVITY`) sharing one support set. T3 joined the paper's
 gas path because it reads the day (issue 20: the E1 floor of the nine points 1.29 -> 0.70 % mean;
 :mod:`turboshaft.studies.information`) — but only to an estimator that asks it: the shipped gain
 has the onboard model's day as a fourth unknown and T2 as a sixth residual (ln of the measured

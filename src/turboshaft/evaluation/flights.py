@@ -15,11 +15,19 @@ kept when at least :data:`MIN_WINDOW` long. A fuel burn (a mass ramp) is quasi-s
 against the real engine's shaft power, and its SMC against the real engine's, as relative
 errors [%]: max and 95th percentile over the flight, leaving out the :data:`AFTER_STEP` after
 each step of health (the estimators need time to see a sudden deterioration; a slow drift is
-judged throughout).
+judged throughout) and after the flight's start, where the estimator knows nothing yet of the
+health it must learn — a step of unknown size, as the windows take it too. What the start-up
+leaves (its own max, ``HPP_err_start_max_pct`` and ``SMC_err_start_max_pct``) is reported beside,
+not hidden: measured on the suite with ``mrr-track`` (5 seeds), its SMC error peaked at 3.0-3.5 %
+on four flights in the first 0.6 s, the first frames the estimate learns from (each frame's
+health 3e-3 noisy); a prior at the nominal health would hide that on these flights, which all
+start undeteriorated, and cost a flight that starts deteriorated more (SMC 3.4-3.6 -> 3.7-3.9 %
+with one second's weight on it, measured).
 
 Per run (JSON keys): ``name``, ``method``, ``seed``, ``windows`` (each ``from``, ``to``,
 ``D_true``, ``D_est``, ``E1_max_pct``), ``E1_max_pct`` (worst window; NaN with none),
 ``HPP_err_max_pct``, ``HPP_err_p95_pct``, ``SMC_err_max_pct``, ``SMC_err_p95_pct``,
+``HPP_err_start_max_pct``, ``SMC_err_start_max_pct`` (the same max over the start-up left out),
 ``judged_frames`` (frames in the per-frame figures), ``invalid_frames`` (onboard model not
 solved), ``frames_outside_envelope`` (frames the estimator flagged as extrapolated: a channel
 out of its training range, or a day it was not built for), ``outside`` (what of the flight lies
@@ -43,7 +51,8 @@ MIN_WINDOW = 5.0
 #: frames this long after a step of health are left out of the per-frame errors [s]
 AFTER_STEP = 15.0
 #: the per-run figures summarized over seeds
-SUMMARIZED = ("E1_max_pct", "HPP_err_max_pct", "HPP_err_p95_pct", "SMC_err_max_pct", "SMC_err_p95_pct")
+SUMMARIZED = ("E1_max_pct", "HPP_err_max_pct", "HPP_err_p95_pct", "SMC_err_max_pct", "SMC_err_p95_pct",
+              "HPP_err_start_max_pct", "SMC_err_start_max_pct")
 
 
 def windows(scenario: Scenario) -> list[tuple[float, float]]:
@@ -83,18 +92,23 @@ def judge(run, est: np.ndarray, hpp: np.ndarray, smc: np.ndarray, valid: np.ndar
                      "D_est": dict(zip(ESTIMATED, map(float, d_est))),
                      "E1_max_pct": metrics.e1_max_pct(d_est, d_true)})
     keep = valid.copy()
+    start = t < t[0] + AFTER_STEP
     for te in step_times(run.scenario):
         keep &= ~((t > te - 1e-9) & (t < te + AFTER_STEP))
+    start_only = keep & start
+    keep &= ~start
     hpp_err = 100.0 * np.abs(hpp / run.power_r - 1.0)
     smc_err = 100.0 * np.abs(smc / run.SMC_r - 1.0)
 
-    def stat(e, f):
-        return float(f(e[keep])) if keep.any() else math.nan
+    def stat(e, f, rows=keep):
+        return float(f(e[rows])) if rows.any() else math.nan
 
     return {"name": run.scenario.name, "method": "", "seed": run.seed, "windows": wins,
             "E1_max_pct": max((w["E1_max_pct"] for w in wins), default=math.nan),
             "HPP_err_max_pct": stat(hpp_err, np.max), "HPP_err_p95_pct": stat(hpp_err, lambda e: np.percentile(e, 95)),
             "SMC_err_max_pct": stat(smc_err, np.max), "SMC_err_p95_pct": stat(smc_err, lambda e: np.percentile(e, 95)),
+            "HPP_err_start_max_pct": stat(hpp_err, np.max, start_only),
+            "SMC_err_start_max_pct": stat(smc_err, np.max, start_only),
             "judged_frames": int(keep.sum()), "invalid_frames": int((~valid).sum()), "frames": len(t)}
 
 

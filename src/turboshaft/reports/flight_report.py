@@ -122,12 +122,16 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
     for n in names:
         lines.append(f"| `{n}` | " + " | ".join(cell(table[(n, m)]["E1_max_pct"]) for m in methods) + " |")
     lines += ["", "## The onboard model, frame by frame: HPP and SMC error %", "",
-              "| flight | method | HPP max | HPP p95 | SMC max | SMC p95 |", "|---|---|---|---|---|---|"]
+              f"Outside the {judging.AFTER_STEP:g} s after each step of health and after the start; the start-up's own "
+              "max beside (the estimator learning the health from nothing).", "",
+              "| flight | method | HPP max | HPP p95 | SMC max | SMC p95 | HPP max, start-up | SMC max, start-up |",
+              "|---|---|---|---|---|---|---|---|"]
     for n in names:
         for m in methods:
             s = table[(n, m)]
             lines.append(f"| `{n}` | `{m}` | {cell(s['HPP_err_max_pct'])} | {cell(s['HPP_err_p95_pct'])} | "
-                         f"{cell(s['SMC_err_max_pct'])} | {cell(s['SMC_err_p95_pct'])} |")
+                         f"{cell(s['SMC_err_max_pct'])} | {cell(s['SMC_err_p95_pct'])} | "
+                         f"{cell(s['HPP_err_start_max_pct'])} | {cell(s['SMC_err_start_max_pct'])} |")
     lines += ["", "## Per method, over the suite", "",
               f"Windows: every judged window of every flight and seed; tracked = E1 within {TRACKED:g} %. Flagged: "
               "frames the adaptive model marks as outside the estimator's envelope (a channel beyond its training "

@@ -13,7 +13,9 @@ of ln y, y the residual channels p3, p44, T44, T45, T3 and T2
 and :data:`SPEED_STEP`): J (6 x 4: the health and the day) and J_op (6 x 2). The
 weighted least-squares gain G = (J' W J)^-1 J' W, W^-1 = S_y + J_op S_op J_op' (the sensors'
 noise of :data:`turboshaft.signals.DEFAULT_NOISE`, relative, and that of Ng and Np), is the
-target: 24 outputs of one MRR-LSSVR on the five inputs of :data:`GAIN_INPUTS`.
+target, with the health's sensitivity to the day S = -(J_h' W J_h)^-1 J_h' W J_d
+(:func:`day_sensitivities`, what refers each frame's health to the flight's day): 27 outputs of
+one MRR-LSSVR on the five inputs of :data:`GAIN_INPUTS`.
 
 Each point also records the contraction of the loop, the spectral radius of I - G J with the
 *learned* G at the perturbed health: where it reaches 1 the loop would not converge, and the
