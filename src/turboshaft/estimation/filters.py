@@ -185,6 +185,8 @@ class ChangeDetectingMean(FilterState):
         """The output (the judged outputs, then the carried means), and :attr:`carried`: per
         judged output, the carried components averaged as that output was (the line's level where
         it trends)."""
+        if not self.carry:
+            return self.y
         mean_c = self.y[m:]
         if level is None or self.trending is None or not self.trending.any():
             self.carried = np.tile(mean_c, (m, 1))

@@ -59,8 +59,8 @@ LOOK_AHEAD = 0.5
 
 class TrailingSlope:
     """The least-squares slope of the last ``window`` [s] of a signal sampled every ``dt`` [s]
-    (its unit per second; NaN until the window is full): the rate ``lag`` [s] before the newest
-    sample. A ring buffer with the weights rolled to match: one dot product a frame."""
+    (its unit per second; NaN until the window is full): the rate half a window before the
+    newest sample. A ring buffer with the weights rolled to match: one dot product a frame."""
 
     def __init__(self, window: float, dt: float = FRAME_DT):
         for name, v in (("window", window), ("dt", dt)):
@@ -71,7 +71,6 @@ class TrailingSlope:
         w = t / np.dot(t, t)                  # slope = w . samples, oldest first
         # with the newest sample at slot i, the weights rolled to match
         self._w = np.array([np.roll(w, i + 1) for i in range(self.n)])
-        self.lag = (self.n - 1) / 2 * dt      # the slope is the rate this long [s] before the newest sample
         self.reset()
 
     def reset(self) -> None:

@@ -115,22 +115,26 @@ def residual_covariance(y: np.ndarray, J_op: np.ndarray) -> np.ndarray:
 
 def gains(data: GainData) -> np.ndarray:
     """The weighted least-squares gain at every point: (n, 4, 6)."""
-    out = np.empty((len(data.X), len(UNKNOWNS), len(CH)))
-    for i, (J, J_op, y) in enumerate(zip(data.J, data.J_op, data.y)):
-        W = np.linalg.inv(residual_covariance(y, J_op))
-        out[i] = np.linalg.solve(J.T @ W @ J, J.T @ W)
-    return out
+    return _weighted_solutions(data)[0]
 
 
 def day_sensitivities(data: GainData) -> np.ndarray:
     """S = dD/d delta_T [1/K] with the day held (the conditional least-squares health's
     sensitivity to the day it is read on) at every point: (n, 3)."""
-    out = np.empty((len(data.X), len(ESTIMATED)))
+    return _weighted_solutions(data)[1]
+
+
+def _weighted_solutions(data: GainData) -> tuple[np.ndarray, np.ndarray]:
+    """G and S at every point, from one weighting W per point."""
+    G = np.empty((len(data.X), len(UNKNOWNS), len(CH)))
+    S = np.empty((len(data.X), len(ESTIMATED)))
+    h = len(ESTIMATED)
     for i, (J, J_op, y) in enumerate(zip(data.J, data.J_op, data.y)):
         W = np.linalg.inv(residual_covariance(y, J_op))
-        Jh, Jd = J[:, :len(ESTIMATED)], J[:, len(ESTIMATED)]
-        out[i] = -np.linalg.solve(Jh.T @ W @ Jh, Jh.T @ W @ Jd)
-    return out
+        G[i] = np.linalg.solve(J.T @ W @ J, J.T @ W)
+        Jh = J[:, :h]
+        S[i] = -np.linalg.solve(Jh.T @ W @ Jh, Jh.T @ W @ J[:, h])
+    return G, S
 
 
 def _key(n: int, seed: int) -> str:
@@ -193,7 +197,8 @@ def fit_gain(data: GainData, Q: int = SETTINGS["Q"], v: float = SETTINGS["v"], g
 
     rows = np.arange(len(data.X)) if rows is None else rows
     X = data.X[rows]
-    G = np.column_stack([gains(data)[rows].reshape(len(rows), -1), day_sensitivities(data)[rows]])
+    G_all, S_all = _weighted_solutions(data)
+    G = np.column_stack([G_all[rows].reshape(len(rows), -1), S_all[rows]])
     lo, hi = X.min(axis=0), X.max(axis=0)
     return MRRLSSVR(Q=int(Q), gamma=float(gamma), v=float(v), input_ranges=list(zip(lo, hi))).fit(
         X, G, input_names=list(GAIN_INPUTS), output_names=[*gain_names(), *DAY_SENSITIVITY],
