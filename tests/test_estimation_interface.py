@@ -52,8 +52,8 @@ def test_a_model_with_other_channels_or_outputs_is_refused():
 
 
 def test_registry_builds_the_shipped_and_model_based_methods():
-    assert set(METHODS) == {"mrr", "mrr-paper", "mrr-track", "rr", "lssvr", "bpnn", "ekf"}
-    for name in ("mrr", "mrr-paper", "mrr-track", "ekf"):
+    assert set(METHODS) == {"mrr", "mrr-level", "mrr-paper", "rr", "lssvr", "bpnn", "ekf"}
+    for name in ("mrr", "mrr-level", "mrr-paper", "ekf"):
         est = create(name)
         assert est.name == name and est.outputs == ESTIMATED
     with pytest.raises(EstimatorError, match="needs its trained model file"):

@@ -90,7 +90,7 @@ TRACKING_DAY_DIGITS = 2
 DAY_MARGIN = 2.0
 #: the window [s] of the least-squares slope of the measured Ng that the onboard model's gas
 #: generator balance takes as its acceleration (:meth:`AdaptiveModel._accel_of`). Chosen on the
-#: flight suite (mrr-track, seeds 0-9, climb_hover / hot_heavy_climb / cold_light_descent, the
+#: flight suite (mrr, seeds 0-9, climb_hover / hot_heavy_climb / cold_light_descent, the
 #: worst window's E1, mean over seeds): in balance 2.23 / 2.52 / 2.18 %; 0.5 s 1.96 / 2.01 / 1.58 %;
 #: 1 s 1.97 / 2.02 / 1.90 % (the slope lags by half its window: a governor's swing of 8-10 s is
 #: followed late); 0.5 s slope noise 0.04 %/s from Ng's 0.02 % is 0.05 % of HPP

@@ -18,7 +18,7 @@ def test_bench_learning_json_reports_every_figure():
         assert r["batch_samples_per_s"][k] > 0
         assert len(r["test_rel_rmse"][k]) == 3
     assert r["n_support"]["mrr"] == 60 and r["n_support"]["rr_total"] <= 180
-    for k in ("mrr", "mrr-paper", "mrr-track"):
+    for k in ("mrr", "mrr-level", "mrr-paper"):
         assert r["shipped_frame_us"][k]["p99_us"] >= r["shipped_frame_us"][k]["median_us"] > 0
     assert "training MRR-LSSVR" in out.stderr  # progress goes to stderr, the JSON alone to stdout
 

@@ -140,5 +140,5 @@ def test_through_a_fuel_step_the_gas_path_model_follows_the_engine_and_the_stead
 def test_an_unknown_onboard_model_is_refused_and_each_method_has_its_own():
     with pytest.raises(ValueError, match="one of steady, gas-path"):
         AdaptiveModel(KnownHealth(), onboard="dynamic")
-    assert AdaptiveModel(method="mrr-track").onboard == "gas-path"
+    assert AdaptiveModel(method="mrr").onboard == "gas-path"
     assert AdaptiveModel(method="mrr-paper").onboard == "steady"      # the paper's reproduction, unchanged

@@ -1,4 +1,4 @@
-"""The tracking estimator (mrr-track): its learned gain against a direct solve, the loop's fixed
+"""The tracking estimator (mrr, the default): its learned gain against a direct solve, the loop's fixed
 point at the true health off the level line (another power, another day), the hold through a
 manoeuvre, the envelope of its training domain, and refused model files."""
 
@@ -26,7 +26,7 @@ def test_the_learned_gain_is_the_weighted_least_squares_step_of_a_direct_solve()
     """At operating points the training never saw, G from the shipped model file against G from
     the engine's own finite-difference sensitivities there: within 10 % of its size, and
     I - G J a contraction."""
-    est = create("mrr-track")
+    est = create("mrr")
     pts = tracking.design(8, seed=99)
     for p in pts:
         row = tracking.sensitivity(p)
@@ -53,7 +53,7 @@ def test_the_loop_converges_to_the_true_health_off_the_level_line(H, Vx, dT, pow
     as the last: what is left of them falls as 1/n.)"""
     cond = FlightCondition(H, Vx, dT)
     st = TurboshaftEngine().trim(cond, power=power_kW * 1e3, health=Health(**health))
-    am = AdaptiveModel(method="mrr-track")
+    am = AdaptiveModel(method="mrr")
     frame = _measure(cond, st)
     for _ in range(400):
         r = am.update(frame)
@@ -91,7 +91,7 @@ def test_a_manoeuvre_is_held_and_what_its_first_frames_taught_is_taken_back():
 
 
 def test_a_state_outside_the_training_domain_is_flagged_not_silently_extrapolated():
-    est = create("mrr-track")
+    est = create("mrr")
     x = np.array([300.0, 20.0, 88.0, 100.0, 1.1e6, 3.0e5, 1050.0, 1000.0, 290.0])
     assert est.in_envelope(x) and not est.outside(x)
     for name, value in (("Ng", 65.0), ("Np", 90.0), ("H", 2500.0)):
@@ -103,7 +103,7 @@ def test_a_state_outside_the_training_domain_is_flagged_not_silently_extrapolate
 
 
 def test_it_needs_the_onboard_model_and_refuses_a_model_file_that_is_not_a_gain(tmp_path):
-    est = create("mrr-track")
+    est = create("mrr")
     with pytest.raises(EstimatorError, match="onboard model's residuals"):
         est.estimate(np.zeros(len(CHANNELS)))
     from turboshaft.estimation.registry import shipped_model_path
@@ -111,7 +111,7 @@ def test_it_needs_the_onboard_model_and_refuses_a_model_file_that_is_not_a_gain(
     from turboshaft.learning import load_model
 
     with pytest.raises(EstimatorError, match="not a tracking gain"):
-        TrackingEstimator(load_model(shipped_model_path("mrr")))
+        TrackingEstimator(load_model(shipped_model_path("mrr-level")))
 
 
 @pytest.mark.slow
@@ -141,7 +141,7 @@ def test_training_the_gain_end_to_end_on_a_small_design(tmp_path, monkeypatch):
                          selection={"chosen": chosen, "rows": rows, "on_edge": ts.on_edge(chosen)})
     assert out["contraction_max"] < 0.5
     assert load_model(out["path"]).metadata_["extra"]["selection"]["chosen"]["Q"] == chosen["Q"]
-    est = create("mrr-track", model_file=out["path"])
+    est = create("mrr", model_file=out["path"])
     assert est.shape == (4, 6) and est.tracks_day and est.refers_day   # the health and the day (and S), from the gas path, T3 and T2
 
 
@@ -161,7 +161,7 @@ def test_a_slow_drift_is_followed_and_not_taken_for_noise():
     sc = Scenario(name="drift600", duration=600.0, altitude=300.0, speed=25.0,
                   ramps=[Ramp(0.0, 600.0, "D_com", -0.02)])
     run = simulate(sc, 0)
-    h = evaluate(run, "mrr-track", record=True)["history"]
+    h = evaluate(run, "mrr", record=True)["history"]
     t, est = np.array(h["t"]), np.array(h["D_est"])
     late = t >= 60.0
     err = np.abs(est[late, 0] - run.D_r[late, 0])

@@ -62,7 +62,7 @@ def test_spread_over_seeds():
 @pytest.mark.parametrize("point", ["table2_2", "fig8"])
 def test_selected_mrr_is_at_the_sensors_information_bound(point):
     """The shipped estimators' per-frame noise on every deterioration is within 15 % of the
-    Cramér-Rao bound computed independently from the engine model's Fisher information: mrr, and
+    Cramér-Rao bound computed independently from the engine model's Fisher information: mrr-level, and
     mrr-paper trained with the noise level its cross-validation chose (0.3 x sensor; trained
     without noise, its D_com noise was three times the bound)."""
     from turboshaft.control.scenario import get
@@ -73,7 +73,7 @@ def test_selected_mrr_is_at_the_sensors_information_bound(point):
     h = sc.health_events[0][1]
     bound = inf.information_bound(sc.altitude, sc.speed, h)
     _, x0 = inf.operating_point(sc.altitude, sc.speed, h)
-    own = inf.estimator_noise(create("mrr"), x0)
+    own = inf.estimator_noise(create("mrr-level"), x0)
     assert np.all(own <= 1.15 * bound), (own, bound)
     assert np.all(own >= 0.85 * bound), (own, bound)   # not a biased, over-smoothed estimator either
     paper_own = inf.estimator_noise(create("mrr-paper"), x0)

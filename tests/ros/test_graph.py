@@ -55,14 +55,13 @@ def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_doma
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method,e1_max,compute_min", [("ekf", 2.0, 1e-3), ("mrr-track", 8.0, 1e-5)])
+@pytest.mark.parametrize("method,e1_max,compute_min", [("ekf", 2.0, 1e-3), ("mrr-level", 2.0, 1e-5)])
 def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id, method, e1_max, compute_min):
-    """method:=ekf — the model-based baseline — and mrr-track (a gain on the onboard model's
-    residuals, its onboard model matched to the gas path) in the node graph, lockstep Fig. 7:
-    every frame estimated, the estimates labelled with the method, E1 at the level the case
-    studies measured for the method (ekf within the paper's 2 %; mrr-track 4.0 % mean over 5
-    seeds, it reads the day from T2), the onboard model's SMC and HPP over the last 5 s within
-    0.5 % of the engine's."""
+    """method:=ekf — the model-based baseline — and mrr-level (a learned map from the sensors to
+    the health, its onboard model in steady balance; the default mrr is the test above) in the
+    node graph, lockstep Fig. 7: every frame estimated, the estimates labelled with the method,
+    E1 within the paper's 2 % (seed 0: ekf 1.4 %, mrr-level 0.9 %), the onboard model's SMC and
+    HPP over the last 5 s within 0.5 % of the engine's."""
     from turboshaft.ros.results import read_topics
 
     bag = tmp_path / f"{method}.mcap"

@@ -13,8 +13,8 @@ SEEDS = 10
 
 @pytest.fixture(scope="module")
 def seed_runs():
-    """Every point, mrr and mrr-paper, sensor seeds 0-9 (180 closed-loop runs on all cores)."""
-    jobs = [(p, m, s, None, None, False) for m in ("mrr", "mrr-paper") for p in paper.POINTS for s in range(SEEDS)]
+    """Every point, mrr, mrr-level and mrr-paper, sensor seeds 0-9 (270 closed-loop runs on all cores)."""
+    jobs = [(p, m, s, None, None, False) for m in ("mrr", "mrr-level", "mrr-paper") for p in paper.POINTS for s in range(SEEDS)]
     runs = run_many(jobs, log=lambda *a: None)
     by = {}
     for j, r in zip(jobs, runs):
@@ -23,15 +23,19 @@ def seed_runs():
 
 
 @pytest.mark.slow
-def test_selected_mrr_reaches_the_papers_accuracy_over_ten_seeds(seed_runs):
-    """Selected settings: worst point (mean over 10 seeds) <= 1.5 %, mean over points <= 1.0 %,
-    E2 <= 0.3 % in every run, response at Figs 6 and 7 <= 9 s (the paper: about 9 and 8 s)."""
-    e1 = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr", p)]]) for p in paper.POINTS}
+@pytest.mark.parametrize("method", ["mrr", "mrr-level"])
+def test_selected_mrr_reaches_the_papers_accuracy_over_ten_seeds(seed_runs, method):
+    """The default (the tracking gain, trained over the engine's operating range, not on these
+    points' line) and the level-line model with its cross-validated settings: worst point (mean
+    over 10 seeds) <= 1.5 %, mean over points <= 1.0 %, E2 <= 0.3 % in every run, response at
+    Figs 6 and 7 <= 9 s (the paper: about 9 and 8 s). Measured (10 seeds): mrr 0.77 / 1.34 %,
+    E2 worst 0.18 %, 3.8 / 7.8 s; mrr-level 0.74 / 1.16 %, 0.22 %, 2.0 / 8.8 s."""
+    e1 = {p: np.mean([r["E1_max_pct"] for r in seed_runs[(method, p)]]) for p in paper.POINTS}
     assert max(e1.values()) <= 1.5, e1
     assert np.mean(list(e1.values())) <= 1.0, e1
-    assert max(r["E2_max_pct"] for p in paper.POINTS for r in seed_runs[("mrr", p)]) <= 0.3
+    assert max(r["E2_max_pct"] for p in paper.POINTS for r in seed_runs[(method, p)]) <= 0.3
     for p in ("fig6", "fig7"):
-        assert np.mean([r["response_time_s"] for r in seed_runs[("mrr", p)]]) <= 9.0, p
+        assert np.mean([r["response_time_s"] for r in seed_runs[(method, p)]]) <= 9.0, p
 
 
 @pytest.mark.slow
@@ -44,7 +48,7 @@ def test_papers_settings_fall_short_of_the_papers_claim_at_three_points(seed_run
     short = {p for p, v in e1.items() if v > paper.E1_CLAIM_PCT}
     assert short <= {"fig7", "table2_3", "table2_4"}, e1
     assert max(e1.values()) <= 3.0, e1
-    sel = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr", p)]]) for p in paper.POINTS}
+    sel = {p: np.mean([r["E1_max_pct"] for r in seed_runs[("mrr-level", p)]]) for p in paper.POINTS}
     assert np.mean(list(sel.values())) < np.mean(list(e1.values()))
 
 

@@ -70,7 +70,7 @@ def test_an_eight_channel_model_reads_ten_channel_frames():
     T3, which it was never trained on, change nothing of its estimate."""
     from turboshaft.estimation.registry import create
 
-    est = create("mrr")
+    est = create("mrr-level")
     assert list(est.model.input_names_) == list(PAPER_INPUTS) and len(CHANNELS) == 10 and CHANNELS[:8] == PAPER_INPUTS
     from turboshaft.plant import coupled_trim
 
@@ -149,7 +149,7 @@ def test_the_ekf_tells_a_hot_day_from_deterioration():
 
 
 def test_a_hot_day_is_flagged_for_a_model_built_on_standard_days():
-    """The shipped models were trained on standard days: on ISA +20 K their estimates are
+    """The level-line models were trained on standard days: on ISA +20 K their estimates are
     extrapolations (435 % E1 on the suite's hot day) and say so, naming the day; the EKF, which
     reads the day from T2, is not flagged."""
     from turboshaft.adaptive import AdaptiveModel
@@ -159,7 +159,7 @@ def test_a_hot_day_is_flagged_for_a_model_built_on_standard_days():
     hot, _ = coupled_trim(300.0, 20.0, delta_T=20.0)
     std, _ = coupled_trim(300.0, 20.0)
     for state, flagged in ((hot, True), (std, False)):
-        am, sensors = AdaptiveModel(method="mrr"), SensorModel(seed=3)
+        am, sensors = AdaptiveModel(method="mrr-level"), SensorModel(seed=3)
         results = [am.update(sensors.measure(Measurements.of_state(state))) for _ in range(40)]
         assert all(not r.in_envelope for r in results[5:]) is flagged
         if flagged:

@@ -97,7 +97,7 @@ def test_the_day_comes_from_t2_or_t3_and_costs_the_health(point):
 @pytest.mark.slow
 def test_the_bound_report_on_one_point_and_one_flight(tmp_path, monkeypatch):
     """``report --only bound`` end to end, cut to one point, one flight and one seed: the report and
-    its figure are written, the floor falls as T2's noise does and is higher without T3, and mrr-track, flown with the
+    its figure are written, the floor falls as T2's noise does and is higher without T3, and mrr, flown with the
     contract's T2, does not beat the floor by more than one seed's luck allows (the floor is an
     expectation: one seed may fall below it, not to a tenth of it)."""
     from turboshaft.evaluation import paper

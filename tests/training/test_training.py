@@ -48,17 +48,17 @@ def test_train_regenerates_the_shipped_models(grid, tmp_path):
     against the machine the models were trained on) while the predictions agree to 4e-11."""
     report = train.run(out_dir=tmp_path, ps=False, log=lambda *a: None)
     X = training_set(grid=grid, noise=False).X_test
-    for method in ("mrr", "mrr-paper"):
+    for method in ("mrr-level", "mrr-paper"):
         new, shipped = load_model(tmp_path / shipped_model_path(method).name), load_model(shipped_model_path(method))
         np.testing.assert_array_equal(new.support_indices_, shipped.support_indices_)
         np.testing.assert_allclose(new.predict(X), shipped.predict(X), rtol=0, atol=1e-8)   # 3e-7 of full scale
         np.testing.assert_allclose(new.dual_coef_, shipped.dual_coef_, rtol=1e-2, atol=1e-9)
         # the paper's Fig. 4 test, noise-free held-out samples: mean error at most 10 per mille of full
-        # scale (measured mrr 2.8 / 1.5 / 0.4). mrr-paper is trained with the noise level the
+        # scale (measured mrr-level 2.8 / 1.5 / 0.4). mrr-paper is trained with the noise level the
         # cross-validation chose for the paper's v, gamma, Q (0.3 x sensor), which buys accuracy on
         # noisy frames (D_com 35 per mille against 88 trained without noise) with noise-free
         # accuracy: 11.2 / 7.8 / 3.1 measured, at most 15 here
-        limit = 0.010 if method == "mrr" else 0.015
+        limit = 0.010 if method == "mrr-level" else 0.015
         for name, e in report["estimators"][method]["held_out_noise_free"].items():
             assert e["mean"] <= limit, (method, name, e)
 
@@ -98,7 +98,7 @@ def test_cross_validation_reads_every_q_off_one_path(grid):
     assert len(rows) == 4 and [r["cv_e1_pct"] for r in rows] == sorted(r["cv_e1_pct"] for r in rows)
     assert all(np.isfinite(r["cv_e1_pct"]) and r["cv_e1_pct"] > 0 for r in rows)
     chosen = train.selected_settings(rows + [dict(rows[-1], v=1.2, Q=300, cv_e1_pct=99.0)])
-    assert chosen["mrr"]["v"] == rows[0]["v"] and chosen["mrr"]["Q"] == rows[0]["Q"]
+    assert chosen["mrr-level"]["v"] == rows[0]["v"] and chosen["mrr-level"]["Q"] == rows[0]["Q"]
     assert (chosen["mrr-paper"]["v"], chosen["mrr-paper"]["Q"]) == (1.2, 300)
 
 

@@ -98,19 +98,19 @@ def run(N: int = PAPER["N"], Q: int = PAPER["Q"], repeats: int = 2000, seed: int
 
 
 def shipped_frame_us(repeats: int = 2000) -> dict:
-    """One frame's estimator cost of the shipped methods on a frame of the fig7 case: ``mrr`` and
-    ``mrr-paper`` (``estimate``: the learned map), ``mrr-track`` (``correct``: its learned gain at
+    """One frame's estimator cost of the shipped methods on a frame of the fig7 case: ``mrr-level`` and
+    ``mrr-paper`` (``estimate``: the learned map), ``mrr`` (``correct``: its learned gain at
     the operating point and the step on the onboard model's residuals; the onboard solve it
     shares with every method is not counted)."""
     from turboshaft.estimation.registry import create
     from turboshaft.signals import CHANNELS
 
     x = np.array([300.0, 20.0, 91.6, 100.0, 1.10e6, 3.05e5, 1050.0, 1010.0, 289.0, 640.0])
-    out = {name: latency_us(lambda e=create(name): e.estimate(x), repeats=repeats) for name in ("mrr", "mrr-paper")}
-    track = create("mrr-track")
+    out = {name: latency_us(lambda e=create(name): e.estimate(x), repeats=repeats) for name in ("mrr-level", "mrr-paper")}
+    track = create("mrr")
     model = x[[CHANNELS.index(c) for c in track.channels]] * 1.001
     D = np.zeros(len(track.unknowns))
-    out["mrr-track"] = latency_us(lambda: track.correct(x, model, D), repeats=repeats)
+    out["mrr"] = latency_us(lambda: track.correct(x, model, D), repeats=repeats)
     return out
 
 

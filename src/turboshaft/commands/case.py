@@ -28,12 +28,13 @@ def add_parser(sub) -> None:
                    "change) and the onboard model's per-frame HPP and SMC errors (max, p95; not in the 15 s after a "
                    "step of health)")
     p.add_argument("--model-file", metavar="NPZ",
-                   help="a learned model file for --method (e.g. turboshaft train's build/estimators/estimator_mrr.npz) "
+                   help="a learned model file for --method (e.g. turboshaft train's build/estimators/estimator_mrr_level.npz) "
                    "instead of the shipped or cached one")
     p.add_argument("--plot", type=image_path, metavar="PNG", help="--scenario: a figure of the first seed's flight (one method: "
                    "PNG; several: one file per method, the method's name before the suffix)")
     p.add_argument("--method", default="mrr", choices=(*METHODS, "all"),
-                   help="health estimator (default mrr: MRR-LSSVR with cross-validated settings; mrr-paper: the "
+                   help="health estimator (default mrr: MRR-LSSVR's tracking gain on the onboard model's residuals, "
+                   "for any flight; mrr-level: MRR-LSSVR trained on the level line; mrr-paper: the same with the "
                    "paper's settings; all: every method)")
     p.add_argument("--altitude", type=float, help="custom: altitude [m]")
     p.add_argument("--speed", type=float, help="custom: forward speed [m/s]")
@@ -50,7 +51,7 @@ def add_parser(sub) -> None:
     p.add_argument("--onboard", choices=ONBOARD, help="how the onboard model is solved at the measured speeds: "
                    "steady (both spools in balance, the paper's) or gas-path (its fuel matched to the measured gas "
                    "path every frame, so that SMC and HPP follow a manoeuvre); default: the method's (gas-path for "
-                   "mrr-track, steady for the others)")
+                   "mrr, steady for the others)")
     add_executor(p, "the seeds' runs (with --seeds K)")
     add_json(p, "a JSON list, one object per point and method")
     p.set_defaults(func=run)

@@ -12,13 +12,13 @@ def add_parser(sub) -> None:
                        description="Run every case study of the paper with every method and write the reproduction "
                        "report with the paper's numbers beside ours and figures in the manner of Figs 4, 6, 7, 8; then "
                        "fly the built-in flight suite with every method and write reports/flights.md; then the E1 floor the sensors "
-                       "allow (the window bound with the day read from T2) beside mrr-track's, reports/bound.md.")
+                       "allow (the window bound with the day read from T2) beside mrr's, reports/bound.md.")
     p.add_argument("--out-dir", default="reports", help="folder for the reports and their figures (default reports)")
     p.add_argument("--seeds", type=positive_int, default=10, help="sensor-noise seeds per point and method (default 10)")
     p.add_argument("--flight-seeds", type=positive_int, default=5,
                    help="sensor-noise seeds per suite flight and method (default 5)")
     p.add_argument("--only", choices=("paper", "flights", "bound"),
-                   help="write one report only (bound: reports/bound.md, the E1 the sensors allow against mrr-track's)")
+                   help="write one report only (bound: reports/bound.md, the E1 the sensors allow against mrr's)")
     p.set_defaults(func=run)
 
 

@@ -13,9 +13,10 @@ from turboshaft.commands.common import add_executor
 
 def add_parser(sub) -> None:
     p = sub.add_parser("train", help="train the shipped MRR-LSSVR health estimators on the plant's steady states",
-                       description="Generate (or reuse) the 121 x 64 training grid, rank the candidates by PS, fit "
-                       "the two shipped MRR-LSSVR estimators (mrr: settings chosen by cross-validation; mrr-paper: the "
-                       "paper's settings), print held-out errors and write the model files.")
+                       description="Generate (or reuse) the 121 x 64 level-line training grid, rank the candidates by PS, fit "
+                       "the two level-line MRR-LSSVR estimators (mrr-level: settings chosen by cross-validation; "
+                       "mrr-paper: the paper's settings), print held-out errors and write the model files. With "
+                       "--tracking: the default method mrr's gain over the engine's operating range instead.")
     p.add_argument("--out-dir", metavar="DIR", default="build/estimators",
                    help="folder for the model files (default build/estimators; the shipped ones are left alone)")
     p.add_argument("--ship", action="store_true", help="replace the shipped estimators in the package instead")
@@ -29,11 +30,11 @@ def add_parser(sub) -> None:
                    help="only rank the PS candidates and T2 over the engine's operating range (1024 Sobol states: "
                    "H, Vx, ISA -20..+30 K, Ng, Np and the health; the paper's Eqs. 6-10), print it; about a minute")
     p.add_argument("--baselines", nargs="?", const="rr,lssvr,bpnn", metavar="rr,lssvr,bpnn",
-                   help="instead: train (or find in the cache) the baselines' model files, trained like mrr, and "
+                   help="instead: train (or find in the cache) the baselines' model files, trained like mrr-level, and "
                    "print their paths (default all three); the slave node needs one for a baseline method")
     p.add_argument("--tracking", action="store_true",
-                   help="instead: the mrr-track gain over the engine's operating range (4,096 Sobol operating "
-                   "points, a minute on two cores; estimator_mrr_track.npz in --out-dir, or the package with --ship)")
+                   help="instead: the default method mrr's gain over the engine's operating range (4,096 Sobol operating "
+                   "points, a minute on two cores; estimator_mrr.npz in --out-dir, or the package with --ship)")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     add_executor(p, "the 121 x 64 training grid")
     p.set_defaults(func=run)
@@ -83,7 +84,7 @@ def _tracking(args) -> int:
     from turboshaft.estimation.registry import shipped_model_path
     from turboshaft.training.tracking import gain_data, train
 
-    path = shipped_model_path("mrr-track") if args.ship else Path(args.out_dir) / shipped_model_path("mrr-track").name
+    path = shipped_model_path("mrr") if args.ship else Path(args.out_dir) / shipped_model_path("mrr").name
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     settings, selection = {}, None
     data = gain_data(log=log)
@@ -110,7 +111,7 @@ def _train(args) -> int:
     from turboshaft.parallel.executor import CONNECT_TIMEOUT, executor_for
     from turboshaft.training.fit import format_report, run
 
-    out_dir = shipped_model_path("mrr").parent if args.ship else Path(args.out_dir)
+    out_dir = shipped_model_path("mrr-level").parent if args.ship else Path(args.out_dir)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         probe = out_dir / f".write-test-{__import__('os').getpid()}"

@@ -2,7 +2,7 @@
 
 Deterioration does not change within a manoeuvre, but a steady-state onboard model read during
 one does: while a spool accelerates, its turbine and its load are out of balance and the gas
-path is not the steady one at those speeds. Measured on the flight suite (`mrr-track`, seed 0,
+path is not the steady one at those speeds. Measured on the flight suite (`mrr`, seed 0,
 28,360 frames; the per-frame estimate's worst error in per mille of full scale, median):
 
 =====================  ======  ======  ======  ======  ======  ======

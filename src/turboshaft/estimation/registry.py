@@ -4,12 +4,15 @@ slave node's ``method`` parameter.
 ==============  ===========================================================================
 method          what it is
 ==============  ===========================================================================
-``mrr``         MRR-LSSVR with settings chosen by cross-validation on the training grid
-                (shipped model file ``estimator_mrr.npz``)
-``mrr-paper``   MRR-LSSVR with the paper's settings Q = 300, gamma = 2^18, v = 1.2
-                (shipped model file ``estimator_mrr_paper.npz``)
-``mrr-track``   MRR-LSSVR learning the gain on the onboard model's residuals over the engine's
-                operating range (:mod:`turboshaft.estimation.tracking`; ``estimator_mrr_track.npz``)
+``mrr``         the default: MRR-LSSVR learning the gain on the onboard model's residuals over
+                the engine's operating range (:mod:`turboshaft.estimation.tracking`; settings
+                by cross-validation on its operating points; ``estimator_mrr.npz``)
+``mrr-level``   MRR-LSSVR mapping the sensors to the health, trained on the level-flight line
+                at ISA, settings chosen by cross-validation on that grid (``estimator_mrr_level.npz``;
+                accurate on the paper's nine points, not off the line: a climb, a weight or a
+                day it was not trained on reads as deterioration)
+``mrr-paper``   the paper's reproduction: ``mrr-level``'s training with the paper's settings
+                Q = 300, gamma = 2^18, v = 1.2 (``estimator_mrr_paper.npz``)
 ``rr``          RR-LSSVR, one support set per output (baseline; its model file made by a command)
 ``lssvr``       full LSSVR, every training sample a support vector (baseline; its model file made by a command)
 ``bpnn``        BP neural network (baseline; its model file made by a command)
@@ -45,7 +48,7 @@ class Method:
 #: The filter on learned estimates before they correct the onboard model, chosen on the case
 #: studies' E1, E2 and response time (the report's filter table).
 LEARNED_FILTER = "cusum"
-#: mrr-track's: the same change detector, restarting at a change's onset (the mean of the frames
+#: mrr's (the tracking gain's): the same change detector, restarting at a change's onset (the mean of the frames
 #: since its sum left zero) rather than at the one frame that raised the alarm, its threshold 12
 #: and each innovation clipped at 3 standard deviations (at 8, unclipped, white noise alone raised
 #: 12 alarms in 600 s, each restarting the mean from few frames), and a significant drift followed
@@ -55,10 +58,9 @@ LEARNED_FILTER = "cusum"
 TRACKING_FILTER = "cusum:12:30:3:onset,trend"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
-    Method("mrr", "MRR-LSSVR", "shipped", "estimator_mrr.npz", LEARNED_FILTER),
+    Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path"),
+    Method("mrr-level", "MRR-LSSVR (level line)", "shipped", "estimator_mrr_level.npz", LEARNED_FILTER),
     Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
-    Method("mrr-track", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr_track.npz", TRACKING_FILTER,
-           "gas-path"),
     Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
     Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER),
     Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER),

@@ -18,7 +18,7 @@ each step of health (the estimators need time to see a sudden deterioration; a s
 judged throughout) and after the flight's start, where the estimator knows nothing yet of the
 health it must learn — a step of unknown size, as the windows take it too. What the start-up
 leaves (its own max, ``HPP_err_start_max_pct`` and ``SMC_err_start_max_pct``) is reported beside,
-not hidden: measured on the suite with ``mrr-track`` (5 seeds), its SMC error peaked at 3.0-3.5 %
+not hidden: measured on the suite with ``mrr`` (5 seeds), its SMC error peaked at 3.0-3.5 %
 on four flights in the first 0.6 s, the first frames the estimate learns from (each frame's
 health 3e-3 noisy); a prior at the nominal health would hide that on these flights, which all
 start undeteriorated, and cost a flight that starts deteriorated more (SMC 3.4-3.6 -> 3.7-3.9 %

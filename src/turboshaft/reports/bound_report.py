@@ -1,12 +1,12 @@
 """``turboshaft report --only bound``: reports/bound.md — the E1 any estimator could reach with
-the signal contract's sensors, beside what mrr-track reaches, on the paper's nine points and
+the signal contract's sensors, beside what mrr reaches, on the paper's nine points and
 the flight suite, as the inlet-temperature sensor's noise is varied.
 
 The floor of each judged window is :func:`turboshaft.studies.information.window_bound` (the day
 read from T2, the health from every frame since its last change; the expected E1 of an
 unbiased estimator at that bound, :func:`~turboshaft.studies.information.e1_floor`); a point's
-floor is its window's, a flight's that of its worst window. Measured beside it: mrr-track (and
-for the nine points `mrr`, trained on the level line at ISA, which does not read the day: it
+floor is its window's, a flight's that of its worst window. Measured beside it: mrr (and
+for the nine points `mrr-level`, trained on the level line at ISA, which does not read the day: it
 is built in) flown with the same sensor noise, E1 mean over seeds. T2's noise "known" means a
 sensor of 1e-6 K: the day given.
 
@@ -27,7 +27,7 @@ from turboshaft.signals import GAS_CHANNELS, RESIDUAL_CHANNELS
 
 #: T2's sensor noise [K] asked about; 0 is the day given (a sensor of 1e-6 K)
 T2_LEVELS = (1.0, 0.5, 0.25, 0.1, 0.0)
-#: the T2 levels mrr-track is flown with (the contract's, and the day given)
+#: the T2 levels mrr is flown with (the contract's, and the day given)
 FLOWN_LEVELS = (1.0, 0.0)
 SEEDS = 10
 FLIGHT_SEEDS = 5
@@ -113,9 +113,9 @@ def _figure(points, nine, flown_nine, names, suite, flown_suite, path: Path) -> 
     ax[0].plot([0], [F4.max()], "s", color="0.5", mfc="none", label="floor without T3: worst")
     for level, mk in zip(FLOWN_LEVELS, ("o", "s")):
         i = T2_LEVELS.index(level)
-        e = np.array([flown_nine[("mrr-track", level)][p] for p in points])
-        ax[0].plot([i], [e.mean()], "o", color="C3", ms=9, label="mrr-track flown: mean" if level == 1.0 else None)
-        ax[0].plot([i], [e.max()], "s", color="C3", ms=9, mfc="none", label="mrr-track flown: worst" if level == 1.0 else None)
+        e = np.array([flown_nine[("mrr", level)][p] for p in points])
+        ax[0].plot([i], [e.mean()], "o", color="C3", ms=9, label="mrr flown: mean" if level == 1.0 else None)
+        ax[0].plot([i], [e.max()], "s", color="C3", ms=9, mfc="none", label="mrr flown: worst" if level == 1.0 else None)
     ax[0].axhline(NINE_MEAN_BAR, color="k", lw=0.8, ls=":", label=f"issue's bars {NINE_MEAN_BAR:g} / {NINE_WORST_BAR:g} %")
     ax[0].axhline(NINE_WORST_BAR, color="k", lw=0.8, ls=":")
     ax[0].set_xticks(x, labels)
@@ -129,10 +129,10 @@ def _figure(points, nine, flown_nine, names, suite, flown_suite, path: Path) -> 
     ax[1].plot(xs - 1.5 * w, [suite[n][-1] for n in names], "_", color="0.3", ms=14, mew=2,
                label="floor without T3, T2 1 K")
     ax[1].bar(xs - 1.5 * w, [suite[n][i1] for n in names], w, color="C0", label="floor, T2 1 K")
-    ax[1].bar(xs - 0.5 * w, [flown_suite[1.0][n] for n in names], w, color="C3", label="mrr-track flown, T2 1 K")
+    ax[1].bar(xs - 0.5 * w, [flown_suite[1.0][n] for n in names], w, color="C3", label="mrr flown, T2 1 K")
     ax[1].bar(xs + 0.5 * w, [suite[n][i0] for n in names], w, color="C0", alpha=0.45, label="floor, the day known")
     ax[1].bar(xs + 1.5 * w, [flown_suite[0.0][n] for n in names], w, color="C3", alpha=0.45,
-              label="mrr-track flown, the day known")
+              label="mrr flown, the day known")
     ax[1].axhline(SUITE_BAR, color="k", lw=0.8, ls=":", label=f"issue's bar {SUITE_BAR:g} %")
     ax[1].set_xticks(xs, names, rotation=35, ha="right", fontsize=8)
     ax[1].set_ylabel("E1 % of the worst window")
@@ -145,7 +145,7 @@ def _figure(points, nine, flown_nine, names, suite, flown_suite, path: Path) -> 
 
 def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int = FLIGHT_SEEDS, log=print,
         workers: int | None = None) -> Path:
-    """Compute the floors, fly mrr-track (and mrr on the nine points), write ``out_dir/bound.md``
+    """Compute the floors, fly mrr (and mrr-level on the nine points), write ``out_dir/bound.md``
     and its figure; returns the report's path."""
     from turboshaft.evaluation import paper
     from turboshaft.parallel.progress import map_with_progress
@@ -159,19 +159,19 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
                                               unit="points")))
     suite = dict(zip(names, map_with_progress(_flight_floors, names, "floors, flight suite", log, workers, every=10.0,
                                               unit="flights")))
-    for m in ("mrr", "mrr-track"):
+    for m in ("mrr-level", "mrr"):
         build(m, log=log)
-    jobs = ([("point", p, "mrr-track", s, v) for v in FLOWN_LEVELS for p in points for s in range(seeds)]
-            + [("point", p, "mrr", s, 1.0) for p in points for s in range(seeds)]
-            + [("flight", n, "mrr-track", s, v) for v in FLOWN_LEVELS for n in names for s in range(flight_seeds)])
+    jobs = ([("point", p, "mrr", s, v) for v in FLOWN_LEVELS for p in points for s in range(seeds)]
+            + [("point", p, "mrr-level", s, 1.0) for p in points for s in range(seeds)]
+            + [("flight", n, "mrr", s, v) for v in FLOWN_LEVELS for n in names for s in range(flight_seeds)])
     e1 = dict(zip(jobs, map_with_progress(_flown, jobs, "flown", log, workers, every=10.0, unit="runs")))
 
     def mean_over_seeds(kind, name, method, level, n):
         return float(np.mean([e1[(kind, name, method, s, level)] for s in range(n)]))
 
     flown_nine = {(m, v): {p: mean_over_seeds("point", p, m, v, seeds) for p in points}
-                  for m, v in [("mrr-track", 1.0), ("mrr-track", 0.0), ("mrr", 1.0)]}
-    flown_suite = {v: {n: mean_over_seeds("flight", n, "mrr-track", v, flight_seeds) for n in names}
+                  for m, v in [("mrr", 1.0), ("mrr", 0.0), ("mrr-level", 1.0)]}
+    flown_suite = {v: {n: mean_over_seeds("flight", n, "mrr", v, flight_seeds) for n in names}
                    for v in FLOWN_LEVELS}
     fig = out_dir / "bound.png"
     _figure(points, nine, flown_nine, names, suite, flown_suite, fig)
@@ -191,25 +191,25 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
         "compressor's temperature ratio, reads it: the day's bound over 40 s falls from 0.035 to 0.015 K.",
         "", f"![bound]({fig.name})", "",
         f"## The paper's nine points (40 s, the step at 5 s; flown: mean E1 over {seeds} seeds)", "",
-        f"| point | {lv} | mrr-track flown, T2 1 K | mrr-track flown, the day known | mrr flown (the day built in) |",
+        f"| point | {lv} | mrr flown, T2 1 K | mrr flown, the day known | mrr-level flown (the day built in) |",
         "|---|" + "---|" * (len(T2_LEVELS) + 4)]
     for p in points:
         lines.append(f"| {p} | " + " | ".join(f"{v:.2f}" for v in nine[p]) + " | "
-                     + " | ".join(f"{flown_nine[k][p]:.2f}" for k in [("mrr-track", 1.0), ("mrr-track", 0.0), ("mrr", 1.0)])
+                     + " | ".join(f"{flown_nine[k][p]:.2f}" for k in [("mrr", 1.0), ("mrr", 0.0), ("mrr-level", 1.0)])
                      + " |")
     for label, f in (("mean", np.mean), ("worst", np.max)):
         lines.append(f"| **{label}** | " + " | ".join(f"**{v:.2f}**" for v in f(F, axis=0)) + " | "
                      + " | ".join(f"**{f(list(flown_nine[k].values())):.2f}**"
-                                  for k in [("mrr-track", 1.0), ("mrr-track", 0.0), ("mrr", 1.0)]) + " |")
+                                  for k in [("mrr", 1.0), ("mrr", 0.0), ("mrr-level", 1.0)]) + " |")
     lines += ["", f"The issue's bars on the nine points, worst {NINE_WORST_BAR:g} % and mean {NINE_MEAN_BAR:g} %: "
               f"with the paper's gas path and T2 alone the floor is above them (worst {F[:, -1].max():.2f} %, mean "
               f"{F[:, -1].mean():.2f} %) — no unbiased estimator that reads the day meets them with those sensors; "
               f"with T3 (the contract's channels) the floor is worst {F[:, 0].max():.2f} %, mean {F[:, 0].mean():.2f} %. "
-              "`mrr` does not read the day: its training put every case on a standard day, which is also why a hot or "
+              "`mrr-level` does not read the day: its training put every case on a standard day, which is also why a hot or "
               "cold day reads as deterioration to it (issue 20: 410-550 % at ISA +-15 K).", "",
               f"## The flight suite (worst window; floor on seed 0's operating points, flown: mean over "
               f"{flight_seeds} seeds)", "",
-              f"| flight | {lv} | mrr-track flown, T2 1 K | mrr-track flown, the day known |",
+              f"| flight | {lv} | mrr flown, T2 1 K | mrr flown, the day known |",
               "|---|" + "---|" * (len(T2_LEVELS) + 3)]
     for n in names:
         lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in suite[n]) + f" | {flown_suite[1.0][n]:.2f} | "

@@ -23,7 +23,7 @@ from turboshaft.studies import flights
 SEEDS = 5
 #: the flights and methods drawn in full (the first seed)
 FIGURE_FLIGHTS = ("climb_hover", "hot_day", "slow_drift", "hot_heavy_climb")
-FIGURE_METHODS = ("mrr", "mrr-track", "ekf")
+FIGURE_METHODS = ("mrr", "mrr-level", "ekf")
 #: E1 [%] a window must stay within to count as tracked (the paper's own claim is about 2 %)
 TRACKED = 2.0
 

@@ -89,7 +89,7 @@ def _fig4(path: Path) -> dict:
     clean = training_set(grid=grid_data(), noise=False)
     fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     out = {}
-    for ax, method in zip(axes, ("mrr", "mrr-paper")):
+    for ax, method in zip(axes, ("mrr-level", "mrr-paper")):
         model = load_model(shipped_model_path(method))
         err = (model.predict(clean.X_test) - clean.Y_test) / signals.FULL_SCALE
         for j, name in enumerate(("D_com", "D_gas", "D_pow")):
@@ -152,7 +152,7 @@ def _paper_check_lines() -> list[str]:
 def _information_lines(table: dict, methods) -> list[str]:
     from turboshaft.studies import information as inf
 
-    learned = [m for m in ("mrr", "mrr-paper", "rr", "lssvr", "bpnn") if m in methods]
+    learned = [m for m in ("mrr-level", "mrr-paper", "rr", "lssvr", "bpnn") if m in methods]
     ests = {m: build(m, log=lambda *a: None) for m in learned}
     lines = ["", "## The sensors' information limit", "",
              "Per-frame standard deviation (x 1e-4) of D_com / D_gas / D_pow: the Cramér-Rao bound of one frame (the "
@@ -177,17 +177,17 @@ def _information_lines(table: dict, methods) -> list[str]:
 
 
 def _training_draws(log, draws: int = TRAINING_DRAWS) -> list[dict]:
-    """mrr's settings retrained on ``draws`` training draws (samples and noise), each judged on
+    """mrr-level's settings retrained on ``draws`` training draws (samples and noise), each judged on
     the nine points with one sensor seed; model files kept in the cache."""
-    s = settings_of("mrr")
+    s = settings_of("mrr-level")
     rows = []
     for draw in range(draws):
         key = hashlib.sha256(json.dumps({**s, "grid": grid_data().key}, sort_keys=True).encode()).hexdigest()[:12]
-        path = cache_dir() / f"report-mrr-draw{draw}-{key}.npz"
+        path = cache_dir() / f"report-mrr-level-draw{draw}-{key}.npz"
         if not path.is_file():
             model, _ = fit_mrr(s, seed=draw)
             model.save(path)
-        runs = cases.run_many([(p, "mrr", 0, None, str(path), False) for p in paper.POINTS], log=log,
+        runs = cases.run_many([(p, "mrr-level", 0, None, str(path), False) for p in paper.POINTS], log=log,
                               label=f"training draw {draw}")
         e1 = [r["E1_max_pct"] for r in runs]
         rows.append({"draw": draw, "mean": float(np.mean(e1)), "worst": float(np.max(e1)),
@@ -209,7 +209,7 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
         by.setdefault((j[0], j[1]), []).append(r)
     table = {k: cases.summarize(v) for k, v in by.items()}
     log("the adaptive loop's filter ...")
-    sjobs = [(p, "mrr", s, spec, None, False) for spec in FILTER_GRID for p in paper.POINTS
+    sjobs = [(p, "mrr-level", s, spec, None, False) for spec in FILTER_GRID for p in paper.POINTS
              for s in range(filter_seeds)]
     sruns = cases.run_many(sjobs, log=log, label="filter time constants")
     smooth = {}
@@ -237,9 +237,9 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
              "quantity, up to three times more lenient at a true -0.01. **E2**: the larger relative error of SMC and "
              "HPP. Response: s after the event until the 1 s mean of every estimate stays within 0.002 of its final "
              "value. Figures are mean ± standard deviation over seeds; 'worst' is the worst seed.", "",
-             "Methods: " + "; ".join(f"`{m}` {METHODS[m].label}" for m in methods) + ". Settings of `mrr` and "
-             "`mrr-paper`: [selection.md](selection.md). The baselines are trained on the same samples with the "
-             "same training noise and kernel as `mrr`.", ""]
+             "Methods: " + "; ".join(f"`{m}` {METHODS[m].label}" for m in methods) + ". Settings of `mrr-level` and "
+             "`mrr-paper`: [selection.md](selection.md); of `mrr`'s gain: `turboshaft train --tracking --select`. The "
+             "baselines are trained on the same samples with the same training noise and kernel as `mrr-level`.", ""]
     lines += _paper_check_lines()
     lines += ["## Summary per method", "", "![E1 by point](e1_by_point.png)", "",
               f"Mean over the nine points and {seeds} seeds; worst point = the point with the largest mean over seeds.",
@@ -298,11 +298,11 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
         lines.append(f"| {m} | " + " | ".join(f"{1000 * e[k]['mean']:.1f} / {1000 * e[k]['p95']:.1f}"
                                                  for k in ("D_com", "D_gas", "D_pow")) + " |")
     lines += ["", "## The adaptive loop's filter", "",
-              "`mrr` with each filter on its estimates before they correct the onboard model (the loop of the paper's "
+              "`mrr-level` with each filter on its estimates before they correct the onboard model (the loop of the paper's "
               f"Fig. 5); nine points x {filter_seeds} seeds each. `none`: every frame's estimate as it is; `lowpass:TAU`: "
               "a first-order lag of TAU s; `cusum`: the mean of the estimates since the last change detected by a "
               "two-sided CUSUM (k = 0.5, h = 8 standard deviations of the per-frame scatter it learns; up to 30 s of "
-              f"memory). The default of the learned methods is `{METHODS['mrr'].filter}`.", "",
+              f"memory). The default of the level-line methods is `{METHODS['mrr-level'].filter}` (`mrr`'s: `{METHODS['mrr'].filter}`).", "",
               "| filter | E1 % mean | E1 % worst run | E2 % mean | E2 % worst run | response s, fig6 / fig7 (mean) |",
               "|---|---|---|---|---|---|"]
     for tau, rs in smooth.items():
@@ -313,7 +313,7 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
                      f"{np.nanmean(f6):.1f} / {np.nanmean(f7):.1f} |")
     lines += _information_lines(table, methods)
     lines += ["", "## Sensitivity to the training draw", "",
-              f"`mrr`'s settings retrained on {n_draws} draws of the training samples and their noise (draw 0 is "
+              f"`mrr-level`'s settings retrained on {n_draws} draws of the training samples and their noise (draw 0 is "
               "the shipped one), each judged on the nine points with sensor seed 0.", "",
               "| draw | E1 % mean over points | E1 % worst point |", "|---|---|---|"]
     for d in draws:
@@ -350,14 +350,14 @@ def _targets(summary: dict, fig4: dict, methods, by: dict) -> list[str]:
     if sp:
         lines.append(f"- `mrr-paper`: worst point {sp['e1_worst_point']:.2f} % (the paper's claim: below "
                      f"{paper.E1_CLAIM_PCT:g} %), mean {sp['e1_mean']:.2f} %.")
-    if "mrr" in fig4:
-        worst = max(fig4["mrr"][k]["mean"] for k in fig4["mrr"]) * 1000
-        lines.append(f"- Held-out noise-free grid error of `mrr`, largest mean over outputs: {worst:.1f} ‰ "
+    if "mrr-level" in fig4:
+        worst = max(fig4["mrr-level"][k]["mean"] for k in fig4["mrr-level"]) * 1000
+        lines.append(f"- Held-out noise-free grid error of `mrr-level`, largest mean over outputs: {worst:.1f} ‰ "
                      "(target ≤ 10 ‰, goal ≤ 5 ‰, the paper's Fig. 4).")
     if s:
         lines.append("- `mrr` against each other method, paired over the same points and sensor seeds (mean difference "
                      "of E1 ± its standard error; 'beats' where it is more than two standard errors below 0):")
-        for other in ("bpnn", "rr", "mrr-paper", "lssvr", "ekf"):
+        for other in ("mrr-level", "bpnn", "rr", "mrr-paper", "lssvr", "ekf"):
             if other in summary:
                 o = summary[other]
                 d = paired_difference(by, "mrr", other)

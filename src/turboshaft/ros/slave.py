@@ -7,7 +7,7 @@ good estimate held), out of envelope (WARN), stale input (no frame for 1 s of wa
 frames out of order (repeated, earlier than the last, or far ahead: WARN, not estimated; see
 :mod:`turboshaft.ros.ordering`), the node itself paused (stopped or starved of CPU: WARN, the
 input not blamed).
-Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-paper, mrr-track,
+Parameters: ``method`` (any method of :mod:`turboshaft.estimation.registry`: mrr, mrr-level, mrr-paper,
 rr, lssvr, bpnn, ekf), ``model_file`` (a model file for a learned method instead of the shipped
 one; a baseline needs one: the node never trains, and without it refuses to start with the
 command that makes it), ``filter`` (the filter on the estimates:

@@ -3,10 +3,10 @@ baselines trained on first use by a command (``train --baselines``, ``launch``, 
 ``study``, ``report``) and cached, the EKF as it is. Nodes never come here: they get their
 estimator from :func:`turboshaft.estimation.registry.create` and a model file.
 
-The baselines are trained like ``mrr`` so that the comparison is of methods, not of data:
+The baselines are trained like ``mrr-level`` so that the comparison is of methods, not of data:
 the same 2160 samples with the same training noise, the same input scaling and, for the
-kernel methods, the same kernel width and regularization (``mrr``'s, recorded in its shipped
-file); RR-LSSVR gets ``mrr``'s Q for each of its outputs. Cache files are keyed by the grid and
+kernel methods, the same kernel width and regularization (``mrr-level``'s, recorded in its shipped
+file); RR-LSSVR gets ``mrr-level``'s Q for each of its outputs. Cache files are keyed by the grid and
 by every setting (``$TURBOSHAFT_CACHE`` or ``~/.cache/turboshaft``).
 """
 
@@ -28,7 +28,7 @@ BPNN_HIDDEN = (20,)
 
 
 def baseline_settings(method: str) -> dict:
-    s = settings_of("mrr")
+    s = settings_of("mrr-level")
     if method == "bpnn":
         return {"hidden_layer_sizes": list(BPNN_HIDDEN), "noise_scale": s["noise_scale"]}
     if method == "lssvr":
@@ -50,7 +50,7 @@ def train_baseline(method: str, log=print):
     path, settings = baseline_path(method)
     if path.is_file():
         return path
-    log(f"training the {method} baseline on the same data as mrr (cached in {path.parent}) ...")
+    log(f"training the {method} baseline on the same data as mrr-level (cached in {path.parent}) ...")
     import time
 
     t0 = time.perf_counter()

@@ -1,4 +1,5 @@
-"""``turboshaft train``: the shipped MRR-LSSVR estimators from the plant's steady states.
+"""``turboshaft train``: the shipped level-line MRR-LSSVR estimators (``mrr-level``, ``mrr-paper``)
+from the plant's steady states (the default ``mrr``'s tracking gain: :mod:`.tracking`).
 
 1. Training data (:mod:`.training_data`): the 121 x 64 grid, N = 2160 samples drawn from it
    with white noise on the inputs at ``noise_scale`` x the sensor model's level, 1000 others
@@ -9,7 +10,7 @@
 
    * ``mrr-paper``: the paper's Q = 300, epsilon = 0, gamma = 2^18, v = 1.2; the training-noise
      level (which the paper does not give) the cross-validation's best for those settings;
-   * ``mrr``: v, gamma, Q and the training-noise level all chosen by 3-fold
+   * ``mrr-level``: v, gamma, Q and the training-noise level all chosen by 3-fold
      cross-validation on the training grid (:mod:`.selection`, ``turboshaft train
      --select``), never on the case-study points.
 
@@ -45,10 +46,10 @@ from turboshaft.training.data import (
 #: Fallback settings when no shipped file records any: the paper's, with the training noise
 #: at 0.3 x the sensor level
 DEFAULT_SETTINGS = {**paper.SETTINGS, "noise_scale": 0.3}
-SHIPPED = ("mrr", "mrr-paper")
+SHIPPED = ("mrr-level", "mrr-paper")
 
 
-def settings_of(method: str = "mrr") -> dict:
+def settings_of(method: str = "mrr-level") -> dict:
     """The training settings recorded in a shipped model file (Q, epsilon, gamma, v, noise_scale)."""
     path = shipped_model_path(method)
     if path.is_file():
@@ -77,14 +78,14 @@ def fit_mrr(settings: dict, grid=None, seed: int = 0) -> tuple[MRRLSSVR, object]
 
 
 def selected_settings(rows: list[dict]) -> dict[str, dict]:
-    """From the search table: the best settings overall (``mrr``) and the best noise level at
+    """From the search table: the best settings overall (``mrr-level``) and the best noise level at
     the paper's v, gamma and Q (``mrr-paper``)."""
     from turboshaft.training.search import best
 
     keys = ("Q", "gamma", "v", "noise_scale")
     top = best(rows)
     pap = best(rows, v=paper.SETTINGS["v"], gamma=paper.SETTINGS["gamma"], Q=paper.SETTINGS["Q"])
-    return {"mrr": {"epsilon": 0.0, **{k: top[k] for k in keys}},
+    return {"mrr-level": {"epsilon": 0.0, **{k: top[k] for k in keys}},
             "mrr-paper": {"epsilon": 0.0, **{k: pap[k] for k in keys}}}
 
 
