@@ -62,6 +62,65 @@ def test_the_window_bound_is_the_direct_solve_of_every_frame(point, n_h, n_o):
     assert sd == pytest.approx(sd_ref, rel=1e-6) and day == pytest.approx(day_ref, rel=1e-6)
 
 
+def _stacked_drift_bound(jac, n: int, n_o: int, window: tuple[int, int]) -> np.ndarray:
+    """A drift written out frame by frame: frame k of the drift has the health D0 + r k (D0, r
+    unknown), the n_o frames before it another unknown health, the day one unknown, each frame its
+    own Ng, Np, H, Vx measured directly; the window mean's covariance from the whole inverse."""
+    z0, J = jac
+    m = len(RESIDUAL_CHANNELS)
+    values = np.exp(z0[:m])
+    sd_z = [DEFAULT_NOISE[c] if c in ("p3", "p44") else DEFAULT_NOISE[c] / v for c, v in zip(RESIDUAL_CHANNELS, values)]
+    sd_z.append(DEFAULT_NOISE["T2"])
+    total = n + n_o
+    n_par = 10 + 4 * total
+    rows, sig = [], []
+    for f in range(total):
+        k = f - n_o                                   # the drift's frame count (negative: before it)
+        for i in range(m + 1):
+            r = np.zeros(n_par)
+            if k >= 0:
+                r[0:3], r[3:6] = J[i, :3], k * J[i, :3]
+            else:
+                r[6:9] = J[i, :3]
+            r[9] = J[i, 3]
+            r[10 + 4 * f: 14 + 4 * f] = J[i, 4:]
+            rows.append(r)
+            sig.append(sd_z[i])
+        for j, c in enumerate(("Ng", "Np", "H", "Vx")):
+            r = np.zeros(n_par)
+            r[10 + 4 * f + j] = 1.0
+            rows.append(r)
+            sig.append(DEFAULT_NOISE[c])
+    A, w = np.array(rows), 1.0 / np.array(sig)
+    if n_o == 0:
+        A = np.delete(A, np.r_[6:9], axis=1)
+    C = np.linalg.inv((A * w[:, None] ** 2).T @ A)
+    c = np.zeros((3, A.shape[1]))
+    c[:, 0:3], c[:, 3:6] = np.eye(3), 0.5 * sum(window) * np.eye(3)
+    return np.sqrt(np.diag(c @ C @ c.T))
+
+
+@pytest.mark.parametrize("n, n_o, window", [(6, 0, (3, 5)), (5, 3, (0, 4)), (7, 2, (6, 6))])
+def test_the_drift_bound_is_the_direct_solve_of_every_frame(point, n, n_o, window):
+    """A drifting health's floor (issue 20's slow_drift had none): the window mean of a health
+    that moves along a line, against the same problem solved whole."""
+    _, jac = point
+    M = inf.frame_information(H, VX, jac)
+    sd = inf.drift_bound(M, n, window, before_frames=n_o)
+    assert sd == pytest.approx(_stacked_drift_bound(jac, n, n_o, window), rel=1e-6)
+    with pytest.raises(ValueError, match="within the 4 drift frames"):
+        inf.drift_bound(M, 4, (2, 4))
+
+
+def test_a_drift_is_found_where_it_starts():
+    t = np.arange(40)
+    D = np.zeros((40, 3))
+    D[10:30] = np.outer(t[10:30] - 10, [-1e-4, -5e-5, 0.0])
+    D[30:] = D[29]
+    assert inf.drift_start(D, 25) == 10 and inf.drift_start(D, 29) == 10
+    assert inf.drift_start(D, 35) is None and inf.drift_start(D, 5) is None
+
+
 def test_with_the_day_known_it_is_the_per_frame_bound_over_the_frames(point):
     """The paper's gas path, T2 (nearly) exact and every frame with the window's health: the
     per-frame Cramér-Rao bound of :func:`information_bound` (its own linearization, at the coupled

@@ -218,8 +218,10 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
     over4 = [n for n in names if suite[n][-1] > SUITE_BAR]
     lines += ["", f"Flights whose floor at T2 1 K is above the issue's {SUITE_BAR:g} %: "
               + (", ".join(over) if over else "none") + "; without T3: " + (", ".join(over4) if over4 else "none")
-              + ". A drifting health has no floor here (one unknown per "
-              "window is the bound's premise); slow_drift's windows are judged on the drift.", ""]
+              + ". A window whose health drifts gets the floor of an estimator told that the drift is a straight "
+              "line and when it began (`drift_bound`: its level and rate unknown, every frame of the drift used): "
+              "one that is not told can only do worse. slow_drift's first window (60-70 s, the health a quarter "
+              "of the way down) is its worst: a true D_gas of -0.004 leaves 2 % of E1 to 8e-5 of error.", ""]
     path = out_dir / "bound.md"
     tmp = path.with_suffix(".md.tmp")
     tmp.write_text("\n".join(lines))

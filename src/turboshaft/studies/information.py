@@ -27,6 +27,13 @@ estimator, is what an E1 relative to a true -0.01 is limited by. T3 (T2 times th
 temperature ratio) reads the day: with it (``channels``, by default the contract's
 :data:`~turboshaft.signals.RESIDUAL_CHANNELS`) the day's bound over 40 s falls from 0.035 to 0.015 K
 and the nine points' floor from 1.29 / 2.34 % (mean / worst) to 0.70 / 1.08 %.
+
+**A drift.** :func:`drift_bound` is the floor of a window whose health moves along a line (its
+level and rate unknown, every frame since the drift began): the floor of an estimator *told*
+the drift is straight and when it started. On the suite's slow_drift (D_com 0 -> -0.02 and D_gas
+0 -> -0.015 over 240 s), seed 0's operating points, measured: 2.12 % at 60-70 s, 0.82 % at
+120-130 s, 0.46 % at 180-190 s — at 60 s the true D_gas is -0.004, and 2 % of it is 8e-5, the
+bound's own standard deviation there (7.7e-5).
 """
 
 from __future__ import annotations
@@ -117,6 +124,54 @@ def gas_path_jacobian(H: float, Vx: float, delta_T: float, Ng: float, Np: float,
     return z0, J
 
 
+def frame_information(H: float, Vx: float, jacobian, noise: dict | None = None,
+                      channels=RESIDUAL_CHANNELS) -> np.ndarray:
+    """One frame's Fisher information (4 x 4) on (D_com, D_gas, D_pow [1], delta_T [K]) at the
+    operating point of ``jacobian`` (:func:`gas_path_jacobian` over ``channels``, H [m], Vx [m/s]
+    its flight condition): the gas-path channels and T2 with the sensors' noise (``noise``; None:
+    the contract's), the speeds and the flight condition measured once a frame and marginalized."""
+    z0, J = jacobian
+    m = len(channels)
+    if len(z0) != m + 1:
+        raise ValueError(f"the jacobian has {len(z0) - 1} gas-path channels, not those of {channels}")
+    values = np.exp(z0[:m])
+    noise = {**DEFAULT_NOISE, **(noise or {})}
+    sd_z = np.array([*(noise_sd(c, v, noise) / v for c, v in zip(channels, values)), noise_sd("T2", z0[m], noise)])
+    # the speeds' noise is absolute (their reading does not enter it), the flight condition's too
+    sd_nu = np.array([noise_sd(c, v, noise) for c, v in zip(("Ng", "Np", "H", "Vx"), (0.0, 0.0, H, Vx))])
+    J_nu = J[:, 4:]
+    S = np.diag(np.maximum(sd_z, 1e-12) ** 2) + J_nu @ np.diag(sd_nu**2) @ J_nu.T
+    A = J[:, :4]                                   # on (D_com, D_gas, D_pow, delta_T)
+    return A.T @ np.linalg.solve(S, A)
+
+
+def drift_bound(M: np.ndarray, drift_frames: int, window: tuple[int, int], before_frames: int = 0) -> np.ndarray:
+    """Cramér-Rao bound [1] on the standard deviation of the *window mean* of D_com, D_gas,
+    D_pow when the health drifts along a line: D(i) = D0 + r i over the ``drift_frames`` frames
+    since the drift began (D0 and the rate r unknown), the day an unknown constant read like the
+    rest, ``before_frames`` frames before the drift carrying another unknown health. ``window``:
+    the judged frames (first, last) counted from the drift's start, within the drift frames (an
+    estimator may use them all: the bound of a causal one is no lower). ``M``: one frame's
+    information (:func:`frame_information`), taken as constant along the drift. It is a floor for
+    an estimator told that the drift is a line and when it began — one that is not told can only
+    do worse."""
+    a, b = (int(v) for v in window)
+    n = int(drift_frames)
+    if not (0 <= a <= b < n):
+        raise ValueError(f"the window {window} must lie within the {n} drift frames")
+    i = np.arange(n, dtype=float)
+    s0, s1, s2 = float(n), float(i.sum()), float((i * i).sum())
+    Mh, Mhd, Md = M[:3, :3], M[:3, 3:], M[3:, 3:]
+    F = np.zeros((10, 10))                          # (D0, r, D before, the day)
+    F[0:3, 0:3], F[0:3, 3:6], F[3:6, 3:6] = s0 * Mh, s1 * Mh, s2 * Mh
+    F[0:3, 9:], F[3:6, 9:], F[9:, 9:] = s0 * Mhd, s1 * Mhd, (s0 + before_frames) * Md
+    F[6:9, 6:9], F[6:9, 9:] = (before_frames * Mh, before_frames * Mhd) if before_frames else (np.eye(3), 0.0)
+    F = np.triu(F) + np.triu(F, 1).T
+    c = np.zeros((3, 10))
+    c[:, 0:3], c[:, 3:6] = np.eye(3), 0.5 * (a + b) * np.eye(3)
+    return np.sqrt(np.diag(c @ np.linalg.solve(F, c.T)))
+
+
 def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_frames: int, delta_T: float = 0.0,
                  Ng: float | None = None, Np: float | None = None, noise: dict | None = None,
                  jacobian=None, channels=RESIDUAL_CHANNELS) -> tuple[np.ndarray, float]:
@@ -139,20 +194,7 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
             st, _ = coupled_trim(H, Vx, Health(**health), delta_T=delta_T)
             Ng, Np = st.Ng, st.Np
         jacobian = gas_path_jacobian(H, Vx, delta_T, Ng, Np, health, channels=channels)
-    z0, J = jacobian
-    m = len(channels)
-    if len(z0) != m + 1:
-        raise ValueError(f"the jacobian has {len(z0) - 1} gas-path channels, not those of {channels}")
-    values = np.exp(z0[:m])
-    noise = {**DEFAULT_NOISE, **(noise or {})}
-    sd_z = np.array([*(noise_sd(c, v, noise) / v for c, v in zip(channels, values)), noise_sd("T2", z0[m], noise)])
-    # the speeds' noise is absolute (their reading does not enter it), the flight condition's too
-    sd_nu = np.array([noise_sd(c, v, noise) for c, v in zip(("Ng", "Np", "H", "Vx"), (0.0, 0.0, H, Vx))])
-    # the nuisances (measured directly once a frame) marginalized: the per-frame covariance of z
-    J_nu = J[:, 4:]
-    S = np.diag(np.maximum(sd_z, 1e-12) ** 2) + J_nu @ np.diag(sd_nu**2) @ J_nu.T
-    A = J[:, :4]                                   # on (D_com, D_gas, D_pow, delta_T)
-    M = A.T @ np.linalg.solve(S, A)                # one frame's Fisher information
+    M = frame_information(H, Vx, jacobian, noise, channels)
     n_h, n_o = int(health_frames), int(day_frames) - int(health_frames)
     F = np.zeros((7, 7))                           # (D of the window, D before it, the day)
     for rows, n in ((np.r_[0:3, 6], n_h), (np.r_[3:6, 6], n_o)):
@@ -169,7 +211,9 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
     mean operating point and true health, with every frame since the health's last change and
     every frame since the day's last change (the flight's start but for an ISA-deviation ramp) —
     the most an estimator could have used, whatever it does in manoeuvres. A window whose health
-    drifts has no floor here (NaN): its health is not one unknown. ``noise``, ``channels`` as in
+    drifts along a straight line since the drift began gets :func:`drift_bound` (the line's level
+    and rate unknown, every frame of the drift to the window's end used; ``"drift": True``); one
+    that is not within one straight drift has no floor (NaN). ``noise``, ``channels`` as in
     window_bound."""
     from turboshaft.evaluation.flights import windows
 
@@ -183,12 +227,12 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
         k = int(np.flatnonzero(m)[-1])
         D = run.D_r[m].mean(axis=0)
         row = {"from": float(a), "to": float(b), "D_true": dict(zip(ESTIMATED, map(float, D)))}
+        n_d = int(np.sum(t[: k + 1] >= day_from - 1e-9))
         if np.ptp(run.D_r[m], axis=0).max() > 1e-12:
-            out.append({**row, "E1_floor_pct": float("nan"), "health_frames": 0, "day_frames": 0})
+            out.append({**row, **_drift_floor(run, m, k, n_d, D, noise, channels)})
             continue
         changed = np.flatnonzero(np.abs(run.D_r[: k + 1] - run.D_r[k]).max(axis=1) > 1e-12)
         n_h = k - (int(changed[-1]) if len(changed) else -1)
-        n_d = int(np.sum(t[: k + 1] >= day_from - 1e-9))
         H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
         health = dict(zip(ESTIMATED, map(float, D)))
         jac = gas_path_jacobian(H, Vx, sc.flight(b).delta_T, float(run.Ng_r[m].mean()), float(run.Np_r[m].mean()),
@@ -197,6 +241,39 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
         out.append({**row, "E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n_h), "day_frames": int(n_d),
                     "sd": sd.tolist(), "day_sd_K": sd_day})
     return out
+
+
+def drift_start(D: np.ndarray, k: int) -> int | None:
+    """The first frame of the straight drift of the health rows ``D`` (frames x 3) that ends at
+    frame ``k``: every frame-to-frame step from it to ``k`` the same (None when the health does
+    not move at ``k``)."""
+    inc = np.diff(D[: k + 1], axis=0)
+    if not len(inc) or np.abs(inc[-1]).max() <= 1e-15:
+        return None
+    same = np.all(np.abs(inc - inc[-1]) <= 1e-9 * np.abs(inc[-1]).max() + 1e-15, axis=1)
+    j = len(inc) - 1
+    while j >= 0 and same[j]:
+        j -= 1
+    return j + 1
+
+
+def _drift_floor(run, m: np.ndarray, k: int, n_d: int, D: np.ndarray, noise, channels) -> dict:
+    """The floor of a window whose health drifts (:func:`drift_bound`); NaN when the window is
+    not within one straight drift."""
+    sc = run.scenario
+    first = int(np.flatnonzero(m)[0])
+    start = drift_start(run.D_r, k)
+    if start is None or first < start:
+        return {"E1_floor_pct": float("nan"), "health_frames": 0, "day_frames": int(n_d)}
+    n = k - start + 1
+    H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
+    health = dict(zip(ESTIMATED, map(float, D)))
+    jac = gas_path_jacobian(H, Vx, sc.flight(float(run.t[k])).delta_T, float(run.Ng_r[m].mean()),
+                            float(run.Np_r[m].mean()), health, channels=channels)
+    M = frame_information(H, Vx, jac, noise, channels)
+    sd = drift_bound(M, n, (first - start, k - start), before_frames=max(0, n_d - n))
+    return {"E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n), "day_frames": int(n_d), "sd": sd.tolist(),
+            "drift": True}
 
 
 def estimator_noise(estimator, x0: np.ndarray) -> np.ndarray:

@@ -29,7 +29,7 @@ from turboshaft.training.tracking import SETTINGS, GainData, gains
 
 #: the searched values (the paper's v = 1.2, gamma = 2^18, Q = 300 inside each range, not on an edge)
 V_GRID = (0.6, 0.9, 1.2, 1.8, 2.4)
-GAMMA_GRID = (2.0**10, 2.0**12, 2.0**14, 2.0**18, 2.0**22)
+GAMMA_GRID = (2.0**4, 2.0**6, 2.0**8, 2.0**10, 2.0**12, 2.0**14, 2.0**18)
 Q_GRID = (100, 200, 300, 450, 600)
 FOLDS = 3
 #: a setting whose loop contracts slower than this anywhere held out is not chosen
