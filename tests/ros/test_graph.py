@@ -291,7 +291,8 @@ def test_bench_ros_reports_latency_rate_and_memory():
     r = run(n_frames=60, log=lambda *a: None)
     assert r["frames_lost"] == 0 and r["latency_ms"]["frames"] == 40
     assert 0 < r["latency_ms"]["median"] <= r["latency_ms"]["p99"]
-    assert r["lockstep_frames_per_s"] > 0
+    assert r["lockstep_frames_per_s"] > 0 and r["baseline_frames_per_s"] > 0
+    assert r["latency_ratio_to_baseline"] > 0 and r["baseline_method"] == "mrr-level"
     assert all(v > 10 for v in r["graph_peak_rss_mib"].values())
 
 

@@ -6,12 +6,18 @@
   time is reported beside it;
 * lockstep frame rate: each frame sent from the callback of the last estimate, as the host
   does, none lost (target >= 600/s);
+* the same round trips to a slave running :data:`BASELINE_METHOD` (the level-line estimator,
+  the default before the tracking gain, its onboard model in steady balance): the default's
+  per-frame cost against it, same run (issue 20: within 1.2x);
 * resident memory of host, slave and recorder during a lockstep Fig. 7 run.
 """
 
 from __future__ import annotations
 
 import sys
+
+#: the slave's method the default is compared with, same run
+BASELINE_METHOD = "mrr-level"
 
 
 def _frames(n: int) -> list[dict]:
@@ -35,7 +41,14 @@ def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     log("lockstep round trips to the slave (the first 20 frames warm up and are not timed) ...")
     sl = lockstep(domain, frames, [sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p",
                                     "wait_subscribers:=1"])
+    log(f"the same round trips to a slave running {BASELINE_METHOD} (the earlier default) ...")
+    base = lockstep(domain, frames, [sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p",
+                                      "wait_subscribers:=1", "-p", f"method:={BASELINE_METHOD}"])
     out = {"latency_ms": sl["latency_ms"], "slave_estimator_us": sl["estimator_us"],
+           "baseline_method": BASELINE_METHOD, "baseline_latency_ms": base["latency_ms"],
+           "baseline_estimator_us": base["estimator_us"], "baseline_frames_per_s": base["frames_per_s"],
+           "latency_ratio_to_baseline": sl["latency_ms"]["median"] / base["latency_ms"]["median"],
+           "estimator_ratio_to_baseline": sl["estimator_us"]["median"] / base["estimator_us"]["median"],
            "lockstep_frames_per_s": sl["frames_per_s"], "frames_lost": sl["frames_lost"],
            "slave_rss_mib": sl["slave_rss_mib"], "echo_latency_ms": echo["latency_ms"],
            "echo_frames_per_s": echo["frames_per_s"], "echo_frames_lost": echo["frames_lost"],
@@ -60,6 +73,10 @@ def format_table(r: dict) -> str:
         f"  baseline, an echo node with no estimator (same run): median {r['echo_latency_ms']['median']:.2f} ms, "
         f"p99 {r['echo_latency_ms']['p99']:.2f} ms, {r['echo_frames_per_s']:.0f} frames/s; slave/echo median "
         f"{r['latency_ratio_to_echo']:.2f}x",
+        f"  slave running {r['baseline_method']} (the earlier default, same run): round trip median "
+        f"{r['baseline_latency_ms']['median']:.2f} ms, estimator median {r['baseline_estimator_us']['median']:.1f} us, "
+        f"{r['baseline_frames_per_s']:.0f} frames/s; the default against it: round trip "
+        f"{r['latency_ratio_to_baseline']:.2f}x, estimator {r['estimator_ratio_to_baseline']:.2f}x",
         f"  whole graph, Fig. 7 lockstep incl. start-up: {r['graph_fig7_wall_s']:.1f} s "
         f"({r['graph_frames_per_s']:.0f} frames/s overall)",
         "  peak resident memory: " + ", ".join(f"{k} {v:.0f} MiB" for k, v in r["graph_peak_rss_mib"].items()),
