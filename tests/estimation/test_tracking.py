@@ -134,7 +134,10 @@ def test_training_the_gain_end_to_end_on_a_small_design(tmp_path, monkeypatch):
     ok = [r["cv_G_rel_pct"] for r in rows if r["contraction_max"] < ts.CONTRACTION_LIMIT]
     assert ok == sorted(ok)
     chosen = ts.choose(rows)
-    assert chosen["cv_G_rel_pct"] <= min(ok) + chosen["cv_G_rel_fold_std_pct"] + rows[0]["cv_G_rel_fold_std_pct"]
+    margin = max(rows[0]["cv_G_rel_fold_std_pct"], ts.TOLERANCE * min(ok))
+    assert chosen["cv_G_rel_pct"] <= min(ok) + margin
+    assert not any(r["Q"] < chosen["Q"] and r["cv_G_rel_pct"] <= min(ok) + margin for r in rows
+                   if r["contraction_max"] < ts.CONTRACTION_LIMIT)          # the smallest such Q
     assert ts.on_edge({"v": 0.9, "gamma": 2.0**18, "Q": 40}, (0.9, 1.8), (2.0**18,), (20, 40, 60)) == [
         "v = 0.9 (searched 0.9..1.8)"]
     out = tracking.train(tmp_path / "g.npz", data=data, log=lambda *a: None, Q=chosen["Q"], v=chosen["v"],

@@ -95,7 +95,7 @@ def _tracking(args) -> int:
         chosen = ts.choose(rows)
         log(ts.format_table(rows))
         edge = ts.on_edge(chosen)
-        log(f"chosen (smallest Q within one fold sd of the best): v = {chosen['v']:g}, gamma = 2^"
+        log(f"chosen (the smallest Q within {100 * ts.TOLERANCE:g} % or one fold sd of the best): v = {chosen['v']:g}, gamma = 2^"
             f"{math.log2(chosen['gamma']):.0f}, Q = {chosen['Q']}"
             + (f"; on the edge of the searched range: {', '.join(edge)}" if edge else ""))
         settings = {"v": chosen["v"], "gamma": chosen["gamma"], "Q": chosen["Q"]}

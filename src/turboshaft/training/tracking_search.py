@@ -9,8 +9,8 @@ loop takes — with the worst contraction of the loop there (the spectral radius
 must stay below :data:`CONTRACTION_LIMIT`) as a constraint. Searched: kernel width v,
 regularization gamma and Q; one fit at the largest Q gives every smaller Q of the same greedy
 path (``keep_coef_at``), so Q costs nothing extra. The choice (:func:`choose`) is the smallest
-Q within one fold standard deviation of the best error. The flight suite and the case studies
-are never looked at.
+Q within :data:`TOLERANCE` (or one fold standard deviation, if wider) of the best error. The
+flight suite and the case studies are never looked at.
 """
 
 from __future__ import annotations
@@ -28,12 +28,17 @@ from turboshaft.signals import UNITS
 from turboshaft.training.tracking import SETTINGS, GainData, gains
 
 #: the searched values (the paper's v = 1.2, gamma = 2^18, Q = 300 inside each range, not on an edge)
-V_GRID = (0.6, 0.9, 1.2, 1.8, 2.4)
-GAMMA_GRID = (2.0**4, 2.0**6, 2.0**8, 2.0**10, 2.0**12, 2.0**14, 2.0**18)
+V_GRID = (0.3, 0.45, 0.6, 0.9, 1.2)
+GAMMA_GRID = (2.0**2, 2.0**4, 2.0**6, 2.0**8, 2.0**10, 2.0**18)
 Q_GRID = (100, 200, 300, 450, 600)
 FOLDS = 3
 #: a setting whose loop contracts slower than this anywhere held out is not chosen
 CONTRACTION_LIMIT = 0.5
+#: how much worse (relative) than the best a smaller Q may be and still be chosen: the gain's
+#: error sets the loop's step, not its fixed point, and 2 % of a 9 % error is 0.2 % of the step
+#: (the folds of 1,365 points put one standard deviation at 0.5 % of the error: a Q a third
+#: larger, a predict a third dearer, for what no flight can tell)
+TOLERANCE = 0.02
 
 
 def _folds(n: int, k: int, seed: int) -> list[np.ndarray]:
@@ -80,16 +85,17 @@ def search(data: GainData, v_grid=V_GRID, gamma_grid=GAMMA_GRID, q_grid=Q_GRID, 
     return sorted(rows, key=lambda r: (r["contraction_max"] >= CONTRACTION_LIMIT, r["cv_G_rel_pct"]))
 
 
-def choose(rows: list[dict]) -> dict:
+def choose(rows: list[dict], tolerance: float = TOLERANCE) -> dict:
     """The chosen setting: the smallest Q whose held-out error is within one fold standard
-    deviation of the best (the one-standard-error rule: the held-out error flattens with Q while
-    the predict cost grows with it), the best of that Q; only settings within
-    :data:`CONTRACTION_LIMIT`."""
+    deviation of the best or within ``tolerance`` of it (relative), whichever is wider — the
+    held-out error flattens with Q while the predict cost grows with it — the best of that Q;
+    only settings within :data:`CONTRACTION_LIMIT`."""
     ok = [r for r in rows if r["contraction_max"] < CONTRACTION_LIMIT]
     if not ok:
         raise RuntimeError(f"no searched setting keeps the loop's contraction below {CONTRACTION_LIMIT}")
     top = min(ok, key=lambda r: r["cv_G_rel_pct"])
-    near = [r for r in ok if r["cv_G_rel_pct"] <= top["cv_G_rel_pct"] + top["cv_G_rel_fold_std_pct"]]
+    margin = max(top["cv_G_rel_fold_std_pct"], tolerance * top["cv_G_rel_pct"])
+    near = [r for r in ok if r["cv_G_rel_pct"] <= top["cv_G_rel_pct"] + margin]
     q = min(r["Q"] for r in near)
     return min((r for r in near if r["Q"] == q), key=lambda r: r["cv_G_rel_pct"])
 
