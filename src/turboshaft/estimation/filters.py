@@ -154,7 +154,7 @@ class ChangeDetectingMean(FilterState):
         s = np.sqrt(self.var)
         e = (x[:m] - self.y[:m]) / s[:m]
         if self.clip is not None:              # one wild frame cannot raise the alarm alone
-            e = np.clip(e, -self.clip, self.clip)
+            e = np.minimum(np.maximum(e, -self.clip), self.clip)    # np.clip, without its wrapper's cost
         self.gp = np.maximum(0.0, self.gp + e - self.k)
         self.gm = np.maximum(0.0, self.gm - e - self.k)
         if self.onset:
@@ -173,7 +173,8 @@ class ChangeDetectingMean(FilterState):
             self._line = None
             self.trending = None
             return self._out(m)
-        ec = np.clip(x - self.y, -3 * s, 3 * s)
+        s3 = 3.0 * s
+        ec = np.minimum(np.maximum(x - self.y, -s3), s3)
         self.var = self.var + self.b * (ec * ec - self.var)
         self.n = min(self.n + 1, self.n_max)
         self.y = self.y + (x - self.y) / self.n
@@ -189,7 +190,8 @@ class ChangeDetectingMean(FilterState):
             return self.y
         mean_c = self.y[m:]
         if level is None or self.trending is None or not self.trending.any():
-            self.carried = np.tile(mean_c, (m, 1))
+            self.carried = np.empty((m, len(mean_c)))
+            self.carried[:] = mean_c
         else:
             self.carried = np.where(self.trending[:, None], level[m:][None, :], mean_c[None, :])
         return self.y
@@ -220,7 +222,7 @@ class ChangeDetectingMean(FilterState):
         # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
         v_slope = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 * self.var[:m]
         self.trending = np.abs(slope[:m]) > self.trend_z * np.sqrt(v_slope)
-        self.y = np.r_[np.where(self.trending, level[:m], self.y[:m]), self.y[m:]]
+        self.y = np.concatenate((np.where(self.trending, level[:m], self.y[:m]), self.y[m:]))
         return self._out(m, level)
 
     def _add_onset(self, x: np.ndarray) -> None:
@@ -229,10 +231,11 @@ class ChangeDetectingMean(FilterState):
         if self._sums is None:
             self._sums = (np.zeros((2 * m, len(x))), np.zeros(2 * m))
         S, N = self._sums
-        live = np.concatenate([self.gp, self.gm]) > 0.0
-        S[~live], N[~live] = 0.0, 0.0
-        S[live] += x
-        N[live] += 1
+        live = (np.concatenate((self.gp, self.gm)) > 0.0).astype(float)
+        S += x                                   # every sum on, then those that stand at 0 cleared
+        S *= live[:, None]
+        N += 1.0
+        N *= live
 
 
 def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
