@@ -152,6 +152,24 @@ def test_an_onset_restart_starts_the_mean_where_the_change_began():
         make_filter("cusum:8:30:4:later")
 
 
+def test_a_state_taken_back_replays_the_same_frames_the_same_way():
+    """What the look-back of a manoeuvre relies on (QuasiSteady.guard): a filter restored to a
+    kept state answers the same frames as it did the first time — an onset restart included,
+    whose sums were once updated in place and so not taken back."""
+    rng = np.random.default_rng(4)
+    f = make_filter("cusum:12:30:3:onset,trend", carry=1)
+    for x in rng.normal(0.0, 1.0, (300, 3)):
+        f(x)
+    kept = f.state()
+    step = rng.normal(0.0, 1.0, (60, 3)) + [4.0, 0.0, 0.0]
+    first = [np.array(f(x), float) for x in step]
+    alarms = f.alarms
+    f.restore(kept)
+    again = [np.array(f(x), float) for x in step]
+    assert alarms >= 1 and f.alarms == alarms
+    np.testing.assert_array_equal(np.array(again), np.array(first))
+
+
 def test_a_trend_is_followed_without_lag_and_a_constant_is_still_a_mean():
     """cusum:...:trend: on a ramp of 0.02 in 600 s (issue 20's drift) under white noise of
     1.4e-3 a frame, the plain mean lags by about the ramp's change in its 30 s memory and its

@@ -232,10 +232,8 @@ class ChangeDetectingMean(FilterState):
             self._sums = (np.zeros((2 * m, len(x))), np.zeros(2 * m))
         S, N = self._sums
         live = (np.concatenate((self.gp, self.gm)) > 0.0).astype(float)
-        S += x                                   # every sum on, then those that stand at 0 cleared
-        S *= live[:, None]
-        N += 1.0
-        N *= live
+        # new arrays, not updated in place: a state kept for the look-back (``state``) keeps its own
+        self._sums = ((S + x) * live[:, None], (N + 1.0) * live)
 
 
 def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
