@@ -56,9 +56,14 @@ def ram_inlet(T0: float, p0: float, speed: float, recovery: float = 1.0) -> tupl
         raise EnvelopeError(f"forward speed {speed!r} m/s must be a finite non-negative number")
     if not 0.0 <= recovery <= 1.0:
         raise ValueError(f"ram recovery {recovery!r} must lie in [0, 1]")
-    T2 = gas.T_from_h(gas.h(T0) + 0.5 * speed * speed, 0.0, T_guess=T0)
+    T2 = _ram_T2(T0, speed)
     p2_isentropic = p0 * math.exp((gas.phi(T2) - gas.phi(T0)) / gas.R_AIR)
     return T2, p0 + recovery * (p2_isentropic - p0)
+
+
+def _ram_T2(T0: float, speed: float) -> float:
+    """The inlet total temperature [K] of :func:`ram_inlet` alone (the pressure not computed)."""
+    return gas.T_from_h(gas.h(T0) + 0.5 * speed * speed, 0.0, T_guess=T0)
 
 
 def delta_T_from_inlet(altitude: float, speed: float, T2: float) -> float:
@@ -68,11 +73,13 @@ def delta_T_from_inlet(altitude: float, speed: float, T2: float) -> float:
     iteration on dT2/dT0 = cp(T0)/cp(T2) ~ 1 (converged to 1e-9 K in three steps at 50 m/s)."""
     if not math.isfinite(T2) or T2 <= 0.0:
         raise EnvelopeError(f"inlet temperature {T2!r} K is not a positive number")
+    if not math.isfinite(speed) or speed < 0.0:
+        raise EnvelopeError(f"forward speed {speed!r} m/s must be a finite non-negative number")
     T_std = isa(altitude).T
-    dT = T2 - ram_inlet(T_std, P_SL, speed)[0]
+    dT = T2 - _ram_T2(T_std, speed)
     for _ in range(3):
         T0 = T_std + dT
         if T0 <= 0.0:
             raise EnvelopeError(f"inlet temperature {T2} K implies a static temperature below 0 K")
-        dT += T2 - ram_inlet(T0, P_SL, speed)[0]
+        dT += T2 - _ram_T2(T0, speed)
     return dT
