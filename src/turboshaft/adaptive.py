@@ -166,7 +166,7 @@ class AdaptiveModel:
                  onboard: str | None = None, accel_window: float | None = ACCEL_WINDOW):
         self.estimator = as_estimator(estimator, method)
         self.method = method
-        known = registry.METHODS.get(method)
+        known = registry.defaults_for(method, self.estimator)
         if estimate_filter is None:
             estimate_filter = known.filter if known else "none"
         self.onboard = onboard if onboard is not None else (known.onboard if known else "steady")

@@ -142,3 +142,10 @@ def test_an_unknown_onboard_model_is_refused_and_each_method_has_its_own():
         AdaptiveModel(KnownHealth(), onboard="dynamic")
     assert AdaptiveModel(method="mrr").onboard == "gas-path"
     assert AdaptiveModel(method="mrr-paper").onboard == "steady"      # the paper's reproduction, unchanged
+    # a model file of the other learned kind keeps the defaults of its kind, not the name's
+    from turboshaft.estimation.registry import METHODS, shipped_model_path
+
+    level = AdaptiveModel(shipped_model_path("mrr-level"), method="mrr")
+    assert (level.onboard, level.filter_spec) == ("steady", METHODS["mrr-level"].filter)
+    gain = AdaptiveModel(shipped_model_path("mrr"), method="mrr-paper")
+    assert (gain.onboard, gain.filter_spec) == ("gas-path", METHODS["mrr"].filter)

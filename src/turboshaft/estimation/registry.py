@@ -43,6 +43,7 @@ class Method:
     model_file: str | None = None    # package data file of a shipped method
     filter: str = "none"             # default filter of the adaptive loop (filters.make_filter)
     onboard: str = "steady"          # how the onboard model is solved (turboshaft.estimation.fuel.ONBOARD)
+    gain: bool = False               # its model file is a tracking gain (turboshaft.estimation.tracking)
 
 
 #: The filter on learned estimates before they correct the onboard model, chosen on the case
@@ -58,7 +59,7 @@ LEARNED_FILTER = "cusum"
 TRACKING_FILTER = "cusum:12:30:3:onset,trend"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
-    Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path"),
+    Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path", gain=True),
     Method("mrr-level", "MRR-LSSVR (level line)", "shipped", "estimator_mrr_level.npz", LEARNED_FILTER),
     Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
     Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
@@ -73,6 +74,21 @@ def method(name: str) -> Method:
         return METHODS[name]
     except KeyError:
         raise EstimatorError(f"unknown estimation method {name!r}; methods: {', '.join(METHODS)}") from None
+
+
+def defaults_for(name: str, estimator) -> Method | None:
+    """The registry entry whose defaults (filter, onboard model) suit ``estimator`` run as method
+    ``name``: the method's own, unless its model file is of the other learned kind — a tracking
+    gain given to a level-line method, or a level-line map to ``mrr`` — whose defaults are then
+    those of the shipped method of that kind (``mrr``, ``mrr-level``). None for a name not
+    registered."""
+    m = METHODS.get(name)
+    if m is None or m.kind == "model-based":
+        return m
+    tracking = bool(getattr(estimator, "tracks_onboard", False))
+    if m.gain == tracking:
+        return m
+    return next(o for o in METHODS.values() if o.kind == "shipped" and o.gain == tracking)
 
 
 def shipped_model_path(name: str = "mrr") -> Path:

@@ -78,7 +78,7 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
                 if r is None:
                     continue
             counts["frames"] += 1
-            for topic, out_msg in ((topics.HEALTH, convert.health_estimate_msg(r, msg.header.stamp, "mrr")),
+            for topic, out_msg in ((topics.HEALTH, convert.health_estimate_msg(r, msg.header.stamp, model.method)),
                                    (topics.OUTPUT, convert.output_msg(r, msg.header.stamp))):
                 w.add_message(channels[topic], log_time=message.log_time, data=serialize_message(out_msg),
                               publish_time=message.publish_time, sequence=seq[topic])
