@@ -101,7 +101,7 @@ def shipped_frame_us(repeats: int = 2000) -> dict:
     """One frame's estimator cost of the shipped methods on a frame of the fig7 case: ``mrr-level`` and
     ``mrr-paper`` (``estimate``: the learned map), ``mrr`` (``correct``: its learned gain at
     the operating point and the step on the onboard model's residuals; the onboard solve it
-    shares with every method is not counted)."""
+    shares with every method is not counted) and ``mrr predict`` (the gain's predict alone)."""
     from turboshaft.estimation.registry import create
     from turboshaft.signals import CHANNELS
 
@@ -111,6 +111,7 @@ def shipped_frame_us(repeats: int = 2000) -> dict:
     model = x[[CHANNELS.index(c) for c in track.channels]] * 1.001
     D = np.zeros(len(track.unknowns))
     out["mrr"] = latency_us(lambda: track.correct(x, model, D), repeats=repeats)
+    out["mrr predict"] = latency_us(lambda: track.predict(x), repeats=repeats)   # G and S alone, no step
     return out
 
 
