@@ -20,36 +20,43 @@ def point():
     return st, inf.gas_path_jacobian(H, VX, 0.0, st.Ng, st.Np, HEALTH)
 
 
-def _stacked_bound(jac, n_h: int, n_o: int, Ng: float, Np: float) -> tuple[np.ndarray, float]:
-    """The same problem as one weighted least squares over every frame's own unknowns: the
-    window's health, the other frames' health, the day, and each frame's Ng, Np, H, Vx, these
-    measured directly besides the gas path and T2; the covariance of its solution, inverted whole."""
+def _stacked_covariance(jac, n_frames: int, n_shared: int, health_terms, drop=()) -> np.ndarray:
+    """One weighted least squares over every frame: ``n_shared`` unknowns shared by the frames
+    (the last of them the day) and each frame's own Ng, Np, H, Vx, these measured directly
+    besides the gas path and T2; ``health_terms(f)``: frame f's health as (first column, coefficient)
+    pairs over the shared unknowns; ``drop``: shared columns not in the problem. The covariance
+    of its solution, inverted whole."""
     z0, J = jac
-    n = n_h + n_o
-    n_par = 7 + 4 * n
-    rows, sig = [], []
     m = len(RESIDUAL_CHANNELS)
     values = np.exp(z0[:m])
     sd_z = [DEFAULT_NOISE[c] if c in ("p3", "p44") else DEFAULT_NOISE[c] / v for c, v in zip(RESIDUAL_CHANNELS, values)]
     sd_z.append(DEFAULT_NOISE["T2"])
-    for k in range(n):
-        health_cols = np.r_[0:3] if k < n_h else np.r_[3:6]
+    n_par = n_shared + 4 * n_frames
+    rows, sig = [], []
+    for f in range(n_frames):
+        own = n_shared + 4 * f
         for i in range(m + 1):
             r = np.zeros(n_par)
-            r[health_cols] = J[i, :3]
-            r[6] = J[i, 3]
-            r[7 + 4 * k: 11 + 4 * k] = J[i, 4:]
+            for col, coeff in health_terms(f):
+                r[col:col + 3] = coeff * J[i, :3]
+            r[n_shared - 1] = J[i, 3]
+            r[own:own + 4] = J[i, 4:]
             rows.append(r)
             sig.append(sd_z[i])
         for j, c in enumerate(("Ng", "Np", "H", "Vx")):
             r = np.zeros(n_par)
-            r[7 + 4 * k + j] = 1.0
+            r[own + j] = 1.0
             rows.append(r)
             sig.append(DEFAULT_NOISE[c])
-    A, w = np.array(rows), 1.0 / np.array(sig)
-    if n_o == 0:
-        A = np.delete(A, np.r_[3:6], axis=1)
-    C = np.linalg.inv((A * w[:, None] ** 2).T @ A)
+    A, w = np.delete(np.array(rows), list(drop), axis=1), 1.0 / np.array(sig)
+    return np.linalg.inv((A * w[:, None] ** 2).T @ A)
+
+
+def _stacked_bound(jac, n_h: int, n_o: int) -> tuple[np.ndarray, float]:
+    """The window bound's problem frame by frame: the window's health (columns 0-2), the other
+    frames' health (3-5), the day (6)."""
+    C = _stacked_covariance(jac, n_h + n_o, 7, lambda f: [(0 if f < n_h else 3, 1.0)],
+                            drop=() if n_o else range(3, 6))
     day = 6 if n_o else 3
     return np.sqrt(np.diag(C)[:3]), float(np.sqrt(C[day, day]))
 
@@ -58,44 +65,20 @@ def _stacked_bound(jac, n_h: int, n_o: int, Ng: float, Np: float) -> tuple[np.nd
 def test_the_window_bound_is_the_direct_solve_of_every_frame(point, n_h, n_o):
     st, jac = point
     sd, day = inf.window_bound(H, VX, HEALTH, n_h, n_h + n_o, Ng=st.Ng, Np=st.Np, jacobian=jac)
-    sd_ref, day_ref = _stacked_bound(jac, n_h, n_o, st.Ng, st.Np)
+    sd_ref, day_ref = _stacked_bound(jac, n_h, n_o)
     assert sd == pytest.approx(sd_ref, rel=1e-6) and day == pytest.approx(day_ref, rel=1e-6)
 
 
 def _stacked_drift_bound(jac, n: int, n_o: int, window: tuple[int, int]) -> np.ndarray:
-    """A drift written out frame by frame: frame k of the drift has the health D0 + r k (D0, r
-    unknown), the n_o frames before it another unknown health, the day one unknown, each frame its
-    own Ng, Np, H, Vx measured directly; the window mean's covariance from the whole inverse."""
-    z0, J = jac
-    m = len(RESIDUAL_CHANNELS)
-    values = np.exp(z0[:m])
-    sd_z = [DEFAULT_NOISE[c] if c in ("p3", "p44") else DEFAULT_NOISE[c] / v for c, v in zip(RESIDUAL_CHANNELS, values)]
-    sd_z.append(DEFAULT_NOISE["T2"])
-    total = n + n_o
-    n_par = 10 + 4 * total
-    rows, sig = [], []
-    for f in range(total):
+    """A drift frame by frame: frame k of the drift has the health D0 + r k (D0 columns 0-2, r
+    3-5), the n_o frames before it another unknown health (6-8), the day (9); the window mean's
+    standard deviation from the whole inverse."""
+    def terms(f):
         k = f - n_o                                   # the drift's frame count (negative: before it)
-        for i in range(m + 1):
-            r = np.zeros(n_par)
-            if k >= 0:
-                r[0:3], r[3:6] = J[i, :3], k * J[i, :3]
-            else:
-                r[6:9] = J[i, :3]
-            r[9] = J[i, 3]
-            r[10 + 4 * f: 14 + 4 * f] = J[i, 4:]
-            rows.append(r)
-            sig.append(sd_z[i])
-        for j, c in enumerate(("Ng", "Np", "H", "Vx")):
-            r = np.zeros(n_par)
-            r[10 + 4 * f + j] = 1.0
-            rows.append(r)
-            sig.append(DEFAULT_NOISE[c])
-    A, w = np.array(rows), 1.0 / np.array(sig)
-    if n_o == 0:
-        A = np.delete(A, np.r_[6:9], axis=1)
-    C = np.linalg.inv((A * w[:, None] ** 2).T @ A)
-    c = np.zeros((3, A.shape[1]))
+        return [(0, 1.0), (3, float(k))] if k >= 0 else [(6, 1.0)]
+
+    C = _stacked_covariance(jac, n + n_o, 10, terms, drop=() if n_o else range(6, 9))
+    c = np.zeros((3, len(C)))
     c[:, 0:3], c[:, 3:6] = np.eye(3), 0.5 * sum(window) * np.eye(3)
     return np.sqrt(np.diag(c @ C @ c.T))
 
