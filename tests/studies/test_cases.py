@@ -28,8 +28,8 @@ def test_selected_mrr_reaches_the_papers_accuracy_over_ten_seeds(seed_runs, meth
     """The default (the tracking gain, trained over the engine's operating range, not on these
     points' line) and the level-line model with its cross-validated settings: worst point (mean
     over 10 seeds) <= 1.5 %, mean over points <= 1.0 %, E2 <= 0.3 % in every run, response at
-    Figs 6 and 7 <= 9 s (the paper: about 9 and 8 s). Measured (10 seeds): mrr 0.77 / 1.34 %,
-    E2 worst 0.18 %, 3.8 / 7.8 s; mrr-level 0.74 / 1.16 %, 0.22 %, 2.0 / 8.8 s."""
+    Figs 6 and 7 <= 9 s (the paper: about 9 and 8 s). Measured (10 seeds): mrr 0.77 / 1.45 %
+    (table2_2), E2 worst 0.18 %, 3.8 / 7.9 s; mrr-level 0.74 / 1.16 %, 0.22 %, 2.0 / 8.8 s."""
     e1 = {p: np.mean([r["E1_max_pct"] for r in seed_runs[(method, p)]]) for p in paper.POINTS}
     assert max(e1.values()) <= 1.5, e1
     assert np.mean(list(e1.values())) <= 1.0, e1
