@@ -349,7 +349,7 @@ class AdaptiveModel:
         t0 = time.perf_counter()
         D_model = np.array([getattr(health, n) for n in ESTIMATED])
         if self._tracks_day:
-            D_model = np.r_[D_model, self._cond.delta_T]
+            D_model = np.append(D_model, self._cond.delta_T)
         model_values = np.array([getattr(state, c) for c in self.estimator.channels])
         y, S = self.estimator.correct_all(x, model_values, D_model)
         dt_est = time.perf_counter() - t0
@@ -360,7 +360,7 @@ class AdaptiveModel:
                 self._tracked = self.filter(y[:3])
             else:
                 self._S = S
-                self.filter(np.r_[y[:3] + S * (self._day - y[3]), self._day])
+                self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day))
                 self._tracked = self._referred()
         elif self.filter.y is not None:
             self._tracked = self._referred() if self._refers_day else np.array(self.filter.y, float)    # held (or put back)

@@ -16,11 +16,13 @@ from turboshaft.signals import FRAME_DT
 
 
 class FilterState:
-    """What the adaptive loop may take back: a filter's whole state, copied (arrays and lists
-    copied, the rest immutable; a deep copy cost 40 us a frame), and restored."""
+    """What the adaptive loop may take back: a filter's whole state, and restored. A filter of
+    this module never updates an array or a list of its state in place — each frame binds new
+    ones — so the state is a shallow copy of its attributes (a deep copy cost 40 us a frame, a
+    copy of every array 15 us; kept every frame for a manoeuvre's look-back)."""
 
     def state(self) -> dict:
-        return {k: v.copy() if isinstance(v, (np.ndarray, list)) else v for k, v in self.__dict__.items()}
+        return dict(self.__dict__)
 
     def restore(self, state: dict) -> None:
         self.__dict__.update(state)
@@ -144,7 +146,7 @@ class ChangeDetectingMean(FilterState):
             self._first = [x]
             return self._out(m)
         if self.var is None:                   # seed the scatter from the first frames
-            self._first.append(x)
+            self._first = [*self._first, x]
             self.n += 1
             self.y = self.y + (x - self.y) / self.n
             if len(self._first) >= self.warmup:
@@ -169,7 +171,7 @@ class ChangeDetectingMean(FilterState):
                 self._sums = None
             else:
                 self.y, self.n = x, 1
-            self.gp[:], self.gm[:] = 0.0, 0.0
+            self.gp, self.gm = np.zeros(m), np.zeros(m)
             self._line = None
             self.trending = None
             return self._out(m)
