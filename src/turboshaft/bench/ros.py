@@ -8,7 +8,8 @@
   does, none lost (target >= 600/s);
 * the same round trips to a slave running :data:`BASELINE_METHOD` (the level-line estimator,
   the default before the tracking gain, its onboard model in steady balance): the default's
-  per-frame cost against it, same run (issue 20: within 1.2x);
+  per-frame cost against it, same run, the two alternated for :data:`ROUNDS` rounds and the
+  best round of each kept (issue 20: within 1.2x);
 * resident memory of host, slave and recorder during a lockstep Fig. 7 run.
 """
 
@@ -18,6 +19,8 @@ import sys
 
 #: the slave's method the default is compared with, same run
 BASELINE_METHOD = "mrr-level"
+#: rounds of the two, alternated (the best round of each is reported)
+ROUNDS = 2
 
 
 def _frames(n: int) -> list[dict]:
@@ -38,12 +41,15 @@ def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     frames = _frames(n_frames)
     log(f"baseline: lockstep round trips to an echo node (no estimator) on ROS_DOMAIN_ID={domain} ...")
     echo = lockstep(domain, frames, [sys.executable, "-m", "turboshaft.ros.latency", "echo"])
-    log("lockstep round trips to the slave (the first 20 frames warm up and are not timed) ...")
-    sl = lockstep(domain, frames, [sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p",
-                                    "wait_subscribers:=1"])
-    log(f"the same round trips to a slave running {BASELINE_METHOD} (the earlier default) ...")
-    base = lockstep(domain, frames, [sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p",
-                                      "wait_subscribers:=1", "-p", f"method:={BASELINE_METHOD}"])
+    slave = [sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "wait_subscribers:=1"]
+    runs: dict[str, list] = {"default": [], "baseline": []}
+    for r in range(ROUNDS):      # alternated, the best of each kept: a shared machine drifts between runs
+        log(f"lockstep round trips to the slave, round {r + 1} of {ROUNDS} (the first 20 frames warm up and are "
+            "not timed) ...")
+        runs["default"].append(lockstep(domain, frames, slave))
+        log(f"the same round trips to a slave running {BASELINE_METHOD} (the earlier default) ...")
+        runs["baseline"].append(lockstep(domain, frames, [*slave, "-p", f"method:={BASELINE_METHOD}"]))
+    sl, base = (min(v, key=lambda x: x["latency_ms"]["median"]) for v in runs.values())
     out = {"latency_ms": sl["latency_ms"], "slave_estimator_us": sl["estimator_us"],
            "baseline_method": BASELINE_METHOD, "baseline_latency_ms": base["latency_ms"],
            "baseline_estimator_us": base["estimator_us"], "baseline_frames_per_s": base["frames_per_s"],
