@@ -181,10 +181,8 @@ class KernelExpansion(Estimator):
         if (type(X) is np.ndarray and X.ndim == 1 and X.dtype == np.float64
                 and X.shape[0] == getattr(self, "n_features_in_", -1)):
             # Fast path for the one-frame-at-a-time use of the onboard model: a non-finite input
-            # makes the output non-finite, so one check of the result replaces a check of x.
+            # makes the scaled distance non-finite, which _predict_one checks (not x itself).
             out = self._predict_one(X)
-            if not math.isfinite(out.sum()):
-                self._check_X(X)  # raises, naming the offending input
             return float(out[0]) if self._y_was_1d else out
         X, single = self._check_X(X)
         if single:
@@ -200,7 +198,10 @@ class KernelExpansion(Estimator):
         W, a0, off, inv_w, c, A, b = self._fast
         z = (x - off) * inv_w
         zz = c * float(z @ z)
-        if zz > 300.0:  # far outside the training range: the factored form would overflow
+        if not zz <= 300.0:  # far outside the training range (the factored form would overflow), or NaN
+            if not math.isfinite(zz):
+                self._check_X(x)  # raises for a non-finite input, naming it (a finite one overflowed z.z)
             return self.y_scaler_.inverse(self.decision_scaled(z[None, :]))[0]
+        # here every input is finite (zz is) and every exponent below is at most zz: the output too
         k = np.exp(a0 + W @ x)
         return math.exp(-zz) * (k @ A) + b
