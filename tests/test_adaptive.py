@@ -22,8 +22,10 @@ def point():
 
 
 def test_clean_frame_recovers_the_health_and_the_outputs(point):
+    """A map from one frame's sensors (mrr-level) reads the health from the first frame; the
+    default mrr's loop is tested in tests/estimation/test_tracking.py."""
     s, hpp = point
-    am = AdaptiveModel()
+    am = AdaptiveModel(method="mrr-level")
     r = am.update(_frame(s))
     assert r.valid and r.in_envelope
     assert r.health["D_com"] == pytest.approx(-0.02, abs=0.002)
@@ -70,14 +72,16 @@ def test_physically_impossible_frames_are_input_faults(point, change):
     assert am.last is good
 
 
-def test_ordinary_sensor_noise_is_inside_the_envelope(point):
-    """The training held Np at 100 % exactly; its sensor noise (0.02 %) must not make every
-    frame 'outside the trained envelope' (it did on 30-70 % of normal frames)."""
+@pytest.mark.parametrize("method,np_off", [("mrr-level", 101.0), ("mrr", 104.0)])
+def test_ordinary_sensor_noise_is_inside_the_envelope(point, method, np_off):
+    """The level-line training held Np at 100 % exactly; its sensor noise (0.02 %) must not make
+    every frame 'outside the trained envelope' (it did on 30-70 % of normal frames); the default's
+    gain was trained on Np 97-103 %."""
     from turboshaft.sensors import SensorModel
 
     s, _ = point
     sensors = SensorModel(seed=7)
-    am = AdaptiveModel()
+    am = AdaptiveModel(method=method)
     inside = [am.update(sensors.measure(_frame(s))).in_envelope for _ in range(300)]
     assert all(inside)
-    assert am.update({**_frame(s), "Np": 101.0}).in_envelope is False     # 50 noise deviations off
+    assert am.update({**_frame(s), "Np": np_off}).in_envelope is False     # outside the trained Np

@@ -131,8 +131,10 @@ def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_dom
     good = Measurements.of_state(s).as_dict()
     frames = [good, {**good, "T45": math.nan}, {**good, "p3": math.inf}, {**good, "H": 3000.0}, good]
     env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
-    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave"], env=env,
-                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # mrr-level: a map from one frame's sensors, right from the first frame (the default mrr holds
+    # the health it started with for its first half second, until the spools' rates are known)
+    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "method:=mrr-level"],
+                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         health, diags, t_stop = _publish_frames(ros_domain_id, frames, tmp_path)
     finally:

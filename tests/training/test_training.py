@@ -25,9 +25,9 @@ def test_training_data_is_reproducible_and_drawn_without_replacement(grid):
 
 
 def test_shipped_estimators_record_their_settings():
-    """mrr-paper has the paper's Q, epsilon, gamma, v; mrr the cross-validated ones recorded in
-    its file; both are MRR-LSSVR on the eight channels with N = 2160."""
-    for method in ("mrr", "mrr-paper"):
+    """mrr-paper has the paper's Q, epsilon, gamma, v; mrr-level the cross-validated ones recorded
+    in its file; both are MRR-LSSVR on the eight channels with N = 2160."""
+    for method in ("mrr-level", "mrr-paper"):
         m = load_model(shipped_model_path(method))
         assert type(m).__name__ == "MRRLSSVR"
         assert m.input_names_ == list(PAPER_INPUTS) and m.output_names_ == ["D_com", "D_gas", "D_pow"]

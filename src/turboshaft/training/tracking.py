@@ -47,15 +47,11 @@ HEALTH_STEP = 0.002
 SPEED_STEP = 0.1
 #: the day's finite-difference step [K]
 DAY_STEP = 0.5
-#: the training settings, chosen by cross-validation on the operating points alone (``train
-#: --tracking --select``, :mod:`.tracking_search`; 30 settings of v 0.3-1.2 and gamma 2^2-2^18,
-#: Q 100-600, 11 min): held-out G error 8.71 % (the best, v 0.45, gamma 2^4, Q 600: 8.54 %; the
-#: smallest Q within 2 % of it chosen), the loop's worst held-out contraction 0.497. The paper's
-#: v 1.2, gamma 2^18 reached 8.52 % but its loop contracted at 0.688 somewhere held out; wider
-#: searches (gamma to 2^22, v to 2.4) put their best at their low edges, hence this range.
-#: Flown (the suite, 5 seeds) against the paper's settings: every flight's E1 (mean over seeds)
-#: within 0.03 % of theirs (climb_hover 1.39 -> 1.41 %, slow_drift 2.77 -> 2.74 %): the fixed
-#: point does not depend on G.
+#: the training settings, by cross-validation on the operating points alone (``train --tracking
+#: --select``, :mod:`.tracking_search`: v 0.3-1.2, gamma 2^2-2^18, Q 100-600): held-out G error
+#: 8.71 %, the smallest Q within 2 % of the best (8.54 %), worst held-out contraction 0.497 (the
+#: paper's v 1.2, gamma 2^18: 8.52 % but 0.688). Flown (the suite, 5 seeds) against the paper's
+#: settings, every flight's E1 within 0.03 %: the fixed point does not depend on G.
 SETTINGS = {"n_points": 4096, "Q": 300, "gamma": 2.0**6, "v": 0.45, "seed": 1}
 
 
