@@ -356,12 +356,12 @@ class AdaptiveModel:
         if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
             if self._tracks_day:
                 self._day = float(self._day_filter(y[3:4])[0])
-            if S is None:
-                self._tracked = self.filter(y[:3])
-            else:
+            if self._refers_day:
                 self._S = S
                 self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day))
                 self._tracked = self._referred()
+            else:
+                self._tracked = self.filter(y[:3])
         elif self.filter.y is not None:
             self._tracked = self._referred() if self._refers_day else np.array(self.filter.y, float)    # held (or put back)
         return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt_est)

@@ -220,8 +220,7 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
               + (", ".join(over) if over else "none") + "; without T3: " + (", ".join(over4) if over4 else "none")
               + ". A window whose health drifts gets the floor of an estimator told that the drift is a straight "
               "line and when it began (`drift_bound`: its level and rate unknown, every frame of the drift used): "
-              "one that is not told can only do worse. slow_drift's first window (60-70 s, the health a quarter "
-              "of the way down) is its worst: a true D_gas of -0.004 leaves 2 % of E1 to 8e-5 of error.", ""]
+              "one that is not told can only do worse.", ""]
     path = out_dir / "bound.md"
     tmp = path.with_suffix(".md.tmp")
     tmp.write_text("\n".join(lines))

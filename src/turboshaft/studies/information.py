@@ -233,10 +233,7 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
             continue
         changed = np.flatnonzero(np.abs(run.D_r[: k + 1] - run.D_r[k]).max(axis=1) > 1e-12)
         n_h = k - (int(changed[-1]) if len(changed) else -1)
-        H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
-        health = dict(zip(ESTIMATED, map(float, D)))
-        jac = gas_path_jacobian(H, Vx, sc.flight(b).delta_T, float(run.Ng_r[m].mean()), float(run.Np_r[m].mean()),
-                                health, channels=channels)
+        H, Vx, health, jac = _window_point(run, m, b, D, channels)
         sd, sd_day = window_bound(H, Vx, health, min(n_h, n_d), n_d, noise=noise, jacobian=jac, channels=channels)
         out.append({**row, "E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n_h), "day_frames": int(n_d),
                     "sd": sd.tolist(), "day_sd_K": sd_day})
@@ -257,19 +254,25 @@ def drift_start(D: np.ndarray, k: int) -> int | None:
     return j + 1
 
 
+def _window_point(run, m: np.ndarray, t_end: float, D: np.ndarray, channels):
+    """A judged window's mean operating point: H [m], Vx [m/s], the health ``D`` as a dict, and
+    the gas path's jacobian there (on the day at ``t_end`` [s], the window's mean speeds)."""
+    H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
+    health = dict(zip(ESTIMATED, map(float, D)))
+    jac = gas_path_jacobian(H, Vx, run.scenario.flight(t_end).delta_T, float(run.Ng_r[m].mean()),
+                            float(run.Np_r[m].mean()), health, channels=channels)
+    return H, Vx, health, jac
+
+
 def _drift_floor(run, m: np.ndarray, k: int, n_d: int, D: np.ndarray, noise, channels) -> dict:
     """The floor of a window whose health drifts (:func:`drift_bound`); NaN when the window is
     not within one straight drift."""
-    sc = run.scenario
     first = int(np.flatnonzero(m)[0])
     start = drift_start(run.D_r, k)
     if start is None or first < start:
         return {"E1_floor_pct": float("nan"), "health_frames": 0, "day_frames": int(n_d)}
     n = k - start + 1
-    H, Vx = float(run.H_r[m].mean()), float(run.Vx_r[m].mean())
-    health = dict(zip(ESTIMATED, map(float, D)))
-    jac = gas_path_jacobian(H, Vx, sc.flight(float(run.t[k])).delta_T, float(run.Ng_r[m].mean()),
-                            float(run.Np_r[m].mean()), health, channels=channels)
+    H, Vx, _, jac = _window_point(run, m, float(run.t[k]), D, channels)
     M = frame_information(H, Vx, jac, noise, channels)
     sd = drift_bound(M, n, (first - start, k - start), before_frames=max(0, n_d - n))
     return {"E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n), "day_frames": int(n_d), "sd": sd.tolist(),
