@@ -14,7 +14,7 @@ and :data:`SPEED_STEP`): J (6 x 4: the health and the day) and J_op (6 x 2). The
 weighted least-squares gain G = (J' W J)^-1 J' W, W^-1 = S_y + J_op S_op J_op' (the sensors'
 noise of :data:`turboshaft.signals.DEFAULT_NOISE`, relative, and that of Ng and Np), is the
 target, with the health's sensitivity to the day S = -(J_h' W J_h)^-1 J_h' W J_d
-(:func:`day_sensitivities`, what refers each frame's health to the flight's day): 27 outputs of
+(the day held: what refers each frame's health to the flight's day; :func:`training_targets`): 27 outputs of
 one MRR-LSSVR on the five inputs of :data:`GAIN_INPUTS`.
 
 Each point also records the contraction of the loop, the spectral radius of I - G J with the
@@ -47,11 +47,11 @@ HEALTH_STEP = 0.002
 SPEED_STEP = 0.1
 #: the day's finite-difference step [K]
 DAY_STEP = 0.5
-#: the training settings, by cross-validation on the operating points alone (``train --tracking
-#: --select``, :mod:`.tracking_search`: v 0.3-1.2, gamma 2^2-2^18, Q 100-600): held-out G error
-#: 8.71 %, the smallest Q within 2 % of the best (8.54 %), worst held-out contraction 0.497 (the
-#: paper's v 1.2, gamma 2^18: 8.52 % but 0.688). Flown (the suite, 5 seeds) against the paper's
-#: settings, every flight's E1 within 0.03 %: the fixed point does not depend on G.
+#: the training settings, by cross-validation on the operating points (``train --tracking --select``,
+#: :mod:`.tracking_search`: v 0.3-1.2, gamma 2^2-2^18, Q 100-600), chosen when the search fitted G
+#: alone: 8.71 % held-out G error. Fitting G and S as shipped, it gives these 8.72 % but a held-out
+#: contraction of 0.538 (over its 0.5 limit) and chooses v 0.45, gamma 2^4, Q 450 (8.61 %, 0.457):
+#: not yet flown nor shipped. The gain's settings move no flight's E1 by more than 0.03 %.
 SETTINGS = {"n_points": 4096, "Q": 300, "gamma": 2.0**6, "v": 0.45, "seed": 1}
 
 
@@ -116,14 +116,9 @@ def gains(data: GainData) -> np.ndarray:
     return _weighted_solutions(data)[0]
 
 
-def day_sensitivities(data: GainData) -> np.ndarray:
-    """S = dD/d delta_T [1/K] with the day held (the conditional least-squares health's
-    sensitivity to the day it is read on) at every point: (n, 3)."""
-    return _weighted_solutions(data)[1]
-
-
 def _weighted_solutions(data: GainData) -> tuple[np.ndarray, np.ndarray]:
-    """G and S at every point, from one weighting W per point."""
+    """G and S = dD/d delta_T [1/K] (the day held: the conditional least-squares health's
+    sensitivity to the day it is read on) at every point, from one weighting W per point."""
     G = np.empty((len(data.X), len(UNKNOWNS), len(CH)))
     S = np.empty((len(data.X), len(ESTIMATED)))
     h = len(ESTIMATED)
@@ -133,6 +128,12 @@ def _weighted_solutions(data: GainData) -> tuple[np.ndarray, np.ndarray]:
         Jh = J[:, :h]
         S[i] = -np.linalg.solve(Jh.T @ W @ Jh, Jh.T @ W @ J[:, h])
     return G, S
+
+
+def training_targets(data: GainData) -> np.ndarray:
+    """What the gain model learns at every point: G's 24 entries (row-major), then S's 3."""
+    G, S = _weighted_solutions(data)
+    return np.column_stack([G.reshape(len(G), -1), S])
 
 
 def _key(n: int, seed: int) -> str:
@@ -190,13 +191,11 @@ def as_gain_data(points: np.ndarray, rows, key: str = "") -> GainData:
 def fit_gain(data: GainData, Q: int = SETTINGS["Q"], v: float = SETTINGS["v"], gamma: float = SETTINGS["gamma"],
              rows=None):
     """MRR-LSSVR from the operating point to the 24 entries of G and the 3 of S
-    (:func:`day_sensitivities`; on ``rows`` of the data, all by default)."""
+    (:func:`training_targets`; on ``rows`` of the data, all by default)."""
     from turboshaft.learning import MRRLSSVR
 
     rows = np.arange(len(data.X)) if rows is None else rows
-    X = data.X[rows]
-    G_all, S_all = _weighted_solutions(data)
-    G = np.column_stack([G_all[rows].reshape(len(rows), -1), S_all[rows]])
+    X, G = data.X[rows], training_targets(data)[rows]
     lo, hi = X.min(axis=0), X.max(axis=0)
     return MRRLSSVR(Q=int(Q), gamma=float(gamma), v=float(v), input_ranges=list(zip(lo, hi))).fit(
         X, G, input_names=list(GAIN_INPUTS), output_names=[*gain_names(), *DAY_SENSITIVITY],

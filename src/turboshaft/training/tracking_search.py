@@ -20,12 +20,13 @@ import math
 
 import numpy as np
 
-from turboshaft.estimation.tracking import GAIN_INPUTS, gain_names
+from turboshaft.estimation.tracking import DAY_SENSITIVITY, GAIN_INPUTS, gain_names
+from turboshaft.evaluation.paper import SETTINGS as PAPER_SETTINGS
 from turboshaft.learning import MRRLSSVR
 from turboshaft.learning.kernels import gaussian_kernel
 from turboshaft.parallel.progress import map_with_progress
 from turboshaft.signals import UNITS
-from turboshaft.training.tracking import SETTINGS, GainData, gains
+from turboshaft.training.tracking import SETTINGS, GainData, training_targets
 
 #: the searched values (the paper's v = 1.2, gamma = 2^18, Q = 300 inside each range, not on an edge)
 V_GRID = (0.3, 0.45, 0.6, 0.9, 1.2)
@@ -47,23 +48,26 @@ def _folds(n: int, k: int, seed: int) -> list[np.ndarray]:
 
 
 def _score(args) -> list[dict]:
-    """All folds of one (v, gamma); one row per Q."""
-    v, gamma, q_grid, folds, data, G_all = args
+    """All folds of one (v, gamma); one row per Q. The fit is the shipped one's (G and S, the
+    same outputs, so the same greedy support set); the score is G's."""
+    v, gamma, q_grid, folds, data, targets = args
+    n_g = len(gain_names())
+    G_all = targets[:, :n_g]
     lo, hi = data.X.min(axis=0), data.X.max(axis=0)
     err = {q: [] for q in q_grid}
     rho = {q: [] for q in q_grid}
     for val in folds:
         train = np.setdiff1d(np.arange(len(data.X)), val)
         m = MRRLSSVR(Q=max(q_grid), gamma=gamma, v=v, input_ranges=list(zip(lo, hi)))
-        thetas = m.fit(data.X[train], G_all[train], input_names=list(GAIN_INPUTS), output_names=list(gain_names()),
-                       input_units=[UNITS[c] for c in GAIN_INPUTS], output_units=["1"] * G_all.shape[1],
-                       keep_coef_at=q_grid).coef_at_
+        thetas = m.fit(data.X[train], targets[train], input_names=[*GAIN_INPUTS],
+                       output_names=[*gain_names(), *DAY_SENSITIVITY], input_units=[UNITS[c] for c in GAIN_INPUTS],
+                       output_units=["1"] * n_g + ["1/K"] * len(DAY_SENSITIVITY), keep_coef_at=q_grid).coef_at_
         K = gaussian_kernel(m.x_scaler_.transform(data.X[val]), m.support_vectors_, m.v)
         scale = np.abs(G_all[val]).mean(axis=0)
         for q in q_grid:
             if q not in thetas:
                 continue
-            pred = m.y_scaler_.inverse(K[:, :q] @ thetas[q][1:] + thetas[q][0])
+            pred = m.y_scaler_.inverse(K[:, :q] @ thetas[q][1:] + thetas[q][0])[:, :n_g]
             err[q].append(float((np.abs(pred - G_all[val]) / scale).mean()))
             n_unknowns, n_residuals = data.J.shape[2], data.J.shape[1]
             M = np.eye(n_unknowns) - pred.reshape(len(val), n_unknowns, n_residuals) @ data.J[val]
@@ -78,8 +82,8 @@ def search(data: GainData, v_grid=V_GRID, gamma_grid=GAMMA_GRID, q_grid=Q_GRID, 
     """Score every setting on ``data``; rows sorted best first (lowest held-out G error among
     those within :data:`CONTRACTION_LIMIT`, then the rest)."""
     fold_idx = _folds(len(data.X), folds, seed)
-    G = gains(data).reshape(len(data.X), -1)            # the targets, once (not once per setting)
-    jobs = [(v, g, tuple(q_grid), fold_idx, data, G) for v, g in itertools.product(v_grid, gamma_grid)]
+    targets = training_targets(data)                    # once, not once per setting
+    jobs = [(v, g, tuple(q_grid), fold_idx, data, targets) for v, g in itertools.product(v_grid, gamma_grid)]
     rows = [r for out in map_with_progress(_score, jobs, "tracking-gain cross-validation", log, workers,
                                            unit="settings") for r in out]
     return sorted(rows, key=lambda r: (r["contraction_max"] >= CONTRACTION_LIMIT, r["cv_G_rel_pct"]))
@@ -110,11 +114,19 @@ def on_edge(row: dict, v_grid=V_GRID, gamma_grid=GAMMA_GRID, q_grid=Q_GRID) -> l
 
 
 def format_table(rows: list[dict], top: int = 12) -> str:
-    paper = next((r for r in rows if math.isclose(r["v"], SETTINGS["v"]) and math.isclose(r["gamma"], SETTINGS["gamma"])
-                  and r["Q"] == SETTINGS["Q"]), None)
+    def at(r, s):
+        return math.isclose(r["v"], s["v"]) and math.isclose(r["gamma"], s["gamma"]) and r["Q"] == s["Q"]
+
+    paper = next((r for r in rows if at(r, PAPER_SETTINGS)), None)
+    shipped = next((r for r in rows if at(r, SETTINGS)), None)
     lines = [f"{'v':>5} {'gamma':>8} {'Q':>5} | {'held-out G error %':>18} {'fold sd':>8} | {'worst contraction':>17}"]
-    for r in rows[:top] + ([paper] if paper is not None and paper not in rows[:top] else []):
+    shown = rows[:top]
+    for r in (paper, shipped):
+        if r is not None and all(r is not x for x in shown):
+            shown = [*shown, r]
+    for r in shown:
+        note = [n for n, x in (("the paper's settings", paper), ("the shipped settings", shipped)) if r is x]
         lines.append(f"{r['v']:5.2f} 2^{math.log2(r['gamma']):<6.0f} {r['Q']:5d} | {r['cv_G_rel_pct']:18.3f} "
                      f"{r['cv_G_rel_fold_std_pct']:8.3f} | {r['contraction_max']:17.3f}"
-                     + ("   (the paper's settings)" if r is paper else ""))
+                     + (f"   ({', '.join(note)})" if note else ""))
     return "\n".join(lines)
