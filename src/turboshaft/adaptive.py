@@ -36,14 +36,15 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
+from turboshaft.control.scenario import LIMITS
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
-from turboshaft.engine.health import Health
+from turboshaft.engine.health import LIMIT, Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import fuel, registry
 from turboshaft.estimation.filters import make_filter
@@ -59,6 +60,7 @@ from turboshaft.signals import (
     ENVELOPE,
     HEALTH_CLIP,
     RESIDUAL_CHANNELS,
+    UNITS,
     Measurements,
     in_flight_envelope,
     noise_sd,
@@ -97,6 +99,18 @@ DAY_MARGIN = 2.0
 ACCEL_WINDOW = 0.5
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 _GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])   # what the fuel match reads
+#: the days a frame's T2 may read [K of ISA deviation]: the host's (a scenario's range), and the
+#: margin beyond it [K] (five standard deviations of T2's sensor noise)
+DAY_LIMITS = LIMITS["delta_T"]
+DAY_READ_MARGIN = 5.0
+#: how far [fraction of the onboard model's value] each gas-path channel may lie from the onboard
+#: model at the measured speeds (RESIDUAL_CHANNELS order: p3, p44, T44, T45, T3). Measured: moving
+#: every health over the corners of +-HEALTH_CLIP (the onboard model's own box) at H, Vx = 0, 0;
+#: 300, 25; 1000, 50 moves p3 35 %, p44 58 %, T44 76 %, T45 61 %, T3 11 % at most; a manoeuvre or a
+#: deterioration step the model has not learned yet, inside that (the flight suite's worst, clean:
+#: 7, 11, 15, 13, 2.3 % at fig7's step). Each rounded up with room: a frame beyond is a sensor fault.
+CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
+_BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
 
 
 @dataclass
@@ -119,6 +133,12 @@ class AdaptiveResult:
     outside: list[str] = field(default_factory=list)      # out of the trained envelope: what, its value and range
 
 
+def _clipped(d: np.ndarray) -> dict[str, float]:
+    """A health estimate (ESTIMATED order) within +-HEALTH_CLIP, by name: what is published and
+    what the onboard model runs on, even where an estimator extrapolates."""
+    return {n: min(max(float(v), -HEALTH_CLIP), HEALTH_CLIP) for n, v in zip(ESTIMATED, d)}
+
+
 def _outside(H: float, Vx: float) -> list[str]:
     """The flight condition's part of an envelope report (empty inside the paper's envelope)."""
     if in_flight_envelope(H, Vx):
@@ -130,6 +150,15 @@ def _outside(H: float, Vx: float) -> list[str]:
 def check_frame(frame) -> np.ndarray:
     """The frame's signals (a :class:`~turboshaft.signals.Measurements` or a mapping of
     the channels) as an array in CHANNELS order, or a MeasurementError."""
+    return _read_frame(frame)[0]
+
+
+def _read_frame(frame) -> tuple[np.ndarray, float]:
+    """The frame as an array in CHANNELS order and the ISA deviation [K] its T2 reads, after the
+    checks that need no model: every value finite, each within what a working sensor reads, the
+    channels in the order a running engine keeps (:data:`~turboshaft.signals.ORDERED`), and the
+    day T2 implies one the host can fly (:data:`turboshaft.control.scenario.LIMITS`, widened by
+    :data:`DAY_READ_MARGIN`). A MeasurementError otherwise."""
     x = Measurements.from_mapping(frame).as_array()
     bad = [(c, v) for c, v in zip(CHANNELS, x) if not math.isfinite(v)]
     if bad:
@@ -138,7 +167,39 @@ def check_frame(frame) -> np.ndarray:
     fault = physical_fault(x)
     if fault:
         raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
-    return x
+    H, Vx, T2 = x[_H], max(x[_VX], 0.0), x[_T2]
+    lo, hi = (v + s * DAY_READ_MARGIN for v, s in zip(DAY_LIMITS[:2], (-1, 1)))
+    try:
+        day = delta_T_from_inlet(H, Vx, T2)
+    except EnvelopeError:
+        day = math.nan
+    if not lo <= day <= hi:
+        reads = f"a day of ISA{day:+.1f} K" if math.isfinite(day) else "no day"
+        raise MeasurementError(f"physically impossible measurement: T2 = {T2:.6g} K at H = {H:.6g} m reads {reads} "
+                               f"(a day is ISA{DAY_LIMITS[0]:+g}..{DAY_LIMITS[1]:+g} K); frame refused, last estimate kept")
+    return x, day
+
+
+def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
+    """None, or which gas-path channels of a frame (CHANNELS order) no health within
+    +-HEALTH_CLIP can explain: each of :data:`~turboshaft.signals.RESIDUAL_CHANNELS` against
+    ``model`` (the onboard model's value of each, solved at the frame's flight condition and
+    spool speeds with the health it holds), beyond :data:`CONSISTENCY_BAND` of it."""
+    dev = np.abs(x[_GAS] / model - 1.0)
+    if not np.any(dev > _BAND):
+        return None
+    return "; ".join(f"{c} = {v:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
+                     f"({100 * d:.0f} % off; any health within +-{HEALTH_CLIP:g} moves it {100 * b:.0f} % at most)"
+                     for c, v, m, d, b in zip(RESIDUAL_CHANNELS, x[_GAS], model, dev, _BAND) if d > b)
+
+
+def health_fault(y: np.ndarray) -> str | None:
+    """None, or what of an estimator's raw estimate (ESTIMATED order) lies beyond +-LIMIT: a
+    health no engine has (:data:`turboshaft.engine.health.LIMIT`), so the frame's readings
+    are not an engine's."""
+    bad = [f"{n} = {v:.3g}" for n, v in zip(ESTIMATED, y) if not abs(v) <= LIMIT]
+    return None if not bad else (f"the readings imply {', '.join(bad)}, beyond the +-{LIMIT:g} of any "
+                                 "deteriorated engine: a sensor is off")
 
 
 def as_estimator(estimator, method: str = "mrr") -> HealthEstimator:
@@ -227,20 +288,55 @@ class AdaptiveModel:
         return y, time.perf_counter() - t0
 
     def update(self, frame) -> AdaptiveResult:
-        """Process one frame; returns (and keeps) its result."""
-        x = check_frame(frame)
+        """Process one frame; returns (and keeps) its result. A frame that fails a check
+        (:func:`_read_frame`; the onboard model's :func:`consistency_fault`; an estimate beyond
+        +-LIMIT, :func:`health_fault`) raises MeasurementError, and everything the adaptive model
+        holds is as before it: nothing is learned from it."""
+        x, day_read = _read_frame(frame)
+        saved = self._save()
+        try:
+            result = self._update(x, day_read)
+        except MeasurementError:
+            self._restore(saved)
+            raise
+        self.last = result
+        return result
+
+    def held(self, reason: str) -> AdaptiveResult | None:
+        """What to publish for a refused frame: the last result, held, marked as not this
+        frame's estimate (``valid`` and ``in_envelope`` False, ``reason`` its message); None before
+        the first good frame."""
+        if self.last is None:
+            return None
+        return replace(self.last, valid=False, in_envelope=False, message=reason, warnings=[reason],
+                       outside=[reason], compute_time=0.0, model_time=0.0)
+
+    def _save(self) -> tuple:
+        """The state a refused frame may have touched (see :meth:`update`)."""
+        rate = self._ng_rate.state() if self._ng_rate is not None else None
+        return self.estimator.state(), self.filter.state(), self._inlet.state(), self._day, rate
+
+    def _restore(self, saved: tuple) -> None:
+        est, filt, inlet, self._day, rate = saved
+        self.estimator.restore(est)
+        self.filter.restore(filt)
+        self._inlet.restore(inlet)
+        if rate is not None:
+            self._ng_rate.restore(rate)
+
+    def _update(self, x: np.ndarray, day_read: float) -> AdaptiveResult:
         tracking = self._tracking
         if not tracking:
             y, dt_est = self.estimate(x)
+            fault = health_fault(y)
+            if fault:
+                raise MeasurementError(f"inconsistent measurement: {fault}; frame refused, last estimate kept")
             raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
-            d = {n: float(v) for n, v in zip(ESTIMATED, self.filter(y))}
+            d = _clipped(self.filter(y))
         H, Vx, Ng, Np = x[_H], x[_VX], x[_NG], x[_NP]
         inside = bool(in_flight_envelope(H, Vx) and self.estimator.in_envelope(x, margin=self.envelope_margin))
         outside = [] if inside else _outside(H, Vx) + self.estimator.outside(x, margin=self.envelope_margin)
-        try:
-            dT = float(self._inlet(np.array([delta_T_from_inlet(H, max(Vx, 0.0), x[_T2])]))[0])
-        except EnvelopeError:
-            dT = math.nan
+        dT = float(self._inlet(np.array([day_read]))[0])
         day = self.estimator.day_range
         # the reading's own uncertainty too: four standard deviations of the mean of the frames since
         # the filter's last restart (1 K on the first frame, 0.03 K after 60 s)
@@ -254,11 +350,9 @@ class AdaptiveModel:
             # estimate); its gas path against the measured one gives this frame's estimate
             d = dict(zip(ESTIMATED, self._tracked))
         # keep the onboard model's health physical even when the estimator extrapolates
-        health = Health(**{k: min(max(v, -HEALTH_CLIP), HEALTH_CLIP) for k, v in d.items()})
+        health = Health(**d)
         t0 = time.perf_counter()
         try:
-            if not math.isfinite(dT):
-                raise EnvelopeError(f"inlet temperature T2 = {x[_T2]:.6g} K gives no ISA deviation at H = {H:.6g} m")
             if self._tracks_day:
                 if self._day is None:
                     self._day = dT
@@ -271,6 +365,11 @@ class AdaptiveModel:
             self._accel = self._accel_of(Ng)
             st = self.engine.trim_at_speed(self._cond, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
                                            gg_accel=self._accel)
+            fault = consistency_fault(x, np.array([getattr(st, c) for c in RESIDUAL_CHANNELS]))
+            if fault:
+                raise MeasurementError(f"inconsistent measurement: {fault}; frame refused, last estimate kept")
+            if tracking:
+                y, S, dt_est = self._tracking_estimate(x, st, health)
             smc, hpp, offset, warnings = st.SMC, st.power, 0.0, list(st.warnings)
             if self.onboard == "gas-path":
                 fm = self._match_fuel(x, st, health)
@@ -280,10 +379,12 @@ class AdaptiveModel:
                                     f"fuel at these speeds or more (clipped there): a sensor or the health is off")
             model_time = time.perf_counter() - t0
             if tracking:
-                d, raw, dt_est = self._track(x, st, health)
+                d, raw = self._learn(x, y, S)
             result = AdaptiveResult({**_ZERO_HEALTH, **d}, st.Ng, st.Np, smc, hpp,
                                     dt_est, model_time, inside, warnings=warnings, raw=raw,
                                     outside=outside, fuel_offset=offset)
+        except MeasurementError:
+            raise
         except (EnvelopeError, TurboshaftError) as exc:
             prev = self.last
             if tracking:     # no model, no residual: the health held, nothing new learned
@@ -292,7 +393,6 @@ class AdaptiveModel:
                                     prev.SMC if prev else math.nan, prev.HPP if prev else math.nan,
                                     dt_est, time.perf_counter() - t0, inside, valid=False, message=str(exc), raw=raw,
                                     outside=outside)
-        self.last = result
         return result
 
     def _accel_of(self, Ng: float) -> float:
@@ -336,16 +436,10 @@ class AdaptiveModel:
             fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd)
         return fm
 
-    def _track(self, x: np.ndarray, state, health: Health) -> tuple[dict, dict, float]:
-        """A tracking estimator's frame: its estimate from the onboard model's residuals at
-        ``health``, filtered, and kept as the health of the next frame's solve — in quasi-steady
-        operation only (:class:`~turboshaft.estimation.quasi_steady.QuasiSteady`); through a
-        manoeuvre the health is held and the model runs on with it.
-
-        A gain that refers the health to the day (:mod:`turboshaft.estimation.tracking`): the
-        frame's health is taken on the best day known now, D + S (day_best - day_frame), and the
-        filter carries day_best beside it; its mean D_mean, averaged over frames whose day_best
-        was day_carried, is referred to today's, D_mean + S (day_best - day_carried)."""
+    def _tracking_estimate(self, x: np.ndarray, state, health: Health) -> tuple[np.ndarray, np.ndarray, float]:
+        """A tracking estimator's estimate from the onboard model's residuals at ``health``
+        (its health, the day's too for a gain that tracks it, and the health's sensitivity to the
+        day), and its time [s]; a MeasurementError where it lies beyond +-LIMIT."""
         t0 = time.perf_counter()
         D_model = np.array([getattr(health, n) for n in ESTIMATED])
         if self._tracks_day:
@@ -353,6 +447,22 @@ class AdaptiveModel:
         model_values = np.array([getattr(state, c) for c in self.estimator.channels])
         y, S = self.estimator.correct_all(x, model_values, D_model)
         dt_est = time.perf_counter() - t0
+        fault = health_fault(y[:3])
+        if fault:
+            raise MeasurementError(f"inconsistent measurement: {fault}; frame refused, last estimate kept")
+        return y, S, dt_est
+
+    def _learn(self, x: np.ndarray, y: np.ndarray, S) -> tuple[dict, dict]:
+        """A tracking estimator's frame: its estimate ``y`` filtered, and kept as the health of
+        the next frame's solve — in quasi-steady operation only
+        (:class:`~turboshaft.estimation.quasi_steady.QuasiSteady`); through a manoeuvre the
+        health is held and the model runs on with it. Returns the health (clipped to
+        +-HEALTH_CLIP) and the raw estimate.
+
+        A gain that refers the health to the day (:mod:`turboshaft.estimation.tracking`): the
+        frame's health is taken on the best day known now, D + S (day_best - day_frame), and the
+        filter carries day_best beside it; its mean D_mean, averaged over frames whose day_best
+        was day_carried, is referred to today's, D_mean + S (day_best - day_carried)."""
         if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
             if self._tracks_day:
                 self._day = float(self._day_filter(y[3:4])[0])
@@ -364,7 +474,8 @@ class AdaptiveModel:
                 self._tracked = self.filter(y[:3])
         elif self.filter.y is not None:
             self._tracked = self._referred() if self._refers_day else np.array(self.filter.y, float)    # held (or put back)
-        return (dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt_est)
+        self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
+        return _clipped(self._tracked), dict(zip(ESTIMATED, map(float, y[:3])))
 
     def _referred(self) -> np.ndarray:
         """The filter's health referred to today's best day (see :meth:`_track`)."""

@@ -97,10 +97,22 @@ def noise_sd(channel: str, value: float, noise: dict | None = None) -> float:
     return sd * abs(value) if channel in RELATIVE else sd
 
 
+#: pairs of channels a running engine keeps in order, (higher, lower, why): the compressor heats
+#: the air it compresses, each turbine expands and cools the gas (a frame that breaks one has a
+#: sensor fault, whatever the health: no deterioration within +-LIMIT comes near reversing one)
+ORDERED = (("T3", "T2", "the compressor heats the air it compresses"),
+           ("p3", "p44", "the gas-generator turbine expands the gas"),
+           ("T44", "T45", "the power turbine expands and cools the gas"))
+_ORDERED = tuple((CHANNELS.index(hi), CHANNELS.index(lo), hi, lo, why) for hi, lo, why in ORDERED)
+
+
 def physical_fault(x) -> str | None:
-    """None, or what is physically impossible in a frame (CHANNELS order)."""
+    """None, or what is physically impossible in a frame (CHANNELS order): a channel beyond what
+    a working sensor reads, or two channels out of the order a running engine keeps (:data:`ORDERED`)."""
     bad = [f"{c} = {v:.6g} (a working sensor reads {lo:g} to {hi:g})"
            for c, v in zip(CHANNELS, x) for lo, hi in [PHYSICAL_RANGE[c]] if not lo <= v <= hi]
+    bad += [f"{hi} = {x[i]:.6g} {UNITS[hi]} is not above {lo} = {x[j]:.6g} {UNITS[lo]} ({why})"
+            for i, j, hi, lo, why in _ORDERED if not x[i] > x[j]]
     return "; ".join(bad) if bad else None
 
 

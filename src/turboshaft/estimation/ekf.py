@@ -39,6 +39,11 @@ from turboshaft.signals import CHANNELS, DEFAULT_NOISE, HEALTH_CLIP, RESIDUAL_CH
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 MEASURED = (*RESIDUAL_CHANNELS, "T2")
+#: the innovation gate: the normalized innovation squared of a frame's six measurements beyond
+#: which it is skipped (chi-square, 6 degrees of freedom: exceeded by chance once in 10^9 frames)
+GATE = 56.0
+#: how many frames in a row beyond the gate before they are taken as a real change
+GATE_FRAMES = 10
 _IDX = [CHANNELS.index(c) for c in MEASURED]
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 
@@ -76,6 +81,7 @@ class ExtendedKalmanFilter(HealthEstimator):
         self.P = np.diag([self.p0**2] * 3 + [self.p0_T**2])
         self._conds: dict = {}
         self.n_solves = 0
+        self.gated = 0          # frames in a row skipped by the innovation gate
 
     @property
     def delta_T(self) -> float:
@@ -140,11 +146,28 @@ class ExtendedKalmanFilter(HealthEstimator):
             return self.x[:3].copy()  # the model cannot be solved here: keep the last estimate
         R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(MEASURED, z)])
         S = Hj @ P @ Hj.T + R
+        nu = z - hx
+        if self._gate(nu, S):
+            return self.x[:3].copy()
         K = np.linalg.solve(S, Hj @ P).T
-        self.x = x + K @ (z - hx)
+        self.x = x + K @ nu
         A = np.eye(4) - K @ Hj
         self.P = A @ P @ A.T + K @ R @ K.T
         return self.x[:3].copy()
+
+    def _gate(self, nu: np.ndarray, S: np.ndarray) -> bool:
+        """Innovation gating (Bar-Shalom et al., *Estimation with Applications to Tracking and
+        Navigation*, 2001, sec. 5.7): True where this frame is skipped, its normalized innovation
+        squared nu' S^-1 nu beyond :data:`GATE` — an outlier no health change the filter expects
+        explains. A change that persists is not an outlier: after :data:`GATE_FRAMES` frames in a
+        row beyond the gate the frame is taken, and those after it (the filter learns a real step
+        half a second late, and is never captured by a handful of bad frames)."""
+        nis = float(nu @ np.linalg.solve(S, nu))
+        if nis <= GATE or self.gated >= GATE_FRAMES:
+            self.gated = 0 if nis <= GATE else self.gated
+            return False
+        self.gated += 1
+        return True
 
     def in_envelope(self, frame, margin: float = 0.0) -> bool:
         f = np.asarray(frame, dtype=float)

@@ -40,6 +40,16 @@ class HealthEstimator:
     def reset(self) -> None:
         """Forget any state (a new engine, a new run)."""
 
+    def state(self) -> dict:
+        """What :meth:`restore` takes back: the adaptive model keeps it over a frame it may
+        refuse. A shallow copy of the attributes: an estimator with state (the Kalman filter)
+        binds new arrays for it each frame, never updates one in place (a cache, such as the
+        onboard engine's warm start, may be)."""
+        return dict(self.__dict__)
+
+    def restore(self, state: dict) -> None:
+        self.__dict__.update(state)
+
     def estimate(self, x: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 

@@ -78,6 +78,14 @@ class TrailingSlope:
         self._count = 0
         self.slope = math.nan
 
+    def state(self) -> tuple:
+        """What :meth:`restore` takes back (the buffer is updated in place: a copy)."""
+        return self._buf.copy(), self._count, self.slope
+
+    def restore(self, state: tuple) -> None:
+        buf, self._count, self.slope = state
+        self._buf = buf.copy()
+
     def __call__(self, value: float) -> float:
         i = self._count % self.n
         self._buf[i] = value

@@ -72,9 +72,9 @@ def offline(bag: str, out: str, model_file: str | None = None, log=print) -> dic
                 continue
             try:
                 r = model.update(convert.measurements_from_msg(msg))
-            except MeasurementError:
+            except MeasurementError as exc:
                 counts["refused"] += 1
-                r = model.last
+                r = model.held(f"frame refused: {exc}")     # as the slave publishes it
                 if r is None:
                     continue
             counts["frames"] += 1

@@ -123,10 +123,10 @@ class AdaptiveModelNode(Node):
             self.faults += 1
             self.get_logger().error(f"frame refused: {exc}")
             self._diag(DiagnosticStatus.ERROR, f"input fault: {exc}", frames=self.frames, faults=self.faults)
-            last = self.model.last
-            if last is not None:  # hold the last good estimate, stamped with this frame
-                self.pub_health.publish(convert.health_estimate_msg(last, msg.header.stamp, self.method))
-                self.pub_out.publish(convert.output_msg(last, msg.header.stamp))
+            held = self.model.held(f"frame refused: {exc}")
+            if held is not None:  # the last good estimate held, stamped with this frame, marked as not its own
+                self.pub_health.publish(convert.health_estimate_msg(held, msg.header.stamp, self.method))
+                self.pub_out.publish(convert.output_msg(held, msg.header.stamp))
             return
         except Exception as exc:  # never let a callback kill the node: report and go on
             self.faults += 1
