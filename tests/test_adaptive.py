@@ -85,3 +85,73 @@ def test_ordinary_sensor_noise_is_inside_the_envelope(point, method, np_off):
     inside = [am.update(sensors.measure(_frame(s))).in_envelope for _ in range(300)]
     assert all(inside)
     assert am.update({**_frame(s), "Np": np_off}).in_envelope is False     # outside the trained Np
+
+
+def _run_with(method, state, bad, frames=460, at=400, seed=3):
+    """Frames of ``state`` with sensor noise through ``method``; frames at..at+len(bad) changed by
+    ``bad`` (a list of dicts, one a frame). Returns each frame's published health (D_com, D_gas,
+    D_pow; the held one where a frame was refused) and which frames were refused."""
+    import numpy as np
+
+    from turboshaft.sensors import SensorModel
+
+    sensors = SensorModel(seed=seed)
+    am = AdaptiveModel(method=method)
+    out, refused = [], []
+    for i in range(frames):
+        m = sensors.measure(_frame(state))
+        if at <= i < at + len(bad):
+            m = m.replace(**bad[i - at])
+        try:
+            r = am.update(m)
+        except MeasurementError as exc:
+            refused.append(i)
+            r = am.held(str(exc))
+            assert r.valid is False and r.in_envelope is False
+        out.append([r.health[k] for k in ("D_com", "D_gas", "D_pow")])
+    return np.array(out), refused
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["mrr", "ekf"])
+@pytest.mark.parametrize("bad", [
+    [{"T3": 200.0}] * 5,          # below T2: no running compressor
+    [{"T3": 400.0}] * 5,          # above T2, 200 K below what any health gives at these speeds
+    [{"T2": 155.0}] * 5,          # ISA-133 K: no day the host flies
+    "T3-90K",                     # in every band, but only a health beyond +-LIMIT gives it
+], ids=["T3-below-T2", "T3-400", "T2-155", "T3-90K"])
+def test_impossible_readings_never_capture_the_estimate(point, method, bad):
+    """Issue 33 (1): five frames of T3 = 200 K took mrr's D_com to -2.00 and kept it there; T2 =
+    155 K to -2.10; the EKF's D_com moved to -0.05 and was still -0.02 five seconds on. Each
+    frame is refused, nothing is learned from it: the published health never leaves +-HEALTH_CLIP,
+    is held through the bad frames (the EKF's gate skips a T3 90 K low rather than refusing it),
+    and is within 1e-3 of the run without them 1 s after."""
+    import numpy as np
+
+    from turboshaft.signals import HEALTH_CLIP
+
+    s, _ = point
+    gated = bad == "T3-90K" and method == "ekf"     # the EKF's innovation gate skips it instead
+    if bad == "T3-90K":
+        bad = [{"T3": s.T3 - 90.0}] * 5
+    est, refused = _run_with(method, s, bad)
+    ref, _ = _run_with(method, s, [{}] * len(bad))
+    assert refused == ([] if gated else list(range(400, 400 + len(bad))))
+    assert np.abs(est).max() <= HEALTH_CLIP
+    assert np.array_equal(est[400:405], np.repeat(est[399:400], 5, axis=0))     # held
+    assert np.abs(est[425:] - ref[425:]).max() < 1e-3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["mrr", "ekf"])
+def test_a_handful_of_wrong_but_possible_frames_do_not_capture_the_estimate(point, method):
+    """Five frames of T44 40 % high (inside every band: any health within +-HEALTH_CLIP moves
+    T44 by up to 76 % at given speeds) are estimated, not refused: the estimate is back within
+    1e-3 of the run without them 1 s after the last (the change detector restarts twice; the
+    EKF gates them as outliers)."""
+    import numpy as np
+
+    s, _ = point
+    est, refused = _run_with(method, s, [{"T44": 1.4 * s.T44}] * 5)
+    ref, _ = _run_with(method, s, [{}] * 5)
+    assert np.abs(est[425:] - ref[425:]).max() < 1e-3

@@ -230,3 +230,22 @@ def test_a_carried_component_is_averaged_as_the_outputs_are_and_never_judged():
     for i in range(1, n):                                       # the mean, its memory f.n_max frames
         mean += (day[i] - mean) / min(i + 1, f.n_max)
     assert f.carried[1, 0] == pytest.approx(mean, rel=1e-9)
+
+
+def test_a_model_file_of_another_estimator_is_not_run_under_the_method_s_name(tmp_path):
+    """Issue 33 (5): an RR-LSSVR file ran as (and was labelled) bpnn, the tracking gain's file
+    as rr. The file's class is checked against the method's; within MRR-LSSVR a gain and a
+    level-line map still stand in for each other (registry.defaults_for)."""
+    from turboshaft.errors import ModelFileError
+    from turboshaft.estimation.registry import shipped_model_path
+    from turboshaft.learning import RRLSSVR
+
+    X = np.random.default_rng(0).uniform(size=(40, len(CHANNELS)))
+    rr = RRLSSVR(Q=5).fit(X, X[:, :3] * 0.01, input_names=list(CHANNELS), output_names=list(ESTIMATED))
+    path = rr.save(tmp_path / "rr.npz")
+    with pytest.raises(ModelFileError, match="holds a RRLSSVR, expected a BPNN"):
+        create("bpnn", path)
+    assert type(create("rr", path).model).__name__ == "RRLSSVR"
+    with pytest.raises(ModelFileError, match="holds a MRRLSSVR, expected a RRLSSVR"):
+        create("rr", shipped_model_path("mrr"))
+    assert create("mrr-level", shipped_model_path("mrr")).name == "mrr-level"

@@ -6,7 +6,7 @@ import pytest
 
 from turboshaft.errors import ModelFileError
 from turboshaft.learning import BPNN, LSSVR, MRRLSSVR, RRLSSVR, load_model
-from turboshaft.learning.model_file import _sha256
+from turboshaft.learning.model_file import META_SUM, _sha256, signed_metadata
 from turboshaft.learning.synthetic import smooth_problem
 
 NAMES = dict(input_names=["H", "Vx", "Ng", "Np"], output_names=["D_com", "D_gas", "D_pow"],
@@ -43,10 +43,13 @@ def test_round_trip_predicts_the_same(fitted, name, tmp_path):
 
 
 def _rewrite(src, dst, change_array=None, change_meta=None, fix_checksum=True):
-    """Copy a model file, altering an array and/or the metadata."""
+    """Copy a model file, altering an array and/or the metadata (``fix_checksum``: and signing
+    what was altered again, as a deliberate edit would, so that the checks behind the checksums
+    are reached)."""
     with np.load(src, allow_pickle=False) as z:
         members = {k: z[k] for k in z.files}
     meta = json.loads(members.pop("metadata").tobytes())
+    digest = members.pop(META_SUM)
     if change_array:
         name, fn = change_array
         members[name] = fn(members[name])
@@ -55,8 +58,8 @@ def _rewrite(src, dst, change_array=None, change_meta=None, fix_checksum=True):
                                         sha256=_sha256(members[name]))
     if change_meta:
         change_meta(meta)
-    blob = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
-    np.savez(dst, metadata=blob, **members)
+    blob, signed = signed_metadata(meta)
+    np.savez(dst, metadata=blob, **{META_SUM: signed if fix_checksum else digest}, **members)
     return dst
 
 
@@ -112,6 +115,32 @@ def test_altered_values_fail_the_checksum(saved, tmp_path):
     bad = _rewrite(saved, tmp_path / "sum.npz", change_array=("intercept", lambda a: a + 1.0), fix_checksum=False)
     with pytest.raises(ModelFileError, match="checksum"):
         load_model(bad)
+
+
+@pytest.mark.parametrize("edit", [
+    lambda m: m["params"].update(v=3 * m["params"]["v"]),
+    lambda m: m.update(input_names=[m["input_names"][1], m["input_names"][0], *m["input_names"][2:]]),
+    lambda m: m.update(output_names=[m["output_names"][1], m["output_names"][0], *m["output_names"][2:]]),
+], ids=["kernel-width", "inputs-swapped", "outputs-swapped"])
+def test_edited_metadata_fails_its_checksum(saved, tmp_path, edit):
+    """Issue 33 (3): the arrays untouched, only the JSON edited — loaded and ran with E1 of
+    101-488 % before the metadata had a checksum."""
+    bad = _rewrite(saved, tmp_path / "meta.npz", change_meta=edit, fix_checksum=False)
+    with pytest.raises(ModelFileError, match="metadata fails its checksum"):
+        load_model(bad)
+    with np.load(bad, allow_pickle=False) as z:
+        members = {k: z[k] for k in z.files if k != META_SUM}
+    np.savez(tmp_path / "unsigned.npz", **members)
+    with pytest.raises(ModelFileError, match="metadata has no checksum"):
+        load_model(tmp_path / "unsigned.npz")
+
+
+def test_every_shipped_model_file_is_signed():
+    from turboshaft.estimation.registry import METHODS, shipped_model_path
+
+    for name, m in METHODS.items():
+        if m.model_file:
+            assert load_model(shipped_model_path(name)).metadata_["format_version"] == 2
 
 
 def test_wrong_version_and_format_are_refused(saved, tmp_path):

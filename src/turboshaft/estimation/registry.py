@@ -44,6 +44,7 @@ class Method:
     filter: str = "none"             # default filter of the adaptive loop (filters.make_filter)
     onboard: str = "steady"          # how the onboard model is solved (turboshaft.estimation.fuel.ONBOARD)
     gain: bool = False               # its model file is a tracking gain (turboshaft.estimation.tracking)
+    estimator: str | None = None     # the class its model file must hold (turboshaft.learning)
 
 
 #: The filter on learned estimates before they correct the onboard model, chosen on the case
@@ -59,12 +60,15 @@ LEARNED_FILTER = "cusum"
 TRACKING_FILTER = "cusum:12:30:3:onset,trend"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
-    Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path", gain=True),
-    Method("mrr-level", "MRR-LSSVR (level line)", "shipped", "estimator_mrr_level.npz", LEARNED_FILTER),
-    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER),
-    Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER),
-    Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER),
-    Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER),
+    Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path", gain=True,
+           estimator="MRRLSSVR"),
+    Method("mrr-level", "MRR-LSSVR (level line)", "shipped", "estimator_mrr_level.npz", LEARNED_FILTER,
+           estimator="MRRLSSVR"),
+    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER,
+           estimator="MRRLSSVR"),
+    Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER, estimator="RRLSSVR"),
+    Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER, estimator="LSSVR"),
+    Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER, estimator="BPNN"),
     Method("ekf", "EKF", "model-based", None, "none"),
 )}
 
@@ -121,7 +125,9 @@ def create(name: str = "mrr", model_file: str | Path | None = None) -> HealthEst
     from turboshaft.estimation.tracking import KIND, TrackingEstimator
     from turboshaft.learning import load_model
 
-    model = load_model(model_file)
+    # the file must hold the method's class (an RR-LSSVR file is not run, nor labelled, as bpnn);
+    # within MRR-LSSVR a tracking gain and a level-line map may stand in for each other (defaults_for)
+    model = load_model(model_file, expected=m.estimator)
     if (getattr(model, "metadata_", None) or {}).get("extra", {}).get("kind") == KIND:
         return TrackingEstimator(model, name=name)
     return LearnedEstimator(model, name=name)

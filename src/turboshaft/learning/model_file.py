@@ -1,6 +1,6 @@
 """Model files: a versioned, pickle-free format for every estimator of this package.
 
-Layout (format ``turboshaft-model``, version 1)
+Layout (format ``turboshaft-model``, version 2)
 -----------------------------------------------
 One ``.npz`` archive (a zip of ``.npy`` arrays, read with ``allow_pickle=False``):
 
@@ -11,12 +11,16 @@ One ``.npz`` archive (a zip of ``.npy`` arrays, read with ``allow_pickle=False``
   (each input's training min and max), ``extra`` (free-form facts of the caller, e.g. how the
   training data were made), and ``arrays``: for every other member its ``shape``, ``dtype``
   and ``sha256`` of its bytes.
+* ``metadata_sha256`` — the SHA-256 of the metadata's bytes (hex, as a uint8 array): with the
+  arrays' checksums in the metadata, every byte that decides what the model computes is under a
+  checksum (version 1 had none over the metadata: an edited kernel width or two swapped input
+  names loaded and ran).
 * the learned arrays, all float64 or int64: ``x_offset``, ``x_scale``, ``y_offset``,
   ``y_scale``, ``input_min``, ``input_max``, and the estimator's own (``support_vectors``,
   ``dual_coef``, ``intercept``, ``support_indices``, ...).
 
 :func:`load_model` checks the format and version, that every listed array is present with
-the listed shape and dtype and checksum, that no array holds NaN or inf, and that shapes
+the listed shape and dtype and checksum, the metadata's own checksum, that no array holds NaN or inf, and that shapes
 agree with the names; anything else raises :class:`~turboshaft.errors.ModelFileError`.
 """
 
@@ -33,7 +37,9 @@ from turboshaft._version import __version__
 from turboshaft.errors import ModelFileError
 
 FORMAT = "turboshaft-model"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: the member holding the metadata's checksum
+META_SUM = "metadata_sha256"
 _ALLOWED_DTYPES = ("float64", "int64")
 #: Bounds checked before anything is decompressed or allocated: a model file is a few hundred
 #: KiB; these refuse a crafted one that claims (or inflates to) gigabytes
@@ -108,13 +114,20 @@ def save_model(model, path: str | Path, extra: dict | None = None) -> Path:
         "extra": _jsonable(extra or {}),
         "arrays": {k: {"shape": list(v.shape), "dtype": v.dtype.name, "sha256": _sha256(v)} for k, v in arrays.items()},
     }
-    blob = np.frombuffer(json.dumps(meta, indent=1, sort_keys=True).encode("utf-8"), dtype=np.uint8)
+    blob, digest = signed_metadata(meta)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "wb") as f:
-        np.savez_compressed(f, metadata=blob, **arrays)
+        np.savez_compressed(f, metadata=blob, **{META_SUM: digest}, **arrays)
     tmp.replace(path)  # never leave a half-written model under the real name
     return path
+
+
+def signed_metadata(meta: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The metadata as the file stores it (UTF-8 JSON as uint8) and its checksum member."""
+    raw = json.dumps(meta, indent=1, sort_keys=True).encode("utf-8")
+    return (np.frombuffer(raw, dtype=np.uint8),
+            np.frombuffer(hashlib.sha256(raw).hexdigest().encode("ascii"), dtype=np.uint8))
 
 
 def read_metadata(path: str | Path) -> dict:
@@ -168,8 +181,10 @@ def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
                              f"{type(exc).__name__}: {exc}") from None
     if "metadata" not in members:
         raise ModelFileError(f"{path}: has no 'metadata' member; not a {FORMAT} file")
+    raw = members.pop("metadata").tobytes()
+    digest = members.pop(META_SUM, None)
     try:
-        meta = json.loads(members.pop("metadata").tobytes().decode("utf-8"))
+        meta = json.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError, RecursionError) as exc:
         raise ModelFileError(f"{path}: metadata is not valid JSON: {type(exc).__name__}: {exc}") from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
@@ -177,8 +192,11 @@ def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
     if meta.get("format_version") != FORMAT_VERSION:
         raise ModelFileError(
             f"{path}: format version {meta.get('format_version')!r} is not supported "
-            f"(this turboshaft {__version__} reads version {FORMAT_VERSION})"
+            f"(this turboshaft {__version__} reads version {FORMAT_VERSION}; train the model again)"
         )
+    if digest is None or digest.dtype != np.uint8 or digest.tobytes() != hashlib.sha256(raw).hexdigest().encode():
+        raise ModelFileError(f"{path}: its metadata fails its checksum (the file was altered or damaged)"
+                             if digest is not None else f"{path}: its metadata has no checksum ({META_SUM})")
     listed = meta.get("arrays")
     if not isinstance(listed, dict):
         raise ModelFileError(f"{path}: metadata lists no arrays")
