@@ -41,6 +41,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:   # commands that keep work on Ctrl-C say so themselves; the rest stop here
         print(f"turboshaft {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:     # `turboshaft trim | head`: the reader left; stop quietly, as cat does
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())   # no second error at exit's flush
+        return 141
 
 
 if __name__ == "__main__":

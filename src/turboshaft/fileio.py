@@ -28,6 +28,69 @@ def cache_dir() -> Path:
     return d
 
 
+def regular_file(path, what: str = "a file") -> Path:
+    """``path`` if it is (or links to) a regular file; a ValueError saying what it is instead
+    (missing, a folder, a FIFO or a device: reading one blocks or never ends)."""
+    import stat
+
+    path = Path(path)
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        raise ValueError(f"no such file (wanted {what})") from None
+    except OSError as exc:
+        raise ValueError(f"cannot look at it: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(mode):
+        kind = ("a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode)
+                else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode)
+                else "not a regular file")
+        raise ValueError(f"it is {kind}, not {what}")
+    return path
+
+
+def read_text_file(path, limit: int, what: str = "a file") -> str:
+    """A regular file's UTF-8 text (a byte-order mark dropped), at most ``limit`` bytes, read
+    without trusting its size (a ValueError beyond it, or for what :func:`regular_file` refuses)."""
+    with open(regular_file(path, what), "rb") as f:
+        data = f.read(limit + 1)
+    if len(data) > limit:
+        raise ValueError(f"more than {limit:,} bytes: more than {what} holds")
+    return data.decode("utf-8-sig")
+
+
+def to_stderr(message: str) -> None:
+    """A one-line note on stderr (where a caller gave no log)."""
+    import sys
+
+    print(message, file=sys.stderr, flush=True)
+
+
+def load_cache(path, names, log=None) -> dict | None:
+    """The arrays ``names`` of a cache file (``np.savez``), or None where it is missing or
+    damaged — truncated, a bit flipped (the zip's CRC), a member missing or not finite — so that
+    the caller rebuilds it; a damaged file is removed, with a one-line note to ``log``."""
+    import zipfile
+    import zlib
+
+    import numpy as np
+
+    path = Path(path)
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            out = {n: z[n] for n in names}
+        bad = [n for n, a in out.items() if a.dtype.kind == "f" and not np.isfinite(a).all()]
+        if bad:
+            raise ValueError(f"{bad[0]} holds non-finite values")
+        return out
+    except (zipfile.BadZipFile, zlib.error, EOFError, OSError, KeyError, ValueError) as exc:
+        if log is not None:
+            log(f"cache file {path} is damaged ({type(exc).__name__}: {exc}): rebuilding it")
+        path.unlink(missing_ok=True)
+        return None
+
+
 def same_file(a, b) -> bool:
     try:
         return os.path.samefile(a, b)

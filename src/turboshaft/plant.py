@@ -101,36 +101,50 @@ PREFLIGHT_SAMPLES = 5
 
 
 def preflight(scenario: Scenario, drive: DriveTrain | None = None, engine: TurboshaftEngine | None = None) -> None:
-    """Refuse, before anything runs, a scenario the rotor and the engine cannot fly: at t = 0 and
-    along every ramp of altitude, speed, mass or ISA deviation (PREFLIGHT_SAMPLES points each) the
-    rotor's required power at the prescribed climb rate must be computable (a descent into the
-    vortex ring is not) and within :func:`available_power` at that condition and health.
-    EnvelopeError names the time, the condition and both powers (a climb of 300 m in 1 s asked
-    9 MW of each engine and ran until the rotor turned backwards)."""
+    """Refuse, before anything runs, a scenario the rotor and the engine cannot fly: at t = 0,
+    along every ramp of altitude, speed, mass or ISA deviation (PREFLIGHT_SAMPLES points each) and
+    at every health event and the end of every health ramp (a deterioration lowers what the
+    engine can give), :func:`check_flyable` at that condition and health. EnvelopeError names
+    the time, the condition and both powers (a climb of 300 m in 1 s asked 9 MW of each engine and
+    ran until the rotor turned backwards)."""
     drive = drive or DriveTrain()
     engine = engine or TurboshaftEngine()
     times = {0.0}
     for r in scenario.ramps:
+        a, b = r.t0, min(r.t0 + r.duration, scenario.duration)
         if r.quantity in CONDITION:
-            a, b = r.t0, min(r.t0 + r.duration, scenario.duration)
             span = b - a
             times.update(a + span * (i + 0.5) / PREFLIGHT_SAMPLES for i in range(PREFLIGHT_SAMPLES))
-            times.add(b)
+        times.add(b)
+    times.update(te for te, _ in scenario.health_events)
     for t in sorted(times):
         fp = scenario.flight(t)
-        where = (f"scenario {scenario.name} at t = {t:.1f} s (H {fp.altitude:.0f} m, Vx {fp.speed:.1f} m/s, "
-                 f"climb {fp.climb_rate:+.1f} m/s, {fp.mass:.0f} kg, ISA{fp.delta_T:+.0f} K)")
-        try:
-            _, need = drive.load(fp.altitude, fp.speed, fp.climb_rate, k.NP_RATED, weight=gross_weight(fp.mass),
-                                 delta_T=fp.delta_T)
-        except TurboshaftError as exc:
-            raise EnvelopeError(f"{where}: the rotor cannot fly it: {exc}") from None
-        cond = FlightCondition(fp.altitude, fp.speed, fp.delta_T)
-        have = available_power(engine, cond, scenario.health_at(t))
-        if need > have:
-            raise EnvelopeError(f"{where}: the rotor needs {need / 1e3:,.0f} kW of each engine, which gives at most "
-                                f"{have / 1e3:,.0f} kW there (Ng {NGREF:g} %, T45 {T45REF:.0f} K limits); "
-                                "slow the climb or lighten the helicopter")
+        check_flyable(fp.altitude, fp.speed, fp.climb_rate, fp.mass, fp.delta_T, scenario.health_at(t), drive, engine,
+                      where=f"scenario {scenario.name} at t = {t:.1f} s")
+
+
+def check_flyable(altitude: float, speed: float, climb_rate: float, mass: float, delta_T: float,
+                  health: Health | None = None, drive: DriveTrain | None = None,
+                  engine: TurboshaftEngine | None = None, where: str = "") -> float:
+    """The rotor's required power [W] at ``altitude`` [m], ``speed`` [m/s], ``climb_rate`` [m/s],
+    gross ``mass`` [kg] on a day ``delta_T`` [K] off ISA, if it is computable (a descent into the
+    vortex ring is not) and within :func:`available_power` with ``health``; else an
+    EnvelopeError naming the condition and both powers (past the governor's Ng and T45 limits
+    the engine holds its limit and the rotor slows down)."""
+    drive = drive or DriveTrain()
+    engine = engine or TurboshaftEngine()
+    at = (f"H {altitude:.0f} m, Vx {speed:.1f} m/s, climb {climb_rate:+.1f} m/s, {mass:.0f} kg, ISA{delta_T:+.0f} K")
+    where = f"{where} ({at})" if where else at
+    try:
+        _, need = drive.load(altitude, speed, climb_rate, k.NP_RATED, weight=gross_weight(mass), delta_T=delta_T)
+    except TurboshaftError as exc:
+        raise EnvelopeError(f"{where}: the rotor cannot fly it: {exc}") from None
+    have = available_power(engine, FlightCondition(altitude, speed, delta_T), health)
+    if need > have:
+        raise EnvelopeError(f"{where}: the rotor needs {need / 1e3:,.0f} kW of each engine, which gives at most "
+                            f"{have / 1e3:,.0f} kW there (Ng {NGREF:g} %, T45 {T45REF:.0f} K limits); "
+                            "slow the climb or lighten the helicopter")
+    return need
 
 
 class Plant:

@@ -18,6 +18,9 @@ import numpy as np
 
 from turboshaft.signals import CHANNELS, DEFAULT_NOISE, LEGACY_CHANNELS, Measurements, noise_sd
 
+#: the sensor-noise seeds a run takes (the host node's ``seed`` parameter is an int32 range)
+SEED_RANGE = (0, 2**31 - 1)
+
 
 @dataclass
 class SensorModel:
@@ -34,6 +37,9 @@ class SensorModel:
             for k, v in d.items():
                 if not np.isfinite(v) or (what == "noise" and v < 0):
                     raise ValueError(f"sensor {what} of {k} must be a finite{' non-negative' if what == 'noise' else ''} number")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) \
+                or not SEED_RANGE[0] <= self.seed <= SEED_RANGE[1]:
+            raise ValueError(f"sensor-noise seed must be an integer {SEED_RANGE[0]}..{SEED_RANGE[1]}, got {self.seed!r}")
         self._rng = np.random.default_rng(self.seed)
         self._rng_added = [np.random.default_rng([self.seed, 1 + i]) for i in range(len(CHANNELS) - LEGACY_CHANNELS)]
 

@@ -95,7 +95,7 @@ delta_T = 10.0
 health = { D_pow = 0.01 }
 [[events]]
 t = 10.0
-ramp = { mass = 6900.0, delta_T = 20.0, duration = 50.0 }
+ramp = { mass = 6960.0, delta_T = 20.0, duration = 50.0 }
 [[events]]
 t = 20.0
 ramp = { D_com = -0.02, D_pow = 0.02, duration = 40.0 }
@@ -109,15 +109,15 @@ to = 100.0
     s = get(str(p))
     assert s.mass == 7000.0 and s.delta_T == 10.0 and s.judge == [(80.0, 100.0)]
     f = s.flight(35.0)
-    assert f.mass == pytest.approx(6950.0) and f.delta_T == pytest.approx(15.0) and f.altitude == 300.0
-    assert s.flight(99.0).mass == pytest.approx(6900.0)
+    assert f.mass == pytest.approx(6980.0) and f.delta_T == pytest.approx(15.0) and f.altitude == 300.0
+    assert s.flight(99.0).mass == pytest.approx(6960.0)
     h = s.health_at(40.0)
     assert h.D_com == pytest.approx(-0.01) and h.D_pow == pytest.approx(0.015)
     assert s.health_at(65.0).D_com == pytest.approx(-0.02) and s.health_at(75.0).D_com == -0.03
     # the frame (39.95, 40.0]: the ramps running set their values at its end
     assert s.health_changes(39.95, 40.0) == pytest.approx({"D_com": -0.01, "D_pow": 0.015})
     assert s.health_changes(65.0, 65.05) == {}
-    # the ISA ramp, two health ramps and the event change the flight; the fuel burn does not
+    # the ISA ramp, two health ramps and the event change the flight; the fuel burn (0.8 kg/s) does not
     assert s.changes() == [(10.0, 60.0), (20.0, 60.0), (20.0, 60.0), (70.0, 70.0)]
     # defaults: the paper's mass, a standard day
     d = Scenario.from_dict({"duration": 10.0})
@@ -175,3 +175,74 @@ def test_scenario_files_are_bounded_and_bad_bytes_name_the_file(tmp_path):
     bad.write_bytes(b"duration = 10.0\ndescription = \"caf\xe9\"\n")
     with pytest.raises(ValueError, match="cannot read scenario .*latin.toml"):
         get(str(bad))
+
+
+def _load(tmp_path, text, name="s.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return Scenario.load(p)
+
+
+def test_an_event_at_a_ramp_s_start_is_refused_and_two_values_at_once_too(tmp_path):
+    """Issue 33 (2): D_com = -0.03 at t = 5 beside a D_com ramp from t = 5 was taken; the truth
+    ramped 0 -> -0.009 and jumped to -0.03 at 15 s. One rule: a ramp starts from the value in
+    force before it, so no event of its quantity may stand at its start (nor inside it); at its
+    end the event follows it."""
+    ramp = "[[events]]\nt = 5.0\nramp = { D_com = -0.01, duration = 10.0 }\n"
+    with pytest.raises(ValueError, match="the D_com event at t=5 falls inside its ramp from t=5 to 15"):
+        _load(tmp_path, "duration = 40.0\n[[events]]\nt = 5.0\nhealth = { D_com = -0.03 }\n" + ramp)
+    s = _load(tmp_path, "duration = 40.0\n[[events]]\nt = 15.0\nhealth = { D_com = -0.03 }\n" + ramp)
+    assert s.health_at(10.0).D_com == pytest.approx(-0.005) and s.health_at(15.0).D_com == -0.03
+    two = "duration = 40.0\n[[events]]\nt = 5.0\nhealth = { D_com = -0.01 }\n[[events]]\nt = 5.0\nhealth = { D_com = -0.03 }\n"
+    with pytest.raises(ValueError, match="two events set D_com at t=5"):
+        _load(tmp_path, two)
+
+
+@pytest.mark.parametrize("window", ["from = 10.01\nto = 10.04", "from = 0.001\nto = 0.049"])
+def test_a_judging_window_without_a_frame_is_refused(tmp_path, window):
+    """Issue 33 (4): a window between two frames judged nothing ("windows": [], E1 NaN, exit 0)."""
+    with pytest.raises(ValueError, match="holds no frame"):
+        _load(tmp_path, f"duration = 40.0\n[[judge]]\n{window}\n")
+    assert _load(tmp_path, "duration = 40.0\n[[judge]]\nfrom = 10.01\nto = 10.05\n").judge == [(10.01, 10.05)]
+
+
+def test_a_custom_case_too_short_to_judge_its_deterioration_is_refused():
+    """Issue 33 (4): ``case custom --duration 5`` put the event on the last frame and judged the
+    frames before it (E1 98 %)."""
+    from turboshaft.studies.cases import custom_scenario
+
+    with pytest.raises(ValueError, match="needs at least 10 s"):
+        custom_scenario("custom", 0.0, 0.0, {"D_com": -0.01}, duration=5.0)
+    assert custom_scenario("custom", 0.0, 0.0, {"D_com": -0.01}, duration=10.0).duration == 10.0
+
+
+def test_a_mass_ramp_no_fuel_burn_makes_is_a_change_of_the_flight(tmp_path):
+    """Issue 33 (6): 5,000 -> 9,900 kg in 0.05 s was taken as a fuel burn and judged through."""
+    jump = _load(tmp_path, "duration = 60.0\n[initial]\nmass = 5000.0\n[[events]]\nt = 20.0\n"
+                           "ramp = { mass = 9900.0, duration = 0.05 }\n")
+    assert jump.changes() == [(20.0, 20.05)]
+    burn = get("fuel_burn")                       # the suite's: 0.33 kg/s, a fuel burn run fast
+    assert not [c for c in burn.changes() if any(r.quantity == "mass" and r.t0 == c[0] for r in burn.ramps)]
+
+
+def test_scenario_files_that_are_not_regular_files_or_are_nested_deep_are_refused(tmp_path):
+    """Issue 33 (7): a FIFO hung, /dev/zero read to a MemoryError, 5,000 nested '[' raised
+    RecursionError; a UTF-8 byte-order mark was 'Invalid statement'."""
+    import os
+
+    fifo = tmp_path / "f.toml"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="f.toml: it is a FIFO"):
+        Scenario.load(fifo)
+    link = tmp_path / "zero.toml"
+    link.symlink_to("/dev/zero")
+    for p in (link, "/dev/zero", "/dev/urandom"):
+        with pytest.raises(ValueError, match="it is a device"):
+            Scenario.load(p)
+    with pytest.raises(ValueError, match="it is a folder"):
+        Scenario.load(tmp_path)
+    with pytest.raises(ValueError, match="nested too deeply|cannot read scenario"):
+        _load(tmp_path, "duration = 10.0\nx = " + "[" * 5000 + "]" * 5000 + "\n")
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbfduration = 10.0\n")
+    assert Scenario.load(bom).duration == 10.0

@@ -42,10 +42,9 @@ def run(n_cases: int = 16, methods=("mrr", "ekf"), workers: int = 2, duration: f
     serial = [run_unit(*u) for u in units]
     t_serial = time.perf_counter() - t0
     log(f"baseline: the same cases on {workers} plain worker processes (concurrent.futures, no Dask) ...")
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
+    from turboshaft.parallel.workers import process_pool
 
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+    with process_pool(workers, spawn=True) as pool:
         list(pool.map(_unit, units[:workers]))                 # warm-up of each process, not timed
         t0 = time.perf_counter()
         list(pool.map(_unit, units))

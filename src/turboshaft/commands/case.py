@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 
-from turboshaft.commands.common import add_executor, add_health, add_json, add_seeds, image_path
+from turboshaft.commands.common import add_executor, add_health, add_json, add_seed, add_seeds, image_path
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.registry import METHODS
@@ -44,7 +44,7 @@ def add_parser(sub) -> None:
     p.add_argument("--climb-rate", type=float, default=0.0,
                    help="custom: climb rate held from t = 0 [m/s] (negative: a descent; default 0)")
     add_health(p, "custom: D_com=.. D_gas=.. D_pow=.. (any of the six; the estimators see three)")
-    p.add_argument("--seed", type=int, default=0, help="first sensor-noise seed (default 0)")
+    add_seed(p, "first sensor-noise seed (default 0)")
     add_seeds(p)
     p.add_argument("--filter", metavar="SPEC", help="the adaptive loop's filter on the estimates: none, "
                    "lowpass:TAU (TAU in s) or cusum (mean since the last detected change; default: the method's)")

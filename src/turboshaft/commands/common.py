@@ -31,6 +31,29 @@ def positive_float(text: str) -> float:
     return v
 
 
+def bounded(kind, lo, hi, unit: str = ""):
+    """argparse type: a finite ``kind`` (int or float) within lo..hi."""
+    import math
+
+    def parse(text: str):
+        try:
+            v = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not {'an integer' if kind is int else 'a number'}: {text!r}") from None
+        if not (math.isfinite(v) and lo <= v <= hi):
+            raise argparse.ArgumentTypeError(f"must be within {lo}..{hi}{' ' + unit if unit else ''}, got {text}")
+        return v
+
+    return parse
+
+
+def add_seed(p, what: str = "sensor-noise seed (default 0)") -> None:
+    """--seed, a sensor-noise seed within what the sensor model and the host node take."""
+    from turboshaft.sensors import SEED_RANGE
+
+    p.add_argument("--seed", type=bounded(int, *SEED_RANGE), default=0, help=what)
+
+
 def image_path(text: str) -> str:
     """argparse type: a file name whose suffix matplotlib can draw to (checked before any work, so
     a run is never spent on a figure that cannot be written)."""

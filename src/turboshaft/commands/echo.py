@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from turboshaft.commands.common import add_domain
+from turboshaft.commands.common import add_domain, positive_float, positive_int
 
 
 def add_parser(sub) -> None:
@@ -11,8 +11,8 @@ def add_parser(sub) -> None:
                        "message in the layout of ros2 topic echo. The domain: --domain-id, else ROS_DOMAIN_ID from "
                        "the environment (turboshaft launch prints the one it picked).")
     p.add_argument("topic")
-    p.add_argument("--count", type=int, help="stop after this many messages")
-    p.add_argument("--timeout", type=float, help="stop after this many seconds")
+    p.add_argument("--count", type=positive_int, help="stop after this many messages (at least 1)")
+    p.add_argument("--timeout", type=positive_float, help="stop after this many seconds (above 0)")
     p.add_argument("--history", action="store_true",
                    help="also print the last messages the publishers keep (100 frames, 5 s), not only new ones")
     add_domain(p)

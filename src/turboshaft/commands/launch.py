@@ -7,6 +7,7 @@ import sys
 
 from turboshaft.commands.common import add_domain, add_json
 from turboshaft.estimation.registry import METHODS
+from turboshaft.ros.host_parameters import RTF_RANGE
 
 
 def add_parser(sub) -> None:
@@ -18,7 +19,8 @@ def add_parser(sub) -> None:
     p.add_argument("--record", metavar="bags/NAME.mcap", help="record every topic to this MCAP bag (a folder "
                    "bags/NAME: a rosbag2 bag); an existing one is refused without --force")
     p.add_argument("--force", action="store_true", help="replace an existing --record bag")
-    p.add_argument("--rtf", type=float, default=0.0, help="real-time factor (0 = lockstep, default)")
+    p.add_argument("--rtf", type=float, default=0.0,
+                   help=f"real-time factor {RTF_RANGE[0]:g}..{RTF_RANGE[1]:g} (0 = lockstep, default)")
     add_domain(p)
     p.add_argument("--seed", type=int, default=0, help="sensor-noise seed")
     p.add_argument("--method", default="mrr", choices=tuple(METHODS),

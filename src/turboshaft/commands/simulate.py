@@ -8,7 +8,7 @@ import math
 import sys
 import time
 
-from turboshaft.commands.common import image_path
+from turboshaft.commands.common import add_seed, image_path
 from turboshaft.errors import TurboshaftError
 
 
@@ -32,7 +32,7 @@ def add_parser(sub) -> None:
     p.add_argument("--speed", type=float, default=0.0, help="with --fuel: forward speed [m/s] (default 0)")
     p.add_argument("--out", required=True, metavar="run.csv", help="CSV file to write")
     p.add_argument("--plot", type=image_path, metavar="run.png", help="also draw the main channels to this image")
-    p.add_argument("--seed", type=int, default=0, help="sensor-noise seed (default 0)")
+    add_seed(p)
     p.add_argument("--no-noise", action="store_true", help="measurements equal the truth")
     p.add_argument("--dt", type=float, default=0.05, help="frame time [s] (default 0.05)")
     p.add_argument("--method", choices=("euler", "heun"), default=None,

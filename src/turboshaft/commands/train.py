@@ -55,13 +55,18 @@ def run(args) -> int:
 
 
 def _baselines(args) -> int:
-    from turboshaft.estimation.registry import method
+    from turboshaft.estimation.interface import EstimatorError
+    from turboshaft.estimation.registry import METHODS, method
     from turboshaft.training.baselines import train_baseline
 
+    known = ", ".join(n for n, m in METHODS.items() if m.kind == "baseline")
     names = [n.strip() for n in args.baselines.split(",") if n.strip()]
+    if not names:
+        raise EstimatorError(f"--baselines {args.baselines!r} names no baseline (baselines: {known})")
     for n in names:
         if method(n).kind != "baseline":           # an EstimatorError for an unknown name
-            raise ValueError(f"{n!r} is not a baseline (baselines: rr, lssvr, bpnn)")
+            raise EstimatorError(f"{n!r} is not a baseline: it is {method(n).kind}, nothing to train "
+                                 f"(baselines: {known})")
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     paths = {n: str(train_baseline(n, log=log)) for n in names}
     print(json.dumps(paths, indent=1) if args.json else "\n".join(f"{n:6} {p}" for n, p in paths.items()))
@@ -85,6 +90,7 @@ def _tracking(args) -> int:
     from turboshaft.training.tracking import gain_data, train
 
     path = shipped_model_path("mrr") if args.ship else Path(args.out_dir) / shipped_model_path("mrr").name
+    _writable(path.parent)
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     settings, selection = {}, None
     data = gain_data(log=log)
@@ -105,20 +111,29 @@ def _tracking(args) -> int:
     return 0
 
 
-def _train(args) -> int:
-    from turboshaft.estimation.registry import shipped_model_path
-    from turboshaft.fileio import OutputError
-    from turboshaft.parallel.executor import CONNECT_TIMEOUT, executor_for
-    from turboshaft.training.fit import format_report, run
+def _writable(out_dir: Path) -> None:
+    """Make ``out_dir`` and check a model file can be written into it, before any work (an
+    OutputError otherwise)."""
+    import os
 
-    out_dir = shipped_model_path("mrr-level").parent if args.ship else Path(args.out_dir)
+    from turboshaft.fileio import OutputError
+
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
-        probe = out_dir / f".write-test-{__import__('os').getpid()}"
+        probe = out_dir / f".write-test-{os.getpid()}"
         probe.write_bytes(b"")
         probe.unlink()
     except OSError as exc:
         raise OutputError(f"cannot write model files into {out_dir}: {exc.strerror or exc}") from None
+
+
+def _train(args) -> int:
+    from turboshaft.estimation.registry import shipped_model_path
+    from turboshaft.parallel.executor import CONNECT_TIMEOUT, executor_for
+    from turboshaft.training.fit import format_report, run
+
+    out_dir = shipped_model_path("mrr-level").parent if args.ship else Path(args.out_dir)
+    _writable(out_dir)
     log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
     executor = executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log,
                             timeout=getattr(args, "scheduler_timeout", CONNECT_TIMEOUT))

@@ -50,6 +50,8 @@ def parse_health(items: list[str]) -> Health:
         name, sep, value = item.partition("=")
         if not sep:
             raise ValueError(f"health item {item!r} is not NAME=VALUE")
+        if name.strip() in values:
+            raise ValueError(f"--health gives {name.strip()} twice ({values[name.strip()]:g} and {value}): give it once")
         try:
             values[name.strip()] = float(value)
         except ValueError:
@@ -79,13 +81,16 @@ def run(args) -> int:
         hpp = None
         if args.power is None and args.fuel is None:
             from turboshaft.helicopter.rotor import PAPER_MASS
-            from turboshaft.plant import coupled_trim
+            from turboshaft.plant import check_flyable, coupled_trim
 
             if args.np_pct != 100.0 or args.ram_recovery != 1.0:
                 raise ValueError("the coupled trim (no --power, no --fuel) runs at Np = 100 % and full ram recovery: "
                                  "for another --np or --ram-recovery give --power W or --fuel KGPS")
+            mass = PAPER_MASS if args.mass is None else args.mass
+            # past the governor's limits the engine holds its limit and the rotor slows: no steady state
+            check_flyable(args.altitude, args.speed, args.climb_rate, mass, args.delta_t, health)
             state, hpp = coupled_trim(args.altitude, args.speed, health, climb_rate=args.climb_rate,
-                                      mass=PAPER_MASS if args.mass is None else args.mass, delta_T=args.delta_t)
+                                      mass=mass, delta_T=args.delta_t)
         else:
             if args.mass is not None or args.climb_rate != 0.0:
                 raise ValueError("--mass and --climb-rate belong to the coupled trim (no --power, no --fuel)")

@@ -53,6 +53,7 @@ from importlib import resources
 from pathlib import Path
 
 from turboshaft.engine.health import LIMIT, NAMES, Health
+from turboshaft.fileio import read_text_file
 from turboshaft.helicopter.rotor import MASS_RANGE, PAPER_MASS
 from turboshaft.signals import FRAME_DT
 
@@ -62,6 +63,12 @@ from turboshaft.signals import FRAME_DT
 #: recorded day at these altitudes).
 LIMITS = {"altitude": (-500.0, 6000.0, "m"), "speed": (0.0, 90.0, "m/s"), "mass": (*MASS_RANGE, "kg"),
           "delta_T": (-50.0, 50.0, "K")}
+#: the fastest mass ramp [kg/s] that is a fuel burn (quasi-steady flight, not a change for the
+#: judge): 12 x the engine's highest fuel flow, 0.079 kg/s hovering at the maximum gross mass at
+#: sea level (measured, :func:`turboshaft.plant.coupled_trim`), room for a fuel burn run faster
+#: than life (the suite's fuel_burn loses 0.33 kg/s). A faster ramp, or a gain of mass (cargo, a
+#: hoist), is a change of the flight like any other ramp
+FUEL_BURN_MAX = 1.0
 #: the shortest scenario [s]: one 50 ms frame of the plant
 MIN_DURATION = FRAME_DT
 #: the largest scenario file read [bytes] (a 50 MB file of events ran with 900 MB of memory)
@@ -146,6 +153,11 @@ class Scenario:
                 raise ValueError(f"ramp at t={r.t0:g} needs a positive duration")
         self.ramps.sort(key=lambda r: r.t0)
         self.health_events.sort(key=lambda e: e[0])
+        for (ta, a), (tb, b) in zip(self.health_events, self.health_events[1:]):
+            both = sorted(set(a) & set(b))
+            if ta == tb and both:
+                raise ValueError(f"scenario {self.name}: two events set {', '.join(both)} at t={ta:g}: "
+                                 "one value at a time")
         for q in RAMPED:
             rs = [r for r in self.ramps if r.quantity == q]
             for a, b in zip(rs, rs[1:]):
@@ -153,13 +165,17 @@ class Scenario:
                     raise ValueError(f"scenario {self.name}: {q} ramps at t={a.t0} and t={b.t0} overlap")
             for te, h in self.health_events:
                 for r in rs:
-                    if q in h and r.t0 < te < r.t0 + r.duration:
-                        raise ValueError(f"scenario {self.name}: the {q} event at t={te} falls inside its ramp "
-                                         f"from t={r.t0} to {r.t0 + r.duration}")
+                    if q in h and r.t0 <= te < r.t0 + r.duration:
+                        raise ValueError(f"scenario {self.name}: the {q} event at t={te:g} falls inside its ramp "
+                                         f"from t={r.t0:g} to {r.t0 + r.duration:g} (a ramp starts from the value "
+                                         "in force before it: put the event before the ramp, or ramp from it)")
         for a, b in self.judge:
             if not (0.0 <= a < b <= self.duration + 1e-9):
                 raise ValueError(f"scenario {self.name}: judging window {a}..{b} s must satisfy "
                                  f"0 <= from < to <= duration ({self.duration} s)")
+            if math.floor(b / FRAME_DT + 1e-9) * FRAME_DT < a - 1e-9:
+                raise ValueError(f"scenario {self.name}: judging window {a:g}..{b:g} s holds no frame (the plant's "
+                                 f"frames are {FRAME_DT:g} s apart): nothing would be judged")
 
     def _start(self, q: str) -> float:
         if q in NAMES:
@@ -215,11 +231,18 @@ class Scenario:
 
     def changes(self) -> list[tuple[float, float]]:
         """When the flight changes, as (start, end) [s]: ramps of altitude, speed, ISA deviation
-        and health, and health events (start = end). A mass ramp (a fuel burn) is quasi-steady
-        flight and is not a change."""
-        out = [(r.t0, r.t0 + r.duration) for r in self.ramps if r.quantity != "mass"]
+        and health, and health events (start = end). A fuel burn (a mass ramp losing at most
+        :data:`FUEL_BURN_MAX`) is quasi-steady flight and is not a change; any other mass ramp is."""
+        out = [(r.t0, r.t0 + r.duration) for r in self.ramps if not self._fuel_burn(r)]
         out += [(te, te) for te, _ in self.health_events]
         return sorted(out)
+
+    def _fuel_burn(self, r: Ramp) -> bool:
+        """A mass ramp the fuel flow can make: a loss of at most FUEL_BURN_MAX."""
+        if r.quantity != "mass":
+            return False
+        rate = (r.target - self._value("mass", r.t0)[0]) / r.duration
+        return -FUEL_BURN_MAX <= rate <= 0.0
 
     @classmethod
     def from_dict(cls, d: dict, origin: str = "scenario") -> "Scenario":
@@ -277,14 +300,15 @@ class Scenario:
 
     @classmethod
     def load(cls, path: str | Path) -> "Scenario":
+        """A scenario file: a regular file (a FIFO or a device, or a link to one, would block or
+        never end) of at most MAX_FILE_BYTES of UTF-8 TOML (a byte-order mark allowed)."""
         path = Path(path)
         try:
-            size = path.stat().st_size
-            if size > MAX_FILE_BYTES:
-                raise ValueError(f"{size:,} bytes is more than a scenario file holds (at most {MAX_FILE_BYTES:,})")
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
+            data = tomllib.loads(read_text_file(path, MAX_FILE_BYTES, "a scenario file"))
         except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, ValueError) as exc:
             raise ValueError(f"cannot read scenario {path}: {exc}") from None
+        except RecursionError:
+            raise ValueError(f"cannot read scenario {path}: nested too deeply to be a scenario") from None
         return cls.from_dict(data, origin=str(path))
 
 

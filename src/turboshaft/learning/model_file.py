@@ -35,6 +35,7 @@ import numpy as np
 
 from turboshaft._version import __version__
 from turboshaft.errors import ModelFileError
+from turboshaft.fileio import regular_file
 
 FORMAT = "turboshaft-model"
 FORMAT_VERSION = 2
@@ -167,8 +168,12 @@ def _check_sizes(path: Path) -> None:
 def _read(path: Path) -> tuple[dict, dict[str, np.ndarray]]:
     import zlib
 
-    if not path.is_file():
+    if not path.exists():
         raise ModelFileError(f"{path}: no such model file")
+    try:
+        regular_file(path, "a model file")
+    except ValueError as exc:
+        raise ModelFileError(f"{path}: {exc}") from None
     try:
         _check_sizes(path)
         with np.load(path, allow_pickle=False) as z:

@@ -49,7 +49,8 @@ def map_with_progress(fn, jobs, label: str, log=print, workers: int | None = Non
     seconds (``log`` None: silent). ``fn`` must be picklable (a module-level function) when
     more than one process runs it."""
     import os
-    from concurrent.futures import ProcessPoolExecutor
+
+    from turboshaft.parallel.workers import process_pool
 
     jobs = list(jobs)
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs) or 1))
@@ -60,7 +61,7 @@ def map_with_progress(fn, jobs, label: str, log=print, workers: int | None = Non
             out.append(fn(j))
             progress.advance()
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with process_pool(workers) as pool:
             for r in pool.map(fn, jobs, chunksize=chunksize):
                 out.append(r)
                 progress.advance()

@@ -116,9 +116,9 @@ def resolve(path) -> Path:
             raise BagError(f"{p} is not an MCAP bag ({'empty' if not head else 'it does not begin with the MCAP magic'})")
         return p
     if p.is_dir():
-        files = sorted(p.glob("*.mcap"))
+        files = sorted(f for f in p.glob("*.mcap") if f.is_file())    # a folder named x.mcap is no bag
         if len(files) == 1:
-            return files[0]
+            return resolve(files[0])
         if len(files) > 1:
             raise FileNotFoundError(f"{p} holds {len(files)} MCAP files ({', '.join(f.name for f in files)}): "
                                     "name the one to read")

@@ -48,6 +48,7 @@ from turboshaft.ros.host_parameters import (
     DT,
     HEALTH_PARAMS,
     MASS,
+    RTF_RANGE,
     SPD,
     check,
     condition_change,
@@ -56,7 +57,7 @@ from turboshaft.ros.host_parameters import (
 )
 from turboshaft.ros.lifecycle import run_node
 from turboshaft.ros.pacing import Pacing
-from turboshaft.sensors import SensorModel
+from turboshaft.sensors import SEED_RANGE, SensorModel
 
 #: frames the host holds its last state for when the engine cannot be solved, before it stops
 MAX_HELD_FRAMES = 100
@@ -72,10 +73,10 @@ class EnginePlantNode(Node):
             description="built-in scenario, suite flight or TOML file", read_only=True))
         self.scenario = get(self.get_parameter("scenario").value)
         self.declare_parameter("rtf", 1.0, ParameterDescriptor(
-            description="real-time factor; 0 = lockstep", floating_point_range=fr(0.0, 1000.0)))
+            description="real-time factor; 0 = lockstep", floating_point_range=fr(*RTF_RANGE)))
         self.declare_parameter("seed", 0, ParameterDescriptor(
             description="sensor-noise seed", read_only=True,
-            integer_range=[IntegerRange(from_value=0, to_value=2**31 - 1, step=1)]))
+            integer_range=[IntegerRange(from_value=SEED_RANGE[0], to_value=SEED_RANGE[1], step=1)]))
         self.declare_parameter("noise", True, ParameterDescriptor(description="sensor noise on", read_only=True))
         self.declare_parameter("wait_subscribers", 1, ParameterDescriptor(
             description="subscribers of /engine/measurements to wait for", read_only=True,

@@ -12,6 +12,8 @@ import math
 from turboshaft.control.scenario import LIMITS
 from turboshaft.engine.health import LIMIT
 
+#: the real-time factors the host runs at (0 = lockstep)
+RTF_RANGE = (0.0, 1000.0)
 #: the health parameters and the plant's health parameter each sets
 HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
 #: the flight-condition parameters and the plant's quantity each holds
@@ -63,12 +65,13 @@ def condition_change(name: str, value: float) -> dict[str, float | None]:
 
 def unsolvable(plant, changes: dict[str, float]) -> str | None:
     """None, or why ``plant`` would have no steady state with the flight condition and health
-    ``changes`` (parameter name -> new value) make (a coupled trim there fails): such a change is
-    refused, not run into."""
+    ``changes`` (parameter name -> new value) make (the rotor needs more than the engine gives
+    within its governor's limits, or a coupled trim there fails): such a change is refused, not
+    run into."""
     if not any(n.startswith(("condition.", "health.")) for n in changes):
         return None
     from turboshaft.errors import TurboshaftError
-    from turboshaft.plant import coupled_trim
+    from turboshaft.plant import check_flyable, coupled_trim
 
     fp = plant.flight_at(plant.t)
     sfp = plant.scenario.flight(plant.t)
@@ -79,6 +82,7 @@ def unsolvable(plant, changes: dict[str, float]) -> str | None:
             cond[q] = getattr(sfp, q) if q in FOLLOWABLE and v < 0 else v
     health = plant.health.replace(**{HEALTH_PARAMS[n]: v for n, v in changes.items() if n in HEALTH_PARAMS})
     try:
+        check_flyable(cond["altitude"], cond["speed"], 0.0, cond["mass"], cond["delta_T"], health)
         coupled_trim(cond["altitude"], cond["speed"], health, mass=cond["mass"], delta_T=cond["delta_T"])
     except (TurboshaftError, ValueError) as exc:
         return (f"the plant has no steady state at {cond['altitude']:g} m, {cond['speed']:g} m/s, "

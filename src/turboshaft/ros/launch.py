@@ -160,8 +160,14 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     instead of this package's modules. ``replace`` False refuses an existing ``record``."""
     import math
 
-    if not (isinstance(rtf, (int, float)) and math.isfinite(rtf) and rtf >= 0):
-        raise ValueError(f"rtf must be 0 (lockstep) or a positive real-time factor, got {rtf!r}")
+    from turboshaft.ros.host_parameters import RTF_RANGE
+    from turboshaft.sensors import SEED_RANGE
+
+    if not (isinstance(rtf, (int, float)) and math.isfinite(rtf) and RTF_RANGE[0] <= rtf <= RTF_RANGE[1]):
+        raise ValueError(f"rtf must be 0 (lockstep) or a real-time factor up to {RTF_RANGE[1]:g} (the host's), "
+                         f"got {rtf!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not SEED_RANGE[0] <= seed <= SEED_RANGE[1]:
+        raise ValueError(f"--seed must be an integer {SEED_RANGE[0]}..{SEED_RANGE[1]} (the host's), got {seed!r}")
     if not (math.isfinite(timeout) and timeout > 0):
         raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
     # what the launcher can check, it checks before it starts anything (a bad scenario was a

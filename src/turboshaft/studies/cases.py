@@ -65,6 +65,10 @@ def custom_scenario(name: str, H: float, Vx: float, health: dict, duration: floa
     from turboshaft.control.scenario import Ramp
     from turboshaft.helicopter.rotor import PAPER_MASS
 
+    if not duration >= event_time + metrics.STEADY_WINDOW - 1e-9:
+        raise ValueError(f"a case of {duration:g} s: the deterioration is set at {event_time:g} s and the last "
+                         f"{metrics.STEADY_WINDOW:g} s are judged, so it needs at least "
+                         f"{event_time + metrics.STEADY_WINDOW:g} s")
     ramps = [Ramp(0.0, duration, "altitude", H + climb_rate * duration)] if climb_rate else []
     return Scenario(name=name, duration=duration, altitude=H, speed=Vx, description=description,
                     mass=PAPER_MASS if mass is None else mass, delta_T=delta_T, ramps=ramps,

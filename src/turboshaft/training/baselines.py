@@ -16,9 +16,11 @@ import hashlib
 import json
 
 from turboshaft.engine.stations import unit
+from turboshaft.errors import ModelFileError
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
 from turboshaft.fileio import cache_dir
+from turboshaft.learning import load_model
 from turboshaft.signals import PAPER_INPUTS
 from turboshaft.training.data import grid_data, input_ranges, training_set
 from turboshaft.training.fit import settings_of
@@ -49,7 +51,12 @@ def train_baseline(method: str, log=print):
 
     path, settings = baseline_path(method)
     if path.is_file():
-        return path
+        try:
+            load_model(path, expected=registry.method(method).estimator)     # verified, not trusted
+            return path
+        except ModelFileError as exc:
+            log(f"cached {method} baseline is damaged ({exc}): training it again")
+            path.unlink(missing_ok=True)
     log(f"training the {method} baseline on the same data as mrr-level (cached in {path.parent}) ...")
     import time
 

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from turboshaft._version import __version__
-from turboshaft.fileio import cache_dir
+from turboshaft.fileio import cache_dir, load_cache, to_stderr
 from turboshaft.signals import DEFAULT_NOISE, PAPER_INPUTS
 from turboshaft.training import grid as engine_grid
 
@@ -80,9 +80,10 @@ def grid_data(workers: int | None = None, progress=None, use_cache: bool = True,
                 "version": __version__, "source": _source_hash()}
     key = hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:16]
     path = cache_dir() / f"grid-{key}.npz"
-    if use_cache and path.is_file():
-        with np.load(path, allow_pickle=False) as z:
-            return GridData({n: z[n] for n in CANDIDATES + ("SMC", "power", "Wf")}, z["health"], key)
+    names = CANDIDATES + ("SMC", "power", "Wf")
+    cached = load_cache(path, (*names, "health"), log=log or to_stderr) if use_cache else None
+    if cached is not None:
+        return GridData({n: cached[n] for n in names}, cached["health"], key)
     pts = engine_grid.solve_grid(workers=workers, progress=progress, executor=executor)
     failed = [p for p in pts if not p.converged]
     if failed:

@@ -13,11 +13,11 @@ import itertools
 import os
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from multiprocessing import get_context
 
 import numpy as np
+
+from turboshaft.parallel.workers import process_pool
 
 ALTITUDES = tuple(float(h) for h in range(0, 1001, 100))
 SPEEDS = tuple(float(v) for v in range(0, 51, 5))
@@ -84,7 +84,7 @@ def solve_grid(altitudes=ALTITUDES, speeds=SPEEDS, healths=HEALTH_GRID, workers:
             if progress:
                 progress(i + 1, len(jobs))
         return results
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+    with process_pool(workers, spawn=True) as pool:
         for i, part in enumerate(pool.map(solve_condition, jobs, chunksize=4)):
             results.extend(part)
             if progress:

@@ -33,7 +33,7 @@ import numpy as np
 
 from turboshaft._version import __version__
 from turboshaft.estimation.tracking import DAY_SENSITIVITY, GAIN_INPUTS, GAIN_RESIDUALS, KIND, UNKNOWNS, gain_names
-from turboshaft.fileio import cache_dir
+from turboshaft.fileio import cache_dir, load_cache, to_stderr
 from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, FULL_SCALE, RELATIVE, UNITS
 
 #: the residual channels the gain is trained on (its columns), in this order everywhere here
@@ -162,9 +162,9 @@ def gain_data(n: int = SETTINGS["n_points"], seed: int = SETTINGS["seed"], worke
 
     key = _key(n, seed)
     path = cache_dir() / f"gain-{key}.npz"
-    if use_cache and path.is_file():
-        with np.load(path, allow_pickle=False) as z:
-            return GainData(z["X"], z["J"], z["J_op"], z["y"], z["delta_T"], key)
+    cached = load_cache(path, ("X", "J", "J_op", "y", "delta_T"), log=log or to_stderr) if use_cache else None
+    if cached is not None:
+        return GainData(cached["X"], cached["J"], cached["J_op"], cached["y"], cached["delta_T"], key)
     points = design(n, seed)
     rows = map_with_progress(sensitivity, points, "operating points", log, workers, every=5.0, unit="points",
                              chunksize=16)
