@@ -235,3 +235,28 @@ def test_the_committed_report_is_current(tmp_path, name, flags):
     assert main(["linearize", *flags, "--markdown", str(md)]) == 0
     committed = Path(__file__).parents[2] / "reports" / name
     assert md.read_text() == committed.read_text(), f"regenerate: turboshaft linearize {' '.join(flags)} --markdown reports/{name}"
+
+
+def test_the_report_prints_only_what_its_rows_resolve():
+    """Issue 33: on an AVX-512 machine the committed report differed in two elements printed
+    from round-off (-6.395e-13 where this machine's BLAS gave 0, 0 where it gave -8.286e-13). A
+    report is the same whatever round-off the central differences carry: each element moved by
+    1e-12 of its row's largest (a thousand times the round-off seen, a ten-thousandth of the
+    differences' truncation error) prints the same report."""
+    import copy
+
+    import numpy as np
+
+    from turboshaft.commands.linearize import _row, _row_scales, markdown
+    from turboshaft.engine.linear import judge
+    from turboshaft.engine.report_tables import TABLE_B1
+
+    results = [judge(t, d) for d in (2, 3, 5, 6) for t in TABLE_B1]
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        moved = copy.deepcopy(results)
+        for r in moved:
+            rows = _row_scales(r["elements"])
+            for e in r["elements"]:
+                e["turboshaft"] += 1e-12 * rows[_row(e["element"])] * rng.choice([-1.0, 1.0])
+        assert markdown(moved) == markdown(results)

@@ -31,6 +31,30 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
+#: an element below this fraction of its row's largest is printed as 0: below what the central
+#: differences resolve — their truncation error is about step^2, 1e-8 of the row at the 1e-4 step;
+#: their round-off 1e-16 of it (measured: -6.4e-13 beside 4,500 on one BLAS kernel, exactly 0 on
+#: another), and an element of 1e-9 of its row moved in its fourth digit under 1e-12 of round-off
+RESOLVED = 1e-7
+
+
+def _row(element: str) -> str:
+    """The state an element's row belongs to: A_P41,NG and b_P41 -> P41."""
+    return element.split("_", 1)[1].split(",", 1)[0]
+
+
+def _row_scales(elements: list[dict]) -> dict[str, float]:
+    scales: dict[str, float] = {}
+    for e in elements:
+        scales[_row(e["element"])] = max(scales.get(_row(e["element"]), 0.0), abs(e["turboshaft"]))
+    return scales
+
+
+def _resolved(value: float, row_scale: float) -> float:
+    """``value`` as far as its row resolves it (0.0 below :data:`RESOLVED` of the row's largest)."""
+    return 0.0 if abs(value) <= RESOLVED * row_scale else value
+
+
 def markdown(results: list[dict], report_method: bool = False) -> str:
     """The comparison as a Markdown report: a summary table and every element."""
     from turboshaft.engine import linear
@@ -63,9 +87,11 @@ def markdown(results: list[dict], report_method: bool = False) -> str:
     for r in results:
         lines += ["", f"## {r['dof']}-DOF, {r['trim']} ({r['source']})", "",
                   "| element | turboshaft | report | error | judged |", "|---|---|---|---|---|"]
+        rows = _row_scales(r["elements"])
         for e in r["elements"]:
             err = f"{100 * e['error']:+.1f} %" if e["error"] is not None else "--"
-            lines.append(f"| {e['element']} | {e['turboshaft']:.4g} | {e['report']:.4g} | {err} | "
+            ours = _resolved(e["turboshaft"], rows[_row(e["element"])])
+            lines.append(f"| {e['element']} | {ours:.4g} | {e['report']:.4g} | {err} | "
                          f"{e.get('note', 'yes' if e['significant'] else 'no')} |")
     return "\n".join(lines) + "\n"
 
