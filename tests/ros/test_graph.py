@@ -154,6 +154,54 @@ def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_dom
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("method", ["mrr", "ekf"])
+def test_impossible_readings_published_to_the_slave_never_capture_its_estimate(tmp_path, ros_domain_id, method):
+    """Issue 33 (1) through the graph: a node publishes a steady flight's noisy frames with five
+    of T3 = 200 K and, later, five of T2 = 155 K. Every one is refused and flagged (ERROR on
+    /diagnostics, the held estimate marked out of the envelope); no published health is ever
+    beyond +-HEALTH_CLIP (within +-LIMIT); 1 s after each burst the estimate is within 1e-3 of
+    the adaptive model's, in process, on the same frames without the bad ones."""
+    import numpy as np
+
+    from turboshaft.adaptive import AdaptiveModel
+    from turboshaft.engine.health import LIMIT, Health
+    from turboshaft.plant import coupled_trim
+    from turboshaft.ros.environment import ros_child_env
+    from turboshaft.sensors import SensorModel
+    from turboshaft.signals import HEALTH_CLIP, Measurements
+
+    s, _ = coupled_trim(300.0, 25.0, Health(D_com=-0.01, D_gas=-0.02, D_pow=0.015))
+    sensors = SensorModel(seed=5)
+    clean = [sensors.measure(Measurements.of_state(s)) for _ in range(240)]
+    bad = set(range(150, 155)) | set(range(195, 200))
+    frames = [m.replace(T3=200.0) if 150 <= i < 155 else m.replace(T2=155.0) if 195 <= i < 200 else m
+              for i, m in enumerate(clean)]
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", f"method:={method}"],
+                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        # the second burst more than a second after the first: an unchanged status is sent once a second
+        health, diags, _ = _publish_frames(ros_domain_id, [f.as_dict() for f in frames], tmp_path,
+                                           between=lambda i: time.sleep(1.2) if i == 195 else None)
+    finally:
+        slave.send_signal(2)
+        log, _ = slave.communicate(timeout=20)
+    assert slave.returncode == 0, log
+    assert len(health) == len(frames)
+    got = np.array([[m.health.d_com, m.health.d_gas, m.health.d_pow] for m in health])
+    assert np.abs(got).max() <= HEALTH_CLIP <= LIMIT
+    assert [i for i, m in enumerate(health) if not m.in_envelope] == sorted(bad)
+    am = AdaptiveModel(method=method)
+    ref = {i: am.update(m).health for i, m in enumerate(clean) if i not in bad}
+    for after in (175, 220):                     # 1 s after each burst
+        want = np.array([ref[after][k] for k in ("D_com", "D_gas", "D_pow")])
+        assert np.abs(got[after] - want).max() < 1e-3, (after, got[after], want)
+    errors = [st.message for _, arr in diags for st in arr.status if st.level == b"\x02"]
+    assert any("T3 = 200 K is not above T2" in m for m in errors), errors
+    assert any("T2 = 155 K" in m and "reads no day" in m for m in errors), errors
+
+
+@pytest.mark.slow
 def test_a_paused_slave_does_not_blame_its_input_and_foreign_stamps_are_diagnosed(tmp_path, ros_domain_id):
     """After SIGSTOP/SIGCONT the slave said "stale input"; a flood of frames stamped 100,000 s
     ahead or repeating old stamps went by without a /diagnostics word and moved the filters. Now
