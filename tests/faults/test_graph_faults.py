@@ -202,3 +202,27 @@ def test_the_slave_never_trains_starts_fast_cold_and_names_the_command_for_a_mis
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "turboshaft train --baselines rr" in r.stderr and "Traceback" not in r.stderr, r.stderr
     assert not any(cache.glob("grid-*")) and not any(cache.glob("estimator-*"))
+
+
+def test_a_signal_during_the_domain_probe_leaves_no_record_folder(tmp_path):
+    """Issue 33 (13): SIGTERM while ``launch`` probed for a free domain (2-3 s) left the empty
+    --record folder it had made; the folder is made once the domain is chosen."""
+    record = tmp_path / "sub" / "x.mcap"
+    p = subprocess.Popen([sys.executable, "-c",
+                          "import sys, time\n"
+                          "from turboshaft.ros import domain\n"
+                          "real = domain.choose_domain\n"
+                          "def slow(*a, **k):\n"
+                          "    print('probing', flush=True); time.sleep(30); return real(*a, **k)\n"
+                          "import turboshaft.ros.launch as launch\n"
+                          "launch.choose_domain = slow\n"
+                          f"launch.run('fig7', {str(record)!r})\n"],
+                         stdout=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "probing"
+        p.send_signal(signal.SIGTERM)
+        p.wait(timeout=10)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert not (tmp_path / "sub").exists()

@@ -64,6 +64,16 @@ def test_files_that_are_not_bags_are_said_so(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty.mcap", "random.mcap"]
 
 
+def test_a_folder_named_like_a_bag_inside_a_folder_is_no_bag(tmp_path, capsys):
+    """Issue 33 (13): `bag info DIR` with a folder x.mcap inside ended in IsADirectoryError."""
+    from turboshaft.cli import main
+
+    (tmp_path / "run" / "x.mcap").mkdir(parents=True)
+    rc = main(["bag", "info", str(tmp_path / "run")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "no bag at" in err and "Traceback" not in err, (rc, err)
+
+
 @pytest.mark.slow
 @pytest.mark.ros
 def test_a_recorded_bag_recovers_at_every_97th_byte(tmp_path, recorded_bag):

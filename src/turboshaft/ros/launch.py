@@ -144,6 +144,18 @@ def _expected_frames(scenario: str) -> int | None:
         return None
 
 
+def _check_writable(target: Path, record: str) -> None:
+    """A ValueError unless ``target`` is, or could be made as, a writable folder (its nearest
+    existing ancestor a writable folder), without making anything."""
+    p = target
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    if not p.is_dir():
+        raise ValueError(f"cannot record to {record}: {p} is not a folder")
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise ValueError(f"cannot record to {record}: {p} is not writable")
+
+
 def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, domain_id: int | None = None,
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
         recorder_args: tuple[str, ...] = (), log=print, sim_time: bool = False,
@@ -188,15 +200,17 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         load_model(model_file)                  # a ModelFileError (a ValueError) names what is wrong
     if record and not replace and Path(record).exists():
         raise ValueError(f"{record} exists: give --force to replace it, or another name (nothing was started)")
+    target = None
     if record:
+        # checked now, made only once the domain is chosen: a signal during the probe leaves nothing
         target = Path(record) if Path(record).suffix != ".mcap" else Path(record).parent
+        _check_writable(target, record)
+    domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
+    if target is not None:
         try:
             target.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise ValueError(f"cannot record to {record}: {exc.strerror or exc}") from None
-        if not os.access(target, os.W_OK):
-            raise ValueError(f"cannot record to {record}: {target} is not writable")
-    domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
     from turboshaft.fileio import cache_dir
 
     # the nodes' logs: where asked (log_dir, $ROS_LOG_DIR: make sets build/ros_log), else the user's
