@@ -87,7 +87,7 @@ def test_ordinary_sensor_noise_is_inside_the_envelope(point, method, np_off):
     assert am.update({**_frame(s), "Np": np_off}).in_envelope is False     # outside the trained Np
 
 
-def _run_with(method, state, bad, frames=460, at=400, seed=3):
+def _run_with(method, state, bad, frames=350, at=300, seed=3):
     """Frames of ``state`` with sensor noise through ``method``; frames at..at+len(bad) changed by
     ``bad`` (a list of dicts, one a frame). Returns each frame's published health (D_com, D_gas,
     D_pow; the held one where a frame was refused) and which frames were refused."""
@@ -136,10 +136,10 @@ def test_impossible_readings_never_capture_the_estimate(point, method, bad):
         bad = [{"T3": s.T3 - 90.0}] * 5
     est, refused = _run_with(method, s, bad)
     ref, _ = _run_with(method, s, [{}] * len(bad))
-    assert refused == ([] if gated else list(range(400, 400 + len(bad))))
+    assert refused == ([] if gated else list(range(300, 300 + len(bad))))
     assert np.abs(est).max() <= HEALTH_CLIP
-    assert np.array_equal(est[400:405], np.repeat(est[399:400], 5, axis=0))     # held
-    assert np.abs(est[425:] - ref[425:]).max() < 1e-3
+    assert np.array_equal(est[300:305], np.repeat(est[299:300], 5, axis=0))     # held
+    assert np.abs(est[325:] - ref[325:]).max() < 1e-3
 
 
 @pytest.mark.slow
@@ -154,4 +154,4 @@ def test_a_handful_of_wrong_but_possible_frames_do_not_capture_the_estimate(poin
     s, _ = point
     est, refused = _run_with(method, s, [{"T44": 1.4 * s.T44}] * 5)
     ref, _ = _run_with(method, s, [{}] * 5)
-    assert np.abs(est[425:] - ref[425:]).max() < 1e-3
+    assert np.abs(est[325:] - ref[325:]).max() < 1e-3

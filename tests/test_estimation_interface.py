@@ -152,6 +152,28 @@ def test_an_onset_restart_starts_the_mean_where_the_change_began():
         make_filter("cusum:8:30:4:later")
 
 
+def test_a_burst_of_bad_frames_is_undone_and_a_real_change_kept():
+    """``revert`` (issue 33): five frames far off restart the mean at them; when the frames come
+    back, a second alarm within 2 s finds the level back where it was, and the state from before
+    the burst is taken back — as if the burst had not been. A real step, which stays, is kept;
+    and without ``revert`` the burst leaves the mean on the few frames after it."""
+    rng = np.random.default_rng(7)
+    noise = rng.normal(0.0, 1.0, (700, 2))
+    spec = "cusum:12:30:3:onset,trend"
+    with_burst, clean, plain = make_filter(spec + ",revert"), make_filter(spec + ",revert"), make_filter(spec)
+    for i, x in enumerate(noise[:425]):       # to 20 frames after the burst
+        bad = x + (40.0 if 400 <= i < 405 else 0.0)
+        a, b, c = with_burst(bad), clean(x), plain(bad)
+    assert with_burst.reverts == 1 and with_burst.alarms == 2
+    assert np.abs(a - b).max() < 0.02 and np.abs(c - b).max() > 0.2     # the plain filter: on few frames
+    step = make_filter(spec + ",revert")
+    for i, x in enumerate(noise):
+        y = step(x + (5.0 if i >= 400 else 0.0))
+    assert step.reverts == 0 and step.alarms >= 1 and np.abs(y - 5.0).max() < 0.3
+    with pytest.raises(EstimatorError, match="revert needs onset"):
+        make_filter("cusum:12:30:3:revert")
+
+
 def test_a_state_taken_back_replays_the_same_frames_the_same_way():
     """What the look-back of a manoeuvre relies on (QuasiSteady.guard): a filter restored to a
     kept state answers the same frames as it did the first time — an onset restart included,

@@ -122,3 +122,24 @@ def test_preflight_refuses_what_the_rotor_or_engine_cannot_fly():
         preflight(Scenario("x", 10.0, altitude=6000.0, mass=9979.0, delta_T=40.0))
     with pytest.raises(EnvelopeError):
         Plant(sc(Ramp(1.0, 1.0, "altitude", 1300.0)))
+
+
+def test_preflight_looks_at_health_events_and_host_parameters_at_the_governor_s_limits():
+    """Issue 33 (10): a deterioration of -0.2 at 5 s on a hot heavy day passed the preflight and
+    the host died at start-up ("rotor speed ... outside", no time given); setting altitude, mass
+    and the day together during a run was accepted (a coupled trim exists past the governor's
+    limits, at Ng 106 %) and the rotor decayed. Both are refused, the preflight giving the time."""
+    from turboshaft.control.scenario import Scenario, get
+    from turboshaft.errors import EnvelopeError
+    from turboshaft.plant import preflight
+    from turboshaft.ros.host_parameters import unsolvable
+
+    heavy = Scenario("x", 20.0, altitude=0.0, mass=8500.0, delta_T=30.0,
+                     health_events=[(5.0, {"D_com": -0.2, "D_gas": -0.2})])
+    with pytest.raises(EnvelopeError, match=r"at t = 5\.0 s .*needs .* kW of each engine, which gives at most"):
+        preflight(heavy)
+    plant = Plant(get("fig7"))
+    assert unsolvable(plant, {"condition.altitude": 300.0}) is None
+    why = unsolvable(plant, {"condition.altitude": 3000.0, "condition.speed": 0.0, "condition.mass": 9979.0,
+                             "condition.delta_T": 40.0})
+    assert why and "which gives at most" in why and "Ng 101 %" in why

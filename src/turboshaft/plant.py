@@ -80,20 +80,29 @@ def coupled_trim(altitude: float, speed: float, health: Health | None = None, cl
 def available_power(engine: TurboshaftEngine, cond: FlightCondition, health: Health | None = None) -> float:
     """The most one engine delivers steadily at ``cond`` [W], Np 100 %: at the governor's Ng
     limiter (NGREF = 101 %) unless its T45 limiter (T45REF) holds it lower, then at the Ng where
-    T45 = T45REF (secant on Ng, from the Ng-limited state)."""
+    T45 = T45REF (Brent's method on Ng over :data:`NG_FLOOR`..NGREF, to 0.01 %; a secant from the
+    limiter's Ng, as before, ran off a strongly deteriorated engine's curve and returned 1.0 MW
+    where 0.15 MW was right). Where even NG_FLOOR is over the T45 limit: that Ng's power."""
+    from scipy.optimize import brentq
+
     hi = engine.trim_at_speed(cond, NGREF, health=health)
     if hi.T44 <= T45REF:
         return hi.power
-    a, b = NGREF, NGREF - 5.0
-    fa, s = hi.T44 - T45REF, engine.trim_at_speed(cond, b, health=health)
-    fb = s.T44 - T45REF
-    for _ in range(8):
-        if abs(fb) < 0.5 or fb == fa:
-            break
-        a, fa, b = b, fb, b - fb * (b - a) / (fb - fa)
-        s = engine.trim_at_speed(cond, b, health=health)
-        fb = s.T44 - T45REF
-    return s.power
+    lo = engine.trim_at_speed(cond, NG_FLOOR, health=health)
+    if lo.T44 >= T45REF:
+        return lo.power
+    states = {}
+
+    def over(ng: float) -> float:
+        states[ng] = st = engine.trim_at_speed(cond, ng, health=health)
+        return st.T44 - T45REF
+
+    ng = brentq(over, NG_FLOOR, NGREF, xtol=0.01, rtol=1e-9)
+    return (states.get(ng) or engine.trim_at_speed(cond, ng, health=health)).power
+
+
+#: the lowest Ng [%] :func:`available_power` looks at for the T45 limit (flight idle is about 75 %)
+NG_FLOOR = 75.0
 
 
 #: sampled along every ramp of the flight condition by :func:`preflight` (start, inside, end)

@@ -53,6 +53,18 @@ class LowPassFilter(FilterState):
         return self.y
 
 
+#: revert: how soon [s] after a restart a second alarm may undo it (a burst of bad frames lasts a
+#: handful of frames; a change of the health stays)
+REVERT_WINDOW = 2.0
+#: revert: how close (standard deviations of the two means' difference) the level after the second
+#: alarm must be to the one before the first
+REVERT_Z = 3.0
+#: revert: or how much of the way back from the burst's level to the one before, at least
+REVERT_SHARE = 0.75
+#: revert: a frame whose innovation passes this many standard deviations is wild (a burst's)
+REVERT_WILD = 3.0
+
+
 class ChangeDetectingMean(FilterState):
     """Mean of the estimates since the last detected change (CUSUM), for deteriorations that
     are piecewise constant or drift slowly.
@@ -92,7 +104,8 @@ class ChangeDetectingMean(FilterState):
 
     def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,
                  scatter_memory: float = 10.0, warmup: int = 20, clip: float | None = None, onset: bool = False,
-                 trend: bool = False, trend_z: float = 4.0, trend_min: float = 10.0, carry: int = 0):
+                 trend: bool = False, trend_z: float = 4.0, trend_min: float = 10.0, carry: int = 0,
+                 revert: bool = False, revert_window: float = REVERT_WINDOW):
         for name, v in (("dt", dt), ("h", h), ("memory", memory), ("scatter_memory", scatter_memory)):
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
@@ -111,6 +124,12 @@ class ChangeDetectingMean(FilterState):
         # scatter is large against the mean's: a tracking estimator's D_gas, 2e-3 a frame)
         self.onset = bool(onset)
         self.trend = bool(trend)
+        # revert (with onset): a restart that a second alarm soon undoes, back to the level before
+        # it, was a burst of bad frames: the state before it is taken back (:meth:`_back_to_before`)
+        if revert and not onset:
+            raise ValueError("revert needs onset (it compares the level an alarm restarts at with the one before)")
+        self.revert = bool(revert)
+        self.revert_frames = max(1, int(round(revert_window / dt)))
         if not (math.isfinite(trend_z) and trend_z > 0 and math.isfinite(trend_min) and trend_min > 0):
             raise ValueError(f"trend_z and trend_min must be > 0, got {trend_z!r}, {trend_min!r}")
         self.trend_z, self.trend_min = float(trend_z), max(3, int(round(trend_min / dt)))
@@ -132,6 +151,10 @@ class ChangeDetectingMean(FilterState):
         self.trending = None    # trend: per output, whether the line's level is the output
         self.carried: np.ndarray | None = None   # carry: per judged output, what it was averaged with
         self.alarms = 0
+        self.reverts = 0
+        self._before = None      # revert: (the state before the last restart's burst, the frame of the restart)
+        self._run_start = None   # revert: the state before the latest run of wild frames began
+        self._wild = False
         self._first: list[np.ndarray] = []
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
@@ -155,6 +178,8 @@ class ChangeDetectingMean(FilterState):
             return self._out(m)
         s = np.sqrt(self.var)
         e = (x[:m] - self.y[:m]) / s[:m]
+        if self.revert:
+            self._mark_wild(e)
         if self.clip is not None:              # one wild frame cannot raise the alarm alone
             e = np.minimum(np.maximum(e, -self.clip), self.clip)    # np.clip, without its wrapper's cost
         self.gp = np.maximum(0.0, self.gp + e - self.k)
@@ -167,7 +192,12 @@ class ChangeDetectingMean(FilterState):
                 g = np.concatenate([self.gp, self.gm])
                 S, N = self._sums
                 j = int(np.argmax(g))
-                self.y, self.n = S[j] / N[j], int(N[j])
+                level, n = S[j] / N[j], int(N[j])
+                if self._back_to_before(level[:m], n):
+                    return self._out(m)
+                if self.revert:      # the state from before the bad frames began, if they are a burst
+                    self._before = None if self._run_start is None else (self._run_start, self.frames, level[:m])
+                self.y, self.n = level, n
                 self._sums = None
             else:
                 self.y, self.n = x, 1
@@ -183,6 +213,43 @@ class ChangeDetectingMean(FilterState):
         if self.trend:
             return self._follow_trend(x, m)
         return self._out(m)
+
+    def _mark_wild(self, e: np.ndarray) -> None:
+        """``revert``: at the first of a run of wild frames (an innovation beyond REVERT_WILD
+        standard deviations), keep the state from before it — what a burst would be undone to."""
+        wild = bool(np.abs(e).max() > REVERT_WILD)
+        if wild and not self._wild:
+            start = self.state()
+            start.pop("_before", None)
+            start.pop("_run_start", None)
+            self._run_start = start
+        self._wild = wild
+
+    def _back_to_before(self, level: np.ndarray, n: int) -> bool:
+        """``revert``: True where an alarm within :attr:`revert_frames` of the last restart finds
+        the level it restarts at back where it stood before the wild frames that led to that
+        restart (within :data:`REVERT_Z` of the two means' scatter, every judged output): the
+        restart was a burst of bad frames, not a change — the state from before the burst is taken
+        back and the burst forgotten (with the few good frames after it)."""
+        if not self.revert or self._before is None:
+            return False
+        before, at, burst = self._before
+        self._before = None
+        if self.frames - at > self.revert_frames:
+            return False
+        m = len(level)
+        was = before["y"][:m]
+        sd = np.sqrt(before["var"][:m] / n + before["var"][:m] / max(1, before["n"]))
+        # back: within the means' scatter, or at least REVERT_SHARE of the way back from the burst's
+        # level (a tracking loop's first estimates after a burst carry its linearization's error)
+        if not np.all(np.abs(level - was) <= np.maximum(REVERT_Z * sd, (1.0 - REVERT_SHARE) * np.abs(burst - was))):
+            return False
+        frames, alarms, reverts = self.frames, self.alarms, self.reverts
+        self.restore(before)
+        self.frames, self.alarms, self.reverts = frames, alarms, reverts + 1
+        self._before = self._run_start = None
+        self._wild = False
+        return True
 
     def _out(self, m: int, level: np.ndarray | None = None) -> np.ndarray:
         """The output (the judged outputs, then the carried means), and :attr:`carried`: per
@@ -244,7 +311,8 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
     ``"cusum:H:MEMORY"`` its memory [s] too, ``"cusum:H:MEMORY:CLIP"`` clips each standardized
     innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row;
     ``"cusum:H:MEMORY:CLIP:onset"`` restarts the mean at the change's onset, not its last frame;
-    ``...:trend`` follows a significant drift with a line, ``...:onset,trend`` both). ``carry``:
+    ``...:trend`` follows a significant drift with a line, ``...:onset,trend`` both; ``revert``
+    with ``onset`` undoes a restart a burst of bad frames caused). ``carry``:
     the last components of each frame carried, not judged (:class:`ChangeDetectingMean`; a
     low-pass filters them as the others, which is the same)."""
     if spec is None or spec == "none":
@@ -260,12 +328,12 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
             memory, _, rest = rest.partition(":")
             clip, _, flags = rest.partition(":")
             flags = set(flags.split(",")) - {""}
-            if flags - {"onset", "trend"}:
-                raise ValueError(f"the fifth field is 'onset', 'trend', both (comma-separated) or nothing, "
-                                 f"got {','.join(sorted(flags))!r}")
+            if flags - {"onset", "trend", "revert"}:
+                raise ValueError(f"the fifth field is any of 'onset', 'trend', 'revert' (comma-separated) or "
+                                 f"nothing, got {','.join(sorted(flags))!r}")
             return ChangeDetectingMean(dt, h=float(h or 8.0), memory=float(memory or 30.0),
                                        clip=float(clip) if clip else None, onset="onset" in flags,
-                                       trend="trend" in flags, carry=carry)
+                                       trend="trend" in flags, carry=carry, revert="revert" in flags)
     except ValueError as exc:
         raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
     raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")

@@ -56,8 +56,10 @@ LEARNED_FILTER = "cusum"
 #: 12 alarms in 600 s, each restarting the mean from few frames), and a significant drift followed
 #: by a line (``trend``). Issue 20's drift case (D_com 0 -> -0.02 over 600 s, seeds 0-4), worst
 #: error from 60 s on: 1.57-2.16e-3 with "cusum:8:30::onset", 0.20-0.34e-3 with this; the nine
-#: points (10 seeds) mean / worst E1 2.09 / 3.89 % -> 1.88 / 3.49 %
-TRACKING_FILTER = "cusum:12:30:3:onset,trend"
+#: points (10 seeds) mean / worst E1 2.09 / 3.89 % -> 1.88 / 3.49 %. ``revert``: a restart that a
+#: second alarm within 2 s undoes, back to the level before it, was a burst of bad frames (issue
+#: 33: five frames of T44 40 % high left D_gas 1.6e-3 off 1 s after, from the few frames after them)
+TRACKING_FILTER = "cusum:12:30:3:onset,trend,revert"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
     Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path", gain=True,
