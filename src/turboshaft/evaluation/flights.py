@@ -31,7 +31,8 @@ Per run (JSON keys): ``name``, ``method``, ``seed``, ``windows`` (each ``from``,
 ``judged_frames`` (frames in the per-frame figures), ``invalid_frames`` (onboard model not
 solved), ``frames_outside_envelope`` (frames the estimator flagged as extrapolated: a channel
 out of its training range, or a day it was not built for), ``outside`` (what of the flight lies
-outside the paper's training).
+outside the paper's training), ``refused_frames`` (frames the adaptive model refused as no
+engine's readings: none in a clean flight).
 """
 
 from __future__ import annotations

@@ -135,17 +135,22 @@ def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SE
     lines += ["", "## Per method, over the suite", "",
               f"Windows: every judged window of every flight and seed; tracked = E1 within {TRACKED:g} %. Flagged: "
               "frames the adaptive model marks as outside the estimator's envelope (a channel beyond its training "
-              "range, or a day it was not built for: the learned models know standard days only).", "",
+              "range, or a day it was not built for: the learned models know standard days only). Refused: "
+              "frames the adaptive model refuses as no engine's readings (a false alarm on these clean "
+              "flights).", "",
               "| method | windows | tracked | E1 % median | E1 % worst | HPP p95 % median over runs | "
-              "frames it flags as extrapolated | µs per estimate (median) |", "|---|---|---|---|---|---|---|---|"]
+              "frames it flags as extrapolated | frames refused | µs per estimate (median) |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for m in methods:
         wins = [w["E1_max_pct"] for n in names for r in by[(n, m)] for w in r["windows"]]
         p95 = [r["HPP_err_p95_pct"] for n in names for r in by[(n, m)] if not math.isnan(r["HPP_err_p95_pct"])]
         us = [r["compute_us_median"] for n in names for r in by[(n, m)]]
         flagged = sum(r["frames_outside_envelope"] for n in names for r in by[(n, m)])
         frames = sum(r["frames"] for n in names for r in by[(n, m)])
+        refused = sum(r.get("refused_frames", 0) for n in names for r in by[(n, m)])
         lines.append(f"| `{m}` | {len(wins)} | {np.mean(np.array(wins) <= TRACKED):.0%} | {np.median(wins):.2f} | "
-                     f"{max(wins):.1f} | {np.median(p95):.2f} | {flagged / frames:.0%} | {np.median(us):.0f} |")
+                     f"{max(wins):.1f} | {np.median(p95):.2f} | {flagged / frames:.0%} | {refused} of {frames:,} | "
+                     f"{np.median(us):.0f} |")
     lines += ["", "## Figures (seed 0)", ""]
     for n in FIGURE_FLIGHTS:
         for m in FIGURE_METHODS:

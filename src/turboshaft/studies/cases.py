@@ -17,13 +17,15 @@ mean, spread and worst over the seeds: one seed cannot rank two methods.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
-from turboshaft.adaptive import AdaptiveModel
+from turboshaft.adaptive import AdaptiveModel, AdaptiveResult
 from turboshaft.control.scenario import GROUPS, Scenario, get
+from turboshaft.errors import MeasurementError
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation import metrics
 from turboshaft.plant import Plant
@@ -124,8 +126,13 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
                        estimate_filter=estimate_filter, onboard=onboard)
     am.reset()
     est, raw, smc, hpp, comp, mod, ng, np_, valid, inside = [], [], [], [], [], [], [], [], [], []
+    refused = 0
     for m in run.measurements:
-        r = am.update(m)
+        try:
+            r = am.update(m)
+        except MeasurementError as exc:      # as the slave does: counted, the last estimate held
+            refused += 1
+            r = am.held(f"frame refused: {exc}") or _NOTHING_YET
         valid.append(r.valid)
         inside.append(r.in_envelope)
         est.append([r.health[k] for k in ESTIMATED])
@@ -149,7 +156,7 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
         "compute_us_median": float(np.median(comp_us)), "compute_us_p99": float(np.percentile(comp_us, 99)),
         "response_time_s": metrics.response_time(t, est, d_est, EVENT_TIME, run.dt),
         "model_us_median": float(np.median(mod) * 1e6), "frames": len(t), "filter": am.filter_spec,
-        "frames_outside_envelope": int(len(inside) - sum(inside)),
+        "frames_outside_envelope": int(len(inside) - sum(inside)), "refused_frames": refused,
         "outside": outside_paper_ranges(scenario.altitude, scenario.speed,
                                         {k: v for _, h in scenario.health_events for k, v in h.items()}),
     }
@@ -161,6 +168,11 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
                           "H": None if run.H_r is None else run.H_r.tolist(),
                           "Vx": None if run.Vx_r is None else run.Vx_r.tolist()}
     return out
+
+
+#: what a frame refused before any good one holds (nothing is known yet)
+_NOTHING_YET = AdaptiveResult(dict.fromkeys(ESTIMATED, math.nan), math.nan, math.nan, math.nan, math.nan, 0.0, 0.0,
+                              False, valid=False, raw=dict.fromkeys(ESTIMATED, math.nan))
 
 
 def run_case(scenario: Scenario, method: str = "mrr", model=None, seed: int = 0, record: bool = False,

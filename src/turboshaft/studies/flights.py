@@ -22,7 +22,7 @@ def fly(scenario: Scenario, method: str, model=None, seed: int = 0, record: bool
     out = judge(run, np.array(h["D_est"]), np.array(h["HPP"], float), np.array(h["SMC"], float),
                 np.array(h["valid"], bool))
     out.update(method=method, outside=r["outside"], compute_us_median=r["compute_us_median"],
-               frames_outside_envelope=r["frames_outside_envelope"])
+               frames_outside_envelope=r["frames_outside_envelope"], refused_frames=r["refused_frames"])
     if record:
         out["history"] = {**h, "D_true": run.D_r.tolist(), "power_r": run.power_r.tolist()}
     return out
