@@ -20,16 +20,17 @@ or "gas-path", its fuel
 HPP follow a manoeuvre and a deterioration the estimate has not caught up with
 (:mod:`turboshaft.estimation.fuel`). Nothing here reads the host's truth.
 
-A malformed frame (missing or extra channel, NaN, not a number) or a physically impossible
-one (a reading no working sensor gives: p3 = -1 Pa, Ng = 0, T44 = 0 K, H = 1e6 m;
-:data:`turboshaft.sensors.PHYSICAL_RANGE`) raises :class:`MeasurementError` and leaves the last
-estimate in place. A frame outside the trained envelope (the flight condition outside the
+A malformed frame (missing or extra channel, NaN, not a number), a physically impossible one
+(a reading no working sensor gives, T3 below T2, a day no one flies) or one no health explains
+(:mod:`turboshaft.validation`) raises :class:`MeasurementError`, leaves everything the model
+holds as before it, and :meth:`AdaptiveModel.held` gives the estimate to publish for it. A frame outside the trained envelope (the flight condition outside the
 paper's H <= 1000 m, Vx <= 50 m/s with 50 m and 2.5 m/s of margin, or a channel outside its
 training range by more than 5 % of the range and four standard deviations of its sensor noise)
 is still estimated but flagged (``in_envelope`` False) — the estimator is then extrapolating.
 
-Why one file of some 320 lines: one class, the frame's steps in order (check, envelope, the
-day, the onboard solve, the fuel match, the tracking step) and the state they share.
+Why one file of some 420 lines: one class, the frame's steps in order (check, envelope, the
+day, the onboard solve, the fuel match, the tracking step) and the state they share (the
+pipeline of stages issue 34 asks for will split it).
 """
 
 from __future__ import annotations
@@ -41,10 +42,9 @@ from pathlib import Path
 
 import numpy as np
 
-from turboshaft.control.scenario import LIMITS
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
-from turboshaft.engine.health import LIMIT, Health
+from turboshaft.engine.health import Health
 from turboshaft.errors import EnvelopeError, MeasurementError, TurboshaftError
 from turboshaft.estimation import fuel, registry
 from turboshaft.estimation.filters import make_filter
@@ -60,13 +60,10 @@ from turboshaft.signals import (
     ENVELOPE,
     HEALTH_CLIP,
     RESIDUAL_CHANNELS,
-    UNITS,
-    Measurements,
     in_flight_envelope,
     noise_sd,
-    physical_fault,
 )
-from turboshaft.thermo.atmosphere import delta_T_from_inlet
+from turboshaft.validation import consistency_fault, health_fault, read_frame
 
 _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
 #: the filter on the ISA deviation read from T2: the mean since the last change, up to 60 s (1 K
@@ -99,18 +96,6 @@ DAY_MARGIN = 2.0
 ACCEL_WINDOW = 0.5
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 _GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])   # what the fuel match reads
-#: the days a frame's T2 may read [K of ISA deviation]: the host's (a scenario's range), and the
-#: margin beyond it [K] (five standard deviations of T2's sensor noise)
-DAY_LIMITS = LIMITS["delta_T"]
-DAY_READ_MARGIN = 5.0
-#: how far [fraction of the onboard model's value] each gas-path channel may lie from the onboard
-#: model at the measured speeds (RESIDUAL_CHANNELS order: p3, p44, T44, T45, T3). Measured: moving
-#: every health over the corners of +-HEALTH_CLIP (the onboard model's own box) at H, Vx = 0, 0;
-#: 300, 25; 1000, 50 moves p3 35 %, p44 58 %, T44 76 %, T45 61 %, T3 11 % at most; a manoeuvre or a
-#: deterioration step the model has not learned yet, inside that (the flight suite's worst, clean:
-#: 7, 11, 15, 13, 2.3 % at fig7's step). Each rounded up with room: a frame beyond is a sensor fault.
-CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
-_BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
 
 
 @dataclass
@@ -145,61 +130,6 @@ def _outside(H: float, Vx: float) -> list[str]:
         return []
     return [f"flight condition H = {H:.6g} m, Vx = {Vx:.6g} m/s (trained H {ENVELOPE['H'][0]:g}..{ENVELOPE['H'][1]:g} m, "
             f"Vx {ENVELOPE['Vx'][0]:g}..{ENVELOPE['Vx'][1]:g} m/s)"]
-
-
-def check_frame(frame) -> np.ndarray:
-    """The frame's signals (a :class:`~turboshaft.signals.Measurements` or a mapping of
-    the channels) as an array in CHANNELS order, or a MeasurementError."""
-    return _read_frame(frame)[0]
-
-
-def _read_frame(frame) -> tuple[np.ndarray, float]:
-    """The frame as an array in CHANNELS order and the ISA deviation [K] its T2 reads, after the
-    checks that need no model: every value finite, each within what a working sensor reads, the
-    channels in the order a running engine keeps (:data:`~turboshaft.signals.ORDERED`), and the
-    day T2 implies one the host can fly (:data:`turboshaft.control.scenario.LIMITS`, widened by
-    :data:`DAY_READ_MARGIN`). A MeasurementError otherwise."""
-    x = Measurements.from_mapping(frame).as_array()
-    bad = [(c, v) for c, v in zip(CHANNELS, x) if not math.isfinite(v)]
-    if bad:
-        c, v = bad[0]
-        raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
-    fault = physical_fault(x)
-    if fault:
-        raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
-    H, Vx, T2 = x[_H], max(x[_VX], 0.0), x[_T2]
-    lo, hi = (v + s * DAY_READ_MARGIN for v, s in zip(DAY_LIMITS[:2], (-1, 1)))
-    try:
-        day = delta_T_from_inlet(H, Vx, T2)
-    except EnvelopeError:
-        day = math.nan
-    if not lo <= day <= hi:
-        reads = f"a day of ISA{day:+.1f} K" if math.isfinite(day) else "no day"
-        raise MeasurementError(f"physically impossible measurement: T2 = {T2:.6g} K at H = {H:.6g} m reads {reads} "
-                               f"(a day is ISA{DAY_LIMITS[0]:+g}..{DAY_LIMITS[1]:+g} K); frame refused, last estimate kept")
-    return x, day
-
-
-def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
-    """None, or which gas-path channels of a frame (CHANNELS order) no health within
-    +-HEALTH_CLIP can explain: each of :data:`~turboshaft.signals.RESIDUAL_CHANNELS` against
-    ``model`` (the onboard model's value of each, solved at the frame's flight condition and
-    spool speeds with the health it holds), beyond :data:`CONSISTENCY_BAND` of it."""
-    dev = np.abs(x[_GAS] / model - 1.0)
-    if not np.any(dev > _BAND):
-        return None
-    return "; ".join(f"{c} = {v:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
-                     f"({100 * d:.0f} % off; any health within +-{HEALTH_CLIP:g} moves it {100 * b:.0f} % at most)"
-                     for c, v, m, d, b in zip(RESIDUAL_CHANNELS, x[_GAS], model, dev, _BAND) if d > b)
-
-
-def health_fault(y: np.ndarray) -> str | None:
-    """None, or what of an estimator's raw estimate (ESTIMATED order) lies beyond +-LIMIT: a
-    health no engine has (:data:`turboshaft.engine.health.LIMIT`), so the frame's readings
-    are not an engine's."""
-    bad = [f"{n} = {v:.3g}" for n, v in zip(ESTIMATED, y) if not abs(v) <= LIMIT]
-    return None if not bad else (f"the readings imply {', '.join(bad)}, beyond the +-{LIMIT:g} of any "
-                                 "deteriorated engine: a sensor is off")
 
 
 def as_estimator(estimator, method: str = "mrr") -> HealthEstimator:
@@ -289,10 +219,10 @@ class AdaptiveModel:
 
     def update(self, frame) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result. A frame that fails a check
-        (:func:`_read_frame`; the onboard model's :func:`consistency_fault`; an estimate beyond
-        +-LIMIT, :func:`health_fault`) raises MeasurementError, and everything the adaptive model
+        (:func:`~turboshaft.validation.read_frame`; the onboard model's :func:`~turboshaft.validation.consistency_fault`; an estimate beyond
+        +-LIMIT, :func:`~turboshaft.validation.health_fault`) raises MeasurementError, and everything the adaptive model
         holds is as before it: nothing is learned from it."""
-        x, day_read = _read_frame(frame)
+        x, day_read = read_frame(frame)
         saved = self._save()
         try:
             result = self._update(x, day_read)

@@ -3,6 +3,9 @@ Fig. 5): a first-order low-pass, and the change-detecting mean (CUSUM) the learn
 use; :func:`make_filter` builds either from its spec (the CLI's ``--filter``, the slave's
 ``filter`` parameter, the registry's defaults). Each keeps its whole state in its attributes
 (:class:`FilterState`), so the adaptive loop can take back what a manoeuvre's first frames taught.
+
+Why one file of some 340 lines: the filters and the one spec parser that builds them; the
+change detector's options (onset, trend, revert) share its state and its frame.
 """
 
 from __future__ import annotations

@@ -1,0 +1,107 @@
+"""The frame's checks: what no engine's readings can be, refused before they teach anything.
+
+The adaptive model (:mod:`turboshaft.adaptive`) runs them on every frame, in this order:
+
+1. :func:`read_frame` — without a model: every value finite; each within what a working sensor
+   reads (:data:`~turboshaft.signals.PHYSICAL_RANGE`); the channels in the order a running
+   engine keeps (:data:`~turboshaft.signals.ORDERED`: T3 above T2, p3 above p44, T44 above T45);
+   and the day T2 implies one the host can fly (:data:`DAY_LIMITS` with :data:`DAY_READ_MARGIN`).
+2. :func:`consistency_fault` — against the onboard model at the measured speeds: each gas-path
+   channel within what any health inside +-HEALTH_CLIP explains (:data:`CONSISTENCY_BAND`).
+3. :func:`health_fault` — the estimator's own reading of the frame: a health within +-LIMIT.
+
+Each failure is a :class:`~turboshaft.errors.MeasurementError` that says what and why; the
+adaptive model then leaves everything it holds as before the frame (issue 33: five frames of
+T3 = 200 K took the default estimator's D_com to -2.00 and kept it there). This is the stage
+where sensor validation (a sensor's drift or bias isolated from the rest) plugs in.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from turboshaft.control.scenario import LIMITS
+from turboshaft.engine.health import LIMIT
+from turboshaft.errors import EnvelopeError, MeasurementError
+from turboshaft.signals import (
+    CHANNELS,
+    ESTIMATED,
+    HEALTH_CLIP,
+    RESIDUAL_CHANNELS,
+    UNITS,
+    Measurements,
+    physical_fault,
+)
+from turboshaft.thermo.atmosphere import delta_T_from_inlet
+
+_H, _VX, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "T2"))
+_GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])
+#: the days a frame's T2 may read [K of ISA deviation]: the host's (a scenario's range), and the
+#: margin beyond it [K] (five standard deviations of T2's sensor noise)
+DAY_LIMITS = LIMITS["delta_T"]
+DAY_READ_MARGIN = 5.0
+#: how far [fraction of the onboard model's value] each gas-path channel may lie from the onboard
+#: model at the measured speeds (RESIDUAL_CHANNELS order: p3, p44, T44, T45, T3). Measured: moving
+#: every health over the corners of +-HEALTH_CLIP (the onboard model's own box) at H, Vx = 0, 0;
+#: 300, 25; 1000, 50 moves p3 35 %, p44 58 %, T44 76 %, T45 61 %, T3 11 % at most; a manoeuvre or a
+#: deterioration step the model has not learned yet, inside that (the flight suite's worst, clean:
+#: 7, 11, 15, 13, 2.3 % at fig7's step). Each rounded up with room: a frame beyond is a sensor fault.
+CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
+_BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
+
+
+def check_frame(frame) -> np.ndarray:
+    """The frame's signals (a :class:`~turboshaft.signals.Measurements` or a mapping of
+    the channels) as an array in CHANNELS order, or a MeasurementError."""
+    return read_frame(frame)[0]
+
+
+def read_frame(frame) -> tuple[np.ndarray, float]:
+    """The frame as an array in CHANNELS order and the ISA deviation [K] its T2 reads, after the
+    checks that need no model: every value finite, each within what a working sensor reads, the
+    channels in the order a running engine keeps (:data:`~turboshaft.signals.ORDERED`), and the
+    day T2 implies one the host can fly (:data:`turboshaft.control.scenario.LIMITS`, widened by
+    :data:`DAY_READ_MARGIN`). A MeasurementError otherwise."""
+    x = Measurements.from_mapping(frame).as_array()
+    bad = [(c, v) for c, v in zip(CHANNELS, x) if not math.isfinite(v)]
+    if bad:
+        c, v = bad[0]
+        raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
+    fault = physical_fault(x)
+    if fault:
+        raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
+    H, Vx, T2 = x[_H], max(x[_VX], 0.0), x[_T2]
+    lo, hi = (v + s * DAY_READ_MARGIN for v, s in zip(DAY_LIMITS[:2], (-1, 1)))
+    try:
+        day = delta_T_from_inlet(H, Vx, T2)
+    except EnvelopeError:
+        day = math.nan
+    if not lo <= day <= hi:
+        reads = f"a day of ISA{day:+.1f} K" if math.isfinite(day) else "no day"
+        raise MeasurementError(f"physically impossible measurement: T2 = {T2:.6g} K at H = {H:.6g} m reads {reads} "
+                               f"(a day is ISA{DAY_LIMITS[0]:+g}..{DAY_LIMITS[1]:+g} K); frame refused, last estimate kept")
+    return x, day
+
+
+def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
+    """None, or which gas-path channels of a frame (CHANNELS order) no health within
+    +-HEALTH_CLIP can explain: each of :data:`~turboshaft.signals.RESIDUAL_CHANNELS` against
+    ``model`` (the onboard model's value of each, solved at the frame's flight condition and
+    spool speeds with the health it holds), beyond :data:`CONSISTENCY_BAND` of it."""
+    dev = np.abs(x[_GAS] / model - 1.0)
+    if not np.any(dev > _BAND):
+        return None
+    return "; ".join(f"{c} = {v:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
+                     f"({100 * d:.0f} % off; any health within +-{HEALTH_CLIP:g} moves it {100 * b:.0f} % at most)"
+                     for c, v, m, d, b in zip(RESIDUAL_CHANNELS, x[_GAS], model, dev, _BAND) if d > b)
+
+
+def health_fault(y: np.ndarray) -> str | None:
+    """None, or what of an estimator's raw estimate (ESTIMATED order) lies beyond +-LIMIT: a
+    health no engine has (:data:`turboshaft.engine.health.LIMIT`), so the frame's readings
+    are not an engine's."""
+    bad = [f"{n} = {v:.3g}" for n, v in zip(ESTIMATED, y) if not abs(v) <= LIMIT]
+    return None if not bad else (f"the readings imply {', '.join(bad)}, beyond the +-{LIMIT:g} of any "
+                                 "deteriorated engine: a sensor is off")
