@@ -23,7 +23,8 @@ HPP follow a manoeuvre and a deterioration the estimate has not caught up with
 A malformed frame (missing or extra channel, NaN, not a number), a physically impossible one
 (a reading no working sensor gives, T3 below T2, a day no one flies) or one no health explains
 (:mod:`turboshaft.validation`) raises :class:`MeasurementError`, leaves everything the model
-holds as before it, and :meth:`AdaptiveModel.held` gives the estimate to publish for it. A frame outside the trained envelope (the flight condition outside the
+holds as before it, and :meth:`AdaptiveModel.held` gives the estimate to publish for it. A
+frame outside the trained envelope (the flight condition outside the
 paper's H <= 1000 m, Vx <= 50 m/s with 50 m and 2.5 m/s of margin, or a channel outside its
 training range by more than 5 % of the range and four standard deviations of its sensor noise)
 is still estimated but flagged (``in_envelope`` False) — the estimator is then extrapolating.
@@ -218,10 +219,10 @@ class AdaptiveModel:
         return y, time.perf_counter() - t0
 
     def update(self, frame) -> AdaptiveResult:
-        """Process one frame; returns (and keeps) its result. A frame that fails a check
-        (:func:`~turboshaft.validation.read_frame`; the onboard model's :func:`~turboshaft.validation.consistency_fault`; an estimate beyond
-        +-LIMIT, :func:`~turboshaft.validation.health_fault`) raises MeasurementError, and everything the adaptive model
-        holds is as before it: nothing is learned from it."""
+        """Process one frame; returns (and keeps) its result. A frame that fails a check of
+        :mod:`turboshaft.validation` (its readings; against the onboard model at the measured
+        speeds; the health it implies) raises MeasurementError, and everything the adaptive
+        model holds is as before it: nothing is learned from it."""
         x, day_read = read_frame(frame)
         saved = self._save()
         try:
@@ -405,10 +406,10 @@ class AdaptiveModel:
         elif self.filter.y is not None:
             self._tracked = self._referred() if self._refers_day else np.array(self.filter.y, float)    # held (or put back)
         self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
-        return _clipped(self._tracked), dict(zip(ESTIMATED, map(float, y[:3])))
+        return dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3])))
 
     def _referred(self) -> np.ndarray:
-        """The filter's health referred to today's best day (see :meth:`_track`)."""
+        """The filter's health referred to today's best day (see :meth:`_learn`)."""
         f = self.filter
         carried = getattr(f, "carried", None)
         day_then = np.asarray(f.y[3:4] if carried is None else carried[:, 0], float)
