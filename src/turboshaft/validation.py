@@ -52,12 +52,6 @@ CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
 _BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
 
 
-def check_frame(frame) -> np.ndarray:
-    """The frame's signals (a :class:`~turboshaft.signals.Measurements` or a mapping of
-    the channels) as an array in CHANNELS order, or a MeasurementError."""
-    return read_frame(frame)[0]
-
-
 def read_frame(frame) -> tuple[np.ndarray, float]:
     """The frame as an array in CHANNELS order and the ISA deviation [K] its T2 reads, after the
     checks that need no model: every value finite, each within what a working sensor reads, the
@@ -73,7 +67,7 @@ def read_frame(frame) -> tuple[np.ndarray, float]:
     if fault:
         raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
     H, Vx, T2 = x[_H], max(x[_VX], 0.0), x[_T2]
-    lo, hi = (v + s * DAY_READ_MARGIN for v, s in zip(DAY_LIMITS[:2], (-1, 1)))
+    lo, hi = DAY_LIMITS[0] - DAY_READ_MARGIN, DAY_LIMITS[1] + DAY_READ_MARGIN
     try:
         day = delta_T_from_inlet(H, Vx, T2)
     except EnvelopeError:
@@ -94,7 +88,8 @@ def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
     if not np.any(dev > _BAND):
         return None
     return "; ".join(f"{c} = {v:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
-                     f"({100 * d:.0f} % off; any health within +-{HEALTH_CLIP:g} moves it {100 * b:.0f} % at most)"
+                     f"({100 * d:.0f} % off, beyond the {100 * b:.0f} % any health within +-{HEALTH_CLIP:g} "
+                     "explains)"
                      for c, v, m, d, b in zip(RESIDUAL_CHANNELS, x[_GAS], model, dev, _BAND) if d > b)
 
 
