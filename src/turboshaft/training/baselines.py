@@ -20,7 +20,7 @@ from turboshaft.errors import ModelFileError
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
 from turboshaft.fileio import cache_dir
-from turboshaft.learning import load_model
+from turboshaft.learning import FORMAT_VERSION, load_model
 from turboshaft.signals import PAPER_INPUTS
 from turboshaft.training.data import grid_data, input_ranges, training_set
 from turboshaft.training.fit import settings_of
@@ -40,7 +40,9 @@ def baseline_settings(method: str) -> dict:
 
 def baseline_path(method: str):
     grid = grid_data()
-    settings = {"method": method, "grid": grid.key, "n_train": 2160, "seed": 0, **baseline_settings(method)}
+    # the model-file format too: a turboshaft that reads another version never finds this one's file
+    settings = {"method": method, "grid": grid.key, "n_train": 2160, "seed": 0, "model_format": FORMAT_VERSION,
+                **baseline_settings(method)}
     key = hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
     return cache_dir() / f"estimator-{method}-{key}.npz", settings
 
