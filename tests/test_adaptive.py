@@ -87,8 +87,13 @@ def test_ordinary_sensor_noise_is_inside_the_envelope(point, method, np_off):
     assert am.update({**_frame(s), "Np": np_off}).in_envelope is False     # outside the trained Np
 
 
-def _run_with(method, state, bad, frames=350, at=300, seed=3):
-    """Frames of ``state`` with sensor noise through ``method``; frames at..at+len(bad) changed by
+#: the frame the bad ones start at, and how many frames a run has
+AT, FRAMES = 150, 200
+_CLEAN: dict = {}
+
+
+def _run_with(method, state, bad, seed=3):
+    """Frames of ``state`` with sensor noise through ``method``; frames AT..AT+len(bad) changed by
     ``bad`` (a list of dicts, one a frame). Returns each frame's published health (D_com, D_gas,
     D_pow; the held one where a frame was refused) and which frames were refused."""
     import numpy as np
@@ -98,10 +103,10 @@ def _run_with(method, state, bad, frames=350, at=300, seed=3):
     sensors = SensorModel(seed=seed)
     am = AdaptiveModel(method=method)
     out, refused = [], []
-    for i in range(frames):
+    for i in range(FRAMES):
         m = sensors.measure(_frame(state))
-        if at <= i < at + len(bad):
-            m = m.replace(**bad[i - at])
+        if AT <= i < AT + len(bad):
+            m = m.replace(**bad[i - AT])
         try:
             r = am.update(m)
         except MeasurementError as exc:
@@ -110,6 +115,13 @@ def _run_with(method, state, bad, frames=350, at=300, seed=3):
             assert r.valid is False and r.in_envelope is False
         out.append([r.health[k] for k in ("D_com", "D_gas", "D_pow")])
     return np.array(out), refused
+
+
+def _clean(method, state):
+    """The same run without bad frames (computed once per method)."""
+    if method not in _CLEAN:
+        _CLEAN[method] = _run_with(method, state, [])[0]
+    return _CLEAN[method]
 
 
 @pytest.mark.slow
@@ -135,11 +147,11 @@ def test_impossible_readings_never_capture_the_estimate(point, method, bad):
     if bad == "T3-90K":
         bad = [{"T3": s.T3 - 90.0}] * 5
     est, refused = _run_with(method, s, bad)
-    ref, _ = _run_with(method, s, [{}] * len(bad))
-    assert refused == ([] if gated else list(range(300, 300 + len(bad))))
+    ref = _clean(method, s)
+    assert refused == ([] if gated else list(range(AT, AT + len(bad))))
     assert np.abs(est).max() <= HEALTH_CLIP
-    assert np.array_equal(est[300:305], np.repeat(est[299:300], 5, axis=0))     # held
-    assert np.abs(est[325:] - ref[325:]).max() < 1e-3
+    assert np.array_equal(est[AT:AT + 5], np.repeat(est[AT - 1:AT], 5, axis=0))     # held
+    assert np.abs(est[AT + 25:] - ref[AT + 25:]).max() < 1e-3
 
 
 @pytest.mark.slow
@@ -153,5 +165,4 @@ def test_a_handful_of_wrong_but_possible_frames_do_not_capture_the_estimate(poin
 
     s, _ = point
     est, refused = _run_with(method, s, [{"T44": 1.4 * s.T44}] * 5)
-    ref, _ = _run_with(method, s, [{}] * 5)
-    assert np.abs(est[325:] - ref[325:]).max() < 1e-3
+    assert np.abs(est[AT + 25:] - _clean(method, s)[AT + 25:]).max() < 1e-3

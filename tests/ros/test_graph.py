@@ -172,9 +172,9 @@ def test_impossible_readings_published_to_the_slave_never_capture_its_estimate(t
 
     s, _ = coupled_trim(300.0, 25.0, Health(D_com=-0.01, D_gas=-0.02, D_pow=0.015))
     sensors = SensorModel(seed=5)
-    clean = [sensors.measure(Measurements.of_state(s)) for _ in range(240)]
-    bad = set(range(150, 155)) | set(range(195, 200))
-    frames = [m.replace(T3=200.0) if 150 <= i < 155 else m.replace(T2=155.0) if 195 <= i < 200 else m
+    clean = [sensors.measure(Measurements.of_state(s)) for _ in range(150)]
+    bad = set(range(60, 65)) | set(range(105, 110))
+    frames = [m.replace(T3=200.0) if 60 <= i < 65 else m.replace(T2=155.0) if 105 <= i < 110 else m
               for i, m in enumerate(clean)]
     env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
     slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", f"method:={method}"],
@@ -182,7 +182,7 @@ def test_impossible_readings_published_to_the_slave_never_capture_its_estimate(t
     try:
         # the second burst more than a second after the first: an unchanged status is sent once a second
         health, diags, _ = _publish_frames(ros_domain_id, [f.as_dict() for f in frames], tmp_path,
-                                           between=lambda i: time.sleep(1.2) if i == 195 else None)
+                                           between=lambda i: time.sleep(1.2) if i == 105 else None)
     finally:
         slave.send_signal(2)
         log, _ = slave.communicate(timeout=20)
@@ -193,7 +193,7 @@ def test_impossible_readings_published_to_the_slave_never_capture_its_estimate(t
     assert [i for i, m in enumerate(health) if not m.in_envelope] == sorted(bad)
     am = AdaptiveModel(method=method)
     ref = {i: am.update(m).health for i, m in enumerate(clean) if i not in bad}
-    for after in (175, 220):                     # 1 s after each burst
+    for after in (85, 130):                      # 1 s after each burst
         want = np.array([ref[after][k] for k in ("D_com", "D_gas", "D_pow")])
         assert np.abs(got[after] - want).max() < 1e-3, (after, got[after], want)
     errors = [st.message for _, arr in diags for st in arr.status if st.level == b"\x02"]

@@ -26,9 +26,9 @@ from turboshaft.control.scenario import get
 from turboshaft.estimation.registry import METHODS, shipped_model_path
 from turboshaft.evaluation import metrics, paper
 from turboshaft.fileio import cache_dir
-from turboshaft.learning import load_model
+from turboshaft.learning import FORMAT_VERSION, load_model
 from turboshaft.studies import cases
-from turboshaft.training.baselines import build
+from turboshaft.training.baselines import build, cached_model_file
 from turboshaft.training.data import grid_data, training_set
 from turboshaft.training.fit import fit_mrr, held_out_errors, settings_of
 
@@ -182,9 +182,10 @@ def _training_draws(log, draws: int = TRAINING_DRAWS) -> list[dict]:
     s = settings_of("mrr-level")
     rows = []
     for draw in range(draws):
-        key = hashlib.sha256(json.dumps({**s, "grid": grid_data().key}, sort_keys=True).encode()).hexdigest()[:12]
+        key = hashlib.sha256(json.dumps({**s, "grid": grid_data().key, "model_format": FORMAT_VERSION},
+                                        sort_keys=True).encode()).hexdigest()[:12]
         path = cache_dir() / f"report-mrr-level-draw{draw}-{key}.npz"
-        if not path.is_file():
+        if not cached_model_file(path, "MRRLSSVR", f"training draw {draw}", log):
             model, _ = fit_mrr(s, seed=draw)
             model.save(path)
         runs = cases.run_many([(p, "mrr-level", 0, None, str(path), False) for p in paper.POINTS], log=log,

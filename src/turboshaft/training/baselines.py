@@ -47,18 +47,28 @@ def baseline_path(method: str):
     return cache_dir() / f"estimator-{method}-{key}.npz", settings
 
 
+def cached_model_file(path, expected: str | None = None, what: str = "model", log=print) -> bool:
+    """Whether a cached model file at ``path`` can be used: it loads (verified, not trusted:
+    its checksums, its format version, its class ``expected``). A damaged or outdated one is
+    removed with a one-line note, to be made again."""
+    if not path.is_file():
+        return False
+    try:
+        load_model(path, expected=expected)
+        return True
+    except ModelFileError as exc:
+        log(f"cached {what} cannot be used ({exc}): making it again")
+        path.unlink(missing_ok=True)
+        return False
+
+
 def train_baseline(method: str, log=print):
     """Train (or load from the cache) the model file of baseline ``method``; returns its path."""
     from turboshaft.learning import BPNN, LSSVR, RRLSSVR
 
     path, settings = baseline_path(method)
-    if path.is_file():
-        try:
-            load_model(path, expected=registry.method(method).estimator)     # verified, not trusted
-            return path
-        except ModelFileError as exc:
-            log(f"cached {method} baseline is damaged ({exc}): training it again")
-            path.unlink(missing_ok=True)
+    if cached_model_file(path, registry.method(method).estimator, f"{method} baseline", log):
+        return path
     log(f"training the {method} baseline on the same data as mrr-level (cached in {path.parent}) ...")
     import time
 
