@@ -8,6 +8,7 @@ import pytest
 from turboshaft.adaptive import AdaptiveModel
 from turboshaft.engine.health import Health
 from turboshaft.estimation import ESTIMATED, METHODS, LearnedEstimator
+from turboshaft.estimation.strategy import TrackingEstimation
 from turboshaft.learning import load_model
 from turboshaft.plant import coupled_trim
 from turboshaft.signals import CHANNELS
@@ -30,7 +31,7 @@ def _estimates(est, frame) -> np.ndarray:
     """The estimate after 30 frames (a filter, the EKF, needs frames); a tracking estimator reads
     the onboard model's residuals, so it runs in the adaptive model (200 frames: its loop and
     its change detector's mean)."""
-    if getattr(est, "tracks_onboard", False):
+    if est.strategy is TrackingEstimation:
         am = AdaptiveModel(est, method=est.name)
         for _ in range(200):
             r = am.update(_mapping(frame))
@@ -55,7 +56,7 @@ def test_every_registered_estimator_keeps_the_contract(method, frame, tmp_path):
     bad = frame.copy()
     bad[6] = np.nan
     with pytest.raises(ValueError):
-        est.estimate(bad) if not getattr(est, "tracks_onboard", False) else AdaptiveModel(est).update(_mapping(bad))
+        est.estimate(bad) if est.strategy is not TrackingEstimation else AdaptiveModel(est).update(_mapping(bad))
     est.reset()
     again = _estimates(est, frame)
     # reset forgets everything (the EKF's onboard solves restart warm, so equal to their tolerance)

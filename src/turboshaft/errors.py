@@ -32,3 +32,7 @@ class NotFittedError(TurboshaftError, RuntimeError):
 
 class MeasurementError(TurboshaftError, ValueError):
     """A measurement frame that cannot be used (wrong channels, non-finite or impossible values)."""
+
+
+class EstimatorError(TurboshaftError, ValueError):
+    """An estimator that cannot serve: unknown method, wrong inputs or outputs, no model file."""

@@ -1,6 +1,7 @@
 """The frame's checks: what no engine's readings can be, refused before they teach anything.
 
-The adaptive model (:mod:`turboshaft.adaptive`) runs them on every frame, in this order:
+The adaptive model (:mod:`turboshaft.adaptive`) runs them on every frame through its first
+stage, :class:`FrameChecks`, in this order:
 
 1. :func:`read_frame` — without a model: every value finite; each within what a working sensor
    reads (:data:`~turboshaft.signals.PHYSICAL_RANGE`); the channels in the order a running
@@ -9,6 +10,11 @@ The adaptive model (:mod:`turboshaft.adaptive`) runs them on every frame, in thi
 2. :func:`consistency_fault` — against the onboard model at the measured speeds: each gas-path
    channel within what any health inside +-HEALTH_CLIP explains (:data:`CONSISTENCY_BAND`).
 3. :func:`health_fault` — the estimator's own reading of the frame: a health within +-LIMIT.
+
+Beside them, :meth:`FrameChecks.envelope` flags (does not refuse) a frame outside where the
+estimator was built: the flight condition outside the paper's H <= 1000 m, Vx <= 50 m/s with
+50 m and 2.5 m/s of margin, a channel outside its training range by more than 5 % of the range
+and four standard deviations of its sensor noise, or a day outside the days it was built for.
 
 Each failure is a :class:`~turboshaft.errors.MeasurementError` that says what and why; the
 adaptive model then leaves everything it holds as before the frame (issue 33: five frames of
@@ -27,11 +33,13 @@ from turboshaft.engine.health import LIMIT
 from turboshaft.errors import EnvelopeError, MeasurementError
 from turboshaft.signals import (
     CHANNELS,
+    ENVELOPE,
     ESTIMATED,
     HEALTH_CLIP,
     RESIDUAL_CHANNELS,
     UNITS,
     Measurements,
+    in_flight_envelope,
     physical_fault,
 )
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
@@ -50,6 +58,9 @@ DAY_READ_MARGIN = 5.0
 #: 7, 11, 15, 13, 2.3 % at fig7's step). Each rounded up with room: a frame beyond is a sensor fault.
 CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
 _BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
+#: how far [K] the day read from T2 may lie outside the days an estimator was built for before its
+#: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
+DAY_MARGIN = 2.0
 
 
 def read_frame(frame) -> tuple[np.ndarray, float]:
@@ -100,3 +111,61 @@ def health_fault(y: np.ndarray) -> str | None:
     bad = [f"{n} = {v:.3g}" for n, v in zip(ESTIMATED, y) if not abs(v) <= LIMIT]
     return None if not bad else (f"the readings imply {', '.join(bad)}, beyond the +-{LIMIT:g} of any "
                                  "deteriorated engine: a sensor is off")
+
+
+class FrameChecks:
+    """The adaptive loop's first stage: the checks above, and the envelope flags, for one
+    ``estimator`` (its training ranges, widened by ``envelope_margin`` x range). Stateless today;
+    a stage like the others (``reset``, ``state``, ``restore``), so that checks that remember
+    (a sensor's drift) plug in here."""
+
+    def __init__(self, estimator, envelope_margin: float = 0.05):
+        self.estimator = estimator
+        self.envelope_margin = envelope_margin
+
+    def reset(self) -> None:
+        """Nothing to forget."""
+
+    def state(self) -> None:
+        return None
+
+    def restore(self, state) -> None:
+        """Nothing to restore."""
+
+    read = staticmethod(read_frame)
+
+    def envelope(self, x: np.ndarray, day: float, day_sd: float) -> tuple[bool, list[str]]:
+        """(inside, what lies outside and why) of frame ``x`` read on ``day`` [K of ISA
+        deviation] known to ``day_sd`` [K]: the flight condition, the estimator's channels, and
+        the day against the days it was built for (:data:`DAY_MARGIN` and four ``day_sd``)."""
+        H, Vx, est, margin = x[_H], x[_VX], self.estimator, self.envelope_margin
+        inside = bool(in_flight_envelope(H, Vx) and est.in_envelope(x, margin=margin))
+        outside = [] if inside else _outside(H, Vx) + est.outside(x, margin=margin)
+        built = est.day_range
+        allowed = DAY_MARGIN + 4.0 * day_sd
+        if built is not None and not (built[0] - allowed <= day <= built[1] + allowed):
+            inside = False
+            outside.append(f"the day: ISA{day:+.1f} K from T2 (the estimator was built for ISA{built[0]:+g}.."
+                           f"{built[1]:+g} K; beyond {allowed:.1f} K of it a hot or cold day reads as deterioration)")
+        return inside, outside
+
+    def consistent(self, x: np.ndarray, state) -> None:
+        """The frame against the onboard model's ``state`` at its speeds (:func:`consistency_fault`)."""
+        fault = consistency_fault(x, np.array([getattr(state, c) for c in RESIDUAL_CHANNELS]))
+        if fault:
+            raise MeasurementError(f"inconsistent measurement: {fault}; frame refused, last estimate kept")
+
+    @staticmethod
+    def health(y: np.ndarray) -> None:
+        """An estimator's raw estimate within +-LIMIT (:func:`health_fault`)."""
+        fault = health_fault(y)
+        if fault:
+            raise MeasurementError(f"inconsistent measurement: {fault}; frame refused, last estimate kept")
+
+
+def _outside(H: float, Vx: float) -> list[str]:
+    """The flight condition's part of an envelope report (empty inside the paper's envelope)."""
+    if in_flight_envelope(H, Vx):
+        return []
+    return [f"flight condition H = {H:.6g} m, Vx = {Vx:.6g} m/s (trained H {ENVELOPE['H'][0]:g}..{ENVELOPE['H'][1]:g} m, "
+            f"Vx {ENVELOPE['Vx'][0]:g}..{ENVELOPE['Vx'][1]:g} m/s)"]

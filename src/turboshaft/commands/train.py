@@ -55,7 +55,7 @@ def run(args) -> int:
 
 
 def _baselines(args) -> int:
-    from turboshaft.estimation.interface import EstimatorError
+    from turboshaft.errors import EstimatorError
     from turboshaft.estimation.registry import METHODS, method
     from turboshaft.training.baselines import train_baseline
 

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from turboshaft.estimation.interface import EstimatorError
+from turboshaft.errors import EstimatorError
 from turboshaft.signals import FRAME_DT
 
 

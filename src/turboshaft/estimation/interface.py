@@ -18,24 +18,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from turboshaft.errors import TurboshaftError
+from turboshaft.errors import EstimatorError
+from turboshaft.estimation.strategy import DirectEstimation
 from turboshaft.signals import CHANNELS, ESTIMATED, RELATIVE, UNITS, noise_sd
-
-
-class EstimatorError(TurboshaftError, ValueError):
-    """An estimator that cannot serve: unknown method, wrong inputs or outputs, no model file."""
 
 
 class HealthEstimator:
     """Base class: ``estimate(x)`` for one frame, ``reset()``, ``in_envelope(x)``.
 
     ``x`` is a (len(CHANNELS),) float array in CHANNELS order; ``estimate`` returns a (3,) array in
-    ESTIMATED order. Subclasses set ``name`` (the registry's method name).
+    ESTIMATED order. Subclasses set ``name`` (the registry's method name) and, if they do not
+    estimate from the frame alone, ``strategy``.
     """
 
     name = "estimator"
     inputs: tuple[str, ...] = CHANNELS
     outputs: tuple[str, ...] = ESTIMATED
+    #: how it takes part in the adaptive loop (:mod:`turboshaft.estimation.strategy`)
+    strategy = DirectEstimation
+
+    @classmethod
+    def for_method(cls, method, model_file=None) -> HealthEstimator:
+        """The estimator of a model-based registry row ``method`` (:class:`~turboshaft.
+        estimation.registry.Method`): built with its defaults, named by the row; it reads no
+        model file."""
+        if model_file is not None:
+            raise EstimatorError(f"method {method.name!r} is {method.kind}: it reads no model file "
+                                 f"(got {str(model_file)!r})")
+        est = cls()
+        est.name = method.name
+        return est
 
     def reset(self) -> None:
         """Forget any state (a new engine, a new run)."""

@@ -31,8 +31,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Callable
 
-from turboshaft.estimation.interface import EstimatorError, HealthEstimator, LearnedEstimator
+from turboshaft.errors import EstimatorError
+from turboshaft.estimation.ekf import ExtendedKalmanFilter
+from turboshaft.estimation.interface import HealthEstimator, LearnedEstimator
+from turboshaft.estimation.strategy import DirectEstimation, TrackingEstimation
+from turboshaft.estimation.tracking import TrackingEstimator, is_gain
+from turboshaft.learning import load_model
+
+
+def learned(method: Method, model_file: Path) -> HealthEstimator:
+    """The estimator of a learned method from its model file, which must hold the method's
+    learning class (an RR-LSSVR file is not run, nor labelled, as bpnn). A tracking gain and a
+    level-line map of MRR-LSSVR may stand in for each other (:func:`defaults_for`): what the
+    file is decides how it runs."""
+    model = load_model(model_file, expected=method.learner)
+    return (TrackingEstimator if is_gain(model) else LearnedEstimator)(model, name=method.name)
 
 
 @dataclass(frozen=True)
@@ -40,38 +55,36 @@ class Method:
     name: str
     label: str                       # for tables and figures
     kind: str                        # "shipped" | "baseline" | "model-based"
+    #: how it is built: (its row, its model file or None) -> the estimator
+    build: Callable[[Method, Path | None], HealthEstimator] = learned
     model_file: str | None = None    # package data file of a shipped method
     filter: str = "none"             # default filter of the adaptive loop (filters.make_filter)
     onboard: str = "steady"          # how the onboard model is solved (turboshaft.estimation.fuel.ONBOARD)
-    gain: bool = False               # its model file is a tracking gain (turboshaft.estimation.tracking)
-    estimator: str | None = None     # the class its model file must hold (turboshaft.learning)
+    #: how its estimator takes part in the adaptive loop (turboshaft.estimation.strategy)
+    strategy: type = DirectEstimation
+    learner: str | None = None       # the learning class its model file must hold (turboshaft.learning)
 
 
 #: The filter on learned estimates before they correct the onboard model, chosen on the case
 #: studies' E1, E2 and response time (the report's filter table).
 LEARNED_FILTER = "cusum"
-#: mrr's (the tracking gain's): the same change detector, restarting at a change's onset (the mean of the frames
-#: since its sum left zero) rather than at the one frame that raised the alarm, its threshold 12
-#: and each innovation clipped at 3 standard deviations (at 8, unclipped, white noise alone raised
-#: 12 alarms in 600 s, each restarting the mean from few frames), and a significant drift followed
-#: by a line (``trend``). Issue 20's drift case (D_com 0 -> -0.02 over 600 s, seeds 0-4), worst
-#: error from 60 s on: 1.57-2.16e-3 with "cusum:8:30::onset", 0.20-0.34e-3 with this; the nine
-#: points (10 seeds) mean / worst E1 2.09 / 3.89 % -> 1.88 / 3.49 %. ``revert``: a restart that a
-#: second alarm within 2 s undoes, back to the level before it, was a burst of bad frames (issue
-#: 33: five frames of T44 40 % high left D_gas 1.6e-3 off 1 s after, from the few frames after them)
+#: mrr's (the tracking gain's): the change detector restarting at a change's onset, its threshold
+#: 12, innovations clipped at 3 standard deviations, a significant drift followed by a line, a
+#: restart that a second alarm within 2 s undoes reverted (why, and what each bought:
+#: docs/design/change-detector.md)
 TRACKING_FILTER = "cusum:12:30:3:onset,trend,revert"
 
 METHODS: dict[str, Method] = {m.name: m for m in (
-    Method("mrr", "MRR-LSSVR tracking gain", "shipped", "estimator_mrr.npz", TRACKING_FILTER, "gas-path", gain=True,
-           estimator="MRRLSSVR"),
-    Method("mrr-level", "MRR-LSSVR (level line)", "shipped", "estimator_mrr_level.npz", LEARNED_FILTER,
-           estimator="MRRLSSVR"),
-    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", "estimator_mrr_paper.npz", LEARNED_FILTER,
-           estimator="MRRLSSVR"),
-    Method("rr", "RR-LSSVR", "baseline", None, LEARNED_FILTER, estimator="RRLSSVR"),
-    Method("lssvr", "full LSSVR", "baseline", None, LEARNED_FILTER, estimator="LSSVR"),
-    Method("bpnn", "BP-NN", "baseline", None, LEARNED_FILTER, estimator="BPNN"),
-    Method("ekf", "EKF", "model-based", None, "none"),
+    Method("mrr", "MRR-LSSVR tracking gain", "shipped", model_file="estimator_mrr.npz", filter=TRACKING_FILTER,
+           onboard="gas-path", strategy=TrackingEstimation, learner="MRRLSSVR"),
+    Method("mrr-level", "MRR-LSSVR (level line)", "shipped", model_file="estimator_mrr_level.npz",
+           filter=LEARNED_FILTER, learner="MRRLSSVR"),
+    Method("mrr-paper", "MRR-LSSVR (paper's settings)", "shipped", model_file="estimator_mrr_paper.npz",
+           filter=LEARNED_FILTER, learner="MRRLSSVR"),
+    Method("rr", "RR-LSSVR", "baseline", filter=LEARNED_FILTER, learner="RRLSSVR"),
+    Method("lssvr", "full LSSVR", "baseline", filter=LEARNED_FILTER, learner="LSSVR"),
+    Method("bpnn", "BP-NN", "baseline", filter=LEARNED_FILTER, learner="BPNN"),
+    Method("ekf", "EKF", "model-based", build=ExtendedKalmanFilter.for_method),
 )}
 
 
@@ -82,19 +95,16 @@ def method(name: str) -> Method:
         raise EstimatorError(f"unknown estimation method {name!r}; methods: {', '.join(METHODS)}") from None
 
 
-def defaults_for(name: str, estimator) -> Method | None:
+def defaults_for(name: str, estimator: HealthEstimator) -> Method | None:
     """The registry entry whose defaults (filter, onboard model) suit ``estimator`` run as method
-    ``name``: the method's own, unless its model file is of the other learned kind — a tracking
-    gain given to a level-line method, or a level-line map to ``mrr`` — whose defaults are then
-    those of the shipped method of that kind (``mrr``, ``mrr-level``). None for a name not
+    ``name``: the method's own, unless the estimator runs by the other strategy — a tracking gain
+    given to a level-line method, or a level-line map to ``mrr`` — whose defaults are then those
+    of the shipped method of that strategy (``mrr``, ``mrr-level``). None for a name not
     registered."""
     m = METHODS.get(name)
-    if m is None or m.kind == "model-based":
+    if m is None or estimator.strategy is m.strategy:
         return m
-    tracking = bool(getattr(estimator, "tracks_onboard", False))
-    if m.gain == tracking:
-        return m
-    return next(o for o in METHODS.values() if o.kind == "shipped" and o.gain == tracking)
+    return next(o for o in METHODS.values() if o.kind == "shipped" and o.strategy is estimator.strategy)
 
 
 def shipped_model_path(name: str = "mrr") -> Path:
@@ -113,23 +123,11 @@ def missing_model_file(name: str) -> str:
 
 
 def create(name: str = "mrr", model_file: str | Path | None = None) -> HealthEstimator:
-    """The estimator of method ``name``; learned ones from ``model_file`` (shipped methods
-    default to their package file)."""
+    """The estimator of method ``name``, built by its row; learned ones from ``model_file``
+    (shipped methods default to their package file; a baseline needs one)."""
     m = method(name)
-    if m.kind == "model-based":
-        from turboshaft.estimation.ekf import ExtendedKalmanFilter
-
-        return ExtendedKalmanFilter()
-    if model_file is None:
-        if m.kind != "shipped":
-            raise EstimatorError(missing_model_file(name))
+    if model_file is None and m.kind == "shipped":
         model_file = shipped_model_path(name)
-    from turboshaft.estimation.tracking import KIND, TrackingEstimator
-    from turboshaft.learning import load_model
-
-    # the file must hold the method's class (an RR-LSSVR file is not run, nor labelled, as bpnn);
-    # within MRR-LSSVR a tracking gain and a level-line map may stand in for each other (defaults_for)
-    model = load_model(model_file, expected=m.estimator)
-    if (getattr(model, "metadata_", None) or {}).get("extra", {}).get("kind") == KIND:
-        return TrackingEstimator(model, name=name)
-    return LearnedEstimator(model, name=name)
+    elif model_file is None and m.kind == "baseline":
+        raise EstimatorError(missing_model_file(name))
+    return m.build(m, None if model_file is None else Path(model_file))

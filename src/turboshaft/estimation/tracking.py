@@ -56,7 +56,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from turboshaft.estimation.interface import EstimatorError, HealthEstimator, TrainedRanges
+from turboshaft.errors import EstimatorError
+from turboshaft.estimation.interface import HealthEstimator, TrainedRanges
+from turboshaft.estimation.strategy import TrackingEstimation
 from turboshaft.signals import CHANNELS, ESTIMATED, GAS_CHANNELS, RESIDUAL_CHANNELS
 
 #: the model-file marker of a tracking gain
@@ -67,6 +69,11 @@ GAIN_INPUTS = ("H", "Vx", "Ng", "Np", "T2")
 UNKNOWNS = (*ESTIMATED, "delta_T")
 #: the residuals it reads: the gas path, T3 and T2 (T2 against the model's inlet on its day)
 GAIN_RESIDUALS = (*RESIDUAL_CHANNELS, "T2")
+
+
+def is_gain(model) -> bool:
+    """Whether a fitted model (from its model file) is a tracking gain."""
+    return (getattr(model, "metadata_", None) or {}).get("extra", {}).get("kind") == KIND
 
 
 def gain_names(channels=GAIN_RESIDUALS, unknowns=UNKNOWNS) -> tuple[str, ...]:
@@ -81,15 +88,15 @@ DAY_SENSITIVITY = tuple(f"S:{d}/delta_T" for d in ESTIMATED)
 
 class TrackingEstimator(TrainedRanges, HealthEstimator):
     """The gain model as an estimator of the adaptive loop: :meth:`correct` needs the onboard
-    model's gas path at the health it was solved with (``tracks_onboard``)."""
+    model's gas path at the health it was solved with (its strategy: tracking)."""
 
-    tracks_onboard = True
+    strategy = TrackingEstimation
 
     def __init__(self, model, name: str = "mrr"):
         self.model = model
         self.name = name
         extra = (getattr(model, "metadata_", None) or {}).get("extra", {})
-        if extra.get("kind") != KIND:
+        if not is_gain(model):
             raise EstimatorError(f"{name}: the model file is not a tracking gain (its extra.kind is "
                                  f"{extra.get('kind')!r}, not {KIND!r})")
         self.channels = tuple(extra.get("residual_channels", GAS_CHANNELS))   # a file from before T3: the paper's four

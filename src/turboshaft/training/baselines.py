@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+import time
+from dataclasses import dataclass, field
 
 from turboshaft.engine.stations import unit
-from turboshaft.errors import ModelFileError
+from turboshaft.errors import EstimatorError, ModelFileError
 from turboshaft.estimation import registry
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
 from turboshaft.fileio import cache_dir
@@ -25,17 +27,37 @@ from turboshaft.signals import PAPER_INPUTS
 from turboshaft.training.data import grid_data, input_ranges, training_set
 from turboshaft.training.fit import settings_of
 
-#: BP-NN baseline: one hidden layer of 20 neurons (the paper gives no architecture)
-BPNN_HIDDEN = (20,)
+
+@dataclass(frozen=True)
+class Baseline:
+    """How a baseline is trained: which of ``mrr-level``'s settings it takes, and its own."""
+
+    shared: tuple[str, ...]           # mrr-level's settings it is trained with
+    own: dict = field(default_factory=dict)
+
+
+#: the baselines (their learning class: the registry row's ``learner``). BP-NN: one hidden layer
+#: of 20 neurons (the paper gives no architecture); RR-LSSVR: mrr-level's Q for each output
+BASELINES: dict[str, Baseline] = {
+    "rr": Baseline(("Q", "epsilon", "gamma", "v", "noise_scale")),
+    "lssvr": Baseline(("gamma", "v", "noise_scale")),
+    "bpnn": Baseline(("noise_scale",), {"hidden_layer_sizes": [20]}),
+}
+#: settings whose constructor argument has another type than their JSON record
+_AS = {"Q": int, "hidden_layer_sizes": tuple}
+
+
+def baseline(method: str) -> Baseline:
+    try:
+        return BASELINES[method]
+    except KeyError:
+        raise EstimatorError(f"{method!r} is not a baseline to train; baselines: {', '.join(BASELINES)}") from None
 
 
 def baseline_settings(method: str) -> dict:
-    s = settings_of("mrr-level")
-    if method == "bpnn":
-        return {"hidden_layer_sizes": list(BPNN_HIDDEN), "noise_scale": s["noise_scale"]}
-    if method == "lssvr":
-        return {"gamma": s["gamma"], "v": s["v"], "noise_scale": s["noise_scale"]}
-    return dict(s)
+    """The settings ``method`` is trained with (what its cache key and model file record)."""
+    b, s = baseline(method), settings_of("mrr-level")
+    return {**{k: s[k] for k in b.shared}, **b.own}
 
 
 def baseline_path(method: str):
@@ -64,27 +86,19 @@ def cached_model_file(path, expected: str | None = None, what: str = "model", lo
 
 def train_baseline(method: str, log=print):
     """Train (or load from the cache) the model file of baseline ``method``; returns its path."""
-    from turboshaft.learning import BPNN, LSSVR, RRLSSVR
+    import turboshaft.learning
 
     path, settings = baseline_path(method)
-    if cached_model_file(path, registry.method(method).estimator, f"{method} baseline", log):
+    learner = registry.method(method).learner
+    if cached_model_file(path, learner, f"{method} baseline", log):
         return path
     log(f"training the {method} baseline on the same data as mrr-level (cached in {path.parent}) ...")
-    import time
-
     t0 = time.perf_counter()
     grid = grid_data(log=log)
     s = baseline_settings(method)
     ts = training_set(grid=grid, noise_scale=s["noise_scale"])
-    kw = dict(input_ranges=input_ranges(grid))
-    if method == "rr":
-        model = RRLSSVR(Q=int(s["Q"]), epsilon=s["epsilon"], gamma=s["gamma"], v=s["v"], **kw)
-    elif method == "lssvr":
-        model = LSSVR(gamma=s["gamma"], v=s["v"], **kw)
-    elif method == "bpnn":
-        model = BPNN(hidden_layer_sizes=tuple(s["hidden_layer_sizes"]), **kw)
-    else:
-        raise registry.EstimatorError(f"{method!r} is not a baseline to train")
+    params = {k: _AS.get(k, lambda v: v)(v) for k, v in s.items() if k != "noise_scale"}
+    model = getattr(turboshaft.learning, learner)(**params, input_ranges=input_ranges(grid))
     model.fit(ts.X, ts.Y, input_names=list(PAPER_INPUTS), output_names=list(ESTIMATED),
               input_units=[unit(n) for n in PAPER_INPUTS], output_units=["1"] * 3)
     tmp = path.with_name(path.stem + ".tmp.npz")

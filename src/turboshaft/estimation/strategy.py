@@ -1,0 +1,210 @@
+"""How an estimator takes part in the adaptive loop: one protocol, two strategies.
+
+Every frame of :class:`turboshaft.adaptive.AdaptiveModel` calls, in this order,
+
+1. :meth:`~DirectEstimation.before` — the health the onboard model is solved with this frame;
+2. :meth:`~DirectEstimation.day` — the day [K of ISA deviation] it is solved on, from the one
+   the inlet reads;
+3. :meth:`~DirectEstimation.correct` — what the estimator reads off the solved onboard model;
+4. :meth:`~DirectEstimation.after` — this frame's :class:`Estimate` (the health published, the
+   raw estimate, the estimator's time); :meth:`~DirectEstimation.unsolved` when the onboard
+   model could not be solved.
+
+- :class:`DirectEstimation` (the paper's, the baselines', the EKF's): measurements -> health ->
+  filter, all in ``before``; the onboard model runs on this frame's filtered estimate.
+- :class:`TrackingEstimation` (:class:`~turboshaft.estimation.tracking.TrackingEstimator`, the
+  default ``mrr``): the onboard model runs on the health it holds; its residuals -> correction
+  (``correct``) -> quasi-steady guard -> filter (``after``), kept for the next frame.
+
+An estimator names its strategy (:attr:`HealthEstimator.strategy
+<turboshaft.estimation.interface.HealthEstimator.strategy>`): a new kind of method is a
+strategy class, not a new branch of the loop. ``check`` is the frame checks' test of a raw
+estimate (:meth:`turboshaft.validation.FrameChecks.health`): it raises MeasurementError, and the
+loop then restores what :meth:`state` saved. Why the tracking loop refers each frame's health to
+the day: ``docs/design/tracking-gain.md``.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+from turboshaft.engine.health import Health
+from turboshaft.estimation.filters import make_filter
+from turboshaft.estimation.quasi_steady import QuasiSteady
+from turboshaft.signals import CHANNELS, ESTIMATED, HEALTH_CLIP
+
+#: the filter on the ISA deviation the inlet's T2 reads: the mean since the last change, up to
+#: 60 s (1 K of sensor noise a frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP)
+INLET_FILTER = "cusum:8:60"
+#: the same for a tracking estimator, whose health moves 0.0076 per kelvin its model's day is
+#: wrong: up to 300 s of memory, innovations clipped at 3 standard deviations (docs/design/day.md)
+TRACKING_INLET_FILTER = "cusum:12:300:3"
+#: the filter on the day a gain tracks (its fourth unknown): as the inlet's
+TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
+_NG, _NP = CHANNELS.index("Ng"), CHANNELS.index("Np")
+
+
+class Estimate(NamedTuple):
+    """One frame's estimate: what the loop publishes."""
+
+    health: dict       # D_com, D_gas, D_pow [1] after the filter, within +-HEALTH_CLIP
+    raw: dict          # the estimator's D_com, D_gas, D_pow before the filter [1]
+    time: float        # the estimator's time this frame [s]
+
+
+def _clipped(d) -> dict[str, float]:
+    """A health estimate (ESTIMATED order) within +-HEALTH_CLIP, by name: what is published and
+    what the onboard model runs on, even where an estimator extrapolates."""
+    return {n: min(max(float(v), -HEALTH_CLIP), HEALTH_CLIP) for n, v in zip(ESTIMATED, d)}
+
+
+class DirectEstimation:
+    """Measurements -> health -> filter: the estimator reads the frame; the onboard model runs on
+    the filtered estimate. ``filter_spec``: :func:`~turboshaft.estimation.filters.make_filter`'s;
+    ``frame_period`` [s]; ``check``: the test of a raw estimate (raises MeasurementError)."""
+
+    #: the inlet's filter (:class:`turboshaft.estimation.onboard.Inlet`) and the decimals of a
+    #: kelvin the onboard model's day is kept to (0.1 K is 0.14 % of HPP at fixed speeds)
+    inlet_filter = INLET_FILTER
+    day_digits = 1
+
+    def __init__(self, estimator, filter_spec, frame_period: float, check: Callable[[np.ndarray], None]):
+        self.estimator = estimator
+        self.filter = make_filter(filter_spec, frame_period)
+        self.check = check
+        self._estimate: Estimate | None = None
+
+    def reset(self) -> None:
+        self.estimator.reset()
+        self.filter.reset()
+        self._estimate = None
+
+    def state(self) -> tuple:
+        return self.estimator.state(), self.filter.state()
+
+    def restore(self, state: tuple) -> None:
+        self.estimator.restore(state[0])
+        self.filter.restore(state[1])
+
+    def before(self, x: np.ndarray) -> Health:
+        t0 = time.perf_counter()
+        y = self.estimator.estimate(x)
+        dt = time.perf_counter() - t0
+        self.check(y)
+        raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
+        d = _clipped(self.filter(y))
+        self._estimate = Estimate(d, raw, dt)
+        return Health(**d)
+
+    def day(self, read: float) -> float:
+        return read
+
+    def correct(self, x: np.ndarray, state, health: Health, day: float) -> None:
+        """Nothing: a direct estimator does not read the onboard model."""
+
+    def after(self, x: np.ndarray) -> Estimate:
+        return self._estimate
+
+    def unsolved(self) -> Estimate:
+        return self._estimate
+
+
+class TrackingEstimation:
+    """The onboard model's residuals -> correction -> quasi-steady guard -> filter
+    (:mod:`turboshaft.estimation.tracking`). The onboard model runs on the health this holds (the
+    last learned estimate); a gain that tracks the day also sets the day it runs on; through a
+    manoeuvre (:class:`~turboshaft.estimation.quasi_steady.QuasiSteady`) the health is held."""
+
+    inlet_filter = TRACKING_INLET_FILTER
+    #: a tracking estimator's health moves 0.0076 per kelvin of the model's day: 0.01 K
+    day_digits = 2
+
+    def __init__(self, estimator, filter_spec, frame_period: float, check: Callable[[np.ndarray], None]):
+        self.estimator = estimator
+        self.check = check
+        self.tracks_day = estimator.tracks_day
+        self.refers_day = estimator.refers_day
+        # a gain that refers the health to the day: the filter carries, beside the health, the
+        # day each frame's health was referred to
+        self.filter = make_filter(filter_spec, frame_period, carry=1 if self.refers_day else 0)
+        self.quasi_steady = QuasiSteady(frame_period)
+        self._day_filter = make_filter(TRACKING_DAY_FILTER, frame_period)
+        self.reset()
+
+    def reset(self) -> None:
+        self.estimator.reset()
+        self.filter.reset()
+        self.quasi_steady.reset()
+        self._day_filter.reset()
+        self._day: float | None = None      # the onboard model's day (a gain that tracks it)
+        self._tracked = np.zeros(len(ESTIMATED))    # the onboard model's health
+        self._S = np.zeros(len(ESTIMATED))          # its sensitivity to the day [1/K] (the last frame's)
+        self._read = None                           # this frame's (y, S, time)
+
+    def state(self) -> tuple:
+        return self.estimator.state(), self.filter.state(), self._day
+
+    def restore(self, state: tuple) -> None:
+        self.estimator.restore(state[0])
+        self.filter.restore(state[1])
+        self._day = state[2]
+
+    def before(self, x: np.ndarray) -> Health:
+        return Health(**dict(zip(ESTIMATED, self._tracked)))
+
+    def day(self, read: float) -> float:
+        """The day the gain tracks, started from the first frame's reading (else the reading)."""
+        if not self.tracks_day:
+            return read
+        if self._day is None:
+            self._day = read
+        return self._day
+
+    def correct(self, x: np.ndarray, state, health: Health, day: float) -> None:
+        """One weighted least-squares step from the model's health (and ``day`` [K], the day
+        it was solved on) on the residuals of ``state``; checked."""
+        t0 = time.perf_counter()
+        D_model = np.array([getattr(health, n) for n in ESTIMATED])
+        if self.tracks_day:
+            D_model = np.append(D_model, day)
+        model_values = np.array([getattr(state, c) for c in self.estimator.channels])
+        y, S = self.estimator.correct_all(x, model_values, D_model)
+        dt = time.perf_counter() - t0
+        self.check(y[:3])
+        self._read = (y, S, dt)
+
+    def after(self, x: np.ndarray) -> Estimate:
+        """The estimate filtered and kept as the next frame's health, in quasi-steady operation
+        only; through a manoeuvre the health is held (or put back by the guard). A gain that
+        refers the health to the day: the frame's health is taken on the best day known now,
+        D + S (day_best - day_frame), and the filter carries day_best beside it."""
+        y, S, dt = self._read
+        if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
+            if self.tracks_day:
+                self._day = float(self._day_filter(y[3:4])[0])
+            if self.refers_day:
+                self._S = S
+                self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day))
+                self._tracked = self._referred()
+            else:
+                self._tracked = self.filter(y[:3])
+        elif self.filter.y is not None:
+            self._tracked = self._referred() if self.refers_day else np.array(self.filter.y, float)
+        self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
+        return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt)
+
+    def unsolved(self) -> Estimate:
+        """No model, no residual: the health held, nothing learned."""
+        d = dict(zip(ESTIMATED, self._tracked))
+        return Estimate(d, dict(d), 0.0)
+
+    def _referred(self) -> np.ndarray:
+        """The filter's mean D_mean, averaged over frames whose day was day_carried, referred to
+        today's best day: D_mean + S (day_best - day_carried)."""
+        f = self.filter
+        carried = getattr(f, "carried", None)
+        day_then = np.asarray(f.y[3:4] if carried is None else carried[:, 0], float)
+        return np.asarray(f.y[:3], float) + self._S * (self._day - day_then)
