@@ -27,12 +27,10 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
 from turboshaft.engine.health import Health
 from turboshaft.errors import MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
-from turboshaft.estimation.interface import HealthEstimator, LearnedEstimator
 from turboshaft.estimation.onboard import ACCEL_WINDOW, Inlet, OnboardModel
 from turboshaft.signals import CHANNELS
 from turboshaft.validation import FrameChecks
@@ -61,21 +59,13 @@ class AdaptiveResult:
     outside: list[str] = field(default_factory=list)      # out of the trained envelope: what, its value and range
 
 
-def as_estimator(estimator, method: str = "mrr") -> HealthEstimator:
-    """A HealthEstimator from what a caller has: None (the registry's ``method``), a model
-    file path, a fitted learning model, or a HealthEstimator."""
-    if estimator is None or isinstance(estimator, (str, Path)):
-        return registry.create(method, estimator)
-    if isinstance(estimator, HealthEstimator):
-        return estimator
-    return LearnedEstimator(estimator, name=method)
-
-
 class AdaptiveModel:
     """The frame checks, the inlet, the onboard engine model and the estimation, fed one
     measurement frame at a time.
 
-    ``estimator``: what :func:`as_estimator` takes; ``method``: its registry name (its defaults);
+    ``estimator``: None (method ``method``'s), a model file path, a fitted learning model, or a
+    :class:`~turboshaft.estimation.interface.HealthEstimator` (reset here; ``method``: its
+    registry name, for its defaults);
     ``estimate_filter``: the filter on the estimates, a spec of
     :func:`~turboshaft.estimation.filters.make_filter` ("none", "lowpass:TAU", "cusum"; None:
     the method's default in :data:`turboshaft.estimation.registry.METHODS`); ``onboard``: how the
@@ -87,9 +77,8 @@ class AdaptiveModel:
     def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05,
                  estimate_filter: str | float | None = None, frame_period: float = 0.05,
                  onboard: str | None = None, accel_window: float | None = ACCEL_WINDOW):
-        self.estimator = as_estimator(estimator, method)
+        self.estimator, known = registry.resolve(estimator, method)
         self.method = method
-        known = registry.defaults_for(method, self.estimator)
         if estimate_filter is None:
             estimate_filter = known.filter if known else "none"
         self.filter_spec = str(estimate_filter)
@@ -99,7 +88,7 @@ class AdaptiveModel:
         self.onboard_model = OnboardModel(onboard if onboard is not None else (known.onboard if known else "steady"),
                                           self.estimation.day_digits, frame_period, accel_window)
         self._stages = (self.checks, self.inlet, self.onboard_model, self.estimation)
-        self.last: AdaptiveResult | None = None
+        self.reset()
 
     @property
     def onboard(self) -> str:

@@ -46,8 +46,14 @@ def learned(method: Method, model_file: Path) -> HealthEstimator:
     learning class (an RR-LSSVR file is not run, nor labelled, as bpnn). A tracking gain and a
     level-line map of MRR-LSSVR may stand in for each other (:func:`defaults_for`): what the
     file is decides how it runs."""
-    model = load_model(model_file, expected=method.learner)
-    return (TrackingEstimator if is_gain(model) else LearnedEstimator)(model, name=method.name)
+    return of_model(load_model(model_file, expected=method.learner), method.name)
+
+
+def of_model(model, name: str) -> HealthEstimator:
+    """A fitted learning model as the estimator of method ``name``: a tracking gain runs as one
+    (:class:`~turboshaft.estimation.tracking.TrackingEstimator`), any other model maps the
+    measurements to the health (:class:`~turboshaft.estimation.interface.LearnedEstimator`)."""
+    return (TrackingEstimator if is_gain(model) else LearnedEstimator)(model, name=name)
 
 
 @dataclass(frozen=True)
@@ -93,6 +99,17 @@ def method(name: str) -> Method:
         return METHODS[name]
     except KeyError:
         raise EstimatorError(f"unknown estimation method {name!r}; methods: {', '.join(METHODS)}") from None
+
+
+def resolve(estimator, name: str = "mrr") -> tuple[HealthEstimator, Method | None]:
+    """The estimator a caller means, and the registry row whose defaults (filter, onboard model)
+    suit it run as method ``name`` (:func:`defaults_for`). ``estimator``: None (method
+    ``name``'s), a model file path, a fitted learning model, or a HealthEstimator."""
+    if estimator is None or isinstance(estimator, (str, Path)):
+        estimator = create(name, estimator)
+    elif not isinstance(estimator, HealthEstimator):
+        estimator = of_model(estimator, name)
+    return estimator, defaults_for(name, estimator)
 
 
 def defaults_for(name: str, estimator: HealthEstimator) -> Method | None:

@@ -124,7 +124,6 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
     scenario = run.scenario
     am = AdaptiveModel(model if model is not None else build(method), method=method,
                        estimate_filter=estimate_filter, onboard=onboard)
-    am.reset()
     est, raw, smc, hpp, comp, mod, ng, np_, valid, inside = [], [], [], [], [], [], [], [], [], []
     refused = 0
     for m in run.measurements:

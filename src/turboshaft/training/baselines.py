@@ -30,19 +30,21 @@ from turboshaft.training.fit import settings_of
 
 @dataclass(frozen=True)
 class Baseline:
-    """How a baseline is trained: which of ``mrr-level``'s settings it takes, and its own."""
+    """How a baseline is trained: its learning class (the registry row's), which of
+    ``mrr-level``'s settings it takes, and its own."""
 
+    learner: str
     shared: tuple[str, ...]           # mrr-level's settings it is trained with
     own: dict = field(default_factory=dict)
 
 
-#: the baselines (their learning class: the registry row's ``learner``). BP-NN: one hidden layer
-#: of 20 neurons (the paper gives no architecture); RR-LSSVR: mrr-level's Q for each output
-BASELINES: dict[str, Baseline] = {
-    "rr": Baseline(("Q", "epsilon", "gamma", "v", "noise_scale")),
-    "lssvr": Baseline(("gamma", "v", "noise_scale")),
-    "bpnn": Baseline(("noise_scale",), {"hidden_layer_sizes": [20]}),
-}
+#: the baselines: BP-NN with one hidden layer of 20 neurons (the paper gives no architecture);
+#: RR-LSSVR with mrr-level's Q for each output
+BASELINES: dict[str, Baseline] = {name: Baseline(registry.METHODS[name].learner, *how) for name, how in (
+    ("rr", (("Q", "epsilon", "gamma", "v", "noise_scale"),)),
+    ("lssvr", (("gamma", "v", "noise_scale"),)),
+    ("bpnn", (("noise_scale",), {"hidden_layer_sizes": [20]})),
+)}
 #: settings whose constructor argument has another type than their JSON record
 _AS = {"Q": int, "hidden_layer_sizes": tuple}
 
@@ -89,7 +91,7 @@ def train_baseline(method: str, log=print):
     import turboshaft.learning
 
     path, settings = baseline_path(method)
-    learner = registry.method(method).learner
+    learner = baseline(method).learner
     if cached_model_file(path, learner, f"{method} baseline", log):
         return path
     log(f"training the {method} baseline on the same data as mrr-level (cached in {path.parent}) ...")
@@ -111,8 +113,7 @@ def train_baseline(method: str, log=print):
 def build(method: str = "mrr", model_file=None, log=print) -> HealthEstimator:
     """The estimator of ``method`` through the registry, from ``model_file`` when given (e.g.
     what ``turboshaft train`` wrote), training a baseline's file first if it is not cached."""
-    m = registry.method(method)
-    if model_file is None and m.kind == "baseline":
+    if model_file is None and method in BASELINES:
         model_file = train_baseline(method, log=log)
     return registry.create(method, model_file)
 
