@@ -9,6 +9,7 @@ from turboshaft.commands.common import add_executor, add_health, add_json, add_s
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.registry import METHODS
+from turboshaft.fileio import to_stderr
 
 NAMES = ("fig6", "fig7", "fig8", "table2", "table3", "all", "custom")
 
@@ -96,46 +97,17 @@ def _flight_rows(results: list[dict], seeds: int) -> list[str]:
 
 
 def run_flights(args, methods, log) -> int:
-    """``case --scenario``: judge flights (see :mod:`turboshaft.studies.flights`, judged by :mod:`turboshaft.evaluation.flights`)."""
-    from pathlib import Path
-
+    """``case --scenario``: judge flights (:func:`turboshaft.studies.flights.fly_all`, judged by
+    :mod:`turboshaft.evaluation.flights`), print or draw them."""
     from turboshaft.control.scenario import get
-    from turboshaft.evaluation.flights import summarize, windows
-    from turboshaft.reports.flight_report import plot_flight
-    from turboshaft.studies import cases, flights
-    from turboshaft.training.baselines import build
+    from turboshaft.reports.flight_report import plot_flights
+    from turboshaft.studies import flights
 
     flown = flights.suite() if args.scenario == "suite" else [get(args.scenario)]
-    seeds = range(args.seed, args.seed + args.seeds)
-    results = []
-    models = {m: build(m, args.model_file, log=log) for m in methods}
-    for sc in flown:
-        for w in cases.outside_paper_ranges(sc.altitude, sc.speed, {}):
-            log(f"note: {sc.name}: {w}")
-        wins = windows(sc)
-        log(f"flying {sc.name} ({sc.duration:.0f} s; windows " + (", ".join(f"{a:g}-{b:g}" for a, b in wins) or "none")
-            + f") x {args.seeds} seed(s), methods {', '.join(methods)} ...")
-        for s in seeds:
-            run = cases.simulate(sc, s)
-            for m in methods:
-                r = flights.fly(sc, m, models[m], s, record=bool(args.plot) and s == args.seed, run=run,
-                                onboard=args.onboard)
-                results.append(r)
-    grouped = []
-    for sc in flown:
-        for m in methods:
-            runs = [r for r in results if r["name"] == sc.name and r["method"] == m]
-            grouped.append({"name": sc.name, "method": m, "seeds": list(seeds), "runs": runs,
-                            "summary": summarize(runs)})
+    grouped = flights.fly_all(flown, methods, range(args.seed, args.seed + args.seeds), args.model_file,
+                              args.onboard, record_first=bool(args.plot), log=log)
     if args.plot:
-        for g in grouped:
-            first = g["runs"][0]
-            p = Path(args.plot)
-            if len(methods) > 1 or len(flown) > 1:
-                p = p.with_name(f"{p.stem}_{g['name']}_{g['method']}{p.suffix or '.png'}")
-            plot_flight(first, p)
-            log(f"figure: {p}")
-            first.pop("history", None)
+        plot_flights(grouped, args.plot, log=log)
     if args.json:
         print(json.dumps(grouped, indent=1))
         return 0
@@ -144,68 +116,49 @@ def run_flights(args, methods, log) -> int:
     return 0
 
 
-def run(args) -> int:
+def _points(args, log) -> list:
+    """The paper's points the arguments name (or the custom one)."""
     from turboshaft.commands.trim import parse_health
     from turboshaft.evaluation.paper import POINTS
     from turboshaft.studies import cases
-    from turboshaft.training.baselines import build
 
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    if args.name == "all":
+        return [s for n in POINTS for s in cases.scenarios(n)]
+    if args.name != "custom":
+        return cases.scenarios(args.name)
+    if args.altitude is None or args.speed is None:
+        raise ValueError("custom needs --altitude and --speed")
+    given = parse_health(args.health).as_dict()
+    # every parameter given deteriorates the host's engine; the estimators see only three
+    h = {k: v for k, v in given.items() if v != 0.0 or k in ("D_com", "D_gas", "D_pow")}
+    for w in cases.outside_paper_ranges(args.altitude, args.speed, h):
+        log(f"note: {w}")
+    return [cases.custom_scenario("custom", args.altitude, args.speed, h, args.duration, mass=args.mass,
+                                  delta_T=args.delta_t, climb_rate=args.climb_rate)]
+
+
+def _check(args) -> None:
+    from turboshaft.estimation.registry import method as registered
+
+    if args.seeds < 1:
+        raise ValueError(f"--seeds must be at least 1, got {args.seeds}")
+    if args.model_file is not None and (args.method == "all" or registered(args.method).kind == "model-based"):
+        raise ValueError(f"--model-file is a learned model for one learned method, not --method {args.method}")
+    if (args.scenario is None) == (args.name is None):
+        raise ValueError("give one of: a paper point (fig6 ... custom), or --scenario NAME|FILE|suite")
+
+
+def run(args) -> int:
+    from turboshaft.studies import cases
+
+    methods = tuple(METHODS) if args.method == "all" else (args.method,)
     try:
-        if args.seeds < 1:
-            raise ValueError(f"--seeds must be at least 1, got {args.seeds}")
-        if args.model_file is not None:
-            from turboshaft.estimation.registry import method as registered
-
-            if args.method == "all" or registered(args.method).kind == "model-based":
-                raise ValueError(f"--model-file is a learned model for one learned method, not --method {args.method}")
-        if (args.scenario is None) == (args.name is None):
-            raise ValueError("give one of: a paper point (fig6 ... custom), or --scenario NAME|FILE|suite")
+        _check(args)
         if args.scenario is not None:
-            return run_flights(args, tuple(METHODS) if args.method == "all" else (args.method,), log)
-        if args.name == "custom":
-            if args.altitude is None or args.speed is None:
-                raise ValueError("custom needs --altitude and --speed")
-            given = parse_health(args.health).as_dict()
-            # every parameter given deteriorates the host's engine; the estimators see only three
-            h = {k: v for k, v in given.items() if v != 0.0 or k in ("D_com", "D_gas", "D_pow")}
-            points = [cases.custom_scenario("custom", args.altitude, args.speed, h, args.duration, mass=args.mass,
-                                            delta_T=args.delta_t, climb_rate=args.climb_rate)]
-            for w in cases.outside_paper_ranges(args.altitude, args.speed, h):
-                log(f"note: {w}")
-        elif args.name == "all":
-            points = [s for n in POINTS for s in cases.scenarios(n)]
-        else:
-            points = cases.scenarios(args.name)
-        methods = tuple(METHODS) if args.method == "all" else (args.method,)
-        results = []
-        from turboshaft.parallel.executor import executor_for
-
-        executor = executor_for(args.scheduler, args.workers, log=log, timeout=args.scheduler_timeout) if args.seeds > 1 else None
-        if executor is not None:
-            seeds = range(args.seed, args.seed + args.seeds)
-            combos = [(m, sc) for m in methods for sc in points]
-            try:
-                log(f"running {len(combos)} point(s) x {args.seeds} seeds on {executor.describe()} ...")
-                runs = cases.run_many([(sc, m, s, args.filter, args.model_file, False, args.onboard)
-                                       for m, sc in combos for s in seeds],
-                                      log=log, executor=executor)
-            finally:
-                executor.close()
-            results = [cases.seeds_result(sc, m, seeds, runs[i * args.seeds:(i + 1) * args.seeds])
-                       for i, (m, sc) in enumerate(combos)]
-            methods = ()
-        for method in methods:
-            model = build(method, args.model_file, log=log)
-            for sc in points:
-                log(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method}, "
-                    f"{args.seeds} seed(s) ...")
-                if args.seeds == 1:
-                    results.append(cases.run_case(sc, method, model=model, seed=args.seed,
-                                                  estimate_filter=args.filter, onboard=args.onboard))
-                else:
-                    results.append(cases.run_seeds(sc, method, range(args.seed, args.seed + args.seeds), model=model,
-                                                   estimate_filter=args.filter, onboard=args.onboard))
+            return run_flights(args, methods, to_stderr)
+        results = cases.run_points(_points(args, to_stderr), methods, range(args.seed, args.seed + args.seeds),
+                                   args.filter, args.model_file, args.onboard, scheduler=args.scheduler,
+                                   workers=args.workers, scheduler_timeout=args.scheduler_timeout, log=to_stderr)
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft case: {exc}", file=sys.stderr)
         return 2

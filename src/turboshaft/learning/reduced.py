@@ -169,38 +169,11 @@ def iter_recursive_reduced(
             return
         n = len(support)
         score = np.where(available, (r * r).sum(axis=1) / d, -np.inf)
-        w = None
-        while True:
-            q = int(np.argmax(score))
-            if not available[q]:
-                break
-            gain = float(score[q])
-            score[q] = -np.inf                      # taken or refused: not offered again
-            lq = G[:n, q]
-            lam2 = kdiag[q] + shift - float(lq @ lq)
-            if lam2 <= dependent_tol * (kdiag[q] + shift):
-                available[q] = False
-                skipped += 1
-                continue
-            c = np.zeros(rows)
-            c[:N] = K[:, q]
-            c[P0:P0 + n] = lq / sg
-            c[P0 + n] = math.sqrt(lam2) / sg
-            Vn = V[: n + 1, : P0 + n + 1]          # rows beyond are zero in every column so far
-            c = c[: P0 + n + 1]
-            h = Vn @ c
-            w = c - h @ Vn
-            h2 = Vn @ w                              # re-orthogonalize once
-            w -= h2 @ Vn
-            h += h2
-            norm_w = float(np.linalg.norm(w))
-            if norm_w > dependent_tol * math.sqrt(d[q]):
-                break
-            available[q] = False
-            skipped += 1
-            w = None
-        if w is None:
+        found, refused = _next_column(score, available, K, G, V, kdiag, d, n, sg, shift, dependent_tol)
+        skipped += refused
+        if found is None:
             return
+        q, gain, lq, lam2, h, w, norm_w = found
         lam = math.sqrt(lam2)
         V[n + 1, : P0 + n + 1] = w / norm_w
         R[: n + 1, n + 1] = h
@@ -214,6 +187,43 @@ def iter_recursive_reduced(
         support.append(q)
         step = state(n + 1, gain=gain / 2.0)
         yield step
+
+
+def _next_column(score, available, K, G, V, kdiag, d, n: int, sg: float, shift: float, dependent_tol: float):
+    """The next support vector of Eq. (18): the available pattern of best ``score`` whose stacked
+    column is not numerically dependent on the ``n`` chosen (its penalty pivot lam2 and its new
+    direction w, orthogonalized twice against the basis ``V``). Refused candidates are marked
+    unavailable. Returns ((q, gain, lq, lam2, h, w, |w|) or None, how many were refused)."""
+    N = K.shape[0]
+    P0 = N + 1
+    refused = 0
+    while True:
+        q = int(np.argmax(score))
+        if not available[q]:
+            return None, refused
+        gain = float(score[q])
+        score[q] = -np.inf                      # taken or refused: not offered again
+        lq = G[:n, q]
+        lam2 = kdiag[q] + shift - float(lq @ lq)
+        if lam2 <= dependent_tol * (kdiag[q] + shift):
+            available[q] = False
+            refused += 1
+            continue
+        c = np.zeros(P0 + n + 1)                # rows beyond are zero in every column so far
+        c[:N] = K[:, q]
+        c[P0:P0 + n] = lq / sg
+        c[P0 + n] = math.sqrt(lam2) / sg
+        Vn = V[: n + 1, : P0 + n + 1]
+        h = Vn @ c
+        w = c - h @ Vn
+        h2 = Vn @ w                              # re-orthogonalize once
+        w -= h2 @ Vn
+        h += h2
+        norm_w = float(np.linalg.norm(w))
+        if norm_w > dependent_tol * math.sqrt(d[q]):
+            return (q, gain, lq, lam2, h, w, norm_w), refused
+        available[q] = False
+        refused += 1
 
 
 def _validate_common(est) -> None:

@@ -208,3 +208,22 @@ def plot_flight(result: dict, path, title: str | None = None) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=70)
     plt.close(fig)
+
+
+def plot_flights(grouped: list[dict], path, log=print) -> list[Path]:
+    """The figure of each flight and method's first run (:func:`turboshaft.studies.flights.fly_all`
+    with ``record_first``) at ``path``, or — several flights or methods — one file each, the
+    flight's and the method's names before the suffix; the histories dropped after. Returns the
+    files written."""
+    several = len(grouped) > 1
+    written = []
+    for g in grouped:
+        first = g["runs"][0]
+        p = Path(path)
+        if several:
+            p = p.with_name(f"{p.stem}_{g['name']}_{g['method']}{p.suffix or '.png'}")
+        plot_flight(first, p)
+        log(f"figure: {p}")
+        first.pop("history", None)
+        written.append(p)
+    return written

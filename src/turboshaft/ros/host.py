@@ -66,40 +66,10 @@ MAX_HELD_FRAMES = 100
 class EnginePlantNode(Node):
     def __init__(self):
         super().__init__("engine_plant")
-        def fr(lo, hi):
-            return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-
         self.declare_parameter("scenario", "fig7", ParameterDescriptor(
             description="built-in scenario, suite flight or TOML file", read_only=True))
         self.scenario = get(self.get_parameter("scenario").value)
-        self.declare_parameter("rtf", 1.0, ParameterDescriptor(
-            description="real-time factor; 0 = lockstep", floating_point_range=fr(*RTF_RANGE)))
-        self.declare_parameter("seed", 0, ParameterDescriptor(
-            description="sensor-noise seed", read_only=True,
-            integer_range=[IntegerRange(from_value=SEED_RANGE[0], to_value=SEED_RANGE[1], step=1)]))
-        self.declare_parameter("noise", True, ParameterDescriptor(description="sensor noise on", read_only=True))
-        self.declare_parameter("wait_subscribers", 1, ParameterDescriptor(
-            description="subscribers of /engine/measurements to wait for", read_only=True,
-            integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
-        self.declare_parameter("recorder_lag", -1, ParameterDescriptor(
-            description="lockstep: stay within this many frames of the recorder's progress (-1: no recorder)",
-            read_only=True, integer_range=[IntegerRange(from_value=-1, to_value=90, step=1)]))
-        self.declare_parameter("lockstep_timeout", 2.0, ParameterDescriptor(
-            description="lockstep: seconds to wait for an estimate", floating_point_range=fr(0.01, 600.0)))
-        for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", ALT[1]),
-                               ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario", SPD[1])):
-            self.declare_parameter(name, -1.0, ParameterDescriptor(description=what, floating_point_range=fr(-1.0, hi)))
-        self.declare_parameter("condition.mass", float(self.scenario.mass), ParameterDescriptor(
-            description="helicopter gross mass to hold [kg]; default the scenario's at t = 0 (a different start-up "
-            "value, or a value set while running, is held)", floating_point_range=fr(MASS[0], MASS[1])))
-        self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), ParameterDescriptor(
-            description="ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a "
-            "different start-up value, or a value set while running, is held)", floating_point_range=fr(DT[0], DT[1])))
-        for name in HEALTH_PARAMS:
-            self.declare_parameter(name, 0.0, ParameterDescriptor(
-                description=f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a "
-                "deterioration now; follows the scenario's events and ramps within a simulated second",
-                floating_point_range=fr(-LIMIT, LIMIT)))
+        self._declare_parameters()
         p = self.get_parameter
         # start-up values (-p name:=value) pass the same checks as later changes, then apply
         for name in ("rtf", "lockstep_timeout", *CONDITION_PARAMS, *HEALTH_PARAMS):
@@ -145,6 +115,41 @@ class EnginePlantNode(Node):
         self._graph_deadline = self._settle_until = None
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
                                f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
+
+    def _declare_parameters(self) -> None:
+        """Every parameter but ``scenario``, with its description and range (the condition's
+        defaults are the scenario's at t = 0)."""
+        def fr(lo, hi):
+            return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
+
+        self.declare_parameter("rtf", 1.0, ParameterDescriptor(
+            description="real-time factor; 0 = lockstep", floating_point_range=fr(*RTF_RANGE)))
+        self.declare_parameter("seed", 0, ParameterDescriptor(
+            description="sensor-noise seed", read_only=True,
+            integer_range=[IntegerRange(from_value=SEED_RANGE[0], to_value=SEED_RANGE[1], step=1)]))
+        self.declare_parameter("noise", True, ParameterDescriptor(description="sensor noise on", read_only=True))
+        self.declare_parameter("wait_subscribers", 1, ParameterDescriptor(
+            description="subscribers of /engine/measurements to wait for", read_only=True,
+            integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
+        self.declare_parameter("recorder_lag", -1, ParameterDescriptor(
+            description="lockstep: stay within this many frames of the recorder's progress (-1: no recorder)",
+            read_only=True, integer_range=[IntegerRange(from_value=-1, to_value=90, step=1)]))
+        self.declare_parameter("lockstep_timeout", 2.0, ParameterDescriptor(
+            description="lockstep: seconds to wait for an estimate", floating_point_range=fr(0.01, 600.0)))
+        for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", ALT[1]),
+                               ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario", SPD[1])):
+            self.declare_parameter(name, -1.0, ParameterDescriptor(description=what, floating_point_range=fr(-1.0, hi)))
+        self.declare_parameter("condition.mass", float(self.scenario.mass), ParameterDescriptor(
+            description="helicopter gross mass to hold [kg]; default the scenario's at t = 0 (a different start-up "
+            "value, or a value set while running, is held)", floating_point_range=fr(MASS[0], MASS[1])))
+        self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), ParameterDescriptor(
+            description="ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a "
+            "different start-up value, or a value set while running, is held)", floating_point_range=fr(DT[0], DT[1])))
+        for name in HEALTH_PARAMS:
+            self.declare_parameter(name, 0.0, ParameterDescriptor(
+                description=f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a "
+                "deterioration now; follows the scenario's events and ramps within a simulated second",
+                floating_point_range=fr(-LIMIT, LIMIT)))
 
     def _sync_health(self, force: bool = False) -> None:
         """Keep the ``health.*`` parameters telling the health in force when the scenario changes

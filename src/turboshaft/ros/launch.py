@@ -3,9 +3,10 @@ environment each, on a private ROS_DOMAIN_ID; Ctrl-C/SIGTERM are forwarded; they
 in order (host done -> recorder and slave interrupted), their exit codes reported, and the
 result table (true against estimated health, SMC, HPP over the last 5 s) printed from the bag.
 
-Why one file of some 330 lines: the graph's spec (:func:`node_parameters`, shared with the
-colcon launch file) and the supervisor that starts, watches and stops the three processes
-and reads the bag: the supervisor is most of it, and it is one state machine.
+Why one file of some 400 lines: the graph's spec (:func:`node_parameters`, shared with the
+colcon launch file), the checks before a launch (:func:`_validated`), the supervisor that
+starts, watches and stops the three processes (:class:`_Graph`) and the grading of the run by
+its bag (:func:`_graded`): one command's jobs, in the order it does them, each apart.
 """
 
 from __future__ import annotations
@@ -160,18 +161,53 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
         recorder_args: tuple[str, ...] = (), log=print, sim_time: bool = False,
         install_base: str | Path | None = None, model_file: str | None = None, replace: bool = True) -> dict:
-    """Run the graph; returns its outcome (``status``: ok, child-failed, truncated,
-    lost-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
-    exit codes and command lines and, with ``record``, the result table from the bag. An
-    invalid or busy domain raises :class:`~turboshaft.ros.domain.DomainError`; an invalid
-    ``rtf`` a ValueError.
+    """Run the graph; returns its outcome (``status``: ok, child-failed, truncated, lost-frames,
+    foreign-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
+    exit codes and command lines, their memory and, with ``record``, the result table from the
+    bag. An invalid or busy domain raises :class:`~turboshaft.ros.domain.DomainError`; any other
+    input that cannot run (an ``rtf``, a seed, a scenario, a model file, a folder to record to)
+    a ValueError, before anything is started.
 
     ``sim_time``: the slave and the recorder run with ``use_sim_time`` (their stamps and log
     times follow the host's /clock). ``install_base``: run the entry points of a colcon
     install tree (``colcon build`` of ros_ws), in the environment its setup.bash makes,
     instead of this package's modules. ``replace`` False refuses an existing ``record``."""
+    model_file, target = _validated(scenario, record, rtf, seed, timeout, method, model_file, replace)
+    domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
+    if target is not None:
+        try:
+            target.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(f"cannot record to {record}: {exc.strerror or exc}") from None
+    logs, env, install_base = _environment(domain_id, log_dir, install_base)
+    params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=bool(record))
+    cmds = {"slave": command("slave", ros_args(params["slave"]), install_base)}
+    if record:
+        cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"])], install_base)
+    cmds["host"] = command("host", ros_args(params["host"]), install_base)
+    graph = _Graph(cmds, env, logs, log)
+    status, reason = graph.run(timeout, f"on ROS_DOMAIN_ID={domain_id}")
+    out = {"domain_id": domain_id, "exit_codes": graph.codes, "commands": {n: p.args for n, p in graph.procs.items()},
+           "wall_s": graph.wall_s, "logs": str(logs), "interrupted": graph.interrupted, "peak_rss_mib": graph.peak,
+           "rss_series_mib": graph.series}
+    if record:
+        status, reason = _graded(record, scenario, status, reason, out, log)
+    out.update(status=status, reason=reason, exit_code=EXIT_CODES[status])
+    return out
+
+
+def _validated(scenario: str, record: str | None, rtf, seed, timeout: float, method: str, model_file,
+               replace: bool) -> tuple[str | None, Path | None]:
+    """What the launcher can check, checked before it starts anything (a bad scenario was a child
+    failure, exit 3, with the reason only in the host's log): a ValueError naming what is wrong.
+    Returns the model file's absolute path (or None) and the folder to record into (or None)."""
     import math
 
+    from turboshaft.control.scenario import get
+    from turboshaft.estimation.registry import method as registered
+    from turboshaft.estimation.registry import missing_model_file
+    from turboshaft.learning import load_model
+    from turboshaft.plant import preflight
     from turboshaft.ros.host_parameters import RTF_RANGE
     from turboshaft.sensors import SEED_RANGE
 
@@ -182,20 +218,10 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         raise ValueError(f"--seed must be an integer {SEED_RANGE[0]}..{SEED_RANGE[1]} (the host's), got {seed!r}")
     if not (math.isfinite(timeout) and timeout > 0):
         raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
-    # what the launcher can check, it checks before it starts anything (a bad scenario was a
-    # child failure, exit 3, with the reason only in the host's log)
-    from turboshaft.control.scenario import get
-    from turboshaft.estimation.registry import method as registered
-    from turboshaft.plant import preflight
-
     preflight(get(scenario))                    # the file, its values, and what the rotor and engine can fly
     if registered(method).kind == "baseline" and model_file is None:
-        from turboshaft.estimation.registry import missing_model_file
-
         raise ValueError(missing_model_file(method))
     if model_file is not None:
-        from turboshaft.learning import load_model
-
         model_file = str(Path(model_file).resolve())
         load_model(model_file)                  # a ModelFileError (a ValueError) names what is wrong
     if record and not replace and Path(record).exists():
@@ -205,76 +231,107 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         # checked now, made only once the domain is chosen: a signal during the probe leaves nothing
         target = Path(record) if Path(record).suffix != ".mcap" else Path(record).parent
         _check_writable(target, record)
-    domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
-    if target is not None:
-        try:
-            target.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise ValueError(f"cannot record to {record}: {exc.strerror or exc}") from None
+    return model_file, target
+
+
+def _environment(domain_id: int, log_dir: str | None, install_base) -> tuple[Path, dict, Path | None]:
+    """The nodes' log folder — where asked (``log_dir``, $ROS_LOG_DIR: make sets build/ros_log),
+    else the user's cache, never a build/ folder in whatever directory the command runs from —
+    their environment, and the colcon install tree's absolute path (or None)."""
     from turboshaft.fileio import cache_dir
 
-    # the nodes' logs: where asked (log_dir, $ROS_LOG_DIR: make sets build/ros_log), else the user's
-    # cache, never a build/ folder in whatever directory the command runs from
     logs = Path(log_dir or os.environ.get("ROS_LOG_DIR") or cache_dir() / "ros_log") / f"launch-{os.getpid()}"
     logs.mkdir(parents=True, exist_ok=True)
     extra = {"ROS_LOG_DIR": str(logs)}
     if install_base is not None:
         install_base = Path(install_base).resolve()
         extra.update(sourced_env(install_base))
-    env = ros_child_env(domain_id, extra=extra)
-    params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=bool(record))
-    procs: dict[str, subprocess.Popen] = {}
-    stopping = {"flag": False}
+    return logs, ros_child_env(domain_id, extra=extra), install_base
 
-    def forward(signum, _frame):
-        stopping["flag"] = True
-        for p in procs.values():
+
+class _Graph:
+    """The three processes' life: started in order (slave, recorder, host), watched while the
+    host runs (a child that dies, the timeout, a signal forwarded to them all), their resident
+    memory sampled, then stopped in order (host done -> recorder and slave interrupted)."""
+
+    def __init__(self, cmds: dict[str, list[str]], env: dict, logs: Path, log):
+        self.cmds, self.env, self.logs, self.log = cmds, env, logs, log
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.interrupted = False
+        self.peak = dict.fromkeys(cmds, 0.0)
+        self.series: dict[str, list[tuple[float, float]]] = {n: [] for n in cmds}
+        self.codes: dict[str, int] = {}
+        self.wall_s = 0.0
+
+    def _forward(self, signum, _frame) -> None:
+        self.interrupted = True
+        for p in self.procs.values():
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
 
-    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
-    t0 = time.monotonic()
-    status, reason = "ok", ""
-    try:
-        cmds = {"slave": command("slave", ros_args(params["slave"]), install_base)}
-        if record:
-            cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"])],
-                                       install_base)
-        cmds["host"] = command("host", ros_args(params["host"]), install_base)
-        for name, cmd in cmds.items():
-            procs[name] = _start(cmd, env, logs, name)
-        log(f"launched host, slave{', recorder' if record else ''} on ROS_DOMAIN_ID={domain_id} (logs in {logs})")
-        peak = {n: 0.0 for n in procs}
-        series: dict[str, list[tuple[float, float]]] = {n: [] for n in procs}
-        next_sample = time.monotonic()
-        end = time.monotonic() + timeout
-        while procs["host"].poll() is None:
-            for n, p in procs.items():
-                peak[n] = max(peak[n], rss_mib(p.pid) if p.poll() is None else 0.0)
+    def run(self, timeout: float, where: str) -> tuple[str, str]:
+        """Start, watch and stop the graph; (status, reason) as far as the processes tell."""
+        old = {s: signal.signal(s, self._forward) for s in (signal.SIGINT, signal.SIGTERM)}
+        t0 = time.monotonic()
+        try:
+            for name, cmd in self.cmds.items():
+                self.procs[name] = _start(cmd, self.env, self.logs, name)
+            self.log(f"launched host, slave{', recorder' if 'recorder' in self.cmds else ''} {where} "
+                     f"(logs in {self.logs})")
+            status, reason = self._watch(t0, timeout)
+            self._stop(status)
+        finally:
+            for s_, h in old.items():
+                signal.signal(s_, h)
+            for p in self.procs.values():
+                if p.poll() is None:
+                    p.kill()
+                    p.wait()
+        self.wall_s = time.monotonic() - t0
+        self.codes = {n: p.returncode for n, p in self.procs.items()}
+        self.log("exit codes: " + ", ".join(f"{n} {c}" for n, c in self.codes.items()))
+        if self.interrupted:
+            return "interrupted", "interrupted by a signal"
+        if status == "ok" and any(c != 0 for c in self.codes.values()):
+            bad = [n for n, c in self.codes.items() if c != 0]
+            return "child-failed", f"{', '.join(bad)} exited with code {self.codes[bad[0]]}"
+        return status, reason
+
+    def _watch(self, t0: float, timeout: float) -> tuple[str, str]:
+        """Until the host exits: peak memory every 0.1 s, a sample each second; a child that
+        died while the host ran, or the timeout, ends the watch with its reason."""
+        next_sample, end = time.monotonic(), time.monotonic() + timeout
+        while self.procs["host"].poll() is None:
+            for n, p in self.procs.items():
+                self.peak[n] = max(self.peak[n], rss_mib(p.pid) if p.poll() is None else 0.0)
             if time.monotonic() >= next_sample:              # resident memory once a second
                 next_sample += 1.0
-                for n, p in procs.items():
+                for n, p in self.procs.items():
                     if p.poll() is None:
-                        series[n].append((time.monotonic() - t0, rss_mib(p.pid)))
-            dead = [n for n, p in procs.items() if n != "host" and p.poll() is not None]
-            if dead and not stopping["flag"]:
-                status = "child-failed"
-                reason = f"{dead[0]} exited with code {procs[dead[0]].returncode} while the host was running " \
-                         f"({_last_line(logs / (dead[0] + '.log'))}; its log: {logs / (dead[0] + '.log')}); " \
-                         "the graph was stopped"
-                log(reason)
-                break
+                        self.series[n].append((time.monotonic() - t0, rss_mib(p.pid)))
+            dead = [n for n, p in self.procs.items() if n != "host" and p.poll() is not None]
+            if dead and not self.interrupted:
+                log_file = self.logs / (dead[0] + ".log")
+                reason = (f"{dead[0]} exited with code {self.procs[dead[0]].returncode} while the host was running "
+                          f"({_last_line(log_file)}; its log: {log_file}); the graph was stopped")
+                self.log(reason)
+                return "child-failed", reason
             if time.monotonic() > end:
-                status, reason = "truncated", f"host still running after {timeout:.0f} s: the run was cut short"
-                log(reason)
-                break
+                reason = f"host still running after {timeout:.0f} s: the run was cut short"
+                self.log(reason)
+                return "truncated", reason
             time.sleep(0.1)
-        if procs["host"].poll() is None:
-            procs["host"].send_signal(signal.SIGINT)
+        return "ok", ""
+
+    def _stop(self, status: str) -> None:
+        """The host interrupted if it still runs (else 0.5 s for its last messages to reach the
+        recorder), then the recorder and the slave; each given 10 s before it is killed."""
+        if self.procs["host"].poll() is None:
+            self.procs["host"].send_signal(signal.SIGINT)
         elif status == "ok":
-            time.sleep(0.5)  # the last messages reach the recorder
+            time.sleep(0.5)
         for name in ("host", "recorder", "slave"):
-            p = procs.get(name)
+            p = self.procs.get(name)
             if p is not None and p.poll() is None:
                 if name != "host":
                     p.send_signal(signal.SIGINT)
@@ -283,71 +340,63 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait()
-    finally:
-        for s_, h in old.items():
-            signal.signal(s_, h)
-        for p in procs.values():
-            if p.poll() is None:
-                p.kill()
-                p.wait()
-    codes = {n: p.returncode for n, p in procs.items()}
-    log("exit codes: " + ", ".join(f"{n} {c}" for n, c in codes.items()))
-    if stopping["flag"]:
-        status, reason = "interrupted", "interrupted by a signal"
-    elif status == "ok" and any(c != 0 for c in codes.values()):
-        bad = [n for n, c in codes.items() if c != 0]
-        status, reason = "child-failed", f"{', '.join(bad)} exited with code {codes[bad[0]]}"
-    out = {"domain_id": domain_id, "exit_codes": codes, "commands": {n: p.args for n, p in procs.items()}, "wall_s": time.monotonic() - t0, "logs": str(logs),
-           "interrupted": stopping["flag"], "peak_rss_mib": peak, "rss_series_mib": series}
-    if record:
-        from turboshaft.ros.results import results_from_bag
 
-        path = Path(record)
-        if path.is_dir():                       # a rosbag2 bag directory
-            path = path / f"{path.name}_0.mcap"
-        if path.is_file():
-            from turboshaft.ros.bag import is_finalized, recover
 
-            if not is_finalized(path):     # the recorder died: read what it wrote, and say so
-                from turboshaft.fileio import OutputError, cache_dir
+def _graded(record: str, scenario: str, status: str, reason: str, out: dict, log) -> tuple[str, str]:
+    """The run graded by its bag: the result table into ``out`` (``results``; ``recovered_bag``
+    when the bag was not finalized and was recovered), and the status and reason: lost-frames
+    (frames without an estimate, fewer frames than the scenario has, no bag), foreign-frames
+    (messages at no frame of the host), or what the processes said."""
+    from turboshaft.ros.results import results_from_bag
 
-                # beside the bag, else (that disk full, read-only) in the cache folder, said where
-                for fixed in (path.with_name(path.stem + ".recovered.mcap"),
-                              cache_dir() / "recovered" / f"{path.stem}-{os.getpid()}.recovered.mcap"):
-                    try:
-                        recover(path, fixed, log=log)
-                    except OutputError as exc:
-                        log(f"the bag {path} could not be recovered into {fixed}: {exc}")
-                        continue
-                    except Exception as exc:
-                        log(f"the bag {path} was not finalized and could not be recovered: {exc}")
-                        break
-                    log(f"the bag {path} was not finalized (recorder killed? disk full?); results from {fixed}")
-                    out["recovered_bag"] = str(fixed)
-                    path = fixed
-                    break
-            expected = _expected_frames(scenario)
-            try:
-                out["results"] = r = results_from_bag(str(path), expected_frames=expected)
-            except Exception as exc:  # a damaged bag must not hide the outcome
-                status = status if status != "ok" else "child-failed"
-                reason = reason or f"the bag {path} cannot be read: {type(exc).__name__}: {exc}"
-            else:
-                lost = r.get("missing_estimates", 0)
-                short = expected is not None and r.get("frames_state", 0) < expected
-                alien = {t: n for t, n in r.get("foreign", {}).items() if n}
-                if status == "ok" and (lost or short or "error" in r):
-                    status = "lost-frames"
-                    reason = "; ".join(x for x in (f"{lost} frame(s) without an estimate" if lost else "",
-                                                   f"{r.get('frames_state', 0)} of {expected} frames recorded"
-                                                   if short else "", r.get("error", "")) if x)
-                elif status == "ok" and alien:
-                    # the figures leave them out, but frames that were not the host's reached the slave
-                    # and moved its filter: the estimates are not the run's alone
-                    status = "foreign-frames"
-                    reason = ("messages at no frame of the host (another publisher on the domain?): "
-                              + ", ".join(f"{t} {n}" for t, n in alien.items()))
-        elif status == "ok":
-            status, reason = "lost-frames", f"no bag was written at {path}"
-    out.update(status=status, reason=reason, exit_code=EXIT_CODES[status])
-    return out
+    path = Path(record)
+    if path.is_dir():                       # a rosbag2 bag directory
+        path = path / f"{path.name}_0.mcap"
+    if not path.is_file():
+        return ("lost-frames", f"no bag was written at {path}") if status == "ok" else (status, reason)
+    path = _recovered(path, out, log)
+    expected = _expected_frames(scenario)
+    try:
+        out["results"] = r = results_from_bag(str(path), expected_frames=expected)
+    except Exception as exc:  # a damaged bag must not hide the outcome
+        return (status if status != "ok" else "child-failed",
+                reason or f"the bag {path} cannot be read: {type(exc).__name__}: {exc}")
+    if status != "ok":
+        return status, reason
+    lost = r.get("missing_estimates", 0)
+    short = expected is not None and r.get("frames_state", 0) < expected
+    if lost or short or "error" in r:
+        return "lost-frames", "; ".join(x for x in (
+            f"{lost} frame(s) without an estimate" if lost else "",
+            f"{r.get('frames_state', 0)} of {expected} frames recorded" if short else "", r.get("error", "")) if x)
+    alien = {t: n for t, n in r.get("foreign", {}).items() if n}
+    if alien:
+        # the figures leave them out, but frames that were not the host's reached the slave and
+        # moved its filter: the estimates are not the run's alone
+        return "foreign-frames", ("messages at no frame of the host (another publisher on the domain?): "
+                                  + ", ".join(f"{t} {n}" for t, n in alien.items()))
+    return status, reason
+
+
+def _recovered(path: Path, out: dict, log) -> Path:
+    """The bag to read: ``path`` if finalized, else (the recorder died) a recovered copy beside
+    it or, that disk full or read-only, in the cache folder — said where (``out['recovered_bag']``)."""
+    from turboshaft.fileio import OutputError, cache_dir
+    from turboshaft.ros.bag import is_finalized, recover
+
+    if is_finalized(path):
+        return path
+    for fixed in (path.with_name(path.stem + ".recovered.mcap"),
+                  cache_dir() / "recovered" / f"{path.stem}-{os.getpid()}.recovered.mcap"):
+        try:
+            recover(path, fixed, log=log)
+        except OutputError as exc:
+            log(f"the bag {path} could not be recovered into {fixed}: {exc}")
+            continue
+        except Exception as exc:
+            log(f"the bag {path} was not finalized and could not be recovered: {exc}")
+            return path
+        log(f"the bag {path} was not finalized (recorder killed? disk full?); results from {fixed}")
+        out["recovered_bag"] = str(fixed)
+        return fixed
+    return path

@@ -248,6 +248,40 @@ def run_many(jobs: list[tuple], workers: int | None = None, log=print, label: st
     return out
 
 
+def run_points(points: list[Scenario], methods, seeds: range, estimate_filter: str | None = None,
+               model_file: str | None = None, onboard: str | None = None, scheduler: str | None = None,
+               workers: int | None = None, scheduler_timeout: float | None = None, log=print) -> list[dict]:
+    """Every point with every method: one object per (method, point), :func:`run_case`'s for one
+    seed and :func:`run_seeds`' for several. Several seeds on a Dask cluster when ``scheduler``
+    or ``workers`` is given (:func:`turboshaft.parallel.executor.executor_for`, closed after)."""
+    from turboshaft.parallel.executor import CONNECT_TIMEOUT, executor_for
+
+    executor = executor_for(scheduler, workers, log=log, timeout=scheduler_timeout or CONNECT_TIMEOUT) \
+        if len(seeds) > 1 else None
+    if executor is not None:
+        combos = [(m, sc) for m in methods for sc in points]
+        try:
+            log(f"running {len(combos)} point(s) x {len(seeds)} seeds on {executor.describe()} ...")
+            runs = run_many([CaseJob(sc, m, s, estimate_filter, model_file, False, onboard)
+                             for m, sc in combos for s in seeds], log=log, executor=executor)
+        finally:
+            executor.close()
+        k = len(seeds)
+        return [seeds_result(sc, m, seeds, runs[i * k:(i + 1) * k]) for i, (m, sc) in enumerate(combos)]
+    results = []
+    for method in methods:
+        model = build(method, model_file, log=log)
+        for sc in points:
+            log(f"running {sc.name} ({sc.altitude:.0f} m, {sc.speed:.0f} m/s) with {method}, {len(seeds)} seed(s) ...")
+            if len(seeds) == 1:
+                results.append(run_case(sc, method, model=model, seed=seeds[0], estimate_filter=estimate_filter,
+                                        onboard=onboard))
+            else:
+                results.append(run_seeds(sc, method, seeds, model=model, estimate_filter=estimate_filter,
+                                         onboard=onboard))
+    return results
+
+
 def summarize(runs: list[dict]) -> dict:
     """Mean, spread and worst over the runs given (one point and method, several seeds)."""
     summary = {k: metrics.spread(r[k] for r in runs) for k in SUMMARIZED}

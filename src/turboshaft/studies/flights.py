@@ -38,6 +38,34 @@ def fly_seeds(scenario: Scenario, method: str, seeds, model=None, record_first: 
     return {"name": scenario.name, "method": method, "seeds": seeds, "runs": runs, "summary": summarize(runs)}
 
 
+def fly_all(flown: list[Scenario], methods, seeds: range, model_file: str | None = None,
+            onboard: str | None = None, record_first: bool = False, log=print) -> list[dict]:
+    """Every flight of ``flown`` with every method and seed (each seed's plant run shared by the
+    methods): one object per (flight, method) with its ``runs`` and ``summary``; with
+    ``record_first`` the first seed's run keeps its time histories."""
+    from turboshaft.evaluation.flights import windows
+    from turboshaft.studies.cases import outside_paper_ranges
+    from turboshaft.training.baselines import build
+
+    models = {m: build(m, model_file, log=log) for m in methods}
+    grouped = []
+    for sc in flown:
+        for w in outside_paper_ranges(sc.altitude, sc.speed, {}):
+            log(f"note: {sc.name}: {w}")
+        log(f"flying {sc.name} ({sc.duration:.0f} s; windows " + (", ".join(f"{a:g}-{b:g}" for a, b in windows(sc))
+                                                                 or "none")
+            + f") x {len(seeds)} seed(s), methods {', '.join(methods)} ...")
+        runs = {m: [] for m in methods}
+        for s in seeds:
+            run = simulate(sc, s)
+            for m in methods:
+                runs[m].append(fly(sc, m, models[m], s, record=record_first and s == seeds[0], run=run,
+                                   onboard=onboard))
+        grouped += [{"name": sc.name, "method": m, "seeds": list(seeds), "runs": runs[m],
+                     "summary": summarize(runs[m])} for m in methods]
+    return grouped
+
+
 def suite() -> list[Scenario]:
     """The built-in flight suite (``turboshaft/data/flights``)."""
     return [get(n) for n in flight_names()]
