@@ -80,3 +80,12 @@ def test_one_residual_builder_serves_every_matching(hover, report_condition):
         eng.residuals(TRIM_AT_SPEED, report_condition, {}, 100.0)
     with pytest.raises(ValueError, match="load_power"):
         eng.residuals(TRIM_BY_POWER, report_condition, {}, 100.0)
+
+
+def test_the_cold_solve_marches_from_the_report_s_hover_trim():
+    """The continuation's anchor is Table B.1's hover power (911.1 shp), to the 0.1 kW it keeps."""
+    from turboshaft.engine import units as u
+    from turboshaft.engine.engine import ANCHOR_POWER
+    from turboshaft.engine.report_tables import TABLE_B1
+
+    assert abs(ANCHOR_POWER - TABLE_B1["hover"][0] * u.HP) < 50.0

@@ -16,10 +16,11 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from turboshaft.errors import TurboshaftError
+    from turboshaft.fileio import to_stderr
     from turboshaft.reports.engine_report import run as write
 
     try:
-        write(args.out, log=lambda m: print(m, file=sys.stderr, flush=True))
+        write(args.out, log=to_stderr)
     except (TurboshaftError, OSError) as exc:
         print(f"turboshaft engine-report: {exc}", file=sys.stderr)
         return 2

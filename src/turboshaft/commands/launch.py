@@ -40,11 +40,12 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    from turboshaft.fileio import to_stderr
     from turboshaft.ros.launch import exit_code_for
     from turboshaft.ros.launch import run as launch
     from turboshaft.ros.results import format_results
 
-    log = (lambda m: print(m, file=sys.stderr, flush=True)) if args.json else print
+    log = to_stderr if args.json else print
     try:
         model_file = args.model_file
         if model_file is None and METHODS[args.method].kind == "baseline":

@@ -4,6 +4,7 @@ every method, figures."""
 from __future__ import annotations
 
 from turboshaft.commands.common import positive_int
+from turboshaft.fileio import to_stderr
 
 
 def add_parser(sub) -> None:
@@ -25,7 +26,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     import sys
 
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    log = to_stderr
     try:
         return _run(args, log)
     except KeyboardInterrupt:

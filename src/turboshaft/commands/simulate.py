@@ -3,6 +3,7 @@ channel per frame to CSV and, optionally, a figure of the main channels."""
 
 from __future__ import annotations
 
+import argparse
 import csv
 import math
 import sys
@@ -35,9 +36,11 @@ def add_parser(sub) -> None:
     add_seed(p)
     p.add_argument("--no-noise", action="store_true", help="measurements equal the truth")
     p.add_argument("--dt", type=float, default=0.05, help="frame time [s] (default 0.05)")
-    p.add_argument("--method", choices=("euler", "heun"), default=None,
+    p.add_argument("--integrator", choices=("euler", "heun"), default=None,
                    help="engine integrator (default: euler for --scenario, the plant's once-per-frame solve; heun, "
                    "second order, for --fuel, as engine-report runs the engine alone)")
+    # before 0.2 the integrator was --method, the name every other command gives the estimator
+    p.add_argument("--method", dest="integrator", choices=("euler", "heun"), help=argparse.SUPPRESS)
     p.set_defaults(func=run)
 
 
@@ -66,7 +69,7 @@ def run_fuel(args) -> int:
         schedule = fuel_step(args.fuel) if args.fuel in FUEL_STEPS else FuelSchedule.from_csv(args.fuel)
         t0 = time.perf_counter()
         states = run_fuel_schedule(TurboshaftEngine(), FlightCondition(args.altitude, args.speed), schedule,
-                                   dt=args.dt, hold_np=args.hold_np, method=args.method or "heun",
+                                   dt=args.dt, hold_np=args.hold_np, method=args.integrator or "heun",
                                    heat_sink=not args.no_heat_sink)
         wall = time.perf_counter() - t0
     except (ValueError, TurboshaftError) as exc:
@@ -117,7 +120,7 @@ def run(args) -> int:
         if not (math.isfinite(args.dt) and DT_RANGE[0] <= args.dt <= DT_RANGE[1]):
             raise ValueError(f"--dt must be between {DT_RANGE[0]:g} and {DT_RANGE[1]:g} s, got {args.dt}")
         scenario = get(args.scenario)
-        plant = Plant(scenario, SensorModel(seed=args.seed, enabled=not args.no_noise), dt=args.dt, method=args.method or "euler",
+        plant = Plant(scenario, SensorModel(seed=args.seed, enabled=not args.no_noise), dt=args.dt, method=args.integrator or "euler",
                       heat_sink=not args.no_heat_sink)
     except (ValueError, TurboshaftError) as exc:
         print(f"turboshaft simulate: {exc}", file=sys.stderr)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from turboshaft.commands.common import add_scheduler_timeout, positive_int
+from turboshaft.fileio import to_stderr
 
 
 def add_parser(sub) -> None:
@@ -44,7 +45,7 @@ def run(args) -> int:
     from turboshaft.parallel.executor import make_executor
     from turboshaft.studies.study import StudyError, StudySpec, run_study
 
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    log = to_stderr
     try:
         spec = StudySpec(n_cases=args.cases, design=args.design, design_seed=args.design_seed,
                          methods=tuple(m.strip() for m in args.methods.split(",") if m.strip()),

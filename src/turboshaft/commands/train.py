@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from turboshaft.commands.common import add_executor
+from turboshaft.fileio import to_stderr
 
 
 def add_parser(sub) -> None:
@@ -67,7 +68,7 @@ def _baselines(args) -> int:
         if method(n).kind != "baseline":           # an EstimatorError for an unknown name
             raise EstimatorError(f"{n!r} is not a baseline: it is {method(n).kind}, nothing to train "
                                  f"(baselines: {known})")
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    log = to_stderr
     paths = {n: str(train_baseline(n, log=log)) for n in names}
     print(json.dumps(paths, indent=1) if args.json else "\n".join(f"{n:6} {p}" for n, p in paths.items()))
     return 0
@@ -77,7 +78,7 @@ def _ps_range(args) -> int:
     from turboshaft.training.fit import format_ps, rank_candidates
     from turboshaft.training.tracking import range_states
 
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    log = to_stderr
     variables, health = range_states(log=log)
     log(f"PS over {len(variables)} candidates (the paper's 17 and T2), {len(health)} operating-range states ...")
     r = rank_candidates(variables, health, n_keep=9, log=log)
@@ -91,7 +92,7 @@ def _tracking(args) -> int:
 
     path = shipped_model_path("mrr") if args.ship else Path(args.out_dir) / shipped_model_path("mrr").name
     _writable(path.parent)
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    log = to_stderr
     settings, selection = {}, None
     data = gain_data(log=log)
     if args.select:
@@ -134,7 +135,7 @@ def _train(args) -> int:
 
     out_dir = shipped_model_path("mrr-level").parent if args.ship else Path(args.out_dir)
     _writable(out_dir)
-    log = lambda m: print(m, file=sys.stderr, flush=True)  # noqa: E731
+    log = to_stderr
     executor = executor_for(getattr(args, "scheduler", None), getattr(args, "workers", None), log=log,
                             timeout=getattr(args, "scheduler_timeout", CONNECT_TIMEOUT))
     try:

@@ -40,6 +40,10 @@ from turboshaft.engine.stations import EngineState
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
 
+#: the power [W] of the trim a cold solve marches from (:meth:`TurboshaftEngine._continuation`):
+#: the report's hover trim, 911.1 shp at sea level, static (``report_tables.TABLE_B1``), to 0.1 kW
+ANCHOR_POWER = 679.4e3
+
 
 @dataclass(frozen=True)
 class FuelStep:
@@ -238,9 +242,9 @@ class TurboshaftEngine(GasPathPasses):
         return res
 
     def _continuation(self, cond, power, wf, np_pct, tol, health=None, steps: int = 8):
-        """March from the report's hover trim (sea level, static, 679.4 kW) to the target."""
+        """March from the report's hover trim (sea level, static, :data:`ANCHOR_POWER`) to the target."""
         anchor = FlightCondition(0.0, 0.0, 0.0, cond.ram_recovery)
-        res = self._solve_steady(anchor, 679.4e3, None, 100.0, DEFAULT_GUESS, tol, health)
+        res = self._solve_steady(anchor, ANCHOR_POWER, None, 100.0, DEFAULT_GUESS, tol, health)
         if not res.success:
             return res
         x = res.x
@@ -250,7 +254,7 @@ class TurboshaftEngine(GasPathPasses):
             ci = FlightCondition(s * cond.altitude, s * cond.speed, s * cond.delta_T, cond.ram_recovery)
             npi = 100.0 + s * (np_pct - 100.0)
             if p_target is not None:
-                res = self._solve_steady(ci, 679.4e3 + s * (p_target - 679.4e3), None, npi, x, tol, health)
+                res = self._solve_steady(ci, ANCHOR_POWER + s * (p_target - ANCHOR_POWER), None, npi, x, tol, health)
             else:
                 res = self._solve_steady(ci, None, x[3] + s * (wf - x[3]), npi, x, tol, health)
             if not res.success:

@@ -40,8 +40,13 @@ from pathlib import Path
 
 import numpy as np
 
+from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.interface import ESTIMATED
+from turboshaft.estimation.registry import METHODS
+from turboshaft.fileio import atomic_output
 from turboshaft.signals import ENVELOPE
+from turboshaft.studies.cases import EVENT_TIME, TRAINED_HEALTH, custom_scenario, evaluate, simulate
+from turboshaft.training.baselines import build, built
 
 #: bump when a row's meaning changes: an old study folder is then refused, not mixed
 STUDY_VERSION = 1
@@ -68,7 +73,6 @@ class StudyError(ValueError):
 
 
 def ranges() -> dict[str, tuple[float, float]]:
-    from turboshaft.studies.cases import TRAINED_HEALTH
 
     return {"H": ENVELOPE["H"], "Vx": ENVELOPE["Vx"], **{k: TRAINED_HEALTH[k] for k in ESTIMATED}}
 
@@ -87,7 +91,6 @@ class StudySpec:
     flight: tuple[str, ...] = ()      # real-flight dimensions added to the design (FLIGHT_DIMENSIONS names)
 
     def __post_init__(self):
-        from turboshaft.estimation.registry import METHODS
 
         if self.design not in DESIGNS:
             raise StudyError(f"unknown design {self.design!r}; one of {', '.join(DESIGNS)}")
@@ -136,7 +139,6 @@ class StudyCase:
     climb_rate: float = 0.0       # m/s, held from t = 0
 
     def scenario(self, duration: float):
-        from turboshaft.studies.cases import EVENT_TIME, custom_scenario
 
         return custom_scenario(f"study{self.case_id}", self.H, self.Vx, dict(zip(ESTIMATED, self.health)), duration,
                                mass=self.mass, delta_T=self.delta_T, climb_rate=self.climb_rate,
@@ -178,7 +180,6 @@ def design(spec: StudySpec) -> list[StudyCase]:
 
 def _model(method: str):
     """The estimator of ``method``, built once per process (workers keep theirs)."""
-    from turboshaft.training.baselines import built
 
     return built(method)
 
@@ -194,8 +195,6 @@ def run_unit(case: StudyCase, seed: int, methods, duration: float) -> list[dict]
     """One (case, seed): the plant once, then every method on its frames; one row per method.
     A plant or a method that fails gives rows with NaN results and the reason in ``error``
     (a failure is a finding of the study, not the end of it)."""
-    from turboshaft.errors import TurboshaftError
-    from turboshaft.studies.cases import evaluate, simulate
 
     t0 = time.perf_counter()
     try:
@@ -266,7 +265,6 @@ class StudyStore:
             if stored != spec:
                 raise StudyError(f"{self.folder} holds another study ({stored}); use another folder to run {spec}")
         else:
-            from turboshaft.fileio import atomic_output
 
             with atomic_output(meta, "w") as f:
                 json.dump(spec.to_json(), f, indent=1)
@@ -363,7 +361,6 @@ class StudyStore:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        from turboshaft.fileio import atomic_output
 
         path = self.folder / f"part-{self._next:05d}.parquet"
         self._next += 1
@@ -416,7 +413,6 @@ def _run_locked(spec, store, executor, log, batch_rows, batch_seconds, on_rows) 
     name = "none"
     if units:
         # baselines are trained (or found in the cache) here once, not by every worker at once
-        from turboshaft.training.baselines import build
 
         for m in spec.methods:
             build(m, log=log)
