@@ -19,7 +19,8 @@ T45, T2, T3) — flows through four stages, each an object with its own state an
    :mod:`turboshaft.estimation.registry` but ``mrr``) or tracking (the onboard model's residuals
    -> correction -> quasi-steady guard -> filter: ``mrr``, the default).
 
-:meth:`AdaptiveModel.update` is that line. Nothing here reads the host's truth.
+:meth:`AdaptiveModel.update` is that line. Nothing here reads the host's truth. The stages, the
+strategies and how a new method plugs in: ``docs/design/adaptive-loop.md``.
 """
 
 from __future__ import annotations

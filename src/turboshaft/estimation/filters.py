@@ -3,6 +3,7 @@ Fig. 5): a first-order low-pass, and the change-detecting mean (CUSUM) the learn
 use; :func:`make_filter` builds either from its spec (the CLI's ``--filter``, the slave's
 ``filter`` parameter, the registry's defaults). Each keeps its whole state in its attributes
 (:class:`FilterState`), so the adaptive loop can take back what a manoeuvre's first frames taught.
+Why the change detector's options, and what each bought: ``docs/design/change-detector.md``.
 
 Why one file of some 340 lines: the filters and the one spec parser that builds them; the
 change detector's options (onset, trend, revert) share its state and its frame.
@@ -102,7 +103,7 @@ class ChangeDetectingMean(FilterState):
     never tested for a change or a trend, and never the cause of a restart. What each judged
     output was averaged with is :attr:`carried` (outputs x carry): the adaptive loop carries the
     day each frame's health was referred to, so that the mean can be referred to today's day
-    (:meth:`turboshaft.adaptive.AdaptiveModel._track`).
+    (:meth:`turboshaft.estimation.strategy.TrackingEstimation.after`; docs/design/tracking-gain.md).
     """
 
     def __init__(self, dt: float = FRAME_DT, h: float = 8.0, k: float = 0.5, memory: float = 30.0,

@@ -1,49 +1,21 @@
 """The onboard model's fuel flow, matched to the measured gas path: its SMC and HPP through manoeuvres.
 
-The onboard model is solved at the measured spool speeds with both spools in balance — the
-steady state at those speeds. In a manoeuvre the engine is not there: the governor's fuel runs
-ahead of the gas generator, and the turbine's excess power is what accelerates the spool (TM-100991
-Eq. 45). The host's gas path is quasi-steady (the report's real-time frame, pdf p. 26: no volume
-dynamics), so at the measured speeds the engine *is* the model with another fuel flow; a fuel step
-moves p3, p44, T44 and T45 in the same frame, long before the speeds' slope shows it.
-
-Measured on the flight suite (seed 0, the true health in the onboard model, the sensors' noise on
-everything it reads; the per-frame error's max, HPP / SMC, %):
-
-======================  ===================  =====================  ========================
-flight                  steady HPP / SMC     spool accelerations    fuel from the gas path
-                                             (0.5 s slope of Ng)
-======================  ===================  =====================  ========================
-descent_cruise          13.8 / 24.1          12.7 / 22.5            1.3 / 1.8
-cold_light_descent      10.3 / 12.0          9.8 / 11.5             1.1 / 1.3
-climb_hover             3.3 / 4.6            3.0 / 4.3              0.6 / 0.8
-heavy (level)           0.7 / 0.2            1.0 / 1.4              0.6 / 0.8
-======================  ===================  =====================  ========================
-
-The spool acceleration put into the gas generator's power balance (J_GG w dw/dt) fixes the slow
-part of a manoeuvre but not its onset: the fuel steps within a frame (187 to 229 kW of power at a
-descent's level-off), the slope of the noisy speed lags it (a 0.5 s slope) or is noise (a
-two-frame slope: 0.57 %/s, 3 % of HPP at low power). The gas path has no lag: one unknown, the
-fuel's offset from the steady fuel at these speeds, from four residuals by weighted least squares,
+The onboard model is solved at the measured spool speeds with both spools in balance. In a
+manoeuvre the engine is not there — the governor's fuel runs ahead of the gas generator — but
+the host's gas path is quasi-steady (TM-100991's real-time frame, pdf p. 26), so at the measured
+speeds the engine *is* the model with another fuel flow. One unknown, the fuel's offset from the
+steady fuel at these speeds, from the gas-path residuals by weighted least squares,
 
     d = (s' W r) / (s' W s),   r = ln y_measured - ln y_model,   s = d ln y / d ln Wf at fixed speeds,
 
-W the inverse variances of the log residuals (the sensors' relative noise,
-:func:`turboshaft.signals.noise_sd`), s from one gas-path pass along the fuel
-(:meth:`turboshaft.engine.engine.TurboshaftEngine.along_fuel`), and SMC and HPP moved by their own
-sensitivities times d (to first order: a full re-solve at the matched fuel gave the same HPP,
-and SMC's worst frame 1.2 % against 1.8 % at a 20 % fuel step). In steady flight d is the
-sensors' noise (sd 0.6 % of fuel in level flight). The health estimate is not moved by it: what
-the fuel cannot explain of the residuals is the estimator's business.
+W the inverse variances of the sensors' relative noise (:func:`turboshaft.signals.noise_sd`),
+s from one gas-path pass along the fuel (:meth:`turboshaft.engine.engine.TurboshaftEngine.along_fuel`);
+SMC and HPP are moved by their own sensitivities times d. While the day read from T2 is still
+uncertain (above :data:`DAY_SD_MIN`), the day's error is a second unknown with that
+uncertainty as its prior. The health estimate is not moved by the match.
 
-**The day, in the first seconds.** The onboard model's day is read from T2 (1 K of noise a frame),
-and at fixed spool speeds one kelvin moves HPP 1.4 %: a cold slave's first frames were 1.5-3.5 %
-off in HPP (heavy, seeds 0-3; 0.5 % with T2's noise set to zero). The gas path knows the day far
-better than one reading (p3 moves 0.8 % per kelvin at fixed speeds, its noise is 0.1 %), so while
-the day's own uncertainty 1 K / sqrt(frames) is above :data:`DAY_SD_MIN` the day's error is a
-second unknown, with that uncertainty as its prior, and its sensitivity from the model trimmed on
-a day 1 K warmer: the first seconds' HPP error fell to 0.36-0.49 % (the same four seeds). After
-the first 5 s of a reading the day is T2's alone again (and the extra trim is not paid).
+Why, and what it bought on the flight suite (HPP's worst frame 13.8 -> 1.3 % in a descent):
+``docs/design/fuel-match.md``.
 """
 
 from __future__ import annotations

@@ -2,39 +2,14 @@
 
 Deterioration does not change within a manoeuvre, but a steady-state onboard model read during
 one does: while a spool accelerates, its turbine and its load are out of balance and the gas
-path is not the steady one at those speeds. Measured on the flight suite (`mrr`, seed 0,
-28,360 frames; the per-frame estimate's worst error in per mille of full scale, median):
+path is not the steady one at those speeds. :class:`QuasiSteady` estimates both spools' rates
+by least squares over the last :data:`WINDOW` [s] of frames (:class:`TrailingSlope`) and calls
+the engine quasi-steady when both stay below :data:`RATE_LIMIT` and have done so for
+:data:`SETTLE` [s]; when a manoeuvre is first seen, what the estimate filter learned in the
+:data:`LOOK_AHEAD` [s] before is taken back (:meth:`QuasiSteady.guard`).
 
-=====================  ======  ======  ======  ======  ======  ======
-|dNg/dt| [%/s]         < 0.1   0.1-.2  0.2-.4  0.4-.8  0.8-1.6  > 1.6
-median error           55-57   65      84      120     254      591
-=====================  ======  ======  ======  ======  ======  ======
-
-and the same shape in |dNp/dt| (the governor's swings). Below 0.2 %/s the error is the sensors'
-noise; above, the transient's. :class:`QuasiSteady` estimates both rates by least squares over
-the last :data:`WINDOW` [s] of frames (the slope's standard deviation from the 0.02 % speed
-noise is 0.04 %/s there) and calls the engine quasi-steady when both stay below
-:data:`RATE_LIMIT` and have done so for :data:`SETTLE` [s] — the spools' rates fall before
-the gas path has settled (the governor's last swing, the heat soaking into the metal). When a
-manoeuvre is first seen, what the estimate filter learned in the :data:`LOOK_AHEAD` [s] before
-is taken back (:meth:`QuasiSteady.guard`).
-
-The limits were chosen on the flight suite (seeds 1-3, the worst judged window's E1 per flight,
-mean over seeds): without a hold a manoeuvre's first frames restarted the change detector on a
-transient (cold_light_descent 30.6 %); holding on the rates alone, late, held the wrong value
-(the same); with the look-back, 0.2 %/s and 2 s held too long after a health step (fig7 7.3 %,
-climb_hover 5.5 % on seed 0: the governor swings for 10 s); 0.3 %/s with 1 s and 0.4 %/s with
-2 s are alike over three seeds (fig7 5.3 / 4.9 %, climb_hover 2.7 / 2.8 %, hot_heavy_climb
-4.8 / 4.6 %, level flights 0.4-1.6 % both): 0.4 %/s and 2 s.
-
-Since the onboard model carries the gas generator's measured acceleration in its balance
-(:data:`turboshaft.adaptive.ACCEL_WINDOW`), a governor's slow swing no longer biases what is
-learned, and the limit was chosen again (the suite, seeds 0-4, the worst window's E1, mean over
-seeds, climb_hover / hot_heavy_climb / cold_light_descent / accel_decel): 0.4 %/s and 2 s
-2.21 / 1.21 / 1.37 / 0.84 %; 0.4 and 1 s 2.02 / 1.17 / 1.02 / 0.83; 0.8 and 1 s 1.41 / 2.26 /
-1.26 / 0.83 (hot_heavy_climb's seed 0 4.99: learning in the climb's onset); **0.8 %/s and 2 s
-1.61 / 1.26 / 1.26 / 0.83**, the whole suite's mean 1.29 -> 1.24 %, the paper's nine points
-(10 seeds) 0.82 / 1.36 -> 0.83 / 1.36 % (mean / worst point).
+The error against the rates, and how the limits were chosen on the flight suite:
+``docs/design/quasi-steady.md``.
 """
 
 from __future__ import annotations

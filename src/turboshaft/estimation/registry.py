@@ -19,11 +19,12 @@ method          what it is
 ``ekf``         extended Kalman filter on the onboard engine model (no training)
 ==============  ===========================================================================
 
-:func:`create` builds any of them from a model file (shipped ones need none): it is the one
-road to an estimator. It never trains: a baseline's model file is made by a command before
-anything runs (``turboshaft train --baselines``, or ``launch`` / ``case`` / ``study --method X``,
-which call ``turboshaft.training.baselines``), and a baseline without one is refused with the
-command that makes it.
+:func:`create` builds any of them from a model file (shipped ones need none), by its row's
+``build``: it is the one road to an estimator, and a new method is a row (and, if it is not a
+learned model, a class; ``docs/design/adaptive-loop.md``). It never trains: a baseline's model
+file is made by a command before anything runs (``turboshaft train --baselines``, or
+``launch`` / ``case`` / ``study --method X``, which call ``turboshaft.training.baselines``), and
+a baseline without one is refused with the command that makes it.
 """
 
 from __future__ import annotations

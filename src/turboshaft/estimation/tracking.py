@@ -1,55 +1,19 @@
 """Health estimation that tracks the onboard model: a learned gain on its residuals.
 
-The paper's estimator maps the measurements to the deteriorations directly, so the operating
-line it was trained on is built into it: a power, a weight or a day it never saw reads as
-deterioration (issue 20 measured 38-70 % E1 at +-10 % gross weight, 410-550 % at ISA +-15 K).
-This estimator asks a better-posed question of the same learning machine. The adaptive model
-already solves its onboard engine every frame at the measured flight condition and spool
-speeds, with the health it believes; what the engine measures against what that model says,
+Each frame the adaptive loop solves its onboard engine at the measured flight condition and
+spool speeds with the health (and day) it holds; the residuals
+r = ln(y_measured) - ln(y_model) of :data:`GAIN_RESIDUALS` give the estimate by one weighted
+least-squares step, D_raw = D_model + G(op) r. The gain G (the :data:`UNKNOWNS` x
+:data:`GAIN_RESIDUALS`) is a function of the operating point :data:`GAIN_INPUTS` alone, learned
+once by a multi-output MRR-LSSVR (:mod:`turboshaft.training.tracking`); a gain with the
+:data:`DAY_SENSITIVITY` outputs also gives S = dD/d delta_T, with which the loop refers each
+frame's health to the best day known (:class:`~turboshaft.estimation.strategy.TrackingEstimation`).
+At the loop's fixed point r = 0, so G sets how fast and how quietly it converges, not where.
 
-    r = ln(y_measured) - ln(y_model(D_model)),    y = (p3, p44, T44, T45, T3, T2),
-
-is what is left to explain, and to first order r = J (D - D_model) with J the sensitivity of the
-gas path to the health at that operating point. The estimate is one weighted least-squares
-(Gauss-Newton) step from the model's health,
-
-    D_raw = D_model + G(op) r,    G = (J' W J)^-1 J' W,
-
-W the inverse covariance of r: the sensors' noise, and the noise of the measured Ng and Np that
-the model is solved at, carried through its sensitivity to them. The gain G (4 x 6: the health
-and the day, from p3, p44, T44, T45, T3, T2; below) depends on the operating point
-op = (H, Vx, Ng, Np, T2) only — a smooth function of five inputs, which a multi-output MRR-LSSVR
-(the paper's Eqs. 11-20) learns once over the engine's operating range
-(:mod:`turboshaft.training.tracking`), 24 outputs (and the 3 of :data:`DAY_SENSITIVITY`) sharing one support set. T3 joined the paper's
-gas path because it reads the day (issue 20: the E1 floor of the nine points 1.29 -> 0.70 % mean;
-:mod:`turboshaft.studies.information`) — but only to an estimator that asks it: the shipped gain
-has the onboard model's day as a fourth unknown and T2 as a sixth residual (ln of the measured
-over the model's inlet temperature), so T2's reading and what T3 says of the day are combined in
-the same weighted step, and the adaptive model solves its onboard model on the day so tracked
-(:data:`UNKNOWNS`, :data:`GAIN_RESIDUALS`). Model files from before name their channels and
-unknowns (the paper's four, the health), and still load.
-
-Why this holds in any flight: G only sets how fast and how quietly the loop converges, not where.
-At the fixed point r = 0 — the model's gas path equals the engine's — and with six residuals
-and four unknowns that is the true health and day whatever the errors of the learned G (as long as
-G J is non-singular and I - G J a contraction, which the training checks). The flight condition,
-the power, the weight and the day enter through the onboard model's physics, not through a
-regression that must have seen them. What G does not know is what the steady model cannot
-say: a transient, where the engine is not in balance; the adaptive loop holds the estimate
-there (:class:`turboshaft.adaptive.QuasiSteady`).
-
-The gain's model file is an ordinary MRR-LSSVR model file (:mod:`turboshaft.learning.model_file`)
-whose outputs are named ``G:D_com/p3`` ... and whose ``extra`` names ``"kind": "tracking-gain"``,
-the residual channels and the days it was built for.
-
-**The day each frame's health is read on.** The joint step gives each frame's health with the
-day free in that frame: D_com's per-frame scatter is then 3.2e-3 at a hover where, given the day,
-it is 1.2e-3 (climb_hover at 200 m) — the day is one number for the whole flight, and the mean of
-many frames knows it far better than one. A gain with :data:`DAY_SENSITIVITY` outputs gives
-S = -(J_h' W J_h)^-1 J_h' W J_d (J_h, J_d: J's health and day columns), and the adaptive loop
-refers each frame's health to the best day known then, D + S (day_best - day_frame) — the health
-given that day, at the scatter of the day known — and the filter's mean to the best day known now
-(:meth:`turboshaft.adaptive.AdaptiveModel._track`).
+Why, and what it bought: ``docs/design/tracking-gain.md``. The model file is an MRR-LSSVR model
+file whose outputs are named ``G:D_com/p3`` ... and whose ``extra`` says ``"kind":
+"tracking-gain"`` (:func:`is_gain`), its residual channels, unknowns and days; files from before
+T3 and the day (the paper's four channels, the health alone) still load.
 """
 
 from __future__ import annotations
