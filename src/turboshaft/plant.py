@@ -57,6 +57,14 @@ class PlantFrame:
     mass: float = PAPER_MASS     # gross mass [kg]
     delta_T: float = 0.0         # ISA deviation of the day [K]
 
+    def row(self) -> dict:
+        """The frame as one record: t, the truth, the governor's limit and ``meas_<channel>`` (what ``simulate`` writes)."""
+        r = {"t": self.t}
+        r.update(self.truth())
+        r["limit"] = self.limit
+        r.update({f"meas_{k}": v for k, v in self.measurements.items()})
+        return r
+
     def truth(self) -> dict[str, float]:
         d = self.state.table1()
         d.update(Wf=self.state.Wf, power=self.state.power, torque=self.state.torque, SMC=self.state.SMC,
