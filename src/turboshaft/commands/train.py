@@ -4,7 +4,6 @@ baselines' model files."""
 from __future__ import annotations
 
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -96,17 +95,9 @@ def _tracking(args) -> int:
     settings, selection = {}, None
     data = gain_data(log=log)
     if args.select:
-        from turboshaft.training import tracking_search as ts
+        from turboshaft.training.tracking_search import select
 
-        rows = ts.search(data, log=log)
-        chosen = ts.choose(rows)
-        log(ts.format_table(rows))
-        edge = ts.on_edge(chosen)
-        log(f"chosen (the smallest Q within {100 * ts.TOLERANCE:g} % or one fold sd of the best): v = {chosen['v']:g}, gamma = 2^"
-            f"{math.log2(chosen['gamma']):.0f}, Q = {chosen['Q']}"
-            + (f"; on the edge of the searched range: {', '.join(edge)}" if edge else ""))
-        settings = {"v": chosen["v"], "gamma": chosen["gamma"], "Q": chosen["Q"]}
-        selection = {"chosen": chosen, "rows": rows, "on_edge": edge}
+        settings, selection = select(data, log=log)
     r = train(path, data=data, log=log, selection=selection, **settings)
     print(json.dumps(r, indent=2) if args.json else r["path"])
     return 0

@@ -130,3 +130,17 @@ def format_table(rows: list[dict], top: int = 12) -> str:
                      f"{r['cv_G_rel_fold_std_pct']:8.3f} | {r['contraction_max']:17.3f}"
                      + (f"   ({', '.join(note)})" if note else ""))
     return "\n".join(lines)
+
+
+def select(data: GainData, log=print) -> tuple[dict, dict]:
+    """The cross-validated search over the gain's settings, the choice (:func:`choose`) and its
+    table logged: (the chosen v, gamma, Q; the selection record a gain's model file keeps)."""
+    rows = search(data, log=log)
+    chosen = choose(rows)
+    log(format_table(rows))
+    edge = on_edge(chosen)
+    log(f"chosen (the smallest Q within {100 * TOLERANCE:g} % or one fold sd of the best): v = {chosen['v']:g}, "
+        f"gamma = 2^{math.log2(chosen['gamma']):.0f}, Q = {chosen['Q']}"
+        + (f"; on the edge of the searched range: {', '.join(edge)}" if edge else ""))
+    return {"v": chosen["v"], "gamma": chosen["gamma"], "Q": chosen["Q"]}, {"chosen": chosen, "rows": rows,
+                                                                            "on_edge": edge}
