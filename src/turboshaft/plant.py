@@ -7,7 +7,13 @@ the day's ISA deviation) and the health in force; the drive train turns it into 
 torque on the power-turbine shaft at the current rotor speed (the rotor's power at that mass
 and the day's density); the governor sets the fuel flow from the previous frame's
 measurements; the engine advances on the day's inlet conditions; the sensors read the new
-state.
+state. Sensor faults (:mod:`turboshaft.sensor_faults`: the scenario's sensor events, or
+:meth:`Plant.inject_fault`) are in the monitoring channels the frame publishes; the engine
+control reads its own, healthy sensors, so a faulted flight flies as the same flight without it.
+
+Why one file of some 320 lines: the plant is one loop (flight -> load -> governor -> engine ->
+sensors) and the checks of what it can fly (:func:`preflight`, :func:`check_flyable`) that its
+constructor and the host run before it starts.
 """
 
 from __future__ import annotations
@@ -26,11 +32,12 @@ from turboshaft.engine.stations import EngineState
 from turboshaft.errors import EnvelopeError, TurboshaftError
 from turboshaft.helicopter.drivetrain import DriveTrain
 from turboshaft.helicopter.rotor import PAPER_MASS, gross_weight
+from turboshaft.sensor_faults import SensorFault, SensorFaults
 from turboshaft.sensors import SensorModel
 from turboshaft.signals import FRAME_DT, Measurements, measured
 
 #: the units of the plant's own records in :meth:`PlantFrame.truth` (the state's: engine.stations.unit)
-TRUTH_UNITS = {"t": "s", "HPP": "W", "climb_rate": "m/s", "mass": "kg", "delta_T": "K", "limit": ""}
+TRUTH_UNITS = {"t": "s", "HPP": "W", "climb_rate": "m/s", "mass": "kg", "delta_T": "K", "limit": "", "sensor_faults": ""}
 
 
 def truth_unit(name: str) -> str:
@@ -56,6 +63,7 @@ class PlantFrame:
     fault: str = ""              # with hold_on_failure: why this frame holds the last state ('' = it does not)
     mass: float = PAPER_MASS     # gross mass [kg]
     delta_T: float = 0.0         # ISA deviation of the day [K]
+    sensor_faults: tuple[str, ...] = ()   # the sensor faults in force (SensorFault.describe, with their onset)
 
     def row(self) -> dict:
         """The frame as one record: t, the truth, the governor's limit and ``meas_<channel>`` (what ``simulate`` writes)."""
@@ -63,6 +71,7 @@ class PlantFrame:
         r.update(self.truth())
         r["limit"] = self.limit
         r.update({f"meas_{k}": v for k, v in self.measurements.items()})
+        r["sensor_faults"] = "; ".join(self.sensor_faults)
         return r
 
     def truth(self) -> dict[str, float]:
@@ -209,8 +218,30 @@ class Plant:
         self.transient = EngineTransient(self.engine, state, FlightCondition(H, V, fp.delta_T),
                                          J_load=self.drive.J_load, method=method, heat_sink=heat_sink,
                                          health=health)
-        self.frame = PlantFrame(0.0, state, P, climb, "none", self.sensors.measure(self._sensed(state)),
-                                mass=fp.mass, delta_T=fp.delta_T)
+        #: the faults in the monitoring channels (the control's own sensors stay healthy)
+        self.faults = SensorFaults(self.sensors.seed, self.sensors.noise)
+        self._faults_due(-math.inf, 0.0)
+        self.frame = self._frame(0.0, state, P, climb, "none", fp.mass, fp.delta_T)
+
+    def _faults_due(self, t0: float, t1: float) -> None:
+        """The scenario's sensor events in (t0, t1] [s], injected or cleared."""
+        for f in self.scenario.sensor_changes(t0, t1):
+            self.inject_fault(f, t1) if isinstance(f, SensorFault) else self.faults.clear(f)
+
+    def inject_fault(self, fault: SensorFault, t: float | None = None) -> None:
+        """A sensor fault from ``t`` [s] (None: now) on, in place of any its channel had."""
+        self.faults.inject(fault, self.t if t is None else t)
+
+    def clear_fault(self, channel: str) -> None:
+        self.faults.clear(channel)
+
+    def _frame(self, t, state, P, climb, limit, mass, delta_T, fault: str = "") -> PlantFrame:
+        """The frame at ``t`` [s]: the control's healthy reading kept for the governor, the
+        monitoring channels' (faulted) one published."""
+        truth = self._sensed(state)
+        self._control = self.sensors.measure(truth)
+        return PlantFrame(t, state, P, climb, limit, self.faults.apply(self._control, truth, t), fault=fault,
+                          mass=mass, delta_T=delta_T, sensor_faults=tuple(self.faults.describe()))
 
     @staticmethod
     def _sensed(s: EngineState) -> Measurements:
@@ -271,8 +302,9 @@ class Plant:
         if (H, V, dT) != self._cond_key:  # ISA and the ram rise only when the condition moves
             self._cond, self._cond_key = FlightCondition(H, V, dT), (H, V, dT)
         cond = self._cond
+        self._faults_due(self.t, t1)
         s = self.frame.state
-        m = self.frame.measurements
+        m = self._control
         w_pt = s.Np / 100.0 * k.NP_RATED
         Q_load, P_dem = self.drive.load(H, V, climb, w_pt, weight=gross_weight(fp.mass), delta_T=dT)
         wf = self.governor.command(self.dt, m["Np"], m["Ng"], m["T44"], cond.T2, s.ps3, P_dem)
@@ -283,14 +315,12 @@ class Plant:
                 self.n -= 1
                 raise
             self.t = t1
-            self.frame = PlantFrame(t1, s, P_dem, climb, self.governor.last_limit, self.sensors.measure(self._sensed(s)),
-                                    fault=f"engine step failed at t = {t1:.2f} s, last state held: {exc}",
-                                    mass=fp.mass, delta_T=dT)
+            self.frame = self._frame(t1, s, P_dem, climb, self.governor.last_limit, fp.mass, dT,
+                                     fault=f"engine step failed at t = {t1:.2f} s, last state held: {exc}")
             return self.frame
         self.t = t1
         # HPP: the rotor's demand during this frame (at the rotor speed it started with)
-        self.frame = PlantFrame(t1, state, P_dem, climb, self.governor.last_limit,
-                                self.sensors.measure(self._sensed(state)), mass=fp.mass, delta_T=dT)
+        self.frame = self._frame(t1, state, P_dem, climb, self.governor.last_limit, fp.mass, dT)
         return self.frame
 
     def run(self, duration: float | None = None):

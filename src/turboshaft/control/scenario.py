@@ -26,6 +26,12 @@ Format (TOML; SI units)::
     [[events]]
     t = 0.0
     ramp = { D_com = -0.02, duration = 600.0 }                # slow deterioration (any of the six)
+    [[events]]
+    t = 30.0
+    sensor = { channel = "T45", kind = "bias", sigma = 5.0 }  # a sensor fault (turboshaft.sensor_faults)
+    [[events]]
+    t = 60.0
+    sensor = { channel = "T45", kind = "clear" }              # ... and its end
     [[judge]]                                                 # optional: the windows to judge [s]
     from = 30.0
     to = 40.0
@@ -35,7 +41,9 @@ health parameters) starts from the value at its start time; the climb rate is th
 ramp's slope. Ramps of one quantity may not overlap, nor may a health event fall inside a ramp
 of the same parameter. Health events set the named parameters (others keep theirs). The flight
 controller is this schedule: the rotor's power demand follows the flight condition, the mass
-and the day's density; the engine breathes the day's air. Every value is range-checked
+and the day's density; the engine breathes the day's air. A sensor event injects a fault in one
+monitoring channel (kinds and values: :mod:`turboshaft.sensor_faults`; ``clear`` ends it). Every
+value is range-checked
 (:data:`LIMITS`, the health parameters' +-LIMIT); a refused key names the closest valid one.
 
 Why one file of some 370 lines: the file format, its validation (one range table, one check
@@ -55,7 +63,8 @@ from pathlib import Path
 from turboshaft.engine.health import LIMIT, NAMES, Health
 from turboshaft.fileio import read_text_file
 from turboshaft.helicopter.rotor import MASS_RANGE, PAPER_MASS
-from turboshaft.signals import FRAME_DT
+from turboshaft.sensor_faults import SensorFault
+from turboshaft.signals import CHANNELS, FRAME_DT
 
 #: what a flight condition may be: quantity -> (lowest, highest, unit). Altitude and speed are
 #: the plant's limits (the rotor model and the ISA troposphere hold there), the mass the
@@ -131,6 +140,8 @@ class Scenario:
     delta_T: float = 0.0             # K, ISA deviation at t = 0
     #: declared judging windows (from, to) [s]; empty: the judge finds the quasi-steady ones
     judge: list[tuple[float, float]] = field(default_factory=list)
+    #: sensor faults (t [s], the fault, or the name of the channel whose fault ends then)
+    sensor_events: list[tuple[float, SensorFault | str]] = field(default_factory=list)
 
     def __post_init__(self):
         if not (math.isfinite(self.duration) and self.duration > 0):
@@ -138,7 +149,8 @@ class Scenario:
         if self.duration < MIN_DURATION:
             raise ValueError(f"scenario {self.name}: duration {self.duration:g} s is shorter than one frame "
                              f"({MIN_DURATION:g} s): nothing would run")
-        late = [t for t, _ in self.health_events if t > self.duration] + [r.t0 for r in self.ramps if r.t0 > self.duration]
+        late = [t for t, _ in self.health_events + self.sensor_events if t > self.duration] + \
+            [r.t0 for r in self.ramps if r.t0 > self.duration]
         if late:
             raise ValueError(f"scenario {self.name}: an event at t = {min(late):g} s is after the end "
                              f"(duration {self.duration:g} s) and would never happen")
@@ -169,6 +181,7 @@ class Scenario:
                         raise ValueError(f"scenario {self.name}: the {q} event at t={te:g} falls inside its ramp "
                                          f"from t={r.t0:g} to {r.t0 + r.duration:g} (a ramp starts from the value "
                                          "in force before it: put the event before the ramp, or ramp from it)")
+        self._check_sensor_events()
         for a, b in self.judge:
             if not (0.0 <= a < b <= self.duration + 1e-9):
                 raise ValueError(f"scenario {self.name}: judging window {a}..{b} s must satisfy "
@@ -176,6 +189,21 @@ class Scenario:
             if math.floor(b / FRAME_DT + 1e-9) * FRAME_DT < a - 1e-9:
                 raise ValueError(f"scenario {self.name}: judging window {a:g}..{b:g} s holds no frame (the plant's "
                                  f"frames are {FRAME_DT:g} s apart): nothing would be judged")
+
+    def _check_sensor_events(self) -> None:
+        self.sensor_events.sort(key=lambda e: e[0])
+        seen = set()
+        for t, f in self.sensor_events:
+            ch = f.channel if isinstance(f, SensorFault) else f
+            if not isinstance(f, SensorFault) and f not in CHANNELS:
+                raise ValueError(f"scenario {self.name}: a sensor event at t={t:g} clears unknown channel {f!r}")
+            if (t, ch) in seen:
+                raise ValueError(f"scenario {self.name}: two sensor events on {ch} at t={t:g}: one at a time")
+            seen.add((t, ch))
+
+    def sensor_changes(self, t0: float, t1: float) -> list[SensorFault | str]:
+        """The sensor events due in the frame (t0, t1] [s], in order: faults, or channels cleared."""
+        return [f for te, f in self.sensor_events if t0 + 1e-9 < te <= t1 + 1e-9]
 
     def _start(self, q: str) -> float:
         if q in NAMES:
@@ -250,7 +278,7 @@ class Scenario:
             _check_keys(d, _TOP_KEYS, "the file")
             ini = _table(d.get("initial", {}), "initial")
             _check_keys(ini, _INITIAL_KEYS, "[initial]")
-            ramps, events = [], []
+            ramps, events, sensors = [], [], []
             if not isinstance(d.get("events", []), list):
                 raise ValueError("events must be an array of tables ([[events]])")
             for ev in d.get("events", []):
@@ -275,8 +303,10 @@ class Scenario:
                         raise ValueError(f"the ramp at t={t} ramps nothing (one or more of {', '.join(RAMPED)})")
                     for q, target in rp.items():
                         ramps.append(Ramp(t, dur, q, _number(target, f"ramp {q} at t={t}")))
-                if not ({"health", "ramp"} & set(ev)):
-                    raise ValueError(f"event at t={t} has neither 'health' nor 'ramp'")
+                if "sensor" in ev:
+                    sensors.append((t, _sensor_event(_table(ev["sensor"], f"sensor at t={t}"), t)))
+                if not ({"health", "ramp", "sensor"} & set(ev)):
+                    raise ValueError(f"event at t={t} has none of 'health', 'ramp', 'sensor'")
             if not isinstance(d.get("judge", []), list):
                 raise ValueError("judge must be an array of tables ([[judge]] with from and to [s])")
             judge = []
@@ -292,7 +322,8 @@ class Scenario:
                        mass=_number(ini.get("mass", PAPER_MASS), "initial mass"),
                        delta_T=_number(ini.get("delta_T", 0.0), "initial delta_T"),
                        description=str(d.get("description", "")), ramps=ramps, health_events=events,
-                       initial_health={k: _number(v, f"initial health {k}") for k, v in h0.items()}, judge=judge)
+                       initial_health={k: _number(v, f"initial health {k}") for k, v in h0.items()}, judge=judge,
+                       sensor_events=sensors)
         except KeyError as exc:
             raise ValueError(f"{origin}: missing key {exc}") from None
         except (TypeError, ValueError) as exc:
@@ -314,7 +345,8 @@ class Scenario:
 
 _TOP_KEYS = ("name", "description", "duration", "initial", "events", "judge")
 _INITIAL_KEYS = ("altitude", "speed", "mass", "delta_T", "health")
-_EVENT_KEYS = ("t", "health", "ramp")
+_EVENT_KEYS = ("t", "health", "ramp", "sensor")
+_SENSOR_KEYS = ("channel", "kind", "value", "sigma", "rate")
 _RAMP_KEYS = ("duration", *RAMPED)
 
 
@@ -325,6 +357,20 @@ def _check_keys(d: dict, allowed, where: str) -> None:
             near = difflib.get_close_matches(str(k), allowed, n=1)
             raise ValueError(f"unknown key {k!r} in {where}" + (f"; did you mean {near[0]!r}?" if near else "")
                              + f" (valid: {', '.join(allowed)})")
+
+
+def _sensor_event(ev: dict, t: float) -> SensorFault | str:
+    """A ``sensor = {...}`` event: a fault, or (``kind = "clear"``) the channel whose fault ends."""
+    _check_keys(ev, _SENSOR_KEYS, f"the sensor event at t={t}")
+    for key in ("channel", "kind"):
+        if not isinstance(ev.get(key), str):
+            raise ValueError(f"the sensor event at t={t} needs a {key} (a string), got {ev.get(key)!r}")
+    if ev["kind"] == "clear":
+        if set(ev) - {"channel", "kind"}:
+            raise ValueError(f"the sensor event at t={t} clears {ev['channel']}: it takes no value")
+        return ev["channel"]
+    num = {k: _number(ev[k], f"sensor {k} at t={t}") for k in ("value", "sigma", "rate") if k in ev}
+    return SensorFault(ev["channel"], ev["kind"], **num)
 
 
 def _table(v, what: str) -> dict:
