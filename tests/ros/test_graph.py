@@ -391,7 +391,7 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
     import rclpy
     from rclpy.parameter import Parameter
     from rclpy.parameter_client import AsyncParameterClient
-    from turboshaft_interfaces.msg import EngineState
+    from turboshaft_interfaces.msg import EngineMeasurements, EngineState
 
     from turboshaft.ros import qos
     from turboshaft.ros.environment import ros_child_env
@@ -435,6 +435,30 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
             if states and arrived(states[-1]):
                 break
         assert arrived(states[-1])
+        # a sensor fault through its parameter: the monitoring channel biased, the truth says so
+        meas = []
+        node.create_subscription(EngineMeasurements, "/engine/measurements", lambda m: meas.append(m), qos.FRAMES)
+        assert set_([Parameter("fault.T45.bias", value=5.0)])[0].successful
+        for name, value in (("fault.T45.bias", 1e6), ("fault.T45.stuck", 2.0), ("fault.T45.noise", -1.0)):
+            bad = set_([Parameter(name, value=value)])
+            assert not bad[0].successful and name in bad[0].reason, (name, value)
+        end = time.monotonic() + 10
+        while time.monotonic() < end and not (states and states[-1].sensor_faults):
+            rclpy.spin_once(node, timeout_sec=0.1)
+        assert states[-1].sensor_faults[0].startswith("T45 bias +5 K since")
+        since = states[-1].header.stamp
+        end = time.monotonic() + 10
+        while time.monotonic() < end and len([m for m in meas if _after(m, since)]) < 30:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        truth = {(s.header.stamp.sec, s.header.stamp.nanosec): s.t45 for s in states}
+        d = [m.t45 - truth[k] for m in meas if _after(m, since)
+             for k in [(m.header.stamp.sec, m.header.stamp.nanosec)] if k in truth]
+        assert len(d) >= 20 and abs(sum(d) / len(d) - 5.0) < 0.8        # 1 K of noise a frame
+        assert set_([Parameter("fault.T45.stuck", value=1.0)])[0].successful      # one fault a channel
+        fut = client.get_parameters(["fault.T45.bias", "fault.T45.stuck"])
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=10.0)
+        assert [v.double_value for v in fut.result().values] == [0.0, 1.0]
+        assert set_([Parameter("fault.T45.stuck", value=0.0)])[0].successful
         # the health parameters tell what is in force: fig6's event set D_com = -0.03 at t = 5 s
         end = time.monotonic() + 15
         while time.monotonic() < end and (not states or states[-1].header.stamp.sec < 7):
@@ -450,6 +474,10 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
         rclpy.try_shutdown()
         host.send_signal(signal.SIGINT)
         host.wait(timeout=20)
+
+
+def _after(msg, stamp) -> bool:
+    return (msg.header.stamp.sec, msg.header.stamp.nanosec) > (stamp.sec, stamp.nanosec)
 
 
 @pytest.mark.slow

@@ -31,6 +31,12 @@ def test_start_up_parameters_are_applied(tmp_path, ros_domain_id):
     assert "scenario done: 10 frames" in out
 
 
+def test_a_start_up_sensor_fault_is_injected(tmp_path, ros_domain_id):
+    r = _host(tmp_path, ros_domain_id, "fault.T45.bias:=5.0")
+    assert r.returncode == 0, r.stderr
+    assert "start-up sensor fault: T45 bias +5 K" in r.stdout + r.stderr
+
+
 def test_start_up_mass_and_day_are_held(tmp_path, ros_domain_id):
     r = _host(tmp_path, ros_domain_id, "condition.mass:=8000.0", "condition.delta_T:=-10.0")
     assert r.returncode == 0, r.stderr
@@ -47,6 +53,8 @@ def test_start_up_mass_and_day_are_held(tmp_path, ros_domain_id):
     ("condition.mass:=-5.0", "condition.mass"),
     ("condition.mass:=30000.0", "condition.mass"),
     ("condition.delta_T:=75.0", "condition.delta_T"),
+    ("fault.T45.bias:=1000000.0", "fault.T45.bias"),
+    ("fault.Ng.stuck:=2.0", "fault.Ng.stuck"),
 ])
 def test_out_of_range_start_up_parameters_are_refused(tmp_path, ros_domain_id, param, message):
     r = _host(tmp_path, ros_domain_id, param)

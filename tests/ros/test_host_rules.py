@@ -68,3 +68,20 @@ def test_lockstep_waits_for_the_estimate_and_the_recorder_and_names_what_it_wait
     q = Pacing(timeout=1.0, n=7, answered=6)
     q.begin_end(0.0)
     assert not q.ended(0.5) and q.ended(1.0)         # the last estimate gets the timeout, no more
+
+
+def test_each_sensor_fault_parameter_injects_its_fault_or_clears_it():
+    from turboshaft.ros.host_parameters import FAULT_PARAMS, fault_description, fault_of
+    from turboshaft.sensor_faults import KINDS, SensorFault
+    from turboshaft.signals import CHANNELS
+
+    assert set(FAULT_PARAMS) == {f"fault.{c}.{k}" for c in CHANNELS for k in KINDS}
+    assert fault_of("fault.T45.bias", 5.0) == SensorFault("T45", "bias", value=5.0)
+    assert fault_of("fault.p3.drift", -50.0) == SensorFault("p3", "drift", value=-50.0)
+    assert fault_of("fault.Ng.stuck", 1.0) == SensorFault("Ng", "stuck")
+    assert fault_of("fault.T2.dropout", 0.0) is None and fault_of("fault.T3.noise", 1.0) is None
+    assert "[K/s]" in fault_description("fault.T44.drift") and "1: no reading" in fault_description("fault.T2.dropout")
+    for name, v in (("fault.Ng.stuck", 0.5), ("fault.T45.bias", 1e6), ("fault.T45.bias", math.nan),
+                    ("fault.T45.noise", -2.0), ("fault.T45.bias", 5)):
+        assert check(name, v), (name, v)
+    assert check("fault.T45.bias", -5.0) is None

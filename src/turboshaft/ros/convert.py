@@ -60,7 +60,7 @@ def state_msg(frame, t: Time) -> EngineState:
                       gross_mass=float(frame.mass), delta_t=float(frame.delta_T),
                       ng_pct=float(s.Ng), np_pct=float(s.Np), fuel_flow=float(s.Wf), shaft_power=float(s.power),
                       shaft_torque=float(s.torque), smc=float(s.SMC), hpp=float(frame.HPP),
-                      health=health_msg(s.health))
+                      health=health_msg(s.health), sensor_faults=list(frame.sensor_faults))
     for name in _STATIONS:
         setattr(msg, name.lower(), float(getattr(s, name)))
     msg.header.stamp = t

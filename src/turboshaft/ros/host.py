@@ -46,12 +46,15 @@ from turboshaft.ros.host_parameters import (
     ALT,
     CONDITION_PARAMS,
     DT,
+    FAULT_PARAMS,
     HEALTH_PARAMS,
     MASS,
     RTF_RANGE,
     SPD,
     check,
     condition_change,
+    fault_description,
+    fault_of,
     held_at_start,
     unsolvable,
 )
@@ -72,7 +75,7 @@ class EnginePlantNode(Node):
         self._declare_parameters()
         p = self.get_parameter
         # start-up values (-p name:=value) pass the same checks as later changes, then apply
-        for name in ("rtf", "lockstep_timeout", *CONDITION_PARAMS, *HEALTH_PARAMS):
+        for name in ("rtf", "lockstep_timeout", *CONDITION_PARAMS, *HEALTH_PARAMS, *FAULT_PARAMS):
             err = check(name, p(name).value)
             if err:
                 raise ValueError(f"parameter {name}: {err}")
@@ -85,12 +88,18 @@ class EnginePlantNode(Node):
         held = held_at_start(self.scenario, *(float(p(n).value) for n in CONDITION_PARAMS))
         if held:
             self.plant.set_condition(**held)
+        for name in FAULT_PARAMS:
+            fault = fault_of(name, float(p(name).value))
+            if fault is not None:
+                self.plant.inject_fault(fault)
+                self.get_logger().info(f"start-up sensor fault: {fault.describe()}")
         if initial or held:
             self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; held "
                                    f"{held or 'nothing (the scenario flies)'}")
         self._appliers = {"rtf": self._apply_rtf, "lockstep_timeout": self._apply_timeout,
                           **dict.fromkeys(CONDITION_PARAMS, self._apply_condition),
-                          **dict.fromkeys(HEALTH_PARAMS, self._apply_health)}
+                          **dict.fromkeys(HEALTH_PARAMS, self._apply_health),
+                          **dict.fromkeys(FAULT_PARAMS, self._apply_fault)}
         self.pacing = Pacing(recorder_lag=int(p("recorder_lag").value), timeout=float(p("lockstep_timeout").value))
         self._synced = {n: float(p(n).value) for n in HEALTH_PARAMS}
         self._synced_at = 0
@@ -145,6 +154,8 @@ class EnginePlantNode(Node):
         self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), ParameterDescriptor(
             description="ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a "
             "different start-up value, or a value set while running, is held)", floating_point_range=fr(DT[0], DT[1])))
+        for name in FAULT_PARAMS:
+            self.declare_parameter(name, 0.0, ParameterDescriptor(description=fault_description(name)))
         for name in HEALTH_PARAMS:
             self.declare_parameter(name, 0.0, ParameterDescriptor(
                 description=f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a "
@@ -186,6 +197,26 @@ class EnginePlantNode(Node):
     def _apply_health(self, name: str, value: float) -> None:
         self.plant.set_health(**{HEALTH_PARAMS[name]: value})
         self.get_logger().info(f"{HEALTH_PARAMS[name]} set to {value}")
+
+    def _apply_fault(self, name: str, value: float) -> None:
+        ch, kind = FAULT_PARAMS[name]
+        fault = fault_of(name, value)
+        if fault is None:
+            self.plant.clear_fault(ch)
+            self.get_logger().info(f"sensor {ch}: no fault")
+        else:
+            self.plant.inject_fault(fault)
+            self.get_logger().info(f"sensor fault injected at t = {self.plant.t:.2f} s: {fault.describe()}")
+        # one fault a channel: the channel's other fault parameters now say none
+        others = [n for n, (c, k) in FAULT_PARAMS.items() if c == ch and n != name and self.get_parameter(n).value]
+        if others:
+            from rclpy.parameter import Parameter
+
+            self._syncing = True
+            try:
+                self.set_parameters([Parameter(n, value=0.0) for n in others])
+            finally:
+                self._syncing = False
 
     def _apply_rtf(self, name: str, value: float) -> None:
         self.rtf = value

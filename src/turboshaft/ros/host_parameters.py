@@ -11,6 +11,8 @@ import math
 
 from turboshaft.control.scenario import LIMITS
 from turboshaft.engine.health import LIMIT
+from turboshaft.sensor_faults import KINDS, SensorFault
+from turboshaft.signals import CHANNELS, UNITS
 
 #: the real-time factors the host runs at (0 = lockstep)
 RTF_RANGE = (0.0, 1000.0)
@@ -22,6 +24,35 @@ CONDITION_PARAMS = {"condition.altitude": "altitude", "condition.speed": "speed"
 ALT, SPD, MASS, DT = (LIMITS[q] for q in ("altitude", "speed", "mass", "delta_T"))
 #: altitude and speed follow the scenario again when set negative
 FOLLOWABLE = ("altitude", "speed")
+
+#: the sensor-fault parameters ``fault.<channel>.<kind>`` -> (channel, kind): set, the fault
+#: from now on (in place of any the channel had); 0, none (noise: 1 too)
+FAULT_PARAMS = {f"fault.{c}.{k}": (c, k) for c in CHANNELS for k in KINDS}
+#: the kinds a fault parameter switches on (1) and off (0), with no value
+SWITCHED = ("stuck", "dropout")
+FAULT_VALUE = {"bias": "offset [{u}]", "drift": "rate [{u}/s]", "noise": "factor on its noise [1]",
+               "spikes": "outliers of this size [{u}], on 2 % of frames", "stuck": "1: frozen at its reading now",
+               "dropout": "1: no reading"}
+
+
+def fault_description(name: str) -> str:
+    ch, kind = FAULT_PARAMS[name]
+    return (f"sensor fault on the monitoring channel {ch}: {kind}, " + FAULT_VALUE[kind].format(u=UNITS[ch])
+            + "; 0: none (the engine control's own sensors stay healthy)")
+
+
+def fault_of(name: str, value: float) -> SensorFault | None:
+    """The fault that setting parameter ``name`` to ``value`` injects, or None (it clears the
+    channel's); a ValueError naming what is wrong."""
+    ch, kind = FAULT_PARAMS[name]
+    if value == 0.0 or (kind == "noise" and value == 1.0):
+        return None
+    if kind in SWITCHED:
+        if value != 1.0:
+            raise ValueError(f"{kind} is switched: 1 (on) or 0 (off), got {value!r}")
+        return SensorFault(ch, kind)
+    return SensorFault(ch, kind, value=value)
+
 
 #: (what is valid, the test) of every parameter that changes the run
 RULES = {
@@ -39,6 +70,14 @@ RULES = {
 def check(name: str, value) -> str | None:
     """None, or why ``value`` is not valid for parameter ``name`` (parameters without a rule:
     None)."""
+    if name in FAULT_PARAMS:
+        if not isinstance(value, float) or not math.isfinite(value):
+            return f"must be a finite float, got {value!r}"
+        try:
+            fault_of(name, value)
+        except ValueError as exc:
+            return str(exc)
+        return None
     if name not in RULES:
         return None
     what, ok = RULES[name]

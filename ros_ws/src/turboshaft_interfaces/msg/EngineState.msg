@@ -42,3 +42,7 @@ float64 smc             # compressor stall margin (SMC) [1, fraction]
 float64 hpp             # HPP, helicopter rotor required power [W]
 
 HealthParameters health # health parameters in force
+
+# Sensor faults injected in the monitoring channels (what /engine/measurements carries; the
+# engine control reads healthy sensors), one line each with its onset, e.g. "T45 bias +5 K since 30 s"
+string[] sensor_faults
