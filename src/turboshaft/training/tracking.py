@@ -32,21 +32,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from turboshaft._version import __version__
+from turboshaft.estimation.parity import DAY_STEP, HEALTH_STEP, SPEED_STEP, residual_covariance, sensitivities
 from turboshaft.estimation.tracking import DAY_SENSITIVITY, GAIN_INPUTS, GAIN_RESIDUALS, KIND, UNKNOWNS, gain_names
 from turboshaft.fileio import cache_dir, load_cache, to_stderr
-from turboshaft.signals import DEFAULT_NOISE, ESTIMATED, FULL_SCALE, RELATIVE, UNITS
+from turboshaft.signals import ESTIMATED, FULL_SCALE, UNITS
 
 #: the residual channels the gain is trained on (its columns), in this order everywhere here
 CH = GAIN_RESIDUALS
 
 #: the operating range drawn: name -> (low, high); H [m], Vx [m/s], delta_T [K], Ng [%], Np [%]
 DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng": (76.0, 100.0), "Np": (97.0, 103.0)}
-#: finite-difference steps: health [1] (D_com and D_gas down, D_pow up: into the deteriorated
-#: side, where the maps are defined), speeds [%]
-HEALTH_STEP = 0.002
-SPEED_STEP = 0.1
-#: the day's finite-difference step [K]
-DAY_STEP = 0.5
 #: the training settings, by cross-validation on the operating points (``train --tracking --select``,
 #: :mod:`.tracking_search`: v 0.3-1.2, gamma 2^2-2^18, Q 100-600), chosen when the search fitted G
 #: alone: 8.71 % held-out G error. Fitting G and S as shipped, it gives these 8.72 % but a held-out
@@ -67,48 +62,24 @@ class GainData:
     key: str
 
 
-def _ln_gas(state) -> np.ndarray:
-    return np.log([getattr(state, c) for c in CH])
-
-
 _ENGINE: dict = {}
 
 
 def sensitivity(point) -> list[float] | None:
-    """J, J_op, y, T2 at one operating point (H, Vx, delta_T, Ng, Np), flattened; None where the
-    engine has no steady state there (a corner beyond the maps)."""
+    """J, J_op, y, T2 at one operating point (H, Vx, delta_T, Ng, Np) of the nominal engine,
+    flattened (:func:`turboshaft.estimation.parity.sensitivities`); None where the engine has no
+    steady state there (a corner beyond the maps)."""
     from turboshaft.engine.condition import FlightCondition
     from turboshaft.engine.engine import TurboshaftEngine
-    from turboshaft.engine.health import Health
     from turboshaft.errors import TurboshaftError
 
     H, Vx, dT, ng, np_ = (float(v) for v in point)
     engine = _ENGINE.setdefault("engine", TurboshaftEngine())
     try:
-        cond = FlightCondition(H, Vx, dT)
-        base = engine.trim_at_speed(cond, ng, np_, health=Health())
-        y0 = _ln_gas(base)
-        J = []
-        for name in ESTIMATED:
-            step = HEALTH_STEP if name == "D_pow" else -HEALTH_STEP
-            J.append((_ln_gas(engine.trim_at_speed(cond, ng, np_, health=Health(**{name: step}))) - y0) / step)
-        J.append((_ln_gas(engine.trim_at_speed(FlightCondition(H, Vx, dT + DAY_STEP), ng, np_, health=Health()))
-                  - y0) / DAY_STEP)
-        J_op = [(_ln_gas(engine.trim_at_speed(cond, ng + SPEED_STEP, np_, health=Health())) - y0) / SPEED_STEP,
-                (_ln_gas(engine.trim_at_speed(cond, ng, np_ + SPEED_STEP, health=Health())) - y0) / SPEED_STEP]
-        engine.trim_at_speed(cond, ng, np_, health=Health())   # leave the warm start at the point
+        J, J_op, y, T2 = sensitivities(engine, FlightCondition(H, Vx, dT), ng, np_)
     except (TurboshaftError, ValueError):
         return None
-    return [*np.array(J).T.ravel(), *np.array(J_op).T.ravel(), *np.exp(y0), base.T2]
-
-
-def residual_covariance(y: np.ndarray, J_op: np.ndarray) -> np.ndarray:
-    """Covariance of r = ln(y_measured / y_model) from sensor noise: the gas-path sensors'
-    (relative ones as they are, absolute ones over the reading) and the measured Ng and Np the
-    model is solved at, through ``J_op`` [1/%]. ``y`` in :data:`CH` order (Pa, K)."""
-    sd = np.array([DEFAULT_NOISE[c] if c in RELATIVE else DEFAULT_NOISE[c] / v for c, v in zip(CH, y)])
-    S_op = np.diag([DEFAULT_NOISE["Ng"] ** 2, DEFAULT_NOISE["Np"] ** 2])
-    return np.diag(sd**2) + J_op @ S_op @ J_op.T
+    return [*J.ravel(), *J_op.ravel(), *y, T2]
 
 
 def gains(data: GainData) -> np.ndarray:
