@@ -35,8 +35,25 @@ def test_clean_frame_recovers_the_health_and_the_outputs(point):
     assert r.Ng == pytest.approx(s.Ng) and r.compute_time > 0
 
 
+def test_a_reading_that_is_not_there_is_a_dropout_not_a_refused_frame(point):
+    """Issue 35: a NaN is a channel without its sensor. The first frame has nothing to stand in
+    for it and is refused; after a good frame, the channel reads the onboard model's value and is
+    reported (ERROR, dropout), the estimate unmoved; without sensor validation it is refused."""
+    s, _ = point
+    am = AdaptiveModel()
+    with pytest.raises(MeasurementError, match="T45 is not finite"):
+        am.update({**_frame(s), "T45": math.nan})
+    good = am.update(_frame(s))
+    r = am.update({**_frame(s), "T45": math.nan})
+    assert r.sensors["T45"].level == 2 and r.sensors["T45"].kind == "dropout"
+    assert all(abs(r.health[k] - good.health[k]) < 1e-3 for k in ("D_com", "D_gas", "D_pow"))
+    off = AdaptiveModel(validate_sensors=False)
+    off.update(_frame(s))
+    with pytest.raises(MeasurementError, match="T45 is not finite"):
+        off.update({**_frame(s), "T45": math.nan})
+
+
 @pytest.mark.parametrize("change,message", [
-    ({"T45": math.nan}, "T45 is not finite"),
     ({"p3": "high"}, "p3 is not a number"),
     ({"extra": 1.0}, "unexpected \\['extra'\\]"),
 ])

@@ -29,12 +29,15 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 
+from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
 from turboshaft.estimation.onboard import ACCEL_WINDOW, Inlet, OnboardModel
-from turboshaft.signals import CHANNELS
-from turboshaft.validation import FrameChecks
+from turboshaft.estimation.strategy import Estimate
+from turboshaft.sensor_validation import SensorValidation
+from turboshaft.signals import CHANNELS, ESTIMATED, Measurements
+from turboshaft.validation import FrameChecks, check_frame
 
 _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
 _H, _VX, _NG, _NP = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np"))
@@ -58,6 +61,8 @@ class AdaptiveResult:
     raw: dict[str, float] = field(default_factory=dict)   # the estimator's D_com, D_gas, D_pow before the filter
     fuel_offset: float = 0.0          # ln(matched fuel / steady fuel) of a "gas-path" onboard model [1]
     outside: list[str] = field(default_factory=list)      # out of the trained envelope: what, its value and range
+    sensors: dict = field(default_factory=dict)           # each channel's SensorStatus (sensor_validation)
+    held: bool = False                                    # the estimate held: a sensor fault suspected
 
 
 class AdaptiveModel:
@@ -72,12 +77,14 @@ class AdaptiveModel:
     the method's default in :data:`turboshaft.estimation.registry.METHODS`); ``onboard``: how the
     onboard model is solved, one of :data:`~turboshaft.estimation.fuel.ONBOARD` (None: the
     method's default); ``frame_period`` [s]: the time between frames (the paper's 50 ms step);
-    ``accel_window`` [s]: the Ng slope the onboard gas generator's balance takes (None: none).
+    ``accel_window`` [s]: the Ng slope the onboard gas generator's balance takes (None: none);
+    ``validate_sensors``: run the sensor validation stage (:mod:`turboshaft.sensor_validation`).
     """
 
     def __init__(self, estimator=None, method: str = "mrr", envelope_margin: float = 0.05,
                  estimate_filter: str | float | None = None, frame_period: float = 0.05,
-                 onboard: str | None = None, accel_window: float | None = ACCEL_WINDOW):
+                 onboard: str | None = None, accel_window: float | None = ACCEL_WINDOW,
+                 validate_sensors: bool = True):
         self.estimator, known = registry.resolve(estimator, method)
         self.method = method
         if estimate_filter is None:
@@ -88,7 +95,10 @@ class AdaptiveModel:
         self.inlet = Inlet(self.estimation.inlet_filter, frame_period)
         self.onboard_model = OnboardModel(onboard if onboard is not None else (known.onboard if known else "steady"),
                                           self.estimation.day_digits, frame_period, accel_window)
-        self._stages = (self.checks, self.inlet, self.onboard_model, self.estimation)
+        self.sensors = SensorValidation(frame_period) if validate_sensors else None
+        self._validation_engine = TurboshaftEngine()     # its sensitivities: apart from the onboard model's warm start
+        self._stages = (self.checks, self.inlet, self.onboard_model, self.estimation) + \
+            ((self.sensors,) if self.sensors else ())
         self.reset()
 
     @property
@@ -113,10 +123,12 @@ class AdaptiveModel:
         :mod:`turboshaft.validation` (its readings; against the onboard model at the measured
         speeds; the health it implies) raises MeasurementError, and every stage is as before it:
         nothing is learned from it."""
-        x, day_read = self.checks.read(frame)
+        x = Measurements.from_mapping(frame).as_array()
         saved = [stage.state() for stage in self._stages]
         try:
-            result = self._frame(x, day_read)
+            if self.sensors is not None:
+                x = self.sensors.accommodate(x)
+            result = self._frame(x, check_frame(x))
         except MeasurementError:
             for stage, state in zip(self._stages, saved):
                 stage.restore(state)
@@ -137,17 +149,25 @@ class AdaptiveModel:
         """One frame through the stages (the module's list); the onboard model's failure to
         solve (out of its envelope, no convergence) gives a result marked not valid."""
         H, Vx, Ng, Np = x[_H], x[_VX], x[_NG], x[_NP]
+        hold = self.sensors is not None and self.sensors.hold and self.last is not None
+        kept = self.estimation.state() if hold else None
         health = self.estimation.before(x)
+        if hold:          # a sensor fault suspected: nothing learned, the model runs on the health held
+            self.estimation.restore(kept)
+            health = Health(**self._held_estimate().health)
         day = self.inlet(day_read)
         inside, outside = self.checks.envelope(x, day, self.inlet.sd(x))
         t0 = time.perf_counter()
         try:
             state = self.onboard_model.solve(H, Vx, self.estimation.day(day), Ng, Np, health)
             self.checks.consistent(x, state)
-            self.estimation.correct(x, state, health, self.onboard_model.condition.delta_T)
+            cond = self.onboard_model.condition
+            self.estimation.correct(x, state, health, cond.delta_T)
+            if self.sensors is not None:     # after every check: a refused frame never reaches it
+                self.sensors.observe(x, state, self._validation_engine, cond, health, cond.delta_T)
             out = self.onboard_model.output(x, state, health, self.inlet.sd(x))
             model_time = time.perf_counter() - t0
-            est = self.estimation.after(x)
+            est = self.estimation.after(x) if not hold else self._held_estimate()
         except MeasurementError:
             raise
         except TurboshaftError as exc:
@@ -155,6 +175,15 @@ class AdaptiveModel:
             return AdaptiveResult({**_ZERO_HEALTH, **est.health}, Ng, Np, prev.SMC if prev else math.nan,
                                   prev.HPP if prev else math.nan, est.time, time.perf_counter() - t0, inside,
                                   valid=False, message=str(exc), raw=est.raw, outside=outside)
+        sensors = self.sensors.report() if self.sensors is not None else {}
+        warnings = out.warnings + [st.message for st in sensors.values() if st.level]
         return AdaptiveResult({**_ZERO_HEALTH, **est.health}, state.Ng, state.Np, out.SMC, out.HPP, est.time,
-                              model_time, inside, warnings=out.warnings, raw=est.raw, outside=outside,
-                              fuel_offset=out.offset)
+                              model_time, inside, warnings=warnings, raw=est.raw, outside=outside,
+                              fuel_offset=out.offset, sensors=sensors, held=hold)
+
+    def _held_estimate(self) -> Estimate:
+        """The estimate held while a sensor fault is suspected: the health before it (the sensor
+        validation's reference), else the last result's."""
+        ref = self.sensors.reference
+        h = dict(zip(ESTIMATED, map(float, ref))) if ref is not None else {n: self.last.health[n] for n in ESTIMATED}
+        return Estimate(h, dict(self.last.raw), 0.0)

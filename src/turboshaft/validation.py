@@ -70,6 +70,11 @@ def read_frame(frame) -> tuple[np.ndarray, float]:
     day T2 implies one the host can fly (:data:`turboshaft.control.scenario.LIMITS`, widened by
     :data:`DAY_READ_MARGIN`). A MeasurementError otherwise."""
     x = Measurements.from_mapping(frame).as_array()
+    return x, check_frame(x)
+
+
+def check_frame(x: np.ndarray) -> float:
+    """:func:`read_frame`'s checks of a parsed frame ``x`` (CHANNELS order); the day [K] T2 reads."""
     bad = [(c, v) for c, v in zip(CHANNELS, x) if not math.isfinite(v)]
     if bad:
         c, v = bad[0]
@@ -87,7 +92,7 @@ def read_frame(frame) -> tuple[np.ndarray, float]:
         reads = f"a day of ISA{day:+.1f} K" if math.isfinite(day) else "no day"
         raise MeasurementError(f"physically impossible measurement: T2 = {T2:.6g} K at H = {H:.6g} m reads {reads} "
                                f"(a day is ISA{DAY_LIMITS[0]:+g}..{DAY_LIMITS[1]:+g} K); frame refused, last estimate kept")
-    return x, day
+    return day
 
 
 def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:

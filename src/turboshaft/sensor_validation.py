@@ -1,0 +1,432 @@
+"""Sensor validation: a stage of the adaptive loop that finds a failing sensor, says which, and
+keeps it from teaching the estimator (issue 35). Shared by every estimator.
+
+Each frame, before anything reads it (:meth:`SensorValidation.accommodate`), and after the
+onboard model is solved (:meth:`SensorValidation.observe`):
+
+- **each channel against itself** (no model): no reading (``dropout``, NaN); a reading that
+  repeats exactly (``stuck``, :data:`STUCK_FRAMES` frames: a live sensor always has noise);
+  a scatter of its second differences far above its noise (``noise``, :data:`NOISE_RATIO`);
+  single frames far off the line through the frames before (``spikes``, :data:`SPIKE_Z`).
+- **the gas path against the onboard model** (``bias``, ``drift``): the parity residual of the
+  residuals r = ln(measured) - ln(model) (:class:`turboshaft.estimation.parity.ParitySpace`),
+  what no health and no day explains, in quasi-steady frames only. Clean flights leave it white
+  with unit variance (measured on fig7, heavy, climb_hover, accel_decel: sd 1.00-1.09, the
+  40-frame window's chi-square 2.1 median, 18 at most); a window of :data:`WINDOW` frames (or
+  the long one, :data:`LONG_WINDOW`) above :data:`DETECT` raises it. Which sensor: the parity
+  space alone cannot say (two relations, p44-T44-T45 and p3-T3-T2, whose channels share a
+  direction at every operating point: :mod:`turboshaft.studies.detectability`), but one fault at a
+  time can — against the health held from before the change (the residuals referred to it
+  through J), a sensor's bias shows in its own residual only, a deterioration along J. Each
+  sensor's hypothesis is scored by what of the change it leaves unexplained (a generalized
+  likelihood ratio); one that explains it, with every other far behind (:data:`ISOLATE_MARGIN`),
+  is isolated.
+
+What is found is **accommodated**: a channel without a reading, stuck or noisy is left out (it
+reads the onboard model's value of the last frame); a biased or drifting one has its bias,
+estimated and followed, taken off; a spike is replaced by the line. A fault detected but not
+isolated is **suspected**: the estimates are then held (:attr:`SensorValidation.hold`), and said
+so — a frozen estimate is better than a wrong one. Every channel's status
+(:class:`SensorStatus`: OK, WARN suspected, ERROR isolated, with the kind, the estimated bias
+and since when) goes out with each result.
+
+Why one file of some 330 lines: the self-tests, the model-based test and the accommodation share
+each channel's status and the frame's history; apart, each would reach into the others' state.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.health import Health
+from turboshaft.errors import TurboshaftError
+from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
+from turboshaft.estimation.quasi_steady import QuasiSteady
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, noise_sd
+
+OK, WARN, ERROR = 0, 1, 2
+LEVELS = ("OK", "WARN", "ERROR")
+#: frames a reading must repeat exactly to be stuck
+STUCK_FRAMES = 10
+#: a channel's second-difference scatter over :data:`NOISE_FRAMES` frames this many times its
+#: noise's (robust: the median of their sizes) is a noisy sensor
+NOISE_RATIO = 2.5
+NOISE_FRAMES = 100
+#: a reading this many of its standard deviations off the line through the last
+#: :data:`SPIKE_BASE` readings is a spike; three in :data:`NOISE_FRAMES` frames make the channel spiky
+SPIKE_Z = 7.0
+SPIKE_BASE = 6
+#: a frame's parity residual counts at most this [sigma] in the windows: a 5-sigma T45 bias is 3.7 a
+#: frame, five frames of T44 40 % high are 180 each — a burst of five the change detector undoes
+#: (issue 33) stays below DETECT, eight or more are held
+Z_CLIP = 5.0
+#: a change is isolated only once it has lasted PERSIST frames and the last half of them still show it
+PERSIST = 20
+#: the parity test: window lengths [frames], the chi-square (2 degrees of freedom) it raises at
+WINDOW, LONG_WINDOW = 40, 400
+DETECT = 40.0
+#: isolation: the winner leaves at most ISOLATE_FIT of the change unexplained (chi-square), every
+#: other hypothesis at least ISOLATE_MARGIN more
+ISOLATE_FIT = 30.0
+ISOLATE_MARGIN = 25.0
+#: the whitened residuals' size [sigma] beyond which the onboard model's health is too far off for
+#: the linear parity test (mrr: 2.5 median, 4 at the 95th percentile; mrr-level off its training
+#: line 54-108): the residuals are then taken against the model at the least-squares health
+LINEAR = 10.0
+#: the largest bias a hypothesis may need, in standard deviations of the channel's noise
+BIAS_MAX = 60.0
+#: frames between refreshes of the parity space (or sooner, when Ng moved by REFRESH_NG [%])
+REFRESH, REFRESH_NG = 100, 2.0
+#: the channels the model-based test names: the residual channels. Not the speeds: a 5-sigma bias
+#: of Ng leaves 0.02-0.08 sigma a frame in the parity space, of Np nothing (studies.detectability),
+#: so a change that looks like one is the engine out of balance, not the sensor
+JUDGED = CH
+_IDX = {c: i for i, c in enumerate(CHANNELS)}
+_NG, _NP = _IDX["Ng"], _IDX["Np"]
+#: the least-squares line through SPIKE_BASE readings, evaluated one frame on (weights), and the
+#: standard deviation of its miss of a white-noise reading, in the noise's sigma
+_K = np.arange(SPIKE_BASE) - (SPIKE_BASE - 1) / 2
+_LINE = 1.0 / SPIKE_BASE + _K * ((SPIKE_BASE + 1) / 2) / float(_K @ _K)
+_LINE_SD = math.sqrt(1.0 + float(_LINE @ _LINE))
+
+
+@dataclass(frozen=True)
+class SensorStatus:
+    """One channel's validation: ``level`` OK / WARN (suspected) / ERROR (isolated)."""
+
+    level: int = OK
+    kind: str = ""                 # bias, drift, stuck, noise, dropout, spikes ("" when OK)
+    bias: float = 0.0              # the estimated bias taken off [the channel's unit]
+    since: float = math.nan        # frame time [s] it was found
+    message: str = ""
+
+
+class SensorValidation:
+    """The stage (see the module). ``frame_period`` [s]; ``noise``: the channels' noise levels."""
+
+    def __init__(self, frame_period: float = 0.05, noise: dict | None = None):
+        self.dt = frame_period
+        self.noise = dict(noise or DEFAULT_NOISE)
+        self.reset()
+
+    def reset(self) -> None:
+        self.status = {c: SensorStatus() for c in CHANNELS}
+        self._suspected = False
+        self._n = 0
+        self._t = 0.0
+        m = len(CHANNELS)
+        self._buf = np.full((m, NOISE_FRAMES), np.nan)   # accepted readings, a ring (column n % NOISE_FRAMES)
+        self._count = 0
+        self._last_raw = np.full(m, np.nan)
+        self._repeat = np.zeros(m, int)
+        self._spikes = {c: deque(maxlen=8) for c in CHANNELS}
+        self._pending: set[str] = set()
+        self._model: dict[str, float] = {}           # the onboard model's channels, last frame
+        self._ps: ParitySpace | None = None
+        self._ps_at = (-10**9, math.nan)
+        self._frames: deque = deque(maxlen=2 * LONG_WINDOW)   # (r, z, the unknowns the model ran on)
+        self._qs = QuasiSteady(self.dt)
+        self._ref: np.ndarray | None = None          # the unknowns held from before a change
+        self._isolated_bias: dict[str, float] = {}
+
+    def state(self) -> tuple:
+        """What a refused frame's :meth:`accommodate` touched (a refused frame never reaches
+        :meth:`observe`)."""
+        return (dict(self.status), self._n, self._t, self._buf.copy(), self._count, self._last_raw.copy(),
+                self._repeat.copy(), {c: list(d) for c, d in self._spikes.items()}, set(self._pending))
+
+    def restore(self, state: tuple) -> None:
+        (status, self._n, self._t, buf, self._count, last_raw, repeat, spikes, pending) = state
+        self.status, self._buf, self._last_raw, self._repeat = dict(status), buf.copy(), last_raw.copy(), repeat.copy()
+        self._spikes = {c: deque(v, maxlen=8) for c, v in spikes.items()}
+        self._pending = set(pending)
+
+    @property
+    def hold(self) -> bool:
+        """Whether the estimates are to be held: a fault suspected but not isolated, or the flight
+        condition or a speed the onboard model runs at not read (isolated there)."""
+        return self._suspected or any(self.status[c].level == ERROR for c in ("H", "Vx", "Ng", "Np"))
+
+    @property
+    def reference(self) -> np.ndarray | None:
+        """While a fault is suspected: the health (D_com, D_gas, D_pow) before it, what is held."""
+        return None if self._ref is None or not self._suspected else self._ref[:len(ESTIMATED)]
+
+    @property
+    def faulty(self) -> bool:
+        """Whether any channel is suspected or isolated."""
+        return any(st.level for st in self.status.values())
+
+    # -- before the estimator --------------------------------------------------------------
+    def accommodate(self, x: np.ndarray, t: float | None = None) -> np.ndarray:
+        """The frame with what is found taken care of: the self-tests run on the raw readings,
+        then every channel in ERROR is left out, corrected or despiked."""
+        self._n += 1
+        self._t = self._n * self.dt if t is None else t
+        x = np.array(x, float)
+        spike = self._self_tests(x)
+        if not self.faulty and not spike.any():
+            self._keep(x)
+            return x
+        out = x.copy()
+        for c, st in self.status.items():
+            i = _IDX[c]
+            if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
+                out[i] = self._model.get(c, self._last_good(i))
+            elif st.level == ERROR and st.kind in ("bias", "drift"):
+                out[i] = x[i] - st.bias
+        out[spike] = self._line()[spike]
+        self._keep(out)
+        return out
+
+    def _keep(self, x: np.ndarray) -> None:
+        self._buf[:, self._count % NOISE_FRAMES] = x
+        self._count += 1
+
+    def _last_good(self, i: int) -> float:
+        return float(self._buf[i, (self._count - 1) % NOISE_FRAMES]) if self._count else math.nan
+
+    def _line(self) -> np.ndarray:
+        """Each channel's value this frame on the line through its last SPIKE_BASE readings."""
+        idx = [(self._count - SPIKE_BASE + k) % NOISE_FRAMES for k in range(SPIKE_BASE)]
+        return self._buf[:, idx] @ _LINE
+
+    def _self_tests(self, x: np.ndarray) -> np.ndarray:
+        """The tests of every channel against itself; returns which readings are spikes."""
+        nan = np.isnan(x)
+        same = x == self._last_raw
+        self._repeat = np.where(same, self._repeat + 1, 0)
+        self._last_raw = np.where(nan, self._last_raw, x)
+        moving = int(np.sum(~same & ~nan))        # a noise-free source repeats every channel
+        for c in CHANNELS:
+            i, st = _IDX[c], self.status[c]
+            if nan[i]:
+                if st.kind != "dropout":
+                    self._set(c, ERROR, "dropout", message=f"{c}: no reading")
+            elif st.kind == "dropout" or (st.kind == "stuck" and not same[i]):
+                self._set(c, OK)
+            elif self._repeat[i] + 1 >= STUCK_FRAMES and moving >= 3 and st.kind != "stuck":
+                self._set(c, ERROR, "stuck", message=f"{c}: the reading {x[i]:.6g} repeats exactly "
+                          f"({STUCK_FRAMES} frames) while the others move")
+        spike = np.zeros(len(x), bool)
+        if self._count < SPIKE_BASE:
+            return spike
+        sd = np.array([noise_sd(c, v, self.noise) if not math.isnan(v) else 0.0 for c, v in zip(CHANNELS, x)])
+        off = (sd > 0) & (np.abs(x - self._line()) > SPIKE_Z * _LINE_SD * sd) & ~nan
+        # last frame's lone outlier, back on the line now: a spike (still off: the reading moved)
+        for c in self._pending:
+            if not off[_IDX[c]]:
+                self._confirm_spike(c)
+        self._pending = set()
+        if int(off.sum()) == 1:          # one channel alone off its line (a real change moves several)
+            c = CHANNELS[int(np.argmax(off))]
+            self._pending = {c}
+            if self.status[c].kind == "spikes":     # a channel found spiky: its outliers replaced at once
+                spike = off
+        if self._count >= NOISE_FRAMES and self._n % 20 == 0:
+            # robust: the median of |second differences| (0.6745 sqrt(6) sigma for white noise), so that a
+            # real step or a manoeuvre's few large ones do not count
+            for c in np.array(CHANNELS)[sd > 0]:
+                ratio = self._scatter(_IDX[c], NOISE_FRAMES)
+                if ratio > NOISE_RATIO and self.status[c].level == OK:
+                    self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
+        return spike
+
+    def _confirm_spike(self, c: str) -> None:
+        self._spikes[c].append(self._n - 1)
+        recent = [n for n in self._spikes[c] if self._n - n < NOISE_FRAMES]
+        i = _IDX[c]
+        if len(recent) >= 3 and self.status[c].level == OK and self._count >= WINDOW:
+            ratio = self._scatter(i, WINDOW)
+            if ratio > NOISE_RATIO:        # outliers everywhere: a noisier sensor, not spikes
+                self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
+                return
+        if len(recent) >= 3 and self.status[c].level == OK:
+            self._set(c, ERROR, "spikes", message=f"{c}: {len(recent)} readings over {SPIKE_Z:g} sigma off "
+                      f"the line in {NOISE_FRAMES * self.dt:g} s (each replaced by the line)")
+
+    def _scatter(self, i: int, n: int) -> float:
+        """Channel ``i``'s scatter over its last ``n`` accepted readings in its noise's sigma:
+        robust (the median size of their second differences, 0.6745 sqrt(6) sigma for white noise),
+        so that a real step or a manoeuvre's few large ones do not count."""
+        a = self._ordered()[i, -n:]
+        sd = noise_sd(CHANNELS[i], float(a[-1]), self.noise)
+        return float(np.median(np.abs(np.diff(a, 2)))) / (0.6745 * math.sqrt(6.0) * sd) if sd > 0 else 0.0
+
+    def _ordered(self) -> np.ndarray:
+        k = self._count % NOISE_FRAMES
+        return np.concatenate([self._buf[:, k:], self._buf[:, :k]], axis=1)
+
+    # -- after the onboard model -----------------------------------------------------------
+    def observe(self, x: np.ndarray, state, engine, cond, health, day: float) -> None:
+        """The model-based test on frame ``x`` (accommodated) against the onboard ``state``,
+        solved by ``engine`` at ``cond`` with ``health`` (and ``day`` [K])."""
+        self._model = {c: float(getattr(state, c)) for c in CH}
+        self._model.update(Ng=float(x[_NG]), Np=float(x[_NP]))
+        steady = self._qs(x[_NG], x[_NP])
+        if self._ps is None or self._n - self._ps_at[0] >= REFRESH or abs(x[_NG] - self._ps_at[1]) > REFRESH_NG:
+            try:
+                s = sensitivities(engine, cond, x[_NG], x[_NP], health)
+            except TurboshaftError:
+                return
+            cov = residual_covariance(s.y, s.J_op, self.noise)
+            self._ps = ParitySpace(s.J, cov, s.J_op)
+            self._J = s.J
+            W = np.linalg.inv(cov)
+            self._G = np.linalg.solve(s.J.T @ W @ s.J, s.J.T @ W)
+            self._ps_at = (self._n, float(x[_NG]))
+        if not steady:
+            return
+        meas = np.log([x[_IDX[c]] for c in CH])
+        r = meas - ln_gas(state)
+        D = np.array([*(getattr(health, n) for n in ESTIMATED), day])
+        for _ in range(3):
+            if float(np.linalg.norm(np.linalg.solve(self._ps.L, r))) <= LINEAR:
+                break
+            # the estimator's model is far off the gas path (a direct estimator off its training):
+            # its second-order terms would leak into the parity space; solved again where the
+            # residuals' least-squares step puts it (up to three steps)
+            D = D + self._G @ r
+            D[:3] = np.clip(D[:3], -HEALTH_CLIP, HEALTH_CLIP)
+            try:
+                fit = engine.trim_at_speed(FlightCondition(cond.altitude, cond.speed, float(D[3])), x[_NG], x[_NP],
+                                           health=Health(**dict(zip(ESTIMATED, map(float, D[:3])))))
+            except TurboshaftError:
+                return
+            r = meas - ln_gas(fit)
+        z = self._ps.z(r)
+        size = float(np.linalg.norm(z))
+        if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP
+            z = z * (Z_CLIP / size)
+        self._frames.append((r, z, D))
+        self._decide()
+
+    def _decide(self) -> None:
+        frames = list(self._frames)
+        z = np.array([f[1] for f in frames])
+        stats = [(w, len(z[-w:]) * float(np.sum(z[-w:].mean(axis=0) ** 2))) for w in (WINDOW, LONG_WINDOW)
+                 if len(z) >= w]
+        fired = [(w, s) for w, s in stats if s > DETECT]
+        active = [c for c, st in self.status.items() if st.kind in ("bias", "drift")]
+        if active:                      # follow the isolated bias: what of it is left shows in the parity space
+            self._follow(active[0], z)
+            return
+        if not fired:
+            if self._suspected and stats and max(s for _, s in stats) < DETECT / 4:
+                self._suspected, self._ref = False, None
+                for c in [c for c, st in self.status.items() if st.level == WARN]:
+                    self._set(c, OK)
+            return
+        w = fired[0][0]
+        self._isolate(frames, w)
+
+    def _isolate(self, frames: list, w: int) -> None:
+        """Score each sensor's hypothesis on the change since its onset against the frames before,
+        the unknowns held at their values before it. Two onsets are tried: the start of the window
+        that fired (a fast detection), and where the cumulative parity residual along the window's
+        mean turns (the change point of a CUSUM: a slow one, whose window began after it)."""
+        z = np.array([f[1] for f in frames])
+        m = z[-w:].mean(axis=0)
+        S = np.cumsum(z @ (m / (np.linalg.norm(m) + 1e-300)))
+        onsets = {max(1, len(frames) - w)}
+        k = int(np.argmin(S[:-1])) + 1 if len(S) > 1 else 0
+        if WINDOW // 2 <= k <= len(frames) - 5:
+            onsets.add(k)
+        tried = [self._scores(frames, k0) for k0 in sorted(onsets)]
+        winners = [t for t in tried if t[2] < ISOLATE_FIT and t[3] > ISOLATE_MARGIN and self._lasting(frames, t)]
+        ranked, scores, fit, margin, D_ref, _ = (winners or sorted(tried, key=lambda t: t[2]))[0]
+        best, second = ranked[0], ranked[1]
+        if winners:
+            self._suspected, self._ref = False, None
+            for c in [c for c, st in self.status.items() if st.level == WARN]:
+                self._set(c, OK)
+            self._set(best, ERROR, "bias", bias=self._to_unit(best, scores[best][1]),
+                      message=f"{best}: biased (isolated; the next best, {second}, leaves {margin:.0f} more unexplained)")
+            self._isolated_bias[best] = self.status[best].bias
+            self._frames.clear()
+            return
+        self._suspected = True
+        if self._ref is None:
+            self._ref = tried[0][4]          # the earliest onset's: what is held is from before it
+        named = [x for x in ranked[:3] if x != "none"]
+        for c in named:
+            if self.status[c].level == OK:
+                self._set(c, WARN, "bias", bias=self._to_unit(c, scores[c][1]),
+                          message=f"sensor fault detected, not isolated: {', '.join(named)} explain it alike; "
+                          "estimates held at their values before it")
+
+    def _lasting(self, frames: list, trial) -> bool:
+        """Whether the winner's change has lasted PERSIST frames and is there in the last half of
+        them still (its parity direction, three standard deviations): a burst is not a bias."""
+        ranked, scores, _, _, _, k0 = trial
+        c = ranked[0]
+        if c == "none" or len(frames) - k0 < PERSIST:
+            return False
+        v = self._ps.direction(c)
+        late = np.array([f[1] for f in frames[-PERSIST // 2:]]).mean(axis=0)
+        along = float(v @ late) / float(np.linalg.norm(v))
+        return along * math.copysign(1.0, scores[c][1]) > 3.0 / math.sqrt(PERSIST // 2)
+
+    def _scores(self, frames: list, k0: int):
+        """(hypotheses ranked, their (unexplained chi-square, bias), the best's fit, its margin,
+        the unknowns before) of the change at frame ``k0``."""
+        post, pre = frames[k0:], frames[max(0, k0 - LONG_WINDOW):k0]
+        ps = self._ps
+        D_ref = np.mean([f[2] for f in pre[-WINDOW:]], axis=0) if self._ref is None else self._ref
+
+        def referred(f):
+            return np.linalg.solve(ps.L, f[0] + self._J @ (f[2] - D_ref))
+
+        d = np.mean([referred(f) for f in post], axis=0) - np.mean([referred(f) for f in pre], axis=0)
+        scale = 1.0 / len(post) + 1.0 / len(pre)
+        total = float(d @ d) / scale
+        scores = {"none": (total, 0.0)}
+        for c in JUDGED:
+            a = np.linalg.solve(ps.L, ps.column(c))
+            b = float(a @ d) / float(a @ a)
+            # a sensor that could explain the change only with an absurd bias is no candidate (Np moves
+            # T45 like a T45 bias does, by 1 K per 5 % of Np)
+            if abs(self._to_unit(c, b)) > BIAS_MAX * noise_sd(c, self._model.get(c, 1.0), self.noise):
+                continue
+            scores[c] = (total - float(a @ d) ** 2 / float(a @ a) / scale, b)
+        ranked = sorted(scores, key=lambda c: scores[c][0])
+        if ranked[0] == "none":
+            ranked = ranked[1:] + ["none"]
+        fit = scores[ranked[0]][0]
+        margin = scores[ranked[1]][0] - fit if len(ranked) > 1 else math.inf
+        return ranked, scores, fit, margin, D_ref, k0
+
+    def _follow(self, c: str, z: np.ndarray) -> None:
+        """An isolated bias, followed: what is left of it in the last window's parity mean is
+        added. One that keeps moving, by more than its noise since it was isolated, is a drift."""
+        if len(z) < WINDOW:
+            return
+        v = self._ps.direction(c)
+        left = float(v @ z[-WINDOW:].mean(axis=0)) / float(v @ v)
+        if abs(left) * math.sqrt(WINDOW) * float(np.linalg.norm(v)) <= 3.0:     # within the window's noise
+            return
+        st = self.status[c]
+        bias = st.bias + self._to_unit(c, left)
+        moved = abs(bias - self._isolated_bias.get(c, st.bias)) > 3.0 * noise_sd(c, self._model.get(c, 1.0), self.noise)
+        self.status[c] = replace(st, bias=bias, kind="drift" if moved else st.kind,
+                                 message=f"{c}: {'drifting' if moved else 'biased'} (isolated), {bias:+.4g} taken off")
+        self._frames.clear()
+
+    def _to_unit(self, c: str, b: float) -> float:
+        """A bias in the residuals' units (ln, or % for a speed) in the channel's unit."""
+        if c in SPEEDS:
+            return b
+        m = self._model.get(c, math.nan)
+        return m * (math.exp(b) - 1.0)
+
+    def _set(self, c: str, level: int, kind: str = "", bias: float = 0.0, message: str = "") -> None:
+        self.status[c] = SensorStatus(level, kind if level else "", bias, self._t if level else math.nan, message)
+
+    def report(self) -> dict[str, SensorStatus]:
+        """Every channel's status now."""
+        return dict(self.status)

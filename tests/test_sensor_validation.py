@@ -1,0 +1,92 @@
+"""Sensor validation (issue 35): each kind of fault injected on a short level flight is found,
+named and accommodated; a flight without one raises nothing and changes nothing."""
+
+import math
+
+import numpy as np
+import pytest
+
+from turboshaft.adaptive import AdaptiveModel
+from turboshaft.control.scenario import Scenario
+from turboshaft.errors import MeasurementError
+from turboshaft.plant import Plant
+from turboshaft.sensor_faults import SensorFault
+from turboshaft.sensor_validation import ERROR, OK, WARN
+from turboshaft.sensors import SensorModel
+from turboshaft.signals import ESTIMATED
+
+ONSET = 25.0          # after the deterioration at 2 s has settled
+TRUTH = {"D_com": -0.015, "D_gas": -0.02, "D_pow": 0.015}
+
+
+def _fly(fault=None, duration=36.0, method="mrr", validate=True):
+    sc = Scenario(name="level", duration=duration, altitude=300.0, speed=25.0, health_events=[(2.0, dict(TRUTH))],
+                  sensor_events=[(ONSET, fault)] if fault else [])
+    plant = Plant(sc, SensorModel(seed=1))
+    am = AdaptiveModel(method=method, validate_sensors=validate)
+    out = []
+    for f in [plant.frame, *plant.run()]:
+        try:
+            out.append((f.t, am.update(f.measurements)))
+        except MeasurementError:
+            out.append((f.t, None))
+    return out
+
+
+def _found(run, channel, level=ERROR):
+    """(the first time [s] after the onset the channel reaches ``level``, its level and kind there)."""
+    for t, r in run:
+        if r is not None and r.sensors[channel].level >= level:
+            return t - ONSET, r.sensors[channel].level, r.sensors[channel].kind
+    return None
+
+
+@pytest.fixture(scope="module")
+def clean():
+    return _fly()
+
+
+def test_a_flight_without_a_fault_raises_nothing_and_changes_nothing(clean):
+    assert all(r is not None and not r.held and all(st.level == OK for st in r.sensors.values()) for _, r in clean)
+    off = _fly(validate=False)
+    np.testing.assert_array_equal([[r.health[k] for k in ESTIMATED] for _, r in clean],
+                                  [[r.health[k] for k in ESTIMATED] for _, r in off])
+
+
+@pytest.mark.parametrize("fault, channel, kind, latency", [
+    (SensorFault("T45", "stuck"), "T45", "stuck", 1.0),
+    (SensorFault("p3", "dropout"), "p3", "dropout", 0.1),
+    (SensorFault("T45", "bias", sigma=10.0), "T45", "bias", 2.0),
+    (SensorFault("T3", "bias", sigma=-5.0), "T3", "bias", 5.0),
+    (SensorFault("T2", "spikes", sigma=10.0, rate=0.1), "T2", "spikes", 5.0),
+])
+def test_each_kind_is_isolated_and_the_estimate_stays_right(clean, fault, channel, kind, latency):
+    run = _fly(fault)
+    found = _found(run, channel)
+    assert found is not None, f"{fault.describe()} not found"
+    t, level, got = found
+    assert level == ERROR and got == kind and 0.0 <= t <= latency, found
+    # nothing else is blamed; the estimate after it is as good as the same flight's without the fault
+    last = run[-1][1]
+    assert [c for c, st in last.sensors.items() if st.level] == [channel]
+    est = np.mean([[r.health[k] for k in ESTIMATED] for tt, r in run if r is not None and tt > ONSET + 6], axis=0)
+    ref = np.mean([[r.health[k] for k in ESTIMATED] for tt, r in clean if tt > ONSET + 6], axis=0)
+    assert np.abs(est - ref).max() < 0.002, (est, ref)
+    assert sum(r is None for _, r in run) == 0                     # accommodated, not refused
+    if kind == "bias":
+        assert last.sensors[channel].bias == pytest.approx(fault.sigma * 1.0, rel=0.35)   # K: the noise is 1 K
+
+
+def test_a_fault_that_cannot_be_isolated_holds_the_estimate_and_says_so():
+    run = _fly(SensorFault("p44", "bias", sigma=10.0), duration=50.0)
+    flagged = [(t, r) for t, r in run if r is not None and any(st.level for st in r.sensors.values())]
+    assert flagged, "a 10-sigma p44 bias was not detected"
+    t, r = flagged[-1]                    # the flight's end: what the fault has come to
+    levels = {c: st.level for c, st in r.sensors.items() if st.level}
+    if WARN in levels.values():           # suspected, not isolated: held and said so
+        assert r.held and any("not isolated" in w for w in r.warnings)
+    else:
+        assert levels == {"p44": ERROR}
+    est = np.array([r.health[k] for k in ESTIMATED])
+    assert np.abs(est - np.array([TRUTH[k] for k in ESTIMATED])).max() < 0.004
+    assert not math.isnan(r.HPP)
