@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from turboshaft_interfaces.msg import (
     AdaptiveOutput,
     EngineMeasurements,
@@ -82,3 +83,21 @@ def output_msg(result, t: Time) -> AdaptiveOutput:
     msg.header.stamp = t
     msg.header.frame_id = "engine"
     return msg
+
+
+#: DiagnosticStatus levels of the sensor validation's (sensor_validation.OK, WARN, ERROR)
+_SENSOR_LEVELS = (b"\x00", b"\x01", b"\x02")
+
+
+def sensor_statuses(sensors: dict) -> list:
+    """One DiagnosticStatus per channel of a result's ``sensors`` (SensorStatus): name
+    ``adaptive_model/sensor/<channel>``, level OK / WARN (suspected) / ERROR (isolated), its
+    message, and kind, bias [the channel's unit] and since [s] as values."""
+    out = []
+    for c, st in sensors.items():
+        d = DiagnosticStatus(level=_SENSOR_LEVELS[st.level], name=f"adaptive_model/sensor/{c}", hardware_id="slave",
+                             message=st.message or "ok")
+        d.values = [KeyValue(key="kind", value=st.kind or "none"), KeyValue(key="bias", value=f"{st.bias:.6g}"),
+                    KeyValue(key="since_s", value="" if st.since != st.since else f"{st.since:.2f}")]
+        out.append(d)
+    return out

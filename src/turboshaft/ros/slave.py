@@ -86,6 +86,7 @@ class AdaptiveModelNode(Node):
         self.outside_frames = 0
         self.status = (DiagnosticStatus.OK, "waiting for measurements")
         self._last_diag, self._diag_key = -1e9, None
+        self._sensor_key, self._sensor_sent = None, -1e9
         self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
                                f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready")
 
@@ -136,7 +137,12 @@ class AdaptiveModelNode(Node):
         self.frames += 1
         self.pub_health.publish(convert.health_estimate_msg(result, msg.header.stamp, self.method))
         self.pub_out.publish(convert.output_msg(result, msg.header.stamp))
-        if not result.in_envelope:
+        self._sensor_diag(result)
+        if result.held:
+            self._diag(DiagnosticStatus.WARN, "sensor fault suspected, not isolated: estimates held at their values "
+                       "before it; " + "; ".join(w for w in result.warnings if "not isolated" in w)[:300],
+                       frames=self.frames)
+        elif not result.in_envelope:
             self.outside_frames += 1
             self._diag(DiagnosticStatus.WARN, "operating point outside the trained envelope: "
                        + ("; ".join(result.outside) or "(no channel named)"),
@@ -146,6 +152,19 @@ class AdaptiveModelNode(Node):
         else:
             self._diag(DiagnosticStatus.OK, "estimating", frames=self.frames, faults=self.faults,
                        compute_us=f"{result.compute_time * 1e6:.1f}", model_us=f"{result.model_time * 1e6:.0f}")
+
+    def _sensor_diag(self, result) -> None:
+        """One DiagnosticStatus per sensor (``adaptive_model/sensor/<channel>``: OK; WARN suspected;
+        ERROR isolated, with the kind, the bias taken off and since when), sent when any changes
+        and at least every DIAG_PERIOD."""
+        key = tuple((c, st.level, st.kind) for c, st in result.sensors.items())
+        now = time.monotonic()
+        if not key or (key == self._sensor_key and now - self._sensor_sent < DIAG_PERIOD):
+            return
+        self._sensor_key, self._sensor_sent = key, now
+        arr = DiagnosticArray(status=convert.sensor_statuses(result.sensors))
+        arr.header.stamp = self.last_stamp
+        self.pub_diag.publish(arr)
 
     def _check_ready(self) -> None:
         """Timer, until the graph is ready: subscribe to the measurements once this node's
