@@ -47,7 +47,7 @@ from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
 from turboshaft.estimation.quasi_steady import QuasiSteady
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, RELATIVE, noise_sd
 
 OK, WARN, ERROR = 0, 1, 2
 LEVELS = ("OK", "WARN", "ERROR")
@@ -88,6 +88,9 @@ REFRESH, REFRESH_NG = 100, 2.0
 JUDGED = CH
 _IDX = {c: i for i, c in enumerate(CHANNELS)}
 _NG, _NP = _IDX["Ng"], _IDX["Np"]
+_CH_IDX = np.array([_IDX[c] for c in CH])
+#: the history kept: two long windows
+_ZRING = 2 * LONG_WINDOW
 #: the least-squares line through SPIKE_BASE readings, evaluated one frame on (weights), and the
 #: standard deviation of its miss of a white-noise reading, in the noise's sigma
 _K = np.arange(SPIKE_BASE) - (SPIKE_BASE - 1) / 2
@@ -112,10 +115,14 @@ class SensorValidation:
     def __init__(self, frame_period: float = 0.05, noise: dict | None = None):
         self.dt = frame_period
         self.noise = dict(noise or DEFAULT_NOISE)
+        self._sd_abs = np.array([noise_sd(c, 0.0, self.noise) if c not in RELATIVE else 0.0 for c in CHANNELS])
+        self._sd_rel = np.array([noise_sd(c, 1.0, self.noise) if c in RELATIVE else 0.0 for c in CHANNELS])
         self.reset()
 
     def reset(self) -> None:
         self.status = {c: SensorStatus() for c in CHANNELS}
+        self._selfish = np.zeros(len(CHANNELS), bool)      # a channel whose own test holds it (dropout, stuck)
+        self._biased: str | None = None                     # the channel whose bias is followed
         self._suspected = False
         self._n = 0
         self._t = 0.0
@@ -129,7 +136,10 @@ class SensorValidation:
         self._model: dict[str, float] = {}           # the onboard model's channels, last frame
         self._ps: ParitySpace | None = None
         self._ps_at = (-10**9, math.nan)
-        self._frames: deque = deque(maxlen=2 * LONG_WINDOW)   # (r, z, the unknowns the model ran on)
+        self._frames: deque = deque(maxlen=_ZRING)   # (r, z, the unknowns the model ran on)
+        self._zring = np.zeros((_ZRING, 2))
+        self._clear_history()
+        self._Dv: np.ndarray | None = None           # the stage's own health, where the estimator's is far off
         self._qs = QuasiSteady(self.dt)
         self._ref: np.ndarray | None = None          # the unknowns held from before a change
         self._isolated_bias: dict[str, float] = {}
@@ -145,6 +155,9 @@ class SensorValidation:
         self.status, self._buf, self._last_raw, self._repeat = dict(status), buf.copy(), last_raw.copy(), repeat.copy()
         self._spikes = {c: deque(v, maxlen=8) for c, v in spikes.items()}
         self._pending = set(pending)
+        self._selfish = np.array([self.status[c].kind in ("dropout", "stuck") for c in CHANNELS])
+        self._biased = next((c for c, st in self.status.items() if st.kind in ("bias", "drift") and st.level == ERROR),
+                            None)
 
     @property
     def hold(self) -> bool:
@@ -203,8 +216,10 @@ class SensorValidation:
         self._repeat = np.where(same, self._repeat + 1, 0)
         self._last_raw = np.where(nan, self._last_raw, x)
         moving = int(np.sum(~same & ~nan))        # a noise-free source repeats every channel
-        for c in CHANNELS:
-            i, st = _IDX[c], self.status[c]
+        look = nan | (self._repeat + 1 >= STUCK_FRAMES) | self._selfish
+        for i in np.flatnonzero(look):
+            c = CHANNELS[i]
+            st = self.status[c]
             if nan[i]:
                 if st.kind != "dropout":
                     self._set(c, ERROR, "dropout", message=f"{c}: no reading")
@@ -216,7 +231,7 @@ class SensorValidation:
         spike = np.zeros(len(x), bool)
         if self._count < SPIKE_BASE:
             return spike
-        sd = np.array([noise_sd(c, v, self.noise) if not math.isnan(v) else 0.0 for c, v in zip(CHANNELS, x)])
+        sd = np.where(nan, 0.0, self._sd_abs + self._sd_rel * np.abs(np.nan_to_num(x)))
         off = (sd > 0) & (np.abs(x - self._line()) > SPIKE_Z * _LINE_SD * sd) & ~nan
         # last frame's lone outlier, back on the line now: a spike (still off: the reading moved)
         for c in self._pending:
@@ -277,44 +292,61 @@ class SensorValidation:
             cov = residual_covariance(s.y, s.J_op, self.noise)
             self._ps = ParitySpace(s.J, cov, s.J_op)
             self._J = s.J
+            self._Linv = np.linalg.inv(self._ps.L)
             W = np.linalg.inv(cov)
             self._G = np.linalg.solve(s.J.T @ W @ s.J, s.J.T @ W)
             self._ps_at = (self._n, float(x[_NG]))
         if not steady:
             return
-        meas = np.log([x[_IDX[c]] for c in CH])
+        meas = np.log(x[_CH_IDX])
         r = meas - ln_gas(state)
         D = np.array([*(getattr(health, n) for n in ESTIMATED), day])
-        for _ in range(3):
-            if float(np.linalg.norm(np.linalg.solve(self._ps.L, r))) <= LINEAR:
-                break
+        if float(np.linalg.norm(self._Linv @ r)) > LINEAR or self._Dv is not None:
             # the estimator's model is far off the gas path (a direct estimator off its training):
-            # its second-order terms would leak into the parity space; solved again where the
-            # residuals' least-squares step puts it (up to three steps)
-            D = D + self._G @ r
+            # its second-order terms would leak into the parity space. The residuals are taken
+            # against the model at a health of the stage's own, one least-squares step a frame
+            if self._Dv is None:
+                self._Dv = D + self._G @ r
+            D = self._Dv.copy()
             D[:3] = np.clip(D[:3], -HEALTH_CLIP, HEALTH_CLIP)
             try:
                 fit = engine.trim_at_speed(FlightCondition(cond.altitude, cond.speed, float(D[3])), x[_NG], x[_NP],
+                                           tol=1e-7, max_iter=2, accept=1e-4,
                                            health=Health(**dict(zip(ESTIMATED, map(float, D[:3])))))
             except TurboshaftError:
+                self._Dv = None
                 return
             r = meas - ln_gas(fit)
-        z = self._ps.z(r)
+            self._Dv = D + self._G @ r
+            if float(np.linalg.norm(self._Linv @ (meas - ln_gas(state)))) <= LINEAR / 2:
+                self._Dv = None          # the estimator's own model explains the gas path again
+        z = self._ps.N.T @ (self._Linv @ r)
         size = float(np.linalg.norm(z))
         if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP
             z = z * (Z_CLIP / size)
-        self._frames.append((r, z, D))
+        self._push(r, z, D)
         self._decide()
 
+    def _push(self, r, z, D) -> None:
+        """A quasi-steady frame into the history, and the windows' running sums."""
+        k = self._zn % _ZRING
+        for w in (WINDOW, LONG_WINDOW):
+            if self._zn >= w:
+                self._zsum[w] -= self._zring[(self._zn - w) % _ZRING]
+            self._zsum[w] += z
+        self._zring[k] = z
+        self._zn += 1
+        self._frames.append((r, z, D))
+
+    def _window(self, w: int) -> np.ndarray | None:
+        """The mean parity residual of the last ``w`` quasi-steady frames (None: fewer yet)."""
+        return self._zsum[w] / w if min(self._zn, len(self._frames)) >= w else None
+
     def _decide(self) -> None:
-        frames = list(self._frames)
-        z = np.array([f[1] for f in frames])
-        stats = [(w, len(z[-w:]) * float(np.sum(z[-w:].mean(axis=0) ** 2))) for w in (WINDOW, LONG_WINDOW)
-                 if len(z) >= w]
+        stats = [(w, w * float(m @ m)) for w in (WINDOW, LONG_WINDOW) for m in [self._window(w)] if m is not None]
         fired = [(w, s) for w, s in stats if s > DETECT]
-        active = [c for c, st in self.status.items() if st.kind in ("bias", "drift")]
-        if active:                      # follow the isolated bias: what of it is left shows in the parity space
-            self._follow(active[0], z)
+        if self._biased is not None:     # follow the isolated bias: what of it is left shows in the parity space
+            self._follow(self._biased)
             return
         if not fired:
             if self._suspected and stats and max(s for _, s in stats) < DETECT / 4:
@@ -322,8 +354,7 @@ class SensorValidation:
                 for c in [c for c, st in self.status.items() if st.level == WARN]:
                     self._set(c, OK)
             return
-        w = fired[0][0]
-        self._isolate(frames, w)
+        self._isolate(list(self._frames), fired[0][0])
 
     def _isolate(self, frames: list, w: int) -> None:
         """Score each sensor's hypothesis on the change since its onset against the frames before,
@@ -348,7 +379,7 @@ class SensorValidation:
             self._set(best, ERROR, "bias", bias=self._to_unit(best, scores[best][1]),
                       message=f"{best}: biased (isolated; the next best, {second}, leaves {margin:.0f} more unexplained)")
             self._isolated_bias[best] = self.status[best].bias
-            self._frames.clear()
+            self._clear_history()
             return
         self._suspected = True
         if self._ref is None:
@@ -401,13 +432,14 @@ class SensorValidation:
         margin = scores[ranked[1]][0] - fit if len(ranked) > 1 else math.inf
         return ranked, scores, fit, margin, D_ref, k0
 
-    def _follow(self, c: str, z: np.ndarray) -> None:
+    def _follow(self, c: str) -> None:
         """An isolated bias, followed: what is left of it in the last window's parity mean is
         added. One that keeps moving, by more than its noise since it was isolated, is a drift."""
-        if len(z) < WINDOW:
+        m = self._window(WINDOW)
+        if m is None:
             return
         v = self._ps.direction(c)
-        left = float(v @ z[-WINDOW:].mean(axis=0)) / float(v @ v)
+        left = float(v @ m) / float(v @ v)
         if abs(left) * math.sqrt(WINDOW) * float(np.linalg.norm(v)) <= 3.0:     # within the window's noise
             return
         st = self.status[c]
@@ -416,6 +448,11 @@ class SensorValidation:
         self.status[c] = replace(st, bias=bias, kind="drift" if moved else st.kind,
                                  message=f"{c}: {'drifting' if moved else 'biased'} (isolated), {bias:+.4g} taken off")
         self._frames.clear()
+
+    def _clear_history(self) -> None:
+        self._frames.clear()
+        self._zn = 0
+        self._zsum = {w: np.zeros(2) for w in (WINDOW, LONG_WINDOW)}
 
     def _to_unit(self, c: str, b: float) -> float:
         """A bias in the residuals' units (ln, or % for a speed) in the channel's unit."""
@@ -426,6 +463,9 @@ class SensorValidation:
 
     def _set(self, c: str, level: int, kind: str = "", bias: float = 0.0, message: str = "") -> None:
         self.status[c] = SensorStatus(level, kind if level else "", bias, self._t if level else math.nan, message)
+        self._selfish[_IDX[c]] = self.status[c].kind in ("dropout", "stuck")
+        self._biased = next((c for c, st in self.status.items() if st.kind in ("bias", "drift") and st.level == ERROR),
+                            None)
 
     def report(self) -> dict[str, SensorStatus]:
         """Every channel's status now."""
