@@ -30,7 +30,10 @@ so — a frozen estimate is better than a wrong one. Every channel's status
 (:class:`SensorStatus`: OK, WARN suspected, ERROR isolated, with the kind, the estimated bias
 and since when) goes out with each result.
 
-Why one file of some 330 lines: the self-tests, the model-based test and the accommodation share
+What the channels allow, what was tried and what each kind of fault measured:
+``docs/design/sensor-validation.md``.
+
+Why one file of some 450 lines: the self-tests, the model-based test and the accommodation share
 each channel's status and the frame's history; apart, each would reach into the others' state.
 """
 
