@@ -50,7 +50,7 @@ from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
 from turboshaft.estimation.quasi_steady import QuasiSteady
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, RELATIVE, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, RELATIVE, UNITS, noise_sd
 
 OK, WARN, ERROR = 0, 1, 2
 LEVELS = ("OK", "WARN", "ERROR")
@@ -110,6 +110,11 @@ class SensorStatus:
     bias: float = 0.0              # the estimated bias taken off [the channel's unit]
     since: float = math.nan        # frame time [s] it was found
     message: str = ""
+
+    def describe(self, channel: str) -> str:
+        """``T45 ERROR bias +9.8 K since 25.5 s``: one line, as published."""
+        amount = f" {self.bias:+.4g} {UNITS[channel]}" if self.kind in ("bias", "drift") else ""
+        return f"{channel} {LEVELS[self.level]} {self.kind}{amount} since {self.since:.2f} s"
 
 
 class SensorValidation:

@@ -33,6 +33,12 @@ def test_a_biased_thermocouple_is_found_and_reported_per_sensor(tmp_path, ros_do
     out = launch(str(scenario), str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
                  timeout=300)
     assert out["status"] == "ok", out["reason"]
+    r = out["results"]          # the result table: what was injected, what was found
+    assert r["sensor_faults_injected"][0].startswith("T45 bias +10 sigma since 25")
+    assert len(r["sensor_faults_found"]) == 1 and r["sensor_faults_found"][0].startswith("T45 ERROR")
+    from turboshaft.ros.results import format_results
+
+    assert "sensors: injected T45 bias" in format_results(r)
     from rosbags.highlevel import AnyReader
 
     with AnyReader([bag]) as reader:

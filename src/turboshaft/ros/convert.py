@@ -79,7 +79,8 @@ def health_estimate_msg(result, t: Time, method: str) -> HealthEstimate:
 
 def output_msg(result, t: Time) -> AdaptiveOutput:
     msg = AdaptiveOutput(ng_pct=float(result.Ng), np_pct=float(result.Np), smc=float(result.SMC),
-                         hpp=float(result.HPP), valid=bool(result.valid))
+                         hpp=float(result.HPP), valid=bool(result.valid), held=bool(getattr(result, "held", False)),
+                         sensor_faults=[st.describe(c) for c, st in getattr(result, "sensors", {}).items() if st.level])
     msg.header.stamp = t
     msg.header.frame_id = "engine"
     return msg

@@ -82,6 +82,11 @@ def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float
         "compute_us_median": float(np.median([m.compute_time for m in he.values()]) * 1e6),
         "frames_outside_envelope": sum(1 for m in he.values() if not m.in_envelope),
         "foreign": foreign,
+        # sensor faults: what the host injected (its truth at the end), what the slave found (its
+        # last output), and how many frames it held its estimates (bags from before have neither)
+        "sensor_faults_injected": list(getattr(st[k_end], "sensor_faults", [])),
+        "sensor_faults_found": list(getattr(ou[max(ou)], "sensor_faults", [])) if ou else [],
+        "frames_held": sum(1 for m in ou.values() if getattr(m, "held", False)),
     }
 
 
@@ -101,6 +106,9 @@ def format_results(r: dict) -> str:
              f"SMC real {r['SMC_r']:.4f} adaptive {r['SMC']:.4f}   "
              f"HPP real {r['HPP_r'] / 1e3:.2f} kW adaptive {r['HPP'] / 1e3:.2f} kW   E2_max {r['E2_max_pct']:.2f} %   "
              f"estimator {r['compute_us_median']:.1f} us per frame (median)"]
+    if r.get("sensor_faults_injected") or r.get("sensor_faults_found"):
+        lines.append(f"sensors: injected {'; '.join(r['sensor_faults_injected']) or 'none'}; found "
+                     f"{'; '.join(r['sensor_faults_found']) or 'none'}; {r.get('frames_held', 0)} frames held")
     if alien:
         lines.append("FOREIGN messages (not at one of the host's frames; left out of every figure): "
                      + ", ".join(f"{t} {n}" for t, n in alien.items()))
