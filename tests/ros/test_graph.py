@@ -143,8 +143,12 @@ def test_slave_faults_are_diagnosed_and_the_last_estimate_held(tmp_path, ros_dom
     assert slave.returncode == 0, log
     assert len(health) == 5                                   # an answer for every frame, none lost
     first, nan_frame, inf_frame = health[0].health, health[1].health, health[2].health
-    assert nan_frame.d_com == first.d_com and inf_frame.d_gas == first.d_gas   # last good estimate held
+    # a NaN is a channel without its sensor (issue 35): it reads the onboard model's value and the
+    # frame is estimated; an infinite reading is refused, the last estimate held
+    assert abs(nan_frame.d_com - first.d_com) < 1e-3 and inf_frame.d_gas == nan_frame.d_gas
     assert first.d_com == pytest.approx(-0.02, abs=0.003)
+    assert any(st.name == "adaptive_model/sensor/T45" and st.level == b"\x02" and "no reading" in st.message
+               for _, arr in diags for st in arr.status)
     levels = [(t, st.level, st.message) for t, arr in diags for st in arr.status]
     assert any(lv == b"\x02" and "not finite" in msg for _, lv, msg in levels)          # ERROR on NaN/inf
     assert any(lv == b"\x01" and "outside the trained envelope" in msg for _, lv, msg in levels)
