@@ -141,7 +141,8 @@ def test_simulate_interrupted_keeps_every_frame_computed(tmp_path, ctrl_c_reache
                          preexec_fn=ctrl_c_reaches_it)
     deadline = time.monotonic() + 120          # until frames are being written (a fixed 6 s caught it
     while time.monotonic() < deadline:         # still importing on a loaded machine)
-        if any(f.name != "long.toml" and f.stat().st_size > 40_000 for f in tmp_path.iterdir()):
+        # 100 frames' rows are some 60 kB (a row is ~600 bytes): wait for more than that is written
+        if any(f.name != "long.toml" and f.stat().st_size > 90_000 for f in tmp_path.iterdir()):
             break
         time.sleep(0.1)
     p.send_signal(signal.SIGINT)
