@@ -141,6 +141,7 @@ class SensorValidation:
         self._repeat = np.zeros(m, int)
         self._spikes = {c: deque(maxlen=8) for c in CHANNELS}
         self._pending: set[str] = set()
+        self._line_now = np.full(len(CHANNELS), np.nan)   # this frame's line through each channel
         self._model: dict[str, float] = {}           # the onboard model's channels, last frame
         self._ps: ParitySpace | None = None
         self._ps_at = (-10**9, math.nan)
@@ -201,7 +202,7 @@ class SensorValidation:
                 out[i] = self._model.get(c, self._last_good(i))
             elif st.level == ERROR and st.kind in ("bias", "drift"):
                 out[i] = x[i] - st.bias
-        out[spike] = self._line()[spike]
+        out[spike] = self._line_now[spike]
         self._keep(out)
         return out
 
@@ -240,7 +241,8 @@ class SensorValidation:
         if self._count < SPIKE_BASE:
             return spike
         sd = np.where(nan, 0.0, self._sd_abs + self._sd_rel * np.abs(np.nan_to_num(x)))
-        off = (sd > 0) & (np.abs(x - self._line()) > SPIKE_Z * _LINE_SD * sd) & ~nan
+        self._line_now = self._line()          # once a frame: the spike test and its replacement
+        off = (sd > 0) & (np.abs(x - self._line_now) > SPIKE_Z * _LINE_SD * sd) & ~nan
         # last frame's lone outlier, back on the line now: a spike (still off: the reading moved)
         for c in self._pending:
             if not off[_IDX[c]]:

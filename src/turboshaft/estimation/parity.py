@@ -58,21 +58,17 @@ def sensitivities(engine, cond: FlightCondition, ng: float, np_: float, health: 
     at the point. ``channels``: the residual channels (any engine-state attribute, e.g. ``Wf``
     beside :data:`CH`). A TurboshaftError where the engine has no steady state there."""
     health = health or Health()
-
-    def ln_gas(state):
-        return np.log([getattr(state, c) for c in channels])
-
     base = engine.trim_at_speed(cond, ng, np_, health=health)
-    y0 = ln_gas(base)
+    y0 = ln_gas(base, channels)
     J = []
     for name in ESTIMATED:
         step = HEALTH_STEP if name == "D_pow" else -HEALTH_STEP
         moved = health.replace(**{name: getattr(health, name) + step})
-        J.append((ln_gas(engine.trim_at_speed(cond, ng, np_, health=moved)) - y0) / step)
+        J.append((ln_gas(engine.trim_at_speed(cond, ng, np_, health=moved), channels) - y0) / step)
     warm = FlightCondition(cond.altitude, cond.speed, cond.delta_T + DAY_STEP)
-    J.append((ln_gas(engine.trim_at_speed(warm, ng, np_, health=health)) - y0) / DAY_STEP)
-    J_op = [(ln_gas(engine.trim_at_speed(cond, ng + SPEED_STEP, np_, health=health)) - y0) / SPEED_STEP,
-            (ln_gas(engine.trim_at_speed(cond, ng, np_ + SPEED_STEP, health=health)) - y0) / SPEED_STEP]
+    J.append((ln_gas(engine.trim_at_speed(warm, ng, np_, health=health), channels) - y0) / DAY_STEP)
+    J_op = [(ln_gas(engine.trim_at_speed(cond, ng + SPEED_STEP, np_, health=health), channels) - y0) / SPEED_STEP,
+            (ln_gas(engine.trim_at_speed(cond, ng, np_ + SPEED_STEP, health=health), channels) - y0) / SPEED_STEP]
     engine.trim_at_speed(cond, ng, np_, health=health)   # leave the warm start at the point
     return Sensitivities(np.array(J).T, np.array(J_op).T, np.exp(y0), base.T2)
 
