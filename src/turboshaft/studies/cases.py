@@ -9,7 +9,10 @@ Per point and sensor seed (JSON keys): ``name``, ``H``, ``Vx``, ``method``, ``se
 paper's E1), ``SMC_r``, ``SMC``, ``HPP_r``, ``HPP`` (truth and adaptive model, means of the last
 5 s), ``E2_max_pct``, ``compute_us_median``, ``compute_us_p99`` (estimator time per frame),
 ``response_time_s`` (:func:`.metrics.response_time`), ``model_us_median`` (onboard-model solve
-per frame), ``frames`` and ``filter`` (the adaptive loop's filter).
+per frame), ``frames`` and ``filter`` (the adaptive loop's filter). The time histories (``record``) carry the
+sensors' validation too: ``held`` (each frame: the estimate held, a fault suspected) and
+``sensor_changes`` (each change of a channel's status: ``[t, channel, level, kind, bias]``,
+:mod:`turboshaft.sensor_validation`), what :mod:`turboshaft.evaluation.faults` judges.
 
 :func:`run_seeds` runs one point with K sensor-noise seeds and summarizes each figure by its
 mean, spread and worst over the seeds: one seed cannot rank two methods.
@@ -125,8 +128,9 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
     am = AdaptiveModel(model if model is not None else build(method), method=method,
                        estimate_filter=estimate_filter, onboard=onboard)
     est, raw, smc, hpp, comp, mod, ng, np_, valid, inside = [], [], [], [], [], [], [], [], [], []
+    held, changes, status = [], [], {}
     refused = 0
-    for m in run.measurements:
+    for ti, m in zip(run.t, run.measurements):
         try:
             r = am.update(m)
         except MeasurementError as exc:      # as the slave does: counted, the last estimate held
@@ -138,6 +142,11 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
         raw.append([r.raw[k] for k in ESTIMATED])
         smc.append(r.SMC), hpp.append(r.HPP), comp.append(r.compute_time), mod.append(r.model_time)
         ng.append(r.Ng), np_.append(r.Np)
+        held.append(r.held)
+        for c, st in r.sensors.items():          # the sensors' validation: each change of a channel's status
+            if status.get(c, (0, "")) != (st.level, st.kind):
+                status[c] = (st.level, st.kind)
+                changes.append([float(ti), c, st.level, st.kind, float(st.bias)])
     t, est, truth = run.t, np.array(est), run.truth
     last = t > t[-1] - metrics.STEADY_WINDOW + 1e-9
     d_est = est[last].mean(axis=0)
@@ -163,7 +172,7 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
         out["history"] = {"t": t.tolist(), "D_est": est.tolist(), "D_raw": raw, "SMC": smc,
                           "SMC_r": run.SMC_r.tolist(), "HPP": hpp, "HPP_r": run.HPP_r.tolist(),
                           "Ng_r": run.Ng_r.tolist(), "Np_r": run.Np_r.tolist(), "Ng": ng, "Np": np_, "valid": valid,
-                          "in_envelope": inside,
+                          "in_envelope": inside, "held": held, "sensor_changes": changes,
                           "H": None if run.H_r is None else run.H_r.tolist(),
                           "Vx": None if run.Vx_r is None else run.Vx_r.tolist()}
     return out
