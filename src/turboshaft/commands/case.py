@@ -10,6 +10,7 @@ from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.registry import METHODS
 from turboshaft.fileio import to_stderr
+from turboshaft.sensor_faults import SensorFault
 
 NAMES = ("fig6", "fig7", "fig8", "table2", "table3", "all", "custom")
 
@@ -93,7 +94,33 @@ def _flight_rows(results: list[dict], seeds: int) -> list[str]:
         lines.append(f"{r['name']:<18}{r['method']:<10} | {e1['mean']:8.2f} ±{e1['std']:6.2f} ({e1['worst']:6.2f}) | "
                      f"{per:<34} | {hm['mean']:6.2f} ({hm['worst']:6.2f}) {hp['mean']:6.2f} | "
                      f"{sm['mean']:6.2f} ({sm['worst']:6.2f}) {sp['mean']:6.2f}")
+    for r in results:
+        lines += _fault_lines(r)
     return lines
+
+
+def _fault_lines(r: dict) -> list[str]:
+    """The sensor validation's verdict on each seed of one flight and method: what the first
+    fault event became (or, with none, the alarms raised)."""
+    out = []
+    for run in r["runs"]:
+        f = run["faults"]
+        if f["fault"] == "none":
+            if f["alarms"]:
+                a = f["false_alarm"]
+                out.append(f"  {r['name']} {r['method']} seed {run['seed']}: no fault injected, {f['alarms']} "
+                           f"alarm(s), the first {a[1]} {a[2]} at {a[0]:.2f} s")
+            continue
+        found = {"none": "not detected", "suspected": "detected, not isolated (the estimate held)"}.get(
+            f["found"], f"isolated as {f['found']} {f['found_kind']}" + ("" if f["channel_right"] else " (WRONG)"))
+        after = "" if f["window"] is None else (
+            f"; from {f['window'][0]:.1f} s: E1 {f['E1_pct']:.2f} %, HPP {f['HPP_err_max_pct']:.2f} %, SMC "
+            f"{f['SMC_err_max_pct']:.2f} % max, {f['held_share']:.0%} held")
+        det = "" if f["detected_s"] != f["detected_s"] else f", detected after {f['detected_s']:.2f} s"
+        iso = "" if f["isolated_s"] != f["isolated_s"] else f", isolated after {f['isolated_s']:.2f} s"
+        out.append(f"  {r['name']} {r['method']} seed {run['seed']}: {f['fault']} at {f['onset']:g} s: {found}"
+                   f"{det}{iso}{after}")
+    return out
 
 
 def run_flights(args, methods, log) -> int:
@@ -108,12 +135,34 @@ def run_flights(args, methods, log) -> int:
                               args.onboard, record_first=bool(args.plot), log=log)
     if args.plot:
         plot_flights(grouped, args.plot, log=log)
+        _plot_faults(grouped, flown, args.plot, log)
     if args.json:
         print(json.dumps(grouped, indent=1))
         return 0
     for line in _flight_rows(grouped, args.seeds):
         print(line)
     return 0
+
+
+def _plot_faults(grouped: list[dict], flown: list, path, log) -> None:
+    """With a sensor fault in a flight, its figure too (the first seed, against the same flight
+    without it), at PATH's stem + ``_fault`` (+ the flight and method with several)."""
+    from dataclasses import replace
+    from pathlib import Path
+
+    from turboshaft.reports.fault_report import plot_fault
+    from turboshaft.studies.faults import recorded
+
+    scenarios = {sc.name: sc for sc in flown}
+    for g in grouped:
+        sc, seed = scenarios[g["name"]], g["seeds"][0]
+        if not any(isinstance(f, SensorFault) for _, f in sc.sensor_events):
+            continue
+        out = Path(path)
+        out = out.with_name(f"{out.stem}_{g['name']}_{g['method']}_fault{out.suffix}" if len(grouped) > 1
+                            else f"{out.stem}_fault{out.suffix}")
+        plot_fault(recorded(sc, seed, g["method"]), recorded(replace(sc, sensor_events=[]), seed, g["method"]), out)
+        log(f"wrote {out}")
 
 
 def _points(args, log) -> list:

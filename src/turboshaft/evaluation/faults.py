@@ -14,7 +14,8 @@ went from OK to raised before the onset (each a false alarm).
 ``suspected`` (raised, held, never isolated), or ``none``; ``found_kind`` — its kind.
 ``channel_right`` / ``kind_right`` — against the truth (a sensor fault: the channel and its
 kind, ``bias`` and ``drift`` one family, as a drift is a bias that grows; a component fault or
-none: right when no sensor is named). ``window`` — ``[from, to]`` [s] judged after it:
+none: right when no sensor is named). ``bias_final`` — the bias the named channel has taken off
+in the last frame [its unit]. ``window`` — ``[from, to]`` [s] judged after it:
 from :data:`AFTER` past the isolation (past the onset when nothing was isolated) to the end;
 ``E1_pct`` (the paper's E1 of the mean estimate over it against the mean truth), ``HPP_err_max_pct``
 and ``SMC_err_max_pct`` (the onboard model against the real engine, per frame), ``held_share``
@@ -47,12 +48,14 @@ def _family(kind: str) -> str:
     return FAMILY.get(kind, kind)
 
 
-def score(t, changes, held, onset: float, truth: tuple[str, str] | None, est, d_true, hpp, power, smc, smc_true) -> dict:
+def score(t, changes, held, onset: float, truth: tuple[str, str] | None, est, d_true, hpp, power, smc, smc_true,
+          final: dict | None = None) -> dict:
     """One run's figures (the module's keys). ``t`` frame times [s]; ``changes`` the status changes
     ``[t, channel, level, kind, bias]``; ``held`` each frame's flag; ``onset`` [s] (of the fault,
     or the flight's end when none); ``truth`` ``(channel, kind)`` of a sensor fault, ``("component",
     name)`` of a component fault, None for none; ``est``, ``d_true`` frames x 3 (the health the
-    onboard model is corrected with, the true one); ``hpp``, ``power`` [W]; ``smc``, ``smc_true`` [1]."""
+    onboard model is corrected with, the true one); ``hpp``, ``power`` [W]; ``smc``, ``smc_true`` [1];
+    ``final`` each channel's ``[level, kind, bias]`` in the last frame (for ``bias_final``)."""
     t = np.asarray(t, float)
     held = np.asarray(held, bool)
     limit = onset if truth is not None else math.inf      # no fault: every alarm is false
@@ -77,7 +80,8 @@ def score(t, changes, held, onset: float, truth: tuple[str, str] | None, est, d_
            "detected_s": detect - onset if not math.isnan(detect) else math.nan,
            "isolated_s": iso[0] - onset if iso else math.nan,
            "found": found, "found_kind": iso[3] if iso else "", "channel_right": bool(channel_right),
-           "kind_right": bool(kind_right), "bias_found": iso[4] if iso else math.nan,
+           "kind_right": bool(kind_right),
+           "bias_final": float(final[iso[1]][2]) if iso and final and iso[1] in final else math.nan,
            "window": [float(start), float(t[-1])] if win.any() else None}
     out.update(window_figures(win, est, d_true, hpp, power, smc, smc_true, held))
     return out

@@ -113,15 +113,19 @@ def _markdown(runs, by, table, clean, seeds, clean_seeds, method, elapsed) -> li
                      f"{', '.join(short) or 'none'} |")
     lines += ["", "## Every fault", "",
               "| fault | runs | detected | isolated right | kind right | to detection [s] | to isolation [s] | "
-              "E1 after % | HPP after % | SMC after % | held | harmless |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "E1 after % | HPP after % | SMC after % | held | harmless | bias taken off at the end (median) |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in table.items():
         d, i = s["detected_s"], s["isolated_s"]
+        ch = label.split()[0]
+        taken = [r["bias_final"] for r in by[label] if r["found"] == ch and not math.isnan(r["bias_final"])]
+        taken = f"{np.median(taken):+.4g} {UNITS[ch]}" if taken and by[label][0]["kind"] in ("bias", "drift") else "—"
         lines.append(f"| {label} | {s['n']} | {s['detected']:.0%} | {s['isolated']:.0%} | {s['kind_right']:.0%} | "
                      f"{_s(d['median'])} ({_s(d['worst'])}) | {_s(i['median'])} ({_s(i['worst'])}) | "
                      f"{_s(s['E1_pct']['mean'])} ({_s(s['E1_pct']['worst'])}) | "
                      f"{_s(s['HPP_err_max_pct']['mean'])} ({_s(s['HPP_err_max_pct']['worst'])}) | "
                      f"{_s(s['SMC_err_max_pct']['mean'])} ({_s(s['SMC_err_max_pct']['worst'])}) | "
-                     f"{_pct(s['held_share']['mean'])} | {s['harmless']:.0%} |")
+                     f"{_pct(s['held_share']['mean'])} | {s['harmless']:.0%} | {taken} |")
     drifts = [r for r in runs if "sigma_at_isolation" in r]
     if drifts:
         at = [r["sigma_at_isolation"] for r in drifts]

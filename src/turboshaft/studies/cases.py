@@ -12,7 +12,8 @@ paper's E1), ``SMC_r``, ``SMC``, ``HPP_r``, ``HPP`` (truth and adaptive model, m
 per frame), ``frames`` and ``filter`` (the adaptive loop's filter). The time histories (``record``) carry the
 sensors' validation too: ``held`` (each frame: the estimate held, a fault suspected) and
 ``sensor_changes`` (each change of a channel's status: ``[t, channel, level, kind, bias]``,
-:mod:`turboshaft.sensor_validation`), what :mod:`turboshaft.evaluation.faults` judges.
+:mod:`turboshaft.sensor_validation`), ``sensor_final`` (each channel's ``[level, kind, bias]`` in
+the last frame), what :mod:`turboshaft.evaluation.faults` judges.
 
 :func:`run_seeds` runs one point with K sensor-noise seeds and summarizes each figure by its
 mean, spread and worst over the seeds: one seed cannot rank two methods.
@@ -173,6 +174,7 @@ def evaluate(run: PlantRun, method: str = "mrr", model=None, record: bool = Fals
                           "SMC_r": run.SMC_r.tolist(), "HPP": hpp, "HPP_r": run.HPP_r.tolist(),
                           "Ng_r": run.Ng_r.tolist(), "Np_r": run.Np_r.tolist(), "Ng": ng, "Np": np_, "valid": valid,
                           "in_envelope": inside, "held": held, "sensor_changes": changes,
+                          "sensor_final": {c: [st.level, st.kind, float(st.bias)] for c, st in r.sensors.items()},
                           "H": None if run.H_r is None else run.H_r.tolist(),
                           "Vx": None if run.Vx_r is None else run.Vx_r.tolist()}
     return out

@@ -1,0 +1,71 @@
+"""The fault suite (studies.faults, issue 35) on its own flights: a sensor bias is found, named and
+taken off; a deterioration step is not taken for a sensor fault; the report and ``case --scenario``
+say so. The figures are judged against the issue's targets, not against stored numbers."""
+
+import math
+
+import pytest
+
+from turboshaft.sensor_faults import KINDS
+from turboshaft.studies import faults as study
+
+
+def _fault(label):
+    return next(f for f in study.suite() if f.label == label)
+
+
+def test_the_suite_has_every_channel_kind_and_magnitude_with_component_steps_and_none():
+    suite = study.suite()
+    labels = [f.label for f in suite]
+    assert len(labels) == len(set(labels)) == len(study.CHANNELS) * (len(study.SIGMAS) + 4) + len(study.COMPONENT) + 1
+    kinds = {f.kind for f in suite if f.sensor is not None}
+    assert kinds == set(KINDS) - {"spikes"}
+    for f in suite:
+        if f.health is not None:       # a component step stays in the trained range
+            assert all(-0.03 - 1e-12 <= v <= 0.03 + 1e-12 for v in f.health.values())
+        sc = study.scenario_of(study.FLIGHTS["level"], f)
+        assert sc.duration == study.DURATION and len(sc.sensor_events) == (f.sensor is not None)
+
+
+@pytest.mark.slow
+def test_a_thermocouple_bias_is_isolated_at_once_and_taken_off():
+    r = study.run_one(study.FLIGHTS["level"], _fault("T45 bias +10 sigma"), seed=2)
+    assert r["found"] == "T45" and r["kind_right"] and r["false_alarm"] is None
+    assert r["isolated_s"] <= 2.0
+    assert r["E1_pct"] <= 2.0 and r["HPP_err_max_pct"] <= 2.0 and r["SMC_err_max_pct"] <= 3.0
+    # the bias it takes off at the end: 10 sigma of 1 K
+    assert 8.0 <= r["bias_final"] <= 12.0
+
+
+@pytest.mark.slow
+def test_a_deterioration_step_is_not_a_sensor_fault():
+    r = study.run_one(study.FLIGHTS["climb"], _fault("D_gas step -0.01"), seed=1)
+    assert r["found"] == "none" and r["channel_right"] and math.isnan(r["detected_s"])
+    assert r["E1_pct"] <= 2.0
+
+
+@pytest.mark.slow
+def test_case_scenario_judges_the_fault_of_a_flight_file(cli, tmp_path):
+    f = tmp_path / "fault.toml"
+    f.write_text('name = "t44_fault"\nduration = 60.0\n[initial]\naltitude = 300.0\nspeed = 25.0\n'
+                 '[[events]]\nt = 5.0\nhealth = { D_com = -0.015, D_gas = -0.02, D_pow = 0.015 }\n'
+                 '[[events]]\nt = 30.0\nsensor = { channel = "T44", kind = "stuck" }\n')
+    rc, out, err = cli("case", "--scenario", str(f), "--plot", str(tmp_path / "f.png"))
+    assert rc == 0, err
+    assert "T44 stuck at 30 s: isolated as T44 stuck, detected after" in out
+    assert (tmp_path / "f_fault.png").stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_the_report_tables_count_what_was_flown():
+    from turboshaft.evaluation.faults import summarize
+    from turboshaft.reports.fault_report import _markdown
+
+    runs = [study.run_one(study.FLIGHTS["level"], _fault(x), seed=0) for x in ("T3 dropout", "none")]
+    clean = [{"flight": "fig7", "seed": 0, "method": "mrr", "hours": 0.011, "alarms": 0, "first_alarm": None,
+              "held_frames": 0, "E1_max_pct": 1.0}]
+    by = {r["fault"]: [r] for r in runs}
+    text = "\n".join(_markdown(runs, by, {k: summarize(v) for k, v in by.items()}, clean, 1, 1, "mrr", 1.0))
+    assert "| dropout | 1 | 100% | 100% |" in text
+    assert "| T3 | 1 | 0 | 0 |" in text and "| none | 0 | 0 | 1 |" in text
+    assert "**0 alarm(s)** (0.00 per flight hour)" in text
