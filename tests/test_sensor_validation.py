@@ -90,3 +90,20 @@ def test_a_fault_that_cannot_be_isolated_holds_the_estimate_and_says_so():
     est = np.array([r.health[k] for k in ESTIMATED])
     assert np.abs(est - np.array([TRUTH[k] for k in ESTIMATED])).max() < 0.004
     assert not math.isnan(r.HPP)
+
+
+@pytest.mark.slow
+def test_a_bias_that_goes_away_leaves_the_channel_ok_and_the_health_right():
+    sc = Scenario(name="level", duration=60.0, altitude=300.0, speed=25.0, health_events=[(2.0, dict(TRUTH))],
+                  sensor_events=[(ONSET, SensorFault("T45", "bias", sigma=6.0)), (40.0, "T45")])
+    plant = Plant(sc, SensorModel(seed=1))
+    am = AdaptiveModel(method="mrr")
+    levels = [(f.t, am.update(f.measurements)) for f in [plant.frame, *plant.run()]]
+    during = [r.sensors["T45"].level for t, r in levels if 30.0 <= t < 40.0]
+    assert all(x == ERROR for x in during)
+    end = [r for t, r in levels if t >= 52.0]
+    assert all(r.sensors["T45"].level == OK for r in end), end[0].sensors["T45"]
+    est = np.mean([[r.health[k] for k in ESTIMATED] for r in end], axis=0)
+    from turboshaft.evaluation.metrics import e1_max_pct
+
+    assert e1_max_pct(est, [TRUTH[k] for k in ESTIMATED]) <= 2.0

@@ -83,6 +83,9 @@ ISOLATE_MARGIN = 25.0
 LINEAR = 10.0
 #: the largest bias a hypothesis may need, in standard deviations of the channel's noise
 BIAS_MAX = 60.0
+#: an isolated bias followed back to within this many standard deviations, having been twice as large,
+#: is gone: the channel is OK again (the fault cleared, the sensor replaced; a drift isolated young is not)
+CLEARED = 1.5
 #: frames between refreshes of the parity space (or sooner, when Ng moved by REFRESH_NG [%])
 REFRESH, REFRESH_NG = 100, 2.0
 #: the channels the model-based test names: the residual channels. Not the speeds: a 5-sigma bias
@@ -152,6 +155,8 @@ class SensorValidation:
         self._qs = QuasiSteady(self.dt)
         self._ref: np.ndarray | None = None          # the unknowns held from before a change
         self._isolated_bias: dict[str, float] = {}
+        self._settling: set[str] = set()             # isolated biases whose first correction is to come
+        self._peak: dict[str, float] = {}            # the largest size an isolated bias had [its unit]
 
     def state(self) -> tuple:
         """What a refused frame's :meth:`accommodate` touched (a refused frame never reaches
@@ -389,6 +394,7 @@ class SensorValidation:
             self._set(best, ERROR, "bias", bias=self._to_unit(best, scores[best][1]),
                       message=f"{best}: biased (isolated; the next best, {second}, leaves {margin:.0f} more unexplained)")
             self._isolated_bias[best] = self.status[best].bias
+            self._settling.add(best)
             self._clear_history()
             return
         self._suspected = True
@@ -444,7 +450,8 @@ class SensorValidation:
 
     def _follow(self, c: str) -> None:
         """An isolated bias, followed: what is left of it in the last window's parity mean is
-        added. One that keeps moving, by more than its noise since it was isolated, is a drift."""
+        added (the first correction completes the estimate made at isolation). One that keeps moving,
+        by more than three times its noise since, is a drift; one back within :data:`CLEARED` is gone."""
         m = self._window(WINDOW)
         if m is None:
             return
@@ -454,10 +461,20 @@ class SensorValidation:
             return
         st = self.status[c]
         bias = st.bias + self._to_unit(c, left)
-        moved = abs(bias - self._isolated_bias.get(c, st.bias)) > 3.0 * noise_sd(c, self._model.get(c, 1.0), self.noise)
+        sd = noise_sd(c, self._model.get(c, 1.0), self.noise)
+        self._frames.clear()
+        peak = self._peak[c] = max(self._peak.get(c, 0.0), abs(bias))
+        if abs(bias) <= CLEARED * sd and peak >= 2 * CLEARED * sd:   # it reads right again (repaired, cleared)
+            self._isolated_bias.pop(c, None)
+            self._peak.pop(c, None)
+            self._set(c, OK)
+            return
+        if c in self._settling:             # the first correction completes the estimate made at isolation
+            self._settling.discard(c)
+            self._isolated_bias[c] = bias
+        moved = abs(bias - self._isolated_bias.get(c, st.bias)) > 3.0 * sd
         self.status[c] = replace(st, bias=bias, kind="drift" if moved else st.kind,
                                  message=f"{c}: {'drifting' if moved else 'biased'} (isolated), {bias:+.4g} taken off")
-        self._frames.clear()
 
     def _clear_history(self) -> None:
         self._frames.clear()
