@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from dataclasses import dataclass, field, replace
 
 from turboshaft.engine.engine import TurboshaftEngine
@@ -35,6 +36,7 @@ from turboshaft.errors import MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
 from turboshaft.estimation.onboard import ACCEL_WINDOW, Inlet, OnboardModel
 from turboshaft.estimation.strategy import Estimate
+from turboshaft.sensor_validation import HISTORY as REWIND_FRAMES
 from turboshaft.sensor_validation import SensorValidation
 from turboshaft.signals import CHANNELS, ESTIMATED, Measurements
 from turboshaft.validation import FrameChecks, check_frame
@@ -99,6 +101,8 @@ class AdaptiveModel:
         self._validation_engine = TurboshaftEngine()     # its sensitivities: apart from the onboard model's warm start
         self._stages = (self.checks, self.inlet, self.onboard_model, self.estimation) + \
             ((self.sensors,) if self.sensors else ())
+        #: the stages that learn from the readings: what a sensor fault found late taught them is undone
+        self._learners = (self.inlet, self.onboard_model, self.estimation)
         self.reset()
 
     @property
@@ -117,6 +121,7 @@ class AdaptiveModel:
         for stage in self._stages:
             stage.reset()
         self.last = None
+        self._past: deque = deque(maxlen=REWIND_FRAMES)   # (frame number, the estimation's state before it)
 
     def update(self, frame) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result. A frame that fails a check of
@@ -128,10 +133,13 @@ class AdaptiveModel:
         try:
             if self.sensors is not None:
                 x = self.sensors.accommodate(x)
+                self._past.append((self.sensors.frame, [saved[self._stages.index(st)] for st in self._learners]))
             result = self._frame(x, check_frame(x))
         except MeasurementError:
             for stage, state in zip(self._stages, saved):
                 stage.restore(state)
+            if self._past and self.sensors is not None:
+                self._past.pop()
             raise
         self.last = result
         return result
@@ -163,11 +171,16 @@ class AdaptiveModel:
             self.checks.consistent(x, state)
             cond = self.onboard_model.condition
             self.estimation.correct(x, state, health, cond.delta_T)
+            rewound = False
             if self.sensors is not None:     # after every check: a refused frame never reaches it
                 self.sensors.observe(x, state, self._validation_engine, cond, health, cond.delta_T)
+                rewound = self._rewind()
+                if rewound:              # this frame's step was taken from what the fault taught
+                    est = self.estimation.unsolved()
             out = self.onboard_model.output(x, state, health, self.inlet.sd(x))
             model_time = time.perf_counter() - t0
-            est = self.estimation.after(x) if not hold else self._held_estimate()
+            if not rewound:
+                est = self.estimation.after(x) if not hold else self._held_estimate()
         except MeasurementError:
             raise
         except TurboshaftError as exc:
@@ -180,6 +193,20 @@ class AdaptiveModel:
         return AdaptiveResult({**_ZERO_HEALTH, **est.health}, state.Ng, state.Np, out.SMC, out.HPP, est.time,
                               model_time, inside, warnings=warnings, raw=est.raw, outside=outside,
                               fuel_offset=out.offset, sensors=sensors, held=hold)
+
+    def _rewind(self) -> bool:
+        """A sensor fault isolated now began at an earlier frame: the stages that learn (the inlet's
+        day, the onboard model's fuel match, the estimation) go back to their state before it (what
+        they learned since was the fault), and learn again from the other channels."""
+        n0, self.sensors.rewind = self.sensors.rewind, None
+        if n0 is None:
+            return False
+        for n, states in self._past:
+            if n == n0:
+                for stage, state in zip(self._learners, states):
+                    stage.restore(state)
+                return True
+        return False
 
     def _held_estimate(self) -> Estimate:
         """The estimate held while a sensor fault is suspected: the health before it (the sensor

@@ -74,9 +74,14 @@ PERSIST = 20
 WINDOW, LONG_WINDOW = 40, 400
 DETECT = 40.0
 #: isolation: the winner leaves at most ISOLATE_FIT of the change unexplained (chi-square), every
-#: other hypothesis at least ISOLATE_MARGIN more
+#: other hypothesis at least ISOLATE_MARGIN more. A change seen over many frames (a pressure's bias,
+#: found after seconds) carries the linear model's own misfit, which grows with the frames: there the
+#: winner may leave up to FIT_SHARE of the change unexplained if the next leaves MARGIN_RATIO times
+#: what it leaves (a 10-sigma p44 bias: 4-9 % left, the next 10 times more; it waited 20 s for 30)
 ISOLATE_FIT = 30.0
 ISOLATE_MARGIN = 25.0
+FIT_SHARE = 0.15
+MARGIN_RATIO = 4.0
 #: the whitened residuals' size [sigma] beyond which the onboard model's health is too far off for
 #: the linear parity test (mrr: 2.5 median, 4 at the 95th percentile; mrr-level off its training
 #: line 54-108): the residuals are then taken against the model at the least-squares health
@@ -86,6 +91,17 @@ BIAS_MAX = 60.0
 #: an isolated bias followed back to within this many standard deviations, having been twice as large,
 #: is gone: the channel is OK again (the fault cleared, the sensor replaced; a drift isolated young is not)
 CLEARED = 1.5
+#: the frames before a change that judge it are those whose health was within this of the health
+#: held then [1] (a deterioration step 13 s before a T44 bias kept it from isolation for 8 s)
+PRE_HEALTH = 2e-3
+#: the channels whose isolated bias is accommodated by leaving them out (they read the onboard model's
+#: value, the others give the health) and the estimator taken back to the frame the fault began
+#: (:attr:`SensorValidation.rewind`), not by taking the bias off: the parity space estimates a
+#: pressure's or T3's bias too loosely for the health (a 10-sigma p3 bias taken off: E1 after 3-10 %;
+#: left out without going back, 68-82 %: the onboard model's fuel match kept what it had learned).
+#: Not T3: left out, the compressor's exit has p3 alone and the estimate wanders (10-sigma T3 bias:
+#: E1 0.2-19 %; taken off, 0.2-3.6 %)
+LEAVE_OUT = frozenset(CH) - {"T3"}
 #: frames between refreshes of the parity space (or sooner, when Ng moved by REFRESH_NG [%])
 REFRESH, REFRESH_NG = 100, 2.0
 #: the channels the model-based test names: the residual channels. Not the speeds: a 5-sigma bias
@@ -95,8 +111,8 @@ JUDGED = CH
 _IDX = {c: i for i, c in enumerate(CHANNELS)}
 _NG, _NP = _IDX["Ng"], _IDX["Np"]
 _CH_IDX = np.array([_IDX[c] for c in CH])
-#: the history kept: two long windows
-_ZRING = 2 * LONG_WINDOW
+#: the history kept: two long windows (frames); a fault's onset is never further back
+HISTORY = _ZRING = 2 * LONG_WINDOW
 #: the least-squares line through SPIKE_BASE readings, evaluated one frame on (weights), and the
 #: standard deviation of its miss of a white-noise reading, in the noise's sigma
 _K = np.arange(SPIKE_BASE) - (SPIKE_BASE - 1) / 2
@@ -148,7 +164,8 @@ class SensorValidation:
         self._model: dict[str, float] = {}           # the onboard model's channels, last frame
         self._ps: ParitySpace | None = None
         self._ps_at = (-10**9, math.nan)
-        self._frames: deque = deque(maxlen=_ZRING)   # (r, z, the unknowns the model ran on)
+        self._frames: deque = deque(maxlen=_ZRING)   # (r, z, the unknowns the model ran on, frame number)
+        self.rewind: int | None = None               # the frame an isolated fault began: learn again from it
         self._zring = np.zeros((_ZRING, 2))
         self._clear_history()
         self._Dv: np.ndarray | None = None           # the stage's own health, where the estimator's is far off
@@ -157,6 +174,7 @@ class SensorValidation:
         self._isolated_bias: dict[str, float] = {}
         self._settling: set[str] = set()             # isolated biases whose first correction is to come
         self._peak: dict[str, float] = {}            # the largest size an isolated bias had [its unit]
+        self._followed: dict[str, int] = {}          # frames a left-out bias has been followed
 
     def state(self) -> tuple:
         """What a refused frame's :meth:`accommodate` touched (a refused frame never reaches
@@ -172,6 +190,11 @@ class SensorValidation:
         self._selfish = np.array([self.status[c].kind in ("dropout", "stuck") for c in CHANNELS])
         self._biased = next((c for c, st in self.status.items() if st.kind in ("bias", "drift") and st.level == ERROR),
                             None)
+
+    @property
+    def frame(self) -> int:
+        """The number of the frame last accommodated (what :attr:`rewind` names)."""
+        return self._n
 
     @property
     def hold(self) -> bool:
@@ -206,7 +229,7 @@ class SensorValidation:
             if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
                 out[i] = self._model.get(c, self._last_good(i))
             elif st.level == ERROR and st.kind in ("bias", "drift"):
-                out[i] = x[i] - st.bias
+                out[i] = self._model.get(c, x[i] - st.bias) if c in LEAVE_OUT else x[i] - st.bias
         out[spike] = self._line_now[spike]
         self._keep(out)
         return out
@@ -351,7 +374,7 @@ class SensorValidation:
             self._zsum[w] += z
         self._zring[k] = z
         self._zn += 1
-        self._frames.append((r, z, D))
+        self._frames.append((r, z, D, self._n))
 
     def _window(self, w: int) -> np.ndarray | None:
         """The mean parity residual of the last ``w`` quasi-steady frames (None: fewer yet)."""
@@ -360,8 +383,8 @@ class SensorValidation:
     def _decide(self) -> None:
         stats = [(w, w * float(m @ m)) for w in (WINDOW, LONG_WINDOW) for m in [self._window(w)] if m is not None]
         fired = [(w, s) for w, s in stats if s > DETECT]
-        if self._biased is not None:     # follow the isolated bias: what of it is left shows in the parity space
-            self._follow(self._biased)
+        if self._biased is not None:     # follow the isolated bias
+            (self._follow_left_out if self._biased in LEAVE_OUT else self._follow)(self._biased)
             return
         if not fired:
             if self._suspected and stats and max(s for _, s in stats) < DETECT / 4:
@@ -384,8 +407,8 @@ class SensorValidation:
         if WINDOW // 2 <= k <= len(frames) - 5:
             onsets.add(k)
         tried = [self._scores(frames, k0) for k0 in sorted(onsets)]
-        winners = [t for t in tried if t[2] < ISOLATE_FIT and t[3] > ISOLATE_MARGIN and self._lasting(frames, t)]
-        ranked, scores, fit, margin, D_ref, _ = (winners or sorted(tried, key=lambda t: t[2]))[0]
+        winners = [t for t in tried if self._explains(t) and self._lasting(frames, t)]
+        ranked, scores, fit, margin, D_ref, k0 = (winners or sorted(tried, key=lambda t: t[2]))[0]
         best, second = ranked[0], ranked[1]
         if winners:
             self._suspected, self._ref = False, None
@@ -395,6 +418,8 @@ class SensorValidation:
                       message=f"{best}: biased (isolated; the next best, {second}, leaves {margin:.0f} more unexplained)")
             self._isolated_bias[best] = self.status[best].bias
             self._settling.add(best)
+            self._followed.pop(best, None)
+            self.rewind = frames[k0][3]   # what the estimator learned since the fault began was the fault
             self._clear_history()
             return
         self._suspected = True
@@ -406,6 +431,14 @@ class SensorValidation:
                 self._set(c, WARN, "bias", bias=self._to_unit(c, scores[c][1]),
                           message=f"sensor fault detected, not isolated: {', '.join(named)} explain it alike; "
                           "estimates held at their values before it")
+
+    @staticmethod
+    def _explains(trial) -> bool:
+        """Whether the trial's best hypothesis explains the change, every other far behind."""
+        _, scores, fit, margin, _, _ = trial
+        if fit < ISOLATE_FIT and margin > ISOLATE_MARGIN:
+            return True
+        return fit <= FIT_SHARE * scores["none"][0] and margin > max(ISOLATE_MARGIN, MARGIN_RATIO * fit)
 
     def _lasting(self, frames: list, trial) -> bool:
         """Whether the winner's change has lasted PERSIST frames and is there in the last half of
@@ -425,6 +458,9 @@ class SensorValidation:
         post, pre = frames[k0:], frames[max(0, k0 - LONG_WINDOW):k0]
         ps = self._ps
         D_ref = np.mean([f[2] for f in pre[-WINDOW:]], axis=0) if self._ref is None else self._ref
+        # the frames before the change at the health it held (an earlier deterioration, still being
+        # learned then, is another engine: referred through J it would read as a change of its own)
+        pre = [f for f in pre if float(np.max(np.abs(f[2][:3] - D_ref[:3]))) <= PRE_HEALTH] or pre[-WINDOW:]
 
         def referred(f):
             return np.linalg.solve(ps.L, f[0] + self._J @ (f[2] - D_ref))
@@ -450,8 +486,7 @@ class SensorValidation:
 
     def _follow(self, c: str) -> None:
         """An isolated bias, followed: what is left of it in the last window's parity mean is
-        added (the first correction completes the estimate made at isolation). One that keeps moving,
-        by more than three times its noise since, is a drift; one back within :data:`CLEARED` is gone."""
+        added (the first correction completes the estimate made at isolation)."""
         m = self._window(WINDOW)
         if m is None:
             return
@@ -459,22 +494,41 @@ class SensorValidation:
         left = float(v @ m) / float(v @ v)
         if abs(left) * math.sqrt(WINDOW) * float(np.linalg.norm(v)) <= 3.0:     # within the window's noise
             return
-        st = self.status[c]
-        bias = st.bias + self._to_unit(c, left)
-        sd = noise_sd(c, self._model.get(c, 1.0), self.noise)
         self._frames.clear()
+        settled = c not in self._settling
+        self._settling.discard(c)
+        self._new_bias(c, self.status[c].bias + self._to_unit(c, left), settled)
+
+    def _follow_left_out(self, c: str) -> None:
+        """An isolated bias of a channel left out, followed by its reading against the onboard model
+        (run on the health the other channels give): a running mean over WINDOW frames, settled
+        after two."""
+        raw, model = float(self._last_raw[_IDX[c]]), self._model.get(c, math.nan)
+        if not (math.isfinite(raw) and math.isfinite(model)):
+            return
+        self._followed[c] = n = self._followed.get(c, 0) + 1
+        bias = self.status[c].bias + (raw - model - self.status[c].bias) / min(n, WINDOW)
+        self._new_bias(c, bias, settled=n > 2 * WINDOW)
+
+    def _new_bias(self, c: str, bias: float, settled: bool) -> None:
+        """The bias taken off ``c`` is now ``bias`` [its unit]: one that keeps moving once
+        ``settled``, by more than three times its noise, is a drift; one back within
+        :data:`CLEARED` is gone."""
+        st = self.status[c]
+        sd = noise_sd(c, self._model.get(c, 1.0), self.noise)
         peak = self._peak[c] = max(self._peak.get(c, 0.0), abs(bias))
         if abs(bias) <= CLEARED * sd and peak >= 2 * CLEARED * sd:   # it reads right again (repaired, cleared)
             self._isolated_bias.pop(c, None)
             self._peak.pop(c, None)
+            self._followed.pop(c, None)
             self._set(c, OK)
             return
-        if c in self._settling:             # the first correction completes the estimate made at isolation
-            self._settling.discard(c)
+        if not settled or c not in self._isolated_bias:
             self._isolated_bias[c] = bias
-        moved = abs(bias - self._isolated_bias.get(c, st.bias)) > 3.0 * sd
-        self.status[c] = replace(st, bias=bias, kind="drift" if moved else st.kind,
-                                 message=f"{c}: {'drifting' if moved else 'biased'} (isolated), {bias:+.4g} taken off")
+        moved = abs(bias - self._isolated_bias[c]) > 3.0 * sd
+        self.status[c] = replace(st, bias=bias, kind="drift" if moved or st.kind == "drift" else st.kind,
+                                 message=f"{c}: {'drifting' if moved else 'biased'} (isolated, "
+                                 f"{'left out' if c in LEAVE_OUT else 'corrected'}), {bias:+.4g} taken off")
 
     def _clear_history(self) -> None:
         self._frames.clear()

@@ -63,3 +63,92 @@ def test_a_biased_thermocouple_is_found_and_reported_per_sensor(tmp_path, ros_do
     assert 25.0 <= t <= 27.5 and values["kind"] in ("bias", "drift")
     assert 6.5 < float(isolated[-1][1]["bias"]) < 13.5        # followed to the 10 K injected
     assert {c for tt, c, lv, _ in sensor if lv and tt >= t} == {"T45"}         # nothing else blamed
+
+
+LEVEL = """
+name = "level"
+duration = 60.0
+[initial]
+altitude = 300.0
+speed = 25.0
+[[events]]
+t = 2.0
+health = { D_com = -0.015, D_gas = -0.02, D_pow = 0.015 }
+"""
+
+
+@pytest.mark.slow
+def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tmp_path, ros_domain_id):
+    """As a ROS user would (``ros2 param set /engine_plant fault.T44.bias 10.0`` while host and slave
+    run): the slave names the channel in its output and on /diagnostics, and clears it when the
+    parameter goes back to 0."""
+    import subprocess
+    import sys
+    import time
+
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    from turboshaft_interfaces.msg import AdaptiveOutput
+
+    from turboshaft.ros import qos, topics
+    from turboshaft.ros.environment import ros_child_env
+
+    scenario = tmp_path / "level.toml"
+    scenario.write_text(LEVEL)
+    env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
+    slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "wait_subscribers:=0"],
+                             env=env)
+    host = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.host", "--ros-args", "-p", f"scenario:={scenario}",
+                             "-p", "rtf:=3.0", "-p", "wait_subscribers:=1"], env=env)
+    rclpy.init(domain_id=ros_domain_id)
+    node = rclpy.create_node("fault_setter")
+    outputs, diags = [], []
+    node.create_subscription(AdaptiveOutput, topics.OUTPUT, outputs.append, qos.FRAMES)
+    node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diags.append, 10)
+    client = AsyncParameterClient(node, "engine_plant")
+
+    def t_of(m):
+        return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+
+    def spin_until(cond, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end and not cond():
+            rclpy.spin_once(node, timeout_sec=0.1)
+        return cond()
+
+    def set_(value):
+        fut = client.set_parameters([Parameter("fault.T44.bias", value=value)])
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=10.0)
+        assert fut.result().results[0].successful
+
+    try:
+        assert client.wait_for_services(timeout_sec=60.0)
+        assert spin_until(lambda: outputs and t_of(outputs[-1]) >= 15.0, 90.0), "no output reached 15 s"
+        assert not any(m.sensor_faults for m in outputs)                      # a clean start: nothing raised
+        set_(10.0)
+        on = t_of(outputs[-1])
+
+        def found():
+            return any(t_of(m) > on and any(f.startswith("T44 ERROR") for f in m.sensor_faults) for m in outputs)
+
+        assert spin_until(found, 30.0), [list(m.sensor_faults) for m in outputs[-3:]]
+        errors = [(t_of(m), f) for m in outputs if t_of(m) > on for f in m.sensor_faults if " ERROR " in f]
+        assert errors[0][1].startswith("T44 ERROR") and errors[0][0] - on < 3.0     # (other candidates WARN first)
+        assert all(f.startswith("T44") for _, f in errors)                          # nothing else blamed
+        assert spin_until(lambda: any(st.name == "adaptive_model/sensor/T44" and st.level == 2
+                                      for d in diags for st in d.status), 10.0)
+        set_(0.0)                                   # the sensor repaired: the slave follows its bias back
+        off = t_of(outputs[-1])
+        assert spin_until(lambda: t_of(outputs[-1]) > off + 12.0 and not outputs[-1].sensor_faults, 40.0), \
+            list(outputs[-1].sensor_faults)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        for p in (host, slave):
+            p.terminate()
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()

@@ -35,8 +35,25 @@ def add_parser(sub) -> None:
     p.add_argument("--install-base", metavar="DIR",
                    help="run the entry points of a colcon install tree (e.g. build/colcon/install after "
                    "`make colcon`) instead of this package's modules")
+    p.add_argument("--fault", action="append", default=[], metavar="CHANNEL.KIND=VALUE",
+                   help="a sensor fault the host starts with, by its parameter fault.CHANNEL.KIND (e.g. T45.bias=5 "
+                   "for 5 K; stuck and dropout take 1); repeatable. At run time: ros2 param set /engine_plant "
+                   "fault.T45.bias 5.0")
     add_json(p, "the outcome as JSON")
     p.set_defaults(func=run)
+
+
+def _faults(given: list[str]) -> dict[str, float]:
+    out = {}
+    for g in given:
+        name, sep, value = g.partition("=")
+        try:
+            out[f"fault.{name.strip()}"] = float(value)
+        except ValueError:
+            raise ValueError(f"--fault {g!r}: give CHANNEL.KIND=VALUE, e.g. T45.bias=5") from None
+        if not sep:
+            raise ValueError(f"--fault {g!r}: give CHANNEL.KIND=VALUE, e.g. T45.bias=5")
+    return out
 
 
 def run(args) -> int:
@@ -58,7 +75,7 @@ def run(args) -> int:
             model_file = str(train_baseline(args.method, log=log))
         out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method,
                      sim_time=args.use_sim_time, install_base=args.install_base, model_file=model_file,
-                     replace=args.force, log=log)
+                     replace=args.force, log=log, faults=_faults(args.fault))
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)

@@ -145,12 +145,12 @@ class TrackingEstimation:
         self._read = None                           # this frame's (y, S, time)
 
     def state(self) -> tuple:
-        return self.estimator.state(), self.filter.state(), self._day
+        return self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy()
 
     def restore(self, state: tuple) -> None:
         self.estimator.restore(state[0])
         self.filter.restore(state[1])
-        self._day = state[2]
+        self._day, self._tracked, self._S = state[2], state[3].copy(), state[4].copy()
 
     def before(self, x: np.ndarray) -> Health:
         return Health(**dict(zip(ESTIMATED, self._tracked)))

@@ -160,7 +160,8 @@ def _check_writable(target: Path, record: str) -> None:
 def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, domain_id: int | None = None,
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
         recorder_args: tuple[str, ...] = (), log=print, sim_time: bool = False,
-        install_base: str | Path | None = None, model_file: str | None = None, replace: bool = True) -> dict:
+        install_base: str | Path | None = None, model_file: str | None = None, replace: bool = True,
+        faults: dict[str, float] | None = None) -> dict:
     """Run the graph; returns its outcome (``status``: ok, child-failed, truncated, lost-frames,
     foreign-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
     exit codes and command lines, their memory and, with ``record``, the result table from the
@@ -171,8 +172,11 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     ``sim_time``: the slave and the recorder run with ``use_sim_time`` (their stamps and log
     times follow the host's /clock). ``install_base``: run the entry points of a colcon
     install tree (``colcon build`` of ros_ws), in the environment its setup.bash makes,
-    instead of this package's modules. ``replace`` False refuses an existing ``record``."""
+    instead of this package's modules. ``replace`` False refuses an existing ``record``. ``faults``:
+    sensor faults the host starts with, by its parameters (``{"fault.T45.bias": 5.0}``: what
+    ``ros2 param set`` would set at run time)."""
     model_file, target = _validated(scenario, record, rtf, seed, timeout, method, model_file, replace)
+    faults = _checked_faults(faults or {})
     domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
     if target is not None:
         try:
@@ -181,6 +185,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
             raise ValueError(f"cannot record to {record}: {exc.strerror or exc}") from None
     logs, env, install_base = _environment(domain_id, log_dir, install_base)
     params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=bool(record))
+    params["host"].update(faults)
     cmds = {"slave": command("slave", ros_args(params["slave"]), install_base)}
     if record:
         cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"])], install_base)
@@ -232,6 +237,23 @@ def _validated(scenario: str, record: str | None, rtf, seed, timeout: float, met
         target = Path(record) if Path(record).suffix != ".mcap" else Path(record).parent
         _check_writable(target, record)
     return model_file, target
+
+
+def _checked_faults(faults: dict) -> dict[str, float]:
+    """The host's fault parameters, checked as the host checks them (a ValueError naming the bad one)."""
+    from turboshaft.ros.host_parameters import FAULT_PARAMS, fault_of
+
+    out = {}
+    for name, value in faults.items():
+        if name not in FAULT_PARAMS:
+            raise ValueError(f"{name} is no sensor-fault parameter of the host (fault.<channel>.<kind>, e.g. "
+                             "fault.T45.bias)")
+        try:
+            fault_of(name, float(value))
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{name}={value!r}: {exc}") from None
+        out[name] = float(value)
+    return out
 
 
 def _environment(domain_id: int, log_dir: str | None, install_base) -> tuple[Path, dict, Path | None]:
