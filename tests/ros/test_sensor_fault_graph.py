@@ -137,7 +137,10 @@ def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tm
         errors = [(t_of(m), f) for m in outputs if t_of(m) > on for f in m.sensor_faults if " ERROR " in f]
         assert errors[0][1].startswith("T44 ERROR") and errors[0][0] - on < 3.0     # (other candidates WARN first)
         assert all(f.startswith("T44") for _, f in errors)                          # nothing else blamed
-        assert spin_until(lambda: any(st.name == "adaptive_model/sensor/T44" and st.level == 2
+        def level(st):            # a byte field: bytes of one in rclpy
+            return ord(st.level) if isinstance(st.level, bytes) else int(st.level)
+
+        assert spin_until(lambda: any(st.name == "adaptive_model/sensor/T44" and level(st) == 2
                                       for d in diags for st in d.status), 10.0)
         set_(0.0)                                   # the sensor repaired: the slave follows its bias back
         off = t_of(outputs[-1])

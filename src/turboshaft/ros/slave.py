@@ -156,8 +156,8 @@ class AdaptiveModelNode(Node):
     def _sensor_diag(self, result) -> None:
         """One DiagnosticStatus per sensor (``adaptive_model/sensor/<channel>``: OK; WARN suspected;
         ERROR isolated, with the kind, the bias taken off and since when), sent when any changes
-        and at least every DIAG_PERIOD."""
-        key = tuple((c, st.level, st.kind) for c, st in result.sensors.items())
+        (its level, kind, or the bias's first two digits) and at least every DIAG_PERIOD."""
+        key = tuple((c, st.level, st.kind, f"{st.bias:.2g}") for c, st in result.sensors.items())
         now = time.monotonic()
         if not key or (key == self._sensor_key and now - self._sensor_sent < DIAG_PERIOD):
             return
