@@ -164,6 +164,8 @@ class AdaptiveModel:
             self.estimation.restore(kept)
             health = Health(**self._held_estimate().health)
         day = self.inlet(day_read)
+        if self.sensors is not None:
+            self.onboard_model.left_out = self.sensors.left_out
         inside, outside = self.checks.envelope(x, day, self.inlet.sd(x))
         t0 = time.perf_counter()
         try:

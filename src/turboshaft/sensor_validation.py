@@ -192,6 +192,12 @@ class SensorValidation:
                             None)
 
     @property
+    def left_out(self) -> frozenset[str]:
+        """The channels that read the onboard model's value instead of their own this frame."""
+        return frozenset(c for c, st in self.status.items() if st.level == ERROR and (
+            st.kind in ("dropout", "stuck", "noise") or (st.kind in ("bias", "drift") and c in LEAVE_OUT)))
+
+    @property
     def frame(self) -> int:
         """The number of the frame last accommodated (what :attr:`rewind` names)."""
         return self._n

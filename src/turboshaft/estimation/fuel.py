@@ -92,14 +92,16 @@ class FuelMatch:
 
 
 def match_fuel(y_measured, model, fuel: Sensitivity, day: Sensitivity | None = None,
-               day_sd: float = 0.0) -> FuelMatch:
+               day_sd: float = 0.0, left_out=()) -> FuelMatch:
     """The fuel offset that best explains the measured gas path ``y_measured`` (RESIDUAL_CHANNELS
     order: Pa, K) against the onboard model's state ``model`` at the measured speeds, given the
     fuel's :class:`Sensitivity` there (:func:`fuel_sensitivity`); SMC and HPP moved with it.
 
     ``day``: the sensitivity to the day [per K] (:func:`sensitivity` of the model trimmed on a
     day 1 K warmer), and ``day_sd`` [K] the uncertainty of the model's day: the day's error is
-    then a second unknown with that prior, and SMC and HPP move with it too."""
+    then a second unknown with that prior, and SMC and HPP move with it too. ``left_out``: channels
+    not read (a failed sensor the validation replaced by the model's own value: read, it would pull
+    the match to the model's fuel)."""
     y = [float(v) for v in y_measured]
     y0 = [getattr(model, c) for c in RESIDUAL_CHANNELS]
     if len(y) != len(y0) or not all(v > 0.0 for v in (*y, *y0)):   # NaN fails too
@@ -110,6 +112,8 @@ def match_fuel(y_measured, model, fuel: Sensitivity, day: Sensitivity | None = N
     # equations of at most two unknowns, the day's prior precision on its diagonal
     aff = aft = att = bf = bt = 0.0
     for c, v, v0, sf, st in zip(RESIDUAL_CHANNELS, y, y0, fuel.gas, st_gas):
+        if c in left_out:
+            continue
         w = (v / noise_sd(c, v)) ** 2          # of a log residual: the relative noise
         r = math.log(v / v0)
         aff += w * sf * sf

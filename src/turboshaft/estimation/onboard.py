@@ -95,6 +95,9 @@ class OnboardModel:
         self.condition: FlightCondition | None = None
         self._key = self._warm_key = self._warm_cond = None
         self._fuel_sens, self._fuel_age = None, 0   # the fuel's sensitivity, and how many frames it served
+        #: the channels the fuel match does not read this frame (set by the adaptive loop: sensors
+        #: the validation left out)
+        self.left_out: frozenset[str] = frozenset()
         if self._ng_rate is not None:
             self._ng_rate.reset()
         self._accel = 0.0
@@ -157,11 +160,11 @@ class OnboardModel:
             self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self.condition, st, fuel.FUEL_STEP,
                                                                               health, corrected=False))
             self._fuel_age = 0
-        fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd)
+        fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd, self.left_out)
         self._fuel_age += 1
         if abs(fm.offset) > fuel.REFINE:      # a manoeuvre: the step along the fuel made fresh and exact
             self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self.condition, st, fuel.FUEL_STEP,
                                                                               health))
             self._fuel_age = 1
-            fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd)
+            fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd, self.left_out)
         return fm
