@@ -166,6 +166,7 @@ class SensorValidation:
         self._ps_at = (-10**9, math.nan)
         self._frames: deque = deque(maxlen=_ZRING)   # (r, z, the unknowns the model ran on, frame number)
         self.rewind: int | None = None               # the frame an isolated fault began: learn again from it
+        self._quiet = False                          # a full window has passed without a change
         self._zring = np.zeros((_ZRING, 2))
         self._clear_history()
         self._Dv: np.ndarray | None = None           # the stage's own health, where the estimator's is far off
@@ -389,6 +390,8 @@ class SensorValidation:
     def _decide(self) -> None:
         stats = [(w, w * float(m @ m)) for w in (WINDOW, LONG_WINDOW) for m in [self._window(w)] if m is not None]
         fired = [(w, s) for w, s in stats if s > DETECT]
+        if stats and stats[0][0] == WINDOW and stats[0][1] <= DETECT:
+            self._quiet = True
         if self._biased is not None:     # follow the isolated bias
             (self._follow_left_out if self._biased in LEAVE_OUT else self._follow)(self._biased)
             return
@@ -413,7 +416,9 @@ class SensorValidation:
         if WINDOW // 2 <= k <= len(frames) - 5:
             onsets.add(k)
         tried = [self._scores(frames, k0) for k0 in sorted(onsets)]
-        winners = [t for t in tried if self._explains(t) and self._lasting(frames, t)]
+        # a change isolates against a clean past only: a sensor wrong from the first frame (no quiet
+        # window yet) has no before to be told from, and is suspected (its estimate held)
+        winners = [t for t in tried if self._quiet and self._explains(t) and self._lasting(frames, t)]
         ranked, scores, fit, margin, D_ref, k0 = (winners or sorted(tried, key=lambda t: t[2]))[0]
         best, second = ranked[0], ranked[1]
         if winners:

@@ -65,6 +65,25 @@ def test_the_matched_fuel_explains_a_gas_path_at_another_fuel(ratio):
     assert not fm.clipped
 
 
+def test_a_channel_left_out_is_not_read_by_the_match():
+    """A failed T44 the validation replaced by the model's own value: read, it pulls the match to the
+    model's fuel; left out, the match is what the other channels alone give (the offset from a
+    direct solve at another fuel, as above), whatever the left-out value is."""
+    eng = TurboshaftEngine()
+    st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
+    real = _at_fuel(TurboshaftEngine(), COND, st, st.Wf * 1.1, HEALTH)
+    along = fuel_sensitivity(st, eng.along_fuel(COND, st, FUEL_STEP, health=HEALTH))
+    y = np.array([getattr(real, c) for c in RESIDUAL_CHANNELS])
+    k = RESIDUAL_CHANNELS.index("T44")
+    y[k] = st.T44                                      # the model's value in its place
+    pulled = match_fuel(y, st, along)
+    left = match_fuel(y, st, along, left_out={"T44"})
+    y[k] = 2 * st.T44                                  # whatever it reads, it is not read
+    assert match_fuel(y, st, along, left_out={"T44"}).offset == left.offset
+    assert left.offset == pytest.approx(math.log(1.1), rel=0.1)
+    assert abs(pulled.offset - math.log(1.1)) > 2 * abs(left.offset - math.log(1.1))
+
+
 def test_a_gas_path_no_fuel_explains_is_clipped_and_bad_readings_refused():
     eng = TurboshaftEngine()
     st = eng.trim_at_speed(COND, 90.0, 100.0, health=HEALTH)
