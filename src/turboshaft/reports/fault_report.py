@@ -33,6 +33,8 @@ CLASSES = (
     ("dropout", lambda r: r["kind"] == "dropout", (0.95, 0.90, 1.0)),
     ("noise × 5", lambda r: r["kind"] == "noise", (0.95, 0.90, 5.0)),
 )
+#: the other estimators judged beside (validation is shared by every one): on which flights, how many seeds
+BESIDE = {"ekf": (("level",), 1)}
 #: the fault the figure shows (on the first flight, seed 0)
 FIGURE_FAULT = "T45 bias +5 sigma"
 
@@ -59,6 +61,8 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, clean_seeds: int = 
     faults = study.suite()
     runs = study.run_suite(range(seeds), method, faults=faults, workers=workers, log=log)
     clean = study.false_alarms(range(clean_seeds), method, workers=workers, log=log)
+    beside = {m: study.run_suite(range(k), m, flights=fl, faults=faults, workers=workers, log=log)
+              for m, (fl, k) in BESIDE.items() if m != method}
     first = next(iter(study.FLIGHTS.values()))
     fig_fault = next(f for f in faults if f.label == FIGURE_FAULT)
     plot_fault(study.run_one(first, fig_fault, 0, method, record=True),
@@ -68,12 +72,15 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, clean_seeds: int = 
         by.setdefault(r["fault"], []).append(r)
     table = {label: judge.summarize(rs) for label, rs in by.items()}
     lines = _markdown(runs, by, table, clean, seeds, clean_seeds, method, time.perf_counter() - t0)
+    lines += _beside(beside)
     path = out_dir / "faults.md"
     with atomic_output(path, "w", encoding="utf-8") as f:
         f.write("\n".join(lines) + "\n")
     with atomic_output(out_dir / "faults.json", "w", encoding="utf-8") as f:
         f.write(json.dumps({"method": method, "seeds": seeds, "faults": table, "confusion": judge.confusion(runs),
-                            "no_fault_runs": clean}, separators=(",", ":")))
+                            "no_fault_runs": clean, "beside": {m: {"runs": rs, "confusion": judge.confusion(rs)}
+                                                               for m, rs in beside.items()}},
+                           separators=(",", ":")))
     return path
 
 
@@ -96,21 +103,7 @@ def _markdown(runs, by, table, clean, seeds, clean_seeds, method, elapsed) -> li
              f"{judge.TARGETS['E1_pct']:g} %, HPP ≤ {judge.TARGETS['HPP_err_max_pct']:g} %, SMC ≤ "
              f"{judge.TARGETS['SMC_err_max_pct']:g} % there.", "", "| flight | what |", "|---|---|"]
     lines += [f"| `{n}` | {sc.description} |" for n, sc in flights.items()]
-    lines += ["", "## Against the targets", "",
-              "| class | runs | detected | isolated right | median latency to isolation [s] | target (det / iso / "
-              "latency) | channels short of it |", "|---|---|---|---|---|---|---|"]
-    for name, pick, (det, iso, lat) in CLASSES:
-        rs = [r for r in runs if r["truth"] not in ("component", "none") and pick(r)]
-        if not rs:
-            continue
-        s = judge.summarize(rs)
-        short = sorted({r["truth"] for r in rs} - {c for c in {r["truth"] for r in rs}
-                                                   if _meets([x for x in rs if x["truth"] == c], det, iso, lat)})
-        short = [f"{c} (harmless in {judge.summarize([x for x in rs if x['truth'] == c])['harmless']:.0%})"
-                 for c in short]
-        lines.append(f"| {name} | {s['n']} | {s['detected']:.0%} | {s['isolated']:.0%} | "
-                     f"{_s(s['isolated_s']['median'])} | {det:.0%} / {iso:.0%} / {lat:g} | "
-                     f"{', '.join(short) or 'none'} |")
+    lines += ["", "## Against the targets", ""] + _targets(runs)
     lines += ["", "## Every fault", "",
               "| fault | runs | detected | isolated right | kind right | to detection [s] | to isolation [s] | "
               "E1 after % | HPP after % | SMC after % | held | harmless | bias taken off at the end (median) |",
@@ -136,6 +129,43 @@ def _markdown(runs, by, table, clean, seeds, clean_seeds, method, elapsed) -> li
     lines += ["", "## One fault, seen", "",
               f"{FIGURE_FAULT} on `{next(iter(flights))}`, seed 0, against the same flight without it: the channel, "
               "its status, the health estimates, the onboard model's errors.", "", "![a fault](faults.png)"]
+    return lines
+
+
+def _targets(runs) -> list[str]:
+    """The issue's classes of fault against their targets (the runs of one method)."""
+    lines = ["| class | runs | detected | isolated right | median latency to isolation [s] | target (det / iso / "
+             "latency) | channels short of it |", "|---|---|---|---|---|---|---|"]
+    for name, pick, (det, iso, lat) in CLASSES:
+        rs = [r for r in runs if r["truth"] not in ("component", "none") and pick(r)]
+        if not rs:
+            continue
+        s = judge.summarize(rs)
+        short = sorted({r["truth"] for r in rs} - {c for c in {r["truth"] for r in rs}
+                                                   if _meets([x for x in rs if x["truth"] == c], det, iso, lat)})
+        short = [f"{c} (harmless in {judge.summarize([x for x in rs if x['truth'] == c])['harmless']:.0%})"
+                 for c in short]
+        lines.append(f"| {name} | {s['n']} | {s['detected']:.0%} | {s['isolated']:.0%} | "
+                     f"{_s(s['isolated_s']['median'])} | {det:.0%} / {iso:.0%} / {lat:g} | "
+                     f"{', '.join(short) or 'none'} |")
+    return lines
+
+
+def _beside(beside: dict) -> list[str]:
+    """The other estimators' runs: the targets and what the estimates were worth after."""
+    lines = []
+    for m, rs in beside.items():
+        after = [r for r in rs if r["truth"] not in ("none",)]
+        e1 = [r["E1_pct"] for r in after if not math.isnan(r["E1_pct"])]
+        flights = sorted({r["flight"] for r in rs})
+        lines += ["", f"## The same stage in front of `{m}`", "",
+                  f"The suite on {', '.join(f'`{f}`' for f in flights)}, {len({r['seed'] for r in rs})} seed(s): "
+                  f"{len(rs)} runs. After the fault, the health E1 median {np.median(e1):.2f} %, worst "
+                  f"{max(e1):.1f} %; harmless {sum(judge.harmless(r) for r in after) / len(after):.0%} of the runs.", ""]
+        lines += _targets(rs)
+        worst = sorted(after, key=lambda r: -r["E1_pct"] if not math.isnan(r["E1_pct"]) else 0.0)[:5]
+        lines += ["", "Its worst five after the fault: " + "; ".join(
+            f"{r['fault']} ({r['found']}) E1 {r['E1_pct']:.1f} %" for r in worst) + "."]
     return lines
 
 
