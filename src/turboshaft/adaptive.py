@@ -157,6 +157,8 @@ class AdaptiveModel:
         """One frame through the stages (the module's list); the onboard model's failure to
         solve (out of its envelope, no convergence) gives a result marked not valid."""
         H, Vx, Ng, Np = x[_H], x[_VX], x[_NG], x[_NP]
+        if self.sensors is not None:     # what the validation left out, no estimator nor fuel match reads
+            self.onboard_model.left_out = self.estimator.left_out = self.sensors.left_out
         hold = self.sensors is not None and self.sensors.hold and self.last is not None
         kept = self.estimation.state() if hold else None
         health = self.estimation.before(x)
@@ -164,8 +166,6 @@ class AdaptiveModel:
             self.estimation.restore(kept)
             health = Health(**self._held_estimate().health)
         day = self.inlet(day_read)
-        if self.sensors is not None:
-            self.onboard_model.left_out = self.sensors.left_out
         inside, outside = self.checks.envelope(x, day, self.inlet.sd(x))
         t0 = time.perf_counter()
         try:

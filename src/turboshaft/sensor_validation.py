@@ -302,7 +302,9 @@ class SensorValidation:
         recent = [n for n in self._spikes[c] if self._n - n < NOISE_FRAMES]
         i = _IDX[c]
         if len(recent) >= 3 and self.status[c].level == OK and self._count >= WINDOW:
-            ratio = self._scatter(i, WINDOW)
+            # the scatter since the outliers began (a noisier sensor is noisy in every frame since;
+            # over a fixed window, clean frames from before it hid a 5x noise, named spikes)
+            ratio = self._scatter(i, max(WINDOW // 2, min(WINDOW, self._n - min(recent) + 2)))
             if ratio > NOISE_RATIO:        # outliers everywhere: a noisier sensor, not spikes
                 self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
                 return

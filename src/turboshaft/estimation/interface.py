@@ -36,6 +36,9 @@ class HealthEstimator:
     outputs: tuple[str, ...] = ESTIMATED
     #: how it takes part in the adaptive loop (:mod:`turboshaft.estimation.strategy`)
     strategy = DirectEstimation
+    #: channels not to read this frame (set by the adaptive loop: sensors its validation left out,
+    #: which carry the onboard model's value); an estimator that can drop a channel does
+    left_out: frozenset[str] = frozenset()
 
     @classmethod
     def for_method(cls, method, model_file=None) -> HealthEstimator:
