@@ -57,6 +57,7 @@ QUICK = [c for c in readme_commands() if concrete(c) and c.split()[0] == "trim"]
     c for c in readme_commands() if concrete(c) and c.startswith("simulate --fuel fig9")][:1]
 #: the slow README commands, run with small sizes: (how the line starts, what is swapped for what)
 SMALL = {
+    "case --scenario examples/": {"examples/": f"{README.parent}/examples/"},
     "case --scenario": {"--method all": "--method mrr", "--seeds 5": "--seeds 1"},
     "study --cases 300 --seeds 3": {"--cases 300": "--cases 2", "--seeds 3": "--seeds 1 --serial --out s",
                                     "--methods mrr,mrr-paper,bpnn,ekf": "--methods mrr,ekf"},
