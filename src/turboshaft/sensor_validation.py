@@ -23,8 +23,12 @@ onboard model is solved (:meth:`SensorValidation.observe`):
   is isolated.
 
 What is found is **accommodated**: a channel without a reading, stuck or noisy is left out (it
-reads the onboard model's value of the last frame); a biased or drifting one has its bias,
-estimated and followed, taken off; a spike is replaced by the line. A fault detected but not
+reads the onboard model's value of the last frame, and :attr:`SensorValidation.left_out` names it
+so that no estimator nor the fuel match reads it); a biased or drifting one is left out too
+(:data:`LEAVE_OUT`) or has its bias taken off (T3), its bias followed either way; a spike is
+replaced by the line. What the estimator learned between the fault's onset and its isolation is
+undone: :attr:`SensorValidation.rewind` names the frame the adaptive loop takes its learning stages
+back to. A fault detected but not
 isolated is **suspected**: the estimates are then held (:attr:`SensorValidation.hold`), and said
 so — a frozen estimate is better than a wrong one. Every channel's status
 (:class:`SensorStatus`: OK, WARN suspected, ERROR isolated, with the kind, the estimated bias
@@ -33,7 +37,7 @@ and since when) goes out with each result.
 What the channels allow, what was tried and what each kind of fault measured:
 ``docs/design/sensor-validation.md``.
 
-Why one file of some 450 lines: the self-tests, the model-based test and the accommodation share
+Why one file of some 560 lines: the self-tests, the model-based test and the accommodation share
 each channel's status and the frame's history; apart, each would reach into the others' state.
 """
 
