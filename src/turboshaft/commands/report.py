@@ -25,7 +25,7 @@ def add_parser(sub) -> None:
                    "for false alarms take --flight-seeds)")
     p.add_argument("--only", choices=("paper", "flights", "bound", "faults"),
                    help="write one report only (bound: reports/bound.md, the E1 the sensors allow against mrr's; "
-                   "faults: reports/faults.md, the sensor-fault suite, some 30 min on two cores)")
+                   "faults: reports/faults.md, the sensor-fault suite, some 35 min on two cores)")
     p.set_defaults(func=run)
 
 
