@@ -10,16 +10,18 @@ from turboshaft.ros.launch import run as launch
 
 pytestmark = pytest.mark.ros
 
-SCENARIO = """
-name = "t45_bias"
-duration = 32.0
+#: level flight, deteriorated at 2 s (the fault events follow)
+LEVEL = """
+name = "level"
+duration = {duration}
 [initial]
 altitude = 300.0
 speed = 25.0
 [[events]]
 t = 2.0
-health = { D_com = -0.015, D_gas = -0.02, D_pow = 0.015 }
-[[events]]
+health = {{ D_com = -0.015, D_gas = -0.02, D_pow = 0.015 }}
+"""
+SCENARIO = LEVEL.format(duration=32.0) + """[[events]]
 t = 25.0
 sensor = { channel = "T45", kind = "bias", sigma = 10.0 }
 """
@@ -65,17 +67,6 @@ def test_a_biased_thermocouple_is_found_and_reported_per_sensor(tmp_path, ros_do
     assert {c for tt, c, lv, _ in sensor if lv and tt >= t} == {"T45"}         # nothing else blamed
 
 
-LEVEL = """
-name = "level"
-duration = 60.0
-[initial]
-altitude = 300.0
-speed = 25.0
-[[events]]
-t = 2.0
-health = { D_com = -0.015, D_gas = -0.02, D_pow = 0.015 }
-"""
-
 
 @pytest.mark.slow
 def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tmp_path, ros_domain_id):
@@ -96,7 +87,7 @@ def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tm
     from turboshaft.ros.environment import ros_child_env
 
     scenario = tmp_path / "level.toml"
-    scenario.write_text(LEVEL)
+    scenario.write_text(LEVEL.format(duration=60.0))
     env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path)})
     slave = subprocess.Popen([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "wait_subscribers:=0"],
                              env=env)
