@@ -81,7 +81,7 @@ def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tm
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.parameter import Parameter
     from rclpy.parameter_client import AsyncParameterClient
-    from turboshaft_interfaces.msg import AdaptiveOutput
+    from turboshaft_interfaces.msg import AdaptiveOutput, EngineState
 
     from turboshaft.ros import qos, topics
     from turboshaft.ros.environment import ros_child_env
@@ -95,8 +95,9 @@ def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tm
                              "-p", "rtf:=3.0", "-p", "wait_subscribers:=1"], env=env)
     rclpy.init(domain_id=ros_domain_id)
     node = rclpy.create_node("fault_setter")
-    outputs, diags = [], []
+    outputs, diags, states = [], [], []
     node.create_subscription(AdaptiveOutput, topics.OUTPUT, outputs.append, qos.FRAMES)
+    node.create_subscription(EngineState, topics.STATE, states.append, qos.FRAMES)
     node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, diags.append, 10)
     client = AsyncParameterClient(node, "engine_plant")
 
@@ -119,7 +120,9 @@ def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tm
         assert spin_until(lambda: outputs and t_of(outputs[-1]) >= 15.0, 90.0), "no output reached 15 s"
         assert not any(m.sensor_faults for m in outputs)                      # a clean start: nothing raised
         set_(10.0)
-        on = t_of(outputs[-1])
+        # when the host injected it: its truth says so (the slave may lag the host on a busy machine)
+        assert spin_until(lambda: any(m.sensor_faults for m in states), 30.0)
+        on = next(t_of(m) for m in states if m.sensor_faults)
 
         def found():
             return any(t_of(m) > on and any(f.startswith("T44 ERROR") for f in m.sensor_faults) for m in outputs)
@@ -134,7 +137,7 @@ def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tm
         assert spin_until(lambda: any(st.name == "adaptive_model/sensor/T44" and level(st) == 2
                                       for d in diags for st in d.status), 10.0)
         set_(0.0)                                   # the sensor repaired: the slave follows its bias back
-        off = t_of(outputs[-1])
+        off = t_of(states[-1])
         assert spin_until(lambda: t_of(outputs[-1]) > off + 12.0 and not outputs[-1].sensor_faults, 40.0), \
             list(outputs[-1].sensor_faults)
     finally:
