@@ -103,6 +103,7 @@ class AdaptiveModel:
             ((self.sensors,) if self.sensors else ())
         #: the stages that learn from the readings: what a sensor fault found late taught them is undone
         self._learners = (self.inlet, self.onboard_model, self.estimation)
+        self._learner_at = [self._stages.index(st) for st in self._learners]
         self.reset()
 
     @property
@@ -121,7 +122,7 @@ class AdaptiveModel:
         for stage in self._stages:
             stage.reset()
         self.last = None
-        self._past: deque = deque(maxlen=REWIND_FRAMES)   # (frame number, the estimation's state before it)
+        self._past: deque = deque(maxlen=REWIND_FRAMES)   # (frame number, the learners' states before it)
 
     def update(self, frame) -> AdaptiveResult:
         """Process one frame; returns (and keeps) its result. A frame that fails a check of
@@ -133,7 +134,7 @@ class AdaptiveModel:
         try:
             if self.sensors is not None:
                 x = self.sensors.accommodate(x)
-                self._past.append((self.sensors.frame, [saved[self._stages.index(st)] for st in self._learners]))
+                self._past.append((self.sensors.frame, [saved[i] for i in self._learner_at]))
             result = self._frame(x, check_frame(x))
         except MeasurementError:
             for stage, state in zip(self._stages, saved):

@@ -152,8 +152,7 @@ class SensorValidation:
 
     def reset(self) -> None:
         self.status = {c: SensorStatus() for c in CHANNELS}
-        self._selfish = np.zeros(len(CHANNELS), bool)      # a channel whose own test holds it (dropout, stuck)
-        self._biased: str | None = None                     # the channel whose bias is followed
+        self._derive()
         self._suspected = False
         self._n = 0
         self._t = 0.0
@@ -192,15 +191,20 @@ class SensorValidation:
         self.status, self._buf, self._last_raw, self._repeat = dict(status), buf.copy(), last_raw.copy(), repeat.copy()
         self._spikes = {c: deque(v, maxlen=8) for c, v in spikes.items()}
         self._pending = set(pending)
-        self._selfish = np.array([self.status[c].kind in ("dropout", "stuck") for c in CHANNELS])
-        self._biased = next((c for c, st in self.status.items() if st.kind in ("bias", "drift") and st.level == ERROR),
-                            None)
+        self._derive()
 
-    @property
-    def left_out(self) -> frozenset[str]:
-        """The channels that read the onboard model's value instead of their own this frame."""
-        return frozenset(c for c, st in self.status.items() if st.level == ERROR and (
-            st.kind in ("dropout", "stuck", "noise") or (st.kind in ("bias", "drift") and c in LEAVE_OUT)))
+    def _derive(self) -> None:
+        """What the channels' statuses imply, kept beside them (a level or kind changes only in
+        :meth:`_set` and :meth:`restore`; a bias becoming a drift changes none of these):
+        ``_selfish`` the channels whose own test holds them (dropout, stuck), ``_biased`` the one
+        whose bias is followed, :attr:`left_out` the channels that read the onboard model's value
+        instead of their own."""
+        st = self.status
+        self._selfish = np.array([st[c].kind in ("dropout", "stuck") for c in CHANNELS])
+        self._biased: str | None = next((c for c, s in st.items() if s.kind in ("bias", "drift") and s.level == ERROR),
+                                        None)
+        self.left_out: frozenset[str] = frozenset(c for c, s in st.items() if s.level == ERROR and (
+            s.kind in ("dropout", "stuck", "noise") or (s.kind in ("bias", "drift") and c in LEAVE_OUT)))
 
     @property
     def frame(self) -> int:
@@ -561,9 +565,7 @@ class SensorValidation:
 
     def _set(self, c: str, level: int, kind: str = "", bias: float = 0.0, message: str = "") -> None:
         self.status[c] = SensorStatus(level, kind if level else "", bias, self._t if level else math.nan, message)
-        self._selfish[_IDX[c]] = self.status[c].kind in ("dropout", "stuck")
-        self._biased = next((c for c, st in self.status.items() if st.kind in ("bias", "drift") and st.level == ERROR),
-                            None)
+        self._derive()
 
     def report(self) -> dict[str, SensorStatus]:
         """Every channel's status now."""

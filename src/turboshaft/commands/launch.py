@@ -46,13 +46,11 @@ def add_parser(sub) -> None:
 def _faults(given: list[str]) -> dict[str, float]:
     out = {}
     for g in given:
-        name, sep, value = g.partition("=")
+        name, _, value = g.partition("=")          # no "=": an empty value, refused as no number
         try:
             out[f"fault.{name.strip()}"] = float(value)
         except ValueError:
             raise ValueError(f"--fault {g!r}: give CHANNEL.KIND=VALUE, e.g. T45.bias=5") from None
-        if not sep:
-            raise ValueError(f"--fault {g!r}: give CHANNEL.KIND=VALUE, e.g. T45.bias=5")
     return out
 
 

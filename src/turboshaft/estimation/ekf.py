@@ -144,12 +144,11 @@ class ExtendedKalmanFilter(HealthEstimator):
                 Hj[:, j] = (self._h(x + dx, f) - hx) / self._steps[j]
         except TurboshaftError:
             return self.x[:3].copy()  # the model cannot be solved here: keep the last estimate
+        measured = MEASURED
         if self.left_out:                 # a failed sensor the validation left out: no measurement of it
             keep = [i for i, c in enumerate(MEASURED) if c not in self.left_out]
-            z, hx, Hj = z[keep], hx[keep], Hj[keep]
-            R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(np.array(MEASURED)[keep], z)])
-        else:
-            R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(MEASURED, z)])
+            z, hx, Hj, measured = z[keep], hx[keep], Hj[keep], [MEASURED[i] for i in keep]
+        R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(measured, z)])
         S = Hj @ P @ Hj.T + R
         nu = z - hx
         if self._gate(nu, S):

@@ -32,6 +32,7 @@ import math
 import numpy as np
 
 from turboshaft.evaluation import metrics
+from turboshaft.sensor_faults import SensorFault
 
 #: the window judged after a fault starts this long after its isolation (or its onset) [s]
 AFTER = 20.0
@@ -72,7 +73,7 @@ def score(t, changes, held, onset: float, truth: tuple[str, str] | None, est, d_
         channel_right = found == truth[0]
         kind_right = channel_right and _family(iso[3]) == _family(truth[1])
     else:
-        channel_right = kind_right = found in (NONE,)
+        channel_right = kind_right = found == NONE
     start = (iso[0] if iso else onset) + AFTER
     win = (t >= start - 1e-9) & (t >= onset - 1e-9)
     out = {"false_alarm": [before[0][0], before[0][1], before[0][3]] if before else None,
@@ -84,6 +85,22 @@ def score(t, changes, held, onset: float, truth: tuple[str, str] | None, est, d_
            "bias_final": float(final[iso[1]][2]) if iso and final and iso[1] in final else math.nan,
            "window": [float(start), float(t[-1])] if win.any() else None}
     out.update(window_figures(win, est, d_true, hpp, power, smc, smc_true, held))
+    return out
+
+
+def judge_run(run, h: dict, onset: float | None = None, truth: tuple[str, str] | None = None) -> dict:
+    """A plant ``run`` (:class:`turboshaft.studies.cases.PlantRun`) judged for its fault (:func:`score`) from the
+    histories ``h`` of :func:`turboshaft.studies.cases.evaluate`: the fault at ``onset`` [s] is ``truth``; by
+    default the scenario's first sensor fault, or none (then every alarm is a false one). Keys
+    beside the score's: ``onset``, ``fault`` (its description), ``truth`` (the channel,
+    ``component`` or ``none``), ``kind``."""
+    if onset is None:
+        first = next(((t, f) for t, f in run.scenario.sensor_events if isinstance(f, SensorFault)), None)
+        onset, truth = (first[0], (first[1].channel, first[1].kind)) if first else (run.scenario.duration, None)
+    out = score(run.t, h["sensor_changes"], h["held"], onset, truth, h["D_est"], run.D_r, h["HPP"],
+                      run.power_r, h["SMC"], run.SMC_r, h["sensor_final"])
+    described = next((f.describe() for t, f in run.scenario.sensor_events if isinstance(f, SensorFault)), "none")
+    out.update(onset=onset, fault=described, truth=truth[0] if truth else "none", kind=truth[1] if truth else "")
     return out
 
 

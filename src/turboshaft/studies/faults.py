@@ -18,7 +18,8 @@ from typing import NamedTuple
 from turboshaft.control.scenario import Scenario, flight_names, get
 from turboshaft.evaluation import faults as judge
 from turboshaft.sensor_faults import SensorFault
-from turboshaft.studies.cases import PlantRun, custom_scenario, evaluate, simulate
+from turboshaft.signals import FRAME_DT
+from turboshaft.studies.cases import custom_scenario, evaluate, simulate
 
 #: the fault's onset and the flight's length [s]
 ONSET, DURATION = 40.0, 120.0
@@ -84,28 +85,12 @@ def scenario_of(flight: Scenario, fault: Fault) -> Scenario:
     return replace(flight, health_events=list(flight.health_events))
 
 
-def judge_run(run: PlantRun, h: dict, onset: float | None = None, truth: tuple[str, str] | None = None) -> dict:
-    """A plant ``run`` judged for its fault (:func:`turboshaft.evaluation.faults.score`) from the
-    histories ``h`` of :func:`.cases.evaluate`: the fault at ``onset`` [s] is ``truth``; by
-    default the scenario's first sensor fault, or none (then every alarm is a false one). Keys
-    beside the score's: ``onset``, ``fault`` (its description), ``truth`` (the channel,
-    ``component`` or ``none``), ``kind``."""
-    if onset is None:
-        first = next(((t, f) for t, f in run.scenario.sensor_events if isinstance(f, SensorFault)), None)
-        onset, truth = (first[0], (first[1].channel, first[1].kind)) if first else (run.scenario.duration, None)
-    out = judge.score(run.t, h["sensor_changes"], h["held"], onset, truth, h["D_est"], run.D_r, h["HPP"],
-                      run.power_r, h["SMC"], run.SMC_r, h["sensor_final"])
-    described = next((f.describe() for t, f in run.scenario.sensor_events if isinstance(f, SensorFault)), "none")
-    out.update(onset=onset, fault=described, truth=truth[0] if truth else "none", kind=truth[1] if truth else "")
-    return out
-
-
 def recorded(scenario: Scenario, seed: int, method: str = "mrr", model=None) -> dict:
     """``scenario`` flown with seed ``seed`` and judged (:func:`judge_run`), with its ``history``
     and plant ``run`` (what :func:`turboshaft.reports.fault_report.plot_fault` draws)."""
     run = simulate(scenario, seed)
     h = evaluate(run, method, model, record=True)["history"]
-    return {**judge_run(run, h), "flight": scenario.name, "seed": seed, "method": method, "history": h, "run": run}
+    return {**judge.judge_run(run, h), "flight": scenario.name, "seed": seed, "method": method, "history": h, "run": run}
 
 
 def run_one(flight: Scenario, fault: Fault, seed: int, method: str = "mrr", model=None, record: bool = False) -> dict:
@@ -115,7 +100,7 @@ def run_one(flight: Scenario, fault: Fault, seed: int, method: str = "mrr", mode
     run = simulate(scenario_of(flight, fault), seed)
     h = evaluate(run, method, model, record=True)["history"]
     truth = None if fault.truth == "none" else (fault.truth, fault.kind)
-    out = judge_run(run, h, ONSET, truth)
+    out = judge.judge_run(run, h, ONSET, truth)
     out.update(flight=flight.name, fault=fault.label, truth=fault.truth, kind=fault.kind, seed=seed, method=method)
     if fault.sensor is not None and fault.sensor.kind == "drift" and fault.sensor.sigma is not None:
         out["sigma_at_isolation"] = fault.sensor.sigma * out["isolated_s"] if not math.isnan(out["isolated_s"]) \
@@ -146,20 +131,15 @@ def run_suite(seeds, method: str = "mrr", flights=tuple(FLIGHTS), faults: list[F
 
 
 def _clean_job(args) -> dict:
-    import numpy as np
-
-    from turboshaft.evaluation.flights import judge as judge_flight
+    from turboshaft.studies.flights import fly
     from turboshaft.training.baselines import built
 
     name, seed, method = args
-    run = simulate(get(name), seed)
-    h = evaluate(run, method, built(method), record=True)["history"]
-    raised = judge_run(run, h)                  # no fault in the flight: every alarm is a false one
-    e1 = judge_flight(run, np.array(h["D_est"]), np.array(h["HPP"], float), np.array(h["SMC"], float),
-                      np.array(h["valid"], bool))["E1_max_pct"]
-    return {"flight": name, "seed": seed, "method": method, "hours": len(run.t) * run.dt / 3600.0,
-            "alarms": raised["alarms"], "first_alarm": raised["false_alarm"], "held_frames": int(sum(h["held"])),
-            "E1_max_pct": e1}
+    r = fly(get(name), method, built(method), seed)
+    h = r["faults"]                              # no fault in the flight: every alarm is a false one
+    return {"flight": name, "seed": seed, "method": method, "hours": r["frames"] * FRAME_DT / 3600.0,
+            "alarms": h["alarms"], "first_alarm": h["false_alarm"], "held_frames": r["held_frames"],
+            "E1_max_pct": r["E1_max_pct"]}
 
 
 def false_alarms(seeds, method: str = "mrr", flights=None, workers: int | None = None, log=print) -> list[dict]:

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 
 from turboshaft.control.scenario import Scenario, flight_names, get
+from turboshaft.evaluation.faults import judge_run
 from turboshaft.evaluation.flights import judge, summarize
 from turboshaft.studies.cases import PlantRun, evaluate, simulate
-from turboshaft.studies.faults import judge_run
 
 
 def fly(scenario: Scenario, method: str, model=None, seed: int = 0, record: bool = False,
@@ -25,6 +25,7 @@ def fly(scenario: Scenario, method: str, model=None, seed: int = 0, record: bool
     out.update(method=method, outside=r["outside"], compute_us_median=r["compute_us_median"],
                frames_outside_envelope=r["frames_outside_envelope"], refused_frames=r["refused_frames"])
     out["faults"] = judge_run(run, h)
+    out["held_frames"] = int(sum(h["held"]))
     if record:
         out["history"] = {**h, "D_true": run.D_r.tolist(), "power_r": run.power_r.tolist()}
     return out
