@@ -21,7 +21,7 @@ venv: $(STAMP)
 # interface package, built with CMake and installed into the venv.
 $(STAMP): pyproject.toml constraints.txt $(IFACE_SOURCES)
 	@test -x $(PY) || { echo "creating $(VENV) with $$($(PYTHON) --version)"; $(PYTHON) -m venv $(VENV); }
-	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[ros,test,baselines,plot,colcon,study]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[ros,test,baselines,plot,colcon,study,docs]'
 	$(PY) scripts/build_interfaces.py
 	@touch $@
 
@@ -50,7 +50,7 @@ bench: $(STAMP)
 # Re-resolve the pins from scratch in a throw-away venv (review the diff before committing).
 lock:
 	rm -rf build/lock-venv && $(PYTHON) -m venv build/lock-venv
-	build/lock-venv/bin/pip install --quiet -e '.[ros,test,baselines,plot,colcon,study]'
+	build/lock-venv/bin/pip install --quiet -e '.[ros,test,baselines,plot,colcon,study,docs]'
 	{ head -n 2 constraints.txt; build/lock-venv/bin/pip freeze --exclude-editable | grep -v -iE '^(pip|setuptools|wheel)=='; } > constraints.txt.new
 	mv constraints.txt.new constraints.txt
 	rm -rf build/lock-venv

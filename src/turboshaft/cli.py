@@ -15,7 +15,7 @@ from turboshaft._version import __version__
 
 #: the subcommands, each a module of turboshaft.commands
 COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "engine-report", "launch", "linearize", "replay",
-            "report", "simulate", "study", "train", "trim")
+            "report", "results", "simulate", "study", "train", "trim")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import sys
+import tempfile
+from pathlib import Path
 
 from turboshaft.commands.common import add_domain, add_json
 from turboshaft.estimation.registry import METHODS
@@ -16,8 +18,9 @@ def add_parser(sub) -> None:
                        "processes on a private ROS_DOMAIN_ID, run the scenario, stop them in order and print "
                        "the result table from the bag.")
     p.add_argument("--scenario", default="fig7", metavar="NAME|FILE")
-    p.add_argument("--record", metavar="bags/NAME.mcap", help="record every topic to this MCAP bag (a folder "
-                   "bags/NAME: a rosbag2 bag); an existing one is refused without --force")
+    p.add_argument("--record", metavar="bags/NAME.mcap", help="keep the recording of every topic in this MCAP bag "
+                   "(a folder bags/NAME: a rosbag2 bag; an existing one is refused without --force); without it the "
+                   "run is recorded into a temporary bag, for the result table, and not kept")
     p.add_argument("--force", action="store_true", help="replace an existing --record bag")
     p.add_argument("--rtf", type=float, default=0.0,
                    help=f"real-time factor {RTF_RANGE[0]:g}..{RTF_RANGE[1]:g} (0 = lockstep, default)")
@@ -71,9 +74,14 @@ def run(args) -> int:
 
             preflight(get(args.scenario))       # a bad scenario is refused before minutes of training
             model_file = str(train_baseline(args.method, log=log))
-        out = launch(args.scenario, args.record, args.rtf, args.domain_id, args.seed, method=args.method,
-                     sim_time=args.use_sim_time, install_base=args.install_base, model_file=model_file,
-                     replace=args.force, log=log, faults=_faults(args.fault))
+        faults = _faults(args.fault)
+        with tempfile.TemporaryDirectory(prefix="turboshaft-launch-") as tmp:
+            # without --record the run is recorded all the same, into a bag that goes with the
+            # command: the result table is read from a bag either way (one judge of a run)
+            record = args.record or str(Path(tmp) / "run.mcap")
+            out = launch(args.scenario, record, args.rtf, args.domain_id, args.seed, method=args.method,
+                         sim_time=args.use_sim_time, install_base=args.install_base, model_file=model_file,
+                         replace=args.force or not args.record, log=log, faults=faults)
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)
@@ -81,8 +89,6 @@ def run(args) -> int:
         print(json.dumps(out, indent=1))
     elif "results" in out:
         print(format_results(out["results"]))
-    elif not args.record:
-        print("(no result table: it is read from the bag; add --record bags/NAME.mcap)")
     if out["status"] != "ok":
         print(f"turboshaft launch: {out['status']}: {out['reason']}", file=sys.stderr)
     return out["exit_code"]

@@ -113,3 +113,40 @@ def format_results(r: dict) -> str:
         lines.append("FOREIGN messages (not at one of the host's frames; left out of every figure): "
                      + ", ".join(f"{t} {n}" for t, n in alien.items()))
     return "\n".join(lines)
+
+
+def series_from_bag(path: str, dt: float = FRAME_DT) -> dict:
+    """The run of a bag frame by frame, for a figure: ``t`` [s] of every host frame that has an
+    estimate, and at those frames the flight (``H`` [m], ``Vx`` [m/s]), the health in force and
+    the estimate (``D_true``, ``D_est``: (n, 3) in :data:`~turboshaft.signals.ESTIMATED`'s
+    order), the real engine's SMC [1] and HPP [W] beside the onboard model's (NaN where the
+    slave sent no output), whether the estimate was inside the trained envelope and whether it
+    was held. Matched by stamp as :func:`results_from_bag` matches them; foreign messages are
+    left out."""
+    msgs = read_topics(path, [topics.STATE, topics.HEALTH, topics.OUTPUT])
+
+    def by_frame(ms) -> dict:
+        out = {}
+        for m in ms:
+            k = _frame(m, dt)
+            if k is not None:
+                out.setdefault(k, m)
+        return out
+
+    st, he, ou = (by_frame(msgs[t]) for t in (topics.STATE, topics.HEALTH, topics.OUTPUT))
+    ks = sorted(k for k in st if k in he)
+    if not ks:
+        raise ValueError(f"{path}: no host frame with an estimate (is it a bag of this project's graph?)")
+    nan = float("nan")
+    return {
+        "t": np.array([k * dt for k in ks]),
+        "H": np.array([st[k].altitude for k in ks]), "Vx": np.array([st[k].forward_speed for k in ks]),
+        "D_true": np.array([[getattr(st[k].health, n) for n in ESTIMATED_FIELDS] for k in ks]),
+        "D_est": np.array([[getattr(he[k].health, n) for n in ESTIMATED_FIELDS] for k in ks]),
+        "SMC_r": np.array([st[k].smc for k in ks]), "HPP_r": np.array([st[k].hpp for k in ks]),
+        "SMC": np.array([ou[k].smc if k in ou else nan for k in ks]),
+        "HPP": np.array([ou[k].hpp if k in ou else nan for k in ks]),
+        "in_envelope": np.array([bool(he[k].in_envelope) for k in ks]),
+        "held": np.array([bool(getattr(ou.get(k), "held", False)) for k in ks]),
+        "method": str(he[ks[-1]].method),
+    }

@@ -1,0 +1,53 @@
+"""``turboshaft results BAG``: the result table of any bag the project records — by
+``launch --record``, ``demo``, ``replay --offline`` — and, with ``--plot``, its figure."""
+
+from __future__ import annotations
+
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+from turboshaft.commands.common import add_json, image_path
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("results", help="the result table (and a figure) of a recorded or replayed bag",
+                       description="Read a bag back (an .mcap file or a rosbag2 folder; a killed recorder's bag is "
+                       "recovered first, in a temporary folder) and print the result table launch prints: true "
+                       "against estimated health over the last 5 s, SMC and HPP, the frames, the sensor faults.")
+    p.add_argument("bag", metavar="BAG")
+    p.add_argument("--plot", type=image_path, metavar="PNG",
+                   help="draw truth against estimate, SMC and HPP, and the flight, frame by frame, to PNG")
+    add_json(p, "the result table as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from turboshaft.ros.bag import BagError, is_finalized, recover, resolve
+    from turboshaft.ros.results import format_results, results_from_bag, series_from_bag
+
+    try:
+        bag = resolve(args.bag)
+        with tempfile.TemporaryDirectory(prefix="turboshaft-results-") as tmp:
+            if not is_finalized(bag):
+                fixed = Path(tmp) / "recovered.mcap"
+                recover(bag, fixed, log=lambda m: print(m, file=sys.stderr))
+                print(f"{bag} was not finalized (its recorder was killed?): results from its recovered messages",
+                      file=sys.stderr)
+                bag = fixed
+            r = results_from_bag(str(bag))
+            if args.plot and "error" not in r:
+                from turboshaft.reports.bag_figure import plot_bag
+
+                plot_bag(series_from_bag(str(bag)), args.plot, title=f"{args.bag}")
+    except (FileNotFoundError, BagError, ValueError) as exc:
+        print(f"turboshaft results: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:                      # a file the MCAP reader cannot read
+        print(f"turboshaft results: cannot read {args.bag}: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(r, indent=1) if args.json else format_results(r))
+    if args.plot and "error" not in r:
+        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return 0 if "error" not in r else 3
