@@ -14,7 +14,7 @@ import sys
 from turboshaft._version import __version__
 
 #: the subcommands, each a module of turboshaft.commands
-COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "engine-report", "launch", "linearize", "replay",
+COMMANDS = ("bag", "bench", "case", "demo", "doctor", "echo", "engine-report", "estimate", "launch", "linearize", "replay",
             "report", "results", "simulate", "study", "train", "trim")
 
 

@@ -11,7 +11,8 @@ from turboshaft.signals import ESTIMATED
 
 
 def plot_bag(s: dict, path: str, title: str = "") -> None:
-    """Draw the series ``s`` of :func:`~turboshaft.ros.results.series_from_bag` to ``path``."""
+    """Draw the series ``s`` of :func:`~turboshaft.ros.results.series_from_bag` to ``path``
+    (without ``D_true``, ``SMC_r``, ``HPP_r``, as for a recorded flight: the estimates alone)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -21,8 +22,9 @@ def plot_bag(s: dict, path: str, title: str = "") -> None:
     fig, ax = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
     for j, name in enumerate(ESTIMATED):
         a = ax.flat[j]
-        a.plot(t, s["D_true"][:, j], "k", lw=1.2, label="true")
-        a.plot(t, s["D_est"][:, j], f"C{j}", lw=0.9, label=f"estimated ({s['method']})")
+        if "D_true" in s:                    # a recorded flight has no truth
+            a.plot(t, s["D_true"][:, j], "k", lw=1.2, label="true")
+        a.plot(t, s["D_est"][:, j], f"C{j}", lw=0.9, label=f"estimated ({s['method']})" if s["method"] else "estimated")
         out = ~s["in_envelope"]
         if out.any():
             a.plot(t[out], s["D_est"][out, j], "rx", ms=3, label="outside the trained envelope")
@@ -31,10 +33,12 @@ def plot_bag(s: dict, path: str, title: str = "") -> None:
             a.fill_between(t, 0, 1, where=held, color="orange", alpha=0.15, transform=a.get_xaxis_transform(),
                            label="held (sensor fault suspected)")
         a.set_ylabel(f"{name} [1]")
-    ax[1, 1].plot(t, s["SMC_r"], "k", lw=1.2, label="real engine")
+    if "SMC_r" in s:
+        ax[1, 1].plot(t, s["SMC_r"], "k", lw=1.2, label="real engine")
     ax[1, 1].plot(t, s["SMC"], "C4", lw=0.9, label="onboard model")
     ax[1, 1].set_ylabel("SMC [1]")
-    ax[2, 0].plot(t, s["HPP_r"] / 1e3, "k", lw=1.2, label="real engine")
+    if "HPP_r" in s:
+        ax[2, 0].plot(t, s["HPP_r"] / 1e3, "k", lw=1.2, label="real engine")
     ax[2, 0].plot(t, s["HPP"] / 1e3, "C5", lw=0.9, label="onboard model")
     ax[2, 0].set_ylabel("HPP [kW]")
     ax[2, 1].plot(t, s["H"], "C7", label="H [m]")
