@@ -11,7 +11,7 @@ PYTEST_ARGS ?=
 # Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.
 export ROS_LOG_DIR ?= $(CURDIR)/build/ros_log
 
-.PHONY: all venv test test-fast demo bench colcon lock clean distclean
+.PHONY: all venv test test-fast demo docs bench colcon lock clean distclean
 
 all: venv
 
@@ -27,13 +27,20 @@ $(STAMP): pyproject.toml constraints.txt $(IFACE_SOURCES)
 
 test: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
-	$(VENV)/bin/ruff check src tests
+	$(VENV)/bin/ruff check src tests examples scripts
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet --site-dir build/site
 	$(PY) -m pytest $(PYTEST_ARGS)
 
 test-fast: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
-	$(VENV)/bin/ruff check src tests
+	$(VENV)/bin/ruff check src tests examples scripts
 	$(PY) -m pytest -m "not slow" $(PYTEST_ARGS)
+
+# the documentation site into build/site (a broken link or a page not in mkdocs.yml's nav fails);
+# `.venv/bin/mkdocs serve` shows it at http://127.0.0.1:8000 while you edit
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --site-dir build/site
+	@echo "the site: build/site/index.html"
 
 demo: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"

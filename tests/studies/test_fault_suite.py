@@ -53,7 +53,7 @@ def test_case_scenario_judges_the_fault_of_a_flight_file(cli, tmp_path):
     rc, out, err = cli("case", "--scenario", str(f), "--plot", str(tmp_path / "f.png"))
     assert rc == 0, err
     assert "T44 stuck at 30 s: isolated as T44 stuck, detected after" in out
-    assert (tmp_path / "f_fault.png").stat().st_size > 10_000
+    assert (tmp_path / "f.png").stat().st_size > 10_000 and not (tmp_path / "f_fault.png").exists()
 
 
 @pytest.mark.slow

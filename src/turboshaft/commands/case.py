@@ -32,8 +32,8 @@ def add_parser(sub) -> None:
     p.add_argument("--model-file", metavar="NPZ",
                    help="a learned model file for --method (e.g. turboshaft train's build/estimators/estimator_mrr_level.npz) "
                    "instead of the shipped or cached one")
-    p.add_argument("--plot", type=image_path, metavar="PNG", help="--scenario: a figure of the first seed's flight (one method: "
-                   "PNG; several: one file per method, the method's name before the suffix)")
+    p.add_argument("--plot", type=image_path, metavar="PNG", help="--scenario: the figure of the first seed's flight at PNG (one flight and method: its own, or its sensor fault's; "
+                   "several: one overview, a row each)")
     p.add_argument("--method", default="mrr", choices=(*METHODS, "all"),
                    help="health estimator (default mrr: MRR-LSSVR's tracking gain on the onboard model's residuals, "
                    "for any flight; mrr-level: MRR-LSSVR trained on the level line; mrr-paper: the same with the "
@@ -134,8 +134,11 @@ def run_flights(args, methods, log) -> int:
     grouped = flights.fly_all(flown, methods, range(args.seed, args.seed + args.seeds), args.model_file,
                               args.onboard, record_first=bool(args.plot), log=log)
     if args.plot:
-        plot_flights(grouped, args.plot, log=log)
-        _plot_faults(grouped, flown, args.plot, log)
+        if _plot_faults(grouped, flown, args.plot, log):
+            for g in grouped:
+                g["runs"][0].pop("history", None)
+        else:
+            plot_flights(grouped, args.plot, log=log)
     if args.json:
         print(json.dumps(grouped, indent=1))
         return 0
@@ -144,25 +147,28 @@ def run_flights(args, methods, log) -> int:
     return 0
 
 
-def _plot_faults(grouped: list[dict], flown: list, path, log) -> None:
-    """With a sensor fault in a flight, its figure too (the first seed, against the same flight
-    without it), at PATH's stem + ``_fault`` (+ the flight and method with several)."""
+def _plot_faults(grouped: list[dict], flown: list, path, log) -> bool:
+    """One flight and method with a sensor fault: PATH is its fault figure instead (the first
+    seed: the reading, the channel's status, the estimates against the same flight without the
+    fault); True when it drew. Several: the overview is drawn, and how to get a fault's own
+    figure said."""
     from dataclasses import replace
-    from pathlib import Path
 
     from turboshaft.reports.fault_report import plot_fault
     from turboshaft.studies.faults import recorded
 
     scenarios = {sc.name: sc for sc in flown}
-    for g in grouped:
-        sc, seed = scenarios[g["name"]], g["seeds"][0]
-        if not any(isinstance(f, SensorFault) for _, f in sc.sensor_events):
-            continue
-        out = Path(path)
-        out = out.with_name(f"{out.stem}_{g['name']}_{g['method']}_fault{out.suffix}" if len(grouped) > 1
-                            else f"{out.stem}_fault{out.suffix}")
-        plot_fault(recorded(sc, seed, g["method"]), recorded(replace(sc, sensor_events=[]), seed, g["method"]), out)
-        log(f"wrote {out}")
+    faulty = [g for g in grouped if any(isinstance(f, SensorFault) for _, f in scenarios[g["name"]].sensor_events)]
+    if not faulty:
+        return False
+    if len(grouped) > 1:
+        log("figure: a sensor fault's own figure is drawn for one flight and one method (--method M)")
+        return False
+    g = faulty[0]
+    sc, seed = scenarios[g["name"]], g["seeds"][0]
+    plot_fault(recorded(sc, seed, g["method"]), recorded(replace(sc, sensor_events=[]), seed, g["method"]), path)
+    log(f"figure: {path} (the fault, its status, the estimates against the flight without it)")
+    return True
 
 
 def _points(args, log) -> list:

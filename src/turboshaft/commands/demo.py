@@ -9,7 +9,7 @@ from turboshaft.commands.common import add_domain
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("demo", help="the main job as far as it exists (what make demo runs)",
+    p = sub.add_parser("demo", help="the main job (what make demo runs): the node graph on Fig. 7 recorded to bags/demo.mcap, its result table, then the paper's case studies beside its errors",
                        description="Runs the node graph (host, slave, recorder as processes) on the paper's Fig. 7 "
                        "case, prints the result table from the bag, then the paper's other case studies beside its "
                        "published errors.")

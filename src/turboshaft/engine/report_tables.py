@@ -78,7 +78,7 @@ def report_row(t: float, st) -> dict:
     """One state of a run at time ``t`` [s] in the report's units, with the SI values beside."""
     r = {"t_s": t}
     r.update({name: getattr(st, attr) / scale for name, (attr, scale) in REPORT_COLUMNS.items()})
-    r.update(Np_pct=st.Np, ps3_Pa=st.ps3, T41_K=st.T41, T44_K=st.T44, torque_Nm=st.torque, Wf_kg_s=st.Wf,
+    r.update(Np_pct=st.Np, ps3_Pa=st.ps3, T41_K=st.T41, T44_K=st.T44, torque_N_m=st.torque, Wf_kg_per_s=st.Wf,
              power_W=st.power, SMC=st.SMC)
     return r
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from turboshaft.reports import save_figure
 from turboshaft.signals import ESTIMATED
 
 
@@ -57,5 +58,4 @@ def plot_bag(s: dict, path: str, title: str = "") -> None:
         a.set_xlabel("t [s]")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from turboshaft.reports import save_figure
 from turboshaft.signals import GAS_CHANNELS, RESIDUAL_CHANNELS
 
 #: T2's sensor noise [K] asked about; 0 is the day given (a sensor of 1e-6 K)
@@ -139,8 +140,7 @@ def _figure(points, nine, flown_nine, names, suite, flown_suite, path: Path) -> 
     ax[1].set_title(f"The flight suite (floor on seed 0; flown: mean of {FLIGHT_SEEDS} seeds)", fontsize=10)
     ax[1].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save_figure(fig, path, dpi=80)
 
 
 def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int = FLIGHT_SEEDS, log=print,

@@ -36,6 +36,7 @@ from turboshaft.engine.report_tables import (
     report_row,
 )
 from turboshaft.errors import TurboshaftError
+from turboshaft.reports import save_figure
 
 #: fuel flows of the operating line [lb/hr]: from the least fuel that holds a steady state with
 #: the power turbine held at 100 % (119 lb/hr at 61 % Ng here: below it the power turbine,
@@ -168,8 +169,7 @@ def plot_report_units(runs: list[list[dict]], path, title: str = "", labels=None
     ax[-1].set_xlabel("time [s]")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def report_curves() -> dict:
@@ -218,8 +218,7 @@ def plot_operating_line(line: dict, path, curves: dict | None = None) -> None:
                va="top")
     fig.suptitle("Steady operating line, sea level static, Np 100 %: a cold start at every point", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def markdown(line: dict, steps: dict, b1: list[dict], gases: dict | None = None, curves: dict | None = None) -> str:

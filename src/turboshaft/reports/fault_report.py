@@ -17,6 +17,7 @@ import numpy as np
 
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation import faults as judge
+from turboshaft.reports import save_figure
 from turboshaft.signals import UNITS
 from turboshaft.studies import faults as study
 
@@ -257,5 +258,4 @@ def plot_fault(rec: dict, clean: dict | None, path, title: str | None = None) ->
                  f"{_s(rec['detected_s'])} s, isolated {_s(rec['isolated_s'])} s after the onset (red); shaded: judged "
                  "after; faint: without the fault", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=70)
-    plt.close(fig)
+    save_figure(fig, path, dpi=70)

@@ -17,6 +17,7 @@ import numpy as np
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.estimation.registry import METHODS
 from turboshaft.evaluation import flights as judging
+from turboshaft.reports import save_figure
 from turboshaft.studies import flights
 
 #: sensor seeds per flight and method
@@ -77,8 +78,7 @@ def _heatmap(table: dict, names, methods, path: Path) -> None:
     ax.set_title("E1 % of the worst window (mean over seeds; log colour)", fontsize=9)
     fig.colorbar(im, ax=ax, label="log10 E1 %")
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save_figure(fig, path, dpi=80)
 
 
 def run(out_dir: Path = Path("reports"), methods=tuple(METHODS), seeds: int = SEEDS, log=print,
@@ -206,24 +206,67 @@ def plot_flight(result: dict, path, title: str | None = None) -> None:
     ax[3].set_xlabel("t [s]")
     fig.suptitle(title or f"{result['name']}: {result['method']}, seed {result['seed']} (shaded: judged windows)")
     fig.tight_layout()
-    fig.savefig(path, dpi=70)
-    plt.close(fig)
+    save_figure(fig, path, dpi=70)
+
+
+#: the most flights x methods one overview figure draws (a row each)
+OVERVIEW_ROWS = 40
 
 
 def plot_flights(grouped: list[dict], path, log=print) -> list[Path]:
-    """The figure of each flight and method's first run (:func:`turboshaft.studies.flights.fly_all`
-    with ``record_first``) at ``path``, or — several flights or methods — one file each, the
-    flight's and the method's names before the suffix; the histories dropped after. Returns the
-    files written."""
-    several = len(grouped) > 1
-    written = []
+    """The figure of :func:`turboshaft.studies.flights.fly_all`'s first runs (``record_first``)
+    at ``path``: one flight and method, its own figure (:func:`plot_flight`); several, one
+    overview with a row each (the deteriorations true and estimated, the onboard model's
+    errors), up to :data:`OVERVIEW_ROWS` rows (the rest said). The histories are dropped after.
+    Returns the files written (``path``)."""
+    if len(grouped) == 1:
+        plot_flight(grouped[0]["runs"][0], path)
+    else:
+        plot_overview(grouped[:OVERVIEW_ROWS], path)
+        if len(grouped) > OVERVIEW_ROWS:
+            log(f"figure: the first {OVERVIEW_ROWS} of {len(grouped)} flights x methods drawn; narrow "
+                "--scenario or --method for the rest")
+    log(f"figure: {path}")
     for g in grouped:
-        first = g["runs"][0]
-        p = Path(path)
-        if several:
-            p = p.with_name(f"{p.stem}_{g['name']}_{g['method']}{p.suffix or '.png'}")
-        plot_flight(first, p)
-        log(f"figure: {p}")
-        first.pop("history", None)
-        written.append(p)
-    return written
+        g["runs"][0].pop("history", None)
+    return [Path(path)]
+
+
+def plot_overview(grouped: list[dict], path) -> None:
+    """Several judged flights (or methods) in one figure, a row each: the deteriorations true
+    (dashed) and estimated with the judged windows shaded and their E1, and the onboard HPP
+    and SMC errors."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(len(grouped), 2, figsize=(12, 1.9 * len(grouped) + 0.8), squeeze=False,
+                           gridspec_kw={"width_ratios": (2, 1)})
+    for row, g in zip(ax, grouped):
+        r = g["runs"][0]
+        h = r["history"]
+        t, est, truth = np.array(h["t"]), np.array(h["D_est"]), np.array(h["D_true"])
+        for j, (n, c) in enumerate(zip(ESTIMATED, ("C0", "C1", "C2"))):
+            row[0].plot(t, truth[:, j], color=c, lw=0.9, ls="--")
+            row[0].plot(t, est[:, j], color=c, lw=1.0, label=n)
+        worst = max((w["E1_max_pct"] for w in r["windows"]), default=float("nan"))
+        for w in r["windows"]:
+            row[0].axvspan(w["from"], w["to"], color="0.88", zorder=0)
+        row[0].set_title(f"{g['name']} · {g['method']} · seed {r['seed']}: worst window E1 {worst:.2f} %",
+                         fontsize=8, loc="left")
+        row[0].set_ylabel("health [1]", fontsize=8)
+        power = np.array(h["power_r"])
+        row[1].plot(t, 100 * (np.array(h["HPP"], float) / power - 1), lw=0.8, label="HPP")
+        row[1].plot(t, 100 * (np.array(h["SMC"], float) / np.array(h["SMC_r"]) - 1), lw=0.8, label="SMC")
+        row[1].set_ylabel("onboard error [%]", fontsize=8)
+        for a in row:
+            a.grid(alpha=0.3)
+            a.tick_params(labelsize=7)
+    ax[0, 0].legend(fontsize=7, loc="lower left", ncol=3)
+    ax[0, 1].legend(fontsize=7)
+    for a in ax[-1]:
+        a.set_xlabel("t [s]")
+    fig.suptitle("dashed: truth; shaded: judged windows", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=70)

@@ -27,6 +27,7 @@ from turboshaft.estimation.registry import METHODS, shipped_model_path
 from turboshaft.evaluation import metrics, paper
 from turboshaft.fileio import cache_dir
 from turboshaft.learning import FORMAT_VERSION, load_model
+from turboshaft.reports import save_figure
 from turboshaft.studies import cases
 from turboshaft.training.baselines import build, cached_model_file
 from turboshaft.training.data import grid_data, training_set
@@ -76,8 +77,7 @@ def _fig_case(res: dict, path: Path, title: str) -> None:
         a.legend(fontsize=7)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save_figure(fig, path, dpi=80)
 
 
 def _fig4(path: Path) -> dict:
@@ -102,8 +102,7 @@ def _fig4(path: Path) -> dict:
         out[method] = held_out_errors(model, clean.X_test, clean.Y_test)
     axes[-1].set_xlabel("held-out sample (noise-free)")
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save_figure(fig, path, dpi=80)
     return out
 
 
@@ -132,8 +131,7 @@ def _fig_summary(table: dict, methods, path: Path) -> None:
     ax.legend(fontsize=7, ncol=4)
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save_figure(fig, path, dpi=80)
 
 
 def _paper_check_lines() -> list[str]:

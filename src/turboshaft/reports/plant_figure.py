@@ -3,6 +3,8 @@ temperatures, power against the rotor's demand, SMC and the health in force."""
 
 from __future__ import annotations
 
+from turboshaft.reports import save_figure
+
 
 def plot(rows: list[dict], path: str, title: str = "") -> None:
     """Draw ``rows`` (:meth:`turboshaft.plant.PlantFrame.row` records) to ``path``."""
@@ -54,5 +56,4 @@ def plot(rows: list[dict], path: str, title: str = "") -> None:
         a.set_xlabel("t [s]")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)

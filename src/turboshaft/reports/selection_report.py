@@ -7,6 +7,7 @@ import math
 import time
 from pathlib import Path
 
+from turboshaft.reports import save_figure
 from turboshaft.training.search import DRAWS, FOLDS, best, format_table
 
 
@@ -56,5 +57,4 @@ def plot(rows: list[dict], path) -> None:
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
+    save_figure(fig, path, dpi=80)

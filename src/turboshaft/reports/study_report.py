@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from turboshaft.estimation.interface import ESTIMATED
+from turboshaft.reports import save_figure
 
 #: cells of the H x Vx maps
 GRID = (5, 5)
@@ -170,8 +171,7 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
             ax.set_ylabel("H [m]")
             fig.colorbar(im, ax=ax)
     p = folder / "study_maps.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p, dpi=110)
     paths.append(p)
     # E1 against each deterioration
     fig, axes = plt.subplots(1, len(ESTIMATED), figsize=(4.6 * len(ESTIMATED), 3.6), constrained_layout=True)
@@ -185,8 +185,7 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
         ax.set_ylabel(f"E1 of {k} [%] (log)")
     axes[0].legend(fontsize=8)
     p = folder / "study_e1_vs_deterioration.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p, dpi=110)
     paths.append(p)
     # distributions: E1 and full-scale error per method, and the spread over seeds per case
     fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
@@ -207,8 +206,7 @@ def figures(rows: list[dict], spec, folder: Path) -> list[Path]:
     _plain_log_ticks(axes[2])
     axes[2].set_ylabel("std of E1 over the seeds of a case [%]")
     p = folder / "study_distributions.png"
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    save_figure(fig, p, dpi=110)
     paths.append(p)
     return paths
 
