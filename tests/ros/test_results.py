@@ -84,3 +84,34 @@ def test_results_are_the_hosts_frames_matched_frame_by_frame(tmp_path):
     assert dirty["foreign"] == {"/engine/state": 1, "/adaptive/health": 43, "/adaptive/output": 43,
                                 "/engine/measurements": 40}
     assert "FOREIGN messages" in format_results(dirty) and "FOREIGN" not in format_results(clean)
+
+
+@pytest.mark.ros
+def test_the_results_command_gives_launchs_table_of_a_recorded_and_a_replayed_bag(recorded_bag, tmp_path):
+    """``turboshaft results`` on the bag ``launch`` recorded prints the table ``launch`` printed;
+    on the same bag re-estimated offline, the new estimates against the same truth; --plot draws."""
+    import json
+    import subprocess
+    import sys
+
+    def results(bag, *extra):
+        r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "results", str(bag), "--json", *extra],
+                           capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        return json.loads(r.stdout)
+
+    launched = recorded_bag["results"]
+    got = results(recorded_bag["folder"], "--plot", str(tmp_path / "fig" / "run.png"))   # the rosbag2 folder
+    assert got == json.loads(json.dumps(launched))
+    assert (tmp_path / "fig" / "run.png").stat().st_size > 10_000
+    again = tmp_path / "again.mcap"
+    r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "replay", str(recorded_bag["file"]), "--offline",
+                        "--out", str(again)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    replayed = results(again)
+    assert replayed["D_true"] == launched["D_true"] and replayed["frames_state"] == launched["frames_state"]
+    assert replayed["frames_estimate"] == launched["frames_estimate"]
+    assert replayed["E1_max_pct"] == pytest.approx(launched["E1_max_pct"], abs=0.05)
+    bad = subprocess.run([sys.executable, "-m", "turboshaft.cli", "results", str(tmp_path / "nope.mcap")],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "no bag at" in bad.stderr
