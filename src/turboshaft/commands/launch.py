@@ -42,6 +42,10 @@ def add_parser(sub) -> None:
                    help="a sensor fault the host starts with, by its parameter fault.CHANNEL.KIND (e.g. T45.bias=5 "
                    "for 5 K; stuck and dropout take 1); repeatable. At run time: ros2 param set /engine_plant "
                    "fault.T45.bias 5.0")
+    p.add_argument("--only", choices=("slave", "host"),
+                   help="run one node alone, in the foreground, for a partner started elsewhere: slave (until "
+                   "Ctrl-C; for a host, a replay or an external driver) or host (joins --domain-id, where its slave "
+                   "runs); nothing is recorded")
     add_json(p, "the outcome as JSON")
     p.set_defaults(func=run)
 
@@ -57,6 +61,22 @@ def _faults(given: list[str]) -> dict[str, float]:
     return out
 
 
+def _run_one(args, log) -> int:
+    from turboshaft.ros.launch import exit_code_for, run_one
+
+    if args.record or args.json:
+        print("turboshaft launch: --only runs one node without a recorder; --record and --json need the graph",
+              file=sys.stderr)
+        return 2
+    try:
+        return run_one(args.only, args.scenario, args.rtf, args.domain_id, args.seed, method=args.method,
+                       model_file=args.model_file, sim_time=args.use_sim_time, install_base=args.install_base,
+                       faults=_faults(args.fault), log=log)
+    except ValueError as exc:
+        print(f"turboshaft launch: {exc}", file=sys.stderr)
+        return exit_code_for(exc)
+
+
 def run(args) -> int:
     from turboshaft.fileio import to_stderr
     from turboshaft.ros.launch import exit_code_for
@@ -64,6 +84,8 @@ def run(args) -> int:
     from turboshaft.ros.results import format_results
 
     log = to_stderr if args.json else print
+    if args.only:
+        return _run_one(args, log)
     try:
         model_file = args.model_file
         if model_file is None and METHODS[args.method].kind == "baseline":

@@ -18,6 +18,9 @@ def add_parser(sub) -> None:
                    help="live: pace by the frames' stamps at this factor of real time (0 = lockstep: each frame "
                    "waits for the slave's estimate of it); exit 3 when nobody subscribed or frames went unanswered")
     p.add_argument("--model-file", help="offline: estimator model file (default the shipped one)")
+    p.add_argument("--domain-id", type=int, metavar="N",
+                   help="live: the ROS_DOMAIN_ID of the slave to feed (what `launch --only slave` printed; default "
+                   "$ROS_DOMAIN_ID); discovery kept on this host, as the launcher keeps it")
     p.set_defaults(func=run)
 
 
@@ -55,10 +58,18 @@ def run(args) -> int:
                 print(f"{bag} was not finalized (its recorder was killed?): replaying its recovered messages")
                 bag = fixed
             check_frames(bag)
+            if args.domain_id is not None:
+                import os
+
+                from turboshaft.ros.domain import validate
+
+                # read by rclpy when the replay's node starts: the launcher's children run so too
+                os.environ["ROS_DOMAIN_ID"] = str(validate(args.domain_id))
+                os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
             from turboshaft.ros.replay import live
 
             return live(str(bag), args.rtf)
-    except (FileNotFoundError, BagError) as exc:
+    except (FileNotFoundError, BagError, ValueError) as exc:     # DomainError is a ValueError
         print(f"turboshaft replay: {exc}", file=sys.stderr)
         return 2
 

@@ -422,3 +422,57 @@ def _recovered(path: Path, out: dict, log) -> Path:
         out["recovered_bag"] = str(fixed)
         return fixed
     return path
+
+
+#: the roles ``launch --only`` runs alone, for a partner started elsewhere
+ROLES = ("slave", "host")
+
+
+def run_one(role: str, scenario: str = "fig7", rtf: float = 0.0, domain_id: int | None = None, seed: int = 0,
+            method: str = "mrr", model_file: str | None = None, sim_time: bool = False,
+            install_base: str | Path | None = None, faults: dict[str, float] | None = None, log=print) -> int:
+    """One node of the graph alone, in the foreground (its log on this terminal), for a partner
+    started elsewhere: the slave for a host, a replay or an external driver (it runs until
+    Ctrl-C); the host for a slave (it runs its scenario and exits). The slave takes a free domain
+    (the one given, checked free, or one chosen); the host joins the domain given, where its
+    slave is expected (none given: a free one, said). Returns the node's exit code."""
+    from turboshaft.ros.domain import validate
+
+    if role not in ROLES:
+        raise ValueError(f"--only takes one of {', '.join(ROLES)}, got {role!r}")
+    model_file, _ = _validated(scenario, None, rtf, seed, 600.0, method, model_file, True)
+    faults = _checked_faults(faults or {})
+    if role == "host" and domain_id is not None:
+        domain_id = validate(domain_id)        # joins its slave there: a busy domain is the point
+    else:
+        domain_id = choose_domain(domain_id, log=log)
+    logs, env, install_base = _environment(domain_id, None, install_base)
+    params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=False)
+    if role == "slave":
+        params["slave"]["wait_subscribers"] = 0
+        log(f"the slave adaptive_model on ROS_DOMAIN_ID={domain_id}, estimating with {method}; it answers "
+            "every frame on /engine/measurements (Ctrl-C stops it). In another terminal:\n"
+            f"  turboshaft launch --only host --domain-id {domain_id} --scenario {scenario} --rtf 1\n"
+            f"  turboshaft replay BAG --domain-id {domain_id}")
+    else:
+        params["host"].update(faults)
+        log(f"the host engine_plant on ROS_DOMAIN_ID={domain_id}, flying {scenario} at rtf {rtf:g}; it starts "
+            f"once a slave subscribes (turboshaft launch --only slave --domain-id {domain_id} in another terminal)")
+    cmd = command(role, ros_args(params[role]), install_base)
+    proc = subprocess.Popen(cmd, env=env, preexec_fn=_die_with_parent)
+
+    def forward(signum, _frame):
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        code = proc.wait()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    log(f"{role} exited with code {code}")
+    return code
