@@ -5,7 +5,8 @@ from __future__ import annotations
 import time
 
 
-def _hms(seconds: float) -> str:
+def hms(seconds: float) -> str:
+    """``m:ss`` (or ``h:mm:ss``) of a duration [s]."""
     seconds = max(0, int(round(seconds)))
     m, s = divmod(seconds, 60)
     h, m = divmod(m, 60)
@@ -26,9 +27,9 @@ class Progress:
         rate = self.done_n / el if el > 0 else 0.0
         left = (self.total - self.done_n) / rate if rate > 0 else float("nan")
         pct = 100.0 * self.done_n / self.total if self.total else 100.0
-        eta = _hms(left) if left == left else "?"
+        eta = hms(left) if left == left else "?"
         return (f"{self.label}: {self.done_n}/{self.total} {self.unit} ({pct:3.0f} %), {rate:.2f}/s, "
-                f"elapsed {_hms(el)}, left {eta}")
+                f"elapsed {hms(el)}, left {eta}")
 
     def advance(self, n: int = 1) -> None:
         self.done_n += n

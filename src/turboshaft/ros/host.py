@@ -59,7 +59,7 @@ from turboshaft.ros.host_parameters import (
     unsolvable,
 )
 from turboshaft.ros.lifecycle import run_node
-from turboshaft.ros.pacing import Pacing
+from turboshaft.ros.pacing import PROGRESS_EVERY, PROGRESS_MARK, Pacing
 from turboshaft.sensors import SEED_RANGE, SensorModel
 
 #: frames the host holds its last state for when the engine cannot be solved, before it stops
@@ -120,6 +120,7 @@ class EnginePlantNode(Node):
         self._watchdog = self._pace = self._end_timer = self._startup = None
         self.done = Future()
         self.held = 0
+        self._progress_logged = time.monotonic()
         self._want = int(p("wait_subscribers").value)
         self._graph_deadline = self._settle_until = None
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
@@ -351,6 +352,11 @@ class EnginePlantNode(Node):
             self._diag(DiagnosticStatus.OK, f"engine solved again after {self.held} held frame(s)")
             self.held = 0
         self.publish(frame, self.pacing.n)
+        now = time.monotonic()
+        if now - self._progress_logged >= PROGRESS_EVERY:
+            # the launcher reads the last of these lines from this node's log for its progress line
+            self._progress_logged = now
+            self.get_logger().info(f"{PROGRESS_MARK} {self.plant.t:.2f} of {self.scenario.duration:.2f} s simulated")
         self._sync_health(force=self.plant.t >= self.scenario.duration - 1e-9)
         if self.plant.t >= self.scenario.duration - 1e-9:
             self._begin_end()

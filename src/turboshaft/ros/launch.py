@@ -145,6 +145,34 @@ def _expected_frames(scenario: str) -> int | None:
         return None
 
 
+#: a graph that runs longer than this [s] prints its progress (the host's simulated time) this often
+PROGRESS_AFTER = 10.0
+
+
+def _progress_line(host_log: Path, elapsed: float) -> str:
+    """``launch: 12.3 of 40.0 s simulated (31 %), elapsed 0:10, left 0:22`` from the last
+    progress line of the host's log (:data:`~turboshaft.ros.pacing.PROGRESS_MARK`); '' before it has one."""
+    import re
+
+    from turboshaft.parallel.progress import hms
+    from turboshaft.ros.pacing import PROGRESS_MARK
+
+    try:
+        with open(host_log, "rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 8192))
+            tail = f.read().decode(errors="replace")
+    except OSError:
+        return ""
+    found = re.findall(re.escape(PROGRESS_MARK) + r" ([\d.]+) of ([\d.]+) s simulated", tail)
+    if not found:
+        return ""
+    t, total = map(float, found[-1])
+    left = (total - t) * elapsed / t if t > 0 else float("nan")
+    return (f"launch: {t:.1f} of {total:.1f} s simulated ({100 * t / total:3.0f} %), elapsed {hms(elapsed)}, "
+            f"left {hms(left) if left == left else '?'}")
+
+
 def _check_writable(target: Path, record: str) -> None:
     """A ValueError unless ``target`` is, or could be made as, a writable folder (its nearest
     existing ancestor a writable folder), without making anything."""
@@ -323,7 +351,13 @@ class _Graph:
         """Until the host exits: peak memory every 0.1 s, a sample each second; a child that
         died while the host ran, or the timeout, ends the watch with its reason."""
         next_sample, end = time.monotonic(), time.monotonic() + timeout
+        next_progress = t0 + PROGRESS_AFTER
         while self.procs["host"].poll() is None:
+            if time.monotonic() >= next_progress:                # a run over 10 s shows how far it is
+                next_progress += PROGRESS_AFTER
+                line = _progress_line(self.logs / "host.log", time.monotonic() - t0)
+                if line:
+                    self.log(line)
             for n, p in self.procs.items():
                 self.peak[n] = max(self.peak[n], rss_mib(p.pid) if p.poll() is None else 0.0)
             if time.monotonic() >= next_sample:              # resident memory once a second

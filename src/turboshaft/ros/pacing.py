@@ -12,6 +12,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: the host logs ``PROGRESS_MARK <t> of <duration> s simulated`` every PROGRESS_EVERY wall seconds;
+#: the launcher reads the last such line from the host's log for its own progress line
+PROGRESS_MARK = "progress:"
+PROGRESS_EVERY = 5.0
+
 
 @dataclass
 class Pacing:

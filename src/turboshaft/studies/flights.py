@@ -47,11 +47,15 @@ def fly_all(flown: list[Scenario], methods, seeds: range, model_file: str | None
     methods): one object per (flight, method) with its ``runs`` and ``summary``; with
     ``record_first`` the first seed's run keeps its time histories."""
     from turboshaft.evaluation.flights import windows
+    from turboshaft.parallel.progress import Progress
     from turboshaft.studies.cases import outside_paper_ranges
     from turboshaft.training.baselines import build
 
     models = {m: build(m, model_file, log=log) for m in methods}
     grouped = []
+    # progress with the time left, weighted by the flights' durations (a run costs its frames)
+    bar = Progress(round(sum(sc.duration for sc in flown) * len(seeds) * len(methods)), "flights", log=log,
+                   every=10.0, unit="s flown")
     for sc in flown:
         for w in outside_paper_ranges(sc.altitude, sc.speed, {}):
             log(f"note: {sc.name}: {w}")
@@ -64,6 +68,7 @@ def fly_all(flown: list[Scenario], methods, seeds: range, model_file: str | None
             for m in methods:
                 runs[m].append(fly(sc, m, models[m], s, record=record_first and s == seeds[0], run=run,
                                    onboard=onboard))
+                bar.advance(round(sc.duration))
         grouped += [{"name": sc.name, "method": m, "seeds": list(seeds), "runs": runs[m],
                      "summary": summarize(runs[m])} for m in methods]
     return grouped
