@@ -1,3 +1,3 @@
 """The library version, also written into every model file."""
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>turboshaft_interfaces</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>Messages of the turboshaft adaptive onboard engine model: sensor frames, engine truth, health estimates and the adaptive model's outputs.</description>
   <maintainer email="turboshaft@example.org">turboshaft developers</maintainer>
   <license>Apache-2.0</license>

@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>turboshaft_ros</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>The turboshaft node graph for a machine with ROS 2 Jazzy: engine_plant (host), adaptive_model (slave), recorder, and a launch file.</description>
   <maintainer email="turboshaft@example.org">turboshaft developers</maintainer>
   <license>Apache-2.0</license>

@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 
+from turboshaft.bench.timing import target
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import TurboshaftEngine
@@ -92,10 +93,12 @@ def run(repeats: int = 300, grid: bool = True, log=print) -> dict:
 def format_table(r: dict) -> str:
     lines = ["engine benchmark (median / p99; 'passes' = multiples of one gas-path pass timed in the same run)",
              f"  one gas-path pass    {r['gas_path_pass']['median_ms'] * 1e3:8.1f} / {r['gas_path_pass']['p99_ms'] * 1e3:8.1f} us",
-             f"  warm trim            {r['warm_trim']['median_ms']:8.3f} / {r['warm_trim']['p99_ms']:8.3f} ms   (target <= 2 ms)",
+             f"  warm trim            {r['warm_trim']['median_ms']:8.3f} / {r['warm_trim']['p99_ms']:8.3f} ms   "
+             f"{target(r['warm_trim']['median_ms'], 2.0, 'ms')}",
              f"  cold trim            {r['cold_trim']['median_ms']:8.3f} / {r['cold_trim']['p99_ms']:8.3f} ms",
              f"  50 ms transient step {r['transient_step_50ms']['median_ms']:8.3f} / {r['transient_step_50ms']['p99_ms']:8.3f} ms"
-             f"   (target <= 0.5 ms; Heun, {r['transient_step_50ms']['gas_path_passes_per_step']:.1f} gas-path passes)",
+             f"   {target(r['transient_step_50ms']['median_ms'], 0.5, 'ms')} "
+             f"(Heun, {r['transient_step_50ms']['gas_path_passes_per_step']:.1f} gas-path passes)",
              f"  ... Euler variant    {r['transient_step_50ms_euler']['median_ms']:8.3f} / "
              f"{r['transient_step_50ms_euler']['p99_ms']:8.3f} ms   "
              f"({r['transient_step_50ms_euler']['gas_path_passes_per_step']:.1f} gas-path passes)",
@@ -107,7 +110,7 @@ def format_table(r: dict) -> str:
              f"Euler step = {r['transient_step_50ms_euler']['time_in_passes']:.1f} passes"]
     if "grid" in r:
         g = r["grid"]
-        lines.append(f"  grid {g['points']} points: {g['wall_s']:.1f} s on {g['workers']} processes (target <= 60 s), "
+        lines.append(f"  grid {g['points']} points: {g['wall_s']:.1f} s on {g['workers']} processes {target(g['wall_s'], 60.0, 's')}, "
                      f"serial solve time {g['serial_solve_s']:.1f} s, speed-up {g['speedup']:.2f}; "
                      f"converged {g['converged']}, failed {g['failed']}, mean {g['iterations_mean']:.2f} / max "
                      f"{g['iterations_max']} Newton iterations")

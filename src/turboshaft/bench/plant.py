@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 
+from turboshaft.bench.timing import target
 from turboshaft.control.scenario import get
 from turboshaft.plant import Plant
 from turboshaft.sensors import SensorModel
@@ -40,6 +41,6 @@ def format_table(r: dict) -> str:
     lines = ["plant benchmark (one core, 50 ms frames, sensors on)",
              f"  {'case':<14}{'RTF':>8}{'ms/frame':>10}{'engine share':>14}"]
     for k, v in r.items():
-        lines.append(f"  {k:<14}{v['real_time_factor']:8.0f}{v['frame_ms']:10.3f}{100 * v['engine_share']:13.0f}%")
-    lines.append("  target: real-time factor >= 100")
+        lines.append(f"  {k:<14}{v['real_time_factor']:8.0f}{v['frame_ms']:10.3f}{100 * v['engine_share']:13.0f}%   "
+                     f"{target(v['real_time_factor'], 100, 'real-time factor', at_least=True)}")
     return "\n".join(lines)

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import sys
 
+from turboshaft.bench.timing import target
+
 #: the slave's method the default is compared with, same run
 BASELINE_METHOD = "mrr-level"
 #: rounds of the two, alternated (the best round of each is reported)
@@ -72,10 +74,11 @@ def format_table(r: dict) -> str:
     return "\n".join([
         "ROS benchmark",
         f"  frame -> estimate round trip: median {lat['median']:.2f} ms, p99 {lat['p99']:.2f} ms, max {lat['max']:.2f} ms "
-        f"over {lat['frames']} frames (target p99 <= 2.5 ms)",
+        f"over {lat['frames']} frames {target(lat['p99'], 2.5, 'ms p99')}",
         f"  slave estimator per frame: median {r['slave_estimator_us']['median']:.1f} us, p99 "
         f"{r['slave_estimator_us']['p99']:.1f} us",
-        f"  lockstep rate: {r['lockstep_frames_per_s']:.0f} frames/s, {r['frames_lost']} lost (target >= 600 frames/s)",
+        f"  lockstep rate: {r['lockstep_frames_per_s']:.0f} frames/s, {r['frames_lost']} lost "
+        f"{target(r['lockstep_frames_per_s'], 600, 'frames/s', at_least=True)}",
         f"  baseline, an echo node with no estimator (same run): median {r['echo_latency_ms']['median']:.2f} ms, "
         f"p99 {r['echo_latency_ms']['p99']:.2f} ms, {r['echo_frames_per_s']:.0f} frames/s; slave/echo median "
         f"{r['latency_ratio_to_echo']:.2f}x",

@@ -31,3 +31,10 @@ def wall_s(fn: Callable[[], object], repeats: int = 1) -> dict[str, float]:
         fn()
         t.append(time.perf_counter() - t0)
     return {"best_s": float(min(t)), "median_s": float(np.median(t)), "repeats": repeats}
+
+
+def target(value: float, limit: float, unit: str = "", at_least: bool = False) -> str:
+    """``(target <= 2 ms: met)`` or ``(target <= 2 ms: MISSED)``, for a figure against its goal
+    (``at_least``: the goal is a floor, e.g. a rate)."""
+    met = value >= limit if at_least else value <= limit
+    return f"(target {'>=' if at_least else '<='} {limit:g}{' ' + unit if unit else ''}: {'met' if met else 'MISSED'})"

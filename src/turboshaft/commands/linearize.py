@@ -97,7 +97,7 @@ def markdown(results: list[dict], report_method: bool = False) -> str:
 
 
 def run(args) -> int:
-    from turboshaft.engine.linear import REPORT_METHOD, judge
+    from turboshaft.engine.linear import EIGENVALUE_TOLERANCE, ELEMENT_TOLERANCE, REPORT_METHOD, judge
     from turboshaft.engine.report_tables import TABLE_B1
     from turboshaft.errors import TurboshaftError
 
@@ -126,6 +126,11 @@ def run(args) -> int:
         print("  eigenvalues " + ", ".join(f"{a:.3f}" for a in ev) + "   report " + ", ".join(f"{a:.3f}" for a in er))
         print(f"  within tolerance: {r['elements_within']}/{r['elements_judged']} elements, "
               f"{r['eigenvalues_within']}/{r['eigenvalues_judged']} eigenvalues")
+    total = {k: sum(r[k] for r in out) for k in ("elements_within", "elements_judged", "eigenvalues_within",
+                                                 "eigenvalues_judged")}
+    print(f"total over {len(out)} model(s): {total['elements_within']}/{total['elements_judged']} elements within "
+          f"{ELEMENT_TOLERANCE:.0%}, {total['eigenvalues_within']}/{total['eigenvalues_judged']} eigenvalues within "
+          f"{EIGENVALUE_TOLERANCE:.0%} of the report's")
     if args.markdown:
         print(f"wrote {args.markdown}")
     return 0
