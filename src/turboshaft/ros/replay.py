@@ -6,6 +6,7 @@ original host topics copied byte for byte, and fresh /adaptive/health and /adapt
 from __future__ import annotations
 
 import math
+import os
 import time
 from pathlib import Path
 
@@ -109,8 +110,8 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
     stamps (simulated time; a lockstep bag's log times are the recorder's wall clock, not the
     flight's) at ``rtf`` x real time; ``rtf`` 0 is lockstep: each frame waits (up to
     ``answer_timeout`` [s]) for a slave's estimate of it, so none is dropped from a queue. Waits
-    up to ``wait_subscriber`` [s] for a subscriber. Returns 0, or 3 when no one subscribed or (in
-    lockstep) frames went unanswered, saying which."""
+    up to ``wait_subscriber`` [s] for a subscriber, and publishes nothing when none came. Returns
+    0, or 3 when no one subscribed or (in lockstep) frames went unanswered, saying which."""
     import rclpy
     from mcap.reader import make_reader
     from turboshaft_interfaces.msg import HealthEstimate
@@ -130,8 +131,11 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
             rclpy.spin_once(node, timeout_sec=0.05)
         subscribed = pubs[topics.MEASUREMENTS].get_subscription_count() > 0
         if not subscribed:
-            log(f"replay: no subscriber of {topics.MEASUREMENTS} after {wait_subscriber:g} s (is a slave running on "
-                "this ROS_DOMAIN_ID?); publishing anyway")
+            # frames published to no one are lost: stop here rather than play the whole bag to nobody
+            log(f"replay: nobody subscribed to {topics.MEASUREMENTS} within {wait_subscriber:g} s on ROS_DOMAIN_ID="
+                f"{os.environ.get('ROS_DOMAIN_ID', '0')}: nothing was published. Start a slave first (turboshaft "
+                "launch --only slave, in another terminal) and give its domain: turboshaft replay BAG --domain-id N")
+            return 3
         with open(bag, "rb") as f:
             first = None
             t_start = time.monotonic()
@@ -166,7 +170,4 @@ def live(bag: str, rtf: float = 1.0, log=print, wait_subscriber: float = 10.0, a
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
-    if not subscribed:
-        log("replay: nobody subscribed: the frames reached no one")
-        return 3
     return 3 if unanswered else 0
