@@ -1,4 +1,4 @@
-"""Quality-of-service profiles of every topic, in one place (README's topic table).
+"""Quality-of-service profiles of every topic, in one place (the topic table of docs/guide/ros.md).
 
 Everything the estimator needs or produces is reliable with a deep queue and transient-local
 durability (a subscriber that matches late, a recorder or a restarted slave, still receives the
