@@ -79,6 +79,7 @@ nav:
       - Estimators: api/estimation.md
       - Learning: api/learning.md
       - Sensor faults: api/sensor-faults.md
+      - Recorded flights: api/recorded.md
       - Evaluation: api/evaluation.md
   - Development: development.md
   - Changelog: changelog.md
