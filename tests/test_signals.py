@@ -84,3 +84,18 @@ def test_wrong_shapes_and_unknown_channels_are_refused():
         Measurements(np.ones(len(CHANNELS))).replace(T9=1.0)
     with pytest.raises(KeyError, match="channels"):
         Measurements(np.ones(len(CHANNELS)))["T9"]
+
+
+def test_a_health_beyond_the_trained_range_is_named_and_flown_flagged():
+    """An estimate further than HEALTH_MARGIN outside the trained deteriorations is flagged (not
+    refused): the slave's in_envelope false and its WARN say so; inside, nothing is said."""
+    from turboshaft.signals import HEALTH_ENVELOPE, HEALTH_MARGIN, health_outside
+    from turboshaft.studies.cases import custom_scenario, run_case
+
+    assert health_outside({"D_com": -0.03, "D_gas": 0.001, "D_pow": 0.03 + HEALTH_MARGIN}) == []
+    (said,) = health_outside({"D_com": -0.2, "D_gas": 0.0, "D_pow": 0.01})
+    assert said.startswith("D_com = -0.2000 estimated (trained -0.03..+0)")
+    assert HEALTH_ENVELOPE["D_pow"] == (0.0, 0.03)
+    r = run_case(custom_scenario("beyond", 300.0, 25.0, {"D_com": -0.08}, duration=30.0), "mrr")
+    assert abs(r["D_est"]["D_com"] + 0.08) < 2e-3                 # still estimated
+    assert r["frames_outside_envelope"] > 300 and any("D_com" in w for w in r["outside"])

@@ -38,7 +38,7 @@ from turboshaft.estimation.onboard import ACCEL_WINDOW, Inlet, OnboardModel
 from turboshaft.estimation.strategy import Estimate
 from turboshaft.sensor_validation import HISTORY as REWIND_FRAMES
 from turboshaft.sensor_validation import SensorValidation
-from turboshaft.signals import CHANNELS, ESTIMATED, Measurements
+from turboshaft.signals import CHANNELS, ESTIMATED, Measurements, health_outside
 from turboshaft.validation import FrameChecks, check_frame
 
 _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
@@ -192,6 +192,9 @@ class AdaptiveModel:
                                   prev.HPP if prev else math.nan, est.time, time.perf_counter() - t0, inside,
                                   valid=False, message=str(exc), raw=est.raw, outside=outside)
         sensors = self.sensors.report() if self.sensors is not None else {}
+        beyond = health_outside(est.health)
+        if beyond:                       # a health the estimator never saw: estimated, flagged
+            inside, outside = False, outside + beyond
         warnings = out.warnings + [st.message for st in sensors.values() if st.level]
         return AdaptiveResult({**_ZERO_HEALTH, **est.health}, state.Ng, state.Np, out.SMC, out.HPP, est.time,
                               model_time, inside, warnings=warnings, raw=est.raw, outside=outside,

@@ -200,6 +200,8 @@ class Plant:
         self.hold_on_failure = hold_on_failure
         #: the flight-condition quantities held instead of the scenario's (CONDITION names)
         self.hold: dict[str, float] = {}
+        #: quantities on their way to a held value: name -> (value [its unit], at t [s], rate [unit/s])
+        self._ramps: dict[str, tuple[float, float, float]] = {}
         self._cond_key = None
         self._cond = None
         preflight(scenario, self.drive)
@@ -247,19 +249,23 @@ class Plant:
     def _sensed(s: EngineState) -> Measurements:
         return measured(s)     # the channels of the signal contract
 
-    def set_condition(self, **values: float | None) -> None:
+    def set_condition(self, rates: dict[str, float] | None = None, **values: float | None) -> None:
         """Hold flight-condition quantities from now on instead of following the scenario:
         ``altitude`` [m], ``speed`` [m/s], ``mass`` [kg], ``delta_T`` [K] (None: follow the
         scenario again; a quantity not named keeps what it does). The rotor demand and the
-        engine follow at the next frame; the climb rate is zero while the altitude is held.
-        A value outside its range (:data:`turboshaft.control.scenario.LIMITS`) raises
-        EnvelopeError and changes nothing."""
+        engine follow at the next frame. ``rates``: the quantities that move to their held value
+        at a rate [their unit per s] from where they are now (e.g.
+        :data:`turboshaft.control.scenario.CONDITION_RATES`), rather than in one frame; the climb
+        rate is the altitude's rate on its way, zero once it is held. A value outside its range
+        (:data:`turboshaft.control.scenario.LIMITS`) raises EnvelopeError and changes nothing."""
         from turboshaft.errors import EnvelopeError
 
-        hold = dict(self.hold)
+        hold, now = dict(self.hold), self.flight_at(self.t)
+        ramps = dict(self._ramps)
         for name, v in values.items():
             if name not in CONDITION:
                 raise EnvelopeError(f"unknown flight-condition quantity {name!r} (one of {', '.join(CONDITION)})")
+            ramps.pop(name, None)
             if v is None:
                 hold.pop(name, None)
                 continue
@@ -267,18 +273,30 @@ class Plant:
                 hold[name] = check_value(name, float(v))
             except ValueError as exc:
                 raise EnvelopeError(str(exc)) from None
-        self.hold = hold
+            rate = (rates or {}).get(name)
+            if rate and getattr(now, name) != hold[name]:
+                ramps[name] = (float(getattr(now, name)), self.t, float(rate))
+        self.hold, self._ramps = hold, ramps
 
     def flight_at(self, t: float):
-        """The flight condition in force at ``t`` [s]: the scenario's, with the held quantities."""
+        """The flight condition in force at ``t`` [s]: the scenario's, with the held quantities
+        (those on their way to a held value where they are at ``t``)."""
         from dataclasses import replace
 
         fp = self.scenario.flight(t)
         if not self.hold:
             return fp
+        values, climb = dict(self.hold), 0.0
+        for name, (v0, t0, rate) in self._ramps.items():
+            target = self.hold[name]
+            step = math.copysign(rate * max(0.0, t - t0), target - v0)
+            if abs(step) < abs(target - v0):
+                values[name] = v0 + step
+                if name == "altitude":
+                    climb = math.copysign(rate, target - v0)
         if "altitude" in self.hold:
-            fp = replace(fp, climb_rate=0.0)
-        return replace(fp, **self.hold)
+            fp = replace(fp, climb_rate=climb)
+        return replace(fp, **values)
 
     @property
     def health(self) -> Health:

@@ -89,6 +89,20 @@ ENVELOPE_MARGIN = {"H": 50.0, "Vx": 2.5}
 FULL_SCALE = 0.03
 #: the onboard model's health is kept within +-this even when an estimator extrapolates
 HEALTH_CLIP = 0.15
+#: the deteriorations the estimators are trained on (section 3.4: D_com, D_gas 0 .. -FULL_SCALE,
+#: D_pow 0 .. +FULL_SCALE); an estimate further than HEALTH_MARGIN outside them is flagged as
+#: outside the envelope (estimated still: a real engine can deteriorate beyond a training set)
+HEALTH_ENVELOPE = {"D_com": (-FULL_SCALE, 0.0), "D_gas": (-FULL_SCALE, 0.0), "D_pow": (0.0, FULL_SCALE)}
+#: half the trained range: start-up transients and the noise of a fresh estimate stay inside
+HEALTH_MARGIN = 0.5 * FULL_SCALE
+
+
+def health_outside(health: Mapping[str, float]) -> list[str]:
+    """What of an estimate (D_com, D_gas, D_pow) lies beyond :data:`HEALTH_ENVELOPE` by more than
+    :data:`HEALTH_MARGIN` (empty inside)."""
+    return [f"{n} = {health[n]:+.4f} estimated (trained {lo:+g}..{hi:+g}): beyond what the estimator was built for"
+            for n, (lo, hi) in HEALTH_ENVELOPE.items()
+            if n in health and not lo - HEALTH_MARGIN <= health[n] <= hi + HEALTH_MARGIN]
 
 
 def noise_sd(channel: str, value: float, noise: dict | None = None) -> float:

@@ -425,13 +425,14 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
                                    ("condition.delta_T", 60.0, "range")):
             bad = set_([Parameter(name, value=value)])
             assert not bad[0].successful and name in bad[0].reason and words in bad[0].reason, (name, value)
-        ok = set_([Parameter("health.d_gas", value=-0.02), Parameter("condition.speed", value=20.0),
-                   Parameter("condition.mass", value=7500.0), Parameter("condition.delta_T", value=15.0)])
+        # d_gas_flow: a health parameter fig6's event at 5 s does not set (it sets the paper's three)
+        ok = set_([Parameter("health.d_gas_flow", value=-0.02), Parameter("condition.speed", value=20.0),
+                   Parameter("condition.mass", value=7500.0), Parameter("condition.delta_T", value=4.0)])
         assert all(r.successful for r in ok)
 
         def arrived(m):
-            return (m.health.d_gas == -0.02 and m.forward_speed == 20.0 and m.gross_mass == 7500.0
-                    and m.delta_t == 15.0)
+            return (m.health.d_gas_flow == -0.02 and m.forward_speed == 20.0 and m.gross_mass == 7500.0
+                    and m.delta_t == 4.0)           # each flown to at its rate (CONDITION_RATES): 8-11 s simulated
 
         end = time.monotonic() + 10
         while time.monotonic() < end:
@@ -471,8 +472,8 @@ def test_parameters_change_the_running_plant_and_bad_values_are_refused(tmp_path
         rclpy.spin_until_future_complete(node, fut, timeout_sec=10.0)
         d_com, d_gas = (v.double_value for v in fut.result().values)
         assert d_com == states[-1].health.d_com == -0.03 and d_gas == states[-1].health.d_gas
-        # a hot day: the inlet is 15 K warmer than ISA at sea level (no ram rise at 20 m/s beyond 0.2 K)
-        assert states[-1].t2 == pytest.approx(288.15 + 15.0, abs=0.5)
+        # a warmer day: the inlet is 4 K warmer than ISA at sea level (no ram rise at 20 m/s beyond 0.2 K)
+        assert states[-1].t2 == pytest.approx(288.15 + 4.0, abs=0.5)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

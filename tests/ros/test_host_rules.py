@@ -11,7 +11,7 @@ from turboshaft.ros.pacing import Pacing
 
 
 @pytest.mark.parametrize("name,good,bad", [
-    ("rtf", [0.0, 1.0, 50.0], [-1.0, math.nan, math.inf, 1]),
+    ("rtf", [0.0, 1.0, 50.0, 1], [-1.0, math.nan, math.inf, True, "1"]),   # an integer is its float
     ("lockstep_timeout", [0.01, 2.0], [0.0, -3.0]),
     ("condition.altitude", [-1.0, 0.0, 6000.0], [6000.5, math.nan]),
     ("condition.mass", [4819.0, 9979.0], [4000.0, 12000.0]),
@@ -82,6 +82,6 @@ def test_each_sensor_fault_parameter_injects_its_fault_or_clears_it():
     assert fault_of("fault.T2.dropout", 0.0) is None and fault_of("fault.T3.noise", 1.0) is None
     assert "[K/s]" in fault_description("fault.T44.drift") and "1: no reading" in fault_description("fault.T2.dropout")
     for name, v in (("fault.Ng.stuck", 0.5), ("fault.T45.bias", 1e6), ("fault.T45.bias", math.nan),
-                    ("fault.T45.noise", -2.0), ("fault.T45.bias", 5)):
+                    ("fault.T45.noise", -2.0), ("fault.T45.bias", True)):
         assert check(name, v), (name, v)
-    assert check("fault.T45.bias", -5.0) is None
+    assert check("fault.T45.bias", -5.0) is None and check("fault.T45.bias", 5) is None   # ros2 param set ... 5

@@ -78,6 +78,13 @@ LIMITS = {"altitude": (-500.0, 6000.0, "m"), "speed": (0.0, 90.0, "m/s"), "mass"
 #: than life (the suite's fuel_burn loses 0.33 kg/s). A faster ramp, or a gain of mass (cargo, a
 #: hoist), is a change of the flight like any other ramp
 FUEL_BURN_MAX = 1.0
+#: how fast a held flight condition set from outside (the host's condition.* parameters) moves
+#: to its new value, per second: altitude 5 m/s (the climb rates the studies fly, -4..+5 m/s),
+#: speed 2 m/s^2 (about 0.2 g of level acceleration), mass 100 kg/s (a load taken on or off a
+#: hook over some seconds, not a step), ISA deviation 0.5 K/s (the fastest change of the day
+#: issue 36 flies: a front crossed in a minute). Assumptions of this project, not published
+#: limits of the UH-60A: a set condition is a manoeuvre the plant can fly, not a jump.
+CONDITION_RATES = {"altitude": 5.0, "speed": 2.0, "mass": 100.0, "delta_T": 0.5}
 #: the shortest scenario [s]: one 50 ms frame of the plant
 MIN_DURATION = FRAME_DT
 #: the largest scenario file read [bytes] (a 50 MB file of events ran with 900 MB of memory)

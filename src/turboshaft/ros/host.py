@@ -36,9 +36,10 @@ from rclpy.clock import ClockType
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
 from turboshaft_interfaces.msg import EngineMeasurements, EngineState, HealthEstimate
 
-from turboshaft.control.scenario import get
+from turboshaft.control.scenario import CONDITION_RATES, get
 from turboshaft.engine.health import LIMIT
 from turboshaft.plant import Plant
 from turboshaft.ros import convert, qos, topics
@@ -56,6 +57,7 @@ from turboshaft.ros.host_parameters import (
     fault_description,
     fault_of,
     held_at_start,
+    numeric,
     unsolvable,
 )
 from turboshaft.ros.lifecycle import run_node
@@ -64,6 +66,13 @@ from turboshaft.sensors import SEED_RANGE, SensorModel
 
 #: frames the host holds its last state for when the engine cannot be solved, before it stops
 MAX_HELD_FRAMES = 100
+
+
+def rate_note(name: str) -> str:
+    """What a run-time change of a condition parameter does: it is flown to at its rate."""
+    q = CONDITION_PARAMS[name]
+    unit = {"altitude": "m/s", "speed": "m/s^2", "mass": "kg/s", "delta_T": "K/s"}[q]
+    return f"; a change while running is flown to at {CONDITION_RATES[q]:g} {unit}"
 
 
 class EnginePlantNode(Node):
@@ -79,23 +88,11 @@ class EnginePlantNode(Node):
             err = check(name, p(name).value)
             if err:
                 raise ValueError(f"parameter {name}: {err}")
+        #: the start-up values of the run-time parameters (an integer as its float): what ~/restart restores
+        self._startup_values = {n: float(numeric(p(n).value)) for n in (*CONDITION_PARAMS, *HEALTH_PARAMS,
+                                                                          *FAULT_PARAMS)}
         self.rtf = float(p("rtf").value)
-        self.plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)),
-                           hold_on_failure=True)
-        initial = {HEALTH_PARAMS[n]: float(p(n).value) for n in HEALTH_PARAMS if p(n).value != 0.0}
-        if initial:
-            self.plant.set_health(**initial)
-        held = held_at_start(self.scenario, *(float(p(n).value) for n in CONDITION_PARAMS))
-        if held:
-            self.plant.set_condition(**held)
-        for name in FAULT_PARAMS:
-            fault = fault_of(name, float(p(name).value))
-            if fault is not None:
-                self.plant.inject_fault(fault)
-                self.get_logger().info(f"start-up sensor fault: {fault.describe()}")
-        if initial or held:
-            self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; held "
-                                   f"{held or 'nothing (the scenario flies)'}")
+        self.plant = self._new_plant()
         self._appliers = {"rtf": self._apply_rtf, "lockstep_timeout": self._apply_timeout,
                           **dict.fromkeys(CONDITION_PARAMS, self._apply_condition),
                           **dict.fromkeys(HEALTH_PARAMS, self._apply_health),
@@ -104,6 +101,7 @@ class EnginePlantNode(Node):
         self._synced = {n: float(p(n).value) for n in HEALTH_PARAMS}
         self._synced_at = 0
         self.add_on_set_parameters_callback(self._on_parameters)
+        self.create_service(Trigger, "~/restart", self._on_restart)
         self._sync_health(force=True)                  # a scenario's initial health is in force now
         self.pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
@@ -126,14 +124,71 @@ class EnginePlantNode(Node):
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
                                f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
 
+    def _new_plant(self) -> Plant:
+        """The plant at t = 0 of the scenario, with the start-up parameters (``-p name:=value``:
+        the health, the held condition, the sensor faults) applied: at start-up and on ``~/restart``."""
+        p = self.get_parameter
+        plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)),
+                      hold_on_failure=True)
+        start = self._startup_values
+        initial = {HEALTH_PARAMS[n]: start[n] for n in HEALTH_PARAMS if start[n] != 0.0}
+        if initial:
+            plant.set_health(**initial)
+        held = held_at_start(self.scenario, *(start[n] for n in CONDITION_PARAMS))
+        if held:
+            plant.set_condition(**held)
+        for name in FAULT_PARAMS:
+            fault = fault_of(name, start[name])
+            if fault is not None:
+                plant.inject_fault(fault)
+                self.get_logger().info(f"start-up sensor fault: {fault.describe()}")
+        if initial or held:
+            self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; held "
+                                   f"{held or 'nothing (the scenario flies)'}")
+        return plant
+
+    def _on_restart(self, _request, response):
+        """``~/restart`` (std_srvs/Trigger): the scenario again from t = 0, with the start-up
+        parameters (what was set since is undone); its frames' stamps start again at 0, which a
+        slave takes as a new run. Refused once the run is over."""
+        if self.done.done() or self.pacing.ending or self.pacing.last_advance is None:
+            response.success = False
+            response.message = "no run to restart: " + ("it is over" if self.done.done() or self.pacing.ending
+                                                       else "it has not started (waiting for the graph)")
+            return response
+        self.plant = self._new_plant()
+        self.pacing = Pacing(recorder_lag=self.pacing.recorder_lag, timeout=self.pacing.timeout,
+                             recorded=self.pacing.recorded)
+        self.held = 0
+        self._syncing = True
+        try:
+            from rclpy.parameter import Parameter
+
+            self.set_parameters([Parameter(n, value=float(v)) for n, v in self._startup_values.items()])
+        finally:
+            self._syncing = False
+        self._synced = {n: float(self._startup_values[n]) for n in HEALTH_PARAMS}
+        self._synced_at = 0
+        self.publish(self.plant.frame, 0)
+        self.pacing.last_advance = time.monotonic()
+        self._set_mode()
+        self.get_logger().info(f"restart: scenario {self.scenario.name} from t = 0")
+        response.success, response.message = True, f"scenario {self.scenario.name} restarted from t = 0"
+        return response
+
     def _declare_parameters(self) -> None:
         """Every parameter but ``scenario``, with its description and range (the condition's
         defaults are the scenario's at t = 0)."""
         def fr(lo, hi):
             return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
 
-        self.declare_parameter("rtf", 1.0, ParameterDescriptor(
-            description="real-time factor; 0 = lockstep", floating_point_range=fr(*RTF_RANGE)))
+        def number(description: str, rng=None) -> ParameterDescriptor:
+            # a float that also takes an integer (ros2 param set /engine_plant condition.altitude 500):
+            # dynamic typing lets the integer through; the callback checks its range as a float
+            return ParameterDescriptor(description=description, dynamic_typing=True,
+                                       **({"floating_point_range": rng} if rng else {}))
+
+        self.declare_parameter("rtf", 1.0, number("real-time factor; 0 = lockstep", fr(*RTF_RANGE)))
         self.declare_parameter("seed", 0, ParameterDescriptor(
             description="sensor-noise seed", read_only=True,
             integer_range=[IntegerRange(from_value=SEED_RANGE[0], to_value=SEED_RANGE[1], step=1)]))
@@ -144,24 +199,23 @@ class EnginePlantNode(Node):
         self.declare_parameter("recorder_lag", -1, ParameterDescriptor(
             description="lockstep: stay within this many frames of the recorder's progress (-1: no recorder)",
             read_only=True, integer_range=[IntegerRange(from_value=-1, to_value=90, step=1)]))
-        self.declare_parameter("lockstep_timeout", 2.0, ParameterDescriptor(
-            description="lockstep: seconds to wait for an estimate", floating_point_range=fr(0.01, 600.0)))
+        self.declare_parameter("lockstep_timeout", 2.0, number("lockstep: seconds to wait for an estimate",
+                                                               fr(0.01, 600.0)))
         for name, what, hi in (("condition.altitude", "altitude to hold [m]; negative: follow the scenario", ALT[1]),
                                ("condition.speed", "forward speed to hold [m/s]; negative: follow the scenario", SPD[1])):
-            self.declare_parameter(name, -1.0, ParameterDescriptor(description=what, floating_point_range=fr(-1.0, hi)))
-        self.declare_parameter("condition.mass", float(self.scenario.mass), ParameterDescriptor(
-            description="helicopter gross mass to hold [kg]; default the scenario's at t = 0 (a different start-up "
-            "value, or a value set while running, is held)", floating_point_range=fr(MASS[0], MASS[1])))
-        self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), ParameterDescriptor(
-            description="ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a "
-            "different start-up value, or a value set while running, is held)", floating_point_range=fr(DT[0], DT[1])))
+            self.declare_parameter(name, -1.0, number(what + rate_note(name), fr(-1.0, hi)))
+        self.declare_parameter("condition.mass", float(self.scenario.mass), number(
+            "helicopter gross mass to hold [kg]; default the scenario's at t = 0 (a different start-up value, or a "
+            "value set while running, is held)" + rate_note("condition.mass"), fr(MASS[0], MASS[1])))
+        self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), number(
+            "ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a different start-up "
+            "value, or a value set while running, is held)" + rate_note("condition.delta_T"), fr(DT[0], DT[1])))
         for name in FAULT_PARAMS:
-            self.declare_parameter(name, 0.0, ParameterDescriptor(description=fault_description(name)))
+            self.declare_parameter(name, 0.0, number(fault_description(name)))
         for name in HEALTH_PARAMS:
-            self.declare_parameter(name, 0.0, ParameterDescriptor(
-                description=f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a "
-                "deterioration now; follows the scenario's events and ramps within a simulated second",
-                floating_point_range=fr(-LIMIT, LIMIT)))
+            self.declare_parameter(name, 0.0, number(
+                f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a deterioration "
+                "now; follows the scenario's events and ramps within a simulated second", fr(-LIMIT, LIMIT)))
 
     def _sync_health(self, force: bool = False) -> None:
         """Keep the ``health.*`` parameters telling the health in force when the scenario changes
@@ -185,13 +239,13 @@ class EnginePlantNode(Node):
             err = check(prm.name, prm.value)
             if err:
                 return SetParametersResult(successful=False, reason=f"{prm.name}: {err}")
-        err = unsolvable(self.plant, {prm.name: prm.value for prm in params})
+        err = unsolvable(self.plant, {prm.name: numeric(prm.value) for prm in params})
         if err:
             return SetParametersResult(successful=False, reason=err)
         for prm in params:
             apply = self._appliers.get(prm.name)
             if apply is not None:
-                apply(prm.name, prm.value)
+                apply(prm.name, numeric(prm.value))
         return SetParametersResult(successful=True)
 
     # what a change of each run-time parameter does (the read-only ones have none)
@@ -226,10 +280,10 @@ class EnginePlantNode(Node):
 
     def _apply_condition(self, name: str, value: float) -> None:
         change = condition_change(name, value)
-        self.plant.set_condition(**change)
+        self.plant.set_condition(rates=CONDITION_RATES, **change)      # flown to, not jumped to
         (q, v), = change.items()
-        self.get_logger().info(f"{q}: {'following the scenario' if v is None else f'holding {v:g}'}; "
-                               f"held now: {self.plant.hold or 'nothing'}")
+        how = "following the scenario" if v is None else f"to {v:g} at {CONDITION_RATES[q]:g} per s, then held"
+        self.get_logger().info(f"{q}: {how}; held now: {self.plant.hold or 'nothing'}")
 
     def _apply_timeout(self, name: str, value: float) -> None:
         self.pacing.timeout = value

@@ -10,14 +10,15 @@ from __future__ import annotations
 import math
 
 from turboshaft.control.scenario import LIMITS
-from turboshaft.engine.health import LIMIT
+from turboshaft.engine.health import LIMIT, NAMES
 from turboshaft.sensor_faults import KINDS, SensorFault
 from turboshaft.signals import CHANNELS, UNITS
 
 #: the real-time factors the host runs at (0 = lockstep)
 RTF_RANGE = (0.0, 1000.0)
-#: the health parameters and the plant's health parameter each sets
-HEALTH_PARAMS = {"health.d_com": "D_com", "health.d_gas": "D_gas", "health.d_pow": "D_pow"}
+#: the health parameters and the plant's health parameter each sets: all six
+#: (health.d_com, health.d_com_eff, health.d_gas_flow, health.d_gas, health.d_pow, health.d_pow_eff)
+HEALTH_PARAMS = {f"health.{n.lower()}": n for n in NAMES}
 #: the flight-condition parameters and the plant's quantity each holds
 CONDITION_PARAMS = {"condition.altitude": "altitude", "condition.speed": "speed", "condition.mass": "mass",
                     "condition.delta_T": "delta_T"}
@@ -67,9 +68,17 @@ RULES = {
 }
 
 
+def numeric(value):
+    """A parameter's value as the rules read it: an integer as the float it stands for
+    (``ros2 param set /engine_plant condition.altitude 500`` sends an integer); anything else as
+    it is."""
+    return float(value) if isinstance(value, int) and not isinstance(value, bool) else value
+
+
 def check(name: str, value) -> str | None:
     """None, or why ``value`` is not valid for parameter ``name`` (parameters without a rule:
-    None)."""
+    None); an integer counts as its float (:func:`numeric`)."""
+    value = numeric(value)
     if name in FAULT_PARAMS:
         if not isinstance(value, float) or not math.isfinite(value):
             return f"must be a finite float, got {value!r}"

@@ -29,6 +29,7 @@ from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock as RosClock
 from rclpy.clock import ClockType
 from rclpy.node import Node
+from std_srvs.srv import Trigger
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 
 from turboshaft.adaptive import AdaptiveModel
@@ -87,8 +88,21 @@ class AdaptiveModelNode(Node):
         self.status = (DiagnosticStatus.OK, "waiting for measurements")
         self._last_diag, self._diag_key = -1e9, None
         self._sensor_key, self._sensor_sent = None, -1e9
+        self.create_service(Trigger, "~/reset", self._on_reset)
         self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
                                f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready")
+
+    def _on_reset(self, _request, response):
+        """``~/reset`` (std_srvs/Trigger): forget every estimate and what the stages learned (the
+        health, the day, the sensor validation), as for a new engine; the next frame, whatever its
+        stamp, starts the new run."""
+        self.model.reset()
+        self.order = FrameOrder(new_run_after=STALE_AFTER)
+        self.frames = self.faults = self.outside_frames = 0
+        self.get_logger().info("reset: the estimator starts again from a new engine at the next frame")
+        self._diag(DiagnosticStatus.OK, "reset: waiting for measurements", frames=0)
+        response.success, response.message = True, f"{self.method} reset; estimating afresh from the next frame"
+        return response
 
     def _diag(self, level: bytes, message: str, **values) -> None:
         """Publish a status if it differs from the last one published (level and the kind of
