@@ -77,8 +77,10 @@ def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id, method, e
 
 
 def _publish_frames(domain_id, frames, tmp_path, stamps=None, between=None):
-    """Run a publisher of EngineMeasurements and a listener in this process; returns what the
-    slave (another process) answered on /adaptive/health and /diagnostics. ``stamps`` [s]: the
+    """Run a publisher of EngineMeasurements and a listener in this process, both with rclpy's
+    default QoS (reliable, volatile, 10 deep: what ``ros2 topic pub`` and ``ros2 topic echo``
+    use), as an external driver would; returns what the slave (another process) answered on
+    /adaptive/health and /diagnostics. ``stamps`` [s]: the
     frames' stamps (default 0.05 s apart; a frame whose stamp is not the largest so far, or more
     than 60 s after the one before, is not waited for); ``between(i)``: called before frame i."""
     import rclpy
@@ -91,10 +93,10 @@ def _publish_frames(domain_id, frames, tmp_path, stamps=None, between=None):
     rclpy.init(domain_id=domain_id)
     node = rclpy.create_node("fault_injector")
     health, diags = [], []
-    node.create_subscription(HealthEstimate, "/adaptive/health", lambda m: health.append(m), qos.FRAMES)
+    node.create_subscription(HealthEstimate, "/adaptive/health", lambda m: health.append(m), 10)
     node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diags.append((time.monotonic(), m)),
                              qos.DIAGNOSTICS)
-    pub = node.create_publisher(EngineMeasurements, "/engine/measurements", qos.FRAMES)
+    pub = node.create_publisher(EngineMeasurements, "/engine/measurements", 10)
     try:
         if not wait_for_slave(node, pub):
             raise RuntimeError("no slave answered on /adaptive/health within 30 s")

@@ -83,14 +83,14 @@ def test_live_parameters_ramps_and_the_restart_and_reset_services(tmp_path, ros_
         steps = [(h1 - h0) / (t1 - t0) for (t0, h0), (t1, h1) in zip(path, path[1:]) if t1 > t0]
         assert max(steps) <= CONDITION_RATES["altitude"] * 1.001
         assert states[-1].climb_rate == pytest.approx(CONDITION_RATES["altitude"]) or states[-1].altitude == 200.0
-        # ~/restart: the scenario again from t = 0 with the start-up parameters
-        t_before = states[-1].header.stamp.sec
+        # ~/restart: the scenario again from t = 0 with the start-up parameters, once past 1 s
+        assert spin_until(lambda: states[-1].header.stamp.sec >= 1, 10.0)
         r = call("/engine_plant/restart")
         assert r.success, r.message
         n0 = len(states)
         assert spin_until(lambda: len(states) > n0 + 5, 10.0)
         after = states[n0:]
-        assert after[0].header.stamp.sec == 0 and t_before >= 1
+        assert after[0].header.stamp.sec == 0
         assert after[-1].health.d_com_eff == 0.0 and after[-1].altitude == 0.0
         # ~/reset on the slave: answered
         r = call("/adaptive_model/reset")

@@ -13,8 +13,6 @@ def add_parser(sub) -> None:
     p.add_argument("topic")
     p.add_argument("--count", type=positive_int, help="stop after this many messages (at least 1)")
     p.add_argument("--timeout", type=positive_float, help="stop after this many seconds (above 0)")
-    p.add_argument("--history", action="store_true",
-                   help="also print the last messages the publishers keep (100 frames, 5 s), not only new ones")
     add_domain(p)
     p.set_defaults(func=run)
 
@@ -30,4 +28,4 @@ def run(args) -> int:
     except DomainError as exc:
         print(f"turboshaft echo: {exc}", file=sys.stderr)
         return 2
-    return echo(args.topic, args.count, args.timeout, domain_id=domain, history=args.history)
+    return echo(args.topic, args.count, args.timeout, domain_id=domain)

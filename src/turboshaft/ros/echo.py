@@ -52,12 +52,11 @@ def format_message(msg, indent: int = 0) -> str:
 
 
 def run(topic: str, count: int | None = None, timeout: float | None = None, out=sys.stdout,
-        domain_id: int | None = None, history: bool = False) -> int:
+        domain_id: int | None = None) -> int:
     """Print ``topic``'s messages until ``count`` arrived or ``timeout`` [s] passed (on
     ``domain_id``, default $ROS_DOMAIN_ID). 0 when done, 2 on a bad topic, 3 when fewer than
     ``count`` arrived (said on stderr); SIGINT and SIGTERM end it quietly. Only messages sent
-    from now on, as ``ros2 topic echo`` shows them; ``history`` also takes the last ones the
-    publishers keep (the frames' transient-local depth: 100 frames, 5 s)."""
+    from now on, as ``ros2 topic echo`` shows them (every topic is volatile: :mod:`turboshaft.ros.qos`)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
@@ -66,11 +65,6 @@ def run(topic: str, count: int | None = None, timeout: float | None = None, out=
         return 2
     type_name, profile = qos.TOPICS[topic]
     cls = qos.message_class(type_name)
-    if not history:
-        from rclpy.qos import DurabilityPolicy, QoSProfile
-
-        profile = QoSProfile(depth=profile.depth, reliability=profile.reliability, history=profile.history,
-                             durability=DurabilityPolicy.VOLATILE)
     if domain_id is None:
         rclpy.init()
     else:

@@ -1,9 +1,15 @@
 """Quality-of-service profiles of every topic, in one place (the topic table of docs/guide/ros.md).
 
-Everything the estimator needs or produces is reliable with a deep queue and transient-local
-durability (a subscriber that matches late, a recorder or a restarted slave, still receives the
-last 100 frames), so a lockstep run loses no frame; diagnostics are reliable with a short
-queue (only the latest matters); /clock likewise.
+Everything the estimator needs or produces is reliable with a deep queue (100 frames, 5 s: what
+a reliable writer keeps for a reader that has to be sent a frame again) and **volatile**, as ROS
+tools and drivers expect: a subscription matches any reliable publisher — rclpy's and
+``ros2 topic pub``'s default (reliable, volatile, 10 deep), or another node's transient-local
+one — and a late reader (``ros2 topic echo --once``) gets the newest frame, not the oldest one
+kept. Nothing is latched: a run is complete because the host publishes frame 0 only once the
+slave and the recorder have matched it, and the lockstep keeps it within reach of them
+(:mod:`turboshaft.ros.pacing`), not because a history is replayed to late joiners. Diagnostics
+are reliable with a short queue (only the latest matters); /clock likewise, volatile (a
+``use_sim_time`` node subscribes best-effort, which a reliable writer serves).
 """
 
 import importlib
@@ -13,10 +19,10 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from turboshaft.ros import topics
 
 FRAMES = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                    durability=DurabilityPolicy.TRANSIENT_LOCAL)
+                    durability=DurabilityPolicy.VOLATILE)
 DIAGNOSTICS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 CLOCK = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                   durability=DurabilityPolicy.TRANSIENT_LOCAL)
+                   durability=DurabilityPolicy.VOLATILE)
 
 TOPICS = {
     topics.CLOCK: ("rosgraph_msgs/msg/Clock", CLOCK),

@@ -183,8 +183,9 @@ class AdaptiveModelNode(Node):
     def _check_ready(self) -> None:
         """Timer, until the graph is ready: subscribe to the measurements once this node's
         estimates have ``wait_subscribers`` subscribers (or after 10 s), and a tenth of a second
-        later, so that the matching has settled and no estimate is lost for a late reader; the
-        frames are transient-local, so nothing is missed meanwhile. No callback ever sleeps."""
+        later, so that the matching has settled and no estimate is lost for a late reader. A host
+        publishes its first frame only once this subscription has matched it, so nothing is
+        missed meanwhile (the frames are volatile: :mod:`turboshaft.ros.qos`). No callback ever sleeps."""
         want = int(self.get_parameter("wait_subscribers").value)
         now = time.monotonic()
         if self._ready_at is None:
