@@ -65,6 +65,7 @@ class AdaptiveResult:
     outside: list[str] = field(default_factory=list)      # out of the trained envelope: what, its value and range
     sensors: dict = field(default_factory=dict)           # each channel's SensorStatus (sensor_validation)
     held: bool = False                                    # the estimate held: a sensor fault suspected
+    sd: dict[str, float] = field(default_factory=dict)    # one standard deviation of each of D_com, D_gas, D_pow [1]; empty: not known
 
 
 class AdaptiveModel:
@@ -190,7 +191,7 @@ class AdaptiveModel:
             est, prev = self.estimation.unsolved(), self.last
             return AdaptiveResult({**_ZERO_HEALTH, **est.health}, Ng, Np, prev.SMC if prev else math.nan,
                                   prev.HPP if prev else math.nan, est.time, time.perf_counter() - t0, inside,
-                                  valid=False, message=str(exc), raw=est.raw, outside=outside)
+                                  valid=False, message=str(exc), raw=est.raw, outside=outside, sd=est.sd or {})
         sensors = self.sensors.report() if self.sensors is not None else {}
         beyond = health_outside(est.health)
         if beyond:                       # a health the estimator never saw: estimated, flagged
@@ -198,7 +199,7 @@ class AdaptiveModel:
         warnings = out.warnings + [st.message for st in sensors.values() if st.level]
         return AdaptiveResult({**_ZERO_HEALTH, **est.health}, state.Ng, state.Np, out.SMC, out.HPP, est.time,
                               model_time, inside, warnings=warnings, raw=est.raw, outside=outside,
-                              fuel_offset=out.offset, sensors=sensors, held=hold)
+                              fuel_offset=out.offset, sensors=sensors, held=hold, sd=est.sd or {})
 
     def _rewind(self) -> bool:
         """A sensor fault isolated now began at an earlier frame: the stages that learn (the inlet's
@@ -219,4 +220,4 @@ class AdaptiveModel:
         validation's reference), else the last result's."""
         ref = self.sensors.reference
         h = dict(zip(ESTIMATED, map(float, ref))) if ref is not None else {n: self.last.health[n] for n in ESTIMATED}
-        return Estimate(h, dict(self.last.raw), 0.0)
+        return Estimate(h, dict(self.last.raw), 0.0, self.last.sd or None)

@@ -103,6 +103,8 @@ def test_the_results_command_gives_launchs_table_of_a_recorded_and_a_replayed_ba
     launched = recorded_bag["results"]
     got = results(recorded_bag["folder"], "--plot", str(tmp_path / "fig" / "run.png"))   # the rosbag2 folder
     assert got == json.loads(json.dumps(launched))
+    # the slave's own uncertainty of its last estimate, published beside it (6 s after the step)
+    assert all(0.0 < v < 2e-3 for v in got["D_sd"].values()), got["D_sd"]
     assert (tmp_path / "fig" / "run.png").stat().st_size > 10_000
     again = tmp_path / "again.mcap"
     r = subprocess.run([sys.executable, "-m", "turboshaft.cli", "replay", str(recorded_bag["file"]), "--offline",

@@ -173,6 +173,11 @@ class ExtendedKalmanFilter(HealthEstimator):
         self.gated += 1
         return True
 
+    def sd(self) -> np.ndarray:
+        """The root of the covariance's diagonal for D_com, D_gas, D_pow [1]: the filter's own
+        uncertainty after the last update (its process noise ``q`` sets how far it settles)."""
+        return np.sqrt(np.diag(self.P)[:3])
+
     def in_envelope(self, frame, margin: float = 0.0) -> bool:
         f = np.asarray(frame, dtype=float)
         return bool(math.isfinite(f.sum()) and in_flight_envelope(f[_H], f[_VX]))

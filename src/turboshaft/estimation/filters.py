@@ -31,6 +31,12 @@ class FilterState:
     def restore(self, state: dict) -> None:
         self.__dict__.update(state)
 
+    def sd(self) -> np.ndarray | None:
+        """One standard deviation of each judged output as an estimate of its level [the
+        outputs' unit], where the filter knows the scatter of what it averages; None where it
+        does not (a low-pass, no filter: the estimator's own, if it has one, stands)."""
+        return None
+
 
 class LowPassFilter(FilterState):
     """First-order low-pass on the estimates, y_k = y_k-1 + a (x_k - y_k-1),
@@ -86,6 +92,12 @@ class ChangeDetectingMean(FilterState):
     restart up to ``memory`` [s] of frames, an exponential memory of that length beyond, so a
     slow drift is still followed. The scatter s_j is learned from innovations clipped at
     3 s_j (an exponential mean over ``scatter_memory`` [s]), seeded from the first frames.
+
+    :meth:`sd` is the output's standard error: s_j times the root of the sum of the squared
+    weights the output gives the frames (1/n for the plain mean; for the exponential memory
+    the recursion w2 <- (1 - a)^2 w2 + a^2, a = 1/n_max, which tends to a / (2 - a); for the
+    line's level its weights' sum of squares), so frames taken as independent — what a
+    frame's estimate is for an estimator read from white sensor noise.
 
     ``trend``: a slow drift is followed without lag. Beside the mean, a weighted least-squares
     line through the frames since the restart (weights the mean's memory, exponential over
@@ -160,6 +172,20 @@ class ChangeDetectingMean(FilterState):
         self._run_start = None   # revert: the state before the latest run of wild frames began
         self._wild = False
         self._first: list[np.ndarray] = []
+        self.w2 = 1.0           # the sum of the squared weights of the frames in the mean
+        self._m = 0             # the judged outputs
+        self._v_level = None    # trend: the sum of the squared weights of the line's level
+
+    def sd(self) -> np.ndarray | None:
+        """The standard error of each judged output (the class's note); None until the scatter
+        is known (the first ``warmup`` frames after a reset)."""
+        if self.var is None:
+            return None
+        m = self._m
+        w2 = np.full(m, self.w2)
+        if self.trending is not None and self._v_level is not None:
+            w2 = np.where(self.trending, self._v_level, w2)
+        return np.sqrt(self.var[:m] * w2)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         x = np.array(x, dtype=float)
@@ -167,8 +193,9 @@ class ChangeDetectingMean(FilterState):
         if m < 1:
             raise ValueError(f"a frame of {len(x)} values cannot carry {self.carry}")
         self.frames += 1
+        self._m = m
         if self.y is None:
-            self.y, self.n = x, 1
+            self.y, self.n, self.w2 = x, 1, 1.0
             self.gp, self.gm = np.zeros(m), np.zeros(m)
             self._first = [x]
             return self._out(m)
@@ -176,6 +203,7 @@ class ChangeDetectingMean(FilterState):
             self._first = [*self._first, x]
             self.n += 1
             self.y = self.y + (x - self.y) / self.n
+            self.w2 = 1.0 / self.n
             if len(self._first) >= self.warmup:
                 self.var = np.maximum(np.var(np.array(self._first), axis=0, ddof=1), 1e-30)
                 self._first = []
@@ -201,10 +229,10 @@ class ChangeDetectingMean(FilterState):
                     return self._out(m)
                 if self.revert:      # the state from before the bad frames began, if they are a burst
                     self._before = None if self._run_start is None else (self._run_start, self.frames, level[:m])
-                self.y, self.n = level, n
+                self.y, self.n, self.w2 = level, n, 1.0 / n
                 self._sums = None
             else:
-                self.y, self.n = x, 1
+                self.y, self.n, self.w2 = x, 1, 1.0
             self.gp, self.gm = np.zeros(m), np.zeros(m)
             self._line = None
             self.trending = None
@@ -213,7 +241,9 @@ class ChangeDetectingMean(FilterState):
         ec = np.minimum(np.maximum(x - self.y, -s3), s3)
         self.var = self.var + self.b * (ec * ec - self.var)
         self.n = min(self.n + 1, self.n_max)
-        self.y = self.y + (x - self.y) / self.n
+        a = 1.0 / self.n
+        self.y = self.y + (x - self.y) * a
+        self.w2 = (1.0 - a) ** 2 * self.w2 + a * a
         if self.trend:
             return self._follow_trend(x, m)
         return self._out(m)
@@ -289,12 +319,15 @@ class ChangeDetectingMean(FilterState):
         det = s0 * s2 - s1 * s1
         if n + 1 < self.trend_min or det <= 0.0:
             self.trending = np.zeros(m, bool)
+            self._v_level = None
             return self._out(m)
         level = (s2 * sy - s1 * say) / det          # fit x = level - slope * age
         slope = (s1 * sy - s0 * say) / det          # per frame
         # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
         v_slope = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 * self.var[:m]
         self.trending = np.abs(slope[:m]) > self.trend_z * np.sqrt(v_slope)
+        # the level's weights: (s2 - s1 a) w / det; the sum of their squares
+        self._v_level = (s2 * s2 * q0 - 2 * s1 * s2 * q1 + s1 * s1 * q2) / det**2
         self.y = np.concatenate((np.where(self.trending, level[:m], self.y[:m]), self.y[m:]))
         return self._out(m, level)
 

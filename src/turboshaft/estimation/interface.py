@@ -68,6 +68,11 @@ class HealthEstimator:
     def estimate(self, x: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    def sd(self) -> np.ndarray | None:
+        """One standard deviation of each estimate of the last frame (ESTIMATED order) [1], where
+        the estimator has its own (a Kalman filter's covariance); None where it has none."""
+        return None
+
     def in_envelope(self, x: np.ndarray, margin: float = 0.0) -> bool:
         """True where the estimator is not extrapolating at ``x`` (training ranges widened by
         ``margin`` x range for learned models)."""

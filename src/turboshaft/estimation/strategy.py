@@ -53,6 +53,15 @@ class Estimate(NamedTuple):
     health: dict       # D_com, D_gas, D_pow [1] after the filter, within +-HEALTH_CLIP
     raw: dict          # the estimator's D_com, D_gas, D_pow before the filter [1]
     time: float        # the estimator's time this frame [s]
+    sd: dict | None = None   # one standard deviation of each of ``health`` [1]; None: not known
+
+
+def _sd(*sources) -> dict | None:
+    """The first standard deviation known (ESTIMATED order, an array) of ``sources``, by name."""
+    for v in sources:
+        if v is not None:
+            return {n: float(x) for n, x in zip(ESTIMATED, v)}
+    return None
 
 
 def _clipped(d) -> dict[str, float]:
@@ -96,7 +105,8 @@ class DirectEstimation:
         self.check(y)
         raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
         d = _clipped(self.filter(y))
-        self._estimate = Estimate(d, raw, dt)
+        # the filter's standard error where it averages; else the estimator's own (the EKF's P)
+        self._estimate = Estimate(d, raw, dt, _sd(self.filter.sd(), self.estimator.sd()))
         return Health(**d)
 
     def day(self, read: float) -> float:
@@ -182,7 +192,8 @@ class TrackingEstimation:
         refers the health to the day: the frame's health is taken on the best day known now,
         D + S (day_best - day_frame), and the filter carries day_best beside it."""
         y, S, dt = self._read
-        if self.quasi_steady.guard(self.filter, x[_NG], x[_NP]):
+        steady = self.quasi_steady.guard(self.filter, x[_NG], x[_NP])
+        if steady:
             if self.tracks_day:
                 self._day = float(self._day_filter(y[3:4])[0])
             if self.refers_day:
@@ -194,12 +205,33 @@ class TrackingEstimation:
         elif self.filter.y is not None:
             self._tracked = self._referred() if self.refers_day else np.array(self.filter.y, float)
         self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
-        return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt)
+        return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
+                        self._sd(None if steady else y[:3] - self._tracked))
 
     def unsolved(self) -> Estimate:
         """No model, no residual: the health held, nothing learned."""
         d = dict(zip(ESTIMATED, self._tracked))
-        return Estimate(d, dict(d), 0.0)
+        return Estimate(d, dict(d), 0.0, self._sd())
+
+    def _sd(self, unheard: np.ndarray | None = None) -> dict | None:
+        """The health's standard deviation: the filter's standard error of its mean and, for a
+        gain that refers the health to the day, the day's own (its filter's) through the
+        sensitivity S: every frame's health is referred to the same best day, so its error is
+        common to them all and does not average out (without it, D_com's sd was 0.36 of its
+        spread over ten seeds at the paper's first point). ``unheard``: through a manoeuvre, where
+        the health is held, how far this frame's correction would move it — added, so a held
+        estimate the residuals disagree with is not published as a confident one."""
+        sd = self.filter.sd()
+        if sd is None:
+            return None
+        sd = np.asarray(sd[:3], float)
+        if unheard is not None:
+            sd = np.hypot(sd, unheard)
+        if self.refers_day:
+            sd_day = self._day_filter.sd()
+            if sd_day is not None:
+                sd = np.hypot(sd, self._S * float(sd_day[0]))
+        return _sd(sd)
 
     def _referred(self) -> np.ndarray:
         """The filter's mean D_mean, averaged over frames whose day was day_carried, referred to

@@ -26,6 +26,10 @@ def plot_bag(s: dict, path: str, title: str = "") -> None:
         if "D_true" in s:                    # a recorded flight has no truth
             a.plot(t, s["D_true"][:, j], "k", lw=1.2, label="true")
         a.plot(t, s["D_est"][:, j], f"C{j}", lw=0.9, label=f"estimated ({s['method']})" if s["method"] else "estimated")
+        sd = s.get("D_sd")
+        if sd is not None and np.isfinite(sd[:, j]).any():
+            a.fill_between(t, s["D_est"][:, j] - 2 * sd[:, j], s["D_est"][:, j] + 2 * sd[:, j], color=f"C{j}",
+                           alpha=0.2, lw=0, label="+- 2 sd (the slave's own)")
         out = ~s["in_envelope"]
         if out.any():
             a.plot(t[out], s["D_est"][out, j], "rx", ms=3, label="outside the trained envelope")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from turboshaft_interfaces.msg import (
@@ -70,8 +72,11 @@ def state_msg(frame, t: Time) -> EngineState:
 
 
 def health_estimate_msg(result, t: Time, method: str) -> HealthEstimate:
-    msg = HealthEstimate(health=health_msg(result.health), estimated=list(ESTIMATED_FIELDS), method=method,
-                         compute_time=float(result.compute_time), in_envelope=bool(result.in_envelope))
+    """The slave's answer to one frame; ``sd`` NaN where the result gives none."""
+    sd = {**dict.fromkeys(_HEALTH, math.nan), **getattr(result, "sd", {})}
+    msg = HealthEstimate(health=health_msg(result.health), sd=health_msg(sd), estimated=list(ESTIMATED_FIELDS),
+                         method=method, compute_time=float(result.compute_time),
+                         in_envelope=bool(result.in_envelope))
     msg.header.stamp = t
     msg.header.frame_id = "engine"
     return msg

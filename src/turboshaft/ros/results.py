@@ -4,6 +4,8 @@ own frames, matched frame by frame (:func:`results_from_bag`)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from turboshaft.evaluation import metrics
@@ -67,6 +69,10 @@ def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float
     est_last = [he[k] for k in last if k in he]
     est = {n: float(np.mean([getattr(m.health, n) for m in est_last])) if est_last else float("nan") for n in names}
     d_true, d_est = [truth[n] for n in names], [est[n] for n in names]
+    # the slave's own uncertainty of its last estimate (None where not known, as in bags from
+    # before it was published)
+    sd_end = getattr(he[max(he)], "sd", None)
+    sd = {n: _known(getattr(sd_end, n)) if sd_end is not None else None for n in names}
     smc_r = float(np.mean([st[k].smc for k in last]))
     hpp_r = float(np.mean([st[k].hpp for k in last]))
     out_last = [ou[k] for k in last if k in ou]
@@ -76,7 +82,7 @@ def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float
     return {
         "frames_state": len(st), "frames_estimate": len(he),
         "missing_estimates": len(missing), "first_missing": [k * dt for k in missing[:20]],
-        "D_true": truth, "D_est": est, "E1_max_pct": metrics.e1_max_pct(d_est, d_true),
+        "D_true": truth, "D_est": est, "D_sd": sd, "E1_max_pct": metrics.e1_max_pct(d_est, d_true),
         "full_scale_err_pct": metrics.full_scale_error_pct(d_est, d_true), "SMC_r": smc_r, "SMC": smc,
         "HPP_r": hpp_r, "HPP": hpp, "E2_max_pct": metrics.e2_max_pct(smc, smc_r, hpp, hpp_r),
         "compute_us_median": float(np.median([m.compute_time for m in he.values()]) * 1e6),
@@ -90,6 +96,11 @@ def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float
     }
 
 
+def _known(v: float) -> float | None:
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
 def format_results(r: dict) -> str:
     if "error" in r:
         return f"result: {r['error']} ({r['frames_state']} state frames, {r['frames_estimate']} estimates)"
@@ -101,6 +112,9 @@ def format_results(r: dict) -> str:
              f"{'':12}" + "".join(f"{n:>10}" for n in ESTIMATED),
              f"{'true':12}" + "".join(f"{r['D_true'][n]:10.4f}" for n in ESTIMATED_FIELDS),
              f"{'estimated':12}" + "".join(f"{r['D_est'][n]:10.4f}" for n in ESTIMATED_FIELDS),
+             *([f"{'+- 1 sd':12}" + "".join(f"{r['D_sd'][n]:10.5f}" for n in ESTIMATED_FIELDS)
+                + "   (the slave's own, of its last estimate)"]
+               if None not in r.get("D_sd", {None: None}).values() else []),
              f"E1_max {r['E1_max_pct']:.2f} % (paper's: relative to the true value)   "
              f"against full scale 0.03 {r['full_scale_err_pct']:.2f} %",
              f"SMC real {r['SMC_r']:.4f} adaptive {r['SMC']:.4f}   "
@@ -119,7 +133,7 @@ def series_from_bag(path: str, dt: float = FRAME_DT) -> dict:
     """The run of a bag frame by frame, for a figure: ``t`` [s] of every host frame that has an
     estimate, and at those frames the flight (``H`` [m], ``Vx`` [m/s]), the health in force and
     the estimate (``D_true``, ``D_est``: (n, 3) in :data:`~turboshaft.signals.ESTIMATED`'s
-    order), the real engine's SMC [1] and HPP [W] beside the onboard model's (NaN where the
+    order) with the slave's standard deviation of it (``D_sd``, NaN where not known), the real engine's SMC [1] and HPP [W] beside the onboard model's (NaN where the
     slave sent no output), whether the estimate was inside the trained envelope and whether it
     was held. Matched by stamp as :func:`results_from_bag` matches them; foreign messages are
     left out."""
@@ -143,6 +157,8 @@ def series_from_bag(path: str, dt: float = FRAME_DT) -> dict:
         "H": np.array([st[k].altitude for k in ks]), "Vx": np.array([st[k].forward_speed for k in ks]),
         "D_true": np.array([[getattr(st[k].health, n) for n in ESTIMATED_FIELDS] for k in ks]),
         "D_est": np.array([[getattr(he[k].health, n) for n in ESTIMATED_FIELDS] for k in ks]),
+        "D_sd": np.array([[getattr(he[k].sd, n) if hasattr(he[k], "sd") else nan for n in ESTIMATED_FIELDS]
+                          for k in ks]),
         "SMC_r": np.array([st[k].smc for k in ks]), "HPP_r": np.array([st[k].hpp for k in ks]),
         "SMC": np.array([ou[k].smc if k in ou else nan for k in ks]),
         "HPP": np.array([ou[k].hpp if k in ou else nan for k in ks]),
