@@ -42,7 +42,7 @@ def launch_nodes(arguments: dict | None = None) -> list[dict]:
             super().__init__(**kw)
             nodes.append({"package": kw["package"], "executable": kw["executable"], "name": kw["name"],
                           "parameters": [k for d in kw.get("parameters") or [] for k in d],
-                          "arguments": kw.get("arguments")})
+                          "arguments": kw.get("arguments"), "namespace": kw.get("namespace")})
 
     class Declare(Recorded):
         def __init__(self, name, default_value=None, **kw):
@@ -81,7 +81,8 @@ def test_the_launch_file_builds_the_graph_turboshaft_launch_builds():
     for n, params in spec.items():
         assert nodes[NODES[n][1]]["parameters"] == list(params), n
     assert nodes["recorder"]["arguments"] is not None and nodes["engine_plant"]["arguments"] is None
-    assert {"scenario", "rtf", "record", "method", "model_file", "use_sim_time"} <= set(args)
+    assert {"scenario", "rtf", "record", "method", "model_file", "use_sim_time", "namespace"} <= set(args)
+    assert all(n["namespace"] is not None for n in nodes.values())     # every node in the one namespace
 
 
 def test_the_install_tree_holds_every_entry_point_and_the_launch_file(install_base):

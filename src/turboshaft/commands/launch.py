@@ -32,9 +32,16 @@ def add_parser(sub) -> None:
     p.add_argument("--model-file", metavar="NPZ",
                    help="a learned model file for the slave's --method (e.g. turboshaft train's output) instead of "
                    "the shipped or cached one")
-    p.add_argument("--use-sim-time", action="store_true",
-                   help="slave and recorder follow the host's /clock (use_sim_time): stamps and bag log times "
-                   "in simulated time")
+    p.add_argument("--clock", choices=("sim", "wall"),
+                   help="the slave's and the recorder's node clock: sim follows the host's /clock (use_sim_time; "
+                   "diagnostics and bag log times in simulated time, as the frames' stamps are; ros2 topic delay "
+                   "--use-sim-time tells the truth), wall the system clock (for a real engine's driver, whose "
+                   "stamps are its wall clock). Default: sim where the host runs, wall for --only slave")
+    p.add_argument("--use-sim-time", dest="clock", action="store_const", const="sim", help="the same as --clock sim")
+    p.add_argument("--namespace", metavar="NS",
+                   help="run every node in this namespace (e.g. /engine1: topics /engine1/engine/measurements, ..., "
+                   "services /engine1/engine_plant/restart; /clock and /diagnostics stay global), so that two graphs "
+                   "share a domain apart")
     p.add_argument("--install-base", metavar="DIR",
                    help="run the entry points of a colcon install tree (e.g. build/colcon/install after "
                    "`make colcon`) instead of this package's modules")
@@ -61,6 +68,11 @@ def _faults(given: list[str]) -> dict[str, float]:
     return out
 
 
+def _sim_time(args) -> bool:
+    """--clock, or its default: simulated time where the host runs (it publishes /clock)."""
+    return (args.clock or ("wall" if args.only == "slave" else "sim")) == "sim"
+
+
 def _run_one(args, log) -> int:
     from turboshaft.ros.launch import exit_code_for, run_one
 
@@ -70,8 +82,8 @@ def _run_one(args, log) -> int:
         return 2
     try:
         return run_one(args.only, args.scenario, args.rtf, args.domain_id, args.seed, method=args.method,
-                       model_file=args.model_file, sim_time=args.use_sim_time, install_base=args.install_base,
-                       faults=_faults(args.fault), log=log)
+                       model_file=args.model_file, sim_time=_sim_time(args), install_base=args.install_base,
+                       faults=_faults(args.fault), log=log, namespace=args.namespace)
     except ValueError as exc:
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)
@@ -102,8 +114,8 @@ def run(args) -> int:
             # command: the result table is read from a bag either way (one judge of a run)
             record = args.record or str(Path(tmp) / "run.mcap")
             out = launch(args.scenario, record, args.rtf, args.domain_id, args.seed, method=args.method,
-                         sim_time=args.use_sim_time, install_base=args.install_base, model_file=model_file,
-                         replace=args.force or not args.record, log=log, faults=faults)
+                         sim_time=_sim_time(args), install_base=args.install_base, model_file=model_file,
+                         replace=args.force or not args.record, log=log, faults=faults, namespace=args.namespace)
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)

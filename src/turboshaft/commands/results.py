@@ -19,13 +19,16 @@ def add_parser(sub) -> None:
     p.add_argument("bag", metavar="BAG")
     p.add_argument("--plot", type=image_path, metavar="PNG",
                    help="draw truth against estimate, SMC and HPP, and the flight, frame by frame, to PNG")
-    add_json(p, "the result table as JSON")
+    p.add_argument("--namespace", metavar="NS",
+                   help="the graph of this namespace (a bag of several graphs, e.g. /engine1 and /engine2: each "
+                   "one's table by default)")
+    add_json(p, "the result table as JSON (several graphs: an object by namespace)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from turboshaft.ros.bag import BagError, is_finalized, recover, resolve
-    from turboshaft.ros.results import format_results, results_from_bag, series_from_bag
+    from turboshaft.ros.results import bag_namespaces, format_results, results_from_bag, series_from_bag
 
     try:
         bag = resolve(args.bag)
@@ -36,18 +39,29 @@ def run(args) -> int:
                 print(f"{bag} was not finalized (its recorder was killed?): results from its recovered messages",
                       file=sys.stderr)
                 bag = fixed
-            r = results_from_bag(str(bag))
-            if args.plot and "error" not in r:
+            spaces = [args.namespace] if args.namespace else (bag_namespaces(str(bag)) or ["/"])
+            tables = {ns: results_from_bag(str(bag), namespace=ns) for ns in spaces}
+            bad = any("error" in r for r in tables.values())
+            if args.plot and not bad:
                 from turboshaft.reports.bag_figure import plot_bag
 
-                plot_bag(series_from_bag(str(bag)), args.plot, title=f"{args.bag}")
+                for ns in spaces:
+                    fig = Path(args.plot)
+                    png = args.plot if len(spaces) == 1 else str(fig.with_name(
+                        f"{fig.stem}_{ns.strip('/').replace('/', '_')}{fig.suffix}"))
+                    plot_bag(series_from_bag(str(bag), namespace=ns), png,
+                             title=f"{args.bag}" + (f" {ns}" if ns != "/" else ""))
     except (FileNotFoundError, BagError, ValueError) as exc:
         print(f"turboshaft results: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:                      # a file the MCAP reader cannot read
         print(f"turboshaft results: cannot read {args.bag}: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 2
-    print(json.dumps(r, indent=1) if args.json else format_results(r))
-    if args.plot and "error" not in r:
-        print(f"wrote {args.plot}", file=sys.stderr if args.json else sys.stdout)
-    return 0 if "error" not in r else 3
+    if args.json:
+        print(json.dumps(tables[spaces[0]] if len(spaces) == 1 else tables, indent=1))
+    else:
+        print("\n\n".join((f"graph {ns}:\n" if len(spaces) > 1 else "") + format_results(r) for ns, r in tables.items()))
+    if args.plot and not bad:
+        print(f"wrote {args.plot}" + (" (one per graph, the namespace in its name)" if len(spaces) > 1 else ""),
+              file=sys.stderr if args.json else sys.stdout)
+    return 0 if not bad else 3

@@ -32,7 +32,8 @@ def ros_child_env(
     """Return a clean environment for a child process that will use rclpy.
 
     ``domain_id`` sets ``ROS_DOMAIN_ID`` (0–101 on Linux with Fast DDS's default ports);
-    ``localhost_only`` keeps discovery on this host; ``extra`` overrides anything.
+    ``localhost_only`` keeps discovery on this host unless the caller's environment chose a range
+    (``ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET`` for two computers); ``extra`` overrides anything.
     """
     source = os.environ if base is None else base
     env = {k: source[k] for k in _KEPT if k in source}
@@ -44,8 +45,18 @@ def ros_child_env(
             raise ValueError(f"ROS_DOMAIN_ID must be in 0..101, got {domain_id}")
         env["ROS_DOMAIN_ID"] = str(int(domain_id))
     if localhost_only:
-        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     if extra:
         env.update(extra)
     env.pop(_BOOTSTRAP_GUARD, None)
     return env
+
+
+def inspect_hint(env: Mapping[str, str]) -> str:
+    """How to point the ROS tools at the nodes started with ``env``, and how to widen discovery."""
+    rng = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET")
+    hint = (f"inspect from another shell with ROS_DOMAIN_ID={env.get('ROS_DOMAIN_ID', '0')} "
+            f"ROS_AUTOMATIC_DISCOVERY_RANGE={rng} (then ros2 daemon start; ros2 node list)")
+    if rng == "LOCALHOST":
+        hint += "; discovery stays on this machine: export ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET first for two computers"
+    return hint

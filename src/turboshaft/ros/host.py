@@ -106,12 +106,12 @@ class EnginePlantNode(Node):
         self.pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
         self.failed = ""
-        self.pub_meas = self.create_publisher(EngineMeasurements, topics.MEASUREMENTS, qos.FRAMES)
-        self.pub_state = self.create_publisher(EngineState, topics.STATE, qos.FRAMES)
-        self.create_subscription(HealthEstimate, topics.HEALTH, self._on_estimate, qos.FRAMES)
+        self.pub_meas = self.create_publisher(EngineMeasurements, topics.relative(topics.MEASUREMENTS), qos.FRAMES)
+        self.pub_state = self.create_publisher(EngineState, topics.relative(topics.STATE), qos.FRAMES)
+        self.create_subscription(HealthEstimate, topics.relative(topics.HEALTH), self._on_estimate, qos.FRAMES)
         from std_msgs.msg import UInt64
 
-        self.create_subscription(UInt64, qos.PROGRESS_TOPIC, self._on_progress, qos.PROGRESS)
+        self.create_subscription(UInt64, topics.relative(qos.PROGRESS_TOPIC), self._on_progress, qos.PROGRESS)
         self.finished = False
         self._syncing = False
         self._steady = RosClock(clock_type=ClockType.STEADY_TIME)
@@ -333,8 +333,8 @@ class EnginePlantNode(Node):
         want = self._want
         return want == 0 or (self.pub_meas.get_subscription_count() >= want
                              and self.pub_state.get_subscription_count() >= want - 1
-                             and self.count_publishers(topics.HEALTH) >= 1
-                             and self.count_subscribers(topics.HEALTH) >= want)
+                             and self.count_publishers(topics.relative(topics.HEALTH)) >= 1
+                             and self.count_subscribers(topics.relative(topics.HEALTH)) >= want)
 
     def _check_graph(self) -> None:
         now = time.monotonic()

@@ -19,7 +19,8 @@ import time
 from pathlib import Path
 
 from turboshaft.ros.domain import choose_domain
-from turboshaft.ros.environment import ros_child_env
+from turboshaft.ros.environment import inspect_hint, ros_child_env
+from turboshaft.ros.topics import normalize_namespace
 from turboshaft.signals import FRAME_DT
 
 
@@ -63,12 +64,15 @@ def node_parameters(scenario, rtf, method="mrr", model_file=None, seed=None, sim
     return out
 
 
-def ros_args(params: dict) -> list[str]:
-    """``--ros-args -p name:=value ...`` of a node's parameters (booleans as ROS spells them)."""
+def ros_args(params: dict, namespace: str | None = None) -> list[str]:
+    """``--ros-args -p name:=value ...`` of a node's parameters (booleans as ROS spells them),
+    and ``-r __ns:=NAMESPACE`` where one is given (the root: none)."""
     def text(v):
         return str(v).lower() if isinstance(v, bool) else str(v)
 
-    return ["--ros-args", *[a for k, v in params.items() for a in ("-p", f"{k}:={text(v)}")]]
+    ns = normalize_namespace(namespace)
+    return ["--ros-args", *[a for k, v in params.items() for a in ("-p", f"{k}:={text(v)}")],
+            *(["-r", f"__ns:={ns}"] if ns != "/" else [])]
 
 
 def exit_code_for(exc: Exception) -> int:
@@ -189,7 +193,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
         recorder_args: tuple[str, ...] = (), log=print, sim_time: bool = False,
         install_base: str | Path | None = None, model_file: str | None = None, replace: bool = True,
-        faults: dict[str, float] | None = None) -> dict:
+        faults: dict[str, float] | None = None, namespace: str | None = None) -> dict:
     """Run the graph; returns its outcome (``status``: ok, child-failed, truncated, lost-frames,
     foreign-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
     exit codes and command lines, their memory and, with ``record``, the result table from the
@@ -202,7 +206,9 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     install tree (``colcon build`` of ros_ws), in the environment its setup.bash makes,
     instead of this package's modules. ``replace`` False refuses an existing ``record``. ``faults``:
     sensor faults the host starts with, by its parameters (``{"fault.T45.bias": 5.0}``: what
-    ``ros2 param set`` would set at run time)."""
+    ``ros2 param set`` would set at run time). ``namespace``: every node in it (``/engine1``: the
+    topics ``/engine1/engine/measurements`` and so on, :mod:`turboshaft.ros.topics`)."""
+    ns = normalize_namespace(namespace)
     model_file, target = _validated(scenario, record, rtf, seed, timeout, method, model_file, replace)
     faults = _checked_faults(faults or {})
     domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
@@ -214,12 +220,13 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     logs, env, install_base = _environment(domain_id, log_dir, install_base)
     params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=bool(record))
     params["host"].update(faults)
-    cmds = {"slave": command("slave", ros_args(params["slave"]), install_base)}
+    cmds = {"slave": command("slave", ros_args(params["slave"], ns), install_base)}
     if record:
-        cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"])], install_base)
-    cmds["host"] = command("host", ros_args(params["host"]), install_base)
+        cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"], ns)],
+                                   install_base)
+    cmds["host"] = command("host", ros_args(params["host"], ns), install_base)
     graph = _Graph(cmds, env, logs, log)
-    status, reason = graph.run(timeout, f"on ROS_DOMAIN_ID={domain_id}")
+    status, reason = graph.run(timeout, f"on ROS_DOMAIN_ID={domain_id}" + (f" in namespace {ns}" if ns != "/" else ""))
     out = {"domain_id": domain_id, "exit_codes": graph.codes, "commands": {n: p.args for n, p in graph.procs.items()},
            "wall_s": graph.wall_s, "logs": str(logs), "interrupted": graph.interrupted, "peak_rss_mib": graph.peak,
            "rss_series_mib": graph.series}
@@ -327,7 +334,7 @@ class _Graph:
             for name, cmd in self.cmds.items():
                 self.procs[name] = _start(cmd, self.env, self.logs, name)
             self.log(f"launched host, slave{', recorder' if 'recorder' in self.cmds else ''} {where} "
-                     f"(logs in {self.logs})")
+                     f"(logs in {self.logs}); {inspect_hint(self.env)}")
             status, reason = self._watch(t0, timeout)
             self._stop(status)
         finally:
@@ -464,14 +471,19 @@ ROLES = ("slave", "host")
 
 def run_one(role: str, scenario: str = "fig7", rtf: float = 0.0, domain_id: int | None = None, seed: int = 0,
             method: str = "mrr", model_file: str | None = None, sim_time: bool = False,
-            install_base: str | Path | None = None, faults: dict[str, float] | None = None, log=print) -> int:
+            install_base: str | Path | None = None, faults: dict[str, float] | None = None, log=print,
+            namespace: str | None = None) -> int:
     """One node of the graph alone, in the foreground (its log on this terminal), for a partner
     started elsewhere: the slave for a host, a replay or an external driver (it runs until
     Ctrl-C); the host for a slave (it runs its scenario and exits). The slave takes a free domain
     (the one given, checked free, or one chosen); the host joins the domain given, where its
-    slave is expected (none given: a free one, said). Returns the node's exit code."""
+    slave is expected (none given: a free one, said); ``namespace``: the node in it. Returns the
+    node's exit code."""
     from turboshaft.ros.domain import validate
+    from turboshaft.ros.topics import MEASUREMENTS, namespaced
 
+    ns = normalize_namespace(namespace)
+    nsarg = f" --namespace {ns}" if ns != "/" else ""
     if role not in ROLES:
         raise ValueError(f"--only takes one of {', '.join(ROLES)}, got {role!r}")
     model_file, _ = _validated(scenario, None, rtf, seed, 600.0, method, model_file, True)
@@ -485,14 +497,14 @@ def run_one(role: str, scenario: str = "fig7", rtf: float = 0.0, domain_id: int 
     if role == "slave":
         params["slave"]["wait_subscribers"] = 0
         log(f"the slave adaptive_model on ROS_DOMAIN_ID={domain_id}, estimating with {method}; it answers "
-            "every frame on /engine/measurements (Ctrl-C stops it). In another terminal:\n"
-            f"  turboshaft launch --only host --domain-id {domain_id} --scenario {scenario} --rtf 1\n"
+            f"every frame on {namespaced(ns, MEASUREMENTS)} (Ctrl-C stops it). In another terminal:\n"
+            f"  turboshaft launch --only host --domain-id {domain_id}{nsarg} --scenario {scenario} --rtf 1\n"
             f"  turboshaft replay BAG --domain-id {domain_id}")
     else:
         params["host"].update(faults)
         log(f"the host engine_plant on ROS_DOMAIN_ID={domain_id}, flying {scenario} at rtf {rtf:g}; it starts "
-            f"once a slave subscribes (turboshaft launch --only slave --domain-id {domain_id} in another terminal)")
-    cmd = command(role, ros_args(params[role]), install_base)
+            f"once a slave subscribes (turboshaft launch --only slave --domain-id {domain_id}{nsarg} in another terminal)")
+    cmd = command(role, ros_args(params[role], ns), install_base)
     proc = subprocess.Popen(cmd, env=env, preexec_fn=_die_with_parent)
 
     def forward(signum, _frame):

@@ -25,6 +25,7 @@ from mcap.writer import CompressionType, Writer
 from rclpy.node import Node
 
 from turboshaft.ros import qos
+from turboshaft.ros import topics as ros_topics
 from turboshaft.ros.bag import schema_text
 from turboshaft.ros.lifecycle import run_node
 
@@ -54,7 +55,7 @@ class RecorderNode(Node):
         from std_msgs.msg import UInt64
 
         self._progress_msg = UInt64
-        self.pub_progress = self.create_publisher(UInt64, qos.PROGRESS_TOPIC, qos.PROGRESS)
+        self.pub_progress = self.create_publisher(UInt64, ros_topics.relative(qos.PROGRESS_TOPIC), qos.PROGRESS)
         self._complete = 0
         self.delay_s = max(0.0, float(delay_ms)) / 1000.0   # fault injection: a slow disk
         self.bag_dir = None
@@ -70,15 +71,19 @@ class RecorderNode(Node):
         self.writer.start(profile="ros2", library="turboshaft recorder")
         self.counts: dict[str, int] = {}
         self._channels = {}
+        self.full_names: dict[str, str] = {}
         for topic in topics or qos.TOPICS:
             type_name, profile = qos.TOPICS[topic]
             sid = self.writer.register_schema(name=type_name, encoding="ros2msg",
                                               data=schema_text(type_name).encode("utf-8"))
-            cid = self.writer.register_channel(topic=topic, message_encoding="cdr", schema_id=sid,
+            # recorded under the full name its subscription resolves to (this node's namespace)
+            full = self.resolve_topic_name(ros_topics.relative(topic))
+            self.full_names[topic] = full
+            cid = self.writer.register_channel(topic=full, message_encoding="cdr", schema_id=sid,
                                                metadata={"offered_qos_profiles": ""})
             self._channels[topic] = cid
             self.counts[topic] = 0
-            self.create_subscription(qos.message_class(type_name), topic, self._make_callback(topic), profile, raw=True)
+            self.create_subscription(qos.message_class(type_name), full, self._make_callback(topic), profile, raw=True)
         self.path = path
         self.get_logger().info(f"recording {len(self._channels)} topics to {path}")
 
@@ -123,7 +128,7 @@ class RecorderNode(Node):
         for topic, n in self.counts.items():
             type_name = qos.TOPICS[topic][0]
             topics.append(f"""    - topic_metadata:
-        name: {topic}
+        name: {self.full_names[topic]}
         type: {type_name}
         serialization_format: cdr
         offered_qos_profiles: ""

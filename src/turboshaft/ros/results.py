@@ -14,16 +14,39 @@ from turboshaft.ros.convert import ESTIMATED_FIELDS
 from turboshaft.signals import ESTIMATED, FRAME_DT
 
 
-def read_topics(path: str, topics) -> dict[str, list]:
+def read_topics(path: str, names, namespace: str = "/") -> dict[str, list]:
+    """The decoded messages of each topic of ``names`` (full names in the root namespace), as a
+    graph in ``namespace`` recorded them (:func:`turboshaft.ros.topics.namespaced`)."""
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
 
-    out = {t: [] for t in topics}
+    full = {topics.namespaced(namespace, t): t for t in names}
+    out = {t: [] for t in names}
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        for _schema, channel, _message, msg in reader.iter_decoded_messages(topics=list(topics)):
-            out[channel.topic].append(msg)
+        for _schema, channel, _message, msg in reader.iter_decoded_messages(topics=list(full)):
+            out[full[channel.topic]].append(msg)
     return out
+
+
+def bag_namespaces(path: str) -> list[str]:
+    """The namespaces of the host graphs a bag holds (those with an engine state topic), sorted."""
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    names = [c.topic for c in summary.channels.values()] if summary is not None else []
+    return sorted({n[: -len(topics.STATE)] or "/" for n in names if n.endswith(topics.STATE)})
+
+
+def _namespace(path: str, namespace: str | None) -> str:
+    """``namespace``, or the bag's one graph's; a ValueError naming them where it holds several."""
+    if namespace is not None:
+        return topics.normalize_namespace(namespace)
+    found = bag_namespaces(path)
+    if len(found) > 1:
+        raise ValueError(f"{path} holds the graphs of {', '.join(found)}: name one (--namespace)")
+    return found[0] if found else "/"
 
 
 def _frame(m, dt: float) -> int | None:
@@ -34,14 +57,16 @@ def _frame(m, dt: float) -> int | None:
 
 
 def results_from_bag(path: str, window: float = metrics.STEADY_WINDOW, dt: float = FRAME_DT,
-                     expected_frames: int | None = None) -> dict:
+                     expected_frames: int | None = None, namespace: str | None = None) -> dict:
     """The result table of a run from its bag, frame by frame: the host's frames are the
     ``/engine/state`` messages at frame instants (0 .. ``expected_frames`` - 1 when given), one per
     frame; estimates and outputs count where they answer one of them, once. Everything else on
     those topics — and measurements at no host frame — is *foreign* (another publisher on the
     domain, a replay, a forged stamp), counted per topic and never averaged in. The order and the
-    log times of the bag do not matter."""
-    msgs = read_topics(path, [topics.STATE, topics.HEALTH, topics.OUTPUT, topics.MEASUREMENTS])
+    log times of the bag do not matter. ``namespace``: the graph's (None: the bag's one graph's,
+    :func:`bag_namespaces`)."""
+    msgs = read_topics(path, [topics.STATE, topics.HEALTH, topics.OUTPUT, topics.MEASUREMENTS],
+                       _namespace(path, namespace))
     foreign = {t: 0 for t in (topics.STATE, topics.HEALTH, topics.OUTPUT, topics.MEASUREMENTS)}
 
     def by_frame(ms, topic, allowed=None) -> dict:
@@ -129,15 +154,15 @@ def format_results(r: dict) -> str:
     return "\n".join(lines)
 
 
-def series_from_bag(path: str, dt: float = FRAME_DT) -> dict:
+def series_from_bag(path: str, dt: float = FRAME_DT, namespace: str | None = None) -> dict:
     """The run of a bag frame by frame, for a figure: ``t`` [s] of every host frame that has an
     estimate, and at those frames the flight (``H`` [m], ``Vx`` [m/s]), the health in force and
     the estimate (``D_true``, ``D_est``: (n, 3) in :data:`~turboshaft.signals.ESTIMATED`'s
     order) with the slave's standard deviation of it (``D_sd``, NaN where not known), the real engine's SMC [1] and HPP [W] beside the onboard model's (NaN where the
     slave sent no output), whether the estimate was inside the trained envelope and whether it
     was held. Matched by stamp as :func:`results_from_bag` matches them; foreign messages are
-    left out."""
-    msgs = read_topics(path, [topics.STATE, topics.HEALTH, topics.OUTPUT])
+    left out. ``namespace`` as :func:`results_from_bag` takes it."""
+    msgs = read_topics(path, [topics.STATE, topics.HEALTH, topics.OUTPUT], _namespace(path, namespace))
 
     def by_frame(ms) -> dict:
         out = {}

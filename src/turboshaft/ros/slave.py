@@ -68,8 +68,8 @@ class AdaptiveModelNode(Node):
         onboard = self.get_parameter("onboard").value or None
         estimator = registry.create(self.method, path)     # an EstimatorError says which command makes a file
         self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec, onboard=onboard)
-        self.pub_health = self.create_publisher(HealthEstimate, topics.HEALTH, qos.FRAMES)
-        self.pub_out = self.create_publisher(AdaptiveOutput, topics.OUTPUT, qos.FRAMES)
+        self.pub_health = self.create_publisher(HealthEstimate, topics.relative(topics.HEALTH), qos.FRAMES)
+        self.pub_out = self.create_publisher(AdaptiveOutput, topics.relative(topics.OUTPUT), qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
         self._ready_at = None
         self._ready_deadline = time.monotonic() + 10.0
@@ -196,7 +196,7 @@ class AdaptiveModelNode(Node):
             return
         if now >= self._ready_at:
             self.destroy_timer(self._ready_timer)
-            self.create_subscription(EngineMeasurements, topics.MEASUREMENTS, self._on_frame, qos.FRAMES)
+            self.create_subscription(EngineMeasurements, topics.relative(topics.MEASUREMENTS), self._on_frame, qos.FRAMES)
 
     def _check_stale(self) -> None:
         now = time.monotonic()

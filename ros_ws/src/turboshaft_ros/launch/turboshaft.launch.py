@@ -1,6 +1,7 @@
 """The node graph on a machine with ROS 2 Jazzy:
 
     ros2 launch turboshaft_ros turboshaft.launch.py scenario:=fig7 rtf:=0.0 record:=bags/run method:=mrr
+    ros2 launch turboshaft_ros turboshaft.launch.py namespace:=/engine1     # /engine1/engine/measurements, ...
 
 (what ``turboshaft launch --install-base build/colcon/install`` runs here, and
 tests/ros/test_colcon.py checks: the executables are the package's entry points and every
@@ -37,7 +38,10 @@ def generate_launch_description():
                               "turboshaft train --baselines METHOD prints its path)"),
         DeclareLaunchArgument("use_sim_time", default_value="true",
                               description="slave and recorder follow the host's /clock"),
+        DeclareLaunchArgument("namespace", default_value="",
+                              description="every node in this namespace ('' = the root; /clock and /diagnostics "
+                              "stay global)"),
         *[Node(package="turboshaft_ros", executable=NODES[n][1], name=NODES[n][1], parameters=[params[n]],
-               arguments=[record] if n == "recorder" else None)
+               namespace=LaunchConfiguration("namespace"), arguments=[record] if n == "recorder" else None)
           for n in ("slave", "recorder", "host")],
     ])
