@@ -183,13 +183,20 @@ class Plant:
     ``heat_sink`` (on) gives the engine the report's station-4.1 heat sink (T41 and what lies
     behind it lag the combustor by the metal's heat soak, time constants of 1-4 s); off, T41
     follows the combustor at once, as in the paper's component-level engine.
+    ``engine``: which engine of the helicopter's two this is (its own scenario events, as
+    :meth:`~turboshaft.control.scenario.Scenario.for_engine` gives them); :attr:`load_offset`
+    [N m] is added to the rotor's torque on its shaft (a twin's coupling: :mod:`turboshaft.twin`).
     """
 
     def __init__(self, scenario: Scenario, sensors: SensorModel | None = None, drive: DriveTrain | None = None,
-                 dt: float = FRAME_DT, method: str = "euler", hold_on_failure: bool = False, heat_sink: bool = True):
+                 dt: float = FRAME_DT, method: str = "euler", hold_on_failure: bool = False, heat_sink: bool = True,
+                 engine: int = 1):
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"frame time must be positive, got {dt!r}")
+        scenario = scenario.for_engine(engine)
         self.scenario = scenario
+        #: torque [N m] added to the rotor's on this engine's shaft (0: a symmetric twin's share)
+        self.load_offset = 0.0
         self.sensors = sensors or SensorModel()
         self.drive = drive or DriveTrain()
         self.dt = dt
@@ -327,7 +334,7 @@ class Plant:
         Q_load, P_dem = self.drive.load(H, V, climb, w_pt, weight=gross_weight(fp.mass), delta_T=dT)
         wf = self.governor.command(self.dt, m["Np"], m["Ng"], m["T44"], cond.T2, s.ps3, P_dem)
         try:
-            state = self.transient.step(self.dt, wf, Q_load, cond)
+            state = self.transient.step(self.dt, wf, Q_load + self.load_offset, cond)
         except TurboshaftError as exc:
             if not self.hold_on_failure:
                 self.n -= 1

@@ -32,6 +32,10 @@ Format (TOML; SI units)::
     [[events]]
     t = 60.0
     sensor = { channel = "T45", kind = "clear" }              # ... and its end
+    [[events]]
+    t = 20.0
+    engine = 2                                                # one engine's (a twin: turboshaft.twin)
+    health = { D_gas = -0.02 }
     [[judge]]                                                 # optional: the windows to judge [s]
     from = 30.0
     to = 40.0
@@ -45,6 +49,10 @@ and the day's density; the engine breathes the day's air. A sensor event injects
 monitoring channel (kinds and values: :mod:`turboshaft.sensor_faults`; ``clear`` ends it). Every
 value is range-checked
 (:data:`LIMITS`, the health parameters' +-LIMIT); a refused key names the closest valid one.
+An event with ``engine = 1`` or ``2`` happens to that engine of a twin only (its health, its
+sensors: :class:`turboshaft.twin.TwinPlant`); without one, to every engine. The flight is the
+helicopter's: an engine's event ramps no flight-condition quantity. A one-engine plant flies
+engine 1's view (:meth:`Scenario.for_engine`).
 
 Why one file of some 370 lines: the file format, its validation (one range table, one check
 of every key) and the built-in scenarios are the scenario contract; every reader (plant,
@@ -149,6 +157,8 @@ class Scenario:
     judge: list[tuple[float, float]] = field(default_factory=list)
     #: sensor faults (t [s], the fault, or the name of the channel whose fault ends then)
     sensor_events: list[tuple[float, SensorFault | str]] = field(default_factory=list)
+    #: the events of one engine of a twin only: engine -> {"health_events", "ramps", "sensor_events"}
+    engine_events: dict[int, dict] = field(default_factory=dict)
 
     def __post_init__(self):
         if not (math.isfinite(self.duration) and self.duration > 0):
@@ -189,6 +199,10 @@ class Scenario:
                                          f"from t={r.t0:g} to {r.t0 + r.duration:g} (a ramp starts from the value "
                                          "in force before it: put the event before the ramp, or ramp from it)")
         self._check_sensor_events()
+        for i, own in self.engine_events.items():
+            if i not in ENGINES:
+                raise ValueError(f"scenario {self.name}: engine {i!r} is not one of {', '.join(map(str, ENGINES))}")
+            self.for_engine(i)          # each engine's events checked with the common ones
         for a, b in self.judge:
             if not (0.0 <= a < b <= self.duration + 1e-9):
                 raise ValueError(f"scenario {self.name}: judging window {a}..{b} s must satisfy "
@@ -196,6 +210,21 @@ class Scenario:
             if math.floor(b / FRAME_DT + 1e-9) * FRAME_DT < a - 1e-9:
                 raise ValueError(f"scenario {self.name}: judging window {a:g}..{b:g} s holds no frame (the plant's "
                                  f"frames are {FRAME_DT:g} s apart): nothing would be judged")
+
+    def for_engine(self, engine: int) -> "Scenario":
+        """The scenario as engine ``engine`` (1 or 2) of a twin meets it: the common events and its
+        own (checked together: two events of one parameter at one time are refused)."""
+        from dataclasses import replace
+
+        if engine not in ENGINES:
+            raise ValueError(f"engine {engine!r} is not one of {', '.join(map(str, ENGINES))}")
+        own = self.engine_events.get(engine)
+        if not self.engine_events:
+            return self
+        own = own or {}
+        return replace(self, health_events=self.health_events + own.get("health_events", []),
+                       ramps=self.ramps + own.get("ramps", []),
+                       sensor_events=self.sensor_events + own.get("sensor_events", []), engine_events={})
 
     def _check_sensor_events(self) -> None:
         self.sensor_events.sort(key=lambda e: e[0])
@@ -285,7 +314,8 @@ class Scenario:
             _check_keys(d, _TOP_KEYS, "the file")
             ini = _table(d.get("initial", {}), "initial")
             _check_keys(ini, _INITIAL_KEYS, "[initial]")
-            ramps, events, sensors = [], [], []
+            common = {"ramps": [], "health_events": [], "sensor_events": []}
+            engines: dict[int, dict] = {}
             if not isinstance(d.get("events", []), list):
                 raise ValueError("events must be an array of tables ([[events]])")
             for ev in d.get("events", []):
@@ -294,6 +324,14 @@ class Scenario:
                 t = _number(ev["t"], "event time t")
                 if t < 0:
                     raise ValueError(f"event time t must be >= 0 s, got {t}")
+                lists = common
+                if "engine" in ev:
+                    engine = ev["engine"]
+                    if isinstance(engine, bool) or engine not in ENGINES:
+                        raise ValueError(f"the event at t={t}: engine must be one of {', '.join(map(str, ENGINES))}, "
+                                         f"got {engine!r}")
+                    lists = engines.setdefault(engine, {"ramps": [], "health_events": [], "sensor_events": []})
+                ramps, events, sensors = lists["ramps"], lists["health_events"], lists["sensor_events"]
                 if "health" in ev:
                     h = _table(ev["health"], f"health at t={t}")
                     _check_keys(h, NAMES, f"the health at t={t}")
@@ -309,6 +347,9 @@ class Scenario:
                     if not rp:
                         raise ValueError(f"the ramp at t={t} ramps nothing (one or more of {', '.join(RAMPED)})")
                     for q, target in rp.items():
+                        if lists is not common and q in CONDITION:
+                            raise ValueError(f"the ramp at t={t} of engine {ev['engine']}: {q} is the helicopter's "
+                                             "flight, not one engine's (leave engine out)")
                         ramps.append(Ramp(t, dur, q, _number(target, f"ramp {q} at t={t}")))
                 if "sensor" in ev:
                     sensors.append((t, _sensor_event(_table(ev["sensor"], f"sensor at t={t}"), t)))
@@ -328,9 +369,10 @@ class Scenario:
                        speed=_number(ini.get("speed", 0.0), "initial speed"),
                        mass=_number(ini.get("mass", PAPER_MASS), "initial mass"),
                        delta_T=_number(ini.get("delta_T", 0.0), "initial delta_T"),
-                       description=str(d.get("description", "")), ramps=ramps, health_events=events,
+                       description=str(d.get("description", "")), ramps=common["ramps"],
+                       health_events=common["health_events"],
                        initial_health={k: _number(v, f"initial health {k}") for k, v in h0.items()}, judge=judge,
-                       sensor_events=sensors)
+                       sensor_events=common["sensor_events"], engine_events=engines)
         except KeyError as exc:
             raise ValueError(f"{origin}: missing key {exc}") from None
         except (TypeError, ValueError) as exc:
@@ -352,7 +394,9 @@ class Scenario:
 
 _TOP_KEYS = ("name", "description", "duration", "initial", "events", "judge")
 _INITIAL_KEYS = ("altitude", "speed", "mass", "delta_T", "health")
-_EVENT_KEYS = ("t", "health", "ramp", "sensor")
+_EVENT_KEYS = ("t", "health", "ramp", "sensor", "engine")
+#: the engines of a twin an event may name
+ENGINES = (1, 2)
 _SENSOR_KEYS = ("channel", "kind", "value", "sigma", "rate")
 _RAMP_KEYS = ("duration", *RAMPED)
 
