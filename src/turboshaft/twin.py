@@ -89,6 +89,11 @@ class TwinFrame:
     trims: tuple[float, float]        # each governor's speed-reference trim [%NP]
 
     @property
+    def fault(self) -> str:
+        """Why an engine's step failed this frame (its last state held), or ""."""
+        return "; ".join(f"engine {i}: {f.fault}" for i, f in enumerate(self.engines, 1) if f.fault)
+
+    @property
     def power_split(self) -> float:
         """Engine 1's share of the two engines' shaft power [1] (0.5: matched)."""
         p1, p2 = (f.state.power for f in self.engines)
@@ -127,6 +132,23 @@ class TwinPlant:
     @property
     def t(self) -> float:
         return self.engines[0].t
+
+    @property
+    def n(self) -> int:
+        """Frames stepped."""
+        return self.engines[0].n
+
+    @property
+    def hold(self) -> dict[str, float]:
+        """The flight-condition quantities held instead of the scenario's (the helicopter's: both
+        engines fly them)."""
+        return self.engines[0].hold
+
+    def set_condition(self, rates: dict[str, float] | None = None, **values: float | None) -> None:
+        """:meth:`turboshaft.plant.Plant.set_condition` for the helicopter: both engines (one
+        check: a refused value changes neither)."""
+        self.engines[0].set_condition(rates=rates, **values)
+        self.engines[1].set_condition(rates=rates, **values)
 
     def step(self) -> TwinFrame:
         """Advance both engines one frame: the shaft's coupling and the load-sharing trim from the

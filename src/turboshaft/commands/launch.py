@@ -42,6 +42,10 @@ def add_parser(sub) -> None:
                    help="run every node in this namespace (e.g. /engine1: topics /engine1/engine/measurements, ..., "
                    "services /engine1/engine_plant/restart; /clock and /diagnostics stay global), so that two graphs "
                    "share a domain apart")
+    p.add_argument("--engines", type=int, choices=(1, 2), default=1,
+                   help="2: the host flies both engines of the rotor (each its own health and sensors, the ECU's load "
+                   "sharing), one slave each on /engine1/... and /engine2/..., one bag, a result table per engine; "
+                   "events with engine = 1|2 in the scenario happen to that engine")
     p.add_argument("--install-base", metavar="DIR",
                    help="run the entry points of a colcon install tree (e.g. build/colcon/install after "
                    "`make colcon`) instead of this package's modules")
@@ -76,9 +80,9 @@ def _sim_time(args) -> bool:
 def _run_one(args, log) -> int:
     from turboshaft.ros.launch import exit_code_for, run_one
 
-    if args.record or args.json:
-        print("turboshaft launch: --only runs one node without a recorder; --record and --json need the graph",
-              file=sys.stderr)
+    if args.record or args.json or args.engines > 1:
+        print("turboshaft launch: --only runs one node without a recorder; --record, --json and --engines 2 need "
+              "the graph", file=sys.stderr)
         return 2
     try:
         return run_one(args.only, args.scenario, args.rtf, args.domain_id, args.seed, method=args.method,
@@ -115,14 +119,19 @@ def run(args) -> int:
             record = args.record or str(Path(tmp) / "run.mcap")
             out = launch(args.scenario, record, args.rtf, args.domain_id, args.seed, method=args.method,
                          sim_time=_sim_time(args), install_base=args.install_base, model_file=model_file,
-                         replace=args.force or not args.record, log=log, faults=faults, namespace=args.namespace)
+                         replace=args.force or not args.record, log=log, faults=faults, namespace=args.namespace,
+                         engines=args.engines)
     except ValueError as exc:          # DomainError and every input error of the project are ValueErrors
         print(f"turboshaft launch: {exc}", file=sys.stderr)
         return exit_code_for(exc)
     if args.json:
         print(json.dumps(out, indent=1))
     elif "results" in out:
-        print(format_results(out["results"]))
+        r = out["results"]
+        if args.engines > 1:
+            print("\n\n".join(f"engine {ns}:\n{format_results(t)}" for ns, t in r.items()))
+        else:
+            print(format_results(r))
     if out["status"] != "ok":
         print(f"turboshaft launch: {out['status']}: {out['reason']}", file=sys.stderr)
     return out["exit_code"]

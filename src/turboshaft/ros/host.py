@@ -9,7 +9,11 @@ estimate of the last one), ``seed`` (sensor noise), ``noise`` (bool), ``wait_sub
 (settable while running, validated; a negative altitude or speed follows the scenario again),
 ``condition.mass`` [kg] and ``condition.delta_T`` [K] (gross mass and ISA deviation: their
 defaults are the scenario's values at t = 0; a start-up value that differs, or any value set
-while running, is held from then on).
+while running, is held from then on). ``engines`` (read-only): 1, one engine simulated as a
+symmetric twin's (the topics above), or 2, both engines on the rotor (:mod:`turboshaft.twin`):
+each one's frames on ``engine1/...`` and ``engine2/...`` (``/engine1/engine/measurements``), its
+health and sensor-fault parameters prefixed ``engine1.`` and ``engine2.``
+(``engine2.health.d_gas``), the lockstep waiting for both slaves' estimates.
 
 Run: ``python -m turboshaft.ros.host --ros-args -p scenario:=fig7 -p rtf:=0.0``
 
@@ -81,24 +85,33 @@ class EnginePlantNode(Node):
         self.declare_parameter("scenario", "fig7", ParameterDescriptor(
             description="built-in scenario, suite flight or TOML file", read_only=True))
         self.scenario = get(self.get_parameter("scenario").value)
+        self.declare_parameter("engines", 1, ParameterDescriptor(
+            description="engines on the rotor: 1 (one simulated, its partner its mirror image) or 2 (both, each with "
+            "its own health and sensors on engine1/... and engine2/..., the ECU's load sharing between them)",
+            read_only=True, integer_range=[IntegerRange(from_value=1, to_value=2, step=1)]))
+        self.engines = int(self.get_parameter("engines").value)
+        #: the health and sensor-fault parameters of this node (per engine, prefixed, for two)
+        self.health_names = self._per_engine(HEALTH_PARAMS)
+        self.fault_names = self._per_engine(FAULT_PARAMS)
         self._declare_parameters()
         p = self.get_parameter
         # start-up values (-p name:=value) pass the same checks as later changes, then apply
-        for name in ("rtf", "lockstep_timeout", *CONDITION_PARAMS, *HEALTH_PARAMS, *FAULT_PARAMS):
-            err = check(name, p(name).value)
+        for name in ("rtf", "lockstep_timeout", *CONDITION_PARAMS, *self.health_names, *self.fault_names):
+            err = check(self._split(name)[1], p(name).value)
             if err:
                 raise ValueError(f"parameter {name}: {err}")
         #: the start-up values of the run-time parameters (an integer as its float): what ~/restart restores
-        self._startup_values = {n: float(numeric(p(n).value)) for n in (*CONDITION_PARAMS, *HEALTH_PARAMS,
-                                                                          *FAULT_PARAMS)}
+        self._startup_values = {n: float(numeric(p(n).value)) for n in (*CONDITION_PARAMS, *self.health_names,
+                                                                          *self.fault_names)}
         self.rtf = float(p("rtf").value)
         self.plant = self._new_plant()
         self._appliers = {"rtf": self._apply_rtf, "lockstep_timeout": self._apply_timeout,
                           **dict.fromkeys(CONDITION_PARAMS, self._apply_condition),
-                          **dict.fromkeys(HEALTH_PARAMS, self._apply_health),
-                          **dict.fromkeys(FAULT_PARAMS, self._apply_fault)}
+                          **dict.fromkeys(self.health_names, self._apply_health),
+                          **dict.fromkeys(self.fault_names, self._apply_fault)}
         self.pacing = Pacing(recorder_lag=int(p("recorder_lag").value), timeout=float(p("lockstep_timeout").value))
-        self._synced = {n: float(p(n).value) for n in HEALTH_PARAMS}
+        self._answered = [-1] * self.engines           # the last frame each engine's slave estimated
+        self._synced = {n: float(p(n).value) for n in self.health_names}
         self._synced_at = 0
         self.add_on_set_parameters_callback(self._on_parameters)
         self.create_service(Trigger, "~/restart", self._on_restart)
@@ -106,9 +119,13 @@ class EnginePlantNode(Node):
         self.pub_clock = self.create_publisher(Clock, topics.CLOCK, qos.CLOCK)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
         self.failed = ""
-        self.pub_meas = self.create_publisher(EngineMeasurements, topics.relative(topics.MEASUREMENTS), qos.FRAMES)
-        self.pub_state = self.create_publisher(EngineState, topics.relative(topics.STATE), qos.FRAMES)
-        self.create_subscription(HealthEstimate, topics.relative(topics.HEALTH), self._on_estimate, qos.FRAMES)
+        self.pub_meas = [self.create_publisher(EngineMeasurements, self._topic(i, topics.MEASUREMENTS), qos.FRAMES)
+                         for i in range(self.engines)]
+        self.pub_state = [self.create_publisher(EngineState, self._topic(i, topics.STATE), qos.FRAMES)
+                          for i in range(self.engines)]
+        for i in range(self.engines):
+            self.create_subscription(HealthEstimate, self._topic(i, topics.HEALTH),
+                                     lambda msg, i=i: self._on_estimate(msg, i), qos.FRAMES)
         from std_msgs.msg import UInt64
 
         self.create_subscription(UInt64, topics.relative(qos.PROGRESS_TOPIC), self._on_progress, qos.PROGRESS)
@@ -124,26 +141,65 @@ class EnginePlantNode(Node):
         self.get_logger().info(f"scenario {self.scenario.name}: {self.scenario.description} "
                                f"({self.scenario.duration:.0f} s), rtf {self.rtf:g}")
 
-    def _new_plant(self) -> Plant:
+    def _per_engine(self, names) -> list[str]:
+        """The parameter names of ``names`` this node has: as they are for one engine, prefixed
+        ``engine1.`` and ``engine2.`` for two."""
+        if self.engines == 1:
+            return list(names)
+        return [f"engine{i}.{n}" for i in range(1, self.engines + 1) for n in names]
+
+    def _split(self, name: str) -> tuple[int, str]:
+        """(engine index from 0, the name without its engine prefix) of a parameter."""
+        head, _, rest = name.partition(".")
+        if self.engines > 1 and head.startswith("engine") and head[6:].isdigit():
+            return int(head[6:]) - 1, rest
+        return 0, name
+
+    def _engine(self, i: int) -> Plant:
+        """Engine ``i``'s plant (from 0)."""
+        return self.plant.engines[i] if self.engines > 1 else self.plant
+
+    def _topic(self, i: int, topic: str) -> str:
+        """The name this node uses for engine ``i``'s ``topic`` (from 0): relative, under
+        ``engineN/`` for two engines."""
+        rel = topics.relative(topic)
+        return rel if self.engines == 1 else f"engine{i + 1}/{rel}"
+
+    def _new_plant(self):
         """The plant at t = 0 of the scenario, with the start-up parameters (``-p name:=value``:
-        the health, the held condition, the sensor faults) applied: at start-up and on ``~/restart``."""
+        the health, the held condition, the sensor faults) applied: at start-up and on ``~/restart``.
+        Two engines: a :class:`~turboshaft.twin.TwinPlant`, engine 2's sensors seeded ``seed`` + 1."""
         p = self.get_parameter
-        plant = Plant(self.scenario, SensorModel(seed=int(p("seed").value), enabled=bool(p("noise").value)),
-                      hold_on_failure=True)
+        seed, noise = int(p("seed").value), bool(p("noise").value)
+        if self.engines == 1:
+            plant = Plant(self.scenario, SensorModel(seed=seed, enabled=noise), hold_on_failure=True)
+        else:
+            from turboshaft.twin import TwinPlant
+
+            plant = TwinPlant(self.scenario, sensors=tuple(SensorModel(seed=(seed + i) % (SEED_RANGE[1] + 1),
+                                                                       enabled=noise) for i in range(2)),
+                              hold_on_failure=True)
         start = self._startup_values
-        initial = {HEALTH_PARAMS[n]: start[n] for n in HEALTH_PARAMS if start[n] != 0.0}
-        if initial:
-            plant.set_health(**initial)
+        engine = (lambda i: plant) if self.engines == 1 else (lambda i: plant.engines[i])   # noqa: E731
+        initial = {}
+        for n in self.health_names:
+            i, base = self._split(n)
+            if start[n] != 0.0:
+                initial.setdefault(i, {})[HEALTH_PARAMS[base]] = start[n]
+        for i, h in initial.items():
+            engine(i).set_health(**h)
         held = held_at_start(self.scenario, *(start[n] for n in CONDITION_PARAMS))
         if held:
             plant.set_condition(**held)
-        for name in FAULT_PARAMS:
-            fault = fault_of(name, start[name])
+        for name in self.fault_names:
+            i, base = self._split(name)
+            fault = fault_of(base, start[name])
             if fault is not None:
-                plant.inject_fault(fault)
+                engine(i).inject_fault(fault)
                 self.get_logger().info(f"start-up sensor fault: {fault.describe()}")
         if initial or held:
-            self.get_logger().info(f"start-up parameters: health {initial or 'as the scenario'}; held "
+            said = initial.get(0, {}) if self.engines == 1 else {f"engine {i + 1}": h for i, h in initial.items()}
+            self.get_logger().info(f"start-up parameters: health {said or 'as the scenario'}; held "
                                    f"{held or 'nothing (the scenario flies)'}")
         return plant
 
@@ -160,6 +216,7 @@ class EnginePlantNode(Node):
         self.pacing = Pacing(recorder_lag=self.pacing.recorder_lag, timeout=self.pacing.timeout,
                              recorded=self.pacing.recorded)
         self.held = 0
+        self._answered = [-1] * self.engines
         self._syncing = True
         try:
             from rclpy.parameter import Parameter
@@ -167,7 +224,7 @@ class EnginePlantNode(Node):
             self.set_parameters([Parameter(n, value=float(v)) for n, v in self._startup_values.items()])
         finally:
             self._syncing = False
-        self._synced = {n: float(self._startup_values[n]) for n in HEALTH_PARAMS}
+        self._synced = {n: float(self._startup_values[n]) for n in self.health_names}
         self._synced_at = 0
         self.publish(self.plant.frame, 0)
         self.pacing.last_advance = time.monotonic()
@@ -210,17 +267,20 @@ class EnginePlantNode(Node):
         self.declare_parameter("condition.delta_T", float(self.scenario.delta_T), number(
             "ISA temperature deviation of the day to hold [K]; default the scenario's at t = 0 (a different start-up "
             "value, or a value set while running, is held)" + rate_note("condition.delta_T"), fr(DT[0], DT[1])))
-        for name in FAULT_PARAMS:
-            self.declare_parameter(name, 0.0, number(fault_description(name)))
-        for name in HEALTH_PARAMS:
+        whose = (lambda n: f"engine {self._split(n)[0] + 1}: ") if self.engines > 1 else (lambda n: "")
+        for name in self.fault_names:
+            self.declare_parameter(name, 0.0, number(whose(name) + fault_description(self._split(name)[1])))
+        for name in self.health_names:
             self.declare_parameter(name, 0.0, number(
-                f"{HEALTH_PARAMS[name]} in force (fraction, -0.01 = 1 %), |value| <= {LIMIT}; set: a deterioration "
-                "now; follows the scenario's events and ramps within a simulated second", fr(-LIMIT, LIMIT)))
+                f"{whose(name)}{HEALTH_PARAMS[self._split(name)[1]]} in force (fraction, -0.01 = 1 %), |value| <= "
+                f"{LIMIT}; set: a deterioration now; follows the scenario's events and ramps within a simulated "
+                "second", fr(-LIMIT, LIMIT)))
 
     def _sync_health(self, force: bool = False) -> None:
         """Keep the ``health.*`` parameters telling the health in force when the scenario changes
         it (an event, a ramp): at most once a simulated second, and at the end of the run."""
-        values = {n: float(getattr(self.plant.health, q)) for n, q in HEALTH_PARAMS.items()}
+        values = {n: float(getattr(self._engine(self._split(n)[0]).health, HEALTH_PARAMS[self._split(n)[1]]))
+                  for n in self.health_names}
         if values == self._synced or not (force or self.plant.n - self._synced_at >= 20):
             return
         from rclpy.parameter import Parameter
@@ -236,12 +296,16 @@ class EnginePlantNode(Node):
         if self._syncing:                              # the host itself, telling what is in force
             return SetParametersResult(successful=True)
         for prm in params:
-            err = check(prm.name, prm.value)
+            err = check(self._split(prm.name)[1], prm.value)
             if err:
                 return SetParametersResult(successful=False, reason=f"{prm.name}: {err}")
-        err = unsolvable(self.plant, {prm.name: numeric(prm.value) for prm in params})
-        if err:
-            return SetParametersResult(successful=False, reason=err)
+        for i in range(self.engines):       # each engine with the changes of its own and the helicopter's
+            mine = {self._split(prm.name)[1]: numeric(prm.value) for prm in params
+                    if self._split(prm.name)[0] == i or prm.name in CONDITION_PARAMS}
+            err = unsolvable(self._engine(i), mine)
+            if err:
+                return SetParametersResult(successful=False, reason=(f"engine {i + 1}: " if self.engines > 1 else "")
+                                           + err)
         for prm in params:
             apply = self._appliers.get(prm.name)
             if apply is not None:
@@ -250,20 +314,25 @@ class EnginePlantNode(Node):
 
     # what a change of each run-time parameter does (the read-only ones have none)
     def _apply_health(self, name: str, value: float) -> None:
-        self.plant.set_health(**{HEALTH_PARAMS[name]: value})
-        self.get_logger().info(f"{HEALTH_PARAMS[name]} set to {value}")
+        i, base = self._split(name)
+        self._engine(i).set_health(**{HEALTH_PARAMS[base]: value})
+        self.get_logger().info(f"{name}: {HEALTH_PARAMS[base]} set to {value}")
 
     def _apply_fault(self, name: str, value: float) -> None:
-        ch, kind = FAULT_PARAMS[name]
-        fault = fault_of(name, value)
+        i, base = self._split(name)
+        ch, kind = FAULT_PARAMS[base]
+        fault = fault_of(base, value)
+        engine = self._engine(i)
         if fault is None:
-            self.plant.clear_fault(ch)
-            self.get_logger().info(f"sensor {ch}: no fault")
+            engine.clear_fault(ch)
+            self.get_logger().info(f"{name}: sensor {ch}: no fault")
         else:
-            self.plant.inject_fault(fault)
-            self.get_logger().info(f"sensor fault injected at t = {self.plant.t:.2f} s: {fault.describe()}")
+            engine.inject_fault(fault)
+            self.get_logger().info(f"{name}: sensor fault injected at t = {self.plant.t:.2f} s: {fault.describe()}")
         # one fault a channel: the channel's other fault parameters now say none
-        others = [n for n, (c, k) in FAULT_PARAMS.items() if c == ch and n != name and self.get_parameter(n).value]
+        prefix = name[: len(name) - len(base)]
+        others = [prefix + n for n, (c, k) in FAULT_PARAMS.items()
+                  if c == ch and n != base and self.get_parameter(prefix + n).value]
         if others:
             from rclpy.parameter import Parameter
 
@@ -298,8 +367,10 @@ class EnginePlantNode(Node):
         self.pacing.on_progress(int(msg.data))
         self._advance_if_answered()
 
-    def _on_estimate(self, msg: HealthEstimate) -> None:
-        self.pacing.on_estimate(round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt))
+    def _on_estimate(self, msg: HealthEstimate, engine: int = 0) -> None:
+        k = round(convert.stamp_seconds(msg.header.stamp) / self.plant.dt)
+        self._answered[engine] = max(self._answered[engine], k)
+        self.pacing.on_estimate(min(self._answered))       # a frame is answered once every engine's is
         if self.pacing.ending:
             self._check_end()
         else:
@@ -308,8 +379,9 @@ class EnginePlantNode(Node):
     def publish(self, frame, n: int) -> None:
         t = convert.stamp(n, self.plant.dt)
         self.pub_clock.publish(Clock(clock=t))
-        self.pub_state.publish(convert.state_msg(frame, t))
-        self.pub_meas.publish(convert.measurements_msg(frame.measurements, t))
+        for i, f in enumerate(frame.engines if self.engines > 1 else (frame,)):
+            self.pub_state[i].publish(convert.state_msg(f, t))
+            self.pub_meas[i].publish(convert.measurements_msg(f.measurements, t))
 
     # -- the run, driven by events: no loop of its own -------------------------------------
     #
@@ -331,10 +403,11 @@ class EnginePlantNode(Node):
         # every subscriber of the measurements matched, and the slave's answers have a
         # publisher that this node (and, with a recorder, the recorder too) has discovered
         want = self._want
-        return want == 0 or (self.pub_meas.get_subscription_count() >= want
-                             and self.pub_state.get_subscription_count() >= want - 1
-                             and self.count_publishers(topics.relative(topics.HEALTH)) >= 1
-                             and self.count_subscribers(topics.relative(topics.HEALTH)) >= want)
+        return want == 0 or all(self.pub_meas[i].get_subscription_count() >= want
+                                and self.pub_state[i].get_subscription_count() >= want - 1
+                                and self.count_publishers(self._topic(i, topics.HEALTH)) >= 1
+                                and self.count_subscribers(self._topic(i, topics.HEALTH)) >= want
+                                for i in range(self.engines))
 
     def _check_graph(self) -> None:
         now = time.monotonic()
@@ -343,8 +416,9 @@ class EnginePlantNode(Node):
             if not ready and now < self._graph_deadline:
                 return
             if not ready:
-                self.get_logger().warn(f"graph not complete after 30 s ({self.pub_meas.get_subscription_count()} of "
-                                       f"{self._want} measurement subscribers); starting anyway")
+                got = min(pub.get_subscription_count() for pub in self.pub_meas)
+                self.get_logger().warn(f"graph not complete after 30 s ({got} of {self._want} measurement "
+                                       "subscribers); starting anyway")
             self._settle_until = now + 0.5   # let the matching settle so that frame 0 is not lost
             return
         if now < self._settle_until:

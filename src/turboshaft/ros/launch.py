@@ -64,6 +64,11 @@ def node_parameters(scenario, rtf, method="mrr", model_file=None, seed=None, sim
     return out
 
 
+def engine_namespace(namespace: str, engine: int) -> str:
+    """The namespace of engine ``engine``'s graph (its slave, its topics) under ``namespace``."""
+    return normalize_namespace(f"{namespace.rstrip('/')}/engine{engine}")
+
+
 def ros_args(params: dict, namespace: str | None = None) -> list[str]:
     """``--ros-args -p name:=value ...`` of a node's parameters (booleans as ROS spells them),
     and ``-r __ns:=NAMESPACE`` where one is given (the root: none)."""
@@ -193,7 +198,7 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
         seed: int = 0, log_dir: str | None = None, timeout: float = 600.0, method: str = "mrr",
         recorder_args: tuple[str, ...] = (), log=print, sim_time: bool = False,
         install_base: str | Path | None = None, model_file: str | None = None, replace: bool = True,
-        faults: dict[str, float] | None = None, namespace: str | None = None) -> dict:
+        faults: dict[str, float] | None = None, namespace: str | None = None, engines: int = 1) -> dict:
     """Run the graph; returns its outcome (``status``: ok, child-failed, truncated, lost-frames,
     foreign-frames, interrupted; ``exit_code`` by :data:`EXIT_CODES`; ``reason``), the children's
     exit codes and command lines, their memory and, with ``record``, the result table from the
@@ -207,8 +212,13 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     instead of this package's modules. ``replace`` False refuses an existing ``record``. ``faults``:
     sensor faults the host starts with, by its parameters (``{"fault.T45.bias": 5.0}``: what
     ``ros2 param set`` would set at run time). ``namespace``: every node in it (``/engine1``: the
-    topics ``/engine1/engine/measurements`` and so on, :mod:`turboshaft.ros.topics`)."""
+    topics ``/engine1/engine/measurements`` and so on, :mod:`turboshaft.ros.topics`). ``engines``
+    2: the host flies both engines of the rotor (:mod:`turboshaft.twin`), one slave for each under
+    ``engine1`` and ``engine2`` of the namespace, one recorder for both; ``results`` is then the
+    table of each engine, by its namespace."""
     ns = normalize_namespace(namespace)
+    if engines not in (1, 2):
+        raise ValueError(f"engines must be 1 or 2, got {engines!r}")
     model_file, target = _validated(scenario, record, rtf, seed, timeout, method, model_file, replace)
     faults = _checked_faults(faults or {})
     domain_id = choose_domain(domain_id, log=log)     # verified free: two graphs on one domain mix data
@@ -220,9 +230,15 @@ def run(scenario: str = "fig7", record: str | None = None, rtf: float = 0.0, dom
     logs, env, install_base = _environment(domain_id, log_dir, install_base)
     params = node_parameters(scenario, float(rtf), method, model_file, seed, bool(sim_time), record=bool(record))
     params["host"].update(faults)
-    cmds = {"slave": command("slave", ros_args(params["slave"], ns), install_base)}
+    if engines == 1:
+        cmds = {"slave": command("slave", ros_args(params["slave"], ns), install_base)}
+    else:
+        params["host"]["engines"] = engines
+        cmds = {f"slave{i}": command("slave", ros_args(params["slave"], engine_namespace(ns, i)), install_base)
+                for i in range(1, engines + 1)}
     if record:
-        cmds["recorder"] = command("recorder", [record, *recorder_args, *ros_args(params["recorder"], ns)],
+        twin = ["--namespaces", *(engine_namespace(ns, i) for i in range(1, engines + 1))] if engines > 1 else []
+        cmds["recorder"] = command("recorder", [record, *recorder_args, *twin, *ros_args(params["recorder"], ns)],
                                    install_base)
     cmds["host"] = command("host", ros_args(params["host"], ns), install_base)
     graph = _Graph(cmds, env, logs, log)
@@ -333,7 +349,9 @@ class _Graph:
         try:
             for name, cmd in self.cmds.items():
                 self.procs[name] = _start(cmd, self.env, self.logs, name)
-            self.log(f"launched host, slave{', recorder' if 'recorder' in self.cmds else ''} {where} "
+            slaves = sum(n.startswith("slave") for n in self.cmds)
+            self.log(f"launched host, {'slave' if slaves == 1 else f'{slaves} slaves'}"
+                     f"{', recorder' if 'recorder' in self.cmds else ''} {where} "
                      f"(logs in {self.logs}); {inspect_hint(self.env)}")
             status, reason = self._watch(t0, timeout)
             self._stop(status)
@@ -393,7 +411,7 @@ class _Graph:
             self.procs["host"].send_signal(signal.SIGINT)
         elif status == "ok":
             time.sleep(0.5)
-        for name in ("host", "recorder", "slave"):
+        for name in ("host", "recorder", *(n for n in self.procs if n.startswith("slave"))):
             p = self.procs.get(name)
             if p is not None and p.poll() is None:
                 if name != "host":
@@ -410,7 +428,7 @@ def _graded(record: str, scenario: str, status: str, reason: str, out: dict, log
     when the bag was not finalized and was recovered), and the status and reason: lost-frames
     (frames without an estimate, fewer frames than the scenario has, no bag), foreign-frames
     (messages at no frame of the host), or what the processes said."""
-    from turboshaft.ros.results import results_from_bag
+    from turboshaft.ros.results import bag_namespaces, results_from_bag
 
     path = Path(record)
     if path.is_dir():                       # a rosbag2 bag directory
@@ -420,12 +438,27 @@ def _graded(record: str, scenario: str, status: str, reason: str, out: dict, log
     path = _recovered(path, out, log)
     expected = _expected_frames(scenario)
     try:
-        out["results"] = r = results_from_bag(str(path), expected_frames=expected)
+        spaces = bag_namespaces(str(path))
+        if len(spaces) > 1:               # a twin: each engine's table, by its namespace
+            out["results"] = {ns: results_from_bag(str(path), expected_frames=expected, namespace=ns)
+                              for ns in spaces}
+        else:
+            out["results"] = results_from_bag(str(path), expected_frames=expected)
     except Exception as exc:  # a damaged bag must not hide the outcome
         return (status if status != "ok" else "child-failed",
                 reason or f"the bag {path} cannot be read: {type(exc).__name__}: {exc}")
     if status != "ok":
         return status, reason
+    tables = out["results"] if len(spaces) > 1 else {"": out["results"]}
+    for ns, r in tables.items():
+        status, why = _grade(r, expected)
+        if status != "ok":
+            return status, (f"{ns}: " if ns else "") + why
+    return "ok", reason
+
+
+def _grade(r: dict, expected: int | None) -> tuple[str, str]:
+    """One graph's result table graded: ok, lost-frames or foreign-frames, and why."""
     lost = r.get("missing_estimates", 0)
     short = expected is not None and r.get("frames_state", 0) < expected
     if lost or short or "error" in r:
@@ -438,7 +471,7 @@ def _graded(record: str, scenario: str, status: str, reason: str, out: dict, log
         # moved its filter: the estimates are not the run's alone
         return "foreign-frames", ("messages at no frame of the host (another publisher on the domain?): "
                                   + ", ".join(f"{t} {n}" for t, n in alien.items()))
-    return status, reason
+    return "ok", ""
 
 
 def _recovered(path: Path, out: dict, log) -> Path:

@@ -50,7 +50,7 @@ class _FlushingFile:
 
 
 class RecorderNode(Node):
-    def __init__(self, path: Path, topics=None, delay_ms: float = 0.0):
+    def __init__(self, path: Path, topics=None, delay_ms: float = 0.0, namespaces=None):
         super().__init__("recorder")
         from std_msgs.msg import UInt64
 
@@ -71,19 +71,29 @@ class RecorderNode(Node):
         self.writer.start(profile="ros2", library="turboshaft recorder")
         self.counts: dict[str, int] = {}
         self._channels = {}
-        self.full_names: dict[str, str] = {}
+        #: full name recorded -> the topic's name in the root namespace (its type and QoS)
+        self.base: dict[str, str] = {}
+        schemas: dict[str, int] = {}
         for topic in topics or qos.TOPICS:
             type_name, profile = qos.TOPICS[topic]
-            sid = self.writer.register_schema(name=type_name, encoding="ros2msg",
-                                              data=schema_text(type_name).encode("utf-8"))
-            # recorded under the full name its subscription resolves to (this node's namespace)
-            full = self.resolve_topic_name(ros_topics.relative(topic))
-            self.full_names[topic] = full
-            cid = self.writer.register_channel(topic=full, message_encoding="cdr", schema_id=sid,
-                                               metadata={"offered_qos_profiles": ""})
-            self._channels[topic] = cid
-            self.counts[topic] = 0
-            self.create_subscription(qos.message_class(type_name), full, self._make_callback(topic), profile, raw=True)
+            if type_name not in schemas:
+                schemas[type_name] = self.writer.register_schema(name=type_name, encoding="ros2msg",
+                                                                 data=schema_text(type_name).encode("utf-8"))
+            # recorded under the full name its subscription resolves to (this node's namespace),
+            # or under each of ``namespaces`` (a twin's engines; the global topics once)
+            if namespaces and topic not in ros_topics.GLOBAL:
+                names = [ros_topics.namespaced(ns, topic) for ns in namespaces]
+            else:
+                names = [self.resolve_topic_name(ros_topics.relative(topic))]
+            for full in names:
+                self.base[full] = topic
+                cid = self.writer.register_channel(topic=full, message_encoding="cdr", schema_id=schemas[type_name],
+                                                   metadata={"offered_qos_profiles": ""})
+                self._channels[full] = cid
+                self.counts[full] = 0
+                self.create_subscription(qos.message_class(type_name), full, self._make_callback(full), profile,
+                                         raw=True)
+        self._per_frame = [full for full, topic in self.base.items() if topic in qos.PER_FRAME]
         self.path = path
         self.get_logger().info(f"recording {len(self._channels)} topics to {path}")
 
@@ -104,8 +114,8 @@ class RecorderNode(Node):
             self.counts[topic] += 1
             if self.delay_s:
                 time.sleep(self.delay_s)
-            if topic in qos.PER_FRAME:
-                complete = min(self.counts.get(t, 0) for t in qos.PER_FRAME if t in self.counts)
+            if self.base[topic] in qos.PER_FRAME:
+                complete = min(self.counts[t] for t in self._per_frame)
                 if complete > self._complete:
                     self._complete = complete
                     self.pub_progress.publish(self._progress_msg(data=complete))
@@ -126,9 +136,9 @@ class RecorderNode(Node):
         total = sum(self.counts.values())
         topics = []
         for topic, n in self.counts.items():
-            type_name = qos.TOPICS[topic][0]
+            type_name = qos.TOPICS[self.base[topic]][0]
             topics.append(f"""    - topic_metadata:
-        name: {self.full_names[topic]}
+        name: {topic}
         type: {type_name}
         serialization_format: cdr
         offered_qos_profiles: ""
@@ -166,9 +176,12 @@ def main(argv=None) -> int:
     parser.add_argument("out")
     parser.add_argument("--delay-ms", type=float, default=0.0,
                         help="fault injection: sleep this long after writing each message (a slow disk)")
+    parser.add_argument("--namespaces", nargs="+", metavar="NS",
+                        help="record the graph of each of these namespaces (a twin's engines: /engine1 /engine2)")
     args, ros_args = parser.parse_known_args(argv)
     signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
-    return run_node(lambda: RecorderNode(Path(args.out), delay_ms=args.delay_ms), args=[sys.argv[0], *ros_args],
+    return run_node(lambda: RecorderNode(Path(args.out), delay_ms=args.delay_ms, namespaces=args.namespaces),
+                    args=[sys.argv[0], *ros_args],
                     on_exit=lambda node: node.close())
 
 
