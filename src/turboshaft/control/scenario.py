@@ -54,7 +54,7 @@ sensors: :class:`turboshaft.twin.TwinPlant`); without one, to every engine. The 
 helicopter's: an engine's event ramps no flight-condition quantity. A one-engine plant flies
 engine 1's view (:meth:`Scenario.for_engine`).
 
-Why one file of some 370 lines: the file format, its validation (one range table, one check
+Why one file of some 500 lines: the file format, its validation (one range table, one check
 of every key) and the built-in scenarios are the scenario contract; every reader (plant,
 host, case, study) goes through :func:`get` and :class:`Scenario`.
 """

@@ -5,7 +5,7 @@ use; :func:`make_filter` builds either from its spec (the CLI's ``--filter``, th
 (:class:`FilterState`), so the adaptive loop can take back what a manoeuvre's first frames taught.
 Why the change detector's options, and what each bought: ``docs/design/change-detector.md``.
 
-Why one file of some 340 lines: the filters and the one spec parser that builds them; the
+Why one file of some 380 lines: the filters and the one spec parser that builds them; the
 change detector's options (onset, trend, revert) share its state and its frame.
 """
 

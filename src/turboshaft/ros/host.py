@@ -17,7 +17,7 @@ health and sensor-fault parameters prefixed ``engine1.`` and ``engine2.``
 
 Run: ``python -m turboshaft.ros.host --ros-args -p scenario:=fig7 -p rtf:=0.0``
 
-Why one file of some 350 lines: the node's parameter declarations and its event-driven run
+Why one file of some 520 lines: the node's parameter declarations (one engine's or a twin's) and its event-driven run
 (timers, callbacks); the rules and the lockstep bookkeeping live in
 :mod:`.host_parameters` and :mod:`.pacing`, tested without rclpy.
 """

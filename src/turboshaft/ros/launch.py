@@ -3,7 +3,7 @@ environment each, on a private ROS_DOMAIN_ID; Ctrl-C/SIGTERM are forwarded; they
 in order (host done -> recorder and slave interrupted), their exit codes reported, and the
 result table (true against estimated health, SMC, HPP over the last 5 s) printed from the bag.
 
-Why one file of some 400 lines: the graph's spec (:func:`node_parameters`, shared with the
+Why one file of some 550 lines: the graph's spec (:func:`node_parameters`, shared with the
 colcon launch file), the checks before a launch (:func:`_validated`), the supervisor that
 starts, watches and stops the three processes (:class:`_Graph`) and the grading of the run by
 its bag (:func:`_graded`): one command's jobs, in the order it does them, each apart.
