@@ -303,6 +303,9 @@ class Plant:
                     climb = math.copysign(rate, target - v0)
         if "altitude" in self.hold:
             fp = replace(fp, climb_rate=climb)
+            if "delta_T" not in values:      # the day at the height flown, not the scenario's
+                day = self.scenario.day
+                values["delta_T"] = fp.delta_T - day.offset(fp.altitude) + day.offset(values["altitude"])
         return replace(fp, **values)
 
     @property

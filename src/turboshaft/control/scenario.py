@@ -11,6 +11,9 @@ Format (TOML; SI units)::
     mass = 6356.0                   # kg, gross mass (default the paper's 6,356 kg = 14,012 lb)
     delta_T = 0.0                   # K, ISA temperature deviation of the day (default 0)
     health = { D_com = -0.01 }      # in force from t = 0 (fractions)
+    [day]                           # optional: the day with height (default ISA's lapse, no layer)
+    lapse_rate = 9.8                # K/km, cooler with height (ISA: 6.5)
+    layers = [ { bottom = 200.0, top = 400.0, lapse_rate = -10.0 } ]   # an inversion [m, K/km]
     [[events]]
     t = 5.0                         # s
     health = { D_com = -0.01, D_gas = -0.02, D_pow = 0.03 }   # set at t (fractions)
@@ -40,7 +43,9 @@ Format (TOML; SI units)::
     from = 30.0
     to = 40.0
 
-A ramp of any of :data:`RAMPED` (``speed``, ``altitude``, ``mass``, ``delta_T`` and the six
+The day's ISA deviation is ``delta_T`` (and its ramps) at altitude 0, plus what ``[day]`` makes
+of the height (:class:`turboshaft.thermo.atmosphere.DayProfile`; altitudes are pressure
+altitudes): a climb through an inversion meets warmer air. A ramp of any of :data:`RAMPED` (``speed``, ``altitude``, ``mass``, ``delta_T`` and the six
 health parameters) starts from the value at its start time; the climb rate is the altitude
 ramp's slope. Ramps of one quantity may not overlap, nor may a health event fall inside a ramp
 of the same parameter. Health events set the named parameters (others keep theirs). The flight
@@ -73,6 +78,7 @@ from turboshaft.fileio import read_text_file
 from turboshaft.helicopter.rotor import MASS_RANGE, PAPER_MASS
 from turboshaft.sensor_faults import SensorFault
 from turboshaft.signals import CHANNELS, FRAME_DT
+from turboshaft.thermo.atmosphere import ISA_LAPSE_K_PER_KM, DayProfile, Layer
 
 #: what a flight condition may be: quantity -> (lowest, highest, unit). Altitude and speed are
 #: the plant's limits (the rotor model and the ISA troposphere hold there), the mass the
@@ -80,6 +86,9 @@ from turboshaft.signals import CHANNELS, FRAME_DT
 #: recorded day at these altitudes).
 LIMITS = {"altitude": (-500.0, 6000.0, "m"), "speed": (0.0, 90.0, "m/s"), "mass": (*MASS_RANGE, "kg"),
           "delta_T": (-50.0, 50.0, "K")}
+#: a day's lapse rate, of the whole or a layer [K/km]: from a strong inversion to beyond the dry
+#: adiabat (9.8 K/km) near a sun-heated ground (an assumption of this project: wide, not a record)
+LAPSE_LIMITS = (-30.0, 30.0)
 #: the fastest mass ramp [kg/s] that is a fuel burn (quasi-steady flight, not a change for the
 #: judge): 12 x the engine's highest fuel flow, 0.079 kg/s hovering at the maximum gross mass at
 #: sea level (measured, :func:`turboshaft.plant.coupled_trim`), room for a fuel burn run faster
@@ -159,6 +168,8 @@ class Scenario:
     sensor_events: list[tuple[float, SensorFault | str]] = field(default_factory=list)
     #: the events of one engine of a twin only: engine -> {"health_events", "ramps", "sensor_events"}
     engine_events: dict[int, dict] = field(default_factory=dict)
+    #: the day with height (ISA's lapse, no layer: the deviation delta_T at every altitude)
+    day: DayProfile = field(default_factory=DayProfile)
 
     def __post_init__(self):
         if not (math.isfinite(self.duration) and self.duration > 0):
@@ -199,6 +210,7 @@ class Scenario:
                                          f"from t={r.t0:g} to {r.t0 + r.duration:g} (a ramp starts from the value "
                                          "in force before it: put the event before the ramp, or ramp from it)")
         self._check_sensor_events()
+        self._check_day()
         for i, own in self.engine_events.items():
             if i not in ENGINES:
                 raise ValueError(f"scenario {self.name}: engine {i!r} is not one of {', '.join(map(str, ENGINES))}")
@@ -210,6 +222,28 @@ class Scenario:
             if math.floor(b / FRAME_DT + 1e-9) * FRAME_DT < a - 1e-9:
                 raise ValueError(f"scenario {self.name}: judging window {a:g}..{b:g} s holds no frame (the plant's "
                                  f"frames are {FRAME_DT:g} s apart): nothing would be judged")
+
+    def _check_day(self) -> None:
+        """The day's lapse rates within :data:`LAPSE_LIMITS`, its layers within the altitudes, and
+        the deviation within its limits wherever and whenever the scenario flies."""
+        if self.day.standard:
+            return
+        lo, hi = LAPSE_LIMITS
+        for what, rate in (("the day's lapse rate", self.day.lapse_rate),
+                           *((f"the layer {ly.bottom:g}..{ly.top:g} m's lapse rate", ly.lapse_rate)
+                             for ly in self.day.layers)):
+            if not lo <= rate <= hi:
+                raise ValueError(f"scenario {self.name}: {what} {rate:g} K/km is outside {lo:g}..{hi:g} K/km")
+        for ly in self.day.layers:
+            for h in (ly.bottom, ly.top):
+                check_value("altitude", h, "(a layer of the day)")
+        heights = [self.altitude, *(r.target for r in self.ramps if r.quantity == "altitude")]
+        days = [self.delta_T, *(r.target for r in self.ramps if r.quantity == "delta_T")]
+        a, b = min(heights), max(heights)
+        at = [a, b, *(h for ly in self.day.layers for h in (ly.bottom, ly.top) if a < h < b)]
+        for h in at:                          # the deviation is piecewise linear in the height
+            for d in days:
+                check_value("delta_T", d + self.day.offset(h), f"(the day at {h:g} m)")
 
     def for_engine(self, engine: int) -> "Scenario":
         """The scenario as engine ``engine`` (1 or 2) of a twin meets it: the common events and its
@@ -277,7 +311,7 @@ class Scenario:
     def flight(self, t: float) -> FlightPoint:
         """The whole flight condition at time ``t`` [s]."""
         H, V, climb = self.condition(t)
-        return FlightPoint(H, V, climb, self._value("mass", t)[0], self._value("delta_T", t)[0])
+        return FlightPoint(H, V, climb, self._value("mass", t)[0], self._value("delta_T", t)[0] + self.day.offset(H))
 
     def health_at(self, t: float) -> Health:
         """The health the scenario prescribes at ``t`` [s] (events and ramps)."""
@@ -362,6 +396,7 @@ class Scenario:
                 w = _table(w, "a judging window")
                 _check_keys(w, ("from", "to"), "a judging window")
                 judge.append((_number(w["from"], "judging window from"), _number(w["to"], "judging window to")))
+            day = _day(_table(d.get("day", {}), "day"))
             h0 = _table(ini.get("health", {}), "initial health")
             _check_keys(h0, NAMES, "the initial health")
             return cls(name=str(d.get("name", origin)), duration=_number(d["duration"], "duration"),
@@ -372,7 +407,7 @@ class Scenario:
                        description=str(d.get("description", "")), ramps=common["ramps"],
                        health_events=common["health_events"],
                        initial_health={k: _number(v, f"initial health {k}") for k, v in h0.items()}, judge=judge,
-                       sensor_events=common["sensor_events"], engine_events=engines)
+                       sensor_events=common["sensor_events"], engine_events=engines, day=day)
         except KeyError as exc:
             raise ValueError(f"{origin}: missing key {exc}") from None
         except (TypeError, ValueError) as exc:
@@ -392,7 +427,9 @@ class Scenario:
         return cls.from_dict(data, origin=str(path))
 
 
-_TOP_KEYS = ("name", "description", "duration", "initial", "events", "judge")
+_TOP_KEYS = ("name", "description", "duration", "initial", "events", "judge", "day")
+_DAY_KEYS = ("lapse_rate", "layers")
+_LAYER_KEYS = ("bottom", "top", "lapse_rate")
 _INITIAL_KEYS = ("altitude", "speed", "mass", "delta_T", "health")
 _EVENT_KEYS = ("t", "health", "ramp", "sensor", "engine")
 #: the engines of a twin an event may name
@@ -408,6 +445,23 @@ def _check_keys(d: dict, allowed, where: str) -> None:
             near = difflib.get_close_matches(str(k), allowed, n=1)
             raise ValueError(f"unknown key {k!r} in {where}" + (f"; did you mean {near[0]!r}?" if near else "")
                              + f" (valid: {', '.join(allowed)})")
+
+
+def _day(d: dict) -> DayProfile:
+    """The ``[day]`` table: its lapse rate [K/km] and layers (bottom, top [m], lapse rate [K/km])."""
+    _check_keys(d, _DAY_KEYS, "[day]")
+    if not isinstance(d.get("layers", []), list):
+        raise ValueError("day.layers must be an array of tables (bottom, top [m], lapse_rate [K/km])")
+    layers = []
+    for ly in d.get("layers", []):
+        ly = _table(ly, "a layer of the day")
+        _check_keys(ly, _LAYER_KEYS, "a layer of the day")
+        for k in _LAYER_KEYS:
+            if k not in ly:
+                raise ValueError(f"a layer of the day needs {', '.join(_LAYER_KEYS)}; {k} is missing")
+        layers.append(Layer(_number(ly["bottom"], "layer bottom"), _number(ly["top"], "layer top"),
+                            _number(ly["lapse_rate"], "layer lapse_rate")))
+    return DayProfile(_number(d.get("lapse_rate", ISA_LAPSE_K_PER_KM), "day lapse_rate"), tuple(layers))
 
 
 def _sensor_event(ev: dict, t: float) -> SensorFault | str:

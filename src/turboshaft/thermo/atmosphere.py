@@ -6,6 +6,12 @@ The inlet raises total temperature by the ram (total enthalpy conserved: h(T2) =
 and total pressure by the isentropic ram rise times a recovery factor (1: isentropic,
 0: no ram pressure recovery, the convention of NASA TM-100991 Table B.1, where P2 = 14.696 psia
 at 80 kt).
+
+A real day is neither ISA's lapse rate nor a constant deviation from it: :class:`DayProfile`
+gives the deviation with height — its own lapse rate and layers (an inversion, an isothermal
+layer) — as the ISA deviation at each altitude. Altitudes are pressure altitudes (what an
+altimeter set to 1013.25 hPa reads, the convention of every ISA+dT day here): the pressure at an
+altitude is the standard day's whatever the temperature, and the day shows in the temperature.
 """
 
 from __future__ import annotations
@@ -21,6 +27,68 @@ P_SL = 101325.0      # Pa, sea-level standard pressure
 LAPSE = 0.0065       # K/m, tropospheric lapse rate
 G0 = 9.80665         # m/s^2, standard gravity
 H_MIN, H_MAX = -500.0, 11000.0  # m, validity of the tropospheric formula here
+#: ISA's lapse rate in the unit a day's profile is given in [K/km] (cooler with height: positive)
+ISA_LAPSE_K_PER_KM = LAPSE * 1000.0
+
+
+@dataclass(frozen=True)
+class Layer:
+    """A layer of the day with its own lapse rate: from ``bottom`` to ``top`` [m, pressure
+    altitude], ``lapse_rate`` [K/km] (positive: cooler with height; negative: an inversion; 0:
+    isothermal)."""
+
+    bottom: float
+    top: float
+    lapse_rate: float
+
+
+@dataclass(frozen=True)
+class DayProfile:
+    """The day's temperature with height, as an ISA deviation that depends on altitude: the
+    lapse rate ``lapse_rate`` [K/km] everywhere but in ``layers`` (each its own), the deviation
+    :meth:`offset` being 0 at altitude 0 (the datum: a scenario's ``delta_T`` is the deviation
+    there). ISA's lapse and no layer (the default) is the constant deviation, exactly."""
+
+    lapse_rate: float = ISA_LAPSE_K_PER_KM
+    layers: tuple[Layer, ...] = ()
+
+    def __post_init__(self):
+        if not math.isfinite(self.lapse_rate):
+            raise ValueError(f"lapse rate {self.lapse_rate!r} K/km is not a number")
+        ordered = sorted(self.layers, key=lambda ly: ly.bottom)
+        for ly in ordered:
+            if not (math.isfinite(ly.bottom) and math.isfinite(ly.top) and ly.bottom < ly.top):
+                raise ValueError(f"a layer must have bottom < top [m], got {ly.bottom!r}..{ly.top!r}")
+            if not math.isfinite(ly.lapse_rate):
+                raise ValueError(f"the layer's lapse rate {ly.lapse_rate!r} K/km is not a number")
+        for a, b in zip(ordered, ordered[1:]):
+            if b.bottom < a.top:
+                raise ValueError(f"layers {a.bottom:g}..{a.top:g} m and {b.bottom:g}..{b.top:g} m overlap")
+        object.__setattr__(self, "layers", tuple(ordered))
+
+    @property
+    def standard(self) -> bool:
+        """True for ISA's own lapse and no layer: the deviation the same at every altitude."""
+        return self.lapse_rate == ISA_LAPSE_K_PER_KM and not self.layers
+
+    def lapse_at(self, altitude: float) -> float:
+        """The lapse rate [K/km] at ``altitude`` [m] (a layer's bottom belongs to it, its top not)."""
+        for ly in self.layers:
+            if ly.bottom <= altitude < ly.top:
+                return ly.lapse_rate
+        return self.lapse_rate
+
+    def offset(self, altitude: float) -> float:
+        """The ISA deviation [K] at ``altitude`` [m] less the one at 0: the integral from 0 of
+        (ISA's lapse - the day's) [K/m], piecewise linear in the altitude."""
+        if self.standard:
+            return 0.0
+        lo, hi, sign = (0.0, altitude, 1.0) if altitude >= 0.0 else (altitude, 0.0, -1.0)
+        cuts = sorted({lo, hi, *(h for ly in self.layers for h in (ly.bottom, ly.top) if lo < h < hi)})
+        total = 0.0
+        for a, b in zip(cuts, cuts[1:]):
+            total += (ISA_LAPSE_K_PER_KM - self.lapse_at(0.5 * (a + b))) * (b - a) / 1000.0
+        return sign * total
 
 
 @dataclass(frozen=True)
