@@ -163,7 +163,9 @@ def test_a_hot_day_is_flagged_for_a_model_built_on_standard_days():
         results = [am.update(sensors.measure(Measurements.of_state(state))) for _ in range(40)]
         assert all(not r.in_envelope for r in results[5:]) is flagged
         if flagged:
-            assert "the day: ISA+19." in results[-1].outside[-1] or "the day: ISA+20." in results[-1].outside[-1]
+            # the day named among what lies outside (the health it implies may be flagged beside it)
+            assert any("the day: ISA+19." in o or "the day: ISA+20." in o for o in results[-1].outside), \
+                results[-1].outside
         else:
             assert all(r.in_envelope for r in results)
     assert AdaptiveModel(method="ekf").estimator.day_range is None
