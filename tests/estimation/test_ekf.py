@@ -61,3 +61,29 @@ def test_one_update_against_a_direct_computation_and_the_covariance_stays_symmet
         ekf.estimate(g)
         assert np.array_equal(ekf.P, ekf.P.T) or np.allclose(ekf.P, ekf.P.T, rtol=1e-12, atol=0)
         assert np.all(np.linalg.eigvalsh(0.5 * (ekf.P + ekf.P.T)) > 0)
+
+
+@pytest.mark.slow
+def test_a_day_that_warms_under_the_helicopter_is_not_read_as_deterioration():
+    """Level cruise, fig7's deterioration at 5 s, the air warming 10 K over 40 s from 30 s: after
+    the ramp the EKF's mean estimate is within 3 % E1 again (without the moving-day detector:
+    111 % on a 15 K ramp, measured), and on a steady day the detector never fires."""
+    from turboshaft.control.scenario import Scenario
+    from turboshaft.evaluation import metrics
+    from turboshaft.studies.cases import run_case, scenarios
+
+    sc = Scenario.from_dict({"name": "warming", "duration": 100.0, "initial": {"altitude": 300.0, "speed": 25.0},
+                             "events": [{"t": 5.0, "health": {"D_com": -0.01, "D_gas": -0.02, "D_pow": 0.03}},
+                                        {"t": 30.0, "ramp": {"delta_T": 10.0, "duration": 40.0}}]})
+    def after_the_ramp(ekf):
+        r = run_case(sc, "ekf", model=ekf, seed=0, record=True)
+        t, est = np.array(r["history"]["t"]), np.array(r["history"]["D_est"])
+        return metrics.e1_max_pct(est[t > 80.0].mean(axis=0), [-0.01, -0.02, 0.03])
+
+    ekf = ExtendedKalmanFilter()
+    e1 = after_the_ramp(ekf)
+    assert e1 < 3.0 and ekf.day_alarms > 0, (e1, ekf.day_alarms)
+    assert after_the_ramp(ExtendedKalmanFilter(q_T_moving=0.0)) > 10.0     # the slow day alone: the engine takes it
+    quiet = ExtendedKalmanFilter()
+    run_case(scenarios("fig7")[0], "ekf", model=quiet, seed=1)
+    assert quiet.day_alarms == 0

@@ -17,7 +17,16 @@ frame costs one solve for h and four more for its Jacobian by forward difference
                   P = (I - K H) P- (I - K H)' + K R K'      (Joseph form: symmetric and positive
                                                              definite whatever the round-off)
 
-as filterpy's filters are shaped (``predict()``, then ``update(z)``). The measured channels
+as filterpy's filters are shaped (``predict()``, then ``update(z)``).
+
+A day that changes under the helicopter (a front: 15 K in a minute) is more than the day's slow
+random walk (``q_T``, 1e-3 K a frame) can follow, and the health took it: 111 % E1 after the air
+warmed 15 K over 60 s in level cruise (measured). T2's innovation is the day's alone (no health
+moves T2), so a two-sided CUSUM on it (k = 0.5, h = 8 standard deviations, innovations clipped
+at 3) detects a day that moves and raises the day's random walk to ``q_T_moving`` (0.02 K a
+frame) for ``moving_frames`` (40, 2 s) after each alarm: the same flight then left 0.24 % after
+the ramp. On a steady day it never alarmed (the paper's points, 3 seeds each, and the hot day:
+0 alarms, their estimates unchanged); at h = 5 or 4 it did, and cost E1 there. The measured channels
 are the signal contract's residual channels (the gas path and T3) and T2, R their sensor noise from the contract.
 It is a :class:`~turboshaft.estimation.interface.HealthEstimator` (``estimate`` one frame:
 predict then update; ``reset``), so the adaptive model, the case studies and the slave node
@@ -55,7 +64,9 @@ class ExtendedKalmanFilter(HealthEstimator):
     ``q_T`` [K/frame]: that of the ISA deviation; ``p0``, ``p0_T`` [K]: initial standard
     deviations (the ISA deviation starts at what the first frame's T2 says); ``fd_step``,
     ``fd_step_T`` [K]: finite-difference steps of the Jacobian. R comes from the sensor model's
-    noise levels (:data:`turboshaft.signals.DEFAULT_NOISE`).
+    noise levels (:data:`turboshaft.signals.DEFAULT_NOISE`). ``q_T_moving`` [K/frame] (0: off),
+    ``day_h``, ``day_k`` [standard deviations], ``moving_frames``: the moving day's detector and
+    random walk (module note).
     """
 
     name = "ekf"
@@ -65,10 +76,13 @@ class ExtendedKalmanFilter(HealthEstimator):
     n_features_in_ = len(CHANNELS)
 
     def __init__(self, q: float = 2e-4, p0: float = 0.02, fd_step: float = 1e-4, q_T: float = 1e-3,
-                 p0_T: float = 1.0, fd_step_T: float = 0.01):
+                 p0_T: float = 1.0, fd_step_T: float = 0.01, q_T_moving: float = 0.02, day_h: float = 8.0,
+                 day_k: float = 0.5, moving_frames: int = 40):
         self.q, self.p0, self.fd_step = q, p0, fd_step
         self.q_T, self.p0_T, self.fd_step_T = q_T, p0_T, fd_step_T
+        self.q_T_moving, self.day_h, self.day_k, self.moving_frames = q_T_moving, day_h, day_k, moving_frames
         self._Q = np.diag([q**2] * 3 + [q_T**2])
+        self._Q_moving = np.diag([q**2] * 3 + [max(q_T, q_T_moving)**2])
         self._steps = np.array([fd_step] * 3 + [fd_step_T])
         self.reset()
 
@@ -82,6 +96,9 @@ class ExtendedKalmanFilter(HealthEstimator):
         self._conds: dict = {}
         self.n_solves = 0
         self.gated = 0          # frames in a row skipped by the innovation gate
+        self._day_sums = (0.0, 0.0)   # the two-sided CUSUM of T2's standardized innovation
+        self.moving = 0               # frames left with the day's faster random walk
+        self.day_alarms = 0
 
     @property
     def delta_T(self) -> float:
@@ -114,7 +131,9 @@ class ExtendedKalmanFilter(HealthEstimator):
         """The time update of the random walk: P- = P + Q (x- = x). Before the first frame the
         state is not known yet (its ISA deviation comes from that frame's T2): nothing to do."""
         if self.x is not None:
-            self.P = self.P + self._Q
+            if self.moving:
+                self.moving -= 1
+            self.P = self.P + (self._Q_moving if self.moving else self._Q)
 
     def update(self, frame: np.ndarray) -> np.ndarray:
         """The measurement update with one frame (CHANNELS order: H, Vx, Ng, Np are the model's
@@ -151,6 +170,8 @@ class ExtendedKalmanFilter(HealthEstimator):
         R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(measured, z)])
         S = Hj @ P @ Hj.T + R
         nu = z - hx
+        if self.q_T_moving and measured[-1] == "T2":
+            self._watch_day(nu[-1] / math.sqrt(S[-1, -1]))
         if self._gate(nu, S):
             return self.x[:3].copy()
         K = np.linalg.solve(S, Hj @ P).T
@@ -158,6 +179,18 @@ class ExtendedKalmanFilter(HealthEstimator):
         A = np.eye(4) - K @ Hj
         self.P = A @ P @ A.T + K @ R @ K.T
         return self.x[:3].copy()
+
+    def _watch_day(self, e: float) -> None:
+        """T2's standardized innovation ``e`` into a two-sided CUSUM: a day that moves (its
+        innovation's mean off zero) raises the day's random walk to ``q_T_moving`` for
+        ``moving_frames`` frames, so the day, not the health, takes it."""
+        e = min(max(e, -3.0), 3.0)
+        gp, gm = self._day_sums
+        gp, gm = max(0.0, gp + e - self.day_k), max(0.0, gm - e - self.day_k)
+        if gp > self.day_h or gm > self.day_h:
+            self.moving, gp, gm = self.moving_frames, 0.0, 0.0
+            self.day_alarms += 1
+        self._day_sums = (gp, gm)
 
     def _gate(self, nu: np.ndarray, S: np.ndarray) -> bool:
         """Innovation gating (Bar-Shalom et al., *Estimation with Applications to Tracking and
