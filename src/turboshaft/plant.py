@@ -309,6 +309,12 @@ class Plant:
         return replace(fp, **values)
 
     @property
+    def engines(self) -> tuple[Plant]:
+        """The engines simulated: this one (a :class:`~turboshaft.twin.TwinPlant` has two), so
+        a caller indexes one plant's engines as it does a twin's."""
+        return (self,)
+
+    @property
     def health(self) -> Health:
         """The simulated engine's condition now (a state of the plant, like its speeds): the
         transient's, the one copy."""

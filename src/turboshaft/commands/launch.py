@@ -97,7 +97,7 @@ def run(args) -> int:
     from turboshaft.fileio import to_stderr
     from turboshaft.ros.launch import exit_code_for
     from turboshaft.ros.launch import run as launch
-    from turboshaft.ros.results import format_results
+    from turboshaft.ros.results import format_graphs
 
     log = to_stderr if args.json else print
     if args.only:
@@ -128,10 +128,7 @@ def run(args) -> int:
         print(json.dumps(out, indent=1))
     elif "results" in out:
         r = out["results"]
-        if args.engines > 1:
-            print("\n\n".join(f"engine {ns}:\n{format_results(t)}" for ns, t in r.items()))
-        else:
-            print(format_results(r))
+        print(format_graphs(r if args.engines > 1 else {"/": r}))
     if out["status"] != "ok":
         print(f"turboshaft launch: {out['status']}: {out['reason']}", file=sys.stderr)
     return out["exit_code"]

@@ -28,7 +28,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from turboshaft.ros.bag import BagError, is_finalized, recover, resolve
-    from turboshaft.ros.results import bag_namespaces, format_results, results_from_bag, series_from_bag
+    from turboshaft.ros.results import bag_namespaces, format_graphs, results_from_bag, series_from_bag
 
     try:
         bag = resolve(args.bag)
@@ -60,7 +60,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(tables[spaces[0]] if len(spaces) == 1 else tables, indent=1))
     else:
-        print("\n\n".join((f"graph {ns}:\n" if len(spaces) > 1 else "") + format_results(r) for ns, r in tables.items()))
+        print(format_graphs(tables))
     if args.plot and not bad:
         print(f"wrote {args.plot}" + (" (one per graph, the namespace in its name)" if len(spaces) > 1 else ""),
               file=sys.stderr if args.json else sys.stdout)

@@ -252,10 +252,9 @@ class Scenario:
 
         if engine not in ENGINES:
             raise ValueError(f"engine {engine!r} is not one of {', '.join(map(str, ENGINES))}")
-        own = self.engine_events.get(engine)
         if not self.engine_events:
             return self
-        own = own or {}
+        own = self.engine_events.get(engine, {})
         return replace(self, health_events=self.health_events + own.get("health_events", []),
                        ramps=self.ramps + own.get("ramps", []),
                        sensor_events=self.sensor_events + own.get("sensor_events", []), engine_events={})

@@ -56,12 +56,9 @@ class Estimate(NamedTuple):
     sd: dict | None = None   # one standard deviation of each of ``health`` [1]; None: not known
 
 
-def _sd(*sources) -> dict | None:
-    """The first standard deviation known (ESTIMATED order, an array) of ``sources``, by name."""
-    for v in sources:
-        if v is not None:
-            return {n: float(x) for n, x in zip(ESTIMATED, v)}
-    return None
+def _sd(v) -> dict | None:
+    """A standard deviation (ESTIMATED order, an array) by name; None stays None (not known)."""
+    return None if v is None else {n: float(x) for n, x in zip(ESTIMATED, v)}
 
 
 def _clipped(d) -> dict[str, float]:
@@ -106,7 +103,8 @@ class DirectEstimation:
         raw = {n: float(v) for n, v in zip(ESTIMATED, y)}
         d = _clipped(self.filter(y))
         # the filter's standard error where it averages; else the estimator's own (the EKF's P)
-        self._estimate = Estimate(d, raw, dt, _sd(self.filter.sd(), self.estimator.sd()))
+        sd = self.filter.sd()
+        self._estimate = Estimate(d, raw, dt, _sd(sd if sd is not None else self.estimator.sd()))
         return Health(**d)
 
     def day(self, read: float) -> float:

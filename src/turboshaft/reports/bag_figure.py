@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from turboshaft.reports import save_figure
+from turboshaft.reports import finish_grid
 from turboshaft.signals import ESTIMATED
 
 
@@ -54,12 +54,4 @@ def plot_bag(s: dict, path: str, title: str = "") -> None:
     av.plot(t, s["Vx"], "k--", lw=0.8, label="Vx [m/s]")
     av.set_ylabel("Vx [m/s]")
     av.legend(fontsize=7, loc="lower right")
-    for a in ax.flat:
-        a.grid(alpha=0.3)
-        if a.get_legend_handles_labels()[0]:
-            a.legend(fontsize=7, loc="best")
-    for a in ax[2]:
-        a.set_xlabel("t [s]")
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=110)
+    finish_grid(fig, ax, title, path)

@@ -3,7 +3,7 @@ temperatures, power against the rotor's demand, SMC and the health in force."""
 
 from __future__ import annotations
 
-from turboshaft.reports import save_figure
+from turboshaft.reports import finish_grid
 
 
 def plot(rows: list[dict], path: str, title: str = "") -> None:
@@ -47,13 +47,5 @@ def plot(rows: list[dict], path: str, title: str = "") -> None:
         ax2.plot(t, [r[name] for r in rows], c, lw=1, ls=":", label=name)
     ax2.set_ylabel("health [1]")
     ax[2, 1].set_ylabel("SMC [1]")
-    for a in ax.flat:
-        a.grid(alpha=0.3)
-        if a.get_legend_handles_labels()[0]:
-            a.legend(fontsize=7, loc="best")
     ax2.legend(fontsize=7, loc="lower right")
-    for a in ax[2]:
-        a.set_xlabel("t [s]")
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    save_figure(fig, path, dpi=110)
+    finish_grid(fig, ax, title, path)

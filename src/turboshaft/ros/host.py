@@ -157,7 +157,7 @@ class EnginePlantNode(Node):
 
     def _engine(self, i: int) -> Plant:
         """Engine ``i``'s plant (from 0)."""
-        return self.plant.engines[i] if self.engines > 1 else self.plant
+        return self.plant.engines[i]
 
     def _topic(self, i: int, topic: str) -> str:
         """The name this node uses for engine ``i``'s ``topic`` (from 0): relative, under
@@ -180,14 +180,13 @@ class EnginePlantNode(Node):
                                                                        enabled=noise) for i in range(2)),
                               hold_on_failure=True)
         start = self._startup_values
-        engine = (lambda i: plant) if self.engines == 1 else (lambda i: plant.engines[i])   # noqa: E731
         initial = {}
         for n in self.health_names:
             i, base = self._split(n)
             if start[n] != 0.0:
                 initial.setdefault(i, {})[HEALTH_PARAMS[base]] = start[n]
         for i, h in initial.items():
-            engine(i).set_health(**h)
+            plant.engines[i].set_health(**h)
         held = held_at_start(self.scenario, *(start[n] for n in CONDITION_PARAMS))
         if held:
             plant.set_condition(**held)
@@ -195,7 +194,7 @@ class EnginePlantNode(Node):
             i, base = self._split(name)
             fault = fault_of(base, start[name])
             if fault is not None:
-                engine(i).inject_fault(fault)
+                plant.engines[i].inject_fault(fault)
                 self.get_logger().info(f"start-up sensor fault: {fault.describe()}")
         if initial or held:
             said = initial.get(0, {}) if self.engines == 1 else {f"engine {i + 1}": h for i, h in initial.items()}
@@ -279,9 +278,12 @@ class EnginePlantNode(Node):
     def _sync_health(self, force: bool = False) -> None:
         """Keep the ``health.*`` parameters telling the health in force when the scenario changes
         it (an event, a ramp): at most once a simulated second, and at the end of the run."""
-        values = {n: float(getattr(self._engine(self._split(n)[0]).health, HEALTH_PARAMS[self._split(n)[1]]))
-                  for n in self.health_names}
-        if values == self._synced or not (force or self.plant.n - self._synced_at >= 20):
+        if not (force or self.plant.n - self._synced_at >= 20):
+            return
+        values = {n: float(getattr(self._engine(i).health, HEALTH_PARAMS[base]))
+                  for n, (i, base) in ((n, self._split(n)) for n in self.health_names)}
+        if values == self._synced:
+            self._synced_at = self.plant.n       # looked: the next look a simulated second on
             return
         from rclpy.parameter import Parameter
 
@@ -379,7 +381,7 @@ class EnginePlantNode(Node):
     def publish(self, frame, n: int) -> None:
         t = convert.stamp(n, self.plant.dt)
         self.pub_clock.publish(Clock(clock=t))
-        for i, f in enumerate(frame.engines if self.engines > 1 else (frame,)):
+        for i, f in enumerate(frame.engines if self.engines > 1 else (frame,)):   # a twin's frame holds both
             self.pub_state[i].publish(convert.state_msg(f, t))
             self.pub_meas[i].publish(convert.measurements_msg(f.measurements, t))
 

@@ -154,6 +154,14 @@ def format_results(r: dict) -> str:
     return "\n".join(lines)
 
 
+def format_graphs(tables: dict[str, dict]) -> str:
+    """The result tables of a bag's graphs, by namespace: one alone as :func:`format_results`
+    prints it, several each under its name (a twin's engines)."""
+    if len(tables) == 1:
+        return format_results(next(iter(tables.values())))
+    return "\n\n".join(f"graph {ns}:\n{format_results(r)}" for ns, r in tables.items())
+
+
 def series_from_bag(path: str, dt: float = FRAME_DT, namespace: str | None = None) -> dict:
     """The run of a bag frame by frame, for a figure: ``t`` [s] of every host frame that has an
     estimate, and at those frames the flight (``H`` [m], ``Vx`` [m/s]), the health in force and
