@@ -349,7 +349,9 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
     innovation at +-CLIP first, so that an alarm needs ceil(H / (CLIP - k)) frames in a row;
     ``"cusum:H:MEMORY:CLIP:onset"`` restarts the mean at the change's onset, not its last frame;
     ``...:trend`` follows a significant drift with a line, ``...:onset,trend`` both; ``revert``
-    with ``onset`` undoes a restart a burst of bad frames caused). ``carry``:
+    with ``onset`` undoes a restart a burst of bad frames caused); ``"day"`` or
+    ``"day:H:MEMORY:CLIP:RATE_SD:ACCEL_SD:HOLD"`` the day's filter that follows a day that moves
+    (:class:`turboshaft.estimation.day.DayFilter`, one output). ``carry``:
     the last components of each frame carried, not judged (:class:`ChangeDetectingMean`; a
     low-pass filters them as the others, which is the same)."""
     if spec is None or spec == "none":
@@ -360,6 +362,14 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
     try:
         if name == "lowpass":
             return LowPassFilter(float(arg or 1.0), dt)
+        if name == "day":
+            from turboshaft.estimation.day import DayFilter  # it builds on this module's FilterState
+
+            fields = [float(v) for v in arg.split(":")] if arg else []
+            keys = ("h", "memory", "clip", "rate_sd", "accel_sd", "hold")
+            if len(fields) > len(keys):
+                raise ValueError(f"a day filter takes at most {len(keys)} fields ({':'.join(keys)}), got {len(fields)}")
+            return DayFilter(dt, **dict(zip(keys, fields)))
         if name == "cusum":
             h, _, rest = arg.partition(":")
             memory, _, rest = rest.partition(":")
@@ -373,5 +383,5 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
                                        trend="trend" in flags, carry=carry, revert="revert" in flags)
     except ValueError as exc:
         raise EstimatorError(f"bad filter spec {spec!r}: {exc}") from None
-    raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU or cusum[:H]")
+    raise EstimatorError(f"unknown filter {spec!r}: none, lowpass:TAU, cusum[:H...] or day[:H...]")
 

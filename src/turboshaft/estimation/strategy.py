@@ -36,12 +36,13 @@ from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.signals import CHANNELS, ESTIMATED, HEALTH_CLIP
 
-#: the filter on the ISA deviation the inlet's T2 reads: the mean since the last change, up to
-#: 60 s (1 K of sensor noise a frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP)
-INLET_FILTER = "cusum:8:60"
+#: the filter on the ISA deviation the inlet's T2 reads: the mean since the day last moved, up to
+#: 60 s (1 K of sensor noise a frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP),
+#: and a level and rate while it moves (:class:`turboshaft.estimation.day.DayFilter`)
+INLET_FILTER = "day:8:60"
 #: the same for a tracking estimator, whose health moves 0.0076 per kelvin its model's day is
 #: wrong: up to 300 s of memory, innovations clipped at 3 standard deviations (docs/design/day.md)
-TRACKING_INLET_FILTER = "cusum:12:300:3"
+TRACKING_INLET_FILTER = "day:12:300:3"
 #: the filter on the day a gain tracks (its fourth unknown): as the inlet's
 TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
 _NG, _NP = CHANNELS.index("Ng"), CHANNELS.index("Np")
@@ -148,17 +149,19 @@ class TrackingEstimation:
         self.quasi_steady.reset()
         self._day_filter.reset()
         self._day: float | None = None      # the onboard model's day (a gain that tracks it)
+        self._moved = 0.0                   # how far the day's changes (not its refinements) took it [K]
         self._tracked = np.zeros(len(ESTIMATED))    # the onboard model's health
         self._S = np.zeros(len(ESTIMATED))          # its sensitivity to the day [1/K] (the last frame's)
         self._read = None                           # this frame's (y, S, time)
 
     def state(self) -> tuple:
-        return self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy()
+        return (self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy(),
+                self._moved)
 
     def restore(self, state: tuple) -> None:
         self.estimator.restore(state[0])
         self.filter.restore(state[1])
-        self._day, self._tracked, self._S = state[2], state[3].copy(), state[4].copy()
+        self._day, self._tracked, self._S, self._moved = state[2], state[3].copy(), state[4].copy(), state[5]
 
     def before(self, x: np.ndarray) -> Health:
         return Health(**dict(zip(ESTIMATED, self._tracked)))
@@ -194,9 +197,10 @@ class TrackingEstimation:
         if steady:
             if self.tracks_day:
                 self._day = float(self._day_filter(y[3:4])[0])
+                self._moved += getattr(self._day_filter, "moved", 0.0)
             if self.refers_day:
                 self._S = S
-                self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day))
+                self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day - self._moved))
                 self._tracked = self._referred()
             else:
                 self._tracked = self.filter(y[:3])
@@ -237,4 +241,4 @@ class TrackingEstimation:
         f = self.filter
         carried = getattr(f, "carried", None)
         day_then = np.asarray(f.y[3:4] if carried is None else carried[:, 0], float)
-        return np.asarray(f.y[:3], float) + self._S * (self._day - day_then)
+        return np.asarray(f.y[:3], float) + self._S * (self._day - self._moved - day_then)

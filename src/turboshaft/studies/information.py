@@ -209,7 +209,8 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
     """The E1 floor [%] of every judged window of a plant run (``studies.cases.PlantRun``, the
     windows of :func:`turboshaft.evaluation.flights.windows`): :func:`window_bound` at the window's
     mean operating point and true health, with every frame since the health's last change and
-    every frame since the day's last change (the flight's start but for an ISA-deviation ramp) —
+    every frame since the day's last change (the flight's start but where the day the engine meets
+    moved: an ISA-deviation ramp, or a climb through a day of its own lapse rate or layers) —
     the most an estimator could have used, whatever it does in manoeuvres. A window whose health
     drifts along a straight line since the drift began gets :func:`drift_bound` (the line's level
     and rate unknown, every frame of the drift to the window's end used; ``"drift": True``); one
@@ -218,7 +219,9 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
     from turboshaft.evaluation.flights import windows
 
     sc, t = run.scenario, run.t
-    day_from = max([r.t0 + r.duration for r in sc.ramps if r.quantity == "delta_T"], default=0.0)
+    # the day the engine meets in each frame [K of ISA deviation]: where it moved, the frames before
+    # carry another day, unknown
+    day = np.array([sc.flight(float(ti)).delta_T for ti in t])
     out = []
     for a, b in windows(sc):
         m = (t >= a - 1e-9) & (t <= b + 1e-9)
@@ -227,7 +230,8 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
         k = int(np.flatnonzero(m)[-1])
         D = run.D_r[m].mean(axis=0)
         row = {"from": float(a), "to": float(b), "D_true": dict(zip(ESTIMATED, map(float, D)))}
-        n_d = int(np.sum(t[: k + 1] >= day_from - 1e-9))
+        moved = np.flatnonzero(np.abs(day[: k + 1] - day[k]) > 1e-9)
+        n_d = k - (int(moved[-1]) if len(moved) else -1)
         if np.ptp(run.D_r[m], axis=0).max() > 1e-12:
             out.append({**row, **_drift_floor(run, m, k, n_d, D, noise, channels)})
             continue

@@ -1,0 +1,164 @@
+"""The day as flights meet it: a filter on the ISA deviation [K] that holds a steady day to its
+long mean and follows one that moves — a front, a valley, a climb through an inversion.
+
+:class:`DayFilter` is a Kalman filter on the day's level T and rate dT/dt, in two modes:
+
+- **steady** (the day's temperature piecewise constant, as the paper's points and most of a
+  flight): the rate is held at zero and the level is the mean of the readings since the day last
+  moved, with the memory (``memory`` [s]) of the change-detecting mean it replaces
+  (:class:`~turboshaft.estimation.filters.ChangeDetectingMean`);
+- **moving**: a two-sided CUSUM on the standardized innovations (``h``, ``k``, clipped at
+  ``clip``, so no single reading raises it) detects that the readings left the level; the filter
+  then opens a rate state (prior ``rate_sd`` [K/s]) driven by a white acceleration
+  (``accel_sd`` [K/s^2/sqrt(Hz)]): a ramp is followed without the lag of a mean. It goes back to
+  steady when no alarm came for ``hold`` [s] and the rate is within ``rate_z`` of its standard
+  deviation of zero.
+
+While the day moves, every innovation is clipped at ``clip`` standard deviations before it
+updates the state (a Huber-like bound: one wild T2 reading moves the day by at most clip x the gain
+x its sd); while it is steady, the mean is the change-detecting mean's, frame for frame (one
+reading moves it by 1/n), so a steady day's estimates are exactly what they were before the day
+could move (the paper's nine points, measured: the same to the last printed digit). The readings'
+scatter R is learned as the change-detecting mean learns its own (the first ``warmup`` frames,
+then an exponential mean of clipped innovations), where the day is steady.
+
+What the adaptive loop reads beside the level: :attr:`moved`, how far the level moved this frame
+because the day changed (the whole update while moving, nothing while steady, where an update
+is a refinement of one constant day). A tracking estimator refers each frame's health to the
+best day known (``docs/design/tracking-gain.md``); it refers frames only by refinements, not
+by the day's changes, or a warming day is read back into the health learned before it
+(``docs/design/day.md``: the 15 K front moved D_com by 0.006 that way).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from turboshaft.estimation.filters import FilterState
+from turboshaft.signals import FRAME_DT
+
+
+class DayFilter(FilterState):
+    """One value a frame (``x``, a 1-element array of the day's reading [K]); returns the level
+    [K] as a 1-element array. Parameters: see the module; ``dt`` [s] the frame period."""
+
+    def __init__(self, dt: float = FRAME_DT, h: float = 12.0, k: float = 0.5, memory: float = 300.0,
+                 clip: float = 3.0, rate_sd: float = 0.5, accel_sd: float = 0.05, hold: float = 5.0,
+                 rate_z: float = 2.0, scatter_memory: float = 10.0, warmup: int = 20):
+        for name, v in (("dt", dt), ("h", h), ("memory", memory), ("rate_sd", rate_sd), ("hold", hold),
+                        ("scatter_memory", scatter_memory)):
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be > 0, got {v!r}")
+        for name, v in (("k", k), ("accel_sd", accel_sd), ("rate_z", rate_z)):
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} must be >= 0, got {v!r}")
+        if not (math.isfinite(clip) and clip > k):
+            raise ValueError(f"clip must be a number above k = {k}, got {clip!r}")
+        self.dt, self.h, self.k, self.clip = float(dt), float(h), float(k), float(clip)
+        self.n_max = max(1, int(round(memory / dt)))
+        self.tau = float(memory)
+        self.rate_var0 = float(rate_sd) ** 2
+        q = float(accel_sd) ** 2
+        # white acceleration over a frame: the level's and rate's process noise [K^2, K^2/s, K^2/s^2]
+        self._Q = q * np.array([[dt**3 / 3, dt**2 / 2], [dt**2 / 2, dt]])
+        self._F = np.array([[1.0, dt], [0.0, 1.0]])
+        self.hold_frames = max(1, int(round(hold / dt)))
+        self.rate_z = float(rate_z)
+        self.b = dt / scatter_memory
+        self.warmup = int(warmup)
+        self.reset()
+
+    def reset(self) -> None:
+        self.x: np.ndarray | None = None     # level [K], rate [K/s]
+        self.P: np.ndarray | None = None     # their covariance (moving mode)
+        self.var: float | None = None        # the readings' scatter R [K^2]
+        self.n = 0                           # the frames the level is worth (the mean's count, up to n_max)
+        self.w2 = 1.0                        # steady mode: the sum of the mean's squared weights
+        self.gp = self.gm = 0.0
+        self.moving = False
+        self.quiet = 0                       # frames since the last alarm (moving mode)
+        self.moved = 0.0                     # the level's change this frame that the day made [K]
+        self.alarms = 0
+        self.frames = 0
+        self._first: tuple = ()
+        self.y: np.ndarray | None = None
+
+    @property
+    def rate(self) -> float:
+        """The day's rate [K/s] (0 while steady)."""
+        return 0.0 if self.x is None else float(self.x[1])
+
+    def _level_var(self) -> float:
+        """The level's variance [K^2]: the mean's (the scatter through its weights) or the
+        Kalman filter's."""
+        return float(self.P[0, 0]) if self.moving else self.var * self.w2
+
+    def sd(self) -> np.ndarray | None:
+        """One standard deviation of the level [K]; None until the scatter is known."""
+        if self.var is None:
+            return None
+        return np.array([math.sqrt(max(self._level_var(), 0.0))])
+
+    def __call__(self, x) -> np.ndarray:
+        z = float(np.asarray(x, float).reshape(-1)[0])
+        self.frames += 1
+        self.moved = 0.0
+        if self.var is None:                  # the first frames: their mean, and their scatter
+            self._first = (*self._first, z)
+            self.n = len(self._first)
+            self.w2 = 1.0 / self.n
+            level = float(np.mean(self._first))
+            self.x = np.array([level, 0.0])
+            if self.n >= self.warmup:
+                self.var = max(float(np.var(np.array(self._first), ddof=1)), 1e-30)
+                self._first = ()
+            self.y = np.array([level])
+            return self.y
+        level_before = float(self.x[0])
+        if self.moving:
+            x_p = self._F @ self.x
+            P_p = self._F @ self.P @ self._F.T + self._Q
+            S = P_p[0, 0] + self.var
+        else:
+            x_p, P_p = self.x, None
+            S = self.var * self.w2 + self.var
+        sd = math.sqrt(S)
+        e = (z - x_p[0]) / sd
+        ec = min(max(e, -self.clip), self.clip)
+        self.gp = max(0.0, self.gp + ec - self.k)
+        self.gm = max(0.0, self.gm - ec - self.k)
+        if self.gp > self.h or self.gm > self.h:
+            self.alarms += 1
+            self.gp = self.gm = 0.0
+            self.quiet = 0
+            if not self.moving:               # the day moves: open the rate, and the level to the readings
+                self.moving = True
+                P_p = np.array([[max(self.var * self.w2, self.var), 0.0], [0.0, self.rate_var0]])
+                S = P_p[0, 0] + self.var
+                sd = math.sqrt(S)
+        if self.moving:
+            K = P_p[:, 0] / S
+            self.x = x_p + K * (ec * sd)      # the innovation clipped: no one reading moves it far
+            self.P = P_p - np.outer(K, P_p[0, :])
+            self.moved = float(self.x[0]) - level_before
+            self.quiet += 1
+            self.n = max(1, min(self.n_max, int(round(self.var / max(float(self.P[0, 0]), 1e-30)))))
+            rate_sd = math.sqrt(max(float(self.P[1, 1]), 0.0))
+            if self.quiet >= self.hold_frames and abs(float(self.x[1])) <= self.rate_z * rate_sd:
+                # steady again: the rate back to zero; the level a mean worth as many frames
+                self.moving = False
+                self.w2 = 1.0 / self.n
+                self.x = np.array([float(self.x[0]), 0.0])
+        else:
+            # the mean since the day last moved (the change-detecting mean's, and its scatter's update)
+            s3 = 3.0 * math.sqrt(self.var)
+            r = min(max(z - level_before, -s3), s3)
+            self.var = self.var + self.b * (r * r - self.var)
+            self.n = min(self.n + 1, self.n_max)
+            a = 1.0 / self.n
+            self.x = np.array([level_before + (z - level_before) * a, 0.0])
+            self.w2 = (1.0 - a) ** 2 * self.w2 + a * a
+        self.y = np.array([float(self.x[0])])
+        return self.y

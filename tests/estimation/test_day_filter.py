@@ -1,0 +1,92 @@
+"""The day's filter (turboshaft.estimation.day): a steady day held as the change-detecting mean
+holds it, a moving day followed without a mean's lag, and no single reading moving it far."""
+
+import math
+
+import numpy as np
+import pytest
+
+from turboshaft.errors import EstimatorError
+from turboshaft.estimation.day import DayFilter
+from turboshaft.estimation.filters import ChangeDetectingMean, make_filter
+
+DT = 0.05
+SIGMA = 0.5   # K: about the per-frame scatter of the day a tracking gain reads
+
+
+def readings(day, seed=0):
+    return np.asarray(day, float) + np.random.default_rng(seed).normal(0.0, SIGMA, len(day))
+
+
+def run(f, z):
+    return np.array([f(np.array([v]))[0] for v in z])
+
+
+def test_a_steady_day_is_the_change_detecting_mean():
+    """No alarm on a steady day: the level is the same mean (and sd) as the change-detecting
+    mean of the same memory, frame by frame (an independent implementation of the same average)."""
+    z = readings(np.full(4000, 3.0), seed=1)
+    day, cdm = DayFilter(DT, h=12.0, memory=300.0, clip=3.0), ChangeDetectingMean(DT, h=12.0, memory=300.0, clip=3.0)
+    a, b = run(day, z), run(cdm, z)
+    assert day.alarms == 0 and cdm.alarms == 0
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(day.sd(), cdm.sd(), rtol=1e-9)
+    assert abs(a[-1] - 3.0) < 4 * SIGMA / math.sqrt(len(z))
+    assert not day.moving and day.moved == 0.0
+
+
+def test_a_ramp_is_followed_without_the_lag_of_a_mean():
+    """15 K in 60 s (0.25 K/s) after 40 s steady: during the ramp the level stays within 0.3 K of
+    the day (0.22-0.31 K over five seeds; a mean since its last restart lags by half the ramp since then: 0.9-1.3 K), and after it,
+    settled, within 0.05 K; what moved it is the day's change (``moved``), not a refinement."""
+    t = np.arange(0, 160, DT)
+    truth = np.clip((t - 40.0) / 60.0, 0.0, 1.0) * 15.0
+    f = DayFilter(DT, h=12.0, memory=300.0, clip=3.0)
+    moved = []
+    level = []
+    for v in readings(truth, seed=2):
+        level.append(f(np.array([v]))[0])
+        moved.append(f.moved)
+    level, moved = np.array(level), np.array(moved)
+    ramp = (t > 45.0) & (t < 100.0)
+    assert np.abs(level - truth)[ramp].max() < 0.4
+    assert np.abs(level - truth)[t > 140.0].max() < 0.05
+    assert f.alarms >= 1 and not f.moving
+    # the whole change came through ``moved`` (while moving), within a kelvin
+    assert abs(moved.sum() - 15.0) < 1.0
+    # the same ramp through the change-detecting mean: far behind
+    cdm = run(ChangeDetectingMean(DT, h=12.0, memory=300.0, clip=3.0), readings(truth, seed=2))
+    assert np.abs(cdm - truth)[ramp].max() > 2 * np.abs(level - truth)[ramp].max()
+
+
+def test_one_wild_reading_barely_moves_the_day():
+    """A 20 K reading, steady or in the middle of a ramp: the level moves by at most the clipped
+    innovation through the gain (steady: 1/n of it; moving: clip x K x sd), never by 20 K."""
+    t = np.arange(0, 100, DT)
+    for truth in (np.zeros_like(t), np.clip((t - 20.0) / 60.0, 0.0, 1.0) * 15.0):
+        z = readings(truth, seed=3)
+        clean = run(DayFilter(DT), z)
+        z[1500] += 20.0
+        spiked = run(DayFilter(DT), z)
+        assert np.abs(spiked - clean).max() < 0.15     # measured: 0.013 steady, 0.04-0.05 moving
+
+
+def test_the_spec_and_its_errors():
+    f = make_filter("day:8:60", DT)
+    assert isinstance(f, DayFilter) and f.h == 8.0 and f.n_max == 1200
+    with pytest.raises(EstimatorError, match="at most"):
+        make_filter("day:1:2:3:4:5:6:7", DT)
+    with pytest.raises(EstimatorError, match="clip"):
+        make_filter("day:8:60:0.2", DT)
+    with pytest.raises(EstimatorError, match="memory"):
+        make_filter("day:8:-1", DT)
+
+
+def test_state_is_taken_back():
+    f = DayFilter(DT)
+    z = readings(np.r_[np.zeros(400), np.linspace(0, 5, 400)], seed=4)
+    run(f, z[:600])
+    saved = f.state()
+    after = run(f, z[600:])
+    f.restore(saved)
+    np.testing.assert_array_equal(run(f, z[600:]), after)
