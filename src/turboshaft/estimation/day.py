@@ -11,8 +11,11 @@ long mean and follows one that moves — a front, a valley, a climb through an i
   ``clip``, so no single reading raises it) detects that the readings left the level; the filter
   then opens a rate state (prior ``rate_sd`` [K/s]) driven by a white acceleration
   (``accel_sd`` [K/s^2/sqrt(Hz)]): a ramp is followed without the lag of a mean. It goes back to
-  steady when no alarm came for ``hold`` [s] and the rate is within ``rate_z`` of its standard
-  deviation of zero.
+  steady when no alarm came for ``hold`` [s] and for as long the rate has been known (its
+  standard deviation under a tenth of the prior's) and within ``rate_z`` of it of zero — not at
+  the first frame it looks so: a rate just opened is too uncertain to be told from zero, and
+  leaving a 0.1 K/s descent's day for the mean every few seconds read the day's change as
+  refinements (measured: the day 0.3 K behind at the descent's end).
 
 While the day moves, every innovation is clipped at ``clip`` standard deviations before it
 updates the state (a Huber-like bound: one wild T2 reading moves the day by at most clip x the gain
@@ -22,7 +25,11 @@ could move (the paper's nine points, measured: the same to the last printed digi
 scatter R is learned as the change-detecting mean learns its own (the first ``warmup`` frames,
 then an exponential mean of clipped innovations), where the day is steady.
 
-What the adaptive loop reads beside the level: :attr:`moved`, how far the level moved this frame
+What the adaptive loop reads beside the level: :attr:`moving` (the day moves: a tracking
+estimator holds its health, as through a manoeuvre), :attr:`started` and :attr:`onset` (this
+frame found it moving, and how many frames ago the change began — Page's estimate, the frames
+since the alarming sum left zero, extended for a ramp by the frames the mean took to lag by k
+standard deviations: what was learned since is taken back), and :attr:`moved`, how far the level moved this frame
 because the day changed (the whole update while moving, nothing while steady, where an update
 is a refinement of one constant day). A tracking estimator refers each frame's health to the
 best day known (``docs/design/tracking-gain.md``); it refers frames only by refinements, not
@@ -45,7 +52,7 @@ class DayFilter(FilterState):
     [K] as a 1-element array. Parameters: see the module; ``dt`` [s] the frame period."""
 
     def __init__(self, dt: float = FRAME_DT, h: float = 12.0, k: float = 0.5, memory: float = 300.0,
-                 clip: float = 3.0, rate_sd: float = 0.5, accel_sd: float = 0.05, hold: float = 5.0,
+                 clip: float = 3.0, rate_sd: float = 0.5, accel_sd: float = 0.02, hold: float = 5.0,
                  rate_z: float = 2.0, scatter_memory: float = 10.0, warmup: int = 20):
         for name, v in (("dt", dt), ("h", h), ("memory", memory), ("rate_sd", rate_sd), ("hold", hold),
                         ("scatter_memory", scatter_memory)):
@@ -79,7 +86,12 @@ class DayFilter(FilterState):
         self.gp = self.gm = 0.0
         self.moving = False
         self.quiet = 0                       # frames since the last alarm (moving mode)
+        self.calm = 0                        # frames in a row with the rate known and near zero (moving mode)
         self.moved = 0.0                     # the level's change this frame that the day made [K]
+        self.started = False                 # this frame found the day moving (steady -> moving)
+        self.onset = 0                       # then: the frames since the change began (Page's, for a ramp)
+        self._since = (0, 0)                 # the frames since each sum (up, down) last stood at 0
+        self._from = (0.0, 0.0)              # the level each sum left 0 from [K]
         self.alarms = 0
         self.frames = 0
         self._first: tuple = ()
@@ -105,6 +117,7 @@ class DayFilter(FilterState):
         z = float(np.asarray(x, float).reshape(-1)[0])
         self.frames += 1
         self.moved = 0.0
+        self.started = False
         if self.var is None:                  # the first frames: their mean, and their scatter
             self._first = (*self._first, z)
             self.n = len(self._first)
@@ -129,24 +142,45 @@ class DayFilter(FilterState):
         ec = min(max(e, -self.clip), self.clip)
         self.gp = max(0.0, self.gp + ec - self.k)
         self.gm = max(0.0, self.gm - ec - self.k)
+        since = (self._since[0] + 1 if self.gp > 0 else 0, self._since[1] + 1 if self.gm > 0 else 0)
+        self._from = tuple(level_before if n == 1 else f for n, f in zip(since, self._from))
+        self._since = since
+        start_level = level_before
         if self.gp > self.h or self.gm > self.h:
             self.alarms += 1
+            side = 0 if self.gp > self.h else 1
+            # the change began before its sum left 0: on a ramp the sum starts once the mean lags by
+            # k standard deviations, and (clip aside) m = sqrt(2 h sd / r) frames later it passes h,
+            # so the ramp began k m^2 / (2 h) frames before the sum left 0. Noise resets the sum late
+            # (a 0.5 K/s front, measured: m = 9 frames, the front 29 frames before the alarm), so
+            # twice that and a second: to learn a few seconds less costs little, a wrong health much
+            m = self._since[side]
+            self.onset = int(round(2.0 * (m + self.k * m * m / (2.0 * self.h)) + 1.0 / self.dt))
+            start_level = self._from[side]
+            self._since = (0, 0)
             self.gp = self.gm = 0.0
             self.quiet = 0
             if not self.moving:               # the day moves: open the rate, and the level to the readings
-                self.moving = True
+                self.moving = self.started = True
                 P_p = np.array([[max(self.var * self.w2, self.var), 0.0], [0.0, self.rate_var0]])
-                S = P_p[0, 0] + self.var
-                sd = math.sqrt(S)
+            else:                             # moving, and the readings left it again: the rate changed
+                P_p = np.array([[max(P_p[0, 0], self.var), P_p[0, 1]], [P_p[1, 0], max(P_p[1, 1], self.rate_var0)]])
+            S = P_p[0, 0] + self.var
+            sd = math.sqrt(S)
         if self.moving:
             K = P_p[:, 0] / S
             self.x = x_p + K * (ec * sd)      # the innovation clipped: no one reading moves it far
             self.P = P_p - np.outer(K, P_p[0, :])
-            self.moved = float(self.x[0]) - level_before
+            # the day's change: this frame's move, and on the frame it is found moving, the mean's
+            # move since the change began (it took the change for refinements until the alarm)
+            self.moved = float(self.x[0]) - (start_level if self.started else level_before)
             self.quiet += 1
             self.n = max(1, min(self.n_max, int(round(self.var / max(float(self.P[0, 0]), 1e-30)))))
             rate_sd = math.sqrt(max(float(self.P[1, 1]), 0.0))
-            if self.quiet >= self.hold_frames and abs(float(self.x[1])) <= self.rate_z * rate_sd:
+            # calm: the rate known (its sd down to a tenth of the prior's) and within rate_z sd of zero
+            calm = rate_sd <= 0.1 * math.sqrt(self.rate_var0) and abs(float(self.x[1])) <= self.rate_z * rate_sd
+            self.calm = self.calm + 1 if calm else 0
+            if self.quiet >= self.hold_frames and self.calm >= self.hold_frames:
                 # steady again: the rate back to zero; the level a mean worth as many frames
                 self.moving = False
                 self.w2 = 1.0 / self.n

@@ -27,6 +27,7 @@ the day: ``docs/design/tracking-gain.md``.
 from __future__ import annotations
 
 import time
+from collections import deque
 from typing import Callable, NamedTuple
 
 import numpy as np
@@ -45,6 +46,9 @@ INLET_FILTER = "day:8:60"
 TRACKING_INLET_FILTER = "day:12:300:3"
 #: the filter on the day a gain tracks (its fourth unknown): as the inlet's
 TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
+#: how far back [s] the health filter can be taken when the day is found moving: to the change's
+#: onset by the day filter's CUSUM (at 0.1 K/s the alarm comes some 5 s after it)
+DAY_LOOK_BACK = 10.0
 _NG, _NP = CHANNELS.index("Ng"), CHANNELS.index("Np")
 
 
@@ -141,6 +145,7 @@ class TrackingEstimation:
         self.filter = make_filter(filter_spec, frame_period, carry=1 if self.refers_day else 0)
         self.quasi_steady = QuasiSteady(frame_period)
         self._day_filter = make_filter(TRACKING_DAY_FILTER, frame_period)
+        self._learned = deque(maxlen=max(1, int(round(DAY_LOOK_BACK / frame_period))))
         self.reset()
 
     def reset(self) -> None:
@@ -148,6 +153,7 @@ class TrackingEstimation:
         self.filter.reset()
         self.quasi_steady.reset()
         self._day_filter.reset()
+        self._learned.clear()                   # the health filter's states before each frame learned
         self._day: float | None = None      # the onboard model's day (a gain that tracks it)
         self._moved = 0.0                   # how far the day's changes (not its refinements) took it [K]
         self._tracked = np.zeros(len(ESTIMATED))    # the onboard model's health
@@ -194,10 +200,22 @@ class TrackingEstimation:
         D + S (day_best - day_frame), and the filter carries day_best beside it."""
         y, S, dt = self._read
         steady = self.quasi_steady.guard(self.filter, x[_NG], x[_NP])
+        if not steady:
+            self._learned.clear()       # the guard put the filter back itself
+        elif self.tracks_day:
+            df = self._day_filter
+            self._day = float(df(y[3:4])[0])
+            self._moved += getattr(df, "moved", 0.0)
+            if getattr(df, "started", False):
+                # the day was found moving: what was learned since its change began is taken back
+                back = min(max(1, df.onset), len(self._learned))
+                if back:
+                    self.filter.restore(self._learned[-back])
+                self._learned.clear()
+            # a day that moves is the air's manoeuvre: the health is held, the model follows the day
+            steady = not getattr(df, "moving", False)
         if steady:
-            if self.tracks_day:
-                self._day = float(self._day_filter(y[3:4])[0])
-                self._moved += getattr(self._day_filter, "moved", 0.0)
+            self._learned.append(self.filter.state())
             if self.refers_day:
                 self._S = S
                 self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day - self._moved))
