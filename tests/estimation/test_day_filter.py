@@ -90,3 +90,27 @@ def test_state_is_taken_back():
     after = run(f, z[600:])
     f.restore(saved)
     np.testing.assert_array_equal(run(f, z[600:]), after)
+
+
+def test_a_drift_goes_on_through_a_hold():
+    """The health filter's line (``trend``) through frames it cannot learn from (a manoeuvre):
+    ``skip`` lets time pass, so after 40 s held the output is the drift's level now — within 1e-3
+    of the true line (the line's slope, known to some 5e-6 /s from 30 s of frames, carried 40 s:
+    measured 2.7e-4), where the held mean stands still 40 s behind (the drift's 4e-3)."""
+    rate = -1e-4                    # per second: 0.02 in 200 s
+    t = np.arange(0, 120, DT)
+    rng = np.random.default_rng(5)
+    f = make_filter("cusum:12:30:3:onset,trend,revert", DT)
+    for ti in t:
+        f(np.array([rate * ti + rng.normal(0.0, 2e-3)]))
+    assert f.trending[0]
+    held = 0
+    while held < round(40.0 / DT):
+        out = f.skip()
+        held += 1
+    assert abs(out[0] - rate * (t[-1] + 40.0)) < 1e-3
+    frozen = make_filter("cusum:12:30:3:onset,trend,revert", DT)
+    rng = np.random.default_rng(5)
+    for ti in t:
+        y = frozen(np.array([rate * ti + rng.normal(0.0, 2e-3)]))
+    assert abs(y[0] - rate * (t[-1] + 40.0)) > 3.5e-3

@@ -169,3 +169,32 @@ def test_a_hot_day_is_flagged_for_a_model_built_on_standard_days():
         else:
             assert all(r.in_envelope for r in results)
     assert AdaptiveModel(method="ekf").estimator.day_range is None
+
+
+@pytest.mark.slow
+def test_a_warming_day_is_not_read_as_deterioration(monkeypatch):
+    """The suite's front: level cruise, the air 15 K warmer in a minute (0.25 K/s). The onboard
+    model follows the day and the health stays what it was (measured, seed 0: the window after
+    the ramp 0.32 %, HPP / SMC per frame at most 0.73 / 0.95 %). The same flight with the day's
+    old filter, a mean since its last change (``cusum:12:300:3``), and the referral by every
+    move of the day: SMC per frame past 3 % (measured 4.7 % on fig7's deterioration)."""
+    import turboshaft.estimation.strategy as strategy
+    from turboshaft.studies.cases import simulate
+
+    sc = get("warming_cruise")
+    run = simulate(sc, 0)
+    r = flights.fly(sc, "mrr", seed=0, run=run)
+    before, after = r["windows"]
+    assert after["from"] > 100.0 and after["E1_max_pct"] < 1.5, r["windows"]
+    assert r["HPP_err_max_pct"] < 1.5 and r["SMC_err_max_pct"] < 2.0, r
+    monkeypatch.setattr(strategy, "TRACKING_DAY_FILTER", "cusum:12:300:3")
+    old = flights.fly(sc, "mrr", seed=0, run=run)
+    assert old["SMC_err_max_pct"] > 3.0 and old["SMC_err_max_pct"] > 2 * r["SMC_err_max_pct"], old
+
+
+@pytest.mark.slow
+def test_the_ekf_follows_a_cold_front():
+    """-10 K in 20 s (the suite's cold_front): the EKF's day and the onboard model's inlet follow
+    it (windows before and after within 1.5 %, measured 0.50 / 0.27 % at seed 0)."""
+    r = flights.fly(get("cold_front"), "ekf", seed=0)
+    assert all(w["E1_max_pct"] < 1.5 for w in r["windows"]), r["windows"]

@@ -299,6 +299,30 @@ class ChangeDetectingMean(FilterState):
             self.carried = np.where(self.trending[:, None], level[m:][None, :], mean_c[None, :])
         return self.y
 
+    def skip(self) -> np.ndarray:
+        """A frame with nothing to learn from (the health held through a manoeuvre): time passes.
+        Where an output trends, its line is carried on to now — every frame of it one frame older,
+        none added — so a drift is followed through the hold and the line's rate stays per frame of
+        time, not per frame learned; elsewhere the mean stands. Returns the output."""
+        m = self._m
+        if not self.trend or self._line is None or self.trending is None or not self.trending.any():
+            return self.y
+        lam = self.lam
+        s0, s1, s2, sy, say, q0, q1, q2, n = self._line
+        s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
+        say, sy = lam * (say + sy), lam * sy
+        l2 = lam * lam
+        q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
+        s0 = lam * s0
+        self._line = [s0, s1, s2, sy, say, q0, q1, q2, n]
+        det = s0 * s2 - s1 * s1
+        if det <= 0.0:
+            return self.y
+        level = (s2 * sy - s1 * say) / det
+        self._v_level = (s2 * s2 * q0 - 2 * s1 * s2 * q1 + s1 * s1 * q2) / det**2
+        self.y = np.concatenate((np.where(self.trending, level[:m], self.y[:m]), self.y[m:]))
+        return self._out(m, level)
+
     def _follow_trend(self, x: np.ndarray, m: int) -> np.ndarray:
         """Add frame ``x`` to the line; where the slope of a judged output is significant, its
         level becomes the output. Returns the output."""

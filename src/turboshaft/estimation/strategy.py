@@ -223,6 +223,9 @@ class TrackingEstimation:
             else:
                 self._tracked = self.filter(y[:3])
         elif self.filter.y is not None:
+            # held: time passes for the filter (a drift it follows goes on), nothing is learned
+            if hasattr(self.filter, "skip"):
+                self.filter.skip()
             self._tracked = self._referred() if self.refers_day else np.array(self.filter.y, float)
         self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
         return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
