@@ -299,6 +299,13 @@ class ChangeDetectingMean(FilterState):
             self.carried = np.where(self.trending[:, None], level[m:][None, :], mean_c[None, :])
         return self.y
 
+    def forget_trend(self) -> None:
+        """Start the line again from the next frame (``trend``): what came before is not the
+        same drift (the day changed under it, and its frames are referred to another day)."""
+        self._line = None
+        self.trending = None
+        self._v_level = None
+
     def skip(self) -> np.ndarray:
         """A frame with nothing to learn from (the health held through a manoeuvre): time passes.
         Where an output trends, its line is carried on to now — every frame of it one frame older,

@@ -156,18 +156,22 @@ class TrackingEstimation:
         self._learned.clear()                   # the health filter's states before each frame learned
         self._day: float | None = None      # the onboard model's day (a gain that tracks it)
         self._moved = 0.0                   # how far the day's changes (not its refinements) took it [K]
+        # after a change of the day: the share of the health filter's mean that frames from before
+        # it still hold, and the refinements since that those frames must not be referred by [K]
+        self._w_before, self._not_theirs = 0.0, 0.0
         self._tracked = np.zeros(len(ESTIMATED))    # the onboard model's health
         self._S = np.zeros(len(ESTIMATED))          # its sensitivity to the day [1/K] (the last frame's)
         self._read = None                           # this frame's (y, S, time)
 
     def state(self) -> tuple:
         return (self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy(),
-                self._moved)
+                self._moved, self._w_before, self._not_theirs)
 
     def restore(self, state: tuple) -> None:
         self.estimator.restore(state[0])
         self.filter.restore(state[1])
         self._day, self._tracked, self._S, self._moved = state[2], state[3].copy(), state[4].copy(), state[5]
+        self._w_before, self._not_theirs = state[6], state[7]
 
     def before(self, x: np.ndarray) -> Health:
         return Health(**dict(zip(ESTIMATED, self._tracked)))
@@ -204,21 +208,30 @@ class TrackingEstimation:
             self._learned.clear()       # the guard put the filter back itself
         elif self.tracks_day:
             df = self._day_filter
+            day_before, moved_before = self._day, self._moved
             self._day = float(df(y[3:4])[0])
             self._moved += getattr(df, "moved", 0.0)
+            # a refinement of the day since it changed concerns the frames learned since, not before
+            refined = (self._day - self._moved) - (day_before - moved_before)
+            self._not_theirs += self._w_before * refined
             if getattr(df, "started", False):
                 # the day was found moving: what was learned since its change began is taken back
                 back = min(max(1, df.onset), len(self._learned))
                 if back:
                     self.filter.restore(self._learned[-back])
                 self._learned.clear()
+                self._w_before, self._not_theirs = 1.0, 0.0     # every frame the filter holds is from before
+                if hasattr(self.filter, "forget_trend"):            # a line across the change is no drift
+                    self.filter.forget_trend()
             # a day that moves is the air's manoeuvre: the health is held, the model follows the day
             steady = not getattr(df, "moving", False)
         if steady:
             self._learned.append(self.filter.state())
             if self.refers_day:
                 self._S = S
+                alarms = getattr(self.filter, "alarms", 0)
                 self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day - self._moved))
+                self._dilute(alarms)
                 self._tracked = self._referred()
             else:
                 self._tracked = self.filter(y[:3])
@@ -262,4 +275,18 @@ class TrackingEstimation:
         f = self.filter
         carried = getattr(f, "carried", None)
         day_then = np.asarray(f.y[3:4] if carried is None else carried[:, 0], float)
-        return np.asarray(f.y[:3], float) + self._S * (self._day - self._moved - day_then)
+        return np.asarray(f.y[:3], float) + self._S * (self._day - self._moved - self._not_theirs - day_then)
+
+    def _dilute(self, alarms_before: int) -> None:
+        """A frame learned after the day changed: the frames from before it hold less of the
+        filter's mean (the mean's weight of the new frame, 1/n), and so less of the refinements
+        kept from them; a restart of the filter leaves none of them."""
+        f = self.filter
+        if not self._w_before:
+            return
+        if getattr(f, "alarms", 0) != alarms_before:
+            self._w_before, self._not_theirs = 0.0, 0.0
+            return
+        keep = 1.0 - 1.0 / max(1, getattr(f, "n", 1))
+        self._w_before *= keep
+        self._not_theirs *= keep
