@@ -43,7 +43,7 @@ import math
 
 import numpy as np
 
-from turboshaft.estimation.filters import FilterState
+from turboshaft.estimation.filter_state import FilterState
 from turboshaft.signals import FRAME_DT
 
 

@@ -16,26 +16,9 @@ import math
 import numpy as np
 
 from turboshaft.errors import EstimatorError
+from turboshaft.estimation.day import DayFilter
+from turboshaft.estimation.filter_state import FilterState
 from turboshaft.signals import FRAME_DT
-
-
-class FilterState:
-    """What the adaptive loop may take back: a filter's whole state, and restored. A filter of
-    this module never updates an array or a list of its state in place — each frame binds new
-    ones — so the state is a shallow copy of its attributes (a deep copy cost 40 us a frame, a
-    copy of every array 15 us; kept every frame for a manoeuvre's look-back)."""
-
-    def state(self) -> dict:
-        return dict(self.__dict__)
-
-    def restore(self, state: dict) -> None:
-        self.__dict__.update(state)
-
-    def sd(self) -> np.ndarray | None:
-        """One standard deviation of each judged output as an estimate of its level [the
-        outputs' unit], where the filter knows the scatter of what it averages; None where it
-        does not (a low-pass, no filter: the estimator's own, if it has one, stands)."""
-        return None
 
 
 class LowPassFilter(FilterState):
@@ -394,8 +377,6 @@ def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
         if name == "lowpass":
             return LowPassFilter(float(arg or 1.0), dt)
         if name == "day":
-            from turboshaft.estimation.day import DayFilter  # it builds on this module's FilterState
-
             fields = [float(v) for v in arg.split(":")] if arg else []
             keys = ("h", "memory", "clip", "rate_sd", "accel_sd", "hold")
             if len(fields) > len(keys):

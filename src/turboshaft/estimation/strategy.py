@@ -165,13 +165,14 @@ class TrackingEstimation:
 
     def state(self) -> tuple:
         return (self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy(),
-                self._moved, self._w_before, self._not_theirs)
+                self._moved, self._w_before, self._not_theirs, self._day_filter.state())
 
     def restore(self, state: tuple) -> None:
         self.estimator.restore(state[0])
         self.filter.restore(state[1])
         self._day, self._tracked, self._S, self._moved = state[2], state[3].copy(), state[4].copy(), state[5]
         self._w_before, self._not_theirs = state[6], state[7]
+        self._day_filter.restore(state[8])      # the day goes back with what was referred to it
 
     def before(self, x: np.ndarray) -> Health:
         return Health(**dict(zip(ESTIMATED, self._tracked)))

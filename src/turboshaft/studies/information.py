@@ -209,8 +209,7 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
     """The E1 floor [%] of every judged window of a plant run (``studies.cases.PlantRun``, the
     windows of :func:`turboshaft.evaluation.flights.windows`): :func:`window_bound` at the window's
     mean operating point and true health, with every frame since the health's last change and
-    every frame since the day's last change (the flight's start but where the day the engine meets
-    moved: an ISA-deviation ramp, or a climb through a day of its own lapse rate or layers) —
+    every frame since the day the engine meets last changed (a ramp, a climb through layers) —
     the most an estimator could have used, whatever it does in manoeuvres. A window whose health
     drifts along a straight line since the drift began gets :func:`drift_bound` (the line's level
     and rate unknown, every frame of the drift to the window's end used; ``"drift": True``); one
@@ -219,9 +218,7 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
     from turboshaft.evaluation.flights import windows
 
     sc, t = run.scenario, run.t
-    # the day the engine meets in each frame [K of ISA deviation]: where it moved, the frames before
-    # carry another day, unknown
-    day = np.array([sc.flight(float(ti)).delta_T for ti in t])
+    day = np.array([sc.flight(float(ti)).delta_T for ti in t])     # the day met [K]; before a move, another
     out = []
     for a, b in windows(sc):
         m = (t >= a - 1e-9) & (t <= b + 1e-9)
@@ -230,8 +227,7 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
         k = int(np.flatnonzero(m)[-1])
         D = run.D_r[m].mean(axis=0)
         row = {"from": float(a), "to": float(b), "D_true": dict(zip(ESTIMATED, map(float, D)))}
-        moved = np.flatnonzero(np.abs(day[: k + 1] - day[k]) > 1e-9)
-        n_d = k - (int(moved[-1]) if len(moved) else -1)
+        n_d = k - int(np.r_[-1, np.flatnonzero(np.abs(day[: k + 1] - day[k]) > 1e-9)][-1])
         if np.ptp(run.D_r[m], axis=0).max() > 1e-12:
             out.append({**row, **_drift_floor(run, m, k, n_d, D, noise, channels)})
             continue
