@@ -162,7 +162,7 @@ class DayFilter(FilterState):
             self.quiet = 0
             if not self.moving:               # the day moves: open the rate, and the level to the readings
                 self.moving = self.started = True
-                P_p = np.array([[max(self.var * self.w2, self.var), 0.0], [0.0, self.rate_var0]])
+                P_p = np.array([[self.var, 0.0], [0.0, self.rate_var0]])
             else:                             # moving, and the readings left it again: the rate changed
                 P_p = np.array([[max(P_p[0, 0], self.var), P_p[0, 1]], [P_p[1, 0], max(P_p[1, 1], self.rate_var0)]])
             S = P_p[0, 0] + self.var

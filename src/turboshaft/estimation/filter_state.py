@@ -25,3 +25,12 @@ class FilterState:
         outputs' unit], where the filter knows the scatter of what it averages; None where it
         does not (a low-pass, no filter: the estimator's own, if it has one, stands)."""
         return None
+
+    def skip(self):
+        """A frame with nothing to learn from (the health held through a manoeuvre): the output
+        stands (a filter that follows a drift carries it on: ``ChangeDetectingMean.skip``)."""
+        return self.y
+
+    def forget_trend(self) -> None:
+        """Forget any drift followed so far (the day changed under it); nothing for a filter
+        that follows none."""

@@ -297,13 +297,7 @@ class ChangeDetectingMean(FilterState):
         m = self._m
         if not self.trend or self._line is None or self.trending is None or not self.trending.any():
             return self.y
-        lam = self.lam
-        s0, s1, s2, sy, say, q0, q1, q2, n = self._line
-        s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
-        say, sy = lam * (say + sy), lam * sy
-        l2 = lam * lam
-        q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
-        s0 = lam * s0
+        s0, s1, s2, sy, say, q0, q1, q2, n = self._aged()
         self._line = [s0, s1, s2, sy, say, q0, q1, q2, n]
         det = s0 * s2 - s1 * s1
         if det <= 0.0:
@@ -313,22 +307,26 @@ class ChangeDetectingMean(FilterState):
         self.y = np.concatenate((np.where(self.trending, level[:m], self.y[:m]), self.y[m:]))
         return self._out(m, level)
 
-    def _follow_trend(self, x: np.ndarray, m: int) -> np.ndarray:
-        """Add frame ``x`` to the line; where the slope of a judged output is significant, its
-        level becomes the output. Returns the output."""
+    def _aged(self) -> list:
+        """The line's sums with every frame one frame older (a -> a + 1), none added."""
         lam = self.lam
-        if self._line is None:
-            # ages a >= 0 of the frames (0: now); weights w = lam^a and their squares:
-            # sums of w, w a, w a^2 (the same for every output), w x, w a x; of w^2, w^2 a, w^2 a^2
-            self._line = [0.0, 0.0, 0.0, np.zeros_like(x), np.zeros_like(x), 0.0, 0.0, 0.0, 0]
-        L = self._line
-        s0, s1, s2, sy, say, q0, q1, q2, n = L
-        # every frame one older (a -> a + 1), then the new one at age 0
+        s0, s1, s2, sy, say, q0, q1, q2, n = self._line
         s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
         say, sy = lam * (say + sy), lam * sy
         l2 = lam * lam
         q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
-        s0, sy, q0 = lam * s0 + 1.0, sy + x, q0 + 1.0
+        return [lam * s0, s1, s2, sy, say, q0, q1, q2, n]
+
+    def _follow_trend(self, x: np.ndarray, m: int) -> np.ndarray:
+        """Add frame ``x`` to the line; where the slope of a judged output is significant, its
+        level becomes the output. Returns the output."""
+        if self._line is None:
+            # ages a >= 0 of the frames (0: now); weights w = lam^a and their squares:
+            # sums of w, w a, w a^2 (the same for every output), w x, w a x; of w^2, w^2 a, w^2 a^2
+            self._line = [0.0, 0.0, 0.0, np.zeros_like(x), np.zeros_like(x), 0.0, 0.0, 0.0, 0]
+        # every frame one older (a -> a + 1), then the new one at age 0
+        s0, s1, s2, sy, say, q0, q1, q2, n = self._aged()
+        s0, sy, q0 = s0 + 1.0, sy + x, q0 + 1.0
         self._line = [s0, s1, s2, sy, say, q0, q1, q2, n + 1]
         det = s0 * s2 - s1 * s1
         if n + 1 < self.trend_min or det <= 0.0:

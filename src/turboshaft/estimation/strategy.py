@@ -222,12 +222,12 @@ class TrackingEstimation:
                     self.filter.restore(self._learned[-back])
                 self._learned.clear()
                 self._w_before, self._not_theirs = 1.0, 0.0     # every frame the filter holds is from before
-                if hasattr(self.filter, "forget_trend"):            # a line across the change is no drift
-                    self.filter.forget_trend()
+                self.filter.forget_trend()                          # a line across the change is no drift
             # a day that moves is the air's manoeuvre: the health is held, the model follows the day
             steady = not getattr(df, "moving", False)
         if steady:
-            self._learned.append(self.filter.state())
+            if self.tracks_day:                 # what a day found moving takes back
+                self._learned.append(self.filter.state())
             if self.refers_day:
                 self._S = S
                 alarms = getattr(self.filter, "alarms", 0)
@@ -238,8 +238,7 @@ class TrackingEstimation:
                 self._tracked = self.filter(y[:3])
         elif self.filter.y is not None:
             # held: time passes for the filter (a drift it follows goes on), nothing is learned
-            if hasattr(self.filter, "skip"):
-                self.filter.skip()
+            self.filter.skip()
             self._tracked = self._referred() if self.refers_day else np.array(self.filter.y, float)
         self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
         return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
