@@ -16,7 +16,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
-from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.maps import M_F3, M_F4, M_F5, T700Maps, map_at
+from turboshaft.engine.tables import table_value
+from turboshaft.jit import kernel
 
 
 @dataclass
@@ -34,11 +36,17 @@ class Bleeds:
 
 def bleeds(W2: float, wa2c: float, ngc: float, maps: T700Maps) -> Bleeds:
     """Bleed flows for inlet flow ``W2`` [kg/s], corrected flow ``wa2c`` [kg/s], speed ``ngc`` [%]."""
-    B1 = maps.seal_bleed(ngc)                     # Eq. (12)
-    B2 = maps.balance_bleed(wa2c)                 # Eq. (13)
-    B3 = maps.cooling_bleed(wa2c)                 # Eq. (14)
+    return Bleeds(*bleeds_kernel(float(W2), float(wa2c), float(ngc), maps.packed))
+
+
+@kernel
+def bleeds_kernel(W2, wa2c, ngc, maps):
+    """:func:`bleeds` compiled (``maps``: :attr:`T700Maps.packed`): the fields of :class:`Bleeds`."""
+    B1 = table_value(map_at(maps, M_F3), ngc)             # Eq. (12)
+    B2 = table_value(map_at(maps, M_F4), wa2c)            # Eq. (13)
+    B3 = table_value(map_at(maps, M_F5), wa2c)            # Eq. (14)
     W24 = W2 * (B1 + B2)                          # Eq. (15)
     W3bt = W2 * (B3 + k.K_B3)                     # Eq. (16)
     W31 = W2 - W24 - W3bt                         # Eqs. (17), (42) at equilibrium
     W43 = k.K_B1 * B3 * W2                        # Eq. (44)
-    return Bleeds(B1, B2, B3, W24, W3bt, W31, W43, W2 * B2 + (W3bt - W43), W2 * B1)
+    return B1, B2, B3, W24, W3bt, W31, W43, W2 * B2 + (W3bt - W43), W2 * B1

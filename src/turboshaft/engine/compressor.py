@@ -15,10 +15,12 @@ import math
 from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
-from turboshaft.engine.gas_model import REAL_GAS
+from turboshaft.engine.gas_model import REAL_GAS, S2, S3, gas_h, gas_T
 from turboshaft.engine.health import Health
-from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.maps import M_EXTRA, M_F1, M_F2, M_SURGE, T700Maps, compressor_flow, map_at
+from turboshaft.engine.tables import table_value
 from turboshaft.engine.units import P_STD, T_STD
+from turboshaft.jit import OK, envelope_error, kernel
 
 
 @dataclass
@@ -34,6 +36,7 @@ class CompressorResult:
     in_map: bool     # operating point inside the printed speed lines
 
 
+@kernel
 def corrected_speed_pct(Ng: float, T2: float) -> float:
     """NGc [% of 44700 rpm] for gas-generator speed ``Ng`` [rad/s] and inlet ``T2`` [K] (Eqs. 5-6)."""
     return 100.0 * Ng / math.sqrt(T2 / T_STD) / k.NG_RATED
@@ -43,24 +46,40 @@ def compressor(T2: float, p2: float, ngc: float, pr: float, health: Health, maps
                props=REAL_GAS) -> CompressorResult:
     """Compressor at inlet ``T2`` [K], ``p2`` [Pa], corrected speed ``ngc`` [%] and static
     pressure ratio ``pr`` = Ps3/P2 [1], enthalpies from ``props`` (:mod:`.gas_model`)."""
-    cmap = maps.compressor
-    wa2c_map, _ = cmap.flow(pr, ngc)
-    wa2c = wa2c_map * (1.0 + health.D_com)
+    *v, status = compressor_kernel(float(T2), float(p2), float(ngc), float(pr), health.values, maps.packed,
+                                   props.code)
+    if status != OK:
+        raise envelope_error(status, f"compressor at T2 {T2:.1f} K, NGc {ngc:.2f} %, Ps3/P2 {pr:.3f}")
+    return CompressorResult(*v)
+
+
+@kernel
+def compressor_kernel(T2, p2, ngc, pr, hl, maps, gas):
+    """:func:`compressor` compiled: ``hl`` the six health values (:attr:`Health.values`),
+    ``maps`` :attr:`T700Maps.packed`, ``gas`` the gas model's code; the result's fields, then
+    a status."""
+    wa2c_map, _, pr_end = compressor_flow(map_at(maps, M_F1), ngc, pr)
+    wa2c = wa2c_map * (1.0 + hl[0])
     W2 = wa2c * (p2 / P_STD) / math.sqrt(T2 / T_STD)                       # Eqs. (8)-(9)
-    T3_map = T2 * maps.temperature_ratio(pr)                                # Eq. (10)
-    h2 = props.h("2", T2)
-    h3_map = props.h("3", T3_map)
-    if health.D_com_eff:
-        h3 = h2 + (h3_map - h2) / (1.0 + health.D_com_eff)
-        T3 = props.T("3", h3, 0.0, T_guess=T3_map)
+    T3_map = T2 * table_value(map_at(maps, M_F2), pr)                               # Eq. (10)
+    h2, status = gas_h(gas, S2, T2, 0.0)
+    h3_map, s3 = gas_h(gas, S3, T3_map, 0.0)
+    status = status if status != OK else s3
+    if hl[1] != 0.0:
+        h3 = h2 + (h3_map - h2) / (1.0 + hl[1])
+        T3, s3 = gas_T(gas, S3, h3, 0.0, T3_map)
+        status = status if status != OK else s3
     else:
         h3, T3 = h3_map, T3_map
     ps3 = pr * p2
     p3 = ps3 / k.K_PS3                                                      # Eq. (4)
-    smc = cmap.surge_pressure_ratio(wa2c / (1.0 + health.D_com)) / pr - 1.0
-    return CompressorResult(wa2c, W2, T3, p3, ps3, h2, h3, smc, cmap.in_map(pr, ngc))
+    smc = table_value(map_at(maps, M_SURGE), wa2c / (1.0 + hl[0])) / pr - 1.0
+    extra = map_at(maps, M_EXTRA)
+    in_map = extra[3] <= ngc <= extra[4] and pr <= pr_end
+    return wa2c, W2, T3, p3, ps3, h2, h3, smc, in_map, status
 
 
+@kernel
 def compressor_power(W2: float, W24: float, h2: float, h3: float, h24: float) -> float:
     """Power absorbed [W]: the through-flow to station 3 and the stage-4 bleed (Eq. 39)."""
     return (W2 - W24) * (h3 - h2) + W24 * (h24 - h2)

@@ -135,9 +135,7 @@ class EngineTransient:
         """The two flow residuals solved for (Ps3/P2, P44/P41) at the given speeds, fuel flow and
         metal temperature; returns (front, back, residuals) and leaves the solution in ``_x``."""
         eng = self.engine
-        maps, tct41 = eng.maps, self.tct41
-        T41 = None if Tm is None else (
-            lambda T41ss, W41, ngc_: hs.gas_temperature(T41ss, Tm, hs.time_constants(maps, W41, ngc_, T41ss, tct41)))
+        T_metal, tct41 = (0.0, 0.0) if Tm is None else (Tm, self.tct41)
         x0 = self._x
         hist = self._history.get(slot) if slot is not None else None
         if hist is not None and len(hist) == 2:
@@ -147,14 +145,14 @@ class EngineTransient:
         fronts = {}
 
         def r_front(pr):
-            fronts[pr] = eng.front(cond, ngc, pr, wf, T41, health=self.health)
+            fronts[pr] = eng.front(cond, ngc, pr, wf, T_metal, tct41, health=self.health)
             return fronts[pr].r_gg_flow
 
         a = secant(r_front, float(x0[0]), self._slopes[0], 10.0, self.tol)
         if not a.success:
             raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
                                    f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[0]}: {a.message}")
-        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf, T41, health=self.health)
+        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf, T_metal, tct41, health=self.health)
         backs = {}
 
         def r_back(pr_gt):

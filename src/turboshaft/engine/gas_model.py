@@ -21,25 +21,35 @@ here, once.
 
 from __future__ import annotations
 
+import numpy as np
+
 from turboshaft.engine import constants as k
 from turboshaft.engine import units as u
-from turboshaft.engine.mixer import mix
+from turboshaft.engine.mixer import mix, mix_streams
+from turboshaft.jit import GAS_RANGE, OK, envelope_error, kernel
 from turboshaft.thermo import gas
 
 _B = u.BTU_PER_LBM          # J/kg per Btu/lbm
 _R = u.RANKINE              # K per degR
+
+#: the gas models as the compiled kernels name them
+REPORT, REAL = 0, 1
+#: the stations a component reads properties at, as the compiled kernels name them
+S2, S3, S41, S42, S44, S45 = range(6)
+STATIONS = {"2": S2, "3": S3, "41": S41, "42": S42, "44": S44, "45": S45}
 
 
 class RealGas:
     """Real-gas properties, fuel-air ratio included (the default)."""
 
     name = "real"
+    code = REAL
     combustor_efficiency_scale = k.COMBUSTOR_EFFICIENCY_SCALE
     station43_loss = k.STATION43_ENTHALPY_LOSS
 
     def h(self, station: str, T: float, far: float = 0.0) -> float:
         """Enthalpy [J/kg] at ``station`` and temperature ``T`` [K]."""
-        return gas.h(T, far)
+        return _checked(*gas_h(REAL, STATIONS[station], float(T), float(far)), station, T, far)
 
     def T(self, station: str, h: float, far: float = 0.0, T_guess: float | None = None) -> float:
         """Temperature [K] at ``station`` whose enthalpy is ``h`` [J/kg]."""
@@ -51,9 +61,7 @@ class RealGas:
         + WA24 (KQC1 H3 - H2): the bleed leaves with the enthalpy KQC1 H3 on the report's
         scale H3 = KH31 T3 + KH32; its temperature on that scale is placed on the real-gas
         curve."""
-        H3_report = k.K_H31 * T3 + k.K_H32
-        T24 = (k.K_QC1 * H3_report - k.K_H32) / k.K_H31
-        return gas.h(min(max(T24, T2), T3))
+        return _checked(*stage4_bleed(REAL, float(T2), float(T3), float(h2), float(h3)), "2.4", T3, 0.0)
 
     def mix43(self, W_gas: float, T_gas: float, h_gas: float, far_gas: float, W_air: float, T_air: float,
               T_guess: float | None = None) -> tuple[float, float, float]:
@@ -66,6 +74,7 @@ class ReportGas:
     """NASA TM-100991's station fits of enthalpy (Table A.1); no calibrated constant."""
 
     name = "report"
+    code = REPORT
     combustor_efficiency_scale = 1.0
     station43_loss = 0.0
 
@@ -77,29 +86,100 @@ class ReportGas:
     _T_OF_H = {"41": (3.322, 288.7), "42": (3.322, 288.7), "44": (3.519, 179.1), "45": (3.516, 172.3)}
 
     def h(self, station: str, T: float, far: float = 0.0) -> float:
-        if station in self._H_OF_T:
-            a, b = self._H_OF_T[station]
-            return (a * T / _R + b) * _B
-        c, d = self._T_OF_H[station]
-        return (T / _R - d) / c * _B
+        return report_h(STATIONS[station], float(T))
 
     def T(self, station: str, h: float, far: float = 0.0, T_guess: float | None = None) -> float:
-        if station in self._T_OF_H:
-            c, d = self._T_OF_H[station]
-            return (c * h / _B + d) * _R
-        a, b = self._H_OF_T[station]
-        return (h / _B - b) / a * _R
+        return report_T(STATIONS[station], float(h))
 
     def stage4_bleed(self, T2: float, T3: float, h2: float, h3: float) -> float:
         """KQC1 H3, Eq. (39) as printed."""
-        return k.K_QC1 * h3
+        return stage4_bleed(REPORT, float(T2), float(T3), float(h2), float(h3))[0]
 
     def mix43(self, W_gas: float, T_gas: float, h_gas: float, far_gas: float, W_air: float, T_air: float,
               T_guess: float | None = None) -> tuple[float, float, float]:
         """Eq. (29): H45 = KH45 H44, the cooling flow adding mass (Eq. 44); T45 from Eq. (30)."""
+        W, T, far, _ = mix43(REPORT, W_gas, T_gas, h_gas, far_gas, W_air, T_air, 0.0)
+        return W, T, far
+
+
+def _fits(table: dict) -> np.ndarray:
+    """A station fit table as the kernels read it: one row (slope, offset) per station code,
+    NaN where the station has no fit of that direction."""
+    out = np.full((len(STATIONS), 2), np.nan)
+    for name, fit in table.items():
+        out[STATIONS[name]] = fit
+    return out
+
+
+_FIT_H_OF_T, _FIT_T_OF_H = _fits(ReportGas._H_OF_T), _fits(ReportGas._T_OF_H)
+
+
+@kernel
+def report_h(st, T):
+    """The report's enthalpy [J/kg] at station code ``st`` and ``T`` [K] (Table A.1 fits)."""
+    a, b = _FIT_H_OF_T[st, 0], _FIT_H_OF_T[st, 1]
+    if a == a:        # the station has an H(T) fit
+        return (a * T / _R + b) * _B
+    c, d = _FIT_T_OF_H[st, 0], _FIT_T_OF_H[st, 1]
+    return (T / _R - d) / c * _B
+
+
+@kernel
+def report_T(st, h):
+    """The report's temperature [K] at station code ``st`` whose enthalpy is ``h`` [J/kg]."""
+    c, d = _FIT_T_OF_H[st, 0], _FIT_T_OF_H[st, 1]
+    if c == c:        # the station has a T(H) fit
+        return (c * h / _B + d) * _R
+    a, b = _FIT_H_OF_T[st, 0], _FIT_H_OF_T[st, 1]
+    return (h / _B - b) / a * _R
+
+
+@kernel
+def gas_h(model, st, T, far):
+    """(enthalpy [J/kg], status) of gas model ``model`` at station code ``st``, ``T`` [K], ``far`` [1]."""
+    if model == REPORT:
+        return report_h(st, T), OK
+    if not gas.state_valid(T, far):
+        return 0.0, GAS_RANGE
+    return gas.enthalpy(T, far), OK
+
+
+@kernel
+def gas_T(model, st, h, far, T_guess):
+    """(temperature [K], status) of gas model ``model`` at station code ``st`` with enthalpy
+    ``h`` [J/kg]; ``T_guess`` [K] starts the real gas's inversion (0: 1000 K)."""
+    if model == REPORT:
+        return report_T(st, h), OK
+    return gas.invert(True, h, far, T_guess if T_guess != 0.0 else 1000.0)
+
+
+@kernel
+def stage4_bleed(model, T2, T3, h2, h3):
+    """(enthalpy [J/kg] of the stage-4 bleed, status): :meth:`RealGas.stage4_bleed`,
+    :meth:`ReportGas.stage4_bleed`."""
+    if model == REPORT:
+        return k.K_QC1 * h3, OK
+    H3_report = k.K_H31 * T3 + k.K_H32
+    T24 = (k.K_QC1 * H3_report - k.K_H32) / k.K_H31
+    return gas_h(REAL, S3, min(max(T24, T2), T3), 0.0)
+
+
+@kernel
+def mix43(model, W_gas, T_gas, h_gas, far_gas, W_air, T_air, T_guess):
+    """(W, T, far, status) of the cooling re-entry ahead of the power turbine:
+    :meth:`RealGas.mix43`, :meth:`ReportGas.mix43`."""
+    if model == REPORT:
         air_gas = W_gas / (1.0 + far_gas)
         far = far_gas * air_gas / (air_gas + W_air) if W_air > 0.0 else far_gas
-        return W_gas + max(W_air, 0.0), self.T("44", k.K_H45 * h_gas), far
+        return W_gas + max(W_air, 0.0), report_T(S44, k.K_H45 * h_gas), far, OK
+    return mix_streams(W_gas, T_gas, far_gas, W_air, T_air, k.STATION43_ENTHALPY_LOSS, T_guess)
+
+
+def _checked(value: float, status: int, station: str, T: float, far: float) -> float:
+    if status != OK:
+        gas.check_state(T, far)
+        raise envelope_error(status, f"gas properties at station {station}")
+    return value
 
 
 REAL_GAS = RealGas()

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import cached_property
 
 NAMES = ("D_com", "D_com_eff", "D_gas_flow", "D_gas", "D_pow", "D_pow_eff")
 #: The three parameters the paper estimates.
@@ -58,6 +59,11 @@ class Health:
         if unknown:
             raise ValueError(f"unknown health parameter(s) {sorted(unknown)}; known: {', '.join(NAMES)}")
         return cls(**{k: float(v) for k, v in values.items()})
+
+    @cached_property
+    def values(self) -> tuple[float, ...]:
+        """The six values in the order of :data:`NAMES` (as the compiled kernels take them)."""
+        return tuple(float(getattr(self, n)) for n in NAMES)
 
     def as_dict(self) -> dict[str, float]:
         return {n: getattr(self, n) for n in NAMES}   # (dataclasses.asdict deep-copies: 40 us a call)

@@ -35,7 +35,9 @@ from typing import NamedTuple
 
 from turboshaft.engine import constants as k
 from turboshaft.engine import units as u
-from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.maps import M_HS, T700Maps, map_at
+from turboshaft.engine.tables import table_value
+from turboshaft.jit import kernel
 
 
 class HeatSinkTimes(NamedTuple):
@@ -59,13 +61,26 @@ def time_constants(maps: T700Maps, W41: float, ngc: float, T41: float, tct41: fl
         raise ValueError(f"the heat sink needs a positive turbine flow, got W41 = {W41!r} kg/s")
     if not T41 > 0.0:
         raise ValueError(f"the heat sink needs a positive gas temperature, got T41 = {T41!r} K")
-    return HeatSinkTimes(tct41 * math.sqrt(T41) / W41, maps.heat_sink(ngc) / (W41 / u.LBM))
+    return HeatSinkTimes(*times_kernel(maps.packed, float(W41), float(ngc), float(T41), float(tct41)))
+
+
+@kernel
+def times_kernel(maps, W41, ngc, T41, tct41):
+    """:func:`time_constants` compiled (``maps``: :attr:`T700Maps.packed`; positive W41 and
+    T41 assumed): (tau1, tau_c) [s]."""
+    return tct41 * math.sqrt(T41) / W41, table_value(map_at(maps, M_HS), ngc) / (W41 / u.LBM)
+
+
+@kernel
+def gas_temperature_kernel(T41ss, T_metal, tau1, tau_c):
+    """:func:`gas_temperature` compiled, from the time constants [s]."""
+    return (tau1 * T41ss + tau_c * T_metal) / (tau1 + tau_c)
 
 
 def gas_temperature(T41ss: float, T_metal: float, times: HeatSinkTimes) -> float:
     """Gas temperature T41 [K] entering the turbine, from the combustor's ``T41ss`` [K] and the
     metal temperature ``T_metal`` [K] (Eqs. 48-49 with dT_m/dt eliminated)."""
-    return (times.tau1 * T41ss + times.tau_c * T_metal) / times.tau2
+    return gas_temperature_kernel(float(T41ss), float(T_metal), times.tau1, times.tau_c)
 
 
 def metal_rate(T41: float, T_metal: float, times: HeatSinkTimes) -> float:

@@ -16,12 +16,15 @@ import csv
 import io
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from importlib import resources
 
+import numpy as np
+
 from turboshaft.engine import units as u
-from turboshaft.engine.tables import MultiTable1D, Table1D, hermite, pchip_slopes
+from turboshaft.engine.tables import MultiTable1D, Table1D, hermite_at, multi_value, pchip_slopes_into, table_value
 from turboshaft.errors import EnvelopeError
+from turboshaft.jit import OK, REVERSE_FLOW, kernel
 
 
 def _read_csv(name: str) -> list[dict[str, str]]:
@@ -109,25 +112,21 @@ class CompressorMap:
             out[n] = line
         return out
 
-    @lru_cache(maxsize=64)
-    def _line(self, ngc: float) -> tuple[list[float], list[float], list[float]]:
-        v = self._points(ngc)
-        pr, w = v[:7], v[7:]
-        for k in range(1, 7):  # keep the line's abscissae increasing even far outside the map
-            if pr[k] <= pr[k - 1]:
-                pr[k] = pr[k - 1] + 1e-6
-        return pr, w, pchip_slopes(pr, w)
+    def _line(self, ngc: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        pr, w, d = np.empty(7), np.empty(7), np.empty(7)
+        speed_line(self._points.packed, float(ngc), pr, w, d)
+        return pr, w, d
 
     def knee(self, ngc: float) -> tuple[float, float]:
         """(Ps3/P2 [1], WA2c [kg/s]) of the speed line's knee (point k = 1) at ``ngc`` [%]: where
         the steady operating line runs, a cold start's compressor guess."""
         x, w, _ = self._line(ngc)
-        return x[1], w[1]
+        return float(x[1]), float(w[1])
 
     def flow(self, pr: float, ngc: float) -> tuple[float, float]:
         """Corrected flow [kg/s] and its slope d WA2c / d(Ps3/P2) at (pr, ngc [%])."""
-        x, y, d = self._line(ngc)
-        return hermite(x, y, d, pr)
+        w, slope, _ = compressor_flow(self._points.packed, float(ngc), float(pr))
+        return w, slope
 
     def surge_pressure_ratio(self, wa2c: float) -> float:
         """Ps3/P2 of the surge line at corrected flow ``wa2c`` [kg/s]."""
@@ -136,6 +135,31 @@ class CompressorMap:
     def in_map(self, pr: float, ngc: float) -> bool:
         x, _, _ = self._line(ngc)
         return self.ngc_range[0] <= ngc <= self.ngc_range[1] and pr <= x[-1]
+
+
+@kernel
+def speed_line(points, ngc, pr, w, d):
+    """The f1 speed line at ``ngc`` [%] from the packed speed-line points: its 7 pressure ratios
+    into ``pr`` (kept increasing even far outside the map), flows [kg/s] into ``w``, PCHIP slopes
+    into ``d``."""
+    v = np.empty(14)
+    multi_value(points, ngc, v)
+    for k in range(7):
+        pr[k] = v[k]
+        w[k] = v[7 + k]
+    for k in range(1, 7):
+        if pr[k] <= pr[k - 1]:
+            pr[k] = pr[k - 1] + 1e-6
+    pchip_slopes_into(pr, w, d)
+
+
+@kernel
+def compressor_flow(points, ngc, pr):
+    """(WA2c [kg/s], d WA2c / d(Ps3/P2), the printed line's end Ps3/P2) at (pr, ngc [%])."""
+    x, w, d = np.empty(7), np.empty(7), np.empty(7)
+    speed_line(points, ngc, x, w, d)
+    val, slope = hermite_at(x, w, d, pr)
+    return val, slope, x[6]
 
 
 class PowerTurbineFlow:
@@ -179,13 +203,14 @@ class PowerTurbineFlow:
         self.m = m
         self.C = y1 / math.sqrt(1.0 - x1 ** m)
         self._x1 = x1
+        #: [C, m, end of the printed range] for the compiled kernels
+        self.params = np.array([self.C, self.m, x1])
 
     def __call__(self, x: float) -> float:
-        if x <= self._x1:
-            return self.table(x)
-        if x >= 1.0:
+        value, status = pt_flow_value(self.table.packed, self.params, float(x))
+        if status != OK:
             raise EnvelopeError(f"power turbine at Ps9/P45 = {x:.4f}: no forward flow at or above 1")
-        return self.C * math.sqrt(1.0 - x ** self.m)
+        return value
 
     def derivative(self, x: float) -> float:
         if x <= self._x1:
@@ -198,6 +223,17 @@ class PowerTurbineFlow:
     @property
     def x(self):
         return self.table.x
+
+
+@kernel
+def pt_flow_value(table, params, x):
+    """(W45c [kg/(s Pa)], status) at Ps9/P45 = ``x`` from f9's packed table and the nozzle
+    law's [C, m, x1] (:class:`PowerTurbineFlow`); status REVERSE_FLOW at x >= 1."""
+    if x <= params[2]:
+        return table_value(table, x), OK
+    if x >= 1.0:
+        return 0.0, REVERSE_FLOW
+    return params[0] * math.sqrt(1.0 - x ** params[1]), OK
 
 
 @dataclass(frozen=True)
@@ -215,6 +251,31 @@ class T700Maps:
     pt_flow: PowerTurbineFlow       # f9: W45c [kg/(s Pa)] vs Ps9/P45 [1]; W45 = W45c P45 / sqrt(theta45)
     exhaust_loss: Table1D           # f10: P49/Ps9 [1] vs NGc [%]
     heat_sink: Table1D              # f_hs: T41sgn [1] vs NGc [%]
+
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """Every map in one array, as the compiled kernels read it (one argument, cheap to pass
+        from Python): 13 offsets, then each map's packed array; :func:`map_at` finds map
+        ``M_*`` in it."""
+        c = self.compressor
+        extra = np.array([*self.pt_flow.params, *c.ngc_range])
+        parts = (c._points.packed, c._surge.packed, self.temperature_ratio.packed, self.seal_bleed.packed,
+                 self.balance_bleed.packed, self.cooling_bleed.packed, self.combustor_efficiency.packed,
+                 self.gg_turbine_energy.packed, self.pt_energy.packed, self.pt_flow.table.packed,
+                 self.exhaust_loss.packed, self.heat_sink.packed, extra)
+        offsets = np.cumsum([len(parts)] + [len(a) for a in parts[:-1]])
+        return np.concatenate([offsets.astype(float), *parts])
+
+
+#: where each map sits in :attr:`T700Maps.packed`; M_EXTRA holds [C, m, x1] of f9's nozzle
+#: law and the printed f1 speed range (lowest, highest NGc %)
+(M_F1, M_SURGE, M_F2, M_F3, M_F4, M_F5, M_F6, M_F7, M_F8, M_F9, M_F10, M_HS, M_EXTRA) = range(13)
+
+
+@kernel
+def map_at(maps, i):
+    """Map ``i`` (an ``M_*`` constant) of :attr:`T700Maps.packed`: a view, no copy."""
+    return maps[int(maps[i]):]
 
 
 #: how the maps are read between their printed points, by default: "bridged" (see

@@ -12,7 +12,23 @@ energy: W h(T, far_mix) = (1 - loss) [W_gas h(T_gas, far_gas) + W_air h(T_air, 0
 
 from __future__ import annotations
 
+from turboshaft.jit import GAS_RANGE, OK, envelope_error, kernel
 from turboshaft.thermo import gas
+
+
+@kernel
+def mix_streams(W_gas, T_gas, far_gas, W_air, T_air, loss, T_guess):
+    """:func:`mix` as a compiled kernel: (W, T, far, status); ``T_guess`` 0 for none."""
+    if W_air <= 0.0:
+        return W_gas, T_gas, far_gas, OK
+    air_gas = W_gas / (1.0 + far_gas)
+    far = far_gas * air_gas / (air_gas + W_air)
+    W = W_gas + W_air
+    if not (gas.state_valid(T_gas, far_gas) and gas.state_valid(T_air, 0.0)):
+        return W, T_gas, far, GAS_RANGE
+    h = (1.0 - loss) * (W_gas * gas.enthalpy(T_gas, far_gas) + W_air * gas.enthalpy(T_air, 0.0)) / W
+    T, status = gas.invert(True, h, far, T_guess if T_guess != 0.0 else (W_gas * T_gas + W_air * T_air) / W)
+    return W, T, far, status
 
 
 def mix(W_gas: float, T_gas: float, far_gas: float, W_air: float, T_air: float,
@@ -20,11 +36,12 @@ def mix(W_gas: float, T_gas: float, far_gas: float, W_air: float, T_air: float,
     """Mix gas (``W_gas`` [kg/s], ``T_gas`` [K], ``far_gas`` [1]) with air (``W_air`` [kg/s],
     ``T_air`` [K]), losing the fraction ``loss`` [1] of the sensible enthalpy; return
     (W [kg/s], T [K], far [1]) of the mixed stream."""
-    if W_air <= 0.0:
-        return W_gas, T_gas, far_gas
-    air_gas = W_gas / (1.0 + far_gas)
-    far = far_gas * air_gas / (air_gas + W_air)
-    W = W_gas + W_air
-    h = (1.0 - loss) * (W_gas * gas.h(T_gas, far_gas) + W_air * gas.h(T_air)) / W
-    return W, gas.T_from_h(h, far, T_guess=T_guess or (W_gas * T_gas + W_air * T_air) / W), far
+    W, T, far, status = mix_streams(float(W_gas), float(T_gas), float(far_gas), float(W_air), float(T_air),
+                                    float(loss), float(T_guess or 0.0))
+    if status == GAS_RANGE:
+        gas.check_state(T_gas, far_gas)
+        gas.check_state(T_air, 0.0)
+    if status != OK:
+        raise envelope_error(status, f"mixing {W_gas:.4g} kg/s at {T_gas:.1f} K with {W_air:.4g} kg/s at {T_air:.1f} K")
+    return W, T, far
 

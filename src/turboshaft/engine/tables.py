@@ -13,15 +13,20 @@ PCHIP bows more than :data:`BOW` of the table's range away from the straight seg
 printed figure is straight there, and PCHIP, matching the steep dense side's slope, bows away
 from it), joined C1 to its neighbours within :data:`BLEND` of the gap. Outside the bridged gaps
 "bridged" is "pchip" to the last bit.
+
+Every reading is evaluated by the compiled kernels at the end of this module, on a table
+packed into one array (:attr:`Table1D.packed`): the engine's compiled pass reads the same
+arrays, so the Python interface and the pass share one implementation.
 """
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from collections.abc import Sequence
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
+
+from turboshaft.jit import kernel
 
 #: a gap between printed points this many times the median spacing is bridged straight
 GAP_FACTOR = 4.0
@@ -126,6 +131,10 @@ class Table1D:
         self._lo, self._hi = float(x[0]), float(x[-1])
         self._ylo, self._yhi = float(y[0]), float(y[-1])
         self._dlo, self._dhi = (d_lo, d_hi) if extrapolate == "linear" else (0.0, 0.0)
+        #: the table as one array for the compiled kernels: [n, lo, hi, y(lo), y(hi), slope
+        #: beyond lo, slope beyond hi, the n + 1 breakpoints, the n segments' cubic coefficients]
+        self.packed = np.array([len(coeffs), self._lo, self._hi, self._ylo, self._yhi, self._dlo, self._dhi,
+                                *xs, *(v for c in coeffs for v in c)], dtype=float)
 
     @property
     def domain(self) -> tuple[float, float]:
@@ -135,24 +144,10 @@ class Table1D:
         return self._lo <= x <= self._hi
 
     def __call__(self, x: float) -> float:
-        if x <= self._lo:
-            return self._ylo + self._dlo * (x - self._lo)
-        if x >= self._hi:
-            return self._yhi + self._dhi * (x - self._hi)
-        i = bisect_right(self._xs, x) - 1
-        a, b, c, d = self._c[i]
-        t = x - self._xs[i]
-        return ((a * t + b) * t + c) * t + d
+        return table_value(self.packed, float(x))
 
     def derivative(self, x: float) -> float:
-        if x <= self._lo:
-            return self._dlo
-        if x >= self._hi:
-            return self._dhi
-        i = bisect_right(self._xs, x) - 1
-        a, b, c, _ = self._c[i]
-        t = x - self._xs[i]
-        return (3.0 * a * t + 2.0 * b) * t + c
+        return table_slope(self.packed, float(x))
 
     def __repr__(self) -> str:
         return (f"Table1D({self.name}: {len(self.x)} points, x in [{self._lo:g}, {self._hi:g}] {self.x_unit}, "
@@ -169,51 +164,146 @@ class MultiTable1D:
         bridge = np.any([bowed_gaps(x, col) for col in columns], axis=0) if kind == "bridged" else None
         self.tables = [Table1D(x, col, f"{name}[{j}]", "", "", kind=kind, bridge=bridge)
                        for j, col in enumerate(columns)]
-        self._xs = self.tables[0]._xs
-        self._c = list(zip(*[t._c for t in self.tables]))     # per segment: one tuple per column
-        self._lo, self._hi = self._xs[0], self._xs[-1]
-        self._ends_lo = [(t._ylo, t._dlo) for t in self.tables]
-        self._ends_hi = [(t._yhi, t._dhi) for t in self.tables]
+        t0 = self.tables[0]
+        self._lo, self._hi = t0._lo, t0._hi
+        #: all columns as one array for the compiled kernels: [n, columns, lo, hi, per column
+        #: y(lo), slope beyond lo, y(hi), slope beyond hi, the n + 1 breakpoints, per segment
+        #: and column the cubic's coefficients]
+        self.packed = np.array(
+            [len(t0._c), len(self.tables), self._lo, self._hi, *(v for t in self.tables for v in (t._ylo, t._dlo)),
+             *(v for t in self.tables for v in (t._yhi, t._dhi)), *t0._xs,
+             *(v for i in range(len(t0._c)) for t in self.tables for v in t._c[i])], dtype=float)
 
     def __call__(self, x: float) -> list[float]:
-        if x <= self._lo:
-            return [y + d * (x - self._lo) for y, d in self._ends_lo]
-        if x >= self._hi:
-            return [y + d * (x - self._hi) for y, d in self._ends_hi]
-        i = bisect_right(self._xs, x) - 1
-        t = x - self._xs[i]
-        return [((a * t + b) * t + c) * t + d for a, b, c, d in self._c[i]]
+        out = np.empty(len(self.tables))
+        multi_value(self.packed, float(x), out)
+        return out.tolist()
 
 
 def pchip_slopes(x: Sequence[float], y: Sequence[float]) -> list[float]:
-    """Fritsch-Carlson (PCHIP) slopes at the points, in pure Python (small runtime lines)."""
+    """Fritsch-Carlson (PCHIP) slopes at the points (small runtime lines)."""
+    d = np.empty(len(x))
+    pchip_slopes_into(np.asarray(x, float), np.asarray(y, float), d)
+    return d.tolist()
+
+
+def hermite(x: Sequence[float], y: Sequence[float], d: Sequence[float], xq: float) -> tuple[float, float]:
+    """Value and slope of the cubic Hermite interpolant at ``xq`` (linear beyond the ends)."""
+    return hermite_at(np.asarray(x, float), np.asarray(y, float), np.asarray(d, float), float(xq))
+
+
+# --- the compiled kernels --------------------------------------------------------------------
+_HEAD = 7      # Table1D.packed: n, lo, hi, y(lo), y(hi), slope beyond lo, slope beyond hi
+
+
+@kernel
+def _segment(p, off, n, x):
+    """The segment i of breakpoints p[off:off + n + 1] with p[off + i] <= x < p[off + i + 1]
+    (x strictly inside; the last of equal breakpoints, as bisect_right - 1)."""
+    a, b = 0, n
+    while b - a > 1:
+        m = (a + b) // 2
+        if p[off + m] <= x:
+            a = m
+        else:
+            b = m
+    return a
+
+
+@kernel
+def table_value(p, x):
+    """A :class:`Table1D` reading at ``x`` from its packed array ``p``."""
+    if x <= p[1]:
+        return p[3] + p[5] * (x - p[1])
+    if x >= p[2]:
+        return p[4] + p[6] * (x - p[2])
+    n = int(p[0])
+    i = _segment(p, _HEAD, n, x)
+    j = _HEAD + n + 1 + 4 * i
+    t = x - p[_HEAD + i]
+    return ((p[j] * t + p[j + 1]) * t + p[j + 2]) * t + p[j + 3]
+
+
+@kernel
+def table_slope(p, x):
+    """A :class:`Table1D`'s slope at ``x`` from its packed array ``p``."""
+    if x <= p[1]:
+        return p[5]
+    if x >= p[2]:
+        return p[6]
+    n = int(p[0])
+    i = _segment(p, _HEAD, n, x)
+    j = _HEAD + n + 1 + 4 * i
+    t = x - p[_HEAD + i]
+    return (3.0 * p[j] * t + 2.0 * p[j + 1]) * t + p[j + 2]
+
+
+@kernel
+def table_in_range(p, x):
+    return p[1] <= x <= p[2]
+
+
+@kernel
+def multi_value(p, x, out):
+    """A :class:`MultiTable1D` reading at ``x`` from its packed array ``p``, into ``out``."""
+    n, m, lo, hi = int(p[0]), int(p[1]), p[2], p[3]
+    if x <= lo:
+        for k in range(m):
+            out[k] = p[4 + 2 * k] + p[5 + 2 * k] * (x - lo)
+        return
+    if x >= hi:
+        for k in range(m):
+            out[k] = p[4 + 2 * m + 2 * k] + p[5 + 2 * m + 2 * k] * (x - hi)
+        return
+    xs = 4 + 4 * m
+    i = _segment(p, xs, n, x)
+    t = x - p[xs + i]
+    j = xs + n + 1 + 4 * m * i
+    for k in range(m):
+        a, b, c, d = p[j], p[j + 1], p[j + 2], p[j + 3]
+        out[k] = ((a * t + b) * t + c) * t + d
+        j += 4
+
+
+@kernel
+def pchip_slopes_into(x, y, d):
+    """Fritsch-Carlson (PCHIP) slopes of the points (x, y) into ``d``."""
     n = len(x)
-    h = [x[i + 1] - x[i] for i in range(n - 1)]
-    delta = [(y[i + 1] - y[i]) / h[i] for i in range(n - 1)]
-    d = [0.0] * n
+    for i in range(n):
+        d[i] = 0.0
     for i in range(1, n - 1):
-        if delta[i - 1] * delta[i] > 0.0:
-            w1 = 2.0 * h[i] + h[i - 1]
-            w2 = h[i] + 2.0 * h[i - 1]
-            d[i] = (w1 + w2) / (w1 / delta[i - 1] + w2 / delta[i])
-    for end, (hh0, hh1, d0, d1) in ((0, (h[0], h[1], delta[0], delta[1])),
-                                    (n - 1, (h[-1], h[-2], delta[-1], delta[-2]))):
+        dl = (y[i] - y[i - 1]) / (x[i] - x[i - 1])
+        dr = (y[i + 1] - y[i]) / (x[i + 1] - x[i])
+        if dl * dr > 0.0:
+            h0, h1 = x[i] - x[i - 1], x[i + 1] - x[i]
+            w1 = 2.0 * h1 + h0
+            w2 = h1 + 2.0 * h0
+            d[i] = (w1 + w2) / (w1 / dl + w2 / dr)
+    for end in range(2):
+        if end == 0:
+            hh0, hh1 = x[1] - x[0], x[2] - x[1]
+            d0, d1 = (y[1] - y[0]) / hh0, (y[2] - y[1]) / hh1
+        else:
+            hh0, hh1 = x[n - 1] - x[n - 2], x[n - 2] - x[n - 3]
+            d0, d1 = (y[n - 1] - y[n - 2]) / hh0, (y[n - 2] - y[n - 3]) / hh1
         s = ((2.0 * hh0 + hh1) * d0 - hh0 * d1) / (hh0 + hh1)
         if s * d0 <= 0.0:
             s = 0.0
         elif d0 * d1 <= 0.0 and abs(s) > abs(3.0 * d0):
             s = 3.0 * d0
-        d[end] = s
-    return d
+        d[0 if end == 0 else n - 1] = s
 
 
-def hermite(x: Sequence[float], y: Sequence[float], d: Sequence[float], xq: float) -> tuple[float, float]:
-    """Value and slope of the cubic Hermite interpolant at ``xq`` (linear beyond the ends)."""
+@kernel
+def hermite_at(x, y, d, xq):
+    """Value and slope of the cubic Hermite interpolant through (x, y, slopes d) at ``xq``
+    (linear beyond the ends)."""
+    n = len(x)
     if xq <= x[0]:
         return y[0] + d[0] * (xq - x[0]), d[0]
-    if xq >= x[-1]:
-        return y[-1] + d[-1] * (xq - x[-1]), d[-1]
-    i = bisect_right(x, xq) - 1
+    if xq >= x[n - 1]:
+        return y[n - 1] + d[n - 1] * (xq - x[n - 1]), d[n - 1]
+    i = _segment(x, 0, n - 1, xq)
     h = x[i + 1] - x[i]
     t = (xq - x[i]) / h
     t2, t3 = t * t, t * t * t

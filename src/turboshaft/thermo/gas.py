@@ -23,6 +23,7 @@ import math
 from functools import lru_cache
 
 from turboshaft.errors import EnvelopeError
+from turboshaft.jit import GAS_INVERSION, GAS_RANGE, OK, kernel
 from turboshaft.thermo.species_data import (
     AIR_MOLE_FRACTIONS,
     FUEL_C,
@@ -73,38 +74,60 @@ R_AIR = R_UNIVERSAL * sum(_N_AIR.values())       # J/(kg K)
 _R_FUEL = R_UNIVERSAL * sum(_N_FUEL.values())
 
 
+@kernel
 def _cp_poly(c, T):
     return c[0] + T * (c[1] + T * (c[2] + T * (c[3] + T * c[4])))
 
 
+@kernel
 def _h_poly(c, T):
     return T * (c[0] + T * (c[1] / 2 + T * (c[2] / 3 + T * (c[3] / 4 + T * c[4] / 5)))) + c[5]
 
 
+@kernel
 def _s_poly(c, T):
     return c[0] * math.log(T) + T * (c[1] + T * (c[2] / 2 + T * (c[3] / 3 + T * c[4] / 4))) + c[6]
 
 
 # Every mass-specific property is linear in w = far / (1 + far): p = p_air + w (p_fuel - p_air).
+_A_LO, _A_HI = _C_AIR
 _D_LO = tuple(f - a for a, f in zip(_C_AIR[0], _C_FUEL[0]))
 _D_HI = tuple(f - a for a, f in zip(_C_AIR[1], _C_FUEL[1]))
+
+
+@kernel
+def mixture_coefficients(far):
+    """Mass-specific NASA coefficients of the mixture at ``far`` for both ranges (7 each) and
+    its enthalpy at T_REF (a compiled kernel: the engine's passes call it)."""
+    w = far / (1.0 + far)
+    a, d = _A_LO, _D_LO
+    lo = (a[0] + w * d[0], a[1] + w * d[1], a[2] + w * d[2], a[3] + w * d[3], a[4] + w * d[4], a[5] + w * d[5],
+          a[6] + w * d[6])
+    a, d = _A_HI, _D_HI
+    hi = (a[0] + w * d[0], a[1] + w * d[1], a[2] + w * d[2], a[3] + w * d[3], a[4] + w * d[4], a[5] + w * d[5],
+          a[6] + w * d[6])
+    return lo, hi, _h_poly(lo, T_REF)
+
+
+@kernel
+def _enthalpy_coefficients(c, ref):
+    """The enthalpy polynomial of one range with its divisions done: (a1, a2/2, a3/3, a4/4,
+    a5/5, a6 - h_ref)."""
+    return c[0], c[1] / 2, c[2] / 3, c[3] / 4, c[4] / 5, c[5] - ref
 
 
 @lru_cache(maxsize=256)
 def _mixture(far: float) -> tuple[tuple[float, ...], tuple[float, ...], float, tuple[float, ...], tuple[float, ...]]:
     """Mass-specific coefficients of the mixture at ``far`` for both ranges, its enthalpy at
-    T_REF, and for both ranges the enthalpy polynomial with its divisions done, (a1, a2/2,
-    a3/3, a4/4, a5/5, a6 - h_ref) (cached: the engine's solvers revisit fuel-air ratios)."""
-    w = far / (1.0 + far)
-    a, d = _C_AIR[0], _D_LO
-    lo = (a[0] + w * d[0], a[1] + w * d[1], a[2] + w * d[2], a[3] + w * d[3], a[4] + w * d[4], a[5] + w * d[5],
-          a[6] + w * d[6])
-    a, d = _C_AIR[1], _D_HI
-    hi = (a[0] + w * d[0], a[1] + w * d[1], a[2] + w * d[2], a[3] + w * d[3], a[4] + w * d[4], a[5] + w * d[5],
-          a[6] + w * d[6])
-    ref = _h_poly(lo, T_REF)
-    return (lo, hi, ref, (lo[0], lo[1] / 2, lo[2] / 3, lo[3] / 4, lo[4] / 5, lo[5] - ref),
-            (hi[0], hi[1] / 2, hi[2] / 3, hi[3] / 4, hi[4] / 5, hi[5] - ref))
+    T_REF, and for both ranges the enthalpy polynomial with its divisions done (cached)."""
+    lo, hi, ref = mixture_coefficients(far)
+    return lo, hi, ref, _enthalpy_coefficients(lo, ref), _enthalpy_coefficients(hi, ref)
+
+
+@kernel
+def state_valid(T, far):
+    """200 K <= T <= 2200 K and 0 <= far <= stoichiometric (a compiled kernel)."""
+    return T_MIN <= T <= T_MAX and 0.0 <= far <= FAR_STOICH
 
 
 def check_state(T: float, far: float) -> None:
@@ -127,11 +150,19 @@ def cp(T: float, far: float = 0.0) -> float:
     return _cp_poly(lo if T < T_MID else hi, T)
 
 
+@kernel
+def enthalpy(T, far):
+    """Sensible enthalpy [J/kg] at ``T`` [K] and ``far`` [1], unchecked (a compiled kernel:
+    the caller checks :func:`state_valid`)."""
+    lo, hi, ref = mixture_coefficients(far)
+    b = _enthalpy_coefficients(lo if T < T_MID else hi, ref)
+    return T * (b[0] + T * (b[1] + T * (b[2] + T * (b[3] + T * b[4])))) + b[5]
+
+
 def h(T: float, far: float = 0.0) -> float:
     """Sensible specific enthalpy [J/kg] relative to 298.15 K, at ``T`` [K]."""
     check_state(T, far)
-    b = _mixture(far)[3 if T < T_MID else 4]
-    return T * (b[0] + T * (b[1] + T * (b[2] + T * (b[3] + T * b[4])))) + b[5]
+    return enthalpy(T, far)
 
 
 def phi(T: float, far: float = 0.0) -> float:
@@ -147,13 +178,17 @@ def gamma(T: float, far: float = 0.0) -> float:
     return c / (c - R(far))
 
 
-def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
-    """Newton on h(T) = target (slope cp) or phi(T) = target (slope cp/T), to 1e-12 relative."""
+@kernel
+def invert(by_h, target, far, T_guess):
+    """Newton on h(T) = target (slope cp; ``by_h``) or phi(T) = target (slope cp/T), to 1e-12
+    relative: (T [K], status) with status :data:`~turboshaft.jit.OK`,
+    :data:`~turboshaft.jit.GAS_RANGE` (``far`` outside the range) or
+    :data:`~turboshaft.jit.GAS_INVERSION` (no temperature in the range)."""
     if not 0.0 <= far <= FAR_STOICH:
-        check_state(T_MIN, far)
-    lo, hi, ref, hlo, hhi = _mixture(far)
+        return T_MIN, GAS_RANGE
+    lo, hi, ref = mixture_coefficients(far)
+    hlo, hhi = _enthalpy_coefficients(lo, ref), _enthalpy_coefficients(hi, ref)
     T = T_MIN if T_guess < T_MIN else (T_MAX if T_guess > T_MAX else T_guess)
-    by_h = kind == "h"
     for _ in range(30):
         if T < T_MID:
             c, b = lo, hlo
@@ -170,10 +205,19 @@ def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
         # Newton converges quadratically (error ~ (cp'/2cp) dT^2 with cp'/cp < 1e-3 /K): once a
         # step is below 1e-6 T (0.002 K at 2000 K) the new iterate is within 1e-12 of the root
         if abs(T_new - T) < 1e-6 * T:
-            return T_new
+            return T_new, OK
         T = T_new
-    raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {kind} = {float(target):.6g} "
-                        f"at fuel-air ratio {float(far):.5f}")
+    return T, GAS_INVERSION
+
+
+def _invert(kind: str, target: float, far: float, T_guess: float) -> float:
+    T, status = invert(kind == "h", float(target), float(far), float(T_guess))
+    if status == GAS_RANGE:
+        check_state(T_MIN, far)
+    if status != OK:
+        raise EnvelopeError(f"no temperature in {T_MIN:.0f}-{T_MAX:.0f} K gives {kind} = {float(target):.6g} "
+                            f"at fuel-air ratio {float(far):.5f}")
+    return T
 
 
 def T_from_h(h_target: float, far: float = 0.0, T_guess: float = 1000.0) -> float:
