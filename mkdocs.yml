@@ -72,6 +72,7 @@ nav:
       - The fuel match: design/fuel-match.md
       - The quasi-steady guard: design/quasi-steady.md
       - Sensor validation: design/sensor-validation.md
+      - The compiled core: design/compiled-core.md
   - API reference:
       - Engine: api/engine.md
       - Plant and scenarios: api/plant.md

@@ -5,7 +5,7 @@ import pytest
 
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
-from turboshaft.engine.solver import fd_jacobian
+from turboshaft.engine.matching import TRIM_BY_POWER
 from turboshaft.errors import ConvergenceError, EnvelopeError
 
 
@@ -16,7 +16,9 @@ def test_jacobian_matches_central_differences():
     x = eng.solver.last_x
     fun = lambda z: eng.gas_path(cond, *z, 100.0, 450e3, full=False).residual  # noqa: E731
     typical = np.array([90.0, 10.0, 0.25, 0.05])
-    J, _ = fd_jacobian(fun, x, fun(x), 1e-6 * typical)
+    # the compiled solve's forward differences (TRIM_BY_POWER: all four free, the load's residual)
+    r, J = eng.jacobian(TRIM_BY_POWER, cond, {}, x, 100.0, load_power=450e3)
+    assert np.allclose(r, fun(x), rtol=0, atol=1e-15)
     Jc = np.empty_like(J)
     for j in range(4):
         h = np.zeros(4)

@@ -14,7 +14,6 @@ from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.matching import TRANSIENT_STEP
-from turboshaft.engine.solver import newton
 from turboshaft.estimation.fuel import FUEL_STEP, MAX_OFFSET, fuel_sensitivity, match_fuel, sensitivity
 from turboshaft.estimation.interface import HealthEstimator
 from turboshaft.signals import RESIDUAL_CHANNELS
@@ -27,8 +26,8 @@ HEALTH = Health(D_com=-0.01, D_gas=-0.015, D_pow=0.01)
 def _at_fuel(eng, cond, st, wf, health):
     """The engine at the speeds of ``st`` burning ``wf`` [kg/s]: the two flow balances solved
     directly (Newton from a cold start at the trim's pressures), the power balance let go."""
-    fun = eng.residuals(TRANSIENT_STEP, cond, {"NGc": st.NGc, "Wf": wf}, st.Np, health=health)
-    res = newton(fun, np.array([st.ps3 / st.p2, st.p44 / st.p41]), TRANSIENT_STEP.typical, tol=1e-11)
+    res = eng.solve(TRANSIENT_STEP, cond, {"NGc": st.NGc, "Wf": wf}, [st.ps3 / st.p2, st.p44 / st.p41], st.Np,
+                    health=health, tol=1e-11)
     assert res.success
     return eng.gas_path(cond, st.NGc, res.x[0], res.x[1], wf, st.Np, health=health).state
 

@@ -16,8 +16,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
-from turboshaft.engine.maps import M_F3, M_F4, M_F5, T700Maps, map_at
-from turboshaft.engine.tables import table_value
+from turboshaft.engine.map_kernels import M_F3, M_F4, M_F5, map_at
+from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.table_kernels import table_value
 from turboshaft.jit import kernel
 
 

@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 from turboshaft.engine import constants as k
 from turboshaft.engine.gas_model import REAL, REAL_GAS, S41, gas_T
-from turboshaft.engine.maps import M_F6, T700Maps, map_at
-from turboshaft.engine.tables import table_value
+from turboshaft.engine.map_kernels import M_F6, map_at
+from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.table_kernels import table_value
 from turboshaft.errors import EnvelopeError
 from turboshaft.jit import COMBUSTOR_FLOW, COMBUSTOR_LOSS, FUEL_AIR, OK, envelope_error, kernel
 from turboshaft.thermo import gas

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from turboshaft.engine import constants as k
 from turboshaft.engine.gas_model import REAL_GAS, S2, S3, gas_h, gas_T
 from turboshaft.engine.health import Health
-from turboshaft.engine.maps import M_EXTRA, M_F1, M_F2, M_SURGE, T700Maps, compressor_flow, map_at
-from turboshaft.engine.tables import table_value
+from turboshaft.engine.map_kernels import M_EXTRA, M_F1, M_F2, M_SURGE, compressor_flow, map_at
+from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.table_kernels import table_value
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.jit import OK, envelope_error, kernel
 

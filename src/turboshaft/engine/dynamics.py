@@ -38,10 +38,12 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.integrate import METHODS
 from turboshaft.engine.matching import TRANSIENT_STEP
+from turboshaft.engine.pass_kernels import NB, NF
 from turboshaft.engine.passes import GasPath
-from turboshaft.engine.solver import secant
+from turboshaft.engine.solver import scalar_result
+from turboshaft.engine.solves import flow_balances
 from turboshaft.engine.stations import EngineState
-from turboshaft.errors import ConvergenceError, EnvelopeError
+from turboshaft.errors import ConvergenceError
 
 _FLOW_NAMES = TRANSIENT_STEP.names
 
@@ -133,43 +135,33 @@ class EngineTransient:
 
     def _solve_gas_path(self, cond, ngc, np_pct, wf, Tm, slot):
         """The two flow residuals solved for (Ps3/P2, P44/P41) at the given speeds, fuel flow and
-        metal temperature; returns (front, back, residuals) and leaves the solution in ``_x``."""
+        metal temperature (compiled: :func:`~.solves.flow_balances`); returns (front, back,
+        residuals) and leaves the solution in ``_x``."""
         eng = self.engine
-        T_metal, tct41 = (0.0, 0.0) if Tm is None else (Tm, self.tct41)
         x0 = self._x
         hist = self._history.get(slot) if slot is not None else None
         if hist is not None and len(hist) == 2:
             x0 = 2.0 * hist[1] - hist[0]
-        # The gas-generator nozzle is choked: its flow residual depends on Ps3/P2 alone, so the
-        # two flow residuals are solved one after the other, each in one unknown.
-        fronts = {}
-
-        def r_front(pr):
-            fronts[pr] = eng.front(cond, ngc, pr, wf, T_metal, tct41, health=self.health)
-            return fronts[pr].r_gg_flow
-
-        a = secant(r_front, float(x0[0]), self._slopes[0], 10.0, self.tol)
-        if not a.success:
-            raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
-                                   f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[0]}: {a.message}")
-        front = fronts[a.x] if a.x in fronts else eng.front(cond, ngc, a.x, wf, T_metal, tct41, health=self.health)
-        backs = {}
-
-        def r_back(pr_gt):
-            if not 0.0 < pr_gt < 1.0:
-                raise EnvelopeError(f"P44/P41 = {pr_gt:.4f} outside (0, 1)")
-            backs[pr_gt] = eng.back(cond, front, ngc, pr_gt, np_pct)
-            return backs[pr_gt].r_pt_flow
-
-        bres = secant(r_back, float(x0[1]), self._slopes[1], 0.25, self.tol)
-        if not bres.success:
-            raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
-                                   f"Wf {wf:.5f} kg/s): {_FLOW_NAMES[1]}: {bres.message}")
-        back = backs[bres.x] if bres.x in backs else eng.back(cond, front, ngc, bres.x, np_pct)
-        self.n_eval += a.n_eval + bres.n_eval
-        self._slopes = [a.slope, bres.slope]
-        self._x = np.array([a.x, bres.x])
-        return front, back, np.array([a.fx, bres.fx])
+        f, b = np.empty(NF), np.empty(NB)
+        a, c = flow_balances(eng.maps.packed, eng.gas.code, self.health.values, cond.T2, cond.p2, cond.p0,
+                             float(ngc), float(np_pct), float(wf), 0.0 if Tm is None else float(Tm), self.tct41,
+                             float(x0[0]), float(x0[1]), float(self._slopes[0] or 0.0), float(self._slopes[1] or 0.0),
+                             self.tol, eng.solver.T_guess, f, b)
+        where = f"the gas path at t={self.time:.3f} s (NGc {ngc:.2f} %, Wf {wf:.5f} kg/s)"
+        results = []
+        for name, out in zip(_FLOW_NAMES, (a, c)):
+            res = scalar_result(*out, where)
+            if not res.success:
+                raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
+                                       f"Wf {wf:.5f} kg/s): {name}: {res.message}")
+            results.append(res)
+        a, c = results
+        front = eng.front_from(f, self.health)
+        back = eng.back_from(b)
+        self.n_eval += a.n_eval + c.n_eval
+        self._slopes = [a.slope, c.slope]
+        self._x = np.array([a.x, c.x])
+        return front, back, np.array([a.fx, c.fx])
 
     def step(self, dt: float, wf, load_torque: float = 0.0, cond: FlightCondition | None = None) -> EngineState:
         """Advance by ``dt`` [s] with fuel flow ``wf`` — a number [kg/s] held over the step, or a

@@ -35,7 +35,6 @@ from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps, load_t700_maps
 from turboshaft.engine.matching import DEFAULT_GUESS, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER
 from turboshaft.engine.passes import GasPathPasses, SolverState
-from turboshaft.engine.solver import fd_jacobian, newton
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
@@ -149,17 +148,18 @@ class TurboshaftEngine(GasPathPasses):
         x0 = m.pick(start)
         w_g = ng_pct / 100.0 * k.NG_RATED
         excess = k.J_GG * w_g * gg_accel / 100.0 * k.NG_RATED
-        fun = self.residuals(m, cond, {"NGc": ngc}, np_pct, health=health, gg_excess=excess)
+        held = {"NGc": ngc}
         # consecutive frames sit close together: keep the last Jacobian as a chord
-        res = newton(fun, x0, m.typical, tol=tol, names=m.names, jacobian=sv.speed_jacobian, chord=True,
-                     max_iter=max_iter or 40)
+        res = self.solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol,
+                         jacobian=sv.speed_jacobian, chord=True, max_iter=max_iter or 40)
         tracked = not res.success and accept is not None and res.residual_norm < accept
         if tracked:
             res.success = True
         if not res.success:
-            res = newton(fun, x0, m.typical, tol=tol, names=m.names)
+            res = self.solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol)
         if not res.success and guess is None:
-            res = newton(fun, m.pick(self.speed_guess(cond, ngc, health)), m.typical, tol=tol, names=m.names)
+            res = self.solve(m, cond, held, m.pick(self.speed_guess(cond, ngc, health)), np_pct, health=health,
+                             gg_excess=excess, tol=tol)
         sv.speed_jacobian = res.jacobian if res.success else None
         sv.speed_residual = res.residual if res.success else None
         if not res.success:
@@ -192,8 +192,7 @@ class TurboshaftEngine(GasPathPasses):
         x = np.array([state.ps3 / state.p2, state.p44 / state.p41, state.Wf])
         J = self.solver.speed_jacobian
         if J is None:
-            fun = self.residuals(m, cond, {"NGc": state.NGc}, state.Np, health=health)
-            J, _ = fd_jacobian(fun, x, fun(x), 1e-6 * m.typical)
+            _, J = self.jacobian(m, cond, {"NGc": state.NGc}, x, state.Np, health=health)
         wf = state.Wf * (1.0 + step)
         (a, b), (c, d) = J[0, :2], J[1, :2]
         det = a * d - b * c
@@ -233,11 +232,9 @@ class TurboshaftEngine(GasPathPasses):
     def _solve_steady(self, cond, power, wf, np_pct, x0, tol, health=None):
         if power is not None:
             m = TRIM_BY_POWER
-            fun = self.residuals(m, cond, {}, np_pct, power, health=health)
-            return newton(fun, m.pick(x0), m.typical, tol=tol, names=m.names)
+            return self.solve(m, cond, {}, m.pick(x0), np_pct, power, health=health, tol=tol)
         m = TRIM_BY_FUEL
-        fun = self.residuals(m, cond, {"Wf": wf}, np_pct, health=health)
-        res = newton(fun, m.pick(x0), m.typical, tol=tol, names=m.names)
+        res = self.solve(m, cond, {"Wf": wf}, m.pick(x0), np_pct, health=health, tol=tol)
         res.x = np.append(res.x, wf)
         return res
 

@@ -35,8 +35,9 @@ from typing import NamedTuple
 
 from turboshaft.engine import constants as k
 from turboshaft.engine import units as u
-from turboshaft.engine.maps import M_HS, T700Maps, map_at
-from turboshaft.engine.tables import table_value
+from turboshaft.engine.map_kernels import M_HS, map_at
+from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.table_kernels import table_value
 from turboshaft.jit import kernel
 
 

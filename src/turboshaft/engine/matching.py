@@ -8,6 +8,7 @@ at speed three, a transient step two (see :mod:`turboshaft.engine.engine`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -37,16 +38,35 @@ class Matching:
 
     @property
     def typical(self) -> np.ndarray:
+        return self._typical.copy()
+
+    @cached_property
+    def _typical(self) -> np.ndarray:
         return np.array([UNKNOWNS[n] for n in self.free])
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
         """What each residual says (for error messages)."""
         return tuple(RESIDUALS[n] for n in self.residuals)
 
+    @cached_property
+    def slots(self) -> np.ndarray:
+        """Where each free unknown sits in a full (NGc, PR, PR_GT, Wf) vector."""
+        return np.array([list(UNKNOWNS).index(n) for n in self.free], dtype=np.int64)
+
+    @cached_property
+    def picked(self) -> np.ndarray:
+        """Where each of its residuals sits among a pass's (:data:`RESIDUALS`)."""
+        return np.array([list(RESIDUALS).index(n) for n in self.residuals], dtype=np.int64)
+
+    @cached_property
+    def with_load(self) -> bool:
+        """Whether the load power closes it (the pass then computes four residuals)."""
+        return "pt_power" in self.residuals
+
     def pick(self, x_full) -> np.ndarray:
         """The free unknowns out of a full (NGc, PR, PR_GT, Wf) vector."""
-        return np.array([x_full[list(UNKNOWNS).index(n)] for n in self.free], dtype=float)
+        return np.asarray(x_full, dtype=float)[self.slots]
 
 
 TRIM_BY_POWER = Matching(("NGc", "PR", "PR_GT", "Wf"), ("gg_flow", "pt_flow", "gg_power", "pt_power"))

@@ -20,8 +20,9 @@ from dataclasses import dataclass
 from turboshaft.engine import constants as k
 from turboshaft.engine.gas_model import REAL_GAS, S41, S42, S44, S45, gas_h, gas_T
 from turboshaft.engine.health import Health
-from turboshaft.engine.maps import M_EXTRA, M_F7, M_F8, M_F9, M_F10, T700Maps, map_at, pt_flow_value
-from turboshaft.engine.tables import table_in_range, table_value
+from turboshaft.engine.map_kernels import M_EXTRA, M_F7, M_F8, M_F9, M_F10, map_at, pt_flow_value
+from turboshaft.engine.maps import T700Maps
+from turboshaft.engine.table_kernels import table_in_range, table_value
 from turboshaft.jit import OK, envelope_error, kernel
 
 
