@@ -31,19 +31,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from turboshaft.engine import constants as k
-from turboshaft.engine import heat_sink as hs
 from turboshaft.engine.compressor import corrected_speed_pct
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
-from turboshaft.engine.integrate import METHODS
 from turboshaft.engine.matching import TRANSIENT_STEP
-from turboshaft.engine.pass_kernels import NB, NF
+from turboshaft.engine.pass_kernels import B_PGT, B_PPT, F_PC, NS
 from turboshaft.engine.passes import GasPath
 from turboshaft.engine.solver import scalar_result
-from turboshaft.engine.solves import flow_balances
 from turboshaft.engine.stations import EngineState
+from turboshaft.engine.transient_kernels import I_CACHED, I_EVAL, I_FAILED, METHODS, memory, rates_kernel, step_kernel
 from turboshaft.errors import ConvergenceError
+from turboshaft.jit import OK, envelope_error
 
 _FLOW_NAMES = TRANSIENT_STEP.names
 
@@ -94,12 +93,41 @@ class EngineTransient:
         self.tct41 = float(tct41)
         self.T_metal = trimmed.T41 if self.heat_sink else None   # heat-sink metal temperature [K]
         self.time = 0.0
-        self._x = np.array([trimmed.ps3 / trimmed.p2, trimmed.p44 / trimmed.p41])
-        self._slopes: list[float | None] = [None, None]
         self.state = trimmed
-        self.n_eval = 0  # gas-path passes so far (for benchmarks)
-        self._history: dict[int, tuple] = {}
-        self._solved: tuple | None = None   # (inputs, front, back, residuals) of the last gas-path solve
+        # the solves' warm starts and the last solved point (transient_kernels.memory), and the
+        # flight condition and health that point was solved at
+        self._mem = memory([trimmed.ps3 / trimmed.p2, trimmed.p44 / trimmed.p41])
+        self._solved_at: tuple | None = None
+
+    @property
+    def n_eval(self) -> int:
+        """Gas-path passes so far (for benchmarks)."""
+        return int(self._mem[7][I_EVAL])
+
+    @property
+    def _x(self) -> np.ndarray:
+        """The last flow solution (Ps3/P2, P44/P41)."""
+        return self._mem[0].copy()
+
+    def _kernel_args(self, cond: FlightCondition) -> tuple:
+        """The arguments every rates evaluation takes ahead of its point; a point solved at
+        another flight condition or health is not reused."""
+        if self._solved_at != (cond, self.health):
+            self._mem[7][I_CACHED] = 0
+            self._solved_at = (cond, self.health)
+        eng = self.engine
+        return (eng.maps.packed, eng.gas.code, self.health.values, cond.T2, cond.p2, cond.p0, self.J_load,
+                self.tct41, float(self.tol))
+
+    def _failed(self, status: int, where: str) -> Exception:
+        """The error of a failed rates evaluation (:func:`~.transient_kernels.rates_kernel`'s status)."""
+        mem = self._mem
+        if status != -1:
+            return envelope_error(status, where)
+        which = int(mem[7][I_FAILED]) - 1
+        o = mem[8]
+        res = scalar_result(int(o[0]), o[1], o[2], o[3], int(o[4]), int(o[5]), where)
+        return ConvergenceError(f"gas path did not converge {where}: {_FLOW_NAMES[which]}: {res.message}")
 
     def rates(self, w_gg: float, w_pt: float, wf: float, load_torque: float, cond: FlightCondition,
               slot: int | None = None, Tm: float | None = None) -> SpoolRates:
@@ -109,99 +137,58 @@ class EngineTransient:
 
         ``slot`` names the place of this evaluation within a step (start, predictor, end): the
         start guess extrapolates linearly from that slot's last two solutions, which in a
-        smooth transient leaves one chord iteration to do."""
+        smooth transient leaves one chord iteration to do. A step's end state is the next
+        step's start: the same point is not solved twice (the load torque does not enter the gas
+        path, only dNp). Compiled: :func:`~.transient_kernels.rates_kernel`."""
+        out = np.empty(4)
+        status = rates_kernel(*self._kernel_args(cond), Tm is not None, float(w_gg), float(w_pt), float(wf),
+                              float(load_torque), 0.0 if Tm is None else float(Tm), -1 if slot is None else int(slot),
+                              self._mem, self.engine.solver.T_guess, out)
+        if status != OK:
+            raise self._failed(status, f"at t={self.time:.3f} s (Wf {wf:.5f} kg/s)")
+        x, f, b, fx = self._mem[0], self._mem[4], self._mem[5], self._mem[6]
         eng = self.engine
-        ngc = corrected_speed_pct(w_gg, cond.T2)
-        np_pct = 100.0 * w_pt / k.NP_RATED
-        maps, tct41 = eng.maps, self.tct41
-        # A step's end state is the next step's start: the same point is not solved twice
-        # (the load torque does not enter the gas path, only dNp).
-        key = (w_gg, w_pt, wf, Tm, cond, self.health)
-        if self._solved is not None and self._solved[0] == key:
-            front, back, fx = self._solved[1:]
-        else:
-            front, back, fx = self._solve_gas_path(cond, ngc, np_pct, wf, Tm, slot)
-            self._solved = (key, front, back, fx)
-        if slot is not None:
-            self._history[slot] = (self._history.get(slot, (self._x,))[-1], self._x)
-        a_x, b_x = self._x
-        gp = GasPath(fx, None, back.gg_power, back.pt_power, front.compressor_power)
-        self._last = (cond, ngc, a_x, b_x, wf, np_pct, front, back)
-        dNg = (gp.gg_power - gp.compressor_power) / w_gg / k.J_GG
-        dNp = (gp.pt_power / w_pt - load_torque) / (k.J_PT + self.J_load)
-        dTm = 0.0 if Tm is None else hs.metal_rate(
-            front.T41, Tm, hs.time_constants(maps, front.combustor.W4, ngc, front.combustor.T4, tct41))
-        return SpoolRates(dNg, dNp, gp, self._x, dTm, front.T41)
-
-    def _solve_gas_path(self, cond, ngc, np_pct, wf, Tm, slot):
-        """The two flow residuals solved for (Ps3/P2, P44/P41) at the given speeds, fuel flow and
-        metal temperature (compiled: :func:`~.solves.flow_balances`); returns (front, back,
-        residuals) and leaves the solution in ``_x``."""
-        eng = self.engine
-        x0 = self._x
-        hist = self._history.get(slot) if slot is not None else None
-        if hist is not None and len(hist) == 2:
-            x0 = 2.0 * hist[1] - hist[0]
-        f, b = np.empty(NF), np.empty(NB)
-        a, c = flow_balances(eng.maps.packed, eng.gas.code, self.health.values, cond.T2, cond.p2, cond.p0,
-                             float(ngc), float(np_pct), float(wf), 0.0 if Tm is None else float(Tm), self.tct41,
-                             float(x0[0]), float(x0[1]), float(self._slopes[0] or 0.0), float(self._slopes[1] or 0.0),
-                             self.tol, eng.solver.T_guess, f, b)
-        where = f"the gas path at t={self.time:.3f} s (NGc {ngc:.2f} %, Wf {wf:.5f} kg/s)"
-        results = []
-        for name, out in zip(_FLOW_NAMES, (a, c)):
-            res = scalar_result(*out, where)
-            if not res.success:
-                raise ConvergenceError(f"gas path did not converge at t={self.time:.3f} s (NGc {ngc:.2f} %, "
-                                       f"Wf {wf:.5f} kg/s): {name}: {res.message}")
-            results.append(res)
-        a, c = results
-        front = eng.front_from(f, self.health)
-        back = eng.back_from(b)
-        self.n_eval += a.n_eval + c.n_eval
-        self._slopes = [a.slope, c.slope]
-        self._x = np.array([a.x, c.x])
-        return front, back, np.array([a.fx, c.fx])
+        gp = GasPath(fx.copy(), None, float(b[B_PGT]), float(b[B_PPT]), float(f[F_PC]))
+        self._last = (cond, corrected_speed_pct(w_gg, cond.T2), float(x[0]), float(x[1]), wf, 100.0 * w_pt / k.NP_RATED,
+                      eng.front_from(f.copy(), self.health), eng.back_from(b.copy()))
+        return SpoolRates(float(out[0]), float(out[1]), gp, x.copy(), float(out[2]), float(out[3]))
 
     def step(self, dt: float, wf, load_torque: float = 0.0, cond: FlightCondition | None = None) -> EngineState:
         """Advance by ``dt`` [s] with fuel flow ``wf`` — a number [kg/s] held over the step, or a
         function of the transient's time [s] giving kg/s (e.g. a :class:`FuelSchedule`), read at
         each sub-step's start and end so that a ramp within the step is followed — and load
-        torque ``load_torque`` [N m]; returns the engine state at the end of the step."""
+        torque ``load_torque`` [N m]; returns the engine state at the end of the step.
+        Compiled: :func:`~.transient_kernels.step_kernel`."""
         if not (dt > 0 and math.isfinite(dt)):
             raise ValueError(f"time step must be a positive number of seconds, got {dt!r}")
-        fuel = wf if callable(wf) else (lambda _t, v=wf: v)
-
-        def fuel_at(t: float) -> float:
-            v = fuel(t)
-            if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
-                raise ValueError(f"fuel flow must be a positive number of kg/s, got {v!r} at t = {t:.3f} s")
-            return float(v)
-
         if not math.isfinite(load_torque):
             raise ValueError(f"load torque must be finite, got {load_torque!r}")
         cond = cond or self.cond
         self.cond = cond
         n = max(1, math.ceil(dt / self.max_substep - 1e-9))
         h = dt / n
-        integrate = METHODS[self.method]
-
-        def f(t: float, y: np.ndarray, stage: int) -> np.ndarray:
-            # the state vector: spool speeds [rad/s] (and the heat sink's metal temperature [K])
-            r = self.rates(y[0], y[1], fuel_at(t), load_torque, cond, slot=stage, Tm=y[2] if self.heat_sink else None)
-            dnp = 0.0 if self.hold_np else r.dNp       # Np held: its integration suppressed
-            return np.array([r.dNg, dnp, r.dTm] if self.heat_sink else [r.dNg, dnp])
-
-        y = np.array([self.w_gg, self.w_pt, self.T_metal] if self.heat_sink else [self.w_gg, self.w_pt])
+        times = [self.time]
         for _ in range(n):
-            y = integrate(f, self.time, y, h)
-            self.time += h
+            times.append(times[-1] + h)
+        fuel = np.array([wf(t) for t in times] if callable(wf) else [wf] * (n + 1), dtype=object)
+        for t, v in zip(times, fuel):
+            if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
+                raise ValueError(f"fuel flow must be a positive number of kg/s, got {v!r} at t = {t:.3f} s")
+        fuel = fuel.astype(float)
+        y = np.array([self.w_gg, self.w_pt, self.T_metal if self.heat_sink else 0.0])
+        s = np.empty(NS)
+        status = step_kernel(*self._kernel_args(cond), self.heat_sink, self.hold_np, self.method == "heun", y, n, h,
+                             fuel, float(load_torque), self._mem, self.engine.solver.T_guess, s)
+        if status != OK:
+            raise self._failed(status, f"in the step from t={self.time:.3f} s")
+        self.time = times[-1]
         self.w_gg, self.w_pt = float(y[0]), float(y[1])
         self.T_metal = float(y[2]) if self.heat_sink else None
-        self.Wf = fuel_at(self.time)
-        # the state reported at the end of the step: one more solve at the new state
-        self.rates(self.w_gg, self.w_pt, self.Wf, load_torque, cond, slot=2, Tm=self.T_metal)
-        self.state = self.engine.state_from(*self._last)
+        self.Wf = float(fuel[-1])
+        x = self._mem[0]
+        self.state = self.engine._state(cond, corrected_speed_pct(self.w_gg, cond.T2), float(x[0]), float(x[1]),
+                                        100.0 * self.w_pt / k.NP_RATED, s, self.health)
+        self._last = None
         return self.state
 
 

@@ -34,7 +34,8 @@ from turboshaft.engine.gas_model import GAS_MODELS
 from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps, load_t700_maps
 from turboshaft.engine.matching import DEFAULT_GUESS, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER
-from turboshaft.engine.passes import GasPathPasses, SolverState
+from turboshaft.engine.matching_solve import MatchingSolves
+from turboshaft.engine.passes import SolverState
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
@@ -60,7 +61,7 @@ class FuelStep:
     Wf: float
 
 
-class TurboshaftEngine(GasPathPasses):
+class TurboshaftEngine(MatchingSolves):
     """A T700-GE-700-class engine built on the maps of NASA TM-100991.
 
     ``health`` is the engine's own condition (six map modifiers), used by every solve that is
@@ -149,17 +150,20 @@ class TurboshaftEngine(GasPathPasses):
         w_g = ng_pct / 100.0 * k.NG_RATED
         excess = k.J_GG * w_g * gg_accel / 100.0 * k.NG_RATED
         held = {"NGc": ngc}
-        # consecutive frames sit close together: keep the last Jacobian as a chord
-        res = self.solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol,
-                         jacobian=sv.speed_jacobian, chord=True, max_iter=max_iter or 40)
-        tracked = not res.success and accept is not None and res.residual_norm < accept
+        # consecutive frames sit close together: keep the last Jacobian as a chord; a result below
+        # ``accept`` is a tracked one (its state then says converged False)
+        res, state = self._solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol,
+                                 jacobian=sv.speed_jacobian, chord=True, max_iter=max_iter or 40,
+                                 accept=0.0 if accept is None else float(accept))
+        tracked = not res.success and state is not None
         if tracked:
             res.success = True
+            state.converged = False
         if not res.success:
-            res = self.solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol)
+            res, state = self._solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol)
         if not res.success and guess is None:
-            res = self.solve(m, cond, held, m.pick(self.speed_guess(cond, ngc, health)), np_pct, health=health,
-                             gg_excess=excess, tol=tol)
+            res, state = self._solve(m, cond, held, m.pick(self.speed_guess(cond, ngc, health)), np_pct,
+                                     health=health, gg_excess=excess, tol=tol)
         sv.speed_jacobian = res.jacobian if res.success else None
         sv.speed_residual = res.residual if res.success else None
         if not res.success:
@@ -167,9 +171,7 @@ class TurboshaftEngine(GasPathPasses):
                                    f"Vx={cond.speed:.1f} m/s: {res.message}")
         pr, pr_gt, wf = res.x
         sv.last_x = np.array([ngc, pr, pr_gt, wf])
-        return self.gas_path(cond, ngc, pr, pr_gt, wf, np_pct, health=health, gg_excess=excess,
-                             converged=not tracked,
-                             iterations=res.n_iter, residual_norm=res.residual_norm).state
+        return state
 
     def along_fuel(self, cond: FlightCondition, state: EngineState, step: float = 0.01,
                    health: Health | None = None, corrected: bool = True) -> "FuelStep":
@@ -229,19 +231,23 @@ class TurboshaftEngine(GasPathPasses):
         p41 = 0.95 * pr * cond.p2 / k.K_PS3
         return np.array([ngc, pr, min(0.6, max(0.27, 1.25 * cond.p0 / p41)), 0.015 * 0.85 * W2])
 
-    def _solve_steady(self, cond, power, wf, np_pct, x0, tol, health=None):
+    def _solve_steady(self, cond, power, wf, np_pct, x0, tol, health=None, record=True):
+        """A trim by power or by fuel from ``x0`` (all four unknowns): the solve, with the state at
+        its solution as ``res.state`` (None where it failed, or without ``record``)."""
         if power is not None:
             m = TRIM_BY_POWER
-            return self.solve(m, cond, {}, m.pick(x0), np_pct, power, health=health, tol=tol)
+            res, res.state = self._solve(m, cond, {}, m.pick(x0), np_pct, power, health=health, tol=tol,
+                                         record=record)
+            return res
         m = TRIM_BY_FUEL
-        res = self.solve(m, cond, {"Wf": wf}, m.pick(x0), np_pct, health=health, tol=tol)
+        res, res.state = self._solve(m, cond, {"Wf": wf}, m.pick(x0), np_pct, health=health, tol=tol, record=record)
         res.x = np.append(res.x, wf)
         return res
 
     def _continuation(self, cond, power, wf, np_pct, tol, health=None, steps: int = 8):
         """March from the report's hover trim (sea level, static, :data:`ANCHOR_POWER`) to the target."""
         anchor = FlightCondition(0.0, 0.0, 0.0, cond.ram_recovery)
-        res = self._solve_steady(anchor, ANCHOR_POWER, None, 100.0, DEFAULT_GUESS, tol, health)
+        res = self._solve_steady(anchor, ANCHOR_POWER, None, 100.0, DEFAULT_GUESS, tol, health, record=False)
         if not res.success:
             return res
         x = res.x
@@ -250,17 +256,17 @@ class TurboshaftEngine(GasPathPasses):
             s = i / steps
             ci = FlightCondition(s * cond.altitude, s * cond.speed, s * cond.delta_T, cond.ram_recovery)
             npi = 100.0 + s * (np_pct - 100.0)
+            last = i == steps            # the target: its state is the trim's
             if p_target is not None:
-                res = self._solve_steady(ci, ANCHOR_POWER + s * (p_target - ANCHOR_POWER), None, npi, x, tol, health)
+                res = self._solve_steady(ci, ANCHOR_POWER + s * (p_target - ANCHOR_POWER), None, npi, x, tol, health,
+                                         record=last)
             else:
-                res = self._solve_steady(ci, None, x[3] + s * (wf - x[3]), npi, x, tol, health)
+                res = self._solve_steady(ci, None, x[3] + s * (wf - x[3]), npi, x, tol, health, record=last)
             if not res.success:
                 return res
             x = res.x
         return res
 
     def _finish(self, cond, res, power, wf, np_pct, health=None) -> EngineState:
-        x = res.x
-        self.solver.last_x = x.copy()
-        return self.gas_path(cond, x[0], x[1], x[2], x[3], np_pct, power, health=health, iterations=res.n_iter,
-                             residual_norm=res.residual_norm).state
+        self.solver.last_x = res.x.copy()
+        return res.state

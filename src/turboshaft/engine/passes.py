@@ -4,8 +4,8 @@
 combustor, the gas-generator turbine's choked-nozzle flow residual), :meth:`~GasPathPasses.back`
 (gas-generator turbine, cooling re-entry, power turbine), :meth:`~GasPathPasses.gas_path` (both,
 with the power balances), :meth:`~GasPathPasses.state_from` (the full state record) and
-:meth:`~GasPathPasses.residuals` (a matching's x -> r). :class:`~turboshaft.engine.engine.TurboshaftEngine`
-adds the solves on top. The warm starts of the enthalpy inversions live in :class:`SolverState`.
+the state records. :class:`~.matching_solve.MatchingSolves` adds a matching's solves on top, and
+:class:`~turboshaft.engine.engine.TurboshaftEngine` the trims. The warm starts of the enthalpy inversions live in :class:`SolverState`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ from turboshaft.engine.combustor import CombustorResult
 from turboshaft.engine.compressor import CompressorResult
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.health import Health
-from turboshaft.engine.matching import UNKNOWNS, Matching
 from turboshaft.engine.pass_kernels import (
     B_PGT,
     B_PPT,
@@ -39,8 +38,6 @@ from turboshaft.engine.pass_kernels import (
     record_kernel,
     state_kernel,
 )
-from turboshaft.engine.solver import NewtonResult, newton_result
-from turboshaft.engine.solves import matching_jacobian, matching_residual, solve_matching
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.turbines import TurbineResult
 from turboshaft.errors import EnvelopeError
@@ -112,78 +109,6 @@ class GasPathPasses:
         one place that default is resolved)."""
         return health if health is not None else self.health
 
-    def matching_args(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
-                      load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0) -> tuple:
-        """What the compiled solves of ``matching`` take ahead of their unknowns
-        (:func:`~.solves.solve_matching`'s arguments up to ``guess``): ``held`` the values of the
-        unknowns that are not free (names of :data:`UNKNOWNS`), ``load_power`` [W] the demand of
-        a ``pt_power`` residual, ``gg_excess`` [W] what the gas-generator turbine gives beyond
-        the compressor's need (0 in balance; J omega domega/dt while the spool accelerates,
-        Eq. 45). One builder for every trim."""
-        if len(held) + len(matching.free) != len(UNKNOWNS) or not all(n in UNKNOWNS for n in held):
-            missing = set(UNKNOWNS) - set(matching.free) - set(held)
-            raise ValueError(f"{', '.join(sorted(missing)) or 'the held unknowns'} neither free nor held")
-        if matching.with_load and load_power is None:
-            raise ValueError("the load-power residual needs load_power [W]")
-        base = np.zeros(4)
-        for i, n in enumerate(UNKNOWNS):
-            if n in held:
-                base[i] = held[n]
-        return (self.maps.packed, self.gas.code, self.health_of(health).values, cond.T2, cond.p2, cond.p0, base,
-                matching.slots, matching.picked, 4 if matching.with_load else 3, float(np_pct),
-                float(load_power) if matching.with_load else 0.0, float(gg_excess), self.solver.T_guess)
-
-    def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
-                  load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0):
-        """The residual function x -> r of ``matching`` (``x`` the free unknowns in its order;
-        the other arguments as :meth:`matching_args`'), for a caller's own use: the engine's
-        solves run compiled (:meth:`solve`)."""
-        args = self.matching_args(matching, cond, held, np_pct, load_power, health, gg_excess)
-        scratch = (np.empty(NF), np.empty(NB), np.empty(args[9]), np.empty(4))
-        kernel_args = args[:9] + args[10:] + scratch
-
-        def fun(x):
-            r = np.empty(len(matching.residuals))
-            status = matching_residual(kernel_args, np.asarray(x, dtype=float), r)
-            if status != OK:
-                v = args[6].copy()
-                v[args[7]] = x
-                raise _pass_error(status, *v)
-            return r
-
-        return fun
-
-    def solve(self, matching: Matching, cond: FlightCondition, held: dict[str, float], x0, np_pct: float = 100.0,
-              load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0,
-              tol: float = 1e-9, max_iter: int = 40, jacobian: np.ndarray | None = None,
-              chord: bool = False) -> NewtonResult:
-        """Newton's solve of ``matching`` from ``x0`` (its free unknowns), compiled
-        (:func:`~.solver.newton_kernel`: ``jacobian`` a start chord, ``chord`` keeps it while its
-        steps are taken in full); the other arguments as :meth:`matching_args`'."""
-        args = self.matching_args(matching, cond, held, np_pct, load_power, health, gg_excess)
-        n = len(matching.free)
-        x, r = np.array(x0, dtype=float), np.empty(n)
-        J = np.array(jacobian, dtype=float) if jacobian is not None else np.empty((n, n))
-        out = solve_matching(*args, x, r, J, matching.typical, float(tol), int(max_iter), jacobian is not None,
-                             bool(chord))
-        return newton_result(*out, x, r, J, matching.names, "the gas path")
-
-    def jacobian(self, matching: Matching, cond: FlightCondition, held: dict[str, float], x, np_pct: float = 100.0,
-                 health: Health | None = None, load_power: float | None = None,
-                 steps=None) -> tuple[np.ndarray, np.ndarray]:
-        """(residuals, their forward-difference Jacobian) of ``matching`` at ``x`` (its free
-        unknowns), steps ``steps`` (default 1e-6 of each unknown's typical value), compiled; the
-        other arguments as :meth:`matching_args`'."""
-        args = self.matching_args(matching, cond, held, np_pct, load_power, health)
-        n = len(matching.free)
-        x = np.array(x, dtype=float)
-        r, J = np.empty(n), np.empty((n, n))
-        h = 1e-6 * matching.typical if steps is None else np.asarray(steps, dtype=float)
-        status = matching_jacobian(*args, x, r, J, h)
-        if status != OK:
-            raise envelope_error(status, "the gas path's Jacobian")
-        return r, J
-
     def gas_path(self, cond: FlightCondition, ngc: float, pr: float, pr_gt: float, wf: float,
                  np_pct: float = 100.0, load_power: float | None = None, full: bool = True,
                  health: Health | None = None, gg_excess: float = 0.0, **solve_info) -> GasPath:
@@ -201,7 +126,7 @@ class GasPathPasses:
                                      float(np_pct), 0.0 if load_power is None else float(load_power),
                                      float(gg_excess), self.solver.T_guess, fv, bv, r)
             if status != OK:
-                raise _pass_error(status, ngc, pr, pr_gt, wf)
+                raise pass_error(status, ngc, pr, pr_gt, wf)
             return GasPath(r, None, float(bv[B_PGT]), float(bv[B_PPT]), float(fv[F_PC]))
         fv, bv, r, sv = np.empty(NF), np.empty(NB), np.empty(3 if load_power is None else 4), np.empty(NS)
         hl = self.health_of(health)
@@ -210,7 +135,7 @@ class GasPathPasses:
                               0.0 if load_power is None else float(load_power), float(gg_excess), self.solver.T_guess,
                               fv, bv, r, sv)
         if status != OK:
-            raise _pass_error(status, ngc, pr, pr_gt, wf)
+            raise pass_error(status, ngc, pr, pr_gt, wf)
         state = self._state(cond, ngc, pr, pr_gt, np_pct, sv, hl, **solve_info)
         return GasPath(r, state, state.gg_turbine_power, state.power, state.compressor_power)
 
@@ -225,7 +150,7 @@ class GasPathPasses:
         status = record_kernel(cond.T2, cond.p2, cond.p0, float(ngc), float(pr_gt), float(wf), float(np_pct),
                                f.values, bk.values, sv)
         if status != OK:
-            raise _pass_error(status, ngc, pr, pr_gt, wf)
+            raise pass_error(status, ngc, pr, pr_gt, wf)
         return self._state(cond, ngc, pr, pr_gt, np_pct, sv, f.health, converged, iterations, residual_norm)
 
     @staticmethod
@@ -287,7 +212,7 @@ class GasPathPasses:
                     *v[12:18], out)
 
 
-def _pass_error(status: int, ngc: float, pr: float, pr_gt: float, wf: float) -> EnvelopeError:
+def pass_error(status: int, ngc: float, pr: float, pr_gt: float, wf: float) -> EnvelopeError:
     if status == TRIAL_POINT:
         return EnvelopeError(f"unphysical trial point NGc={ngc:.3f} %, Ps3/P2={pr:.4f}, "
                              f"P44/P41={pr_gt:.4f}, Wf={wf:.5f} kg/s")

@@ -20,7 +20,16 @@ import math
 
 import numpy as np
 
-from turboshaft.engine.pass_kernels import B_RPT, F_RGG, NB, NF, back_kernel, front_kernel, gas_path_kernel
+from turboshaft.engine.pass_kernels import (
+    B_RPT,
+    F_RGG,
+    NB,
+    NF,
+    back_kernel,
+    front_kernel,
+    gas_path_kernel,
+    state_kernel,
+)
 from turboshaft.engine.solver import (
     CONVERGED,
     LEFT_RANGE,
@@ -144,16 +153,30 @@ def newton_kernel(args, x, r, J, typical, tol, max_iter, have_J, max_relative_st
 
 @kernel
 def solve_matching(maps, gas, hl, T2, p2, p0, base, slots, pick, n_residuals, np_pct, load_power, gg_excess,
-                   guess, x, r, J, typical, tol, max_iter, have_J, chord):
+                   guess, x, r, J, typical, tol, max_iter, have_J, chord, accept, s):
     """Newton's solve of a matching (:mod:`.matching`): the unknowns (NGc %, Ps3/P2, P44/P41,
-    Wf kg/s) held at ``base`` but for those at ``slots``, solved from ``x``; ``pick`` the
+    Wf kg/s) held at ``base`` but for those at ``slots``, solved from ``x`` (:func:`newton_kernel`,
+    its ``r``, ``J``, ``typical``, ``tol``, ``max_iter``, ``have_J``, ``chord``); ``pick`` the
     residuals (of the pass's ``n_residuals``: 4 with the load power ``load_power`` [W]) that
     close it. ``maps``, ``gas``, ``hl``: the packed maps, the gas model's code, the health's
-    values; ``T2`` [K], ``p2``, ``p0`` [Pa] the flight condition's inlet and ambient. What
-    :func:`~.solver.newton_kernel` returns."""
-    args = (maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, guess, np.empty(NF),
-            np.empty(NB), np.empty(n_residuals), np.empty(4))
-    return newton_kernel(args, x, r, J, typical, tol, max_iter, have_J, 0.5, chord)
+    values; ``T2`` [K], ``p2``, ``p0`` [Pa] the flight condition's inlet and ambient.
+
+    Then the state record of the solution into ``s`` (:func:`~.pass_kernels.state_kernel`) where
+    it converged, or stopped with its residual below ``accept`` (0: never; a frame-by-frame
+    tracker's criterion; negative: no record at all). Returns what :func:`newton_kernel` returns and the record's status
+    (-1: no record)."""
+    f, b, rf, v = np.empty(NF), np.empty(NB), np.empty(n_residuals), np.empty(4)
+    args = (maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, guess, f, b, rf, v)
+    out = newton_kernel(args, x, r, J, typical, tol, max_iter, have_J, 0.5, chord)
+    record = -1
+    if accept >= 0.0 and (out[0] == CONVERGED or out[2] < accept):
+        for i in range(len(base)):
+            v[i] = base[i]
+        for i in range(len(slots)):
+            v[slots[i]] = x[i]
+        record = state_kernel(maps, gas, hl, T2, p2, p0, v[0], v[1], v[2], v[3], np_pct, load_power, gg_excess,
+                              guess, f, b, rf, s)
+    return out, record
 
 
 @kernel
