@@ -32,13 +32,17 @@ def add_parser(sub) -> None:
     lp.add_argument("-q", "--q", type=positive_int, default=300, help="support vectors Q (default 300)")
     lp.add_argument("--repeats", type=positive_int, default=2000, help="calls per latency figure (default 2000)")
     lp.set_defaults(func=_runner("turboshaft.bench.learning", lambda a: dict(N=a.samples, Q=a.q, repeats=a.repeats)))
-    ep = which.add_parser("engine", help="trim and transient-step timing, and the 121 x 64 envelope/health grid",
-                          description="Median and p99 of warm and cold trims and of a 50 ms transient step; wall "
-                          "time of the 121 x 64 grid on all cores.")
+    ep = which.add_parser("engine", help="pass, trim and transient-step timing, compiled and interpreted, and the "
+                          "121 x 64 envelope/health grid",
+                          description="Median and p99 of a gas-path pass, warm and cold trims and a 50 ms transient "
+                          "step, with the compiled core and (a child process, NUMBA_DISABLE_JIT=1) the same source "
+                          "interpreted, side by side; wall time of the 121 x 64 grid on all cores.")
     add_json(ep)
     ep.add_argument("--repeats", type=positive_int, default=300, help="timed calls per figure (default 300)")
     ep.add_argument("--no-grid", action="store_true", help="skip the grid")
-    ep.set_defaults(func=_runner("turboshaft.bench.engine", lambda a: dict(repeats=a.repeats, grid=not a.no_grid)))
+    ep.add_argument("--no-interpreted", action="store_true", help="skip the interpreted figures")
+    ep.set_defaults(func=_runner("turboshaft.bench.engine", lambda a: dict(repeats=a.repeats, grid=not a.no_grid,
+                                                                          interpreted=not a.no_interpreted)))
     pp = which.add_parser("plant", help="real-time factor of the host plant on one core",
                           description="Simulated seconds per wall second of the integrated plant (Heun and Euler).")
     add_json(pp)

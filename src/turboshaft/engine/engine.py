@@ -35,10 +35,13 @@ from turboshaft.engine.health import Health
 from turboshaft.engine.maps import T700Maps, load_t700_maps
 from turboshaft.engine.matching import DEFAULT_GUESS, TRIM_AT_SPEED, TRIM_BY_FUEL, TRIM_BY_POWER
 from turboshaft.engine.matching_solve import MatchingSolves
+from turboshaft.engine.pass_kernels import B_PPT, B_PT, B_T44, F_P3, F_P4, F_SMC, F_T3, NB, NF
 from turboshaft.engine.passes import SolverState
+from turboshaft.engine.solves import along_fuel_kernel
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.units import P_STD, T_STD
 from turboshaft.errors import ConvergenceError, EnvelopeError
+from turboshaft.jit import OK, envelope_error
 
 #: the power [W] of the trim a cold solve marches from (:meth:`TurboshaftEngine._continuation`):
 #: the report's hover trim, 911.1 shp at sea level, static (``report_tables.TABLE_B1``), to 0.1 kW
@@ -196,27 +199,20 @@ class TurboshaftEngine(MatchingSolves):
         if J is None:
             _, J = self.jacobian(m, cond, {"NGc": state.NGc}, x, state.Np, health=health)
         wf = state.Wf * (1.0 + step)
-        (a, b), (c, d) = J[0, :2], J[1, :2]
-        det = a * d - b * c
-        if not (math.isfinite(det) and abs(det) > 0.0):
-            raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel sensitivity")
-
-        def flow_step(r0: float, r1: float) -> tuple[float, float]:   # J_flow,x^-1 r (2 x 2, by hand: 20 us less)
-            return (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
-
         r_trim = self.solver.speed_residual
         r0, r1 = (0.0, 0.0) if r_trim is None else (float(r_trim[0]), float(r_trim[1]))
-        u0, u1 = flow_step(J[0, 2] * (wf - state.Wf), J[1, 2] * (wf - state.Wf))
-        xp = [x[0] - u0, x[1] - u1]
-        passes = 2 if corrected else 1
-        for i in range(passes):
-            f = self.front(cond, state.NGc, xp[0], wf, health=health)
-            bk = self.back(cond, f, state.NGc, xp[1], state.Np)
-            if i + 1 < passes:       # back onto the trim's own flow residuals
-                u0, u1 = flow_step(f.r_gg_flow - r0, bk.r_pt_flow - r1)
-                xp = [xp[0] - u0, xp[1] - u1]
-        return FuelStep(p3=f.compressor.p3, p44=xp[1] * f.combustor.p4, T44=bk.T44, T45=bk.power_turbine.T_out,
-                        T3=f.compressor.T3, power=bk.pt_power, SMC=f.compressor.smc, Wf=wf)
+        hl = self.health_of(health)
+        f, b = np.empty(NF), np.empty(NB)
+        status, _, pr_gt = along_fuel_kernel(self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0,
+                                             float(state.NGc), float(state.Np), x, float(state.Wf), float(wf),
+                                             np.ascontiguousarray(J, dtype=float), r0, r1, 2 if corrected else 1,
+                                             self.solver.T_guess, f, b)
+        if status == -1:
+            raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel sensitivity")
+        if status != OK:
+            raise envelope_error(status, f"the gas path at {1 + step:.3f} times the trim's fuel")
+        return FuelStep(p3=float(f[F_P3]), p44=float(pr_gt * f[F_P4]), T44=float(b[B_T44]), T45=float(b[B_PT + 2]),
+                        T3=float(f[F_T3]), power=float(b[B_PPT]), SMC=float(f[F_SMC]), Wf=wf)
 
     def speed_guess(self, cond: FlightCondition, ngc: float, health: Health | None = None) -> np.ndarray:
         """A cold start (NGc %, Ps3/P2, P44/P41, Wf kg/s) at corrected speed ``ngc`` [%], read

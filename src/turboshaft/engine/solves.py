@@ -283,3 +283,32 @@ def matching_jacobian(maps, gas, hl, T2, p2, p0, base, slots, pick, n_residuals,
     if status != OK:
         return status
     return fd_jacobian_kernel(args, x, r, steps, J, np.empty(len(r)))
+
+
+@kernel
+def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0, r1, passes, guess, f, b):
+    """:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel` compiled: the flow balances'
+    unknowns ``x`` (Ps3/P2, P44/P41) of a trim at fuel ``wf0`` moved along
+    dx = -J_flow,x^-1 J_flow,Wf dWf to fuel ``wf`` [kg/s] (``J`` the trim's 3 x 3 Jacobian), then
+    ``passes`` - 1 chord corrections of the flow residuals back to ``r0``, ``r1`` (those the trim
+    was left with); the last pass's front and back in ``f`` and ``b``. Returns (status, Ps3/P2,
+    P44/P41); the status -1 where the flow balances' Jacobian is singular."""
+    a, bb, c, d = J[0, 0], J[0, 1], J[1, 0], J[1, 1]
+    det = a * d - bb * c
+    if not (np.isfinite(det) and abs(det) > 0.0):
+        return -1, x[0], x[1]
+    s0, s1 = J[0, 2] * (wf - wf0), J[1, 2] * (wf - wf0)
+    xp0 = x[0] - (d * s0 - bb * s1) / det                 # J_flow,x^-1 s (2 x 2, by hand)
+    xp1 = x[1] - (a * s1 - c * s0) / det
+    for i in range(passes):
+        status = front_kernel(maps, gas, hl, T2, p2, ngc, xp0, wf, 0.0, 0.0, guess, f)
+        if status != OK:
+            return status, xp0, xp1
+        status = back_kernel(maps, gas, hl, p0, ngc, xp1, np_pct, f, guess, b)
+        if status != OK:
+            return status, xp0, xp1
+        if i + 1 < passes:       # back onto the trim's own flow residuals
+            q0, q1 = f[F_RGG] - r0, b[B_RPT] - r1
+            u0, u1 = (d * q0 - bb * q1) / det, (a * q1 - c * q0) / det
+            xp0, xp1 = xp0 - u0, xp1 - u1
+    return OK, xp0, xp1
