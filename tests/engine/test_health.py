@@ -61,3 +61,15 @@ def test_health_validation():
         Health(D_com=-0.5)
     with pytest.raises(ValueError, match="finite"):
         Health(D_gas=float("nan"))
+
+
+def test_names_are_the_fields_in_their_order():
+    """NAMES is what the validation checks and the compiled kernels index (Health.values)."""
+    from dataclasses import fields
+
+    assert tuple(f.name for f in fields(Health)) == NAMES
+    h = Health(D_com=-0.01, D_gas_flow=0.002, D_pow_eff=-0.003)
+    assert h.values == tuple(getattr(h, n) for n in NAMES)
+    for name in NAMES:
+        with pytest.raises(ValueError, match=name):
+            Health(**{name: 0.3})

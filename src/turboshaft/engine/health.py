@@ -23,10 +23,10 @@ name           what it scales                                 map               
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from functools import cached_property
 
-NAMES = ("D_com", "D_com_eff", "D_gas_flow", "D_gas", "D_pow", "D_pow_eff")
+NAMES = ("D_com", "D_com_eff", "D_gas_flow", "D_gas", "D_pow", "D_pow_eff")   # the fields of Health, in order
 #: The three parameters the paper estimates.
 PAPER_NAMES = ("D_com", "D_gas", "D_pow")
 #: A modifier beyond +-20 % is not deterioration any more but a different engine.
@@ -45,12 +45,12 @@ class Health:
     D_pow_eff: float = 0.0
 
     def __post_init__(self):
-        for f in fields(self):
-            v = getattr(self, f.name)
+        for name in NAMES:
+            v = getattr(self, name)
             if not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"health parameter {f.name} must be a finite number, got {v!r}")
+                raise ValueError(f"health parameter {name} must be a finite number, got {v!r}")
             if abs(v) > LIMIT:
-                raise ValueError(f"health parameter {f.name} = {v} is beyond +-{LIMIT} (a fraction: -0.01 means 1 %)")
+                raise ValueError(f"health parameter {name} = {v} is beyond +-{LIMIT} (a fraction: -0.01 means 1 %)")
 
     @classmethod
     def from_mapping(cls, values: dict) -> "Health":
