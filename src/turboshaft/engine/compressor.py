@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from turboshaft.engine import constants as k
 from turboshaft.engine.gas_model import REAL_GAS, S2, S3, gas_h, gas_T
 from turboshaft.engine.health import Health
-from turboshaft.engine.map_kernels import M_EXTRA, M_F1, M_F2, M_SURGE, compressor_flow, map_at
+from turboshaft.engine.map_kernels import M_EXTRA, M_F1, M_F2, M_SURGE, cached_flow, line_cache, map_at
 from turboshaft.engine.maps import T700Maps
 from turboshaft.engine.table_kernels import table_value
 from turboshaft.engine.units import P_STD, T_STD
@@ -48,18 +48,18 @@ def compressor(T2: float, p2: float, ngc: float, pr: float, health: Health, maps
     """Compressor at inlet ``T2`` [K], ``p2`` [Pa], corrected speed ``ngc`` [%] and static
     pressure ratio ``pr`` = Ps3/P2 [1], enthalpies from ``props`` (:mod:`.gas_model`)."""
     *v, status = compressor_kernel(float(T2), float(p2), float(ngc), float(pr), health.values, maps.packed,
-                                   props.code)
+                                   props.code, line_cache())
     if status != OK:
         raise envelope_error(status, f"compressor at T2 {T2:.1f} K, NGc {ngc:.2f} %, Ps3/P2 {pr:.3f}")
     return CompressorResult(*v)
 
 
 @kernel
-def compressor_kernel(T2, p2, ngc, pr, hl, maps, gas):
+def compressor_kernel(T2, p2, ngc, pr, hl, maps, gas, line):
     """:func:`compressor` compiled: ``hl`` the six health values (:attr:`Health.values`),
-    ``maps`` :attr:`T700Maps.packed`, ``gas`` the gas model's code; the result's fields, then
-    a status."""
-    wa2c_map, _, pr_end = compressor_flow(map_at(maps, M_F1), ngc, pr)
+    ``maps`` :attr:`T700Maps.packed`, ``gas`` the gas model's code, ``line`` the speed line's
+    cache (:func:`~.map_kernels.line_cache`); the result's fields, then a status."""
+    wa2c_map, _, pr_end = cached_flow(map_at(maps, M_F1), ngc, pr, line)
     wa2c = wa2c_map * (1.0 + hl[0])
     W2 = wa2c * (p2 / P_STD) / math.sqrt(T2 / T_STD)                       # Eqs. (8)-(9)
     T3_map = T2 * table_value(map_at(maps, M_F2), pr)                               # Eq. (10)

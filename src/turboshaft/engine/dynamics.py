@@ -112,7 +112,8 @@ class EngineTransient:
     def _kernel_args(self, cond: FlightCondition) -> tuple:
         """The arguments every rates evaluation takes ahead of its point; a point solved at
         another flight condition or health is not reused."""
-        if self._solved_at != (cond, self.health):
+        at = self._solved_at
+        if at is None or not ((at[0] is cond or at[0] == cond) and (at[1] is self.health or at[1] == self.health)):
             self._mem[7][I_CACHED] = 0
             self._solved_at = (cond, self.health)
         eng = self.engine
@@ -143,7 +144,7 @@ class EngineTransient:
         out = np.empty(4)
         status = rates_kernel(*self._kernel_args(cond), Tm is not None, float(w_gg), float(w_pt), float(wf),
                               float(load_torque), 0.0 if Tm is None else float(Tm), -1 if slot is None else int(slot),
-                              self._mem, self.engine.solver.T_guess, out)
+                              self._mem, self.engine.solver.warm, out)
         if status != OK:
             raise self._failed(status, f"at t={self.time:.3f} s (Wf {wf:.5f} kg/s)")
         x, f, b, fx = self._mem[0], self._mem[4], self._mem[5], self._mem[6]
@@ -170,15 +171,15 @@ class EngineTransient:
         times = [self.time]
         for _ in range(n):
             times.append(times[-1] + h)
-        fuel = np.array([wf(t) for t in times] if callable(wf) else [wf] * (n + 1), dtype=object)
-        for t, v in zip(times, fuel):
+        values = [wf(t) for t in times] if callable(wf) else (wf,)
+        for t, v in zip(times, values):
             if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
                 raise ValueError(f"fuel flow must be a positive number of kg/s, got {v!r} at t = {t:.3f} s")
-        fuel = fuel.astype(float)
+        fuel = np.array(values, dtype=float) if callable(wf) else np.full(n + 1, float(wf))
         y = np.array([self.w_gg, self.w_pt, self.T_metal if self.heat_sink else 0.0])
         s = np.empty(NS)
         status = step_kernel(*self._kernel_args(cond), self.heat_sink, self.hold_np, self.method == "heun", y, n, h,
-                             fuel, float(load_torque), self._mem, self.engine.solver.T_guess, s)
+                             fuel, float(load_torque), self._mem, self.engine.solver.warm, s)
         if status != OK:
             raise self._failed(status, f"in the step from t={self.time:.3f} s")
         self.time = times[-1]

@@ -206,7 +206,7 @@ class TurboshaftEngine(MatchingSolves):
         status, _, pr_gt = along_fuel_kernel(self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0,
                                              float(state.NGc), float(state.Np), x, float(state.Wf), float(wf),
                                              np.ascontiguousarray(J, dtype=float), r0, r1, 2 if corrected else 1,
-                                             self.solver.T_guess, f, b)
+                                             self.solver.warm, f, b)
         if status == -1:
             raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel sensitivity")
         if status != OK:

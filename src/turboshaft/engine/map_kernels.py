@@ -56,3 +56,20 @@ def pt_flow_value(table, params, x):
 def map_at(maps, i):
     """Map ``i`` (an ``M_*`` constant) of :attr:`T700Maps.packed`: a view, no copy."""
     return maps[int(maps[i]):]
+
+
+def line_cache() -> np.ndarray:
+    """An empty cache of :func:`cached_flow`: [NGc %, then the line's 7 pressure ratios, flows
+    and slopes], NaN (no line yet)."""
+    return np.full(22, np.nan)
+
+
+@kernel
+def cached_flow(points, ngc, pr, cache):
+    """:func:`compressor_flow` with the speed line kept in ``cache`` (:func:`line_cache`) while
+    the corrected speed stays the same: a solve at fixed speeds builds it once."""
+    if cache[0] != ngc:
+        speed_line(points, ngc, cache[1:8], cache[8:15], cache[15:22])
+        cache[0] = ngc
+    val, slope = hermite_at(cache[1:8], cache[8:15], cache[15:22], pr)
+    return val, slope, cache[7]

@@ -40,7 +40,7 @@ class MatchingSolves(GasPathPasses):
                 base[i] = held[n]
         return (self.maps.packed, self.gas.code, self.health_of(health).values, cond.T2, cond.p2, cond.p0, base,
                 matching.slots, matching.picked, 4 if matching.with_load else 3, float(np_pct),
-                float(load_power) if matching.with_load else 0.0, float(gg_excess), self.solver.T_guess)
+                float(load_power) if matching.with_load else 0.0, float(gg_excess), self.solver.warm)
 
     def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
                   load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0):

@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from turboshaft.engine import constants as k
 from turboshaft.engine.bleeds import bleeds_kernel
 from turboshaft.engine.combustor import combustor_kernel
 from turboshaft.engine.compressor import compressor_kernel, compressor_power
 from turboshaft.engine.gas_model import mix43, stage4_bleed
 from turboshaft.engine.heat_sink import gas_temperature_kernel, times_kernel
+from turboshaft.engine.map_kernels import line_cache
 from turboshaft.engine.mixer import mix_streams
 from turboshaft.engine.turbines import gg_capacity, gg_turbine_kernel, power_turbine_kernel
 from turboshaft.engine.units import T_STD
@@ -40,12 +43,20 @@ S_P44 = 15
 S_CIN, S_GTIN, S_PTIN = 37, 38, 39
 
 
+def warm_starts() -> np.ndarray:
+    """A pass's warm starts, none yet: the temperatures [K] last found at stations 41, 42, 43
+    and 45 (0: none), then the compressor's last speed line (:func:`~.map_kernels.line_cache`:
+    NaN, none)."""
+    return np.concatenate([np.zeros(4), line_cache()])
+
+
 @kernel
 def front_kernel(maps, gas, hl, T2, p2, ngc, pr, wf, T_metal, tct41, guess, out):
     """:meth:`GasPathPasses.front` compiled: the quantities into ``out`` (``F_*``), ``guess[0]``
-    updated; returns a status. ``maps`` :attr:`~.maps.T700Maps.packed`, ``gas`` the gas model's
-    code, ``hl`` :attr:`~.health.Health.values`, ``T_metal`` 0 for no heat sink."""
-    wa2c, W2, T3, p3, ps3, h2, h3, smc, in_map, status = compressor_kernel(T2, p2, ngc, pr, hl, maps, gas)
+    and the speed line's cache (``guess[4:]``) updated; returns a status. ``maps``
+    :attr:`~.maps.T700Maps.packed`, ``gas`` the gas model's code, ``hl``
+    :attr:`~.health.Health.values`, ``T_metal`` 0 for no heat sink, ``guess`` :func:`warm_starts`."""
+    wa2c, W2, T3, p3, ps3, h2, h3, smc, in_map, status = compressor_kernel(T2, p2, ngc, pr, hl, maps, gas, guess[4:])
     if status != OK:
         return status
     out[F_WA2C], out[F_W2], out[F_T3], out[F_P3], out[F_PS3] = wa2c, W2, T3, p3, ps3

@@ -37,6 +37,7 @@ from turboshaft.engine.pass_kernels import (
     gas_path_kernel,
     record_kernel,
     state_kernel,
+    warm_starts,
 )
 from turboshaft.engine.stations import EngineState
 from turboshaft.engine.turbines import TurbineResult
@@ -49,14 +50,15 @@ class SolverState:
     """What an engine remembers between solves, to start the next one near its answer: the last
     steady solution (NGc %, Ps3/P2, P44/P41, Wf kg/s), the trim-at-speed chord Jacobian and the
     residuals that trim was left with (a frame-by-frame tracker stops short of zero), and the
-    last temperatures found at stations 41, 42, 43 and 45 (start guesses of the enthalpy
-    inversions [K], 0 for none yet). A cache only: results do not depend on it beyond the solver
+    pass's warm starts (``warm``, :func:`~.pass_kernels.warm_starts`: the last temperatures found
+    at stations 41, 42, 43 and 45, the start guesses of the enthalpy inversions, and the last
+    compressor speed line built). A cache only: results do not depend on it beyond the solver
     tolerances."""
 
     last_x: np.ndarray | None = None
     speed_jacobian: np.ndarray | None = None
     speed_residual: np.ndarray | None = None
-    T_guess: np.ndarray = field(default_factory=lambda: np.zeros(4))
+    warm: np.ndarray = field(default_factory=lambda: warm_starts())
 
 
 @dataclass
@@ -124,7 +126,7 @@ class GasPathPasses:
             status = gas_path_kernel(self.maps.packed, self.gas.code, self.health_of(health).values, cond.T2,
                                      cond.p2, cond.p0, float(ngc), float(pr), float(pr_gt), float(wf),
                                      float(np_pct), 0.0 if load_power is None else float(load_power),
-                                     float(gg_excess), self.solver.T_guess, fv, bv, r)
+                                     float(gg_excess), self.solver.warm, fv, bv, r)
             if status != OK:
                 raise pass_error(status, ngc, pr, pr_gt, wf)
             return GasPath(r, None, float(bv[B_PGT]), float(bv[B_PPT]), float(fv[F_PC]))
@@ -132,7 +134,7 @@ class GasPathPasses:
         hl = self.health_of(health)
         status = state_kernel(self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0, float(ngc),
                               float(pr), float(pr_gt), float(wf), float(np_pct),
-                              0.0 if load_power is None else float(load_power), float(gg_excess), self.solver.T_guess,
+                              0.0 if load_power is None else float(load_power), float(gg_excess), self.solver.warm,
                               fv, bv, r, sv)
         if status != OK:
             raise pass_error(status, ngc, pr, pr_gt, wf)
@@ -181,7 +183,7 @@ class GasPathPasses:
         hl = self.health_of(health)
         out = np.empty(NF)
         status = front_kernel(self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, float(ngc), float(pr),
-                              float(wf), float(T_metal), float(tct41), self.solver.T_guess, out)
+                              float(wf), float(T_metal), float(tct41), self.solver.warm, out)
         if status != OK:
             raise envelope_error(status, f"gas path at NGc {ngc:.2f} %, Ps3/P2 {pr:.4f}, Wf {wf:.5f} kg/s")
         return self.front_from(out, hl)
@@ -199,7 +201,7 @@ class GasPathPasses:
         health the front was computed with."""
         out = np.empty(NB)
         status = back_kernel(self.maps.packed, self.gas.code, f.health.values, cond.p0, float(ngc), float(pr_gt),
-                             float(np_pct), f.values, self.solver.T_guess, out)
+                             float(np_pct), f.values, self.solver.warm, out)
         if status != OK:
             raise envelope_error(status, f"gas path at NGc {ngc:.2f} %, P44/P41 {pr_gt:.4f}")
         return self.back_from(out)
