@@ -12,6 +12,10 @@ The solvers call the engine's residuals by name (:func:`matching_residual`,
 :func:`flow_residual`) rather than taking one as an argument: Numba passes a kernel argument
 as a function pointer, and a kernel holding one cannot be cached — every process would compile
 the solves again, 15 s here. :mod:`.solver` turns their outcomes into result objects.
+
+Why one file of some 310 lines: for that reason the Newton, its Jacobian and the secant must
+sit with the residuals they call, and the three solves built on them (a trim's, the fuel step's,
+the transient's) are a few lines each.
 """
 
 from __future__ import annotations
