@@ -116,7 +116,8 @@ class GasPathPasses:
                  health: Health | None = None, gg_excess: float = 0.0, **solve_info) -> GasPath:
         """One pass through the engine for guessed unknowns, with ``health`` (None: the engine's
         own) and ``gg_excess`` [W] (the gas-generator
-        turbine's power beyond the compressor's, as :meth:`residuals` says); residuals are scaled to ~1.
+        turbine's power beyond the compressor's, as :meth:`~.matching_solve.MatchingSolves.matching_args` says);
+        residuals are scaled to ~1.
 
         With ``full=False`` (inside solver iterations) the stations behind the power turbine
         and the state record are skipped; ``state`` is then None.
