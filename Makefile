@@ -19,7 +19,8 @@ venv: $(STAMP)
 
 # Package with its ROS, test and baseline extras, pinned by constraints.txt; then the
 # interface package, built with CMake and installed into the venv; then the engine's compiled
-# kernels, into Numba's cache beside the sources (so that no later run compiles them).
+# kernels, into the project's cache (~/.cache/turboshaft/numba, keyed by the sources' hash: a
+# clone of sources compiled before finds them there; turboshaft.jit).
 $(STAMP): pyproject.toml constraints.txt $(IFACE_SOURCES)
 	@test -x $(PY) || { echo "creating $(VENV) with $$($(PYTHON) --version)"; $(PYTHON) -m venv $(VENV); }
 	$(PY) -m pip install --quiet --disable-pip-version-check -c constraints.txt -e '.[ros,test,baselines,plot,colcon,study,docs]'

@@ -98,3 +98,35 @@ def test_the_transient_reports_a_gas_path_that_does_not_converge():
     tr = EngineTransient(eng, s, cond, health=Health())
     with pytest.raises((EnvelopeError, RuntimeError)):
         tr.step(0.05, 5.0, s.torque)           # fifty times the fuel: no gas path
+
+
+def test_every_kernel_is_under_the_sources_its_cache_is_keyed_by():
+    """The cache's key hashes jit.py, engine/ and thermo/: a kernel elsewhere would not be
+    recompiled when a callee changes."""
+    import ast
+
+    from turboshaft.jit import CORE_SOURCES, PACKAGE
+
+    covered = set()
+    for name in CORE_SOURCES:
+        p = PACKAGE / name
+        covered |= {p} if p.is_file() else set(p.glob("*.py"))
+    outside = []
+    for f in PACKAGE.rglob("*.py"):
+        tree = ast.parse(f.read_text(encoding="utf-8"))
+        kernels = [n.name for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)
+                   and any(isinstance(d, ast.Name) and d.id == "kernel" for d in n.decorator_list)]
+        if kernels and f not in covered:
+            outside.append((str(f.relative_to(PACKAGE)), kernels))
+    assert outside == []
+    assert covered and len(covered) > 20
+
+
+def test_the_cache_is_keyed_by_the_sources():
+    from turboshaft.engine.pass_kernels import gas_path_kernel
+    from turboshaft.jit import SOURCES, CoreCacheLocator, cache_root
+
+    loc = CoreCacheLocator.from_function(gas_path_kernel.py_func, gas_path_kernel.py_func.__code__.co_filename)
+    assert loc is not None and loc.get_source_stamp() == SOURCES
+    assert Path(loc.get_cache_path()) == cache_root() / SOURCES / "engine"
+    assert CoreCacheLocator.from_function(json.dumps, json.__file__) is None     # not ours: Numba's own

@@ -60,7 +60,10 @@ def _max_abs(r):
 
 @kernel
 def _direction(J, r):
-    """Newton's step -J^-1 r (least squares where J is singular)."""
+    """Newton's step -J^-1 r (least squares where J is singular): numpy.linalg's, LAPACK's
+    dgesv as the interpreted code calls it, so that compiled and interpreted solves agree to
+    the last bit (a solve written out here differed by up to 7e-12, and the estimates flown on
+    it, whose tracking trims stop at 1e-4, by up to 1e-7)."""
     try:
         return np.linalg.solve(J, -r)
     except Exception:  # noqa: BLE001 - a singular matrix (all numba can raise here)
