@@ -20,7 +20,9 @@ import math
 from dataclasses import dataclass
 
 from turboshaft.errors import EnvelopeError
+from turboshaft.jit import GAS_RANGE, OK, kernel
 from turboshaft.thermo import gas
+from turboshaft.thermo.species_data import T_MID
 
 T_SL = 288.15        # K, sea-level standard temperature
 P_SL = 101325.0      # Pa, sea-level standard pressure
@@ -109,11 +111,26 @@ def isa(altitude: float, delta_T: float = 0.0) -> Atmosphere:
         raise EnvelopeError(f"altitude {altitude!r} m is outside the troposphere model range {H_MIN:.0f}..{H_MAX:.0f} m")
     if not math.isfinite(delta_T):
         raise EnvelopeError(f"temperature offset {delta_T!r} K is not a number")
+    T, p, rho, a, status = isa_kernel(float(altitude), float(delta_T))
+    if status != OK:
+        gas.check_state(T, 0.0)
+    return Atmosphere(altitude, T, p, rho, a)
+
+
+@kernel
+def isa_kernel(altitude, delta_T):
+    """:func:`isa` compiled, unchecked: (T [K], p [Pa], rho [kg/m^3], speed of sound [m/s],
+    status: GAS_RANGE where T leaves the gas properties' range)."""
     T_std = T_SL - LAPSE * altitude
     p = P_SL * (T_std / T_SL) ** (G0 / (gas.R_AIR * LAPSE))
     T = T_std + delta_T
     rho = p / (gas.R_AIR * T)
-    return Atmosphere(altitude, T, p, rho, math.sqrt(gas.gamma(T) * gas.R_AIR * T))
+    if not gas.state_valid(T, 0.0):
+        return T, p, rho, 0.0, GAS_RANGE
+    lo, hi, _ = gas.mixture_coefficients(0.0)
+    cp = gas._cp_poly(lo if T < T_MID else hi, T)
+    gamma = cp / (cp - gas.R_AIR)
+    return T, p, rho, math.sqrt(gamma * gas.R_AIR * T), OK
 
 
 def ram_inlet(T0: float, p0: float, speed: float, recovery: float = 1.0) -> tuple[float, float]:
@@ -124,14 +141,34 @@ def ram_inlet(T0: float, p0: float, speed: float, recovery: float = 1.0) -> tupl
         raise EnvelopeError(f"forward speed {speed!r} m/s must be a finite non-negative number")
     if not 0.0 <= recovery <= 1.0:
         raise ValueError(f"ram recovery {recovery!r} must lie in [0, 1]")
-    T2 = _ram_T2(T0, speed)
-    p2_isentropic = p0 * math.exp((gas.phi(T2) - gas.phi(T0)) / gas.R_AIR)
-    return T2, p0 + recovery * (p2_isentropic - p0)
+    T2, p2, status = ram_kernel(float(T0), float(p0), float(speed), float(recovery))
+    if status != OK:
+        gas.check_state(T0, 0.0)
+        gas.check_state(T2, 0.0)
+        raise EnvelopeError(f"no inlet temperature in the gas properties' range at T0 {T0!r} K, {speed!r} m/s")
+    return T2, p2
 
 
-def _ram_T2(T0: float, speed: float) -> float:
-    """The inlet total temperature [K] of :func:`ram_inlet` alone (the pressure not computed)."""
-    return gas.T_from_h(gas.h(T0) + 0.5 * speed * speed, 0.0, T_guess=T0)
+@kernel
+def ram_T2(T0, speed):
+    """(inlet total temperature [K], status) of :func:`ram_inlet` alone (the pressure not
+    computed): h(T2) = h(T0) + Vx^2/2."""
+    if not gas.state_valid(T0, 0.0):
+        return T0, GAS_RANGE
+    return gas.invert(True, gas.enthalpy(T0, 0.0) + 0.5 * speed * speed, 0.0, T0)
+
+
+@kernel
+def ram_kernel(T0, p0, speed, recovery):
+    """:func:`ram_inlet` compiled, unchecked: (T2 [K], p2 [Pa], status)."""
+    T2, status = ram_T2(T0, speed)
+    if status != OK or not gas.state_valid(T2, 0.0):
+        return T2, p0, GAS_RANGE if status == OK else status
+    lo, hi, _ = gas.mixture_coefficients(0.0)
+    phi2 = gas._s_poly(lo if T2 < T_MID else hi, T2)
+    phi0 = gas._s_poly(lo if T0 < T_MID else hi, T0)
+    p2_isentropic = p0 * math.exp((phi2 - phi0) / gas.R_AIR)
+    return T2, p0 + recovery * (p2_isentropic - p0), OK
 
 
 def delta_T_from_inlet(altitude: float, speed: float, T2: float) -> float:
@@ -144,10 +181,29 @@ def delta_T_from_inlet(altitude: float, speed: float, T2: float) -> float:
     if not math.isfinite(speed) or speed < 0.0:
         raise EnvelopeError(f"forward speed {speed!r} m/s must be a finite non-negative number")
     T_std = isa(altitude).T
-    dT = T2 - _ram_T2(T_std, speed)
+    dT, status = delta_T_kernel(T_std, float(speed), float(T2))
+    if status == -1:
+        raise EnvelopeError(f"inlet temperature {T2} K implies a static temperature below 0 K")
+    if status != OK:
+        raise EnvelopeError(f"inlet temperature {T2} K at {speed!r} m/s: no static temperature in the gas "
+                            f"properties' range")
+    return dT
+
+
+@kernel
+def delta_T_kernel(T_std, speed, T2):
+    """:func:`delta_T_from_inlet` compiled from the standard day's static temperature
+    ``T_std`` [K]: (dT [K], status; -1 where the static temperature would fall below 0 K)."""
+    T, status = ram_T2(T_std, speed)
+    if status != OK:
+        return 0.0, status
+    dT = T2 - T
     for _ in range(3):
         T0 = T_std + dT
         if T0 <= 0.0:
-            raise EnvelopeError(f"inlet temperature {T2} K implies a static temperature below 0 K")
-        dT += T2 - _ram_T2(T0, speed)
-    return dT
+            return dT, -1
+        T, status = ram_T2(T0, speed)
+        if status != OK:
+            return dT, status
+        dT += T2 - T
+    return dT, OK
