@@ -7,11 +7,12 @@ on disk, so a later process loads it in milliseconds.
 
 **The cache** (:class:`CoreCacheLocator`) lives in the project's cache folder
 (``$NUMBA_CACHE_DIR``, else ``$TURBOSHAFT_CACHE/numba``, else ``~/.cache/turboshaft/numba``),
-under the hash of every source a kernel can call (:data:`SOURCES`: ``jit.py``, ``engine/``,
-``thermo/``), and each kernel's entry is stamped with it. Two things follow: a change to any of
-them recompiles every kernel (Numba's own stamp is its file's alone, so a kernel that inlined an
-edited callee from another module would stay stale), and another clone of the same sources
-(a fresh CI checkout) finds the kernels compiled.
+under the hash of every source a kernel can call (:data:`SOURCES`, of :data:`CORE_SOURCES`),
+and each kernel's entry is stamped with it. Two things follow: a change to any of them
+recompiles every kernel (Numba's own stamp is its file's alone, so a kernel that inlined an
+edited callee from another module would stay stale), and another clone of the same sources (a
+fresh CI checkout) finds the kernels compiled.
+
 The same source runs interpreted when compilation is off — ``NUMBA_DISABLE_JIT=1`` in the
 environment, Numba's own switch — and gives the same numbers (tests run the engine's tests that
 way): there is no second implementation to keep in step. Numba was chosen by measurement
@@ -38,7 +39,7 @@ from turboshaft.fileio import cache_dir
 
 #: the package's folder, and the sources a kernel can call (and their hash: the cache's key)
 PACKAGE = Path(__file__).resolve().parent
-CORE_SOURCES = ("jit.py", "engine", "thermo")
+CORE_SOURCES = ("jit.py", "engine", "thermo", "sensor_validation.py")
 
 
 def _sources_hash() -> str:

@@ -54,6 +54,7 @@ from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
 from turboshaft.estimation.quasi_steady import QuasiSteady
+from turboshaft.jit import kernel
 from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, RELATIVE, UNITS, noise_sd
 
 OK, WARN, ERROR = 0, 1, 2
@@ -263,12 +264,9 @@ class SensorValidation:
 
     def _self_tests(self, x: np.ndarray) -> np.ndarray:
         """The tests of every channel against itself; returns which readings are spikes."""
-        nan = np.isnan(x)
-        same = x == self._last_raw
-        self._repeat = np.where(same, self._repeat + 1, 0)
-        self._last_raw = np.where(nan, self._last_raw, x)
-        moving = int(np.sum(~same & ~nan))        # a noise-free source repeats every channel
-        look = nan | (self._repeat + 1 >= STUCK_FRAMES) | self._selfish
+        m = len(x)
+        nan, same, look = np.empty(m, bool), np.empty(m, bool), np.empty(m, bool)
+        moving = _channel_tests(x, self._last_raw, self._repeat, self._selfish, STUCK_FRAMES, nan, same, look)
         for i in np.flatnonzero(look):
             c = CHANNELS[i]
             st = self.status[c]
@@ -280,12 +278,12 @@ class SensorValidation:
             elif self._repeat[i] + 1 >= STUCK_FRAMES and moving >= 3 and st.kind != "stuck":
                 self._set(c, ERROR, "stuck", message=f"{c}: the reading {x[i]:.6g} repeats exactly "
                           f"({STUCK_FRAMES} frames) while the others move")
-        spike = np.zeros(len(x), bool)
+        spike = np.zeros(m, bool)
         if self._count < SPIKE_BASE:
             return spike
-        sd = np.where(nan, 0.0, self._sd_abs + self._sd_rel * np.abs(np.nan_to_num(x)))
         self._line_now = self._line()          # once a frame: the spike test and its replacement
-        off = (sd > 0) & (np.abs(x - self._line_now) > SPIKE_Z * _LINE_SD * sd) & ~nan
+        sd, off = np.empty(m), np.empty(m, bool)
+        _spike_offsets(x, nan, self._line_now, self._sd_abs, self._sd_rel, SPIKE_Z * _LINE_SD, sd, off)
         # last frame's lone outlier, back on the line now: a spike (still off: the reading moved)
         for c in self._pending:
             if not off[_IDX[c]]:
@@ -570,3 +568,38 @@ class SensorValidation:
     def report(self) -> dict[str, SensorStatus]:
         """Every channel's status now."""
         return dict(self.status)
+
+
+@kernel
+def _channel_tests(x, last_raw, repeat, selfish, stuck_frames, nan, same, look):
+    """The per-channel part of the self-tests, compiled: which readings are missing (``nan``)
+    and repeat the last raw one exactly (``same``), the repeat counts and last raw readings
+    updated in place, which channels to look at (``look``: missing, stuck as long as
+    ``stuck_frames``, or held by their own test, ``selfish``); returns how many moved."""
+    moving = 0
+    for i in range(len(x)):
+        nan[i] = x[i] != x[i]
+        same[i] = x[i] == last_raw[i]
+        repeat[i] = repeat[i] + 1 if same[i] else 0
+        if not nan[i]:
+            last_raw[i] = x[i]
+        if not same[i] and not nan[i]:
+            moving += 1
+        look[i] = nan[i] or repeat[i] + 1 >= stuck_frames or selfish[i]
+    return moving
+
+
+@kernel
+def _spike_offsets(x, nan, line, sd_abs, sd_rel, limit, sd, off):
+    """Each reading's noise sd (``sd``: 0 where missing; absolute plus relative to the reading)
+    and whether it lies more than ``limit`` sd off its channel's line (``off``), compiled."""
+    big = 1.7976931348623157e308         # numpy.nan_to_num's stand-in for an infinite reading
+    for i in range(len(x)):
+        v = x[i]
+        if nan[i]:
+            sd[i] = 0.0
+        else:
+            v = big if v == np.inf else (-big if v == -np.inf else v)
+            sd[i] = sd_abs[i] + sd_rel[i] * abs(v)
+        off[i] = sd[i] > 0 and abs(x[i] - line[i]) > limit * sd[i] and not nan[i]
+
