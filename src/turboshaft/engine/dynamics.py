@@ -148,10 +148,7 @@ class EngineTransient:
         if status != OK:
             raise self._failed(status, f"at t={self.time:.3f} s (Wf {wf:.5f} kg/s)")
         x, f, b, fx = self._mem[0], self._mem[4], self._mem[5], self._mem[6]
-        eng = self.engine
         gp = GasPath(fx.copy(), None, float(b[B_PGT]), float(b[B_PPT]), float(f[F_PC]))
-        self._last = (cond, corrected_speed_pct(w_gg, cond.T2), float(x[0]), float(x[1]), wf, 100.0 * w_pt / k.NP_RATED,
-                      eng.front_from(f.copy(), self.health), eng.back_from(b.copy()))
         return SpoolRates(float(out[0]), float(out[1]), gp, x.copy(), float(out[2]), float(out[3]))
 
     def step(self, dt: float, wf, load_torque: float = 0.0, cond: FlightCondition | None = None) -> EngineState:
@@ -189,7 +186,6 @@ class EngineTransient:
         x = self._mem[0]
         self.state = self.engine._state(cond, corrected_speed_pct(self.w_gg, cond.T2), float(x[0]), float(x[1]),
                                         100.0 * self.w_pt / k.NP_RATED, s, self.health)
-        self._last = None
         return self.state
 
 

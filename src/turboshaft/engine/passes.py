@@ -122,23 +122,17 @@ class GasPathPasses:
         With ``full=False`` (inside solver iterations) the stations behind the power turbine
         and the state record are skipped; ``state`` is then None.
         """
-        if not full:
-            fv, bv, r = np.empty(NF), np.empty(NB), np.empty(3 if load_power is None else 4)
-            status = gas_path_kernel(self.maps.packed, self.gas.code, self.health_of(health).values, cond.T2,
-                                     cond.p2, cond.p0, float(ngc), float(pr), float(pr_gt), float(wf),
-                                     float(np_pct), 0.0 if load_power is None else float(load_power),
-                                     float(gg_excess), self.solver.warm, fv, bv, r)
-            if status != OK:
-                raise pass_error(status, ngc, pr, pr_gt, wf)
-            return GasPath(r, None, float(bv[B_PGT]), float(bv[B_PPT]), float(fv[F_PC]))
-        fv, bv, r, sv = np.empty(NF), np.empty(NB), np.empty(3 if load_power is None else 4), np.empty(NS)
         hl = self.health_of(health)
-        status = state_kernel(self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0, float(ngc),
-                              float(pr), float(pr_gt), float(wf), float(np_pct),
-                              0.0 if load_power is None else float(load_power), float(gg_excess), self.solver.warm,
-                              fv, bv, r, sv)
+        fv, bv, r = np.empty(NF), np.empty(NB), np.empty(3 if load_power is None else 4)
+        args = (self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0, float(ngc), float(pr),
+                float(pr_gt), float(wf), float(np_pct), 0.0 if load_power is None else float(load_power),
+                float(gg_excess), self.solver.warm, fv, bv, r)
+        sv = np.empty(NS) if full else None
+        status = state_kernel(*args, sv) if full else gas_path_kernel(*args)
         if status != OK:
             raise pass_error(status, ngc, pr, pr_gt, wf)
+        if not full:
+            return GasPath(r, None, float(bv[B_PGT]), float(bv[B_PPT]), float(fv[F_PC]))
         state = self._state(cond, ngc, pr, pr_gt, np_pct, sv, hl, **solve_info)
         return GasPath(r, state, state.gg_turbine_power, state.power, state.compressor_power)
 

@@ -290,6 +290,13 @@ def matching_jacobian(maps, gas, hl, T2, p2, p0, base, slots, pick, n_residuals,
 
 
 @kernel
+def _flow_step(a, b, c, d, det, r0, r1):
+    """J_flow,x^-1 r for the flow balances' 2 x 2 Jacobian [[a, b], [c, d]] of determinant
+    ``det`` (by hand: the fuel step's two solves)."""
+    return (d * r0 - b * r1) / det, (a * r1 - c * r0) / det
+
+
+@kernel
 def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0, r1, passes, guess, f, b):
     """:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel` compiled: the flow balances'
     unknowns ``x`` (Ps3/P2, P44/P41) of a trim at fuel ``wf0`` moved along
@@ -301,9 +308,8 @@ def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0,
     det = a * d - bb * c
     if not (np.isfinite(det) and abs(det) > 0.0):
         return -1, x[0], x[1]
-    s0, s1 = J[0, 2] * (wf - wf0), J[1, 2] * (wf - wf0)
-    xp0 = x[0] - (d * s0 - bb * s1) / det                 # J_flow,x^-1 s (2 x 2, by hand)
-    xp1 = x[1] - (a * s1 - c * s0) / det
+    u0, u1 = _flow_step(a, bb, c, d, det, J[0, 2] * (wf - wf0), J[1, 2] * (wf - wf0))
+    xp0, xp1 = x[0] - u0, x[1] - u1
     for i in range(passes):
         status = front_kernel(maps, gas, hl, T2, p2, ngc, xp0, wf, 0.0, 0.0, guess, f)
         if status != OK:
@@ -312,7 +318,6 @@ def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0,
         if status != OK:
             return status, xp0, xp1
         if i + 1 < passes:       # back onto the trim's own flow residuals
-            q0, q1 = f[F_RGG] - r0, b[B_RPT] - r1
-            u0, u1 = (d * q0 - bb * q1) / det, (a * q1 - c * q0) / det
+            u0, u1 = _flow_step(a, bb, c, d, det, f[F_RGG] - r0, b[B_RPT] - r1)
             xp0, xp1 = xp0 - u0, xp1 - u1
     return OK, xp0, xp1
