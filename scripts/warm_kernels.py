@@ -1,6 +1,6 @@
-"""Compile the engine's kernels into Numba's on-disk cache (beside the sources), so that the
+"""Compile the engine's kernels into their on-disk cache (:func:`turboshaft.jit.cache_root`), so that the
 first run after `make venv` does not compile: every solve the engine offers, with both gas
-models, once. Prints how long it took (docs/design/compiled-core.md)."""
+models, once, and the adaptive model's frame. Prints how long it took (docs/design/compiled-core.md)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import time
 
 def main() -> None:
     t0 = time.perf_counter()
+    from turboshaft.adaptive import AdaptiveModel
     from turboshaft.engine.condition import FlightCondition
     from turboshaft.engine.dynamics import EngineTransient
     from turboshaft.engine.engine import TurboshaftEngine
@@ -31,6 +32,8 @@ def main() -> None:
         eng.gas_path(cond, st.NGc, st.ps3 / st.p2, st.p44 / st.p41, st.Wf, full=False)
     gas.T_from_phi(gas.phi(800.0, 0.01), 0.01)
     mix(3.0, 1100.0, 0.02, 0.2, 600.0)
+    # the adaptive model's own (the sensor validation's): through a method that needs no model file
+    AdaptiveModel(method="ekf").warm_up()
     print(f"engine kernels compiled and cached in {time.perf_counter() - t0:.1f} s")
 
 

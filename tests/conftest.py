@@ -7,6 +7,14 @@ import os
 
 import pytest
 
+from turboshaft.jit import cache_root
+
+# The compiled kernels stay where `make venv` put them, for this process and every node and
+# command it starts, whatever cache folder a test gives its models and data (TURBOSHAFT_CACHE):
+# otherwise the first child after such a test compiles every kernel again (38 s), inside its first
+# frame (a slave then reported "stale input" for what was its own work).
+os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_root()))
+
 _domain_counter = itertools.count()
 
 

@@ -183,3 +183,20 @@ def test_a_handful_of_wrong_but_possible_frames_do_not_capture_the_estimate(poin
     s, _ = point
     est, refused = _run_with(method, s, [{"T44": 1.4 * s.T44}] * 5)
     assert np.abs(est[AT + 25:] - _clean(method, s)[AT + 25:]).max() < 1e-3
+
+
+@pytest.mark.parametrize("method", ["mrr", "ekf"])
+def test_warming_up_leaves_the_model_as_it_was(point, method):
+    """warm_up runs frames through a copy: a warmed model then estimates a noisy flight exactly as
+    one that never saw a frame (the same code in the same process: equal to the bit)."""
+    from turboshaft.sensors import SensorModel
+
+    s, _ = point
+    sensors = SensorModel(seed=3)
+    frames = [sensors.measure(Measurements.of_state(s)) for _ in range(40)]
+    warmed, fresh = AdaptiveModel(method=method), AdaptiveModel(method=method)
+    assert warmed.warm_up() > 0.0
+    assert warmed.last is None
+    for f in frames:
+        a, b = warmed.update(f), fresh.update(f)
+        assert (a.health, a.SMC, a.HPP, a.sensors.keys()) == (b.health, b.SMC, b.HPP, b.sensors.keys())

@@ -25,6 +25,7 @@ strategies and how a new method plugs in: ``docs/design/adaptive-loop.md``.
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections import deque
@@ -38,7 +39,7 @@ from turboshaft.estimation.onboard import ACCEL_WINDOW, Inlet, OnboardModel
 from turboshaft.estimation.strategy import Estimate
 from turboshaft.sensor_validation import HISTORY as REWIND_FRAMES
 from turboshaft.sensor_validation import SensorValidation
-from turboshaft.signals import CHANNELS, ESTIMATED, Measurements, health_outside
+from turboshaft.signals import CHANNELS, ENVELOPE, ESTIMATED, Measurements, health_outside
 from turboshaft.validation import FrameChecks, check_frame
 
 _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
@@ -66,6 +67,11 @@ class AdaptiveResult:
     sensors: dict = field(default_factory=dict)           # each channel's SensorStatus (sensor_validation)
     held: bool = False                                    # the estimate held: a sensor fault suspected
     sd: dict[str, float] = field(default_factory=dict)    # one standard deviation of each of D_com, D_gas, D_pow [1]; empty: not known
+
+
+#: frames :meth:`AdaptiveModel.warm_up` runs: past the tracking loop's first half second (10
+#: frames), when it starts reading the spools' rates
+WARM_UP_FRAMES = 15
 
 
 class AdaptiveModel:
@@ -145,6 +151,24 @@ class AdaptiveModel:
             raise
         self.last = result
         return result
+
+    def warm_up(self, frame=None, frames: int = WARM_UP_FRAMES) -> float:
+        """Run ``frames`` copies of ``frame`` (None: a new engine's true readings in level flight
+        at the middle of :data:`~turboshaft.signals.ENVELOPE`, a standard day) through a copy of
+        this model, so that every compiled kernel the estimation calls is loaded (or compiled)
+        before the first real frame; this model is left as it was. Returns the time it took [s].
+        A node does this before it subscribes: a first frame that loads the kernels took 0.1 s
+        here, one that compiles them half a minute."""
+        t0 = time.perf_counter()
+        if frame is None:
+            from turboshaft.plant import coupled_trim  # the host's trim: only for this frame
+
+            state, _ = coupled_trim(*(sum(ENVELOPE[c]) / 2 for c in ("H", "Vx")))
+            frame = Measurements.of_state(state)
+        twin = copy.deepcopy(self)
+        for _ in range(frames):
+            twin.update(frame)
+        return time.perf_counter() - t0
 
     def held(self, reason: str) -> AdaptiveResult | None:
         """What to publish for a refused frame: the last result, held, marked as not this

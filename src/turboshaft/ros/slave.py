@@ -68,6 +68,7 @@ class AdaptiveModelNode(Node):
         onboard = self.get_parameter("onboard").value or None
         estimator = registry.create(self.method, path)     # an EstimatorError says which command makes a file
         self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec, onboard=onboard)
+        warm = self.model.warm_up()    # the kernels loaded now, not at the first frame
         self.pub_health = self.create_publisher(HealthEstimate, topics.relative(topics.HEALTH), qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, topics.relative(topics.OUTPUT), qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
@@ -90,7 +91,8 @@ class AdaptiveModelNode(Node):
         self._sensor_key, self._sensor_sent = None, -1e9
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
-                               f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready")
+                               f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready; compiled kernels "
+                               f"loaded in {warm:.2f} s")
 
     def _on_reset(self, _request, response):
         """``~/reset`` (std_srvs/Trigger): forget every estimate and what the stages learned (the
@@ -122,8 +124,16 @@ class AdaptiveModelNode(Node):
         self.status = (level, message)
 
     def _on_frame(self, msg: EngineMeasurements) -> None:
-        self.last_frame_wall = time.monotonic()
-        why = self.order.check(convert.stamp_seconds(msg.header.stamp), self.last_frame_wall)
+        arrived = time.monotonic()
+        try:
+            self._estimate_frame(msg, arrived)
+        finally:
+            # the input is stale after STALE_AFTER without a frame from the end of this one: the
+            # node's own work on a frame is not its input's silence
+            self.last_frame_wall = time.monotonic()
+
+    def _estimate_frame(self, msg: EngineMeasurements, arrived: float) -> None:
+        why = self.order.check(convert.stamp_seconds(msg.header.stamp), arrived)
         if why is not None:
             self.get_logger().warning(f"frame at t = {convert.stamp_seconds(msg.header.stamp):.3f} s not estimated: {why}")
             self._diag(DiagnosticStatus.WARN, f"frames out of order: {why}", frames=self.frames,
