@@ -98,6 +98,8 @@ class EngineTransient:
         # flight condition and health that point was solved at
         self._mem = memory([trimmed.ps3 / trimmed.p2, trimmed.p44 / trimmed.p41])
         self._solved_at: tuple | None = None
+        # the step kernel's buffers: the spools' speeds and the metal (in, out), the state at the end
+        self._y, self._s, self._wf_buf = np.empty(3), np.empty(NS), np.empty(0)
 
     @property
     def n_eval(self) -> int:
@@ -168,25 +170,39 @@ class EngineTransient:
         times = [self.time]
         for _ in range(n):
             times.append(times[-1] + h)
-        values = [wf(t) for t in times] if callable(wf) else (wf,)
-        for t, v in zip(times, values):
-            if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
-                raise ValueError(f"fuel flow must be a positive number of kg/s, got {v!r} at t = {t:.3f} s")
-        fuel = np.array(values, dtype=float) if callable(wf) else np.full(n + 1, float(wf))
-        y = np.array([self.w_gg, self.w_pt, self.T_metal if self.heat_sink else 0.0])
-        s = np.empty(NS)
+        t_end = times[-1]
+        if callable(wf):
+            fuel = np.array([self._fuel(wf(t), t) for t in times], dtype=float)
+        else:
+            fuel = self._fuel_buffer(n)
+            fuel.fill(self._fuel(wf, self.time))
+        y, s = self._y, self._s
+        y[0], y[1], y[2] = self.w_gg, self.w_pt, self.T_metal if self.heat_sink else 0.0
         status = step_kernel(*self._kernel_args(cond), self.heat_sink, self.hold_np, self.method == "heun", y, n, h,
                              fuel, float(load_torque), self._mem, self.engine.solver.warm, s)
         if status != OK:
             raise self._failed(status, f"in the step from t={self.time:.3f} s")
-        self.time = times[-1]
-        self.w_gg, self.w_pt = float(y[0]), float(y[1])
-        self.T_metal = float(y[2]) if self.heat_sink else None
+        self.time = t_end
+        self.w_gg, self.w_pt, T_metal = y.tolist()
+        self.T_metal = T_metal if self.heat_sink else None
         self.Wf = float(fuel[-1])
         x = self._mem[0]
         self.state = self.engine._state(cond, corrected_speed_pct(self.w_gg, cond.T2), float(x[0]), float(x[1]),
                                         100.0 * self.w_pt / k.NP_RATED, s, self.health)
         return self.state
+
+    @staticmethod
+    def _fuel(v, t: float) -> float:
+        """A fuel flow [kg/s] checked: a positive finite number (ValueError otherwise, at time ``t`` [s])."""
+        if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
+            raise ValueError(f"fuel flow must be a positive number of kg/s, got {v!r} at t = {t:.3f} s")
+        return float(v)
+
+    def _fuel_buffer(self, n: int) -> np.ndarray:
+        """The step kernel's fuel array for ``n`` sub-steps, kept between steps."""
+        if len(self._wf_buf) != n + 1:
+            self._wf_buf = np.empty(n + 1)
+        return self._wf_buf
 
 
 class FuelSchedule:
