@@ -43,11 +43,13 @@ CH = GAIN_RESIDUALS
 #: the operating range drawn: name -> (low, high); H [m], Vx [m/s], delta_T [K], Ng [%], Np [%]
 DOMAIN = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0), "delta_T": (-20.0, 30.0), "Ng": (76.0, 100.0), "Np": (97.0, 103.0)}
 #: the training settings, by cross-validation on the operating points (``train --tracking --select``,
-#: :mod:`.tracking_search`: v 0.3-1.2, gamma 2^2-2^18, Q 100-600), chosen when the search fitted G
-#: alone: 8.71 % held-out G error. Fitting G and S as shipped, it gives these 8.72 % but a held-out
-#: contraction of 0.538 (over its 0.5 limit) and chooses v 0.45, gamma 2^4, Q 450 (8.61 %, 0.457):
-#: not yet flown nor shipped. The gain's settings move no flight's E1 by more than 0.03 %.
-SETTINGS = {"n_points": 4096, "Q": 300, "gamma": 2.0**6, "v": 0.45, "seed": 1}
+#: :mod:`.tracking_search`: v 0.3-1.2, gamma 2^2-2^18, Q 100-600), fitting G and S as shipped:
+#: v 0.45, gamma 2^4, Q 450, held-out G error 8.61 % and worst held-out contraction 0.457 (the
+#: settings before, v 0.45, gamma 2^6, Q 300, chosen when the search fitted G alone: 8.72 % and
+#: 0.538, over the 0.5 limit). Flown on the 16 suite flights x 5 seeds, the change moved no flight's
+#: mean worst-window E1 by more than 0.11 point (within each flight's spread over the seeds), nor
+#: HPP or SMC by more than 0.02 point; the paper's nine points 0.773 / 1.45 % both (10 seeds).
+SETTINGS = {"n_points": 4096, "Q": 450, "gamma": 2.0**4, "v": 0.45, "seed": 1}
 
 
 @dataclass
