@@ -33,7 +33,7 @@ from std_srvs.srv import Trigger
 from turboshaft_interfaces.msg import AdaptiveOutput, EngineMeasurements, HealthEstimate
 
 from turboshaft.adaptive import AdaptiveModel
-from turboshaft.errors import MeasurementError
+from turboshaft.errors import MeasurementError, TurboshaftError
 from turboshaft.estimation import registry
 from turboshaft.estimation.fuel import ONBOARD
 from turboshaft.estimation.registry import METHODS
@@ -68,7 +68,10 @@ class AdaptiveModelNode(Node):
         onboard = self.get_parameter("onboard").value or None
         estimator = registry.create(self.method, path)     # an EstimatorError says which command makes a file
         self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec, onboard=onboard)
-        warm = self.model.warm_up()    # the kernels loaded now, not at the first frame
+        try:
+            warm = f"compiled kernels loaded in {self.model.warm_up():.2f} s"   # now, not at the first frame
+        except TurboshaftError as exc:     # (a model that cannot take the warm-up frame: at the first one then)
+            warm = f"no warm-up ({exc}): the kernels load at the first frame"
         self.pub_health = self.create_publisher(HealthEstimate, topics.relative(topics.HEALTH), qos.FRAMES)
         self.pub_out = self.create_publisher(AdaptiveOutput, topics.relative(topics.OUTPUT), qos.FRAMES)
         self.pub_diag = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS)
@@ -91,8 +94,7 @@ class AdaptiveModelNode(Node):
         self._sensor_key, self._sensor_sent = None, -1e9
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.get_logger().info(f"estimator {self.method} ({type(self.model.estimator).__name__}, filter "
-                               f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready; compiled kernels "
-                               f"loaded in {warm:.2f} s")
+                               f"{self.model.filter_spec}, onboard model {self.model.onboard}) ready; {warm}")
 
     def _on_reset(self, _request, response):
         """``~/reset`` (std_srvs/Trigger): forget every estimate and what the stages learned (the
