@@ -34,7 +34,7 @@ def main() -> None:
     mix(3.0, 1100.0, 0.02, 0.2, 600.0)
     # the adaptive model's own (the sensor validation's): through a method that needs no model file
     AdaptiveModel(method="ekf").warm_up()
-    print(f"engine kernels compiled and cached in {time.perf_counter() - t0:.1f} s")
+    print(f"engine and adaptive-model kernels compiled (or found cached) in {time.perf_counter() - t0:.1f} s")
 
 
 if __name__ == "__main__":
