@@ -201,7 +201,8 @@ class AdaptiveModel:
             self.estimation.correct(x, state, health, cond.delta_T)
             rewound = False
             if self.sensors is not None:     # after every check: a refused frame never reaches it
-                self.sensors.observe(x, state, self._validation_engine, cond, health, cond.delta_T)
+                self.sensors.observe(x, state, self._validation_engine, cond, health, cond.delta_T,
+                                     self.onboard_model.metal)
                 rewound = self._rewind()
                 if rewound:              # this frame's step was taken from what the fault taught
                     est = self.estimation.unsolved()

@@ -331,9 +331,10 @@ class SensorValidation:
         return np.concatenate([self._buf[:, k:], self._buf[:, :k]], axis=1)
 
     # -- after the onboard model -----------------------------------------------------------
-    def observe(self, x: np.ndarray, state, engine, cond, health, day: float) -> None:
+    def observe(self, x: np.ndarray, state, engine, cond, health, day: float, T_metal: float = 0.0) -> None:
         """The model-based test on frame ``x`` (accommodated) against the onboard ``state``,
-        solved by ``engine`` at ``cond`` with ``health`` (and ``day`` [K])."""
+        solved by ``engine`` at ``cond`` with ``health`` (and ``day`` [K], the heat sink's metal at
+        ``T_metal`` [K], 0: none)."""
         self._model = {c: float(getattr(state, c)) for c in CH}
         self._model.update(Ng=float(x[_NG]), Np=float(x[_NP]))
         steady = self._qs(x[_NG], x[_NP])
@@ -364,7 +365,7 @@ class SensorValidation:
             D[:3] = np.clip(D[:3], -HEALTH_CLIP, HEALTH_CLIP)
             try:
                 fit = engine.trim_at_speed(FlightCondition(cond.altitude, cond.speed, float(D[3])), x[_NG], x[_NP],
-                                           tol=1e-7, max_iter=2, accept=1e-4,
+                                           tol=1e-7, max_iter=2, accept=1e-4, T_metal=T_metal,
                                            health=Health(**dict(zip(ESTIMATED, map(float, D[:3])))))
             except TurboshaftError:
                 self._Dv = None

@@ -59,7 +59,7 @@ def measure(repeats: int = 300, log=print) -> dict:
     for i in range(repeats * 3):
         t0 = time.perf_counter()
         gas_path_kernel(maps, code, hl, cond.T2, cond.p2, cond.p0, x0[0] * (1 + 1e-9 * i), x0[1], x0[2], x0[3],
-                        100.0, 400e3, 0.0, eng.solver.warm, f, b, r)
+                        100.0, 400e3, 0.0, 0.0, eng.solver.warm, f, b, r)
         kernel.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         eng.gas_path(cond, x0[0] * (1 + 1e-9 * i), x0[1], x0[2], x0[3], 100.0, 400e3, full=False)

@@ -128,7 +128,7 @@ class TurboshaftEngine(MatchingSolves):
     def trim_at_speed(self, cond: FlightCondition, ng_pct: float, np_pct: float = 100.0,
                       guess: np.ndarray | None = None, tol: float = 1e-9, max_iter: int | None = None,
                       accept: float | None = None, health: Health | None = None,
-                      gg_accel: float = 0.0) -> EngineState:
+                      gg_accel: float = 0.0, T_metal: float = 0.0) -> EngineState:
         """Steady state at a given gas-generator speed ``ng_pct`` [%] and power-turbine speed
         ``np_pct`` [%] with the condition ``health`` (None: the engine's own): unknowns Ps3/P2,
         P44/P41 and Wf; the delivered power is an output. This is how the onboard model follows
@@ -136,6 +136,9 @@ class TurboshaftEngine(MatchingSolves):
         ``gg_accel`` [%/s]: the gas generator's measured acceleration dNg/dt — its turbine then
         gives the compressor's power and J_GG omega domega/dt more (Eq. 45), the gas path of a
         spool that is speeding up or slowing down at that speed; 0: in balance.
+        ``T_metal`` [K]: the station-4.1 heat sink's metal temperature (:mod:`.heat_sink`): the gas
+        generator's turbine then sees the gas the metal leaves it, as in a transient after a
+        change of power; 0: no heat sink (the metal at the gas's temperature, as in a trim).
 
         ``max_iter`` and ``accept`` make it a frame-by-frame tracker: at most ``max_iter`` chord
         iterations from the last solution, and a result whose scaled residual is below
@@ -157,16 +160,17 @@ class TurboshaftEngine(MatchingSolves):
         # ``accept`` is a tracked one (its state then says converged False)
         res, state = self._solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol,
                                  jacobian=sv.speed_jacobian, chord=True, max_iter=max_iter or 40,
-                                 accept=0.0 if accept is None else float(accept))
+                                 accept=0.0 if accept is None else float(accept), T_metal=T_metal)
         tracked = not res.success and state is not None
         if tracked:
             res.success = True
             state.converged = False
         if not res.success:
-            res, state = self._solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol)
+            res, state = self._solve(m, cond, held, x0, np_pct, health=health, gg_excess=excess, tol=tol,
+                                     T_metal=T_metal)
         if not res.success and guess is None:
             res, state = self._solve(m, cond, held, m.pick(self.speed_guess(cond, ngc, health)), np_pct,
-                                     health=health, gg_excess=excess, tol=tol)
+                                     health=health, gg_excess=excess, tol=tol, T_metal=T_metal)
         sv.speed_jacobian = res.jacobian if res.success else None
         sv.speed_residual = res.residual if res.success else None
         if not res.success:
@@ -177,7 +181,7 @@ class TurboshaftEngine(MatchingSolves):
         return state
 
     def along_fuel(self, cond: FlightCondition, state: EngineState, step: float = 0.01,
-                   health: Health | None = None, corrected: bool = True) -> "FuelStep":
+                   health: Health | None = None, corrected: bool = True, T_metal: float = 0.0) -> "FuelStep":
         """The engine at the spool speeds of ``state`` (a :meth:`trim_at_speed` solution with
         ``health``) burning (1 + ``step``) times its fuel flow: the two flow balances kept, the
         gas generator's power balance let go, as in a transient where the extra fuel
@@ -190,14 +194,15 @@ class TurboshaftEngine(MatchingSolves):
         to those the trim was left with (a tracking trim stops at 1e-4), so that the step is
         parallel to the trim's own error instead of carrying it — a second pass. A chord is
         seldom fresh: a cold-start trim's moved p3 5.6 % too far, within 1 % corrected; in flight
-        the predicted residuals are off by 1e-4-3e-4 at a 1 % step, the same as there."""
+        the predicted residuals are off by 1e-4-3e-4 at a 1 % step, the same as there. ``T_metal``
+        [K]: the heat sink's metal temperature the trim was solved with (0: none)."""
         if not (math.isfinite(step) and 0.0 < abs(step) < 0.5):
             raise ValueError(f"the fuel step must be a fraction between 0 and 0.5, got {step!r}")
         m = TRIM_AT_SPEED
         x = np.array([state.ps3 / state.p2, state.p44 / state.p41, state.Wf])
         J = self.solver.speed_jacobian
         if J is None:
-            _, J = self.jacobian(m, cond, {"NGc": state.NGc}, x, state.Np, health=health)
+            _, J = self.jacobian(m, cond, {"NGc": state.NGc}, x, state.Np, health=health, T_metal=T_metal)
         wf = state.Wf * (1.0 + step)
         r_trim = self.solver.speed_residual
         r0, r1 = (0.0, 0.0) if r_trim is None else (float(r_trim[0]), float(r_trim[1]))
@@ -206,7 +211,7 @@ class TurboshaftEngine(MatchingSolves):
         status, _, pr_gt = along_fuel_kernel(self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0,
                                              float(state.NGc), float(state.Np), x, float(state.Wf), float(wf),
                                              np.ascontiguousarray(J, dtype=float), r0, r1, 2 if corrected else 1,
-                                             self.solver.warm, f, b)
+                                             float(T_metal), self.solver.warm, f, b)
         if status == -1:
             raise ConvergenceError("the flow balances' Jacobian is singular at this trim: no fuel sensitivity")
         if status != OK:

@@ -22,13 +22,15 @@ class MatchingSolves(GasPathPasses):
     :class:`~turboshaft.engine.engine.TurboshaftEngine` sets)."""
 
     def matching_args(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
-                      load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0) -> tuple:
+                      load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0,
+                      T_metal: float = 0.0) -> tuple:
         """What the compiled solves of ``matching`` take ahead of their unknowns
         (:func:`~.solves.solve_matching`'s arguments up to ``guess``): ``held`` the values of the
         unknowns that are not free (names of :data:`UNKNOWNS`), ``load_power`` [W] the demand of
         a ``pt_power`` residual, ``gg_excess`` [W] what the gas-generator turbine gives beyond
         the compressor's need (0 in balance; J omega domega/dt while the spool accelerates,
-        Eq. 45). One builder for every trim."""
+        Eq. 45), ``T_metal`` [K] the station-4.1 heat sink's metal temperature (0: no heat sink;
+        :mod:`.heat_sink`). One builder for every trim."""
         if len(held) + len(matching.free) != len(UNKNOWNS) or not all(n in UNKNOWNS for n in held):
             missing = set(UNKNOWNS) - set(matching.free) - set(held)
             raise ValueError(f"{', '.join(sorted(missing)) or 'the held unknowns'} neither free nor held")
@@ -40,7 +42,7 @@ class MatchingSolves(GasPathPasses):
                 base[i] = held[n]
         return (self.maps.packed, self.gas.code, self.health_of(health).values, cond.T2, cond.p2, cond.p0, base,
                 matching.slots, matching.picked, 4 if matching.with_load else 3, float(np_pct),
-                float(load_power) if matching.with_load else 0.0, float(gg_excess), self.solver.warm)
+                float(load_power) if matching.with_load else 0.0, float(gg_excess), float(T_metal), self.solver.warm)
 
     def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
                   load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0):
@@ -75,11 +77,11 @@ class MatchingSolves(GasPathPasses):
     def _solve(self, matching: Matching, cond: FlightCondition, held: dict[str, float], x0, np_pct: float = 100.0,
                load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0,
                tol: float = 1e-9, max_iter: int = 40, jacobian: np.ndarray | None = None, chord: bool = False,
-               accept: float = 0.0, record: bool = True) -> tuple[NewtonResult, EngineState | None]:
+               accept: float = 0.0, record: bool = True, T_metal: float = 0.0) -> tuple[NewtonResult, EngineState | None]:
         """:meth:`solve`, and with ``record`` the state at the solution (as :meth:`gas_path` gives
         it) where it converged or stopped with its residual below ``accept`` (else None): one
-        compiled call."""
-        args = self.matching_args(matching, cond, held, np_pct, load_power, health, gg_excess)
+        compiled call. ``T_metal`` as :meth:`matching_args`'."""
+        args = self.matching_args(matching, cond, held, np_pct, load_power, health, gg_excess, T_metal)
         n = len(matching.free)
         x, r = np.array(x0, dtype=float), np.empty(n)
         J = np.array(jacobian, dtype=float) if jacobian is not None else np.empty((n, n))
@@ -98,11 +100,11 @@ class MatchingSolves(GasPathPasses):
 
     def jacobian(self, matching: Matching, cond: FlightCondition, held: dict[str, float], x, np_pct: float = 100.0,
                  health: Health | None = None, load_power: float | None = None,
-                 steps=None) -> tuple[np.ndarray, np.ndarray]:
+                 steps=None, T_metal: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """(residuals, their forward-difference Jacobian) of ``matching`` at ``x`` (its free
         unknowns), steps ``steps`` (default 1e-6 of each unknown's typical value), compiled; the
         other arguments as :meth:`matching_args`'."""
-        args = self.matching_args(matching, cond, held, np_pct, load_power, health)
+        args = self.matching_args(matching, cond, held, np_pct, load_power, health, T_metal=T_metal)
         n = len(matching.free)
         x = np.array(x, dtype=float)
         r, J = np.empty(n), np.empty((n, n))

@@ -114,13 +114,15 @@ def back_kernel(maps, gas, hl, p0, ngc, pr_gt, np_pct, f, guess, out):
 
 
 @kernel
-def gas_path_kernel(maps, gas, hl, T2, p2, p0, ngc, pr, pr_gt, wf, np_pct, load_power, gg_excess, guess,
+def gas_path_kernel(maps, gas, hl, T2, p2, p0, ngc, pr, pr_gt, wf, np_pct, load_power, gg_excess, T_metal, guess,
                     f, b, r):
     """One pass's residuals into ``r`` (:data:`~.matching.RESIDUALS`; the load power's only when
-    ``r`` has four, ``load_power`` [W]), the front and back into ``f`` and ``b``; a status."""
+    ``r`` has four, ``load_power`` [W]), the front and back into ``f`` and ``b``; a status.
+    ``T_metal`` [K]: the heat sink's metal temperature (0: no heat sink, T41 = T41ss), Eq. 51 at
+    the report's constant :data:`~.constants.TCT41`."""
     if not (pr > 1.0 and 0.0 < pr_gt < 1.0 and wf > 0.0 and ngc > 0.0):
         return TRIAL_POINT
-    status = front_kernel(maps, gas, hl, T2, p2, ngc, pr, wf, 0.0, 0.0, guess, f)
+    status = front_kernel(maps, gas, hl, T2, p2, ngc, pr, wf, T_metal, k.TCT41, guess, f)
     if status != OK:
         return status
     status = back_kernel(maps, gas, hl, p0, ngc, pr_gt, np_pct, f, guess, b)
@@ -162,11 +164,12 @@ def record_kernel(T2, p2, p0, ngc, pr_gt, wf, np_pct, f, b, s):
 
 
 @kernel
-def state_kernel(maps, gas, hl, T2, p2, p0, ngc, pr, pr_gt, wf, np_pct, load_power, gg_excess, guess, f, b, r, s):
+def state_kernel(maps, gas, hl, T2, p2, p0, ngc, pr, pr_gt, wf, np_pct, load_power, gg_excess, T_metal, guess, f, b, r,
+                 s):
     """:func:`gas_path_kernel` and then :func:`record_kernel`: one pass, its residuals in ``r``
     and its state record in ``s``; a status."""
-    status = gas_path_kernel(maps, gas, hl, T2, p2, p0, ngc, pr, pr_gt, wf, np_pct, load_power, gg_excess, guess,
-                             f, b, r)
+    status = gas_path_kernel(maps, gas, hl, T2, p2, p0, ngc, pr, pr_gt, wf, np_pct, load_power, gg_excess, T_metal,
+                             guess, f, b, r)
     if status != OK:
         return status
     return record_kernel(T2, p2, p0, ngc, pr_gt, wf, np_pct, f, b, s)

@@ -126,7 +126,7 @@ class GasPathPasses:
         fv, bv, r = np.empty(NF), np.empty(NB), np.empty(3 if load_power is None else 4)
         args = (self.maps.packed, self.gas.code, hl.values, cond.T2, cond.p2, cond.p0, float(ngc), float(pr),
                 float(pr_gt), float(wf), float(np_pct), 0.0 if load_power is None else float(load_power),
-                float(gg_excess), self.solver.warm, fv, bv, r)
+                float(gg_excess), 0.0, self.solver.warm, fv, bv, r)
         sv = np.empty(NS) if full else None
         status = state_kernel(*args, sv) if full else gas_path_kernel(*args)
         if status != OK:

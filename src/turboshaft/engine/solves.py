@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from turboshaft.engine import constants as k
 from turboshaft.engine.pass_kernels import (
     B_RPT,
     F_RGG,
@@ -56,13 +57,13 @@ FLOW_MAX_ITER = 30
 def matching_residual(args, x, r):
     """The residuals of one matching at its free unknowns ``x`` into ``r``: ``args`` as
     :func:`solve_matching` packs them."""
-    maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, guess, f, b, rf, v = args
+    maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, T_metal, guess, f, b, rf, v = args
     for i in range(len(base)):
         v[i] = base[i]
     for i in range(len(slots)):
         v[slots[i]] = x[i]
     status = gas_path_kernel(maps, gas, hl, T2, p2, p0, v[0], v[1], v[2], v[3], np_pct, load_power, gg_excess,
-                             guess, f, b, rf)
+                             T_metal, guess, f, b, rf)
     if status != OK:
         return status
     for i in range(len(pick)):
@@ -157,20 +158,21 @@ def newton_kernel(args, x, r, J, typical, tol, max_iter, have_J, max_relative_st
 
 @kernel
 def solve_matching(maps, gas, hl, T2, p2, p0, base, slots, pick, n_residuals, np_pct, load_power, gg_excess,
-                   guess, x, r, J, typical, tol, max_iter, have_J, chord, accept, s):
+                   T_metal, guess, x, r, J, typical, tol, max_iter, have_J, chord, accept, s):
     """Newton's solve of a matching (:mod:`.matching`): the unknowns (NGc %, Ps3/P2, P44/P41,
     Wf kg/s) held at ``base`` but for those at ``slots``, solved from ``x`` (:func:`newton_kernel`,
     its ``r``, ``J``, ``typical``, ``tol``, ``max_iter``, ``have_J``, ``chord``); ``pick`` the
     residuals (of the pass's ``n_residuals``: 4 with the load power ``load_power`` [W]) that
     close it. ``maps``, ``gas``, ``hl``: the packed maps, the gas model's code, the health's
-    values; ``T2`` [K], ``p2``, ``p0`` [Pa] the flight condition's inlet and ambient.
+    values; ``T2`` [K], ``p2``, ``p0`` [Pa] the flight condition's inlet and ambient; ``T_metal``
+    [K] the heat sink's metal temperature (0: none, the gas generator's turbine sees T41ss).
 
     Then the state record of the solution into ``s`` (:func:`~.pass_kernels.state_kernel`) where
     it converged, or stopped with its residual below ``accept`` (0: never; a frame-by-frame
     tracker's criterion; negative: no record at all). Returns what :func:`newton_kernel` returns and the record's status
     (-1: no record)."""
     f, b, rf, v = np.empty(NF), np.empty(NB), np.empty(n_residuals), np.empty(4)
-    args = (maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, guess, f, b, rf, v)
+    args = (maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, T_metal, guess, f, b, rf, v)
     out = newton_kernel(args, x, r, J, typical, tol, max_iter, have_J, 0.5, chord)
     record = -1
     if accept >= 0.0 and (out[0] == CONVERGED or out[2] < accept):
@@ -179,7 +181,7 @@ def solve_matching(maps, gas, hl, T2, p2, p0, base, slots, pick, n_residuals, np
         for i in range(len(slots)):
             v[slots[i]] = x[i]
         record = state_kernel(maps, gas, hl, T2, p2, p0, v[0], v[1], v[2], v[3], np_pct, load_power, gg_excess,
-                              guess, f, b, rf, s)
+                              T_metal, guess, f, b, rf, s)
     return out, record
 
 
@@ -278,11 +280,11 @@ def flow_balances(maps, gas, hl, T2, p2, p0, ngc, np_pct, wf, T_metal, tct41, pr
 
 @kernel
 def matching_jacobian(maps, gas, hl, T2, p2, p0, base, slots, pick, n_residuals, np_pct, load_power, gg_excess,
-                      guess, x, r, J, steps):
+                      T_metal, guess, x, r, J, steps):
     """The residuals of a matching at ``x`` into ``r`` and their forward differences with
     ``steps`` into ``J`` (arguments as :func:`solve_matching`'s); a status."""
-    args = (maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, guess, np.empty(NF),
-            np.empty(NB), np.empty(n_residuals), np.empty(4))
+    args = (maps, gas, hl, T2, p2, p0, base, slots, pick, np_pct, load_power, gg_excess, T_metal, guess,
+            np.empty(NF), np.empty(NB), np.empty(n_residuals), np.empty(4))
     status = matching_residual(args, x, r)
     if status != OK:
         return status
@@ -297,7 +299,7 @@ def _flow_step(a, b, c, d, det, r0, r1):
 
 
 @kernel
-def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0, r1, passes, guess, f, b):
+def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0, r1, passes, T_metal, guess, f, b):
     """:meth:`~turboshaft.engine.engine.TurboshaftEngine.along_fuel` compiled: the flow balances'
     unknowns ``x`` (Ps3/P2, P44/P41) of a trim at fuel ``wf0`` moved along
     dx = -J_flow,x^-1 J_flow,Wf dWf to fuel ``wf`` [kg/s] (``J`` the trim's 3 x 3 Jacobian), then
@@ -311,7 +313,7 @@ def along_fuel_kernel(maps, gas, hl, T2, p2, p0, ngc, np_pct, x, wf0, wf, J, r0,
     u0, u1 = _flow_step(a, bb, c, d, det, J[0, 2] * (wf - wf0), J[1, 2] * (wf - wf0))
     xp0, xp1 = x[0] - u0, x[1] - u1
     for i in range(passes):
-        status = front_kernel(maps, gas, hl, T2, p2, ngc, xp0, wf, 0.0, 0.0, guess, f)
+        status = front_kernel(maps, gas, hl, T2, p2, ngc, xp0, wf, T_metal, k.TCT41, guess, f)
         if status != OK:
             return status, xp0, xp1
         status = back_kernel(maps, gas, hl, p0, ngc, xp1, np_pct, f, guess, b)

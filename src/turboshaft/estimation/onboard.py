@@ -12,6 +12,9 @@
   acceleration (:data:`ACCEL_WINDOW`); or ``gas-path``, its fuel (and in the first seconds its
   day) matched each frame to the measured gas path, so that SMC and HPP follow a manoeuvre and a
   deterioration the estimate has not caught up with (:mod:`turboshaft.estimation.fuel`).
+  Either way with the engine's station-4.1 heat sink (:mod:`turboshaft.engine.heat_sink`): the
+  onboard model carries the metal temperature the real engine's hot section has, so that the
+  seconds after a change of power are not read as deterioration (:data:`HEAT_SINK`).
 
 The reasoning behind the day's filter and the fuel match: ``docs/design/day.md`` and
 ``docs/design/fuel-match.md``.
@@ -20,6 +23,7 @@ The reasoning behind the day's filter and the fuel match: ``docs/design/day.md``
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -27,6 +31,8 @@ import numpy as np
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
+from turboshaft.engine.heat_sink import time_constants
+from turboshaft.errors import TurboshaftError
 from turboshaft.estimation import fuel
 from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.fuel import ONBOARD
@@ -36,6 +42,18 @@ from turboshaft.signals import CHANNELS, RESIDUAL_CHANNELS, noise_sd
 #: the window [s] of the least-squares slope of the measured Ng that the onboard model's gas
 #: generator balance takes as its acceleration (chosen on the flight suite: docs/design/fuel-match.md)
 ACCEL_WINDOW = 0.5
+#: the onboard model carries the heat sink's metal temperature (NASA TM-100991 Eqs. 48-53), driven
+#: by its own gas: after a change of power the metal lags the combustor by tau2 = 3-4 s, and the
+#: gas the turbines see (T44, T45) with it. Without it the onboard model is steady there, and the
+#: tracking gain takes the lag for deterioration: at the level-off of descent_cruise (seed 3, Ng
+#: 84 -> 88.6 %) the change detector restarted 6 s later on a D_gas 14e-4 off, the window after it
+#: 5.8e-4 off (2.3 % E1) — with the host's heat sink switched off, no restart, 0.0e-4
+HEAT_SINK = True
+#: the metal's sensitivity to the model's health: refreshed every SENS_FRAMES frames or when Ng moved
+#: by SENS_NG [%]; its difference step [1]
+SENS_FRAMES, SENS_NG, SENS_STEP = 100, 2.0, 1e-3
+#: a step of the model's health [1] beyond which the metal is referred to it exactly, not along dT4/dD
+REBALANCE = 2e-3
 _T2 = CHANNELS.index("T2")
 _GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])   # what the fuel match reads
 
@@ -78,14 +96,17 @@ class Output(NamedTuple):
 class OnboardModel:
     """The onboard engine: ``kind`` one of :data:`ONBOARD`; ``day_digits``: the decimals of a
     kelvin its day is kept to (a new flight condition only when the day moves by that much);
-    ``frame_period`` [s]; ``accel_window`` [s] (None or 0: the gas generator in balance)."""
+    ``frame_period`` [s]; ``accel_window`` [s] (None or 0: the gas generator in balance);
+    ``heat_sink``: carry the hot section's metal temperature (:data:`HEAT_SINK`)."""
 
     def __init__(self, kind: str = "steady", day_digits: int = 1, frame_period: float = 0.05,
-                 accel_window: float | None = ACCEL_WINDOW):
+                 accel_window: float | None = ACCEL_WINDOW, heat_sink: bool = HEAT_SINK):
         if kind not in ONBOARD:
             raise ValueError(f"onboard model {kind!r}: one of {', '.join(ONBOARD)}")
         self.kind = kind
         self.day_digits = day_digits
+        self.dt = float(frame_period)
+        self.heat_sink = bool(heat_sink)
         self._ng_rate = TrailingSlope(accel_window, frame_period) if accel_window else None
         self.reset()
 
@@ -101,14 +122,27 @@ class OnboardModel:
         if self._ng_rate is not None:
             self._ng_rate.reset()
         self._accel = 0.0
+        #: the heat sink's metal temperature [K] for the next frame (None: the next frame is taken
+        #: as in balance, the metal at its gas's temperature), and the one this frame was solved with
+        #: (0: none)
+        self._metal: float | None = None
+        self.metal = 0.0
+        self._health_then: np.ndarray | None = None   # the health the metal is referred to [1]
+        self._T4_then = 0.0                             # the combustor's exit temperature then [K]
+        self._sens_engine = TurboshaftEngine()          # dT4/dD: apart from the model's warm start
+        self._dT4 = None                                # (dT4/dD [K], the frame and Ng it was taken at)
+        self._frames = 0
 
     def state(self):
-        """What a refused frame may have touched: the Ng slope (the warm starts are caches)."""
-        return self._ng_rate.state() if self._ng_rate is not None else None
+        """What a refused frame may have touched: the Ng slope and the heat sink's metal (the warm
+        starts are caches)."""
+        return (self._ng_rate.state() if self._ng_rate is not None else None), self._metal, self.metal, \
+            self._health_then, self._T4_then
 
     def restore(self, state) -> None:
         if self._ng_rate is not None:
-            self._ng_rate.restore(state)
+            self._ng_rate.restore(state[0])
+        self._metal, self.metal, self._health_then, self._T4_then = state[1:]
 
     def solve(self, H: float, Vx: float, day: float, Ng: float, Np: float, health: Health):
         """The engine state at altitude ``H`` [m], speed ``Vx`` [m/s], ISA deviation ``day`` [K],
@@ -118,8 +152,65 @@ class OnboardModel:
         if key != self._key:
             self.condition, self._key = FlightCondition(H, max(Vx, 0.0), key[2]), key
         self._accel = self._accel_of(Ng)
-        return self.engine.trim_at_speed(self.condition, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
-                                         gg_accel=self._accel)
+        self._frames += 1
+        D = np.array([health.D_com, health.D_gas, health.D_pow])
+        lag = None       # a large step of the model's health: the metal's lag behind its gas, kept
+        if self.heat_sink and self._metal is not None and np.any(D != self._health_then):
+            step = D - self._health_then
+            if np.max(np.abs(step)) > REBALANCE:
+                lag, self._metal = self._T4_then - self._metal, None
+            else:
+                self._metal += self._referred(step, health, Ng, Np)
+        self.metal = self._metal or 0.0
+        try:
+            st = self.engine.trim_at_speed(self.condition, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
+                                           gg_accel=self._accel, T_metal=self.metal)
+        except TurboshaftError:
+            self._metal = None          # no gas to follow: the next solved frame starts in balance
+            raise
+        if self.heat_sink:
+            if lag is not None:
+                self._metal = float(st.T4) - lag
+            self._metal = self._metal_after(st)
+            self._health_then, self._T4_then = D, float(st.T4)
+        return st
+
+    def _referred(self, step: np.ndarray, health: Health, Ng: float, Np: float) -> float:
+        """How far [K] the metal moves with a ``step`` of the model's health since the last frame:
+        the real engine's metal follows its own gas, not the estimate; the model's is referred to
+        the model's health — the model's T41ss is off the engine's by dT4/dD (D_model - D_true),
+        its metal by the same, so a change of the estimate is not read as a heat soak (without
+        this, the suite's level flights lost 0.05-0.2 points of E1 to the tracking loop's own
+        steps). dT4/dD at fixed speeds by differences, refreshed every :data:`SENS_FRAMES` frames
+        or when Ng moved by :data:`SENS_NG` [%]; a step beyond :data:`REBALANCE` (the loop's first
+        frames, from a new engine to the deteriorated one: 137 K where the line said 114) is
+        referred exactly instead, by the lag T41ss - T_m kept across it (:meth:`solve`)."""
+        if self._dT4 is None or self._frames - self._dT4[1] >= SENS_FRAMES or abs(Ng - self._dT4[2]) > SENS_NG:
+            try:
+                self._dT4 = (self._t4_sensitivity(health, Ng, Np), self._frames, Ng)
+            except TurboshaftError:
+                return 0.0
+        return float(self._dT4[0] @ step)
+
+    def _t4_sensitivity(self, health: Health, Ng: float, Np: float) -> np.ndarray:
+        """dT4/dD [K] of D_com, D_gas, D_pow at this frame's condition and speeds (central
+        differences of :data:`SENS_STEP`)."""
+        eng, c = self._sens_engine, self.condition
+        out = np.empty(3)
+        for j, name in enumerate(("D_com", "D_gas", "D_pow")):
+            T = [eng.trim_at_speed(c, Ng, Np, tol=1e-9, health=replace(health, **{name: getattr(health, name) + h})).T4
+                 for h in (SENS_STEP, -SENS_STEP)]
+            out[j] = (T[0] - T[1]) / (2 * SENS_STEP)
+        return out
+
+    def _metal_after(self, st) -> float:
+        """The metal temperature [K] a frame after ``st`` (Eq. 48, one Euler step: the frame, 50 ms,
+        is a fortieth of tau1): T_m + dt (T41 - T_m) / tau1, T41 the gas it leaves the turbine; at
+        the first frame, T41ss (in balance)."""
+        if self._metal is None:
+            return float(st.T4)
+        times = time_constants(self.engine.maps, st.W41, st.NGc, st.T4)
+        return self._metal + self.dt * (st.T41 - self._metal) / times.tau1
 
     def output(self, x: np.ndarray, state, health: Health, day_sd: float) -> Output:
         """SMC and HPP of the solved ``state``: as solved (``steady``), or with the fuel matched
@@ -155,16 +246,17 @@ class OnboardModel:
                 self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._key
             day = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
                 self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
-                gg_accel=self._accel), 1.0)
+                gg_accel=self._accel, T_metal=self.metal), 1.0)
         if self._fuel_sens is None or self._fuel_age >= fuel.REUSE:
             self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self.condition, st, fuel.FUEL_STEP,
-                                                                              health, corrected=False))
+                                                                              health, corrected=False,
+                                                                              T_metal=self.metal))
             self._fuel_age = 0
         fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd, self.left_out)
         self._fuel_age += 1
         if abs(fm.offset) > fuel.REFINE:      # a manoeuvre: the step along the fuel made fresh and exact
             self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self.condition, st, fuel.FUEL_STEP,
-                                                                              health))
+                                                                              health, T_metal=self.metal))
             self._fuel_age = 1
             fm = fuel.match_fuel(x[_GAS], st, self._fuel_sens, day, day_sd, self.left_out)
         return fm
