@@ -16,8 +16,8 @@
   onboard model carries the metal temperature the real engine's hot section has, so that the
   seconds after a change of power are not read as deterioration (:data:`HEAT_SINK`).
 
-The reasoning behind the day's filter and the fuel match: ``docs/design/day.md`` and
-``docs/design/fuel-match.md``.
+The reasoning behind the day's filter, the fuel match and the heat sink: ``docs/design/day.md``
+and ``docs/design/fuel-match.md``.
 """
 
 from __future__ import annotations
@@ -43,11 +43,11 @@ from turboshaft.signals import CHANNELS, RESIDUAL_CHANNELS, noise_sd
 #: generator balance takes as its acceleration (chosen on the flight suite: docs/design/fuel-match.md)
 ACCEL_WINDOW = 0.5
 #: the onboard model carries the heat sink's metal temperature (NASA TM-100991 Eqs. 48-53), driven
-#: by its own gas: after a change of power the metal lags the combustor by tau2 = 3-4 s, and the
-#: gas the turbines see (T44, T45) with it. Without it the onboard model is steady there, and the
-#: tracking gain takes the lag for deterioration: at the level-off of descent_cruise (seed 3, Ng
-#: 84 -> 88.6 %) the change detector restarted 6 s later on a D_gas 14e-4 off, the window after it
-#: 5.8e-4 off (2.3 % E1) — with the host's heat sink switched off, no restart, 0.0e-4
+#: by its own gas and referred to its health: after a change of power the metal lags the combustor
+#: by tau2 = 3-4 s, and the gas the turbines see (T44, T45) with it. Measured after a +12 % fuel step
+#: of the engine's own transient (noise-free, the true health), 2-10 s after it: T45 0.13 K off with
+#: it, 0.39 K without; on the suite (mrr, 5 seeds) accel_decel's worst window 1.24 -> 0.77 %, the
+#: others within their seeds' spread (docs/design/fuel-match.md)
 HEAT_SINK = True
 #: the metal's sensitivity to the model's health: refreshed every SENS_FRAMES frames or when Ng moved
 #: by SENS_NG [%]; its difference step [1]
