@@ -16,7 +16,9 @@ method          what it is
 ``rr``          RR-LSSVR, one support set per output (baseline; its model file made by a command)
 ``lssvr``       full LSSVR, every training sample a support vector (baseline; its model file made by a command)
 ``bpnn``        BP neural network (baseline; its model file made by a command)
-``ekf``         extended Kalman filter on the onboard engine model (no training)
+``ekf``         extended Kalman filter on the onboard engine model (no training); its SMC and
+                HPP from the fuel-matched onboard model, as mrr's (``gas-path``: the steady one
+                was 12-24 % off in the frames after a descent began or ended; 2-5 % matched)
 ==============  ===========================================================================
 
 :func:`create` builds any of them from a model file (shipped ones need none), by its row's
@@ -91,7 +93,7 @@ METHODS: dict[str, Method] = {m.name: m for m in (
     Method("rr", "RR-LSSVR", "baseline", filter=LEARNED_FILTER, learner="RRLSSVR"),
     Method("lssvr", "full LSSVR", "baseline", filter=LEARNED_FILTER, learner="LSSVR"),
     Method("bpnn", "BP-NN", "baseline", filter=LEARNED_FILTER, learner="BPNN"),
-    Method("ekf", "EKF", "model-based", build=ExtendedKalmanFilter.for_method),
+    Method("ekf", "EKF", "model-based", build=ExtendedKalmanFilter.for_method, onboard="gas-path"),
 )}
 
 
