@@ -157,15 +157,16 @@ class OnboardModel:
         if key != self._key:
             self.condition, self._key = FlightCondition(H, max(Vx, 0.0), key[2]), key
         self._accel = self._accel_of(Ng)
-        self._frames += 1
-        D = np.array([health.D_com, health.D_gas, health.D_pow])
         lag = None       # a large step of the model's health: the metal's lag behind its gas, kept
-        if self.heat_sink and self._metal is not None and np.any(D != self._health_then):
-            step = D - self._health_then
-            if np.max(np.abs(step)) > REBALANCE:
-                lag, self._metal = self._T4_then - self._metal, None
-            else:
-                self._metal += self._referred(step, health, Ng, Np)
+        if self.heat_sink:
+            self._frames += 1
+            D = np.array([health.D_com, health.D_gas, health.D_pow])
+            if self._metal is not None and np.any(D != self._health_then):
+                step = D - self._health_then
+                if np.max(np.abs(step)) > REBALANCE:
+                    lag, self._metal = self._T4_then - self._metal, None
+                else:
+                    self._metal += self._referred(step, health, Ng, Np)
         self.metal = self._metal or 0.0
         try:
             st = self.engine.trim_at_speed(self.condition, Ng, Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
