@@ -45,11 +45,12 @@ class MatchingSolves(GasPathPasses):
                 float(load_power) if matching.with_load else 0.0, float(gg_excess), float(T_metal), self.solver.warm)
 
     def residuals(self, matching: Matching, cond: FlightCondition, held: dict[str, float], np_pct: float = 100.0,
-                  load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0):
+                  load_power: float | None = None, health: Health | None = None, gg_excess: float = 0.0,
+                  T_metal: float = 0.0):
         """The residual function x -> r of ``matching`` (``x`` the free unknowns in its order;
         the other arguments as :meth:`matching_args`'), for a caller's own use: the engine's
         solves run compiled (:meth:`solve`)."""
-        args = self.matching_args(matching, cond, held, np_pct, load_power, health, gg_excess)
+        args = self.matching_args(matching, cond, held, np_pct, load_power, health, gg_excess, T_metal)
         scratch = (np.empty(NF), np.empty(NB), np.empty(args[9]), np.empty(4))
         kernel_args = args[:9] + args[10:] + scratch
 

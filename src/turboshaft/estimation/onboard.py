@@ -134,7 +134,7 @@ class OnboardModel:
         self.metal = 0.0
         self._health_then: np.ndarray | None = None   # the health the metal is referred to [1]
         self._T4_then = 0.0                             # the combustor's exit temperature then [K]
-        self._sens_engine = TurboshaftEngine()          # dT4/dD: apart from the model's warm start
+        self._sens_engine: TurboshaftEngine | None = None   # dT4/dD's, apart from the model's warm start
         self._dT4 = None                                # (dT4/dD [K], the frame and Ng it was taken at)
         self._frames = 0
 
@@ -201,6 +201,8 @@ class OnboardModel:
     def _t4_sensitivity(self, health: Health, Ng: float, Np: float) -> np.ndarray:
         """dT4/dD [K] of D_com, D_gas, D_pow at this frame's condition and speeds (central
         differences of :data:`SENS_STEP`)."""
+        if self._sens_engine is None:               # only a model with the heat sink needs one
+            self._sens_engine = TurboshaftEngine()
         eng, c = self._sens_engine, self.condition
         out = np.empty(3)
         for j, name in enumerate(("D_com", "D_gas", "D_pow")):
