@@ -8,6 +8,8 @@ STAMP  := $(VENV)/.turboshaft-stamp
 IFACE  := ros_ws/src/turboshaft_interfaces
 IFACE_SOURCES := $(wildcard $(IFACE)/msg/*.msg) $(IFACE)/CMakeLists.txt $(IFACE)/package.xml scripts/build_interfaces.py
 PYTEST_ARGS ?=
+# pytest-xdist workers: the tests' ROS graphs each get private domains per worker (tests/conftest.py)
+PYTEST_WORKERS ?= 2
 # Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.
 export ROS_LOG_DIR ?= $(CURDIR)/build/ros_log
 
@@ -32,12 +34,12 @@ test: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
 	$(VENV)/bin/ruff check src tests examples scripts
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet --site-dir build/site
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(PYTEST_WORKERS) $(PYTEST_ARGS)
 
 test-fast: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
 	$(VENV)/bin/ruff check src tests examples scripts
-	$(PY) -m pytest -m "not slow" $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(PYTEST_WORKERS) -m "not slow" $(PYTEST_ARGS)
 
 # the documentation site into build/site (a broken link or a page not in mkdocs.yml's nav fails);
 # `.venv/bin/mkdocs serve` shows it at http://127.0.0.1:8000 while you edit

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import os
+import zlib
 
 import pytest
 
@@ -16,18 +17,34 @@ from turboshaft.jit import cache_root
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_root()))
 
 _domain_counter = itertools.count()
+# Domains 20-87 as 34 pairs (d, d + 1: a test may use the next one as "another domain"). Under
+# pytest-xdist each worker owns a block of pairs, so two workers never meet; within a block, a
+# session starts at an offset of its own (the run's id under xdist, else the PID), so two test
+# runs on one machine (a fresh clone's beside a working copy's) seldom do either.
+_PAIRS = 34
+
+
+def _private_domain() -> int:
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "")           # "gw0", "gw1", ... under xdist
+    index = int(worker[2:]) if worker.startswith("gw") else 0
+    workers = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    block = max(1, _PAIRS // workers)
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    base = zlib.crc32(run.encode()) if run else os.getpid() * 7
+    pair = (index % workers) * block + (base + next(_domain_counter)) % block
+    return 20 + 2 * pair
 
 
 @pytest.fixture
 def ros_domain_id() -> int:
-    """A ROS_DOMAIN_ID private to one test: spread by PID so parallel runs do not meet."""
-    return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
+    """A ROS_DOMAIN_ID private to one test, and the one after it (see _private_domain)."""
+    return _private_domain()
 
 
 @pytest.fixture(scope="session")
 def ros_domain_id_session() -> int:
     """The same, for a session-scoped fixture (e.g. one recorded bag shared by several modules)."""
-    return 20 + (os.getpid() * 7 + next(_domain_counter)) % 70
+    return _private_domain()
 
 
 @pytest.fixture(scope="session")
