@@ -32,3 +32,11 @@ class FlightCondition:
         object.__setattr__(self, "p0", atm.p)
         object.__setattr__(self, "T2", T2)
         object.__setattr__(self, "p2", p2)
+
+
+def condition_key(altitude: float, speed: float) -> tuple[float, float]:
+    """``altitude`` [m] to 0.1 m and ``speed`` [m/s] (a negative one as 0) to 0.01 m/s: the key
+    under which an estimator keeps a frame's :class:`FlightCondition`. Rounded as numpy rounds
+    (times 10^d, to the nearest even, over 10^d) in plain floats: a frame's readings are numpy
+    scalars, whose own ``round`` cost 3 us each, three a frame."""
+    return round(float(altitude) * 10.0) / 10.0, round(max(float(speed), 0.0) * 100.0) / 100.0

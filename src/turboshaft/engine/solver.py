@@ -26,7 +26,8 @@ ZERO_SLOPE = 5         # the secant's slope vanished
 @dataclass
 class NewtonResult:
     """Outcome of :func:`newton_kernel` (x, success, n_iter, residual_norm as python-control's
-    and scipy's result objects)."""
+    and scipy's result objects). :attr:`message` is written when it is read: a tracking trim
+    stops short of its tolerance every frame, and formatting why cost 5 us of each."""
 
     x: np.ndarray
     success: bool
@@ -34,8 +35,20 @@ class NewtonResult:
     residual_norm: float          # max-norm of the scaled residuals
     residual: np.ndarray
     jacobian: np.ndarray | None
-    message: str
     n_eval: int
+    outcome: int = CONVERGED
+    names: Sequence[str] | None = None     # what each residual is
+    why: str = ""                          # the message, where it was known when the result was made
+
+    @property
+    def message(self) -> str:
+        if self.why or self.outcome == CONVERGED:
+            return self.why or "converged"
+        worst = int(np.argmax(np.abs(self.residual)))
+        label, value = (self.names[worst] if self.names else f"residual {worst}"), self.residual[worst]
+        if self.outcome == LINE_SEARCH:
+            return f"line search failed: {label} stuck at {value:.3e}"
+        return f"no convergence in {self.n_iter} iterations: {label} = {value:.3e}"
 
 
 @dataclass
@@ -72,25 +85,16 @@ def _direction(J, r):
 
 def newton_result(outcome, n_iter, norm, n_eval, have_J, status, x, r, J, names: Sequence[str] | None,
                   where: str) -> NewtonResult:
-    """The :class:`NewtonResult` of a :func:`newton_kernel` outcome (copies of ``x``, ``r``,
-    ``J``); ``names`` say what each residual is, ``where`` what was solved (for messages)."""
-    x, r = x.copy(), r.copy()
-    jac = J.copy() if have_J else None
+    """The :class:`NewtonResult` of a :func:`newton_kernel` outcome; it keeps ``x``, ``r`` and
+    ``J`` (the caller's own, made for the solve); ``names`` say what each residual is, ``where``
+    what was solved (for messages)."""
     if outcome == START_INVALID:
-        return NewtonResult(x, False, 0, math.inf, np.full(len(x), np.nan), None,
-                            f"start point invalid: {envelope_error(status, where)}", n_eval)
+        return NewtonResult(x, False, 0, math.inf, np.full(len(x), np.nan), None, n_eval, outcome,
+                            why=f"start point invalid: {envelope_error(status, where)}")
     if outcome == LEFT_RANGE:
-        return NewtonResult(x, False, n_iter, norm, r, None, f"left the valid range: {envelope_error(status, where)}",
-                            n_eval)
-    worst = int(np.argmax(np.abs(r)))
-    label = names[worst] if names else f"residual {worst}"
-    if outcome == LINE_SEARCH:
-        return NewtonResult(x, False, n_iter, norm, r, jac, f"line search failed: {label} stuck at {r[worst]:.3e}",
-                            n_eval)
-    ok = outcome == CONVERGED
-    return NewtonResult(x, ok, n_iter, norm, r, jac,
-                        "converged" if ok else f"no convergence in {n_iter} iterations: {label} = {r[worst]:.3e}",
-                        n_eval)
+        return NewtonResult(x, False, n_iter, norm, r, None, n_eval, outcome,
+                            why=f"left the valid range: {envelope_error(status, where)}")
+    return NewtonResult(x, outcome == CONVERGED, n_iter, norm, r, J if have_J else None, n_eval, outcome, names)
 
 
 def scalar_result(outcome, x, fx, slope, n_eval, status, where: str) -> ScalarResult:

@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.condition import FlightCondition, condition_key
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
@@ -112,7 +112,7 @@ class ExtendedKalmanFilter(HealthEstimator):
         return self.update(frame)
 
     def _cond(self, H: float, V: float, dT: float) -> FlightCondition:
-        key = (round(H, 1), round(max(V, 0.0), 2), dT)
+        key = (*condition_key(H, V), dT)
         c = self._conds.get(key)
         if c is None:
             if len(self._conds) > 16:

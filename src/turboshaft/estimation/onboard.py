@@ -28,7 +28,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.condition import FlightCondition, condition_key
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.engine.heat_sink import time_constants
@@ -153,7 +153,7 @@ class OnboardModel:
         """The engine state at altitude ``H`` [m], speed ``Vx`` [m/s], ISA deviation ``day`` [K],
         spool speeds ``Ng``, ``Np`` [%] with ``health``: two chord iterations from the last
         frame's solution (what is left, a residual below 1e-4, is finished in the next frames)."""
-        key = (round(H, 1), round(max(Vx, 0.0), 2), round(day, self.day_digits))
+        key = (*condition_key(H, Vx), round(day, self.day_digits))
         if key != self._key:
             self.condition, self._key = FlightCondition(H, max(Vx, 0.0), key[2]), key
         self._accel = self._accel_of(Ng)
