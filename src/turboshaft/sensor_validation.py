@@ -25,7 +25,8 @@ onboard model is solved (:meth:`SensorValidation.observe`):
 What is found is **accommodated**: a channel without a reading, stuck or noisy is left out (it
 reads the onboard model's value of the last frame, and :attr:`SensorValidation.left_out` names it
 so that no estimator nor the fuel match reads it); a biased or drifting one is left out too
-(:data:`LEAVE_OUT`) or has its bias taken off (T3), its bias followed either way; a spike is
+(:data:`LEAVE_OUT`: every judged channel; the other way, its bias taken off, is kept for a channel
+taken out of it), its bias followed either way; a spike is
 replaced by the line. What the estimator learned between the fault's onset and its isolation is
 undone: :attr:`SensorValidation.rewind` names the frame the adaptive loop takes its learning stages
 back to. A fault detected but not
@@ -104,9 +105,9 @@ PRE_HEALTH = 2e-3
 #: (:attr:`SensorValidation.rewind`), not by taking the bias off: the parity space estimates a
 #: pressure's or T3's bias too loosely for the health (a 10-sigma p3 bias taken off: E1 after 3-10 %;
 #: left out without going back, 68-82 %: the onboard model's fuel match kept what it had learned).
-#: Not T3: left out, the compressor's exit has p3 alone and the estimate wanders (10-sigma T3 bias:
-#: E1 0.2-19 %; taken off, 0.2-3.6 %)
-LEAVE_OUT = frozenset(CH) - {"T3"}
+#: T3 too since the estimator goes back (the fault suite, 3 flights x 3 seeds, E1 after: its biases
+#: and drift taken off 2.4-4.8 % (worst 16.6), left out 0.29-0.40 % (worst 0.75), as a dropout's)
+LEAVE_OUT = frozenset(CH)
 #: frames between refreshes of the parity space (or sooner, when Ng moved by REFRESH_NG [%])
 REFRESH, REFRESH_NG = 100, 2.0
 #: the channels the model-based test names: the residual channels. Not the speeds: a 5-sigma bias
@@ -240,14 +241,25 @@ class SensorValidation:
             self._keep(x)
             return x
         out = x.copy()
+        own = {}          # a biased channel left out: its history keeps its own reading, bias off
         for c, st in self.status.items():
             i = _IDX[c]
             if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
                 out[i] = self._model.get(c, self._last_good(i))
             elif st.level == ERROR and st.kind in ("bias", "drift"):
-                out[i] = self._model.get(c, x[i] - st.bias) if c in LEAVE_OUT else x[i] - st.bias
+                own[i] = x[i] - st.bias
+                out[i] = self._model.get(c, own[i]) if c in LEAVE_OUT else own[i]
         out[spike] = self._line_now[spike]
-        self._keep(out)
+        if own:
+            # not the model's value: a line through those, once the channel is read again (its bias
+            # followed back to zero), put the model's own T3 back in as a reading, the estimate
+            # moved the model, the model the line (a 5x noisier T3 taken for spikes ran away so)
+            kept = out.copy()
+            for i, v in own.items():
+                kept[i] = v
+            self._keep(kept)
+        else:
+            self._keep(out)
         return out
 
     def _keep(self, x: np.ndarray) -> None:
