@@ -70,6 +70,10 @@ NOISE_FRAMES = 100
 #: :data:`SPIKE_BASE` readings is a spike; three in :data:`NOISE_FRAMES` frames make the channel spiky
 SPIKE_Z = 7.0
 SPIKE_BASE = 6
+#: at most this many readings in a row of a spiky channel are replaced by its line: a spike is a lone
+#: outlier, and the line through replaced readings is an extrapolation of itself (a 5x noisier T3 taken
+#: for spikes: its line ran 57 K off in 8 frames, and every frame after was refused as impossible)
+SPIKE_RUN = 3
 #: a frame's parity residual counts at most this [sigma] in the windows: a 5-sigma T45 bias is 3.7 a
 #: frame, five frames of T44 40 % high are 180 each — a burst of five the change detector undoes
 #: (issue 33) stays below DETECT, eight or more are held
@@ -165,6 +169,9 @@ class SensorValidation:
         self._repeat = np.zeros(m, int)
         self._spikes = {c: deque(maxlen=8) for c in CHANNELS}
         self._pending: set[str] = set()
+        # the readings in a row replaced by the line (SPIKE_RUN): not in state(), a refused frame counts
+        # too, or a replacement the checks refuse would be offered again every frame
+        self._replaced = 0
         self._line_now = np.full(len(CHANNELS), np.nan)   # this frame's line through each channel
         self._model: dict[str, float] = {}           # the onboard model's channels, last frame
         self._ps: ParitySpace | None = None
@@ -301,11 +308,16 @@ class SensorValidation:
             if not off[_IDX[c]]:
                 self._confirm_spike(c)
         self._pending = set()
+        replaced = 0
         if int(off.sum()) == 1:          # one channel alone off its line (a real change moves several)
             c = CHANNELS[int(np.argmax(off))]
             self._pending = {c}
-            if self.status[c].kind == "spikes":     # a channel found spiky: its outliers replaced at once
+            # a channel found spiky: its outliers replaced at once, a run of them up to SPIKE_RUN (then
+            # the reading is taken, and the line goes through readings again)
+            if self.status[c].kind == "spikes" and self._replaced < SPIKE_RUN:
                 spike = off
+                replaced = self._replaced + 1
+        self._replaced = replaced
         if self._count >= NOISE_FRAMES and self._n % 20 == 0:
             # robust: the median of |second differences| (0.6745 sqrt(6) sigma for white noise), so that a
             # real step or a manoeuvre's few large ones do not count

@@ -28,6 +28,30 @@ def test_the_suite_has_every_channel_kind_and_magnitude_with_component_steps_and
 
 
 @pytest.mark.slow
+def test_a_compressor_exit_bias_is_left_out_and_the_estimate_stays_as_without_it():
+    """A T3 bias is left out as every judged channel's (taken off, its parity estimate 0.2-0.5 K
+    off gave E1 after 2.4-4.8 %): the health after it is the flight's own."""
+    r = study.run_one(study.FLIGHTS["climb"], _fault("T3 bias -5 sigma"), seed=0)
+    clean = study.run_one(study.FLIGHTS["climb"], _fault("none"), seed=0)
+    assert r["found"] == "T3" and r["kind_right"] and r["isolated_s"] <= 5.0
+    assert r["E1_pct"] <= max(2.0 * clean["E1_pct"], 0.75), (r["E1_pct"], clean["E1_pct"])
+    assert 3.5 <= -r["bias_final"] <= 6.5          # K: 5 sigma of 1 K, followed while left out
+
+
+@pytest.mark.slow
+def test_a_noisier_thermocouple_taken_for_a_bias_does_not_pull_the_model_with_it():
+    """T3 5x noisier, level flight, seed 1: taken for spikes, then a bias that went away, then spikes
+    again. Its line through the frames it was left out in once held the model's own values; read
+    again, the estimate moved the model and the model the line: HPP 11 % off and every frame
+    refused from 6 s after the onset. The line holds the channel's own readings now."""
+    r = study.run_one(study.FLIGHTS["level"], _fault("T3 noise x5"), seed=1, record=True)
+    t = r["history"]["t"]
+    valid = [v for tt, v in zip(t, r["history"]["valid"]) if tt > study.ONSET]
+    assert all(valid)
+    assert r["HPP_err_max_pct"] <= 5.0 and r["E1_pct"] <= 2.0
+
+
+@pytest.mark.slow
 def test_a_thermocouple_bias_is_isolated_at_once_and_taken_off():
     r = study.run_one(study.FLIGHTS["level"], _fault("T45 bias +10 sigma"), seed=2)
     assert r["found"] == "T45" and r["kind_right"] and r["false_alarm"] is None
