@@ -248,25 +248,14 @@ class SensorValidation:
             self._keep(x)
             return x
         out = x.copy()
-        own = {}          # a biased channel left out: its history keeps its own reading, bias off
         for c, st in self.status.items():
             i = _IDX[c]
             if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
                 out[i] = self._model.get(c, self._last_good(i))
             elif st.level == ERROR and st.kind in ("bias", "drift"):
-                own[i] = x[i] - st.bias
-                out[i] = self._model.get(c, own[i]) if c in LEAVE_OUT else own[i]
+                out[i] = self._model.get(c, x[i] - st.bias) if c in LEAVE_OUT else x[i] - st.bias
         out[spike] = self._line_now[spike]
-        if own:
-            # not the model's value: a line through those, once the channel is read again (its bias
-            # followed back to zero), put the model's own T3 back in as a reading, the estimate
-            # moved the model, the model the line (a 5x noisier T3 taken for spikes ran away so)
-            kept = out.copy()
-            for i, v in own.items():
-                kept[i] = v
-            self._keep(kept)
-        else:
-            self._keep(out)
+        self._keep(out)
         return out
 
     def _keep(self, x: np.ndarray) -> None:

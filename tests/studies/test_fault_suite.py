@@ -40,10 +40,11 @@ def test_a_compressor_exit_bias_is_left_out_and_the_estimate_stays_as_without_it
 
 @pytest.mark.slow
 def test_a_noisier_thermocouple_taken_for_a_bias_does_not_pull_the_model_with_it():
-    """T3 5x noisier, level flight, seed 1: taken for spikes, then a bias that went away, then spikes
-    again. Its line through the frames it was left out in once held the model's own values; read
-    again, the estimate moved the model and the model the line: HPP 11 % off and every frame
-    refused from 6 s after the onset. The line holds the channel's own readings now."""
+    """T3 5x noisier, level flight, seed 1: taken for spikes, its readings replaced by its line,
+    the line through the replaced readings — an extrapolation of itself, 57 K off in 8 frames: then
+    every frame refused as impossible from 2 s after the onset to the end (with T3's bias taken off
+    instead of left out, the same run got away: E1 2.4 %, HPP 3.1 %). At most SPIKE_RUN readings in
+    a row are replaced now."""
     r = study.run_one(study.FLIGHTS["level"], _fault("T3 noise x5"), seed=1, record=True)
     t = r["history"]["t"]
     valid = [v for tt, v in zip(t, r["history"]["valid"]) if tt > study.ONSET]
