@@ -24,9 +24,9 @@ onboard model is solved (:meth:`SensorValidation.observe`):
 
 What is found is **accommodated**: a channel without a reading, stuck or noisy is left out (it
 reads the onboard model's value of the last frame, and :attr:`SensorValidation.left_out` names it
-so that no estimator nor the fuel match reads it); a biased or drifting one is left out too
-(:data:`LEAVE_OUT`: every judged channel; the other way, its bias taken off, is kept for a channel
-taken out of it), its bias followed either way; a spike is
+so that no estimator nor the fuel match reads it); a biased or drifting one is left out too, its
+bias followed from its reading against the model (taking it off instead was measured worse: the
+comment beside the stage's constants); a spike is
 replaced by the line. What the estimator learned between the fault's onset and its isolation is
 undone: :attr:`SensorValidation.rewind` names the frame the adaptive loop takes its learning stages
 back to. A fault detected but not
@@ -104,14 +104,13 @@ CLEARED = 1.5
 #: the frames before a change that judge it are those whose health was within this of the health
 #: held then [1] (a deterioration step 13 s before a T44 bias kept it from isolation for 8 s)
 PRE_HEALTH = 2e-3
-#: the channels whose isolated bias is accommodated by leaving them out (they read the onboard model's
-#: value, the others give the health) and the estimator taken back to the frame the fault began
-#: (:attr:`SensorValidation.rewind`), not by taking the bias off: the parity space estimates a
-#: pressure's or T3's bias too loosely for the health (a 10-sigma p3 bias taken off: E1 after 3-10 %;
-#: left out without going back, 68-82 %: the onboard model's fuel match kept what it had learned).
-#: T3 too since the estimator goes back (the fault suite, 3 flights x 3 seeds, E1 after: its biases
-#: and drift taken off 2.4-4.8 % (worst 16.6), left out 0.29-0.40 % (worst 0.75), as a dropout's)
-LEAVE_OUT = frozenset(CH)
+# An isolated bias is accommodated by leaving its channel out (it reads the onboard model's value,
+# the others give the health) and taking the estimator back to the frame the fault began
+# (:attr:`SensorValidation.rewind`), not by taking the bias off: the parity space estimates a bias
+# too loosely for the health (a 10-sigma p3 bias taken off: E1 after 3-10 %; left out without going
+# back, 68-82 %: the onboard model's fuel match kept what it had learned; T3's biases and drift in
+# the fault suite, 3 flights x 3 seeds: taken off 2.4-4.8 %, worst 16.6; left out 0.29-0.40 %, worst
+# 0.75, as a dropout's).
 #: frames between refreshes of the parity space (or sooner, when Ng moved by REFRESH_NG [%])
 REFRESH, REFRESH_NG = 100, 2.0
 #: the channels the model-based test names: the residual channels. Not the speeds: a 5-sigma bias
@@ -185,7 +184,6 @@ class SensorValidation:
         self._qs = QuasiSteady(self.dt)
         self._ref: np.ndarray | None = None          # the unknowns held from before a change
         self._isolated_bias: dict[str, float] = {}
-        self._settling: set[str] = set()             # isolated biases whose first correction is to come
         self._peak: dict[str, float] = {}            # the largest size an isolated bias had [its unit]
         self._followed: dict[str, int] = {}          # frames a left-out bias has been followed
 
@@ -213,7 +211,7 @@ class SensorValidation:
         self._biased: str | None = next((c for c, s in st.items() if s.kind in ("bias", "drift") and s.level == ERROR),
                                         None)
         self.left_out: frozenset[str] = frozenset(c for c, s in st.items() if s.level == ERROR and (
-            s.kind in ("dropout", "stuck", "noise") or (s.kind in ("bias", "drift") and c in LEAVE_OUT)))
+            s.kind in ("dropout", "stuck", "noise", "bias", "drift")))
 
     @property
     def frame(self) -> int:
@@ -239,7 +237,7 @@ class SensorValidation:
     # -- before the estimator --------------------------------------------------------------
     def accommodate(self, x: np.ndarray, t: float | None = None) -> np.ndarray:
         """The frame with what is found taken care of: the self-tests run on the raw readings,
-        then every channel in ERROR is left out, corrected or despiked."""
+        then every channel in ERROR is left out or despiked."""
         self._n += 1
         self._t = self._n * self.dt if t is None else t
         x = np.array(x, float)
@@ -253,7 +251,7 @@ class SensorValidation:
             if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
                 out[i] = self._model.get(c, self._last_good(i))
             elif st.level == ERROR and st.kind in ("bias", "drift"):
-                out[i] = self._model.get(c, x[i] - st.bias) if c in LEAVE_OUT else x[i] - st.bias
+                out[i] = self._model.get(c, x[i] - st.bias)
         out[spike] = self._line_now[spike]
         self._keep(out)
         return out
@@ -415,7 +413,7 @@ class SensorValidation:
         if stats and stats[0][0] == WINDOW and stats[0][1] <= DETECT:
             self._quiet = True
         if self._biased is not None:     # follow the isolated bias
-            (self._follow_left_out if self._biased in LEAVE_OUT else self._follow)(self._biased)
+            self._follow_left_out(self._biased)
             return
         if not fired:
             if self._suspected and stats and max(s for _, s in stats) < DETECT / 4:
@@ -450,7 +448,6 @@ class SensorValidation:
             self._set(best, ERROR, "bias", bias=self._to_unit(best, scores[best][1]),
                       message=f"{best}: biased (isolated; the next best, {second}, leaves {margin:.0f} more unexplained)")
             self._isolated_bias[best] = self.status[best].bias
-            self._settling.add(best)
             self._followed.pop(best, None)
             self.rewind = frames[k0][3]   # what the estimator learned since the fault began was the fault
             self._clear_history()
@@ -517,21 +514,6 @@ class SensorValidation:
         margin = scores[ranked[1]][0] - fit if len(ranked) > 1 else math.inf
         return ranked, scores, fit, margin, D_ref, k0
 
-    def _follow(self, c: str) -> None:
-        """An isolated bias, followed: what is left of it in the last window's parity mean is
-        added (the first correction completes the estimate made at isolation)."""
-        m = self._window(WINDOW)
-        if m is None:
-            return
-        v = self._ps.direction(c)
-        left = float(v @ m) / float(v @ v)
-        if abs(left) * math.sqrt(WINDOW) * float(np.linalg.norm(v)) <= 3.0:     # within the window's noise
-            return
-        self._frames.clear()
-        settled = c not in self._settling
-        self._settling.discard(c)
-        self._new_bias(c, self.status[c].bias + self._to_unit(c, left), settled)
-
     def _follow_left_out(self, c: str) -> None:
         """An isolated bias of a channel left out, followed by its reading against the onboard model
         (run on the health the other channels give): a running mean over WINDOW frames, settled
@@ -561,7 +543,7 @@ class SensorValidation:
         moved = abs(bias - self._isolated_bias[c]) > 3.0 * sd
         self.status[c] = replace(st, bias=bias, kind="drift" if moved or st.kind == "drift" else st.kind,
                                  message=f"{c}: {'drifting' if moved else 'biased'} (isolated, "
-                                 f"{'left out' if c in LEAVE_OUT else 'corrected'}), {bias:+.4g} taken off")
+                                 f"left out), {bias:+.4g} taken off")
 
     def _clear_history(self) -> None:
         self._frames.clear()
