@@ -86,6 +86,10 @@ def lockstep(domain: int, frames: list, slave_cmd: list[str], warm: int = 20) ->
             raise RuntimeError("no slave answered on /adaptive/health within 30 s")
         send(0)
         rclpy.spin_until_future_complete(node, done, timeout_sec=5.0 + FRAME_DT * len(frames))
+        if "t" not in start:             # stalled in the warm-up: nothing to time (after it: frames_lost says so)
+            raise RuntimeError(f"the lockstep stalled in its warm-up: frame {len(sent) - 1} of {len(frames)} got no "
+                               f"answer within {5.0 + FRAME_DT * len(frames):.0f} s (the slave lost it, or another "
+                               f"graph shares ROS_DOMAIN_ID={domain})")
         wall = time.perf_counter() - start["t"]
         timed = [i for i in sent if i >= warm]
         lat = np.array([(got[i][0] - sent[i]) * 1e3 for i in timed if i in got])
