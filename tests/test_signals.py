@@ -99,3 +99,14 @@ def test_a_health_beyond_the_trained_range_is_named_and_flown_flagged():
     r = run_case(custom_scenario("beyond", 300.0, 25.0, {"D_com": -0.08}, duration=30.0), "mrr")
     assert abs(r["D_est"]["D_com"] + 0.08) < 2e-3                 # still estimated
     assert r["frames_outside_envelope"] > 300 and any("D_com" in w for w in r["outside"])
+
+
+def test_noise_sds_are_noise_sd_channel_by_channel():
+    from turboshaft.signals import CHANNELS, DEFAULT_NOISE, noise_levels, noise_sd, noise_sds
+
+    rng = np.random.default_rng(3)
+    x = rng.uniform(0.5, 2.0, len(CHANNELS)) * np.array([300.0, 25.0, 95.0, 100.0, 1e6, 3e5, 900.0, 800.0, 290.0, 600.0])
+    want = [noise_sd(c, v) for c, v in zip(CHANNELS, x)]
+    np.testing.assert_allclose(noise_sds(CHANNELS, x), want, rtol=1e-15)
+    louder = {c: 2.0 * v for c, v in DEFAULT_NOISE.items()}
+    np.testing.assert_allclose(noise_sds(CHANNELS, x, noise_levels(CHANNELS, louder)), 2.0 * np.array(want), rtol=1e-15)

@@ -26,6 +26,7 @@ model's check, so that a faulty frame can still be carried, logged and refused t
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -109,6 +110,27 @@ def noise_sd(channel: str, value: float, noise: dict | None = None) -> float:
     """Standard deviation of the sensor noise of ``channel`` at reading ``value`` (its unit)."""
     sd = (noise or DEFAULT_NOISE)[channel]
     return sd * abs(value) if channel in RELATIVE else sd
+
+
+def noise_levels(channels: tuple[str, ...], noise: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Each of ``channels``' noise level of ``noise`` (None: the default) and whether it is
+    relative to the reading: what :func:`noise_sds` takes, for a caller to keep."""
+    if noise is None:
+        return _default_levels(tuple(channels))
+    return np.array([noise[c] for c in channels]), np.array([c in RELATIVE for c in channels])
+
+
+@functools.lru_cache(maxsize=64)
+def _default_levels(channels: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    return noise_levels(channels, DEFAULT_NOISE)
+
+
+def noise_sds(channels: tuple[str, ...], values: np.ndarray, levels: tuple | None = None) -> np.ndarray:
+    """:func:`noise_sd` of each of ``channels`` at ``values`` (their units) as one array (what a
+    filter's R is built from every frame); ``levels``: :func:`noise_levels`' (None: the
+    default noise's)."""
+    sd, relative = levels if levels is not None else _default_levels(tuple(channels))
+    return np.where(relative, sd * np.abs(values), sd)
 
 
 #: pairs of channels a running engine keeps in order, (higher, lower, why): the compressor heats

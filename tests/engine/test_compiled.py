@@ -25,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FIGURES = """
 import json
 import numpy as np
+from turboshaft.engine.chain import trims_at_speed
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.dynamics import EngineTransient
 from turboshaft.engine.engine import TurboshaftEngine
@@ -42,6 +43,8 @@ for gas in ("report", "real"):
         f = eng.along_fuel(cond, t, 0.01, health=hl)
         out["rows"] += [[s.Ng, s.p3, s.T45, s.SMC, s.Wf, s.T46], [t.p3, t.T45, t.Wf, t.power, t.SMC],
                         [f.p3, f.p44, f.T45, f.power]]
+        rows = np.array([hl.values] * 3) + np.diag([1e-3] * 3 + [0.0] * 3)[:3]
+        out["rows"] += trims_at_speed(eng, [cond] * 3, s.Ng, 100.0, rows).tolist()
     tr = EngineTransient(eng, s, cond, J_load=0.8, health=hl)
     for i in range(40):
         st = tr.step(0.05, s.Wf * (1 + 0.1 * np.sin(i / 5)), s.torque)

@@ -7,10 +7,12 @@ import numpy as np
 import pytest
 
 from turboshaft.control.scenario import get
+from turboshaft.engine.condition import FlightCondition
+from turboshaft.engine.health import Health
 from turboshaft.estimation.ekf import MEASURED, ExtendedKalmanFilter
 from turboshaft.plant import Plant
 from turboshaft.sensors import SensorModel
-from turboshaft.signals import DEFAULT_NOISE, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, RESIDUAL_CHANNELS, noise_sd
 
 
 @pytest.fixture(scope="module")
@@ -47,9 +49,16 @@ def test_one_update_against_a_direct_computation_and_the_covariance_stays_symmet
     f = frames[10]
     ekf.predict()
     x0, P0 = ekf.x.copy(), ekf.P.copy()
-    twin = copy.deepcopy(ekf)                   # the same warm starts: the same solves as the filter's
-    hx = twin._h(x0, f)
-    Hj = np.column_stack([(twin._h(x0 + np.eye(4)[j] * twin._steps[j], f) - hx) / twin._steps[j] for j in range(4)])
+    engine = copy.deepcopy(ekf.engine)          # the same warm starts: the same solves as the filter's
+    H, V, Ng, Np = (f[CHANNELS.index(c)] for c in ("H", "Vx", "Ng", "Np"))
+
+    def h(s):       # the onboard engine at health s[:3] on a day s[3] off ISA: trim_at_speed, one at a time
+        cond = FlightCondition(H, max(V, 0.0), float(s[3]))
+        st = engine.trim_at_speed(cond, Ng, Np, health=Health(D_com=float(s[0]), D_gas=float(s[1]), D_pow=float(s[2])))
+        return np.array([*(getattr(st, c) for c in RESIDUAL_CHANNELS), cond.T2])
+
+    hx = h(x0)
+    Hj = np.column_stack([(h(x0 + np.eye(4)[j] * ekf._steps[j]) - hx) / ekf._steps[j] for j in range(4)])
     z = np.asarray(f)[[list(ExtendedKalmanFilter.input_names_).index(c) for c in MEASURED]]
     R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(MEASURED, z)])
     K = P0 @ Hj.T @ np.linalg.inv(Hj @ P0 @ Hj.T + R)

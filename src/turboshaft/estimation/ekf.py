@@ -39,12 +39,13 @@ import math
 
 import numpy as np
 
+from turboshaft.engine.chain import RECORD_INDEX, trims_at_speed
 from turboshaft.engine.condition import FlightCondition, condition_key
 from turboshaft.engine.engine import TurboshaftEngine
-from turboshaft.engine.health import Health
+from turboshaft.engine.health import NAMES
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, HEALTH_CLIP, RESIDUAL_CHANNELS, in_flight_envelope, noise_sd
+from turboshaft.signals import CHANNELS, HEALTH_CLIP, RESIDUAL_CHANNELS, in_flight_envelope, noise_sds
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 MEASURED = (*RESIDUAL_CHANNELS, "T2")
@@ -55,6 +56,8 @@ GATE = 56.0
 GATE_FRAMES = 10
 _IDX = [CHANNELS.index(c) for c in MEASURED]
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
+_HEALTH = [NAMES.index(n) for n in ESTIMATED]           # the estimated among the six health values
+_RECORD = [RECORD_INDEX[c] for c in RESIDUAL_CHANNELS]   # the measured gas path in a trim's values
 
 
 class ExtendedKalmanFilter(HealthEstimator):
@@ -120,12 +123,22 @@ class ExtendedKalmanFilter(HealthEstimator):
             c = self._conds[key] = FlightCondition(H, max(V, 0.0), dT)
         return c
 
-    def _h(self, s: np.ndarray, f: np.ndarray) -> np.ndarray:
-        cond = self._cond(f[_H], f[_VX], float(s[3]))
-        st = self.engine.trim_at_speed(cond, f[_NG], f[_NP], health=Health(D_com=float(s[0]), D_gas=float(s[1]),
-                                                                           D_pow=float(s[2])))
-        self.n_solves += 1
-        return np.array([*(getattr(st, c) for c in RESIDUAL_CHANNELS), cond.T2])
+    def _measure(self, x: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """h(x) and its Jacobian dh/dx by forward differences: the onboard engine at ``x`` and
+        with each of its four components moved by its step, five trims at the frame's measured
+        speeds in one compiled call (:func:`~turboshaft.engine.chain.trims_at_speed`: the same
+        solves, one after the other, as five calls of ``trim_at_speed``; 0.29 ms a frame less)."""
+        c0 = self._cond(f[_H], f[_VX], float(x[3]))
+        c1 = self._cond(f[_H], f[_VX], float(x[3] + self._steps[3]))
+        healths = np.zeros((5, len(NAMES)))
+        healths[:, _HEALTH] = x[:3]
+        healths[1 + np.arange(3), _HEALTH] += self._steps[:3]
+        y = np.empty((5, len(MEASURED)))
+        y[:, :-1] = trims_at_speed(self.engine, [c0, c0, c0, c0, c1], f[_NG], f[_NP], healths)[:, _RECORD]
+        y[:, -1] = (c0.T2,) * 4 + (c1.T2,)
+        self.n_solves += 5
+        hx = y[0]
+        return hx, ((y[1:] - hx) / self._steps[:, None]).T
 
     def predict(self) -> None:
         """The time update of the random walk: P- = P + Q (x- = x). Before the first frame the
@@ -154,20 +167,14 @@ class ExtendedKalmanFilter(HealthEstimator):
         x = self.x.copy()
         x[:3] = np.clip(x[:3], -HEALTH_CLIP, HEALTH_CLIP)
         try:
-            hx = self._h(x, f)
-            # H = dh/dx by forward differences
-            Hj = np.empty((len(MEASURED), 4))
-            for j in range(4):
-                dx = np.zeros(4)
-                dx[j] = self._steps[j]
-                Hj[:, j] = (self._h(x + dx, f) - hx) / self._steps[j]
+            hx, Hj = self._measure(x, f)
         except TurboshaftError:
             return self.x[:3].copy()  # the model cannot be solved here: keep the last estimate
         measured = MEASURED
         if self.left_out:                 # a failed sensor the validation left out: no measurement of it
             keep = [i for i, c in enumerate(MEASURED) if c not in self.left_out]
-            z, hx, Hj, measured = z[keep], hx[keep], Hj[keep], [MEASURED[i] for i in keep]
-        R = np.diag([noise_sd(c, v, DEFAULT_NOISE) ** 2 for c, v in zip(measured, z)])
+            z, hx, Hj, measured = z[keep], hx[keep], Hj[keep], tuple(MEASURED[i] for i in keep)
+        R = np.diag(noise_sds(measured, z) ** 2)
         S = Hj @ P @ Hj.T + R
         nu = z - hx
         if self.q_T_moving and measured[-1] == "T2":
