@@ -56,7 +56,17 @@ from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
 from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.jit import kernel
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, ESTIMATED, HEALTH_CLIP, RELATIVE, UNITS, noise_sd
+from turboshaft.signals import (
+    CHANNELS,
+    DEFAULT_NOISE,
+    ESTIMATED,
+    HEALTH_CLIP,
+    RELATIVE,
+    UNITS,
+    noise_levels,
+    noise_sd,
+    noise_sds,
+)
 
 OK, WARN, ERROR = 0, 1, 2
 LEVELS = ("OK", "WARN", "ERROR")
@@ -127,6 +137,8 @@ HISTORY = _ZRING = 2 * LONG_WINDOW
 _K = np.arange(SPIKE_BASE) - (SPIKE_BASE - 1) / 2
 _LINE = 1.0 / SPIKE_BASE + _K * ((SPIKE_BASE + 1) / 2) / float(_K @ _K)
 _LINE_SD = math.sqrt(1.0 + float(_LINE @ _LINE))
+#: where the last SPIKE_BASE readings sit in the ring, by the count of readings modulo its length
+_LINE_AT = (np.arange(NOISE_FRAMES)[:, None] - SPIKE_BASE + np.arange(SPIKE_BASE)[None, :]) % NOISE_FRAMES
 
 
 @dataclass(frozen=True)
@@ -151,6 +163,7 @@ class SensorValidation:
     def __init__(self, frame_period: float = 0.05, noise: dict | None = None):
         self.dt = frame_period
         self.noise = dict(noise or DEFAULT_NOISE)
+        self._levels = noise_levels(CHANNELS, self.noise)
         self._sd_abs = np.array([noise_sd(c, 0.0, self.noise) if c not in RELATIVE else 0.0 for c in CHANNELS])
         self._sd_rel = np.array([noise_sd(c, 1.0, self.noise) if c in RELATIVE else 0.0 for c in CHANNELS])
         self.reset()
@@ -265,8 +278,7 @@ class SensorValidation:
 
     def _line(self) -> np.ndarray:
         """Each channel's value this frame on the line through its last SPIKE_BASE readings."""
-        idx = [(self._count - SPIKE_BASE + k) % NOISE_FRAMES for k in range(SPIKE_BASE)]
-        return self._buf[:, idx] @ _LINE
+        return self._buf[:, _LINE_AT[self._count % NOISE_FRAMES]] @ _LINE
 
     def _self_tests(self, x: np.ndarray) -> np.ndarray:
         """The tests of every channel against itself; returns which readings are spikes."""
@@ -308,8 +320,9 @@ class SensorValidation:
         if self._count >= NOISE_FRAMES and self._n % 20 == 0:
             # robust: the median of |second differences| (0.6745 sqrt(6) sigma for white noise), so that a
             # real step or a manoeuvre's few large ones do not count
-            for c in np.array(CHANNELS)[sd > 0]:
-                ratio = self._scatter(_IDX[c], NOISE_FRAMES)
+            ratios = self._scatters(NOISE_FRAMES)
+            for i in np.flatnonzero(sd > 0):
+                c, ratio = CHANNELS[i], ratios[i]
                 if ratio > NOISE_RATIO and self.status[c].level == OK:
                     self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
         return spike
@@ -321,7 +334,7 @@ class SensorValidation:
         if len(recent) >= 3 and self.status[c].level == OK and self._count >= WINDOW:
             # the scatter since the outliers began (a noisier sensor is noisy in every frame since;
             # over a fixed window, clean frames from before it hid a 5x noise, named spikes)
-            ratio = self._scatter(i, max(WINDOW // 2, min(WINDOW, self._n - min(recent) + 2)))
+            ratio = self._scatters(max(WINDOW // 2, min(WINDOW, self._n - min(recent) + 2)))[i]
             if ratio > NOISE_RATIO:        # outliers everywhere: a noisier sensor, not spikes
                 self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
                 return
@@ -329,13 +342,17 @@ class SensorValidation:
             self._set(c, ERROR, "spikes", message=f"{c}: {len(recent)} readings over {SPIKE_Z:g} sigma off "
                       f"the line in {NOISE_FRAMES * self.dt:g} s (each replaced by the line)")
 
-    def _scatter(self, i: int, n: int) -> float:
-        """Channel ``i``'s scatter over its last ``n`` accepted readings in its noise's sigma:
-        robust (the median size of their second differences, 0.6745 sqrt(6) sigma for white noise),
-        so that a real step or a manoeuvre's few large ones do not count."""
-        a = self._ordered()[i, -n:]
-        sd = noise_sd(CHANNELS[i], float(a[-1]), self.noise)
-        return float(np.median(np.abs(np.diff(a, 2)))) / (0.6745 * math.sqrt(6.0) * sd) if sd > 0 else 0.0
+    def _scatters(self, n: int) -> np.ndarray:
+        """Each channel's scatter over its last ``n`` accepted readings in its noise's sigma (0
+        where it has none): robust (the median size of their second differences, 0.6745 sqrt(6)
+        sigma for white noise), so that a real step or a manoeuvre's few large ones do not count."""
+        a = self._ordered()[:, -n:]
+        sd = noise_sds(CHANNELS, a[:, -1], self._levels)
+        med = np.median(np.abs(np.diff(a, 2, axis=1)), axis=1)
+        out = np.zeros(len(CHANNELS))
+        has = sd > 0
+        out[has] = med[has] / (0.6745 * math.sqrt(6.0) * sd[has])
+        return out
 
     def _ordered(self) -> np.ndarray:
         k = self._count % NOISE_FRAMES

@@ -55,7 +55,7 @@ def test_lockstep_fig7_every_frame_estimated_and_bag_readable(tmp_path, ros_doma
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method,e1_max,compute_min", [("ekf", 2.0, 2e-4), ("mrr-level", 2.0, 1e-5)])
+@pytest.mark.parametrize("method,e1_max,compute_min", [("ekf", 2.0, 1e-4), ("mrr-level", 2.0, 1e-5)])
 def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id, method, e1_max, compute_min):
     """method:=ekf — the model-based baseline — and mrr-level (a learned map from the sensors to
     the health, its onboard model in steady balance; the default mrr is the test above) in the
@@ -73,7 +73,8 @@ def test_the_slave_runs_any_registered_method(tmp_path, ros_domain_id, method, e
     assert r["E1_max_pct"] <= e1_max and r["E2_max_pct"] <= 0.5
     health = read_topics(str(bag), ["/adaptive/health"])["/adaptive/health"]
     assert {m.method for m in health} == {method}
-    assert min(m.compute_time for m in health) > compute_min   # ekf: five compiled engine solves a frame, not a kernel sum
+    # ekf: five engine solves and the update a frame, not a kernel's time (in process, fig7: min 200 us, median 248)
+    assert min(m.compute_time for m in health) > compute_min
 
 
 def _publish_frames(domain_id, frames, tmp_path, stamps=None, between=None):
