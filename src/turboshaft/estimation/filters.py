@@ -17,6 +17,7 @@ import numpy as np
 
 from turboshaft.errors import EstimatorError
 from turboshaft.estimation.day import DayFilter
+from turboshaft.estimation.filter_kernels import cusum_frame, line_frame, mean_frame
 from turboshaft.estimation.filter_state import FilterState
 from turboshaft.signals import FRAME_DT
 
@@ -191,17 +192,15 @@ class ChangeDetectingMean(FilterState):
                 self.var = np.maximum(np.var(np.array(self._first), axis=0, ddof=1), 1e-30)
                 self._first = []
             return self._out(m)
-        s = np.sqrt(self.var)
-        e = (x[:m] - self.y[:m]) / s[:m]
+        sums = self._sums if self._sums is not None else (np.zeros((2 * m, len(x))), np.zeros(2 * m))
+        s, wildest, gp, gm, S, N, alarm = cusum_frame(x, self.y, self.var, self.gp, self.gm, sums[0], sums[1], m,
+                                                      self.k, self.clip or 0.0, self.h, self.onset)
         if self.revert:
-            self._mark_wild(e)
-        if self.clip is not None:              # one wild frame cannot raise the alarm alone
-            e = np.minimum(np.maximum(e, -self.clip), self.clip)    # np.clip, without its wrapper's cost
-        self.gp = np.maximum(0.0, self.gp + e - self.k)
-        self.gm = np.maximum(0.0, self.gm - e - self.k)
+            self._mark_wild(wildest)
+        self.gp, self.gm = gp, gm
         if self.onset:
-            self._add_onset(x)
-        if (self.gp > self.h).any() or (self.gm > self.h).any():
+            self._sums = (S, N)
+        if alarm:
             self.alarms += 1
             if self.onset:
                 g = np.concatenate([self.gp, self.gm])
@@ -220,21 +219,19 @@ class ChangeDetectingMean(FilterState):
             self._line = None
             self.trending = None
             return self._out(m)
-        s3 = 3.0 * s
-        ec = np.minimum(np.maximum(x - self.y, -s3), s3)
-        self.var = self.var + self.b * (ec * ec - self.var)
         self.n = min(self.n + 1, self.n_max)
         a = 1.0 / self.n
-        self.y = self.y + (x - self.y) * a
+        self.var, self.y = mean_frame(x, self.y, self.var, s, self.b, a)
         self.w2 = (1.0 - a) ** 2 * self.w2 + a * a
         if self.trend:
             return self._follow_trend(x, m)
         return self._out(m)
 
-    def _mark_wild(self, e: np.ndarray) -> None:
+    def _mark_wild(self, wildest: float) -> None:
         """``revert``: at the first of a run of wild frames (an innovation beyond REVERT_WILD
-        standard deviations), keep the state from before it — what a burst would be undone to."""
-        wild = bool(np.abs(e).max() > REVERT_WILD)
+        standard deviations: ``wildest``, the largest of this frame's), keep the state from before
+        it — what a burst would be undone to."""
+        wild = wildest > REVERT_WILD
         if wild and not self._wild:
             start = self.state()
             start.pop("_before", None)
@@ -324,34 +321,30 @@ class ChangeDetectingMean(FilterState):
             # ages a >= 0 of the frames (0: now); weights w = lam^a and their squares:
             # sums of w, w a, w a^2 (the same for every output), w x, w a x; of w^2, w^2 a, w^2 a^2
             self._line = [0.0, 0.0, 0.0, np.zeros_like(x), np.zeros_like(x), 0.0, 0.0, 0.0, 0]
-        # every frame one older (a -> a + 1), then the new one at age 0
-        s0, s1, s2, sy, say, q0, q1, q2, n = self._aged()
-        s0, sy, q0 = s0 + 1.0, sy + x, q0 + 1.0
-        self._line = [s0, s1, s2, sy, say, q0, q1, q2, n + 1]
+        # every frame one older (a -> a + 1), then the new one at age 0 (the scalar sums here, the
+        # per-output ones and the fit in line_frame)
+        s0, s1, s2, sy, say, q0, q1, q2, n = self._line
+        lam = self.lam
+        s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
+        l2 = lam * lam
+        q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
+        s0, q0 = lam * s0 + 1.0, q0 + 1.0
         det = s0 * s2 - s1 * s1
-        if n + 1 < self.trend_min or det <= 0.0:
+        fit = n + 1 >= self.trend_min and det > 0.0
+        # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
+        coef = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 if fit else 0.0
+        sy, say, out, trending, level = line_frame(x, sy, say, lam, self.y, self.var, m, s0, s1, s2,
+                                                   det if fit else 1.0, coef, self.trend_z, fit)
+        self._line = [s0, s1, s2, sy, say, q0, q1, q2, n + 1]
+        if not fit:
             self.trending = np.zeros(m, bool)
             self._v_level = None
             return self._out(m)
-        level = (s2 * sy - s1 * say) / det          # fit x = level - slope * age
-        slope = (s1 * sy - s0 * say) / det          # per frame
-        # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
-        v_slope = (s1 * s1 * q0 - 2 * s0 * s1 * q1 + s0 * s0 * q2) / det**2 * self.var[:m]
-        self.trending = np.abs(slope[:m]) > self.trend_z * np.sqrt(v_slope)
+        self.trending = trending
         # the level's weights: (s2 - s1 a) w / det; the sum of their squares
         self._v_level = (s2 * s2 * q0 - 2 * s1 * s2 * q1 + s1 * s1 * q2) / det**2
-        self.y = np.concatenate((np.where(self.trending, level[:m], self.y[:m]), self.y[m:]))
+        self.y = out
         return self._out(m, level)
-
-    def _add_onset(self, x: np.ndarray) -> None:
-        """Keep, for each output's upper and lower sum, the frames since it last stood at 0."""
-        m = len(self.gp)
-        if self._sums is None:
-            self._sums = (np.zeros((2 * m, len(x))), np.zeros(2 * m))
-        S, N = self._sums
-        live = (np.concatenate((self.gp, self.gm)) > 0.0).astype(float)
-        # new arrays, not updated in place: a state kept for the look-back (``state``) keeps its own
-        self._sums = ((S + x) * live[:, None], (N + 1.0) * live)
 
 
 def make_filter(spec: str | float | None, dt: float = FRAME_DT, carry: int = 0):
