@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 
 def main() -> None:
     t0 = time.perf_counter()
@@ -16,6 +18,8 @@ def main() -> None:
     from turboshaft.engine.health import Health
     from turboshaft.engine.matching import TRIM_AT_SPEED
     from turboshaft.engine.mixer import mix
+    from turboshaft.estimation.filters import make_filter
+    from turboshaft.estimation.registry import TRACKING_FILTER
     from turboshaft.thermo import gas
 
     cond = FlightCondition(300.0, 25.0, 5.0)
@@ -34,6 +38,10 @@ def main() -> None:
     mix(3.0, 1100.0, 0.02, 0.2, 600.0)
     # the adaptive model's own (the sensor validation's): through a method that needs no model file
     AdaptiveModel(method="ekf").warm_up()
+    # the change-detecting mean's (the tracking loop's filter, carrying the day)
+    health_filter = make_filter(TRACKING_FILTER, 0.05, carry=1)
+    for i in range(40):
+        health_filter(np.array([-0.01, -0.02, 0.01, 0.0]) + 1e-4 * np.sin(i))
     print(f"engine and adaptive-model kernels compiled (or found cached) in {time.perf_counter() - t0:.1f} s")
 
 
