@@ -110,3 +110,27 @@ def test_noise_sds_are_noise_sd_channel_by_channel():
     np.testing.assert_allclose(noise_sds(CHANNELS, x), want, rtol=1e-15)
     louder = {c: 2.0 * v for c, v in DEFAULT_NOISE.items()}
     np.testing.assert_allclose(noise_sds(CHANNELS, x, noise_levels(CHANNELS, louder)), 2.0 * np.array(want), rtol=1e-15)
+
+
+def test_the_sensors_add_their_bias_and_their_noise_level_and_no_noise_where_there_is_none():
+    """Over 4000 frames of one truth: each channel's mean is truth + bias and its scatter its
+    noise_sd (relative for the pressures); a channel with no noise reads truth + bias exactly;
+    disabled, every channel does."""
+    from turboshaft.sensors import SensorModel
+    from turboshaft.signals import CHANNELS, DEFAULT_NOISE, Measurements, noise_sd
+
+    truth = Measurements([300.0, 25.0, 95.0, 100.0, 1.1e6, 2.4e5, 880.0, 730.0, 288.0, 640.0])
+    noise = {**DEFAULT_NOISE, "T44": 0.0, "p3": 2e-3}
+    bias = {"T45": 5.0, "p44": 300.0}
+    s = SensorModel(noise=noise, bias=bias, seed=9)
+    x = np.array([s.measure(truth).as_array() for _ in range(4000)])
+    t = truth.as_array()
+    for i, c in enumerate(CHANNELS):
+        if c == "T44":
+            assert np.all(x[:, i] == t[i]), c
+            continue
+        sd = noise_sd(c, t[i], noise)
+        assert abs(x[:, i].mean() - t[i] - bias.get(c, 0.0)) < 4 * sd / np.sqrt(len(x)), c
+        assert abs(x[:, i].std(ddof=1) / sd - 1.0) < 0.06, c
+    off = SensorModel(noise=noise, bias=bias, enabled=False).measure(truth).as_array()
+    assert np.array_equal(off, t + np.array([bias.get(c, 0.0) for c in CHANNELS]))

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, LEGACY_CHANNELS, Measurements, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, LEGACY_CHANNELS, Measurements, noise_levels, noise_sds
 
 #: the sensor-noise seeds a run takes (the host node's ``seed`` parameter is an int32 range)
 SEED_RANGE = (0, 2**31 - 1)
@@ -24,6 +24,10 @@ SEED_RANGE = (0, 2**31 - 1)
 
 @dataclass
 class SensorModel:
+    """The sensors of one run: ``noise`` per channel (its unit, or a fraction of the reading for
+    the pressures), ``bias`` per channel (its unit), the noise's ``seed``; ``enabled`` False: no
+    noise. The noise and the biases are taken when the model is made (another run, another model)."""
+
     noise: dict[str, float] = field(default_factory=lambda: dict(DEFAULT_NOISE))
     bias: dict[str, float] = field(default_factory=dict)
     seed: int = 0
@@ -42,15 +46,17 @@ class SensorModel:
             raise ValueError(f"sensor-noise seed must be an integer {SEED_RANGE[0]}..{SEED_RANGE[1]}, got {self.seed!r}")
         self._rng = np.random.default_rng(self.seed)
         self._rng_added = [np.random.default_rng([self.seed, 1 + i]) for i in range(len(CHANNELS) - LEGACY_CHANNELS)]
+        noisy = {c: v for c, v in self.noise.items() if v}       # a channel without noise draws, but adds none
+        self._levels = noise_levels(CHANNELS, {c: noisy.get(c, 0.0) for c in CHANNELS})
+        self._noisy = np.array([c in noisy for c in CHANNELS])
+        self._bias = np.array([self.bias.get(c, 0.0) for c in CHANNELS])
 
     def measure(self, truth) -> Measurements:
         """The signals for one frame of truth (a Measurements or a mapping of CHANNELS)."""
         # drawn every frame, so runs stay aligned
         z = np.concatenate([self._rng.standard_normal(LEGACY_CHANNELS), [r.standard_normal() for r in self._rng_added]])
-        x = Measurements.from_mapping(truth).as_array().copy()
-        for i, ch in enumerate(CHANNELS):
-            true = x[i]
-            x[i] += self.bias.get(ch, 0.0)
-            if self.enabled and self.noise.get(ch, 0.0):
-                x[i] += z[i] * noise_sd(ch, true, self.noise)
+        true = Measurements.from_mapping(truth).as_array()
+        x = true + self._bias
+        if self.enabled:
+            x = x + np.where(self._noisy, z * noise_sds(CHANNELS, true, self._levels), 0.0)
         return Measurements(x)
