@@ -75,8 +75,9 @@ def read_frame(frame) -> tuple[np.ndarray, float]:
 
 def check_frame(x: np.ndarray) -> float:
     """:func:`read_frame`'s checks of a parsed frame ``x`` (CHANNELS order); the day [K] T2 reads."""
-    if not np.isfinite(x).all():
-        c, v = next((c, v) for c, v in zip(CHANNELS, x) if not math.isfinite(v))
+    bad = [(c, v) for c, v in zip(CHANNELS, x.tolist()) if not math.isfinite(v)]
+    if bad:
+        c, v = bad[0]
         raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
     fault = physical_fault(x)
     if fault:
