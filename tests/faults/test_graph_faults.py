@@ -180,10 +180,19 @@ def test_hidden_nodes_do_not_make_a_domain_busy(ros_domain_id, tmp_path):
         p.wait(timeout=10)
 
 
+def _cpu_seconds(pid: int) -> float:
+    """The processor time [s] (user and system) a running process has used so far (Linux's /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def test_the_slave_never_trains_starts_fast_cold_and_names_the_command_for_a_missing_baseline(ros_domain_id, tmp_path):
     """The slave imported the training layer and could solve the 121 x 64 grid inside its
-    start-up. Now, with an empty cache: mrr is ready in under 3 s; a baseline without its
-    model file refuses at once (exit 2) with the command that makes it, and nothing is trained."""
+    start-up. Now, with an empty cache: mrr is ready on under 3 s of the processor (1.7 s here,
+    1.5 s of wall time on an idle machine; its wall time on a busy one is the other processes',
+    3.8 s once with three test workers on two cores, so the work is what is bounded); a baseline
+    without its model file refuses at once (exit 2) with the command that makes it, and nothing
+    is trained."""
     cache = tmp_path / "cache"
     env = ros_child_env(ros_domain_id, extra={"ROS_LOG_DIR": str(tmp_path), "TURBOSHAFT_CACHE": str(cache)})
     t0 = time.monotonic()
@@ -193,11 +202,11 @@ def test_the_slave_never_trains_starts_fast_cold_and_names_the_command_for_a_mis
         for line in p.stdout:
             if "ready" in line:
                 break
-        ready = time.monotonic() - t0
+        cpu, ready = _cpu_seconds(p.pid), time.monotonic() - t0
     finally:
         p.send_signal(signal.SIGINT)
         p.communicate(timeout=20)
-    assert ready < 3.0, ready
+    assert cpu < 3.0 and ready < 30.0, (cpu, ready)
     r = subprocess.run([sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "method:=rr"], env=env,
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "turboshaft train --baselines rr" in r.stderr and "Traceback" not in r.stderr, r.stderr
