@@ -22,17 +22,38 @@ _domain_counter = itertools.count()
 # session starts at an offset of its own (the run's id under xdist, else the PID), so two test
 # runs on one machine (a fresh clone's beside a working copy's) seldom do either.
 _PAIRS = 34
+# A command a test runs without a domain picks a free one at random (turboshaft.ros.domain): here
+# from the ids outside the pairs (10-19, 88-99), a share of them per worker, so that no pick lands
+# on a domain another worker's test is about to use (its probe sees a domain empty until then).
+_SPARE = [*range(10, 20), *range(88, 100)]
+
+
+def _worker() -> tuple[int, int]:
+    """(this pytest-xdist worker's index, the number of workers); (0, 1) without xdist."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "")           # "gw0", "gw1", ... under xdist
+    return (int(worker[2:]) if worker.startswith("gw") else 0), max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+
+
+def _spare_range() -> str:
+    index, workers = _worker()
+    share = max(1, len(_SPARE) // workers)
+    mine = _SPARE[(index % workers) * share:][:share] if workers <= len(_SPARE) else _SPARE
+    # one contiguous run of ids: the larger piece of a share that straddles the gap between the two
+    runs = [[d for d in mine if d < 20], [d for d in mine if d >= 88]]
+    run = max(runs, key=len)
+    return f"{run[0]}-{run[-1]}"
 
 
 def _private_domain() -> int:
-    worker = os.environ.get("PYTEST_XDIST_WORKER", "")           # "gw0", "gw1", ... under xdist
-    index = int(worker[2:]) if worker.startswith("gw") else 0
-    workers = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    index, workers = _worker()
     block = max(1, _PAIRS // workers)
     run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
     base = zlib.crc32(run.encode()) if run else os.getpid() * 7
     pair = (index % workers) * block + (base + next(_domain_counter)) % block
     return 20 + 2 * pair
+
+
+os.environ["TURBOSHAFT_DOMAIN_RANGE"] = _spare_range()     # each worker its own (not the controller's)
 
 
 @pytest.fixture

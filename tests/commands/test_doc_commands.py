@@ -133,7 +133,8 @@ def test_the_readme_tour_runs_as_printed_in_a_new_shell(tmp_path):
     lines = readme_tour()
     assert lines[0] == "source .venv/bin/activate" and len(lines) >= 6
     env = {"HOME": os.environ.get("HOME", str(tmp_path)), "PATH": "/usr/local/bin:/usr/bin:/bin",
-           "ROS_LOG_DIR": str(tmp_path / "ros_log"), "LANG": "C.UTF-8"}
+           "ROS_LOG_DIR": str(tmp_path / "ros_log"), "LANG": "C.UTF-8",
+           "TURBOSHAFT_DOMAIN_RANGE": os.environ["TURBOSHAFT_DOMAIN_RANGE"]}     # this test worker's share
     r = subprocess.run(["bash", "-c", "set -e\n" + "\n".join(lines)], cwd=tmp_path, env=env, capture_output=True,
                        text=True, timeout=900)
     assert r.returncode == 0, (r.stdout[-2000:], r.stderr[-2000:])

@@ -24,6 +24,22 @@ def test_domain_ids_are_validated():
             validate(bad)
 
 
+def test_an_automatic_pick_takes_its_range_from_the_environment(monkeypatch):
+    from turboshaft.ros import domain
+
+    monkeypatch.delenv("ROS_DOMAIN_ID", raising=False)
+    monkeypatch.setenv("TURBOSHAFT_DOMAIN_RANGE", " 93-95 ")
+    assert domain.auto_range() == (93, 95)
+    monkeypatch.setattr(domain, "nodes_on", lambda d, *a, **k: [] if d == 95 else ["/busy"])
+    assert all(choose_domain(None, log=lambda *a: None, tries=200) == 95 for _ in range(3))
+    for bad, words in (("93", "must be LO-HI"), ("a-b", "must be LO-HI"), ("90-150", "0-101"), ("95-93", "above")):
+        monkeypatch.setenv("TURBOSHAFT_DOMAIN_RANGE", bad)
+        with pytest.raises(DomainError, match=words):
+            domain.auto_range()
+    monkeypatch.delenv("TURBOSHAFT_DOMAIN_RANGE")
+    assert domain.auto_range() == domain.AUTO_RANGE
+
+
 def _pids_on_domain(domain_id: int, module: str) -> list[int]:
     pids = []
     for d in Path("/proc").iterdir():

@@ -7,8 +7,10 @@ joins it, waits for discovery and lists the nodes it sees. A domain with any nod
 with their names; an automatic pick takes random domains until one is free.
 
 The domain is the one asked for, else ``ROS_DOMAIN_ID`` from the environment, else an
-automatic pick in 10-99. Valid ids are 0-101 (Fast DDS's default port mapping on Linux:
-7400 + 250 x id must stay below the ephemeral port range).
+automatic pick in 10-99, or in ``$TURBOSHAFT_DOMAIN_RANGE`` ("LO-HI": a lab's share of the
+domains on a network others use too; the tests give each of their workers its own). Valid ids
+are 0-101 (Fast DDS's default port mapping on Linux: 7400 + 250 x id must stay below the
+ephemeral port range).
 
 Run as a program (``python -m turboshaft.ros.domain probe ID SECONDS``) it is the probe and
 prints the node names as JSON.
@@ -26,7 +28,9 @@ from turboshaft.errors import TurboshaftError
 from turboshaft.ros.environment import ros_child_env
 
 DOMAIN_MAX = 101
+#: where an automatic pick looks, unless $TURBOSHAFT_DOMAIN_RANGE says otherwise (:func:`auto_range`)
 AUTO_RANGE = (10, 99)
+RANGE_ENV = "TURBOSHAFT_DOMAIN_RANGE"
 PROBE_SECONDS = 1.5
 #: probes of a domain asked for by id (where a second graph is likely): each misses one time in four
 EXPLICIT_PROBES = 3
@@ -47,6 +51,24 @@ def validate(domain_id) -> int:
     if not 0 <= d <= DOMAIN_MAX:
         raise DomainError(f"ROS_DOMAIN_ID must be 0-{DOMAIN_MAX} (Fast DDS's ports on Linux), got {d}")
     return d
+
+
+def auto_range() -> tuple[int, int]:
+    """The ids an automatic pick takes from: ``$TURBOSHAFT_DOMAIN_RANGE`` ("LO-HI", both valid
+    ids), else :data:`AUTO_RANGE`. A DomainError says what is wrong with a malformed one."""
+    spec = os.environ.get(RANGE_ENV, "").strip()
+    if not spec:
+        return AUTO_RANGE
+    lo, sep, hi = spec.partition("-")
+    try:
+        if not sep:
+            raise DomainError("no '-'")
+        lo_id, hi_id = validate(lo), validate(hi)
+    except DomainError as exc:
+        raise DomainError(f"{RANGE_ENV}={spec!r} must be LO-HI, two ROS_DOMAIN_IDs 0-{DOMAIN_MAX} ({exc})") from None
+    if lo_id > hi_id:
+        raise DomainError(f"{RANGE_ENV}={spec!r}: LO {lo_id} is above HI {hi_id}")
+    return lo_id, hi_id
 
 
 def nodes_on(domain_id: int, seconds: float = PROBE_SECONDS, probes: int = 1) -> list[str]:
@@ -81,13 +103,14 @@ def choose_domain(requested: int | None = None, log=print, seconds: float = PROB
             raise DomainError(f"ROS_DOMAIN_ID={d} ({origin}) is in use: {', '.join(busy)}; "
                               "another graph there would mix its data with this one — choose another id")
         return d
+    lo, hi = auto_range()
     rng = random.Random()
     for _ in range(tries):
-        d = rng.randint(*AUTO_RANGE)
+        d = rng.randint(lo, hi)
         if not nodes_on(d, seconds):
             return d
         log(f"ROS_DOMAIN_ID={d} is in use; trying another")
-    raise DomainError(f"no free ROS_DOMAIN_ID found in {tries} tries in {AUTO_RANGE[0]}-{AUTO_RANGE[1]}")
+    raise DomainError(f"no free ROS_DOMAIN_ID found in {tries} tries in {lo}-{hi}")
 
 
 def _hidden(name: str) -> bool:
