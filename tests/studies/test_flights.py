@@ -193,6 +193,19 @@ def test_a_warming_day_is_not_read_as_deterioration(monkeypatch):
 
 
 @pytest.mark.slow
+def test_a_day_that_drifts_through_an_inversion_is_the_airs_change_not_a_refinement():
+    """inversion_descent, seed 2: the day changes at 0.02-0.07 K/s at each layer, and the steady
+    mean of the day follows the first of it before the change is found. Taken as refinements of a
+    known day, those moves re-referred the health learned before the change: the window after the
+    descent 5.4 % E1. Counted as the change since its onset when it is found (measured 0.67 %); the
+    same flight's window before the descent is unchanged (0.37 %)."""
+    r = flights.fly(get("inversion_descent"), "mrr", seed=2)
+    before, after = r["windows"]
+    assert after["from"] >= 270.0 and after["E1_max_pct"] < 2.0, r["windows"]
+    assert before["E1_max_pct"] < 1.0 and r["HPP_err_max_pct"] < 2.0, r
+
+
+@pytest.mark.slow
 def test_the_ekf_follows_a_cold_front():
     """-10 K in 20 s (the suite's cold_front): the EKF's day and the onboard model's inlet follow
     it (windows before and after within 1.5 %, measured 0.50 / 0.27 % at seed 0)."""

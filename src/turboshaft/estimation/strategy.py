@@ -153,7 +153,7 @@ class TrackingEstimation:
         self.filter.reset()
         self.quasi_steady.reset()
         self._day_filter.reset()
-        self._learned.clear()                   # the health filter's states before each frame learned
+        self._learned.clear()                   # the health filter's states before each frame learned, and the day then
         self._day: float | None = None      # the onboard model's day (a gain that tracks it)
         self._moved = 0.0                   # how far the day's changes (not its refinements) took it [K]
         # after a change of the day: the share of the health filter's mean that frames from before
@@ -216,10 +216,16 @@ class TrackingEstimation:
             refined = (self._day - self._moved) - (day_before - moved_before)
             self._not_theirs += self._w_before * refined
             if getattr(df, "started", False):
-                # the day was found moving: what was learned since its change began is taken back
+                # the day was found moving: what was learned since its change began is taken back,
+                # and what the day's estimate did since then was the change, not a refinement
+                # (the steady mean followed the first of it: counted as refinements, they re-referred
+                # the frames from before by what was the air's change: 0.2-0.3 K, 4-10 % of E1, at
+                # inversion_descent's layers)
                 back = min(max(1, df.onset), len(self._learned))
                 if back:
-                    self.filter.restore(self._learned[-back])
+                    state, day_then = self._learned[-back]
+                    self.filter.restore(state)
+                    self._moved = self._day - day_then
                 self._learned.clear()
                 self._w_before, self._not_theirs = 1.0, 0.0     # every frame the filter holds is from before
                 self.filter.forget_trend()                          # a line across the change is no drift
@@ -227,7 +233,7 @@ class TrackingEstimation:
             steady = not getattr(df, "moving", False)
         if steady:
             if self.tracks_day:                 # what a day found moving takes back
-                self._learned.append(self.filter.state())
+                self._learned.append((self.filter.state(), self._day - self._moved))
             if self.refers_day:
                 self._S = S
                 alarms = getattr(self.filter, "alarms", 0)
