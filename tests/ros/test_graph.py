@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
 
 from turboshaft.ros.launch import run as launch
+from turboshaft.ros.pacing import FIRST_FRAME_MARK
 from turboshaft.ros.results import results_from_bag
 
 pytestmark = pytest.mark.ros
@@ -366,11 +368,16 @@ def test_slave_killed_and_restarted_resumes_estimating(tmp_path, ros_domain_id, 
     bag = tmp_path / "restart.mcap"
     rec = subprocess.Popen(py + ["turboshaft.ros.recorder", str(bag)], env=env)
     slave = subprocess.Popen(py + ["turboshaft.ros.slave"], env=env)
-    host = subprocess.Popen(py + ["turboshaft.ros.host", "--ros-args", "-p", "scenario:=table3_2", "-p", "rtf:=4.0",
-                                  "-p", "wait_subscribers:=2"], env=env)
+    host = subprocess.Popen(py + ["turboshaft.ros.host", "--ros-args", "-p", "scenario:=table3_2", "-p", "rtf:=2.0",
+                                  "-p", "wait_subscribers:=2"], env=env, stderr=subprocess.PIPE, text=True)
     procs = [rec, slave, host]
     try:
-        time.sleep(6.0)                       # well into the run
+        # timed from the run's start, not the processes': on a busy machine the graph took 6 s to
+        # come up, the host began with the second slave and the outage fell before the first frame;
+        # and at rtf 2 the second slave has 17 s of wall time to come up (a busy machine took 6 s)
+        assert any(FIRST_FRAME_MARK in line for line in host.stderr), "the host never started its run"
+        threading.Thread(target=host.stderr.read, daemon=True).start()     # the rest of its log, drained
+        time.sleep(3.0)                       # into the run: some 6 s of its 40 at rtf 2
         slave.send_signal(signal.SIGKILL)
         slave.wait(timeout=10)
         time.sleep(1.0)

@@ -65,7 +65,7 @@ from turboshaft.ros.host_parameters import (
     unsolvable,
 )
 from turboshaft.ros.lifecycle import run_node
-from turboshaft.ros.pacing import PROGRESS_EVERY, PROGRESS_MARK, Pacing
+from turboshaft.ros.pacing import FIRST_FRAME_MARK, PROGRESS_EVERY, PROGRESS_MARK, Pacing
 from turboshaft.sensors import SEED_RANGE, SensorModel
 
 #: frames the host holds its last state for when the engine cannot be solved, before it stops
@@ -427,6 +427,7 @@ class EnginePlantNode(Node):
             return
         self._stop_timers("_startup")
         self.publish(self.plant.frame, 0)
+        self.get_logger().info(f"{FIRST_FRAME_MARK} frame 0 at t = {self.plant.t:.2f} s published")
         self.pacing.last_advance = time.monotonic()
         self._set_mode()
 

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 #: the host logs ``PROGRESS_MARK <t> of <duration> s simulated`` every PROGRESS_EVERY wall seconds;
 #: the launcher reads the last such line from the host's log for its own progress line
 PROGRESS_MARK = "progress:"
+#: ... and ``FIRST_FRAME_MARK frame 0 at t = ...`` once the graph is complete and the run begins
+FIRST_FRAME_MARK = "graph complete:"
 PROGRESS_EVERY = 5.0
 
 
