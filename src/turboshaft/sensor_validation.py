@@ -390,7 +390,7 @@ class SensorValidation:
             if self._Dv is None:
                 self._Dv = D + self._G @ r
             D = self._Dv.copy()
-            D[:3] = np.clip(D[:3], -HEALTH_CLIP, HEALTH_CLIP)
+            D[:3] = np.minimum(np.maximum(D[:3], -HEALTH_CLIP), HEALTH_CLIP)
             try:
                 fit = engine.trim_at_speed(FlightCondition(cond.altitude, cond.speed, float(D[3])), x[_NG], x[_NP],
                                            tol=1e-7, max_iter=2, accept=1e-4, T_metal=T_metal,

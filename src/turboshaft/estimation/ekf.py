@@ -153,7 +153,7 @@ class ExtendedKalmanFilter(HealthEstimator):
         inputs, the measured channels its outputs); returns the updated D_com, D_gas, D_pow.
         The first frame sets the ISA deviation from its T2 and starts from P0 + Q."""
         f = np.asarray(frame, dtype=float)
-        if f.shape != (len(CHANNELS),) or not np.all(np.isfinite(f)):
+        if f.shape != (len(CHANNELS),) or not np.isfinite(f).all():
             raise ValueError(f"EKF frame must be {len(CHANNELS)} finite values ({', '.join(CHANNELS)}), got {f!r}")
         if self.x is None:
             try:
@@ -165,7 +165,7 @@ class ExtendedKalmanFilter(HealthEstimator):
         z = f[_IDX]
         P = self.P
         x = self.x.copy()
-        x[:3] = np.clip(x[:3], -HEALTH_CLIP, HEALTH_CLIP)
+        x[:3] = np.minimum(np.maximum(x[:3], -HEALTH_CLIP), HEALTH_CLIP)      # np.clip, without its wrapper
         try:
             hx, Hj = self._measure(x, f)
         except TurboshaftError:

@@ -246,7 +246,7 @@ class TrackingEstimation:
             # held: time passes for the filter (a drift it follows goes on), nothing is learned
             self.filter.skip()
             self._tracked = self._referred() if self.refers_day else np.array(self.filter.y, float)
-        self._tracked = np.clip(self._tracked, -HEALTH_CLIP, HEALTH_CLIP)
+        self._tracked = np.minimum(np.maximum(self._tracked, -HEALTH_CLIP), HEALTH_CLIP)     # np.clip, without its wrapper
         return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
                         self._sd(None if steady else y[:3] - self._tracked))
 
