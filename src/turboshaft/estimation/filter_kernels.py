@@ -1,7 +1,7 @@
 """The change-detecting mean's frame, compiled (:class:`~turboshaft.estimation.filters.ChangeDetectingMean`):
 the array arithmetic of one frame on four numbers — the CUSUM, the onset's sums, the mean and
-its scatter, the drift's line — some forty numpy calls of a microsecond each, 72 us a frame
-(measured, the tracking loop's filter); compiled, a few. The same operations in the same order
+its scatter, the drift's line — some forty numpy calls of a microsecond each, 52 us a frame
+(measured, the tracking loop's filter; 16 us with these kernels). The same operations in the same order
 as the numpy they replace, element by element, so every output is the same to the last bit; the
 scalars (the line's sums, the weights) and the rare branches (an alarm, a revert) stay in Python.
 """
