@@ -9,7 +9,7 @@ IFACE  := ros_ws/src/turboshaft_interfaces
 IFACE_SOURCES := $(wildcard $(IFACE)/msg/*.msg) $(IFACE)/CMakeLists.txt $(IFACE)/package.xml scripts/build_interfaces.py
 PYTEST_ARGS ?=
 # pytest-xdist workers: the tests' ROS graphs each get private domains per worker (tests/conftest.py)
-PYTEST_WORKERS ?= 3
+PYTEST_WORKERS ?= 2
 # Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.
 export ROS_LOG_DIR ?= $(CURDIR)/build/ros_log
 
