@@ -61,7 +61,6 @@ from turboshaft.signals import (
     DEFAULT_NOISE,
     ESTIMATED,
     HEALTH_CLIP,
-    RELATIVE,
     UNITS,
     noise_levels,
     noise_sd,
@@ -163,9 +162,8 @@ class SensorValidation:
     def __init__(self, frame_period: float = 0.05, noise: dict | None = None):
         self.dt = frame_period
         self.noise = dict(noise or DEFAULT_NOISE)
-        self._levels = noise_levels(CHANNELS, self.noise)
-        self._sd_abs = np.array([noise_sd(c, 0.0, self.noise) if c not in RELATIVE else 0.0 for c in CHANNELS])
-        self._sd_rel = np.array([noise_sd(c, 1.0, self.noise) if c in RELATIVE else 0.0 for c in CHANNELS])
+        sd, relative = self._levels = noise_levels(CHANNELS, self.noise)
+        self._sd_abs, self._sd_rel = np.where(relative, 0.0, sd), np.where(relative, sd, 0.0)
         self.reset()
 
     def reset(self) -> None:

@@ -46,9 +46,8 @@ class SensorModel:
             raise ValueError(f"sensor-noise seed must be an integer {SEED_RANGE[0]}..{SEED_RANGE[1]}, got {self.seed!r}")
         self._rng = np.random.default_rng(self.seed)
         self._rng_added = [np.random.default_rng([self.seed, 1 + i]) for i in range(len(CHANNELS) - LEGACY_CHANNELS)]
-        noisy = {c: v for c, v in self.noise.items() if v}       # a channel without noise draws, but adds none
-        self._levels = noise_levels(CHANNELS, {c: noisy.get(c, 0.0) for c in CHANNELS})
-        self._noisy = np.array([c in noisy for c in CHANNELS])
+        # a channel without noise draws, but adds none (its level 0: z 0 = 0, exactly)
+        self._levels = noise_levels(CHANNELS, {c: self.noise.get(c, 0.0) for c in CHANNELS})
         self._bias = np.array([self.bias.get(c, 0.0) for c in CHANNELS])
 
     def measure(self, truth) -> Measurements:
@@ -58,5 +57,5 @@ class SensorModel:
         true = Measurements.from_mapping(truth).as_array()
         x = true + self._bias
         if self.enabled:
-            x = x + np.where(self._noisy, z * noise_sds(CHANNELS, true, self._levels), 0.0)
+            x = x + z * noise_sds(CHANNELS, true, self._levels)
         return Measurements(x)

@@ -307,12 +307,18 @@ class ChangeDetectingMean(FilterState):
     def _aged(self) -> list:
         """The line's sums with every frame one frame older (a -> a + 1), none added."""
         lam = self.lam
-        s0, s1, s2, sy, say, q0, q1, q2, n = self._line
-        s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
-        say, sy = lam * (say + sy), lam * sy
+        _, _, _, sy, say, _, _, _, n = self._line
+        s0, s1, s2, q0, q1, q2 = self._aged_scalars()
+        return [s0, s1, s2, lam * sy, lam * (say + sy), q0, q1, q2, n]
+
+    def _aged_scalars(self) -> tuple:
+        """The line's sums common to every output (of w, w a, w a^2, w^2, w^2 a, w^2 a^2), every
+        frame one frame older; :meth:`_aged` and ``line_frame`` age the per-output ones."""
+        lam = self.lam
+        s0, s1, s2, _, _, q0, q1, q2, _ = self._line
         l2 = lam * lam
-        q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
-        return [lam * s0, s1, s2, sy, say, q0, q1, q2, n]
+        return (lam * s0, lam * (s1 + s0), lam * (s2 + 2 * s1 + s0),
+                l2 * q0, l2 * (q1 + q0), l2 * (q2 + 2 * q1 + q0))
 
     def _follow_trend(self, x: np.ndarray, m: int) -> np.ndarray:
         """Add frame ``x`` to the line; where the slope of a judged output is significant, its
@@ -323,12 +329,10 @@ class ChangeDetectingMean(FilterState):
             self._line = [0.0, 0.0, 0.0, np.zeros_like(x), np.zeros_like(x), 0.0, 0.0, 0.0, 0]
         # every frame one older (a -> a + 1), then the new one at age 0 (the scalar sums here, the
         # per-output ones and the fit in line_frame)
-        s0, s1, s2, sy, say, q0, q1, q2, n = self._line
+        _, _, _, sy, say, _, _, _, n = self._line
         lam = self.lam
-        s2, s1 = lam * (s2 + 2 * s1 + s0), lam * (s1 + s0)
-        l2 = lam * lam
-        q2, q1, q0 = l2 * (q2 + 2 * q1 + q0), l2 * (q1 + q0), l2 * q0
-        s0, q0 = lam * s0 + 1.0, q0 + 1.0
+        s0, s1, s2, q0, q1, q2 = self._aged_scalars()
+        s0, q0 = s0 + 1.0, q0 + 1.0
         det = s0 * s2 - s1 * s1
         fit = n + 1 >= self.trend_min and det > 0.0
         # the slope's variance, weights w: (X'WX)^-1 X'W^2X (X'WX)^-1 times the scatter
