@@ -195,7 +195,8 @@ class AdaptiveModel:
         inside, outside = self.checks.envelope(x, day, self.inlet.sd(x))
         t0 = time.perf_counter()
         try:
-            state = self.onboard_model.solve(H, Vx, self.estimation.day(day), Ng, Np, health)
+            state = self.onboard_model.solve(H, Vx, self.estimation.day(day, day_read, self.inlet.sd(x)), Ng, Np,
+                                             health)
             self.checks.consistent(x, state)
             cond = self.onboard_model.condition
             self.estimation.correct(x, state, health, cond.delta_T)

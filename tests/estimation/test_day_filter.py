@@ -71,6 +71,24 @@ def test_one_wild_reading_barely_moves_the_day():
         assert np.abs(spiked - clean).max() < 0.15     # measured: 0.013 steady, 0.04-0.05 moving
 
 
+def test_a_shift_moves_the_level_and_the_filter_goes_on_from_it():
+    """A day moved by 2 K where the filter did not read it (T2 through a manoeuvre): the level
+    moves by 2 K at once, and readings about the new level after it neither alarm nor move it
+    back (the sums forgotten); the same readings without the shift pull the mean slowly."""
+    t = np.arange(0, 40, DT)
+    z = readings(np.where(t < 20.0, 0.0, 2.0), seed=4)
+    f = DayFilter(DT, h=12.0, memory=300.0, clip=3.0)
+    for v in z[t < 20.0]:
+        f(np.array([v]))
+    before = float(f.y[0])
+    f.shift(2.0)
+    assert float(f.y[0]) == pytest.approx(before + 2.0, abs=1e-12)
+    alarms = f.alarms
+    after = run(f, z[t >= 20.0])
+    assert f.alarms == alarms and not f.moving
+    assert abs(after[-1] - 2.0) < 0.2
+
+
 def test_the_spec_and_its_errors():
     f = make_filter("day:8:60", DT)
     assert isinstance(f, DayFilter) and f.h == 8.0 and f.n_max == 1200

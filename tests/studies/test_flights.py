@@ -206,6 +206,27 @@ def test_a_day_that_drifts_through_an_inversion_is_the_airs_change_not_a_refinem
 
 
 @pytest.mark.slow
+def test_the_day_that_warms_through_a_manoeuvre_is_read_from_t2(monkeypatch):
+    """valley_descent, seed 0: the air warms 0.1 K/s from the descent's start, through the
+    collective's 8 s hold. Read from T2 through the hold, the onboard model's day moves with the
+    air, and the frames after it are not taken for deterioration: SMC per frame at most 3 %
+    (measured 2.95 %). With the day held through the hold (the test's threshold at infinity) the
+    first frames after it alarm the health filter: 3.92 %. The windows' E1 the same (0.47 / 0.11 %)."""
+    import math
+
+    import turboshaft.estimation.strategy as strategy
+    from turboshaft.studies.cases import simulate
+
+    sc = get("valley_descent")
+    run = simulate(sc, 0)
+    r = flights.fly(sc, "mrr", seed=0, run=run)
+    assert r["SMC_err_max_pct"] < 3.0 and all(w["E1_max_pct"] < 1.0 for w in r["windows"]), r
+    monkeypatch.setattr(strategy, "HOLD_DAY_Z", math.inf)
+    held = flights.fly(sc, "mrr", seed=0, run=run)
+    assert held["SMC_err_max_pct"] > 3.5, held
+
+
+@pytest.mark.slow
 def test_the_ekf_follows_a_cold_front():
     """-10 K in 20 s (the suite's cold_front): the EKF's day and the onboard model's inlet follow
     it (windows before and after within 1.5 %, measured 0.50 / 0.27 % at seed 0)."""

@@ -113,6 +113,17 @@ class DayFilter(FilterState):
             return None
         return np.array([math.sqrt(max(self._level_var(), 0.0))])
 
+    def shift(self, delta: float) -> None:
+        """The day changed by ``delta`` [K] where the readings did not show it (read otherwise:
+        T2 through a manoeuvre): the level moves by it, and what the sums held is forgotten."""
+        if self.x is None:
+            return
+        self.x = np.array([float(self.x[0]) + delta, float(self.x[1])])
+        self.y = np.array([float(self.x[0])])
+        self._first = tuple(v + delta for v in self._first)
+        self.gp = self.gm = 0.0
+        self._since, self._from = (0, 0), (0.0, 0.0)
+
     def __call__(self, x) -> np.ndarray:
         z = float(np.asarray(x, float).reshape(-1)[0])
         self.frames += 1

@@ -26,6 +26,7 @@ the day: ``docs/design/tracking-gain.md``.
 
 from __future__ import annotations
 
+import math
 import time
 from collections import deque
 from typing import Callable, NamedTuple
@@ -35,7 +36,7 @@ import numpy as np
 from turboshaft.engine.health import Health
 from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.quasi_steady import QuasiSteady
-from turboshaft.signals import CHANNELS, ESTIMATED, HEALTH_CLIP
+from turboshaft.signals import CHANNELS, ESTIMATED, HEALTH_CLIP, noise_sd
 
 #: the filter on the ISA deviation the inlet's T2 reads: the mean since the day last moved, up to
 #: 60 s (1 K of sensor noise a frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP),
@@ -49,7 +50,17 @@ TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
 #: how far back [s] the health filter can be taken when the day is found moving: to the change's
 #: onset by the day filter's CUSUM (at 0.1 K/s the alarm comes some 5 s after it)
 DAY_LOOK_BACK = 10.0
-_NG, _NP = CHANNELS.index("Ng"), CHANNELS.index("Np")
+#: through a manoeuvre, where the health is held and the gas path is not read for the day, the day
+#: is read from T2 alone: the line through the hold's readings, at its last frame, against the
+#: inlet's level before the hold; taken once the two differ by HOLD_DAY_Z standard deviations
+#: (a steady day's hold moves nothing: the paper's points hold at their steps) and the hold has
+#: lasted HOLD_DAY_MIN [s]. valley_descent's air warms 0.1 K/s from its descent's start; through the
+#: 8 s hold the model's day fell 0.85 K behind and the first frames after it took that for
+#: deterioration (SMC 4.07 -> 2.95 % per frame, mrr, 5 seeds; at 3 sd a level-off where the day
+#: does not change passed the test: docs/design/day.md, rule 5)
+HOLD_DAY_Z = 4.0
+HOLD_DAY_MIN = 1.0
+_NG, _NP, _T2 = CHANNELS.index("Ng"), CHANNELS.index("Np"), CHANNELS.index("T2")
 
 
 class Estimate(NamedTuple):
@@ -112,7 +123,7 @@ class DirectEstimation:
         self._estimate = Estimate(d, raw, dt, _sd(sd if sd is not None else self.estimator.sd()))
         return Health(**d)
 
-    def day(self, read: float) -> float:
+    def day(self, read: float, reading: float | None = None, read_sd: float = 0.0) -> float:
         return read
 
     def correct(self, x: np.ndarray, state, health: Health, day: float) -> None:
@@ -144,6 +155,7 @@ class TrackingEstimation:
         # day each frame's health was referred to
         self.filter = make_filter(filter_spec, frame_period, carry=1 if self.refers_day else 0)
         self.quasi_steady = QuasiSteady(frame_period)
+        self._hold_min = max(2, int(round(HOLD_DAY_MIN / frame_period)))
         self._day_filter = make_filter(TRACKING_DAY_FILTER, frame_period)
         self._learned = deque(maxlen=max(1, int(round(DAY_LOOK_BACK / frame_period))))
         self.reset()
@@ -162,10 +174,18 @@ class TrackingEstimation:
         self._tracked = np.zeros(len(ESTIMATED))    # the onboard model's health
         self._S = np.zeros(len(ESTIMATED))          # its sensitivity to the day [1/K] (the last frame's)
         self._read = None                           # this frame's (y, S, time)
+        # through a hold: the day's change T2 alone reads [K] (0: none found), the sums of the line
+        # through the hold's readings (None: no hold), the inlet's level and its sd [K] (this frame's
+        # and the last learned frame's) and this frame's reading [K]
+        self._air = 0.0
+        self._hold_line: tuple | None = None
+        self._inlet = self._inlet_before = (0.0, 0.0)
+        self._reading = None
 
     def state(self) -> tuple:
         return (self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy(),
-                self._moved, self._w_before, self._not_theirs, self._day_filter.state())
+                self._moved, self._w_before, self._not_theirs, self._day_filter.state(),
+                (self._air, self._hold_line, self._inlet, self._inlet_before))
 
     def restore(self, state: tuple) -> None:
         self.estimator.restore(state[0])
@@ -173,17 +193,22 @@ class TrackingEstimation:
         self._day, self._tracked, self._S, self._moved = state[2], state[3].copy(), state[4].copy(), state[5]
         self._w_before, self._not_theirs = state[6], state[7]
         self._day_filter.restore(state[8])      # the day goes back with what was referred to it
+        self._air, self._hold_line, self._inlet, self._inlet_before = state[9]
 
     def before(self, x: np.ndarray) -> Health:
         return Health(**dict(zip(ESTIMATED, self._tracked)))
 
-    def day(self, read: float) -> float:
-        """The day the gain tracks, started from the first frame's reading (else the reading)."""
+    def day(self, read: float, reading: float | None = None, read_sd: float = 0.0) -> float:
+        """The day the gain tracks, started from the first frame's reading (else the reading
+        ``read`` [K], the inlet's). Through a manoeuvre, the change of the day that this frame's
+        own T2 ``reading`` [K] and those before it in the hold read (:data:`HOLD_DAY_Z`) is added;
+        ``read_sd`` [K]: the inlet's standard deviation."""
         if not self.tracks_day:
             return read
         if self._day is None:
             self._day = read
-        return self._day
+        self._inlet, self._reading = (float(read), float(read_sd)), reading
+        return self._day + self._air
 
     def correct(self, x: np.ndarray, state, health: Health, day: float) -> None:
         """One weighted least-squares step from the model's health (and ``day`` [K], the day
@@ -207,7 +232,13 @@ class TrackingEstimation:
         steady = self.quasi_steady.guard(self.filter, x[_NG], x[_NP])
         if not steady:
             self._learned.clear()       # the guard put the filter back itself
+            if self.tracks_day:
+                self._air_in_hold(x)
         elif self.tracks_day:
+            self._hold_line = None
+            self._inlet_before = self._inlet
+            if self._air:
+                self._shift_day()
             df = self._day_filter
             day_before, moved_before = self._day, self._moved
             self._day = float(df(y[3:4])[0])
@@ -249,6 +280,38 @@ class TrackingEstimation:
         self._tracked = np.minimum(np.maximum(self._tracked, -HEALTH_CLIP), HEALTH_CLIP)     # np.clip, without its wrapper
         return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
                         self._sd(None if steady else y[:3] - self._tracked))
+
+    def _air_in_hold(self, x: np.ndarray) -> None:
+        """A held frame: its own T2 reading onto the line through the hold's, and the change of the
+        day the line's level reads against the inlet's before the hold (:data:`HOLD_DAY_Z`)."""
+        z = self._reading
+        if z is None or not math.isfinite(z):
+            return
+        n, st, stt, sz, stz = self._hold_line or (0, 0.0, 0.0, 0.0, 0.0)
+        t = float(n)                                    # this frame's place in the hold
+        n, st, stt, sz, stz = n + 1, st + t, stt + t * t, sz + z, stz + t * z
+        self._hold_line = (n, st, stt, sz, stz)
+        if n < self._hold_min:
+            return
+        det = n * stt - st * st
+        a, b = (stt * sz - st * stz) / det, (n * stz - st * sz) / det
+        sd = noise_sd("T2", float(x[_T2]))
+        var = sd * sd * (stt - 2.0 * t * st + t * t * n) / det      # of the line's level a + b t
+        level, level_sd = self._inlet_before
+        change = a + b * t - level
+        if self._air or abs(change) > HOLD_DAY_Z * math.sqrt(var + level_sd * level_sd):
+            self._air = change
+
+    def _shift_day(self) -> None:
+        """The hold is over and T2 read the day changed through it: the day moves by that much,
+        a change (the frames learned before it were referred to the day then), and the gain's
+        day filter with it."""
+        air, self._air = self._air, 0.0
+        self._day += air
+        self._moved += air
+        self._day_filter.shift(air)
+        self._w_before, self._not_theirs = 1.0, 0.0     # every frame the filter holds is from before
+        self.filter.forget_trend()                      # a line across the change is no drift
 
     def unsolved(self) -> Estimate:
         """No model, no residual: the health held, nothing learned."""
