@@ -323,6 +323,7 @@ class SensorValidation:
                 c, ratio = CHANNELS[i], ratios[i]
                 if ratio > NOISE_RATIO and self.status[c].level == OK:
                     self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
+                    self._noisy_since(self._n - NOISE_FRAMES)       # within the window the test read
         return spike
 
     def _confirm_spike(self, c: str) -> None:
@@ -335,10 +336,19 @@ class SensorValidation:
             ratio = self._scatters(max(WINDOW // 2, min(WINDOW, self._n - min(recent) + 2)))[i]
             if ratio > NOISE_RATIO:        # outliers everywhere: a noisier sensor, not spikes
                 self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
+                self._noisy_since(min(recent))                      # its first outlier
                 return
         if len(recent) >= 3 and self.status[c].level == OK:
             self._set(c, ERROR, "spikes", message=f"{c}: {len(recent)} readings over {SPIKE_Z:g} sigma off "
                       f"the line in {NOISE_FRAMES * self.dt:g} s (each replaced by the line)")
+
+    def _noisy_since(self, n0: int) -> None:
+        """A channel found noisy: what the estimator learned from frame ``n0`` on (where the noise
+        can have begun) read the noisy readings, and is learned again from the others
+        (:attr:`rewind`). Without it, the p44 noise x5 fault's first second, before the test
+        fired, left 6.5 % E1 to the end of the flight (the fault suite, seed 0, every flight)."""
+        n0 = max(int(n0), self._n - HISTORY + 1, 1)
+        self.rewind = n0 if self.rewind is None else min(self.rewind, n0)
 
     def _scatters(self, n: int) -> np.ndarray:
         """Each channel's scatter over its last ``n`` accepted readings in its noise's sigma (0

@@ -53,6 +53,22 @@ def test_a_noisier_thermocouple_taken_for_a_bias_does_not_pull_the_model_with_it
 
 
 @pytest.mark.slow
+def test_a_noisy_pressure_left_out_in_a_climb_leaves_the_health_right(monkeypatch):
+    """p44 5x noisier in the climb, seed 1: found noisy a second after the onset; what the noisy
+    frames taught is learned again (the going back), and while p44 is left out the health filter
+    follows no drift line: E1 after 0.24 % (measured). With the line followed (``hold_trend`` a
+    no-op) the line, in the direction only p44 pinned, feeds the model that feeds it: 13 %."""
+    from turboshaft.estimation.filters import ChangeDetectingMean
+
+    r = study.run_one(study.FLIGHTS["climb"], _fault("p44 noise x5"), seed=1)
+    assert r["found"] == "p44" and r["kind_right"] and r["isolated_s"] <= 2.0
+    assert r["E1_pct"] <= 1.0 and r["HPP_err_max_pct"] <= 2.0 and r["SMC_err_max_pct"] <= 3.0
+    monkeypatch.setattr(ChangeDetectingMean, "hold_trend", lambda self, held: None)
+    followed = study.run_one(study.FLIGHTS["climb"], _fault("p44 noise x5"), seed=1)
+    assert followed["E1_pct"] > 5.0, followed["E1_pct"]
+
+
+@pytest.mark.slow
 def test_a_thermocouple_bias_is_isolated_at_once_and_taken_off():
     r = study.run_one(study.FLIGHTS["level"], _fault("T45 bias +10 sigma"), seed=2)
     assert r["found"] == "T45" and r["kind_right"] and r["false_alarm"] is None

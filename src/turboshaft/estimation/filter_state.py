@@ -34,3 +34,7 @@ class FilterState:
     def forget_trend(self) -> None:
         """Forget any drift followed so far (the day changed under it); nothing for a filter
         that follows none."""
+
+    def hold_trend(self, held: bool) -> None:
+        """Follow no drift while ``held`` (a sensor left out); nothing for a filter that follows
+        none."""

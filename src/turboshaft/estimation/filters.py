@@ -159,6 +159,7 @@ class ChangeDetectingMean(FilterState):
         self.w2 = 1.0           # the sum of the squared weights of the frames in the mean
         self._m = 0             # the judged outputs
         self._v_level = None    # trend: the sum of the squared weights of the line's level
+        self.trend_held = False  # trend: no line followed for now (:meth:`hold_trend`)
 
     def sd(self) -> np.ndarray | None:
         """The standard error of each judged output (the class's note); None until the scatter
@@ -223,7 +224,7 @@ class ChangeDetectingMean(FilterState):
         a = 1.0 / self.n
         self.var, self.y = mean_frame(x, self.y, self.var, s, self.b, a)
         self.w2 = (1.0 - a) ** 2 * self.w2 + a * a
-        if self.trend:
+        if self.trend and not self.trend_held:
             return self._follow_trend(x, m)
         return self._out(m)
 
@@ -286,13 +287,24 @@ class ChangeDetectingMean(FilterState):
         self.trending = None
         self._v_level = None
 
+    def hold_trend(self, held: bool) -> None:
+        """``trend``: while ``held``, no drift line is followed (the one followed so far is
+        forgotten on the first such frame; the output is the mean from the line's level). The
+        adaptive loop holds it while a sensor is left out: what that channel told is then learned
+        slowly (the gain, learned on every channel, contracts weakly there), and a line through
+        that direction ran away with the loop that fed it — p44 left out in a climb, 13 % E1 by the
+        flight's end (docs/design/sensor-validation.md)."""
+        if held and not self.trend_held:
+            self.forget_trend()
+        self.trend_held = bool(held)
+
     def skip(self) -> np.ndarray:
         """A frame with nothing to learn from (the health held through a manoeuvre): time passes.
         Where an output trends, its line is carried on to now — every frame of it one frame older,
         none added — so a drift is followed through the hold and the line's rate stays per frame of
         time, not per frame learned; elsewhere the mean stands. Returns the output."""
         m = self._m
-        if not self.trend or self._line is None or self.trending is None or not self.trending.any():
+        if not self.trend or self.trend_held or self._line is None or self.trending is None or not self.trending.any():
             return self.y
         s0, s1, s2, sy, say, q0, q1, q2, n = self._aged()
         self._line = [s0, s1, s2, sy, say, q0, q1, q2, n]

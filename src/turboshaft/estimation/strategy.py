@@ -230,6 +230,7 @@ class TrackingEstimation:
         D + S (day_best - day_frame), and the filter carries day_best beside it."""
         y, S, dt = self._read
         steady = self.quasi_steady.guard(self.filter, x[_NG], x[_NP])
+        self.filter.hold_trend(bool(self.estimator.left_out))      # a sensor left out: no drift line
         if not steady:
             self._learned.clear()       # the guard put the filter back itself
             if self.tracks_day:
