@@ -22,6 +22,10 @@ strategy class, not a new branch of the loop. ``check`` is the frame checks' tes
 estimate (:meth:`turboshaft.validation.FrameChecks.health`): it raises MeasurementError, and the
 loop then restores what :meth:`state` saved. Why the tracking loop refers each frame's health to
 the day: ``docs/design/tracking-gain.md``.
+
+Why one file of some 360 lines: the protocol and its two strategies, and the tracking strategy's
+rules for the day (the referral, the look-back when the day is found moving, the day through a
+hold), which all act on one state that :meth:`TrackingEstimation.state` takes back whole.
 """
 
 from __future__ import annotations
