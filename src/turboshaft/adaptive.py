@@ -192,11 +192,11 @@ class AdaptiveModel:
             self.estimation.restore(kept)
             health = Health(**self._held_estimate().health)
         day = self.inlet(day_read)
-        inside, outside = self.checks.envelope(x, day, self.inlet.sd(x))
+        day_sd = self.inlet.sd(x)        # the inlet's, for this frame (it learns no more in it)
+        inside, outside = self.checks.envelope(x, day, day_sd)
         t0 = time.perf_counter()
         try:
-            state = self.onboard_model.solve(H, Vx, self.estimation.day(day, day_read, self.inlet.sd(x)), Ng, Np,
-                                             health)
+            state = self.onboard_model.solve(H, Vx, self.estimation.day(day, day_read, day_sd), Ng, Np, health)
             self.checks.consistent(x, state)
             cond = self.onboard_model.condition
             self.estimation.correct(x, state, health, cond.delta_T)
@@ -207,7 +207,7 @@ class AdaptiveModel:
                 rewound = self._rewind()
                 if rewound:              # this frame's step was taken from what the fault taught
                     est = self.estimation.unsolved()
-            out = self.onboard_model.output(x, state, health, self.inlet.sd(x))
+            out = self.onboard_model.output(x, state, health, day_sd)
             model_time = time.perf_counter() - t0
             if not rewound:
                 est = self.estimation.after(x) if not hold else self._held_estimate()

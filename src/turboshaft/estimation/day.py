@@ -122,7 +122,7 @@ class DayFilter(FilterState):
         self.y = np.array([float(self.x[0])])
         self._first = tuple(v + delta for v in self._first)
         self.gp = self.gm = 0.0
-        self._since, self._from = (0, 0), (0.0, 0.0)
+        self._since, self._from = (0, 0), (float(self.x[0]),) * 2
 
     def __call__(self, x) -> np.ndarray:
         z = float(np.asarray(x, float).reshape(-1)[0])

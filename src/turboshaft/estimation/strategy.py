@@ -263,8 +263,7 @@ class TrackingEstimation:
                     self.filter.restore(state)
                     self._moved = self._day - day_then
                 self._learned.clear()
-                self._w_before, self._not_theirs = 1.0, 0.0     # every frame the filter holds is from before
-                self.filter.forget_trend()                          # a line across the change is no drift
+                self._day_changed()
             # a day that moves is the air's manoeuvre: the health is held, the model follows the day
             steady = not getattr(df, "moving", False)
         if steady:
@@ -315,8 +314,13 @@ class TrackingEstimation:
         self._day += air
         self._moved += air
         self._day_filter.shift(air)
-        self._w_before, self._not_theirs = 1.0, 0.0     # every frame the filter holds is from before
-        self.filter.forget_trend()                      # a line across the change is no drift
+        self._day_changed()
+
+    def _day_changed(self) -> None:
+        """After a change of the day (found moving, or read through a hold): every frame the
+        health filter holds is from before it, and a line across it is no drift."""
+        self._w_before, self._not_theirs = 1.0, 0.0
+        self.filter.forget_trend()
 
     def unsolved(self) -> Estimate:
         """No model, no residual: the health held, nothing learned."""
