@@ -29,7 +29,7 @@ COLUMNS = ROOT / "examples" / "columns.toml"
 TO_RECORDER = {"H": lambda v: v / 0.3048, "Vx": lambda v: v / 0.514444444444444, "Ng": lambda v: v,
                "Np": lambda v: v, "p3": lambda v: v / 6894.757293168, "p44": lambda v: v / 1000.0,
                "T44": lambda v: v - 273.15, "T45": lambda v: v - 273.15, "T2": lambda v: v - 273.15,
-               "T3": lambda v: (v - 273.15) * 9.0 / 5.0 + 32.0}
+               "T3": lambda v: (v - 273.15) * 9.0 / 5.0 + 32.0, "Wf": lambda v: v * 3600.0 / 0.45359237}
 
 
 @pytest.fixture(scope="module")
@@ -73,6 +73,26 @@ def test_a_recorders_csv_gives_the_in_process_estimates(flown, tmp_path):
     assert np.max(np.abs(np.array([r["HPP_W"] for r in rows]) / np.array([r.HPP for r in ref]) - 1.0)) < 1e-9
     assert np.max(np.abs(np.array([r["SMC"] for r in rows]) - np.array([r.SMC for r in ref]))) < 1e-9
     assert abs(d[-1, 1] - flown[-1].state.health["D_gas"]) < 2e-3     # and it is the engine's health
+
+
+def test_a_recorder_without_the_metered_fuel_gives_the_same_estimates_and_says_so(flown, tmp_path):
+    """Wf is the one channel a column map may leave out: every frame then has no reading of it, the
+    sensor validation names it (dropout, from the first frame) and the estimates, which do not read
+    it, are those of the frames with it."""
+    import tomllib
+
+    write_recorder(tmp_path / "rec.csv", flown)
+    raw = tomllib.loads(COLUMNS.read_text())
+    del raw["channels"]["Wf"]
+    fr = frames(read_table(tmp_path / "rec.csv"), ColumnMap.from_dict(raw))
+    assert np.isnan(fr.x[:, CHANNELS.index("Wf")]).all() and np.isfinite(np.delete(fr.x, CHANNELS.index("Wf"), 1)).all()
+    rows = estimate(fr, AdaptiveModel(method="mrr"))
+    ref = in_process(flown)
+    assert not any(r["refused"] for r in rows)
+    d = np.array([[r[n] for n in ESTIMATED] for r in rows])
+    d_ref = np.array([[r.health[n] for n in ESTIMATED] for r in ref])
+    assert np.max(np.abs(d - d_ref)) < 1e-12
+    assert all(r["sensor_faults"].startswith("Wf ERROR dropout") for r in rows[1:])
 
 
 def test_a_gap_makes_no_frames_and_is_said(flown, tmp_path):

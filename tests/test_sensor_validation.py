@@ -59,6 +59,9 @@ def test_a_flight_without_a_fault_raises_nothing_and_changes_nothing(clean):
     (SensorFault("T45", "bias", sigma=10.0), "T45", "bias", 2.0),
     (SensorFault("T3", "bias", sigma=-5.0), "T3", "bias", 5.0),
     (SensorFault("T2", "spikes", sigma=10.0, rate=0.1), "T2", "spikes", 5.0),
+    # the compressor's pressure, which before the metered fuel joined the test took 16-22 s at 5 sigma
+    (SensorFault("p3", "bias", sigma=5.0), "p3", "bias", 5.0),
+    (SensorFault("Wf", "bias", sigma=-5.0), "Wf", "bias", 2.0),
 ])
 def test_each_kind_is_isolated_and_the_estimate_stays_right(clean, fault, channel, kind, latency):
     run = _fly(fault)
@@ -74,7 +77,11 @@ def test_each_kind_is_isolated_and_the_estimate_stays_right(clean, fault, channe
     assert np.abs(est - ref).max() < 0.002, (est, ref)
     assert sum(r is None for _, r in run) == 0                     # accommodated, not refused
     if kind == "bias":
-        assert last.sensors[channel].bias == pytest.approx(fault.sigma * 1.0, rel=0.35)   # K: the noise is 1 K
+        from turboshaft.plant import coupled_trim
+        from turboshaft.signals import noise_sd
+
+        reading = getattr(coupled_trim(300.0, 25.0)[0], channel)      # a new engine's: the size to 1-2 %
+        assert last.sensors[channel].bias == pytest.approx(fault.sigma * noise_sd(channel, reading), rel=0.35)
 
 
 def test_a_fault_that_cannot_be_isolated_holds_the_estimate_and_says_so():

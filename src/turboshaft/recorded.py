@@ -39,7 +39,7 @@ import numpy as np
 
 from turboshaft.engine import units as us
 from turboshaft.errors import MeasurementError
-from turboshaft.signals import CHANNELS, ESTIMATED, FRAME_DT
+from turboshaft.signals import CHANNELS, ESTIMATED, FRAME_DT, OPTIONAL
 from turboshaft.signals import UNITS as CHANNEL_UNITS
 
 
@@ -65,6 +65,9 @@ UNITS: dict[str, tuple[str, float, float]] = {
     # temperature
     "K": ("K", 1.0, 0.0), "degC": ("K", 1.0, 273.15), "degF": ("K", us.RANKINE, 459.67 * us.RANKINE),
     "degR": ("K", us.RANKINE, 0.0),
+    # mass flow (the metered fuel)
+    "kg/s": ("kg/s", 1.0, 0.0), "kg/h": ("kg/s", 1.0 / 3600.0, 0.0), "lb/s": ("kg/s", us.LBM, 0.0),
+    "lb/h": ("kg/s", us.LB_PER_HR, 0.0), "pph": ("kg/s", us.LB_PER_HR, 0.0),
 }
 #: the SI unit of the time column and of each channel (the contract's spelling of percent)
 QUANTITY = {"time": "s", **{c: CHANNEL_UNITS[c] for c in CHANNELS}}
@@ -86,7 +89,8 @@ class Column:
 
 @dataclass(frozen=True)
 class ColumnMap:
-    """The time column and a :class:`Column` for each channel of the contract."""
+    """The time column and a :class:`Column` for each channel of the contract (those of
+    :data:`~turboshaft.signals.OPTIONAL` where the recorder has them)."""
 
     time: Column
     channels: dict[str, Column]
@@ -117,11 +121,12 @@ class ColumnMap:
         if unknown:
             raise RecordedDataError(f"{where}: {sorted(unknown)} are no channels of the contract "
                                     f"({', '.join(CHANNELS)})")
-        missing = [c for c in CHANNELS if c not in chans]
+        missing = [c for c in CHANNELS if c not in chans and c not in OPTIONAL]
         if missing:
             raise RecordedDataError(f"{where}: no column for {', '.join(missing)}: the adaptive model reads every "
-                                    f"channel of the contract ({', '.join(CHANNELS)})")
-        return cls(_column("time", raw["time"], where), {c: _column(c, chans[c], where) for c in CHANNELS})
+                                    f"channel of the contract ({', '.join(CHANNELS)}; {', '.join(OPTIONAL)} may be "
+                                    "left out)")
+        return cls(_column("time", raw["time"], where), {c: _column(c, chans[c], where) for c in CHANNELS if c in chans})
 
 
 def _column(name: str, spec, where: str) -> Column:
@@ -207,7 +212,9 @@ def frames(table: Mapping[str, np.ndarray], cmap: ColumnMap, dt: float = FRAME_D
         return c.to_si(np.asarray(table[c.column], dtype=float))
 
     t = col(cmap.time, "time")
-    x = np.column_stack([col(cmap.channels[ch], ch) for ch in CHANNELS])
+    # a channel the recorder did not have (OPTIONAL): no reading in any frame
+    x = np.column_stack([col(cmap.channels[ch], ch) if ch in cmap.channels else np.full(len(t), np.nan)
+                         for ch in CHANNELS])
     if len(t) < 2:
         raise RecordedDataError(f"the recording has {len(t)} sample(s): at least two are needed")
     if not np.all(np.isfinite(t)):

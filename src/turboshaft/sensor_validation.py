@@ -8,15 +8,16 @@ onboard model is solved (:meth:`SensorValidation.observe`):
   repeats exactly (``stuck``, :data:`STUCK_FRAMES` frames: a live sensor always has noise);
   a scatter of its second differences far above its noise (``noise``, :data:`NOISE_RATIO`);
   single frames far off the line through the frames before (``spikes``, :data:`SPIKE_Z`).
-- **the gas path against the onboard model** (``bias``, ``drift``): the parity residual of the
-  residuals r = ln(measured) - ln(model) (:class:`turboshaft.estimation.parity.ParitySpace`),
-  what no health and no day explains, in quasi-steady frames only. Clean flights leave it white
-  with unit variance (measured on fig7, heavy, climb_hover, accel_decel: sd 1.00-1.09, the
-  40-frame window's chi-square 2.1 median, 18 at most); a window of :data:`WINDOW` frames (or
-  the long one, :data:`LONG_WINDOW`) above :data:`DETECT` raises it. Which sensor: the parity
-  space alone cannot say (two relations, p44-T44-T45 and p3-T3-T2, whose channels share a
-  direction at every operating point: :mod:`turboshaft.studies.detectability`), but one fault at a
-  time can — against the health held from before the change (the residuals referred to it
+- **the gas path and the metered fuel against the onboard model** (``bias``, ``drift``): the
+  parity residual of the residuals r = ln(measured) - ln(model) of :data:`VCH`
+  (:class:`turboshaft.estimation.parity.ParitySpace`), what no health and no day explains, in
+  quasi-steady frames only (the fuel's only where it is steady: :data:`FUEL_WINDOW`). Clean
+  flights leave it white with unit variance (measured before Wf on fig7, heavy, climb_hover,
+  accel_decel: sd 1.00-1.09, the 40-frame window's chi-square 2.1 median, 18 at most); a window
+  of :data:`WINDOW` frames (or the long one, :data:`LONG_WINDOW`) above :data:`DETECT` raises it.
+  Which sensor: the parity space alone cannot always say (p44, T44 and T45 share a direction at
+  every operating point; without Wf p3, T3 and T2 did too: :mod:`turboshaft.studies.detectability`),
+  but one fault at a time can — against the health held from before the change (the residuals referred to it
   through J), a sensor's bias shows in its own residual only, a deterioration along J. Each
   sensor's hypothesis is scored by what of the change it leaves unexplained (a generalized
   likelihood ratio); one that explains it, with every other far behind (:data:`ISOLATE_MARGIN`),
@@ -49,18 +50,21 @@ from collections import deque
 from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.stats import chi2
 
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.health import Health
 from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
-from turboshaft.estimation.quasi_steady import QuasiSteady
+from turboshaft.estimation.quasi_steady import QuasiSteady, TrailingSlope
 from turboshaft.jit import kernel
 from turboshaft.signals import (
     CHANNELS,
     DEFAULT_NOISE,
     ESTIMATED,
     HEALTH_CLIP,
+    OPTIONAL,
+    PHYSICAL_RANGE,
     UNITS,
     noise_levels,
     noise_sd,
@@ -89,9 +93,30 @@ SPIKE_RUN = 3
 Z_CLIP = 5.0
 #: a change is isolated only once it has lasted PERSIST frames and the last half of them still show it
 PERSIST = 20
-#: the parity test: window lengths [frames], the chi-square (2 degrees of freedom) it raises at
+#: the channels the model-based test compares with the onboard model: the residual channels and
+#: the metered fuel flow (seven residuals, four unknowns: a parity space of PARITY_DIM dimensions;
+#: without Wf two, in which the channels of p44-T44-T45 and of p3-T3-T2 share a direction each)
+VCH = (*CH, "Wf")
+PARITY_DIM = len(VCH) - len(ESTIMATED) - 1
+#: the parity test: window lengths [frames], the chi-square (PARITY_DIM degrees of freedom) it raises
+#: at: the value a clean window passes once in 5e8 (40 with two degrees of freedom, as before Wf)
 WINDOW, LONG_WINDOW = 40, 400
-DETECT = 40.0
+DETECT = float(chi2.isf(math.exp(-20.0), PARITY_DIM))
+#: the fuel is steady, and its residual read, where the slope of the last FUEL_WINDOW [s] of Ng stays
+#: below FUEL_RATE [%/s] (its noise: 0.005 %/s) and that of the last GAS_WINDOW [s] of the measured
+#: power-turbine temperatures (the mean of T44 and T45) below GAS_RATE [K/s] (its noise: 0.1 K/s);
+#: elsewhere the Wf residual is the one the gas path predicts, and the test is the gas path's alone.
+#: Fuel runs ahead of the gas path in a transient: after the fault suite's deterioration step the
+#: spool accelerated at 0.25 %/s for 2.5 s, well within quasi-steady (0.8 %/s), and the metered fuel
+#: stood 0.6-0.8 % above the onboard model's at the same gas path (its noise 0.5 %): a false alarm
+#: 1.75 s after it (level, seed 0: chi-square 69 in 2 s).
+#: And the host's metal soaks heat while its gas warms (TM-100991's heat sink, Eqs. 48-53; the
+#: onboard model of mrr has none): a day warming by 0.25 K/s warmed T41 by 0.6 K/s and held the
+#: fuel 0.15-0.3 % high for the minute (warming_cruise: p3 suspected in 5 of 5 seeds). The measured
+#: temperatures, not the model's: the model's T41 moves with the health a sensor fault teaches it,
+#: and gated the fuel out where it was needed (p3 5-sigma biases isolated in 5-10 s instead of 2)
+FUEL_WINDOW, FUEL_RATE = 2.0, 0.05
+GAS_WINDOW, GAS_RATE = 3.0, 0.3
 #: isolation: the winner leaves at most ISOLATE_FIT of the change unexplained (chi-square), every
 #: other hypothesis at least ISOLATE_MARGIN more. A change seen over many frames (a pressure's bias,
 #: found after seconds) carries the linear model's own misfit, which grows with the frames: there the
@@ -122,13 +147,13 @@ PRE_HEALTH = 2e-3
 # 0.75, as a dropout's).
 #: frames between refreshes of the parity space (or sooner, when Ng moved by REFRESH_NG [%])
 REFRESH, REFRESH_NG = 100, 2.0
-#: the channels the model-based test names: the residual channels. Not the speeds: a 5-sigma bias
-#: of Ng leaves 0.02-0.08 sigma a frame in the parity space, of Np nothing (studies.detectability),
-#: so a change that looks like one is the engine out of balance, not the sensor
-JUDGED = CH
+#: the channels the model-based test names: those it compares. Not the speeds: a 5-sigma bias
+#: of Ng leaves 0.02-0.08 sigma a frame in the parity space (Wf or not), of Np nothing
+#: (studies.detectability), so a change that looks like one is the engine out of balance, not the sensor
+JUDGED = VCH
 _IDX = {c: i for i, c in enumerate(CHANNELS)}
-_NG, _NP = _IDX["Ng"], _IDX["Np"]
-_CH_IDX = np.array([_IDX[c] for c in CH])
+_NG, _NP, _T44, _T45 = _IDX["Ng"], _IDX["Np"], _IDX["T44"], _IDX["T45"]
+_CH_IDX = np.array([_IDX[c] for c in VCH])
 #: the history kept: two long windows (frames); a fault's onset is never further back
 HISTORY = _ZRING = 2 * LONG_WINDOW
 #: the least-squares line through SPIKE_BASE readings, evaluated one frame on (weights), and the
@@ -189,10 +214,12 @@ class SensorValidation:
         self._frames: deque = deque(maxlen=_ZRING)   # (r, z, the unknowns the model ran on, frame number)
         self.rewind: int | None = None               # the frame an isolated fault began: learn again from it
         self._quiet = False                          # a full window has passed without a change
-        self._zring = np.zeros((_ZRING, 2))
+        self._zring = np.zeros((_ZRING, PARITY_DIM))
         self._clear_history()
         self._Dv: np.ndarray | None = None           # the stage's own health, where the estimator's is far off
         self._qs = QuasiSteady(self.dt)
+        self._ng_slow = TrailingSlope(FUEL_WINDOW, self.dt)
+        self._gas_slow = TrailingSlope(GAS_WINDOW, self.dt)
         self._ref: np.ndarray | None = None          # the unknowns held from before a change
         self._isolated_bias: dict[str, float] = {}
         self._peak: dict[str, float] = {}            # the largest size an isolated bias had [its unit]
@@ -261,6 +288,10 @@ class SensorValidation:
             i = _IDX[c]
             if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
                 out[i] = self._model.get(c, self._last_good(i))
+                if c in OPTIONAL and not math.isfinite(out[i]):
+                    # no reading since the first frame (a recorder without it): nothing else reads it, and
+                    # this stage not before the fuel's window is full, by when the model's value is here
+                    out[i] = PHYSICAL_RANGE[c][0]
             elif st.level == ERROR and st.kind in ("bias", "drift"):
                 out[i] = self._model.get(c, x[i] - st.bias)
         out[spike] = self._line_now[spike]
@@ -371,25 +402,32 @@ class SensorValidation:
         """The model-based test on frame ``x`` (accommodated) against the onboard ``state``,
         solved by ``engine`` at ``cond`` with ``health`` (and ``day`` [K], the heat sink's metal at
         ``T_metal`` [K], 0: none)."""
-        self._model = {c: float(getattr(state, c)) for c in CH}
+        self._model = {c: float(getattr(state, c)) for c in VCH}
         self._model.update(Ng=float(x[_NG]), Np=float(x[_NP]))
         steady = self._qs(x[_NG], x[_NP])
+        # NaN (a window not yet full): not steady
+        fuel_steady = (abs(self._ng_slow(x[_NG])) < FUEL_RATE
+                       and abs(self._gas_slow(0.5 * (x[_T44] + x[_T45]))) < GAS_RATE)
         if self._ps is None or self._n - self._ps_at[0] >= REFRESH or abs(x[_NG] - self._ps_at[1]) > REFRESH_NG:
             try:
-                s = sensitivities(engine, cond, x[_NG], x[_NP], health)
+                s = sensitivities(engine, cond, x[_NG], x[_NP], health, channels=VCH)
             except TurboshaftError:
                 return
-            cov = residual_covariance(s.y, s.J_op, self.noise)
-            self._ps = ParitySpace(s.J, cov, s.J_op)
+            cov = residual_covariance(s.y, s.J_op, self.noise, VCH)
+            self._ps = ParitySpace(s.J, cov, s.J_op, VCH)
             self._J = s.J
             self._Linv = np.linalg.inv(self._ps.L)
             W = np.linalg.inv(cov)
             self._G = np.linalg.solve(s.J.T @ W @ s.J, s.J.T @ W)
+            # the Wf residual the gas path's residuals predict (their least-squares unknowns through J)
+            gas, wf = slice(0, len(CH)), len(CH)
+            W6 = np.linalg.inv(cov[gas, gas])
+            self._wf_of_gas = s.J[wf] @ np.linalg.solve(s.J[gas].T @ W6 @ s.J[gas], s.J[gas].T @ W6)
             self._ps_at = (self._n, float(x[_NG]))
         if not steady:
             return
         meas = np.log(x[_CH_IDX])
-        r = meas - ln_gas(state)
+        r = meas - ln_gas(state, VCH)
         D = np.array([*(getattr(health, n) for n in ESTIMATED), day])
         if float(np.linalg.norm(self._Linv @ r)) > LINEAR or self._Dv is not None:
             # the estimator's model is far off the gas path (a direct estimator off its training):
@@ -406,10 +444,12 @@ class SensorValidation:
             except TurboshaftError:
                 self._Dv = None
                 return
-            r = meas - ln_gas(fit)
+            r = meas - ln_gas(fit, VCH)
             self._Dv = D + self._G @ r
-            if float(np.linalg.norm(self._Linv @ (meas - ln_gas(state)))) <= LINEAR / 2:
+            if float(np.linalg.norm(self._Linv @ (meas - ln_gas(state, VCH)))) <= LINEAR / 2:
                 self._Dv = None          # the estimator's own model explains the gas path again
+        if not fuel_steady:
+            r[len(CH)] = float(self._wf_of_gas @ r[:len(CH)])
         z = self._ps.N.T @ (self._Linv @ r)
         size = float(np.linalg.norm(z))
         if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP
@@ -450,16 +490,23 @@ class SensorValidation:
 
     def _isolate(self, frames: list, w: int) -> None:
         """Score each sensor's hypothesis on the change since its onset against the frames before,
-        the unknowns held at their values before it. Two onsets are tried: the start of the window
-        that fired (a fast detection), and where the cumulative parity residual along the window's
-        mean turns (the change point of a CUSUM: a slow one, whose window began after it)."""
+        the unknowns held at their values before it. Up to three onsets are tried: the start of the
+        window that fired (a fast detection), and where the cumulative parity residual along the
+        window's mean turns, plain and Page's (change points of a CUSUM: a slow one, whose window
+        began after it); the earliest that explains the change is taken."""
         z = np.array([f[1] for f in frames])
         m = z[-w:].mean(axis=0)
-        S = np.cumsum(z @ (m / (np.linalg.norm(m) + 1e-300)))
+        size = float(np.linalg.norm(m))
+        along = z @ (m / (size + 1e-300))
         onsets = {max(1, len(frames) - w)}
-        k = int(np.argmin(S[:-1])) + 1 if len(S) > 1 else 0
-        if WINDOW // 2 <= k <= len(frames) - 5:
-            onsets.add(k)
+        # where the CUSUM along the mean turns, and where Page's does (less half the shift a frame):
+        # the first finds a drift's start; before a step the first is a random walk whose lowest point
+        # can lie anywhere (a 3-sigma p44 bias: at the history's first frames, 13 s before the fault,
+        # and the rewind went only to the window's start, after the estimator had learned it: E1 26 %)
+        for S in (np.cumsum(along), np.cumsum(along - size / 2)):
+            k = int(np.argmin(S[:-1])) + 1 if len(S) > 1 else 0
+            if WINDOW // 2 <= k <= len(frames) - 5:
+                onsets.add(k)
         tried = [self._scores(frames, k0) for k0 in sorted(onsets)]
         # a change isolates against a clean past only: a sensor wrong from the first frame (no quiet
         # window yet) has no before to be told from, and is suspected (its estimate held)
@@ -573,7 +620,7 @@ class SensorValidation:
     def _clear_history(self) -> None:
         self._frames.clear()
         self._zn = 0
-        self._zsum = {w: np.zeros(2) for w in (WINDOW, LONG_WINDOW)}
+        self._zsum = {w: np.zeros(PARITY_DIM) for w in (WINDOW, LONG_WINDOW)}
 
     def _to_unit(self, c: str, b: float) -> float:
         """A bias in the residuals' units (ln, or % for a speed) in the channel's unit."""

@@ -10,7 +10,12 @@ measured, the day's temperature is not; and the compressor outlet total temperat
 the paper's candidate measurable variables (section 3.2), which carries the day too (T3 is T2
 times the compressor's temperature ratio): with it the window bound on the day halves and the E1
 floor of the paper's nine points falls from 1.29 / 2.34 % (mean / worst) to 0.70 / 1.08 % (issue
-20, :mod:`turboshaft.studies.information`). Each row says its unit, the engine-state attribute it reads (the
+20, :mod:`turboshaft.studies.information`); and the metered fuel flow Wf [kg/s], which the engine
+control knows (its HMU meters it; NASA's ProDiMES counts Wf among an engine's gas-path sensors):
+no estimator reads it, the sensor validation does — beside the gas path it gives the parity space
+a third dimension and parts sensors that share a direction without it (issue 35,
+:mod:`turboshaft.studies.detectability`; its 0.5 % of reading is an assumption, as the others').
+Each row says its unit, the engine-state attribute it reads (the
 paper's T44 and T45 are the power-turbine inlet and outlet), its sensor noise (standard
 deviation; pressures as a fraction of the reading — of the order of flight-test
 instrumentation, an assumption: the paper only says "white noise"), what a working sensor can
@@ -46,6 +51,7 @@ class Channel:
     relative: bool                       # noise as a fraction of the reading
     physical_range: tuple[float, float]  # what a working sensor can read at all (an input fault beyond)
     msg_field: str                       # field of EngineMeasurements
+    optional: bool = False               # a recording may lack it: read as no reading (the validation says so)
 
 
 CHANNEL_TABLE = (
@@ -59,6 +65,7 @@ CHANNEL_TABLE = (
     Channel("T45", "K", "T45", 1.0, False, (150.0, 2000.0), "t45"),
     Channel("T2", "K", "T2", 1.0, False, (150.0, 400.0), "t2"),
     Channel("T3", "K", "T3", 1.0, False, (150.0, 1500.0), "t3"),
+    Channel("Wf", "kg/s", "Wf", 0.005, True, (1e-4, 1.0), "wf", optional=True),
 )
 CHANNELS = tuple(c.name for c in CHANNEL_TABLE)
 #: the paper's eight inputs (its PS choice, section 3.2): what the paper's estimators are trained on
@@ -72,6 +79,8 @@ DEFAULT_NOISE = {c.name: c.noise for c in CHANNEL_TABLE}
 RELATIVE = tuple(c.name for c in CHANNEL_TABLE if c.relative)
 PHYSICAL_RANGE = {c.name: c.physical_range for c in CHANNEL_TABLE}
 MSG_FIELD = {c.name: c.msg_field for c in CHANNEL_TABLE}
+#: the channels a recorded flight may lack (its frames then carry no reading of them)
+OPTIONAL = tuple(c.name for c in CHANNEL_TABLE if c.optional)
 #: the gas-path measurements of the paper's eight (the flight condition and the spool speeds are the rest)
 GAS_CHANNELS = ("p3", "p44", "T44", "T45")
 #: the gas-path channels a model-based estimator compares with its onboard model (the tracking
@@ -143,16 +152,20 @@ _ORDERED = tuple((CHANNELS.index(hi), CHANNELS.index(lo), hi, lo, why) for hi, l
 
 
 _RANGES = tuple(PHYSICAL_RANGE[c] for c in CHANNELS)
+_OPTIONAL = tuple(c in OPTIONAL for c in CHANNELS)
 
 
 def physical_fault(x) -> str | None:
     """None, or what is physically impossible in a frame (CHANNELS order): a channel beyond what
-    a working sensor reads, or two channels out of the order a running engine keeps (:data:`ORDERED`)."""
+    a working sensor reads, or two channels out of the order a running engine keeps (:data:`ORDERED`).
+    An :data:`OPTIONAL` channel without a reading (NaN) is no fault here."""
     v = x.tolist() if isinstance(x, np.ndarray) else [float(a) for a in x]      # plain floats: 2.5x faster here
-    if all(lo <= a <= hi for a, (lo, hi) in zip(v, _RANGES)) and all(v[i] > v[j] for i, j, *_ in _ORDERED):
+    if all(lo <= a <= hi or (o and a != a) for a, (lo, hi), o in zip(v, _RANGES, _OPTIONAL)) \
+            and all(v[i] > v[j] for i, j, *_ in _ORDERED):
         return None
     bad = [f"{c} = {v:.6g} (a working sensor reads {lo:g} to {hi:g})"
-           for c, v in zip(CHANNELS, x) for lo, hi in [PHYSICAL_RANGE[c]] if not lo <= v <= hi]
+           for c, v in zip(CHANNELS, x) for lo, hi in [PHYSICAL_RANGE[c]]
+           if not (lo <= v <= hi or (c in OPTIONAL and math.isnan(v)))]
     bad += [f"{hi} = {x[i]:.6g} {UNITS[hi]} is not above {lo} = {x[j]:.6g} {UNITS[lo]} ({why})"
             for i, j, hi, lo, why in _ORDERED if not x[i] > x[j]]
     return "; ".join(bad) if bad else None
@@ -193,15 +206,15 @@ class Measurements(Mapping):
         if not isinstance(m, Mapping):
             raise MeasurementError(f"a measurement frame is a mapping of {', '.join(CHANNELS)}, "
                                    f"got {type(m).__name__}")
-        missing = [c for c in CHANNELS if c not in m]
+        missing = [c for c in CHANNELS if c not in m and c not in OPTIONAL]
         extra = [c for c in m if c not in BY_NAME]
         if missing or extra:
             raise MeasurementError(f"measurement frame has missing {missing} / unexpected {extra} channels; "
-                                   f"expected {', '.join(CHANNELS)}")
+                                   f"expected {', '.join(CHANNELS)} ({', '.join(OPTIONAL)} may be left out)")
         x = np.empty(len(CHANNELS))
         for i, c in enumerate(CHANNELS):
             try:
-                x[i] = float(m[c])
+                x[i] = float(m[c]) if c in m else math.nan           # an optional channel left out: no reading
             except (TypeError, ValueError):
                 raise MeasurementError(f"measurement {c} is not a number: {m[c]!r}") from None
         return cls(x)

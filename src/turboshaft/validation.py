@@ -36,6 +36,7 @@ from turboshaft.signals import (
     ENVELOPE,
     ESTIMATED,
     HEALTH_CLIP,
+    OPTIONAL,
     RESIDUAL_CHANNELS,
     UNITS,
     Measurements,
@@ -75,7 +76,8 @@ def read_frame(frame) -> tuple[np.ndarray, float]:
 
 def check_frame(x: np.ndarray) -> float:
     """:func:`read_frame`'s checks of a parsed frame ``x`` (CHANNELS order); the day [K] T2 reads."""
-    bad = [(c, v) for c, v in zip(CHANNELS, x.tolist()) if not math.isfinite(v)]
+    # an optional channel without a reading (NaN) is no reason to refuse: no estimator reads it
+    bad = [(c, v) for c, v in zip(CHANNELS, x.tolist()) if not math.isfinite(v) and not (c in OPTIONAL and v != v)]
     if bad:
         c, v = bad[0]
         raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")

@@ -56,6 +56,8 @@ GATE = 56.0
 GATE_FRAMES = 10
 _IDX = [CHANNELS.index(c) for c in MEASURED]
 _H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
+#: the channels the filter reads (the rest of a frame, the metered fuel, it never looks at)
+_READ = np.array(sorted({*_IDX, _H, _VX, _NG, _NP, _T2}))
 _HEALTH = [NAMES.index(n) for n in ESTIMATED]           # the estimated among the six health values
 _RECORD = [RECORD_INDEX[c] for c in RESIDUAL_CHANNELS]   # the measured gas path in a trim's values
 
@@ -153,8 +155,9 @@ class ExtendedKalmanFilter(HealthEstimator):
         inputs, the measured channels its outputs); returns the updated D_com, D_gas, D_pow.
         The first frame sets the ISA deviation from its T2 and starts from P0 + Q."""
         f = np.asarray(frame, dtype=float)
-        if f.shape != (len(CHANNELS),) or not np.isfinite(f).all():
-            raise ValueError(f"EKF frame must be {len(CHANNELS)} finite values ({', '.join(CHANNELS)}), got {f!r}")
+        if f.shape != (len(CHANNELS),) or not np.isfinite(f[_READ]).all():
+            raise ValueError(f"EKF frame must be {len(CHANNELS)} values ({', '.join(CHANNELS)}), finite in those it "
+                             f"reads, got {f!r}")
         if self.x is None:
             try:
                 dT0 = delta_T_from_inlet(f[_H], max(f[_VX], 0.0), f[_T2])
@@ -220,4 +223,4 @@ class ExtendedKalmanFilter(HealthEstimator):
 
     def in_envelope(self, frame, margin: float = 0.0) -> bool:
         f = np.asarray(frame, dtype=float)
-        return bool(math.isfinite(f.sum()) and in_flight_envelope(f[_H], f[_VX]))
+        return bool(math.isfinite(f[_READ].sum()) and in_flight_envelope(f[_H], f[_VX]))

@@ -93,7 +93,7 @@ def _markdown(runs, by, table, clean, seeds, clean_seeds, method, elapsed) -> li
              f"seeds: {len(runs)} runs. The fault comes at {study.ONSET:g} s and stays to the end ({study.DURATION:g} s); "
              f"the engine deteriorated from 5 s ({', '.join(f'{k} {v:+g}' for k, v in study.HEALTH.items())}). "
              "Biases and drifts in standard deviations σ of the channel's own noise (0.1 % on pressures, 1 K on "
-             "temperatures, 0.02 % on speeds). One flight with any fault: `turboshaft case --scenario FILE` (a "
+             "temperatures, 0.5 % on the metered fuel flow, 0.02 % on speeds). One flight with any fault: `turboshaft case --scenario FILE` (a "
              "`sensor = {...}` event), with `--plot` its figure.", "",
              "**Detected**: a channel raised (WARN or ERROR) or the estimate held, after the onset. **Isolated**: "
              "the first ERROR names the faulted channel (its kind beside: a drift and a bias one family). Latencies "
