@@ -50,7 +50,7 @@ from collections import deque
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.stats import chi2
+from scipy.special import chdtri
 
 from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.health import Health
@@ -101,7 +101,9 @@ PARITY_DIM = len(VCH) - len(ESTIMATED) - 1
 #: the parity test: window lengths [frames], the chi-square (PARITY_DIM degrees of freedom) it raises
 #: at: the value a clean window passes once in 5e8 (40 with two degrees of freedom, as before Wf)
 WINDOW, LONG_WINDOW = 40, 400
-DETECT = float(chi2.isf(math.exp(-20.0), PARITY_DIM))
+# (scipy.special's inverse survival function, not scipy.stats': its import alone put 16,000 objects
+# more in the slave's heap, and Python's full collection of them stopped one frame for 0.1 s)
+DETECT = float(chdtri(PARITY_DIM, math.exp(-20.0)))
 #: the fuel is steady, and its residual read, where the slope of the last FUEL_WINDOW [s] of Ng stays
 #: below FUEL_RATE [%/s] (its noise: 0.005 %/s) and that of the last GAS_WINDOW [s] of the measured
 #: power-turbine temperatures (the mean of T44 and T45) below GAS_RATE [K/s] (its noise: 0.1 K/s);
