@@ -36,13 +36,14 @@ def test_clean_frame_recovers_the_health_and_the_outputs(point):
 
 
 def test_a_reading_that_is_not_there_is_a_dropout_not_a_refused_frame(point):
-    """Issue 35: a NaN is a channel without its sensor. The first frame has nothing to stand in
-    for it and is refused; after a good frame, the channel reads the onboard model's value and is
-    reported (ERROR, dropout), the estimate unmoved; without sensor validation it is refused."""
+    """Issue 35: a NaN is a channel without its sensor. On the first frame the onboard model
+    trimmed at the frame stands in for it (before any model has run); after a good frame, the
+    channel reads the onboard model's value; each time it is reported (ERROR, dropout), the
+    estimate unmoved; without sensor validation it is refused."""
     s, _ = point
     am = AdaptiveModel()
-    with pytest.raises(MeasurementError, match="T45 is not finite"):
-        am.update({**_frame(s), "T45": math.nan})
+    first = am.update({**_frame(s), "T45": math.nan})
+    assert first.valid and first.sensors["T45"].level == 2 and first.sensors["T45"].kind == "dropout"
     good = am.update(_frame(s))
     r = am.update({**_frame(s), "T45": math.nan})
     assert r.sensors["T45"].level == 2 and r.sensors["T45"].kind == "dropout"

@@ -56,7 +56,9 @@ def test_every_registered_estimator_keeps_the_contract(method, frame, tmp_path):
     bad = frame.copy()
     bad[6] = np.nan
     with pytest.raises(ValueError):
-        est.estimate(bad) if est.strategy is not TrackingEstimation else AdaptiveModel(est).update(_mapping(bad))
+        # (the loop's own refusal: its sensor validation would leave the channel out instead)
+        est.estimate(bad) if est.strategy is not TrackingEstimation else \
+            AdaptiveModel(est, validate_sensors=False).update(_mapping(bad))
     est.reset()
     again = _estimates(est, frame)
     # reset forgets everything (the EKF's onboard solves restart warm, so equal to their tolerance)

@@ -84,6 +84,26 @@ def test_each_kind_is_isolated_and_the_estimate_stays_right(clean, fault, channe
         assert last.sensors[channel].bias == pytest.approx(fault.sigma * noise_sd(channel, reading), rel=0.35)
 
 
+def test_a_thermocouple_dead_from_the_first_frame_is_left_out_and_the_engine_still_read():
+    """T45 without a reading from the first frame (a slave that starts with a dead sensor): no
+    frame is refused (the onboard model's value is read in its place from the first), T45 is ERROR
+    dropout throughout, and the deterioration at 2 s is learned from the other channels, not taken
+    for a fault of theirs. Before, every frame was refused; with the reading in place but the
+    parity space still holding T45, the step was suspected and the estimate held to the end."""
+    sc = Scenario(name="level", duration=36.0, altitude=300.0, speed=25.0, health_events=[(2.0, dict(TRUTH))])
+    plant = Plant(sc, SensorModel(seed=1))
+    am = AdaptiveModel(method="mrr")
+    run = [(f.t, am.update({**f.measurements, "T45": math.nan})) for f in [plant.frame, *plant.run()]]
+    assert all(r.sensors["T45"].level == ERROR and r.sensors["T45"].kind == "dropout" for _, r in run)
+    assert not any(r.held for t, r in run if t > 5.0)
+    assert [c for c, st in run[-1][1].sensors.items() if st.level] == ["T45"]
+    est = np.mean([[r.health[k] for k in ESTIMATED] for t, r in run if t > 20.0], axis=0)
+    assert np.abs(est - np.array([TRUTH[k] for k in ESTIMATED])).max() < 1e-3, est
+    # without T2 there is no day to solve the model at: refused, and said why
+    with pytest.raises(MeasurementError, match="T2 is not finite"):
+        AdaptiveModel(method="mrr").update({**plant.frame.measurements, "T2": math.nan})
+
+
 def test_a_fault_that_cannot_be_isolated_holds_the_estimate_and_says_so():
     run = _fly(SensorFault("p44", "bias", sigma=10.0), duration=50.0)
     flagged = [(t, r) for t, r in run if r is not None and any(st.level for st in r.sensors.values())]

@@ -31,6 +31,7 @@ import time
 from collections import deque
 from dataclasses import dataclass, field, replace
 
+from turboshaft.engine.condition import FlightCondition
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.errors import MeasurementError, TurboshaftError
@@ -40,10 +41,11 @@ from turboshaft.estimation.strategy import Estimate
 from turboshaft.sensor_validation import HISTORY as REWIND_FRAMES
 from turboshaft.sensor_validation import SensorValidation
 from turboshaft.signals import CHANNELS, ENVELOPE, ESTIMATED, Measurements, health_outside
+from turboshaft.thermo.atmosphere import delta_T_from_inlet
 from turboshaft.validation import FrameChecks, check_frame
 
 _ZERO_HEALTH = dict.fromkeys(Health().as_dict(), 0.0)
-_H, _VX, _NG, _NP = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np"))
+_H, _VX, _NG, _NP, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "Ng", "Np", "T2"))
 
 
 @dataclass
@@ -141,6 +143,9 @@ class AdaptiveModel:
         try:
             if self.sensors is not None:
                 x = self.sensors.accommodate(x)
+                holes = [i for i, c in enumerate(CHANNELS) if c in self.sensors.left_out and x[i] != x[i]]
+                if holes:
+                    x = self._fill_from_model(x, holes)
                 self._past.append((self.sensors.frame, [saved[i] for i in self._learner_at]))
             result = self._frame(x, check_frame(x))
         except MeasurementError:
@@ -240,6 +245,27 @@ class AdaptiveModel:
                     stage.restore(state)
                 return True
         return False
+
+    def _fill_from_model(self, x, holes: list[int]):
+        """A channel left out with nothing yet to read in its place (dead from the first frame:
+        no onboard model has run, no reading came) reads the onboard model's value at the frame's
+        flight condition, speeds and day (its T2) and the health held, from a trim of the
+        validation's engine; from the next frame on, the stage has the model's own. Without the
+        flight condition, a speed or T2 there is no such model, and the frame is refused as before
+        (a slave that started with a dead T45 refused every frame of fig7's first 8 s)."""
+        H, Vx, Ng, Np, T2 = (x[i] for i in (_H, _VX, _NG, _NP, _T2))
+        if not all(math.isfinite(v) for v in (H, Vx, Ng, Np, T2)):
+            return x
+        health = Health(**self.last.health) if self.last is not None else Health()
+        try:
+            cond = FlightCondition(H, max(Vx, 0.0), delta_T_from_inlet(H, max(Vx, 0.0), T2))
+            state = self._validation_engine.trim_at_speed(cond, Ng, Np, health=health)
+        except TurboshaftError:
+            return x                      # refused by the checks, naming the channel
+        x = x.copy()
+        for i in holes:
+            x[i] = getattr(state, CHANNELS[i])
+        return x
 
     def _held_estimate(self) -> Estimate:
         """The estimate held while a sensor fault is suspected: the health before it (the sensor

@@ -213,6 +213,7 @@ class SensorValidation:
         self._model: dict[str, float] = {}           # the onboard model's channels, last frame
         self._ps: ParitySpace | None = None
         self._ps_at = (-10**9, math.nan)
+        self._ps_out: tuple[str, ...] = ()           # the compared channels left out when the space was made
         self._frames: deque = deque(maxlen=_ZRING)   # (r, z, the unknowns the model ran on, frame number)
         self.rewind: int | None = None               # the frame an isolated fault began: learn again from it
         self._quiet = False                          # a full window has passed without a change
@@ -410,13 +411,24 @@ class SensorValidation:
         # NaN (a window not yet full): not steady
         fuel_steady = (abs(self._ng_slow(x[_NG])) < FUEL_RATE
                        and abs(self._gas_slow(0.5 * (x[_T44] + x[_T45]))) < GAS_RATE)
+        out = tuple(c for c in VCH if c in self.left_out)
+        if out != self._ps_out:
+            # a channel left out reads the model's own value: its residual says nothing, and a
+            # deterioration, which moves it in the engine, would look like a sensor fault there (a
+            # T45 dead from the first frame: the 2 s step held the estimate for the whole flight).
+            # The space is made again without it, and what was summed in the old one is let go
+            self._ps = None
+            self._clear_history()
         if self._ps is None or self._n - self._ps_at[0] >= REFRESH or abs(x[_NG] - self._ps_at[1]) > REFRESH_NG:
             try:
                 s = sensitivities(engine, cond, x[_NG], x[_NP], health, channels=VCH)
             except TurboshaftError:
                 return
             cov = residual_covariance(s.y, s.J_op, self.noise, VCH)
-            self._ps = ParitySpace(s.J, cov, s.J_op, VCH)
+            # a left-out channel's residual among the unknowns: the parity space of the others
+            J_ps = np.column_stack([s.J, *(np.eye(len(VCH))[VCH.index(c)] for c in out)]) if out else s.J
+            self._ps = ParitySpace(J_ps, cov, s.J_op, VCH)
+            self._ps_out = out
             self._J = s.J
             self._Linv = np.linalg.inv(self._ps.L)
             W = np.linalg.inv(cov)
@@ -452,7 +464,7 @@ class SensorValidation:
                 self._Dv = None          # the estimator's own model explains the gas path again
         if not fuel_steady:
             r[len(CH)] = float(self._wf_of_gas @ r[:len(CH)])
-        z = self._ps.N.T @ (self._Linv @ r)
+        z = self._pad(self._ps.N.T @ (self._Linv @ r))
         size = float(np.linalg.norm(z))
         if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP
             z = z * (Z_CLIP / size)
@@ -551,7 +563,7 @@ class SensorValidation:
         c = ranked[0]
         if c == "none" or len(frames) - k0 < PERSIST:
             return False
-        v = self._ps.direction(c)
+        v = self._pad(self._ps.direction(c))
         late = np.array([f[1] for f in frames[-PERSIST // 2:]]).mean(axis=0)
         along = float(v @ late) / float(np.linalg.norm(v))
         return along * math.copysign(1.0, scores[c][1]) > 3.0 / math.sqrt(PERSIST // 2)
@@ -574,6 +586,8 @@ class SensorValidation:
         total = float(d @ d) / scale
         scores = {"none": (total, 0.0)}
         for c in JUDGED:
+            if c in self._ps_out:              # left out: no hypothesis of its own to test
+                continue
             a = np.linalg.solve(ps.L, ps.column(c))
             b = float(a @ d) / float(a @ a)
             # a sensor that could explain the change only with an absurd bias is no candidate (Np moves
@@ -618,6 +632,11 @@ class SensorValidation:
         self.status[c] = replace(st, bias=bias, kind="drift" if moved or st.kind == "drift" else st.kind,
                                  message=f"{c}: {'drifting' if moved else 'biased'} (isolated, "
                                  f"left out), {bias:+.4g} taken off")
+
+    @staticmethod
+    def _pad(z: np.ndarray) -> np.ndarray:
+        """A parity residual in PARITY_DIM components (zeros for those a left-out channel took)."""
+        return z if len(z) == PARITY_DIM else np.concatenate([z, np.zeros(PARITY_DIM - len(z))])
 
     def _clear_history(self) -> None:
         self._frames.clear()
