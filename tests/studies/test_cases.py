@@ -90,7 +90,9 @@ def test_ekf_baseline_tracks_a_deterioration():
                   health_events=[(2.0, {"D_com": -0.02, "D_gas": -0.01, "D_pow": 0.03})])
     r = run_case(sc, "ekf")
     assert r["E1_max_pct"] < 6.0
-    assert r["compute_us_median"] > 10 * 20.0      # four engine solves per frame: far slower than MRR
+    # four engine solves per frame: far slower than MRR's step, in the same run (measured 6.5x: 155
+    # against 24 us; an absolute floor of 200 us failed on a fast hour of this machine, 160 us)
+    assert r["compute_us_median"] > 3.0 * run_case(sc, "mrr")["compute_us_median"]
 
 
 @pytest.mark.slow
