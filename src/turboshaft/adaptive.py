@@ -143,9 +143,10 @@ class AdaptiveModel:
         try:
             if self.sensors is not None:
                 x = self.sensors.accommodate(x)
-                holes = [i for i, c in enumerate(CHANNELS) if c in self.sensors.left_out and x[i] != x[i]]
-                if holes:
-                    x = self._fill_from_model(x, holes)
+                if self.sensors.left_out:
+                    holes = [i for i, c in enumerate(CHANNELS) if c in self.sensors.left_out and x[i] != x[i]]
+                    if holes:
+                        x = self._fill_from_model(x, holes)
                 self._past.append((self.sensors.frame, [saved[i] for i in self._learner_at]))
             result = self._frame(x, check_frame(x))
         except MeasurementError:
@@ -250,7 +251,8 @@ class AdaptiveModel:
         """A channel left out with nothing yet to read in its place (dead from the first frame:
         no onboard model has run, no reading came) reads the onboard model's value at the frame's
         flight condition, speeds and day (its T2) and the health held, from a trim of the
-        validation's engine; from the next frame on, the stage has the model's own. Without the
+        validation's engine (the metered fuel too: a recorder without it leaves it out from the first
+        frame); from the next frame on, the stage has the model's own. Without the
         flight condition, a speed or T2 there is no such model, and the frame is refused as before
         (a slave that started with a dead T45 refused every frame of fig7's first 8 s)."""
         H, Vx, Ng, Np, T2 = (x[i] for i in (_H, _VX, _NG, _NP, _T2))

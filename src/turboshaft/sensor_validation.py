@@ -63,8 +63,6 @@ from turboshaft.signals import (
     DEFAULT_NOISE,
     ESTIMATED,
     HEALTH_CLIP,
-    OPTIONAL,
-    PHYSICAL_RANGE,
     UNITS,
     noise_levels,
     noise_sd,
@@ -156,6 +154,7 @@ JUDGED = VCH
 _IDX = {c: i for i, c in enumerate(CHANNELS)}
 _NG, _NP, _T44, _T45 = _IDX["Ng"], _IDX["Np"], _IDX["T44"], _IDX["T45"]
 _CH_IDX = np.array([_IDX[c] for c in VCH])
+_WF = VCH.index("Wf")
 #: the history kept: two long windows (frames); a fault's onset is never further back
 HISTORY = _ZRING = 2 * LONG_WINDOW
 #: the least-squares line through SPIKE_BASE readings, evaluated one frame on (weights), and the
@@ -290,11 +289,7 @@ class SensorValidation:
         for c, st in self.status.items():
             i = _IDX[c]
             if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
-                out[i] = self._model.get(c, self._last_good(i))
-                if c in OPTIONAL and not math.isfinite(out[i]):
-                    # no reading since the first frame (a recorder without it): nothing else reads it, and
-                    # this stage not before the fuel's window is full, by when the model's value is here
-                    out[i] = PHYSICAL_RANGE[c][0]
+                out[i] = self._model.get(c, self._last_good(i))   # NaN before any: the adaptive loop fills it
             elif st.level == ERROR and st.kind in ("bias", "drift"):
                 out[i] = self._model.get(c, x[i] - st.bias)
         out[spike] = self._line_now[spike]
@@ -441,6 +436,8 @@ class SensorValidation:
         if not steady:
             return
         meas = np.log(x[_CH_IDX])
+        if meas[_WF] != meas[_WF]:       # no fuel reading, nor a stand-in (an optional channel): not read
+            meas[_WF], fuel_steady = math.log(state.Wf), False
         r = meas - ln_gas(state, VCH)
         D = np.array([*(getattr(health, n) for n in ESTIMATED), day])
         if float(np.linalg.norm(self._Linv @ r)) > LINEAR or self._Dv is not None:
@@ -463,7 +460,7 @@ class SensorValidation:
             if float(np.linalg.norm(self._Linv @ (meas - ln_gas(state, VCH)))) <= LINEAR / 2:
                 self._Dv = None          # the estimator's own model explains the gas path again
         if not fuel_steady:
-            r[len(CH)] = float(self._wf_of_gas @ r[:len(CH)])
+            r[_WF] = float(self._wf_of_gas @ r[:len(CH)])
         z = self._pad(self._ps.N.T @ (self._Linv @ r))
         size = float(np.linalg.norm(z))
         if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP
