@@ -167,3 +167,38 @@ def test_an_unknown_onboard_model_is_refused_and_each_method_has_its_own():
     assert (level.onboard, level.filter_spec) == ("steady", METHODS["mrr-level"].filter)
     gain = AdaptiveModel(shipped_model_path("mrr"), method="mrr-paper")
     assert (gain.onboard, gain.filter_spec) == ("gas-path", METHODS["mrr"].filter)
+
+
+
+def test_a_day_that_moves_under_the_inlet_s_mean_is_followed_by_the_outputs(monkeypatch):
+    """Level flight while the air warms 0.2 K/s for 20 s (the host's plant, T2 with its 1 K of
+    noise, the other channels noise-free, a new engine the estimator knows; seeds 0-4): the inlet's
+    change-detecting mean finds the ramp seconds late, and a model solved on its day is behind
+    the air. With the outputs' floor on the day's uncertainty the match reads the day from the gas
+    path: HPP within 0.3 % of the engine's shaft power in every frame from 1 s on (measured
+    0.09-0.13 %); with no floor (the day as well known as its mean says) the worst seed's is over
+    three times that (measured 0.16-0.98 %)."""
+    import turboshaft.estimation.fuel as fuel_mod
+    from turboshaft.control.scenario import Scenario
+    from turboshaft.plant import Plant
+    from turboshaft.sensors import SensorModel
+    from turboshaft.signals import DEFAULT_NOISE
+
+    class New(HealthEstimator):
+        def estimate(self, x):
+            return np.zeros(3)
+
+    sc = Scenario.from_dict({"name": "warming", "duration": 40.0, "initial": {"altitude": 300.0, "speed": 25.0},
+                             "events": [{"t": 10.0, "ramp": {"delta_T": 4.0, "duration": 20.0}}]})
+    noise = {c: (v if c == "T2" else 0.0) for c, v in DEFAULT_NOISE.items()}
+    flights = [list(Plant(sc, SensorModel(noise=noise, seed=seed)).run()) for seed in range(5)]
+
+    def worst(frames):
+        am = AdaptiveModel(New(), estimate_filter="none", onboard="gas-path")
+        return max(abs(am.update(f.measurements).HPP / f.state.power - 1) for f in frames[20:])
+
+    with_floor = [worst(f) for f in flights]
+    monkeypatch.setattr(fuel_mod, "DAY_SD_FLOOR", 0.0)
+    without = [worst(f) for f in flights]
+    assert max(with_floor) < 0.003, with_floor
+    assert max(without) > 3 * max(with_floor), (without, with_floor)

@@ -48,6 +48,15 @@ MAX_OFFSET = 0.5
 #: seconds after the day's reading started or restarted: 1 K / sqrt(frames)); below it the day's
 #: own reading is left alone (0.1 K is 0.14 % of HPP at fixed speeds)
 DAY_SD_MIN = 0.1
+#: the least uncertainty [K] the onboard model's outputs give the day they are solved on, however
+#: many frames of T2 its mean has read: that mean is the day's level since it last moved, and a day
+#: that moves is found some seconds late — valley_descent's air, warming 0.1 K/s from the
+#: descent's start, was 0.76 K ahead of it after 7.5 s; inversion_descent's isothermal layer
+#: (0.023 K/s) 0.41 K after 16 s. With this floor every frame's match takes the day's error as a
+#: second unknown, read from the gas path (p3 and T3 move 0.8 % per kelvin at fixed speeds) and
+#: not from T2: the outputs follow the air the engine is in, while the health estimate and the
+#: model's own day are not moved (docs/design/fuel-match.md, "The day that moves")
+DAY_SD_FLOOR = 0.3
 
 
 @dataclass(frozen=True)

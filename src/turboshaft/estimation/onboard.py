@@ -121,6 +121,7 @@ class OnboardModel:
         self.condition: FlightCondition | None = None
         self._key = self._warm_key = self._warm_cond = None
         self._fuel_sens, self._fuel_age = None, 0   # the fuel's sensitivity, and how many frames it served
+        self._day_sens, self._day_age = None, 0     # the day's, the same
         #: the channels the fuel match does not read this frame (set by the adaptive loop: sensors
         #: the validation left out)
         self.left_out: frozenset[str] = frozenset()
@@ -222,10 +223,12 @@ class OnboardModel:
 
     def output(self, x: np.ndarray, state, health: Health, day_sd: float) -> Output:
         """SMC and HPP of the solved ``state``: as solved (``steady``), or with the fuel matched
-        to the frame's gas path (``gas-path``; ``day_sd`` [K]: how well the inlet knows the day)."""
+        to the frame's gas path (``gas-path``; ``day_sd`` [K]: how well the inlet knows the day,
+        never taken below :data:`~turboshaft.estimation.fuel.DAY_SD_FLOOR`: the day may have
+        moved under the inlet's mean)."""
         if self.kind != "gas-path":
             return Output(state.SMC, state.power, 0.0, list(state.warnings))
-        fm = self._match_fuel(x, state, health, day_sd)
+        fm = self._match_fuel(x, state, health, math.hypot(day_sd, fuel.DAY_SD_FLOOR))
         warnings = list(state.warnings)
         if fm.clipped:
             warnings.append(f"the gas path asks for the fuel flow x{math.exp(fm.offset):.2f} of the steady "
@@ -243,18 +246,24 @@ class OnboardModel:
         return rate if math.isfinite(rate) else 0.0
 
     def _match_fuel(self, x: np.ndarray, st, health: Health, day_sd: float):
-        """The fuel, and while the day is read from few frames of T2 the day too, that best
-        explain the measured gas path at the measured speeds. The fuel's sensitivity serves up to
+        """The fuel and the day's error (``day_sd`` [K] its prior) that best explain the measured
+        gas path at the measured speeds. The fuel's sensitivity serves up to
         :data:`~turboshaft.estimation.fuel.REUSE` frames while the offset is small; a large one
-        (a manoeuvre, the health behind) is matched again from a fresh, corrected step."""
+        (a manoeuvre, the health behind) is matched again from a fresh, corrected step. The day's
+        serves REUSE frames always (a trim on a day 1 K warmer, to 1e-7: per kelvin, it moves with
+        the operating point as slowly as the fuel's)."""
         day = None
-        if day_sd > fuel.DAY_SD_MIN:       # the first seconds: the same model on a day 1 K warmer
-            c = self.condition
-            if self._warm_key != self._key:
-                self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._key
-            day = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
-                self._warm_cond, st.Ng, st.Np, tol=1e-7, max_iter=2, accept=1e-4, health=health,
-                gg_accel=self._accel, T_metal=self.metal), 1.0)
+        if day_sd > fuel.DAY_SD_MIN:       # the same model on a day 1 K warmer
+            if self._day_sens is None or self._day_age >= fuel.REUSE:
+                c = self.condition
+                if self._warm_key != self._key:
+                    self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._key
+                self._day_sens = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
+                    self._warm_cond, st.Ng, st.Np, tol=1e-7, health=health, gg_accel=self._accel,
+                    T_metal=self.metal), 1.0)
+                self._day_age = 0
+            day = self._day_sens
+            self._day_age += 1
         if self._fuel_sens is None or self._fuel_age >= fuel.REUSE:
             self._fuel_sens = fuel.fuel_sensitivity(st, self.engine.along_fuel(self.condition, st, fuel.FUEL_STEP,
                                                                               health, corrected=False,
