@@ -42,6 +42,8 @@ from turboshaft.signals import CHANNELS, RESIDUAL_CHANNELS, noise_sd
 #: the window [s] of the least-squares slope of the measured Ng that the onboard model's gas
 #: generator balance takes as its acceleration (chosen on the flight suite: docs/design/fuel-match.md)
 ACCEL_WINDOW = 0.5
+#: the degree of the fit over ACCEL_WINDOW whose derivative at the newest frame is taken (1: a line)
+ACCEL_DEGREE = 1
 #: whether the gas-path onboard model carries the heat sink's metal temperature (NASA TM-100991
 #: Eqs. 48-53), driven by its own gas and referred to its health (``OnboardModel(heat_sink=True)``
 #: for any kind): after a change of power the metal lags the combustor by tau2 = 3-4 s, and the gas
@@ -112,7 +114,7 @@ class OnboardModel:
         self.day_digits = day_digits
         self.dt = float(frame_period)
         self.heat_sink = HEAT_SINK and kind == "gas-path" if heat_sink is None else bool(heat_sink)
-        self._ng_rate = TrailingSlope(accel_window, frame_period) if accel_window else None
+        self._ng_rate = TrailingSlope(accel_window, frame_period, ACCEL_DEGREE) if accel_window else None
         self.reset()
 
     def reset(self) -> None:

@@ -34,16 +34,25 @@ LOOK_AHEAD = 0.5
 
 class TrailingSlope:
     """The least-squares slope of the last ``window`` [s] of a signal sampled every ``dt`` [s]
-    (its unit per second; NaN until the window is full): the rate half a window before the
-    newest sample. A ring buffer with the weights rolled to match: one dot product a frame."""
+    (its unit per second; NaN until the window is full): with ``degree`` 1, a straight line's, the
+    rate half a window before the newest sample; with ``degree`` 2, the derivative at the newest
+    sample of the parabola fitted to the window (no lag behind a rate that changes steadily, at
+    more noise: 2.8 times the signal's noise per second over 1 s, against the line's 1.9 over
+    0.5 s). A ring buffer with the weights rolled to match: one dot product a frame."""
 
-    def __init__(self, window: float, dt: float = FRAME_DT):
+    def __init__(self, window: float, dt: float = FRAME_DT, degree: int = 1):
         for name, v in (("window", window), ("dt", dt)):
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
-        self.n = max(3, int(round(window / dt)) + 1)
-        t = (np.arange(self.n) - (self.n - 1) / 2) * dt
-        w = t / np.dot(t, t)                  # slope = w . samples, oldest first
+        if degree not in (1, 2):
+            raise ValueError(f"degree must be 1 (a line) or 2 (a parabola), got {degree!r}")
+        self.n = max(2 * degree + 1, int(round(window / dt)) + 1)
+        if degree == 1:
+            t = (np.arange(self.n) - (self.n - 1) / 2) * dt
+            w = t / np.dot(t, t)              # slope = w . samples, oldest first
+        else:                                 # the parabola's derivative at the newest sample (t = 0)
+            t = (np.arange(self.n) - (self.n - 1)) * dt
+            w = np.linalg.pinv(np.vander(t, 3, increasing=True))[1]
         # with the newest sample at slot i, the weights rolled to match
         self._w = np.array([np.roll(w, i + 1) for i in range(self.n)])
         self.reset()
