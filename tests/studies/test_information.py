@@ -159,3 +159,34 @@ def test_the_bound_report_on_one_point_and_one_flight(tmp_path, monkeypatch):
     assert without_t3 > 1.5 * floors[0]             # at fig7 the day is most of the floor, and T3 reads it
     assert flown_1k > 0.1 * floors[0]
     assert "| heavy |" in text
+
+
+def test_the_worst_window_floor_is_the_expected_worst_window_of_an_estimator_at_the_bound():
+    """Three windows of one health, then one of another: against a direct simulation of the
+    efficient estimator (the mean of every frame since the change, frames of white noise), the
+    expected largest E1 over the windows, which is above the largest of the windows' own floors;
+    one window alone is its own floor."""
+    from turboshaft.evaluation.metrics import e1_components
+
+    rng = np.random.default_rng(7)
+    sd_frame = np.array([4e-3, 3e-3, 2e-3])
+    truth_a, truth_b = np.array([-0.01, -0.02, 0.01]), np.array([-0.02, -0.02, 0.01])
+    ends_a, n_b = (40, 90, 200), 60                  # frames since the change at each window's end
+    rows = [{"E1_floor_pct": inf.e1_floor(sd_frame, truth_a, n), "sd": (sd_frame / np.sqrt(n)).tolist(),
+             "D_true": dict(zip(("D_com", "D_gas", "D_pow"), truth_a)), "health_frames": n, "since": 0}
+            for n in ends_a]
+    rows.append({"E1_floor_pct": inf.e1_floor(sd_frame, truth_b, n_b), "sd": (sd_frame / np.sqrt(n_b)).tolist(),
+                 "D_true": dict(zip(("D_com", "D_gas", "D_pow"), truth_b)), "health_frames": n_b, "since": 300})
+    draws = 20000
+    frames = rng.standard_normal((draws, ends_a[-1], 3)) * sd_frame
+    csum = np.cumsum(frames, axis=1)
+    e1 = [100 * e1_components(truth_a + csum[:, n - 1] / n, np.broadcast_to(truth_a, (draws, 3))).max(axis=1)
+          for n in ends_a]
+    later = rng.standard_normal((draws, n_b, 3)).mean(axis=1) * sd_frame
+    e1.append(100 * e1_components(truth_b + later, np.broadcast_to(truth_b, (draws, 3))).max(axis=1))
+    direct = float(np.max(e1, axis=0).mean())
+    floor = inf.worst_window_floor(rows)
+    assert floor == pytest.approx(direct, rel=0.02), (floor, direct)
+    assert floor > 1.05 * max(r["E1_floor_pct"] for r in rows)
+    assert inf.worst_window_floor(rows[:1]) == pytest.approx(rows[0]["E1_floor_pct"], rel=0.02)
+    assert np.isnan(inf.worst_window_floor([{**rows[0], "E1_floor_pct": float("nan")}]))

@@ -68,18 +68,22 @@ def _nine_floors(point: str) -> list[float]:
     return out + [inf.e1_floor(sd4, truth, 1)]
 
 
-def _flight_floors(name: str) -> list[float]:
-    """A suite flight's floor [%] (its worst window) at every T2_LEVELS, on its seed-0 run."""
+def _flight_floors(name: str) -> tuple[list[float], float]:
+    """A suite flight's floor [%] (its worst window's) at every T2_LEVELS and without T3, on its
+    seed-0 run; and at T2 1 K the floor of the worst window like with like
+    (:func:`~turboshaft.studies.information.worst_window_floor`)."""
     from turboshaft.control.scenario import get
     from turboshaft.studies import information as inf
     from turboshaft.studies.cases import simulate
 
     run = simulate(get(name), 0)
-    out = []
+    out, worst = [], math.nan
     for v, channels in [*((v, RESIDUAL_CHANNELS) for v in T2_LEVELS), (1.0, GAS_CHANNELS)]:
-        f = [w["E1_floor_pct"] for w in inf.flight_floors(run, noise=_noise(v), channels=channels)]
-        out.append(max((x for x in f if not math.isnan(x)), default=math.nan))
-    return out
+        rows = inf.flight_floors(run, noise=_noise(v), channels=channels)
+        out.append(max((w["E1_floor_pct"] for w in rows if not math.isnan(w["E1_floor_pct"])), default=math.nan))
+        if v == 1.0 and channels is RESIDUAL_CHANNELS:
+            worst = inf.worst_window_floor(rows)
+    return out, worst
 
 
 def _flown(args) -> float:
@@ -157,8 +161,10 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
     points, names = list(paper.POINTS), [s.name for s in flights.suite()]
     nine = dict(zip(points, map_with_progress(_nine_floors, points, "floors, nine points", log, workers, every=10.0,
                                               unit="points")))
-    suite = dict(zip(names, map_with_progress(_flight_floors, names, "floors, flight suite", log, workers, every=10.0,
+    floors = dict(zip(names, map_with_progress(_flight_floors, names, "floors, flight suite", log, workers, every=10.0,
                                               unit="flights")))
+    suite = {n: f[0] for n, f in floors.items()}
+    worst = {n: f[1] for n, f in floors.items()}
     for m in ("mrr-level", "mrr"):
         build(m, log=log)
     jobs = ([("point", p, "mrr", s, v) for v in FLOWN_LEVELS for p in points for s in range(seeds)]
@@ -209,16 +215,22 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
               "cold day reads as deterioration to it (issue 20: 410-550 % at ISA +-15 K).", "",
               f"## The flight suite (worst window; floor on seed 0's operating points, flown: mean over "
               f"{flight_seeds} seeds)", "",
-              f"| flight | {lv} | mrr flown, T2 1 K | mrr flown, the day known |",
-              "|---|" + "---|" * (len(T2_LEVELS) + 3)]
+              f"| flight | {lv} | floor of the worst window, T2 1 K | mrr flown, T2 1 K | flown / floor of the worst "
+              "window | mrr flown, the day known |",
+              "|---|" + "---|" * (len(T2_LEVELS) + 5)]
     for n in names:
-        lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in suite[n]) + f" | {flown_suite[1.0][n]:.2f} | "
-                     f"{flown_suite[0.0][n]:.2f} |")
+        lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in suite[n]) + f" | {worst[n]:.2f} | "
+                     f"{flown_suite[1.0][n]:.2f} | {flown_suite[1.0][n] / worst[n]:.2f} | {flown_suite[0.0][n]:.2f} |")
     over = [n for n in names if suite[n][0] > SUITE_BAR]
     over4 = [n for n in names if suite[n][-1] > SUITE_BAR]
     lines += ["", f"Flights whose floor at T2 1 K is above the issue's {SUITE_BAR:g} %: "
               + (", ".join(over) if over else "none") + "; without T3: " + (", ".join(over4) if over4 else "none")
-              + ". A window whose health drifts gets the floor of an estimator told that the drift is a straight "
+              + ". The floors per T2 level are the largest of the windows' own; a flight is judged by the mean over "
+              "seeds of its worst window, which an estimator at the bound in every window shows above that largest "
+              "floor (the mean of a maximum is not the maximum of the means), so the like-with-like floor is the "
+              "expected worst window of such an estimator (`worst_window_floor`: the windows of one health nested, "
+              "the later reading every frame the earlier did), and the ratio is taken against it."
+              " A window whose health drifts gets the floor of an estimator told that the drift is a straight "
               "line and when it began (`drift_bound`: its level and rate unknown, every frame of the drift used): "
               "one that is not told can only do worse.", ""]
     path = out_dir / "bound.md"

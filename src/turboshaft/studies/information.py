@@ -236,8 +236,39 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
         H, Vx, health, jac = _window_point(run, m, b, D, channels)
         sd, sd_day = window_bound(H, Vx, health, min(n_h, n_d), n_d, noise=noise, jacobian=jac, channels=channels)
         out.append({**row, "E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n_h), "day_frames": int(n_d),
-                    "sd": sd.tolist(), "day_sd_K": sd_day})
+                    "sd": sd.tolist(), "day_sd_K": sd_day, "since": int(k - n_h)})
     return out
+
+
+def worst_window_floor(rows: list[dict], draws: int = 20000, seed: int = 0) -> float:
+    """The floor [%] of a flight's *worst* window, like with like: the expected largest E1 over the
+    windows of :func:`flight_floors`' ``rows`` that an estimator at the bound in every window
+    shows — the mean over seeds of the worst window is what a flight is judged by, and it is
+    above the largest of the windows' own floors (the mean of a maximum is not the maximum of the
+    means: 3-9 % on the suite). Monte Carlo (``draws``, ``seed``): in the windows that share a
+    health since the same change (``since``), the estimates are nested — the later one reads
+    every frame the earlier one did and more — so the earlier one's error is the later one's plus
+    an independent part of the difference of their variances (an efficient estimator's error is
+    uncorrelated with what more data add); windows of different healths, and drifting ones, are
+    independent. Windows without a floor (NaN) are left out; NaN when none has one."""
+    rng = np.random.default_rng(seed)
+    groups: dict = {}
+    for i, w in enumerate(rows):
+        if not np.isfinite(w["E1_floor_pct"]):
+            continue
+        groups.setdefault(("drift", i) if w.get("drift") else w["since"], []).append(w)
+    if not groups:
+        return float("nan")
+    worst = np.zeros(draws)
+    for ws in groups.values():
+        e, var = np.zeros((draws, 3)), np.zeros(3)
+        for w in sorted(ws, key=lambda w: -w["health_frames"]):       # the most frames first
+            sd = np.asarray(w["sd"], float)
+            e = e + rng.standard_normal((draws, 3)) * np.sqrt(np.maximum(sd * sd - var, 0.0))
+            var = np.maximum(var, sd * sd)
+            truth = np.array([w["D_true"][n] for n in ESTIMATED])
+            worst = np.maximum(worst, 100.0 * e1_components(truth + e, np.broadcast_to(truth, e.shape)).max(axis=1))
+    return float(worst.mean())
 
 
 def drift_start(D: np.ndarray, k: int) -> int | None:
