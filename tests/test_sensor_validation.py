@@ -148,3 +148,19 @@ def test_a_sensor_wrong_from_the_first_frame_is_suspected_not_blamed_on_another(
     results = [am.update(f.measurements) for f in [plant.frame, *plant.run()]]
     assert not any(st.level == ERROR for r in results for st in r.sensors.values())
     assert results[-1].held and results[-1].sensors["T44"].level == WARN
+
+
+@pytest.mark.slow
+def test_a_drift_isolated_young_stays_isolated_and_the_estimate_right():
+    """A p3 drift to 10 sigma in 120 s on the fault suite's climb (seed 1), isolated at 2.6 sigma:
+    once ERROR it stays so to the end (before, the bias followed over its first eight frames read
+    1.5 sigma, the channel was cleared 0.4 s after its isolation and the estimate learned the drift
+    for 20 s more: E1 after 6.15 %; measured now 0.41 %)."""
+    from turboshaft.studies import faults as F
+
+    fault = SensorFault("p3", "drift", sigma=10.0 / 120.0)
+    r = F.run_one(F.FLIGHTS["climb"], F.Fault(fault.describe(), "p3", "drift", sensor=fault), 1, record=True)
+    p3 = [(t, level) for t, c, level, *_ in r["history"]["sensor_changes"] if c == "p3"]
+    first = next(i for i, (_, level) in enumerate(p3) if level == ERROR)
+    assert all(level == ERROR for _, level in p3[first:]), p3
+    assert r["channel_right"] and r["E1_pct"] < 1.5, r["E1_pct"]

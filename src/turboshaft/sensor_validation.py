@@ -613,11 +613,14 @@ class SensorValidation:
     def _new_bias(self, c: str, bias: float, settled: bool) -> None:
         """The bias taken off ``c`` is now ``bias`` [its unit]: one that keeps moving once
         ``settled``, by more than three times its noise, is a drift; one back within
-        :data:`CLEARED` is gone."""
+        :data:`CLEARED`, having been twice that, is gone — both read on the settled mean only: the
+        first frames' mean is of few frames (a p3 drift isolated at 2.6 sigma read 3.2 sigma over two
+        frames and 1.5 over eight, was cleared 0.4 s after its isolation, and the estimate learned
+        the drift for 20 s more: climb, seed 1, E1 after 6.2 %)."""
         st = self.status[c]
         sd = noise_sd(c, self._model.get(c, 1.0), self.noise)
-        peak = self._peak[c] = max(self._peak.get(c, 0.0), abs(bias))
-        if abs(bias) <= CLEARED * sd and peak >= 2 * CLEARED * sd:   # it reads right again (repaired, cleared)
+        peak = self._peak[c] = max(self._peak.get(c, 0.0), abs(bias) if settled else 0.0)
+        if settled and abs(bias) <= CLEARED * sd and peak >= 2 * CLEARED * sd:   # it reads right again (repaired, cleared)
             self._isolated_bias.pop(c, None)
             self._peak.pop(c, None)
             self._followed.pop(c, None)
