@@ -202,3 +202,37 @@ def test_a_day_that_moves_under_the_inlet_s_mean_is_followed_by_the_outputs(monk
     without = [worst(f) for f in flights]
     assert max(with_floor) < 0.003, with_floor
     assert max(without) > 3 * max(with_floor), (without, with_floor)
+
+
+def test_a_day_sensitivity_out_of_reach_costs_the_frame_nothing(monkeypatch):
+    """The trim on a day 1 K warmer that gives the day's sensitivity fails (as at an envelope's
+    edge): the frame's outputs still come, from the fuel alone the first time (as the steady
+    match's), from the last sensitivity after; it is tried again the next frame."""
+    from turboshaft.errors import ConvergenceError
+    from turboshaft.estimation.onboard import OnboardModel
+
+    ob = OnboardModel("gas-path")
+    st = ob.solve(COND.altitude, COND.speed, COND.delta_T, 90.0, 100.0, HEALTH)
+    from turboshaft.signals import CHANNELS
+
+    y = np.array([getattr(st, c) for c in RESIDUAL_CHANNELS]) * 1.002     # a gas path 0.2 % off the model's
+    x = np.zeros(len(CHANNELS))
+    for c, v in zip(RESIDUAL_CHANNELS, y):
+        x[CHANNELS.index(c)] = v
+    good = ob.output(x, st, HEALTH, 0.03)
+    calls = []
+
+    def fails(*a, **k):
+        calls.append(1)
+        raise ConvergenceError("out of reach")
+
+    fresh = OnboardModel("gas-path")
+    st2 = fresh.solve(COND.altitude, COND.speed, COND.delta_T, 90.0, 100.0, HEALTH)
+    monkeypatch.setattr(fresh._warm_engine, "trim_at_speed", fails)
+    alone = fresh.output(x, st2, HEALTH, 0.03)
+    assert math.isfinite(alone.HPP) and alone.HPP != good.HPP        # the fuel alone: no day read
+    fresh.output(x, st2, HEALTH, 0.03)
+    assert len(calls) == 2                                           # tried again the next frame
+    monkeypatch.undo()
+    fresh._warm_engine = TurboshaftEngine()
+    assert fresh.output(x, st2, HEALTH, 0.03).HPP == pytest.approx(good.HPP, rel=1e-6)

@@ -260,10 +260,16 @@ class OnboardModel:
                 c = self.condition
                 if self._warm_key != self._key:
                     self._warm_cond, self._warm_key = FlightCondition(c.altitude, c.speed, c.delta_T + 1.0), self._key
-                self._day_sens = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
-                    self._warm_cond, st.Ng, st.Np, tol=1e-7, health=health, gg_accel=self._accel,
-                    T_metal=self.metal), 1.0)
-                self._day_age = 0
+                try:
+                    self._day_sens = fuel.sensitivity(st, self._warm_engine.trim_at_speed(
+                        self._warm_cond, st.Ng, st.Np, tol=1e-7, health=health, gg_accel=self._accel,
+                        T_metal=self.metal), 1.0)
+                    self._day_age = 0
+                except (TurboshaftError, ValueError):
+                    # the day a kelvin warmer out of reach (an envelope's edge): the last sensitivity
+                    # serves, or none (the fuel alone), and the next frame tries again — the frame's
+                    # outputs are not lost for it
+                    self._day_age = fuel.REUSE - 1
             day = self._day_sens
             self._day_age += 1
         if self._fuel_sens is None or self._fuel_age >= fuel.REUSE:
