@@ -34,6 +34,17 @@ the drift is straight and when it started. On the suite's slow_drift (D_com 0 ->
 0 -> -0.015 over 240 s), seed 0's operating points, measured: 2.12 % at 60-70 s, 0.82 % at
 120-130 s, 0.46 % at 180-190 s — at 60 s the true D_gas is -0.004, and 2 % of it is 8e-5, the
 bound's own standard deviation there (7.7e-5).
+
+**The worst window.** A flight is judged by the mean over seeds of its worst window's E1, which
+an estimator at the bound in every window shows above the largest of the windows' floors (the
+mean of a maximum is not the maximum of the means): :func:`worst_window_floor` is that like-with-
+like floor, 3-9 % above the largest window's on the suite.
+
+Why one file of some 330 lines: one problem, the Fisher information of the gas path, read from
+one frame (:func:`information_bound`, :func:`frame_information`) to a window's health and day
+(:func:`window_bound`, :func:`drift_bound`), a flight's windows (:func:`flight_floors`) and their
+worst (:func:`worst_window_floor`); each reads the one before, and the report and the tests read
+them together.
 """
 
 from __future__ import annotations
