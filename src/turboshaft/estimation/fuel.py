@@ -56,7 +56,7 @@ DAY_SD_MIN = 0.1
 #: second unknown, read from the gas path (p3 and T3 move 0.8 % per kelvin at fixed speeds) and
 #: not from T2: the outputs follow the air the engine is in, while the health estimate and the
 #: model's own day are not moved (docs/design/fuel-match.md, "The day that moves")
-DAY_SD_FLOOR = 0.3
+DAY_SD_FLOOR = 0.15
 
 
 @dataclass(frozen=True)
