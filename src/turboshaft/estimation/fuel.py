@@ -55,7 +55,9 @@ DAY_SD_MIN = 0.1
 #: (0.023 K/s) 0.41 K after 16 s. With this floor every frame's match takes the day's error as a
 #: second unknown, read from the gas path (p3 and T3 move 0.8 % per kelvin at fixed speeds) and
 #: not from T2: the outputs follow the air the engine is in, while the health estimate and the
-#: model's own day are not moved (docs/design/fuel-match.md, "The day that moves")
+#: model's own day are not moved. Chosen on the flights (valley_descent's HPP worst frame 2.75 ->
+#: 1.05 %; a larger floor buys the descents nothing more and costs SMC's noise in steady flight:
+#: docs/design/fuel-match.md, "The day that moves")
 DAY_SD_FLOOR = 0.15
 
 
