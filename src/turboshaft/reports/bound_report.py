@@ -81,7 +81,7 @@ def _flight_floors(name: str) -> tuple[list[float], float]:
     for v, channels in [*((v, RESIDUAL_CHANNELS) for v in T2_LEVELS), (1.0, GAS_CHANNELS)]:
         rows = inf.flight_floors(run, noise=_noise(v), channels=channels)
         out.append(max((w["E1_floor_pct"] for w in rows if not math.isnan(w["E1_floor_pct"])), default=math.nan))
-        if v == 1.0 and channels is RESIDUAL_CHANNELS:
+        if v == 1.0 and channels == RESIDUAL_CHANNELS:
             worst = inf.worst_window_floor(rows)
     return out, worst
 

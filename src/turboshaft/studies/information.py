@@ -339,4 +339,4 @@ def e1_floor(sd_frame: np.ndarray, truth, frames: int, draws: int = 20000, seed:
     rng = np.random.default_rng(seed)
     truth = np.asarray(truth, dtype=float)
     est = truth + rng.standard_normal((draws, 3)) * np.asarray(sd_frame) / np.sqrt(frames)
-    return float(100 * np.mean([e1_components(e, truth).max() for e in est]))
+    return float(100 * np.mean(e1_components(est, np.broadcast_to(truth, est.shape)).max(axis=1)))
