@@ -39,7 +39,8 @@ from turboshaft.fileio import cache_dir
 
 #: the package's folder, and the sources a kernel can call (and their hash: the cache's key)
 PACKAGE = Path(__file__).resolve().parent
-CORE_SOURCES = ("jit.py", "engine", "thermo", "sensor_validation.py", "estimation/filter_kernels.py")
+CORE_SOURCES = ("jit.py", "engine", "thermo", "helicopter", "sensors.py", "sensor_validation.py",
+                "estimation/filter_kernels.py")
 
 
 def _sources_hash() -> str:

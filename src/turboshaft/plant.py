@@ -250,7 +250,8 @@ class Plant:
         truth = self._sensed(state)
         self._control = self.sensors.measure(truth)
         return PlantFrame(t, state, P, climb, limit, self.faults.apply(self._control, truth, t), fault=fault,
-                          mass=mass, delta_T=delta_T, sensor_faults=tuple(self.faults.describe()))
+                          mass=mass, delta_T=delta_T,
+                          sensor_faults=tuple(self.faults.describe()) if self.faults.active else ())
 
     @staticmethod
     def _sensed(s: EngineState) -> Measurements:

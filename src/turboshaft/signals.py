@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
@@ -152,6 +153,8 @@ _ORDERED = tuple((CHANNELS.index(hi), CHANNELS.index(lo), hi, lo, why) for hi, l
 
 
 _RANGES = tuple(PHYSICAL_RANGE[c] for c in CHANNELS)
+#: the engine-state attributes the channels measure, read at once
+_STATE_ATTRS = operator.attrgetter(*(c.state_attr for c in CHANNEL_TABLE))
 _OPTIONAL = tuple(c in OPTIONAL for c in CHANNELS)
 
 
@@ -222,7 +225,19 @@ class Measurements(Mapping):
     @classmethod
     def of_state(cls, state) -> Measurements:
         """The true values of the channels in an engine state (``engine.stations.EngineState``)."""
-        return cls([getattr(state, c.state_attr) for c in CHANNEL_TABLE])
+        return cls.wrap(np.array(_STATE_ATTRS(state), dtype=float))
+
+    @classmethod
+    def wrap(cls, x: np.ndarray) -> Measurements:
+        """A frame of ``x``, a float64 array of the channels (CHANNELS order) that the caller
+        gives away: made read-only and kept, not copied nor checked (the per-frame path of the
+        host's sensors; :class:`Measurements` itself checks and copies)."""
+        if x.dtype != np.float64 or x.shape != (len(CHANNELS),):
+            raise MeasurementError(f"a measurement frame is {len(CHANNELS)} float values, got {x.dtype} {x.shape}")
+        m = cls.__new__(cls)
+        x.flags.writeable = False
+        m._x = x
+        return m
 
     def as_array(self) -> np.ndarray:
         """The values in CHANNELS order (a read-only array)."""

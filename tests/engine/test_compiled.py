@@ -49,6 +49,16 @@ for gas in ("report", "real"):
     for i in range(40):
         st = tr.step(0.05, s.Wf * (1 + 0.1 * np.sin(i / 5)), s.torque)
         out["rows"].append([st.Ng, st.Np, st.T41, st.T45, st.power])
+# the rotor's power (the plant's load) and the host's sensor readings, compiled too
+from turboshaft.helicopter.rotor import required_power
+from turboshaft.sensors import SensorModel
+from turboshaft.signals import measured
+for H, V, climb in ((0.0, 0.0, 0.0), (300.0, 25.0, 2.5), (900.0, 50.0, -3.0)):
+    p = required_power(H, V, climb, omega=rng.uniform(26.0, 28.0), delta_T=rng.uniform(-15, 15))
+    out["rows"].append([p.total, p.induced, p.profile, p.tail, p.induced_velocity, p.main_rotor_torque])
+sensors = SensorModel(seed=3, bias={"T45": 2.0})
+for _ in range(3):
+    out["rows"].append(sensors.measure(measured(st)).as_array().tolist())
 print(json.dumps(out))
 """
 
@@ -71,9 +81,11 @@ def test_the_interpreted_source_gives_the_compiled_numbers():
 
 @pytest.mark.slow
 def test_the_engine_tests_pass_interpreted():
+    # the engine's and the rotor's (the plant's load is a kernel too)
     env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
     done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/engine",
-                           "--deselect", "tests/engine/test_compiled.py"], env=env, capture_output=True, text=True,
+                           "tests/helicopter", "--deselect", "tests/engine/test_compiled.py"], env=env,
+                          capture_output=True, text=True,
                           timeout=1800, cwd=ROOT)
     assert done.returncode == 0, done.stdout[-3000:]
     assert " passed" in done.stdout

@@ -279,13 +279,24 @@ class Scenario:
             return float(self.initial_health.get(q, 0.0))
         return getattr(self, q)
 
+    def _steps(self, q: str) -> list:
+        """The ramps and events of ``q`` in time order, (start [s], Ramp or value): built once per
+        quantity and kept while the scenario's lists keep their length (a frame of the plant asks
+        for four quantities; the sort cost it 1 us each)."""
+        key = (q, len(self.ramps), len(self.health_events))
+        cache = self.__dict__.setdefault("_step_cache", {})
+        steps = cache.get(key)
+        if steps is None:
+            steps = [(r.t0, r) for r in self.ramps if r.quantity == q]
+            if q in NAMES:
+                steps += [(te, h[q]) for te, h in self.health_events if q in h]
+            steps = cache[key] = sorted(steps, key=lambda e: e[0])
+        return steps
+
     def _value(self, q: str, t: float) -> tuple[float, float]:
         """(value, rate per second) of ``q`` at time ``t`` [s] (health: events included)."""
         v = self._start(q)
-        steps = [(r.t0, r) for r in self.ramps if r.quantity == q]
-        if q in NAMES:
-            steps += [(te, h[q]) for te, h in self.health_events if q in h]
-        for t0, what in sorted(steps, key=lambda e: e[0]):
+        for t0, what in self._steps(q):
             if not isinstance(what, Ramp):
                 if t0 <= t + 1e-9:                  # an event at t is in force at t (frame clocks round)
                     v = what

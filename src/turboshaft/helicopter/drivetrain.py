@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from turboshaft.engine.constants import NP_RATED
-from turboshaft.helicopter.rotor import UH60A, RotorcraftParameters, required_power
+from turboshaft.helicopter.rotor import UH60A, RotorcraftParameters, per_engine_power
 
 GEAR_RATIO = NP_RATED / UH60A.omega       # power-turbine speed / main-rotor speed [1]
 J_LOAD_PER_ENGINE = 0.78                  # kg m^2 at the power-turbine shaft (identified, see above)
@@ -44,6 +44,6 @@ class DriveTrain:
         default the paper's; ISA offset ``delta_T`` [K]: the day's density) and power-turbine
         speed ``w_pt`` [rad/s]: the rotor's aerodynamic torque at the rotor speed the shaft
         turns it at (profile torque falls with speed)."""
-        p = required_power(altitude, speed, climb_rate, weight=weight, omega=self.rotor_speed(w_pt), p=self.rotor,
-                           delta_T=delta_T)
-        return p.per_engine / w_pt, p.per_engine
+        P = per_engine_power(altitude, speed, climb_rate, weight=weight, omega=self.rotor_speed(w_pt), p=self.rotor,
+                             delta_T=delta_T)
+        return P / w_pt, P

@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 from turboshaft.errors import ConvergenceError, EnvelopeError
+from turboshaft.jit import OK, kernel
 from turboshaft.thermo.atmosphere import isa
 
 G0 = 9.80665            # m/s^2
@@ -121,33 +122,101 @@ class PowerBreakdown:
     main_rotor_torque: float  # N m
 
 
+#: the rotor kernel's status codes beyond :data:`~turboshaft.jit.OK`: the vortex-ring state
+#: (momentum theory does not hold) and a Glauert inflow that did not converge
+VORTEX_RING = 1
+NO_INFLOW = 2
+NO_TAIL_INFLOW = 3     # the tail rotor's (edgewise, no climb)
+
+
 def glauert_inflow(v_h: float, V: float, Vc: float) -> float:
     """Induced velocity [m/s] from v = v_h^2 / sqrt(V^2 + (Vc + v)^2), for hover induced
     velocity ``v_h``, edgewise speed ``V`` and climb rate ``Vc`` (all m/s)."""
-    if Vc < -0.5 * v_h and V < 1.5 * v_h:
-        raise EnvelopeError(
+    v, status = inflow_kernel(float(v_h), float(V), float(Vc))
+    if status != OK:
+        raise _inflow_error(status, v_h, V, Vc)
+    return v
+
+
+def _inflow_error(status: int, v_h: float, V: float, Vc: float) -> Exception:
+    if status == VORTEX_RING:
+        return EnvelopeError(
             f"descent at {-Vc:.1f} m/s with forward speed {V:.1f} m/s is in or near the vortex-ring state "
             f"(hover induced velocity {v_h:.1f} m/s); momentum theory does not hold there")
+    return ConvergenceError(f"Glauert inflow did not converge (v_h={v_h}, V={V}, Vc={Vc})")
+
+
+@kernel
+def inflow_kernel(v_h, V, Vc):
+    """:func:`glauert_inflow` compiled: (v [m/s], status: OK, VORTEX_RING or NO_INFLOW). Newton's
+    method on f(v) = v sqrt(V^2 + (Vc + v)^2) - v_h^2 from v_h (hover) or v_h^2 / V (edgewise)."""
+    if Vc < -0.5 * v_h and V < 1.5 * v_h:
+        return 0.0, VORTEX_RING
     v = v_h if V < v_h else v_h * v_h / max(V, 1e-9)
     for _ in range(50):
-        s = math.sqrt(V * V + (Vc + v) ** 2)
+        u = Vc + v
+        s = math.sqrt(V * V + u * u)     # u * u, not u ** 2: pow's square and the product may differ in the last bit
         f = v * s - v_h * v_h
-        df = s + v * (Vc + v) / s
+        df = s + v * u / s
         step = f / df
         v_new = v - step
         if v_new <= 0:
             v_new = 0.5 * v
         if abs(v_new - v) < 1e-12 * v_h:
-            return v_new
+            return v_new, OK
         v = v_new
-    raise ConvergenceError(f"Glauert inflow did not converge (v_h={v_h}, V={V}, Vc={Vc})")
+    return v, NO_INFLOW
 
 
-def required_power(altitude: float, speed: float, climb_rate: float = 0.0, weight: float | None = None,
-                   omega: float | None = None, p: RotorcraftParameters = UH60A, delta_T: float = 0.0) -> PowerBreakdown:
-    """Power the engines must deliver for flight at ``altitude`` [m], true forward ``speed``
-    [m/s], ``climb_rate`` [m/s, up positive], gross ``weight`` [N] (default: the paper's) and
-    main-rotor speed ``omega`` [rad/s] (default nominal)."""
+def _coefficients(p: RotorcraftParameters) -> tuple:
+    """The parameters :func:`power_kernel` takes, in its order (floats)."""
+    return tuple(float(v) for v in (
+        p.disk_area, p.radius, p.download, p.induced_factor, p.induced_growth, p.solidity, p.profile_drag,
+        p.advance_ratio_factor, p.flat_plate_area, p.tail_omega, p.omega, p.tail_arm, p.tail_radius,
+        math.pi * p.tail_radius**2, p.tail_solidity, p.transmission_efficiency))
+
+
+@kernel
+def power_kernel(W, Om, rho, speed, climb_rate, c):
+    """:func:`required_power`'s sums compiled, for gross weight ``W`` [N], rotor speed ``Om``
+    [rad/s], density ``rho`` [kg/m^3], ``speed`` and ``climb_rate`` [m/s] and the coefficients
+    ``c`` (:func:`_coefficients`): (status, v_h [m/s] of the rotor whose inflow failed, total,
+    P_i, P_0, P_p, P_c, P_tail [W], v_i [m/s], Q_main [N m])."""
+    (A, R, download, induced_factor, induced_growth, solidity, profile_drag, k_mu, f_area, tail_omega_0, omega_0,
+     tail_arm, tail_radius, A_tr, tail_solidity, eta) = c
+    tip = Om * R
+    mu = speed / tip
+    T = W * (1.0 + download)
+    v_h = math.sqrt(T / (2.0 * rho * A))
+    v_i, status = inflow_kernel(v_h, speed, climb_rate)
+    if status != OK:
+        return status, v_h, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    kappa = induced_factor * (1.0 + induced_growth * mu * mu)
+    P_i = kappa * T * v_i
+    P_0 = solidity * profile_drag / 8.0 * rho * A * tip**3.0 * (1.0 + k_mu * mu * mu)
+    P_p = 0.5 * rho * speed**3.0 * f_area
+    P_c = W * climb_rate
+    P_main = P_i + P_0 + P_p + P_c
+    Q_main = P_main / Om
+    # tail rotor: thrust to balance the main-rotor torque; edgewise flow at the flight speed
+    tail_omega = tail_omega_0 * Om / omega_0
+    T_tr = max(Q_main, 0.0) / tail_arm
+    v_h_tr = math.sqrt(T_tr / (2.0 * rho * A_tr)) if T_tr > 0 else 0.0
+    v_tr = 0.0
+    if T_tr > 0:
+        v_tr, status = inflow_kernel(v_h_tr, speed, 0.0)
+        if status != OK:
+            return NO_TAIL_INFLOW, v_h_tr, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    mu_tr = speed / (tail_omega * tail_radius)
+    P_tail = (kappa * T_tr * v_tr + tail_solidity * profile_drag / 8.0 * rho * A_tr
+              * (tail_omega * tail_radius) ** 3.0 * (1.0 + k_mu * mu_tr * mu_tr))
+    total = (P_main + P_tail) / eta
+    return OK, v_h, total, P_i, P_0, P_p, P_c, P_tail, v_i, Q_main
+
+
+def _checked(altitude: float, speed: float, climb_rate: float, weight: float | None, omega: float | None,
+             p: RotorcraftParameters) -> tuple[float, float]:
+    """(gross weight [N], rotor speed [rad/s]) of :func:`required_power`'s arguments, checked."""
     for name, v in (("altitude", altitude), ("speed", speed), ("climb rate", climb_rate)):
         if not math.isfinite(v):
             raise EnvelopeError(f"{name} must be a finite number, got {v!r}")
@@ -159,31 +228,52 @@ def required_power(altitude: float, speed: float, climb_rate: float = 0.0, weigh
     Om = p.omega if omega is None else omega
     if not (math.isfinite(Om) and 0.5 * p.omega <= Om <= 1.3 * p.omega):
         raise EnvelopeError(f"rotor speed {Om!r} rad/s is outside 50-130 % of nominal {p.omega} rad/s")
-    rho = isa(altitude, delta_T).rho
-    A, R = p.disk_area, p.radius
-    tip = Om * R
+    tip = Om * p.radius
     mu = speed / tip
     if mu > 0.45:
         raise EnvelopeError(f"advance ratio {mu:.3f} (speed {speed:g} m/s at a tip speed of {tip:.0f} m/s) is beyond "
                             f"0.45: outside this model (the UH-60A's rotor at its rated speed: at most {0.45 * tip:.1f} m/s)")
-    T = W * (1.0 + p.download)
-    v_h = math.sqrt(T / (2.0 * rho * A))
-    v_i = glauert_inflow(v_h, speed, climb_rate)
-    kappa = p.induced_factor * (1.0 + p.induced_growth * mu * mu)
-    P_i = kappa * T * v_i
-    P_0 = p.solidity * p.profile_drag / 8.0 * rho * A * tip**3 * (1.0 + p.advance_ratio_factor * mu * mu)
-    P_p = 0.5 * rho * speed**3 * p.flat_plate_area
-    P_c = W * climb_rate
-    P_main = P_i + P_0 + P_p + P_c
-    Q_main = P_main / Om
-    # tail rotor: thrust to balance the main-rotor torque; edgewise flow at the flight speed
-    tail_omega = p.tail_omega * Om / p.omega
-    T_tr = max(Q_main, 0.0) / p.tail_arm
-    A_tr = math.pi * p.tail_radius**2
-    v_h_tr = math.sqrt(T_tr / (2.0 * rho * A_tr)) if T_tr > 0 else 0.0
-    v_tr = glauert_inflow(v_h_tr, speed, 0.0) if T_tr > 0 else 0.0
-    mu_tr = speed / (tail_omega * p.tail_radius)
-    P_tail = (kappa * T_tr * v_tr + p.tail_solidity * p.profile_drag / 8.0 * rho * A_tr
-              * (tail_omega * p.tail_radius) ** 3 * (1.0 + p.advance_ratio_factor * mu_tr * mu_tr))
-    total = (P_main + P_tail) / p.transmission_efficiency
-    return PowerBreakdown(total, total / p.engines, P_i, P_0, P_p, P_c, P_tail, total - P_main - P_tail, v_i, Q_main)
+    return W, Om
+
+
+def _sums(altitude: float, speed: float, climb_rate: float, weight: float | None, omega: float | None,
+          p: RotorcraftParameters, delta_T: float) -> tuple:
+    """:func:`power_kernel`'s result (status OK) for :func:`required_power`'s arguments, checked."""
+    W, Om = _checked(altitude, speed, climb_rate, weight, omega, p)
+    out = power_kernel(float(W), float(Om), isa(altitude, delta_T).rho, float(speed), float(climb_rate),
+                       _coefficients_of(p))
+    if out[0] != OK:
+        raise _inflow_error(out[0], out[1], speed, 0.0 if out[0] == NO_TAIL_INFLOW else climb_rate)
+    return out
+
+
+_COEFFICIENTS: dict = {}
+
+
+def _coefficients_of(p: RotorcraftParameters) -> tuple:
+    """:func:`_coefficients`, kept per parameter set (a frame of the plant asks each time; by
+    identity: a frozen dataclass of twenty fields hashes them all at every look-up)."""
+    kept = _COEFFICIENTS.get(id(p))
+    if kept is None or kept[0] is not p:
+        if len(_COEFFICIENTS) > 32:
+            _COEFFICIENTS.clear()
+        kept = _COEFFICIENTS[id(p)] = (p, _coefficients(p))
+    return kept[1]
+
+
+def required_power(altitude: float, speed: float, climb_rate: float = 0.0, weight: float | None = None,
+                   omega: float | None = None, p: RotorcraftParameters = UH60A, delta_T: float = 0.0) -> PowerBreakdown:
+    """Power the engines must deliver for flight at ``altitude`` [m], true forward ``speed``
+    [m/s], ``climb_rate`` [m/s, up positive], gross ``weight`` [N] (default: the paper's) and
+    main-rotor speed ``omega`` [rad/s] (default nominal). Compiled: :func:`power_kernel`."""
+    _, _, total, P_i, P_0, P_p, P_c, P_tail, v_i, Q_main = _sums(altitude, speed, climb_rate, weight, omega, p, delta_T)
+    return PowerBreakdown(total, total / p.engines, P_i, P_0, P_p, P_c, P_tail, total - (P_i + P_0 + P_p + P_c) - P_tail,
+                          v_i, Q_main)
+
+
+def per_engine_power(altitude: float, speed: float, climb_rate: float = 0.0, weight: float | None = None,
+                     omega: float | None = None, p: RotorcraftParameters = UH60A, delta_T: float = 0.0) -> float:
+    """:func:`required_power`'s ``per_engine`` [W] alone (what the plant's drive train asks every
+    frame: no breakdown built)."""
+    total = _sums(altitude, speed, climb_rate, weight, omega, p, delta_T)[2]
+    return total / p.engines
