@@ -43,9 +43,10 @@ from turboshaft.engine.chain import RECORD_INDEX, trims_at_speed
 from turboshaft.engine.condition import FlightCondition, condition_key
 from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import NAMES
-from turboshaft.errors import TurboshaftError
+from turboshaft.errors import ConvergenceError, TurboshaftError
+from turboshaft.estimation.filter_kernels import ekf_update
 from turboshaft.estimation.interface import ESTIMATED, HealthEstimator
-from turboshaft.signals import CHANNELS, HEALTH_CLIP, RESIDUAL_CHANNELS, in_flight_envelope, noise_sds
+from turboshaft.signals import CHANNELS, HEALTH_CLIP, RESIDUAL_CHANNELS, in_flight_envelope, noise_levels
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 MEASURED = (*RESIDUAL_CHANNELS, "T2")
@@ -89,6 +90,9 @@ class ExtendedKalmanFilter(HealthEstimator):
         self._Q = np.diag([q**2] * 3 + [q_T**2])
         self._Q_moving = np.diag([q**2] * 3 + [max(q_T, q_T_moving)**2])
         self._steps = np.array([fd_step] * 3 + [fd_step_T])
+        # the five trims' health rows before x is added: 0, then each health's step on its own row
+        self._stepped = np.zeros((5, len(NAMES)))
+        self._stepped[1 + np.arange(3), _HEALTH] = self._steps[:3]
         self.reset()
 
     def reset(self) -> None:
@@ -132,9 +136,8 @@ class ExtendedKalmanFilter(HealthEstimator):
         solves, one after the other, as five calls of ``trim_at_speed``; 0.29 ms a frame less)."""
         c0 = self._cond(f[_H], f[_VX], float(x[3]))
         c1 = self._cond(f[_H], f[_VX], float(x[3] + self._steps[3]))
-        healths = np.zeros((5, len(NAMES)))
-        healths[:, _HEALTH] = x[:3]
-        healths[1 + np.arange(3), _HEALTH] += self._steps[:3]
+        healths = self._stepped.copy()       # the steps, then x on every row: x + step as before
+        healths[:, _HEALTH] += x[:3]
         y = np.empty((5, len(MEASURED)))
         y[:, :-1] = trims_at_speed(self.engine, [c0, c0, c0, c0, c1], f[_NG], f[_NP], healths)[:, _RECORD]
         y[:, -1] = (c0.T2,) * 4 + (c1.T2,)
@@ -177,17 +180,16 @@ class ExtendedKalmanFilter(HealthEstimator):
         if self.left_out:                 # a failed sensor the validation left out: no measurement of it
             keep = [i for i, c in enumerate(MEASURED) if c not in self.left_out]
             z, hx, Hj, measured = z[keep], hx[keep], Hj[keep], tuple(MEASURED[i] for i in keep)
-        R = np.diag(noise_sds(measured, z) ** 2)
-        S = Hj @ P @ Hj.T + R
-        nu = z - hx
+        sd, relative = noise_levels(measured)
+        x_new, P_new = np.empty(4), np.empty((4, 4))
+        nis, e_last, status = ekf_update(x, P, hx, np.ascontiguousarray(Hj), z, sd, relative, x_new, P_new)
+        if status:
+            raise ConvergenceError(f"EKF: the innovation covariance is not positive definite at {dict(zip(measured, z))}")
         if self.q_T_moving and measured[-1] == "T2":
-            self._watch_day(nu[-1] / math.sqrt(S[-1, -1]))
-        if self._gate(nu, S):
+            self._watch_day(e_last)
+        if self._gate(nis):
             return self.x[:3].copy()
-        K = np.linalg.solve(S, Hj @ P).T
-        self.x = x + K @ nu
-        A = np.eye(4) - K @ Hj
-        self.P = A @ P @ A.T + K @ R @ K.T
+        self.x, self.P = x_new, P_new
         return self.x[:3].copy()
 
     def _watch_day(self, e: float) -> None:
@@ -202,14 +204,14 @@ class ExtendedKalmanFilter(HealthEstimator):
             self.day_alarms += 1
         self._day_sums = (gp, gm)
 
-    def _gate(self, nu: np.ndarray, S: np.ndarray) -> bool:
+    def _gate(self, nis: float) -> bool:
         """Innovation gating (Bar-Shalom et al., *Estimation with Applications to Tracking and
         Navigation*, 2001, sec. 5.7): True where this frame is skipped, its normalized innovation
         squared nu' S^-1 nu beyond :data:`GATE` — an outlier no health change the filter expects
         explains. A change that persists is not an outlier: after :data:`GATE_FRAMES` frames in a
         row beyond the gate the frame is taken, and those after it (the filter learns a real step
-        half a second late, and is never captured by a handful of bad frames)."""
-        nis = float(nu @ np.linalg.solve(S, nu))
+        half a second late, and is never captured by a handful of bad frames). ``nis``: the frame's
+        nu' S^-1 nu."""
         if nis <= GATE or self.gated >= GATE_FRAMES:
             self.gated = 0 if nis <= GATE else self.gated
             return False

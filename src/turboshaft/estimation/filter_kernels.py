@@ -1,9 +1,18 @@
-"""The change-detecting mean's frame, compiled (:class:`~turboshaft.estimation.filters.ChangeDetectingMean`):
+"""The estimation filters' frames, compiled.
+
+**The change-detecting mean** (:class:`~turboshaft.estimation.filters.ChangeDetectingMean`):
 the array arithmetic of one frame on four numbers — the CUSUM, the onset's sums, the mean and
 its scatter, the drift's line — some forty numpy calls of a microsecond each, 52 us a frame
 (measured, the tracking loop's filter; 16 us with these kernels). The same operations in the same order
 as the numpy they replace, element by element, so every output is the same to the last bit; the
 scalars (the line's sums, the weights) and the rare branches (an alarm, a revert) stay in Python.
+
+**The EKF's measurement update** (:func:`ekf_update`, of
+:class:`~turboshaft.estimation.ekf.ExtendedKalmanFilter`): R, the innovation covariance, the
+gate's normalized innovation squared, the gain and the Joseph-form covariance on a 4-state,
+6-measurement filter — a dozen numpy calls and two LU solves, some 45 us a frame, in one call.
+The innovation covariance is solved by its Cholesky factor (it is symmetric positive definite:
+H P H' plus a positive R), not by LU: the same numbers to some 1e-15 relative, not to the last bit.
 """
 
 from __future__ import annotations
@@ -84,3 +93,108 @@ def line_frame(x, sy, say, lam, y, var, m, s0, s1, s2, det, coef, trend_z, fit):
             if trending[i]:
                 out[i] = level[i]
     return sy2, say2, out, trending, level
+
+
+@kernel
+def _cholesky_solve(L, b):
+    """x of L L' x = b, for the lower-triangular ``L`` (m x m) and ``b`` (m): two substitutions."""
+    m = len(b)
+    y = np.empty(m)
+    for i in range(m):
+        acc = b[i]
+        for k in range(i):
+            acc -= L[i, k] * y[k]
+        y[i] = acc / L[i, i]
+    x = np.empty(m)
+    for i in range(m - 1, -1, -1):
+        acc = y[i]
+        for k in range(i + 1, m):
+            acc -= L[k, i] * x[k]
+        x[i] = acc / L[i, i]
+    return x
+
+
+@kernel
+def ekf_update(x, P, hx, H, z, sd, relative, x_out, P_out):
+    """The EKF's measurement update for state ``x`` (n), covariance ``P`` (n x n), the model's
+    measurements ``hx`` (m) and their Jacobian ``H`` (m x n) against the readings ``z`` (m),
+    whose noise is ``sd`` (or ``sd`` times the reading's size where ``relative``): R = diag(r^2),
+    S = H P H' + R, nu = z - hx, K = P H' S^-1, x + K nu into ``x_out`` and the Joseph form
+    (I - K H) P (I - K H)' + K R K' into ``P_out``.
+
+    Returns (nu' S^-1 nu, the last innovation over its standard deviation nu_m / sqrt(S_mm),
+    status: 0, or 1 where S is not positive definite — then the outputs are not written)."""
+    m, n = H.shape
+    r = np.empty(m)
+    for i in range(m):
+        s = sd[i] * abs(z[i]) if relative[i] else sd[i]
+        r[i] = s * s
+    HP = np.zeros((m, n))
+    for i in range(m):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += H[i, k] * P[k, j]
+            HP[i, j] = acc
+    S = np.empty((m, m))
+    for i in range(m):
+        for j in range(m):
+            acc = 0.0
+            for k in range(n):
+                acc += HP[i, k] * H[j, k]
+            S[i, j] = acc
+        S[i, i] += r[i]
+    L = np.zeros((m, m))
+    for j in range(m):
+        d = S[j, j]
+        for k in range(j):
+            d -= L[j, k] * L[j, k]
+        if not d > 0.0:
+            return 0.0, 0.0, 1
+        L[j, j] = np.sqrt(d)
+        for i in range(j + 1, m):
+            acc = S[i, j]
+            for k in range(j):
+                acc -= L[i, k] * L[j, k]
+            L[i, j] = acc / L[j, j]
+    nu = np.empty(m)
+    for i in range(m):
+        nu[i] = z[i] - hx[i]
+    w = _cholesky_solve(L, nu)
+    nis = 0.0
+    for i in range(m):
+        nis += nu[i] * w[i]
+    # K' = S^-1 H P, a column of H P at a time
+    K = np.empty((n, m))
+    for j in range(n):
+        col = _cholesky_solve(L, HP[:, j].copy())
+        for i in range(m):
+            K[j, i] = col[i]
+    for j in range(n):
+        acc = x[j]
+        for i in range(m):
+            acc += K[j, i] * nu[i]
+        x_out[j] = acc
+    A = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(m):
+                acc += K[i, k] * H[k, j]
+            A[i, j] = (1.0 if i == j else 0.0) - acc
+    AP = np.zeros((n, n))
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += A[i, k] * P[k, j]
+            AP[i, j] = acc
+    for i in range(n):
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += AP[i, k] * A[j, k]
+            for k in range(m):
+                acc += K[i, k] * r[k] * K[j, k]
+            P_out[i, j] = acc
+    return nis, nu[m - 1] / np.sqrt(S[m - 1, m - 1]), 0
