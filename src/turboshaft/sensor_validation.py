@@ -46,6 +46,7 @@ each channel's status and the frame's history; apart, each would reach into the 
 from __future__ import annotations
 
 import math
+import operator
 from collections import deque
 from dataclasses import dataclass, replace
 
@@ -153,6 +154,13 @@ REFRESH, REFRESH_NG = 100, 2.0
 JUDGED = VCH
 _IDX = {c: i for i, c in enumerate(CHANNELS)}
 _NG, _NP, _T44, _T45 = _IDX["Ng"], _IDX["Np"], _IDX["T44"], _IDX["T45"]
+_VCH_OF = operator.attrgetter(*VCH)              # an engine state's values of the validated channels, at once
+_ESTIMATED_OF = operator.attrgetter(*ESTIMATED)
+
+
+def _norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a vector, as it computes it (sqrt of v.dot(v)), without its wrapper."""
+    return math.sqrt(float(v.dot(v)))
 _CH_IDX = np.array([_IDX[c] for c in VCH])
 _WF = VCH.index("Wf")
 #: the history kept: two long windows (frames); a fault's onset is never further back
@@ -311,8 +319,8 @@ class SensorValidation:
         """The tests of every channel against itself; returns which readings are spikes."""
         m = len(x)
         nan, same, look = np.empty(m, bool), np.empty(m, bool), np.empty(m, bool)
-        moving = _channel_tests(x, self._last_raw, self._repeat, self._selfish, STUCK_FRAMES, nan, same, look)
-        for i in np.flatnonzero(look):
+        moving, looks = _channel_tests(x, self._last_raw, self._repeat, self._selfish, STUCK_FRAMES, nan, same, look)
+        for i in np.flatnonzero(look) if looks else ():
             c = CHANNELS[i]
             st = self.status[c]
             if nan[i]:
@@ -328,14 +336,14 @@ class SensorValidation:
             return spike
         self._line_now = self._line()          # once a frame: the spike test and its replacement
         sd, off = np.empty(m), np.empty(m, bool)
-        _spike_offsets(x, nan, self._line_now, self._sd_abs, self._sd_rel, SPIKE_Z * _LINE_SD, sd, off)
+        n_off = _spike_offsets(x, nan, self._line_now, self._sd_abs, self._sd_rel, SPIKE_Z * _LINE_SD, sd, off)
         # last frame's lone outlier, back on the line now: a spike (still off: the reading moved)
         for c in self._pending:
             if not off[_IDX[c]]:
                 self._confirm_spike(c)
         self._pending = set()
         replaced = 0
-        if int(off.sum()) == 1:          # one channel alone off its line (a real change moves several)
+        if n_off == 1:          # one channel alone off its line (a real change moves several)
             c = CHANNELS[int(np.argmax(off))]
             self._pending = {c}
             # a channel found spiky: its outliers replaced at once, a run of them up to SPIKE_RUN (then
@@ -400,7 +408,8 @@ class SensorValidation:
         """The model-based test on frame ``x`` (accommodated) against the onboard ``state``,
         solved by ``engine`` at ``cond`` with ``health`` (and ``day`` [K], the heat sink's metal at
         ``T_metal`` [K], 0: none)."""
-        self._model = {c: float(getattr(state, c)) for c in VCH}
+        values = _VCH_OF(state)
+        self._model = dict(zip(VCH, map(float, values)))
         self._model.update(Ng=float(x[_NG]), Np=float(x[_NP]))
         steady = self._qs(x[_NG], x[_NP])
         # NaN (a window not yet full): not steady
@@ -438,9 +447,9 @@ class SensorValidation:
         meas = np.log(x[_CH_IDX])
         if meas[_WF] != meas[_WF]:       # no fuel reading, nor a stand-in (an optional channel): not read
             meas[_WF], fuel_steady = math.log(state.Wf), False
-        r = meas - ln_gas(state, VCH)
-        D = np.array([*(getattr(health, n) for n in ESTIMATED), day])
-        if float(np.linalg.norm(self._Linv @ r)) > LINEAR or self._Dv is not None:
+        r = meas - np.log(values)            # ln_gas(state, VCH), from the values read above
+        D = np.array((*_ESTIMATED_OF(health), day), dtype=float)
+        if _norm(self._Linv @ r) > LINEAR or self._Dv is not None:
             # the estimator's model is far off the gas path (a direct estimator off its training):
             # its second-order terms would leak into the parity space. The residuals are taken
             # against the model at a health of the stage's own, one least-squares step a frame
@@ -462,7 +471,7 @@ class SensorValidation:
         if not fuel_steady:
             r[_WF] = float(self._wf_of_gas @ r[:len(CH)])
         z = self._pad(self._ps.N.T @ (self._Linv @ r))
-        size = float(np.linalg.norm(z))
+        size = _norm(z)
         if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP
             z = z * (Z_CLIP / size)
         self._push(r, z, D)
@@ -664,8 +673,10 @@ def _channel_tests(x, last_raw, repeat, selfish, stuck_frames, nan, same, look):
     """The per-channel part of the self-tests, compiled: which readings are missing (``nan``)
     and repeat the last raw one exactly (``same``), the repeat counts and last raw readings
     updated in place, which channels to look at (``look``: missing, stuck as long as
-    ``stuck_frames``, or held by their own test, ``selfish``); returns how many moved."""
+    ``stuck_frames``, or held by their own test, ``selfish``); returns how many moved and how
+    many to look at."""
     moving = 0
+    looks = 0
     for i in range(len(x)):
         nan[i] = x[i] != x[i]
         same[i] = x[i] == last_raw[i]
@@ -675,14 +686,18 @@ def _channel_tests(x, last_raw, repeat, selfish, stuck_frames, nan, same, look):
         if not same[i] and not nan[i]:
             moving += 1
         look[i] = nan[i] or repeat[i] + 1 >= stuck_frames or selfish[i]
-    return moving
+        if look[i]:
+            looks += 1
+    return moving, looks
 
 
 @kernel
 def _spike_offsets(x, nan, line, sd_abs, sd_rel, limit, sd, off):
     """Each reading's noise sd (``sd``: 0 where missing; absolute plus relative to the reading)
-    and whether it lies more than ``limit`` sd off its channel's line (``off``), compiled."""
+    and whether it lies more than ``limit`` sd off its channel's line (``off``), compiled; returns
+    how many are off."""
     big = 1.7976931348623157e308         # numpy.nan_to_num's stand-in for an infinite reading
+    n_off = 0
     for i in range(len(x)):
         v = x[i]
         if nan[i]:
@@ -691,4 +706,7 @@ def _spike_offsets(x, nan, line, sd_abs, sd_rel, limit, sd, off):
             v = big if v == np.inf else (-big if v == -np.inf else v)
             sd[i] = sd_abs[i] + sd_rel[i] * abs(v)
         off[i] = sd[i] > 0 and abs(x[i] - line[i]) > limit * sd[i] and not nan[i]
+        if off[i]:
+            n_off += 1
+    return n_off
 

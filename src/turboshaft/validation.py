@@ -25,6 +25,7 @@ where sensor validation (a sensor's drift or bias isolated from the rest) plugs 
 from __future__ import annotations
 
 import math
+import operator
 
 import numpy as np
 
@@ -47,6 +48,8 @@ from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 _H, _VX, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "T2"))
 _GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])
+_GAS_AT = tuple(_GAS.tolist())
+_GAS_OF = operator.attrgetter(*RESIDUAL_CHANNELS)        # an engine state's values of them, at once
 #: the days a frame's T2 may read [K of ISA deviation]: the host's (a scenario's range), and the
 #: margin beyond it [K] (five standard deviations of T2's sensor noise)
 DAY_LIMITS = LIMITS["delta_T"]
@@ -59,6 +62,7 @@ DAY_READ_MARGIN = 5.0
 #: 7, 11, 15, 13, 2.3 % at fig7's step). Each rounded up with room: a frame beyond is a sensor fault.
 CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
 _BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
+_BAND_AT = tuple(_BAND.tolist())
 #: how far [K] the day read from T2 may lie outside the days an estimator was built for before its
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
@@ -77,10 +81,12 @@ def read_frame(frame) -> tuple[np.ndarray, float]:
 def check_frame(x: np.ndarray) -> float:
     """:func:`read_frame`'s checks of a parsed frame ``x`` (CHANNELS order); the day [K] T2 reads."""
     # an optional channel without a reading (NaN) is no reason to refuse: no estimator reads it
-    bad = [(c, v) for c, v in zip(CHANNELS, x.tolist()) if not math.isfinite(v) and not (c in OPTIONAL and v != v)]
-    if bad:
-        c, v = bad[0]
-        raise MeasurementError(f"measurement {c} is not finite ({v}); frame refused, last estimate kept")
+    v = x.tolist()
+    if not math.isfinite(sum(v)):         # a finite sum: every value finite (the frame's usual case)
+        bad = [(c, a) for c, a in zip(CHANNELS, v) if not math.isfinite(a) and not (c in OPTIONAL and a != a)]
+        if bad:
+            c, a = bad[0]
+            raise MeasurementError(f"measurement {c} is not finite ({a}); frame refused, last estimate kept")
     fault = physical_fault(x)
     if fault:
         raise MeasurementError(f"physically impossible measurement: {fault}; frame refused, last estimate kept")
@@ -102,6 +108,10 @@ def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
     +-HEALTH_CLIP can explain: each of :data:`~turboshaft.signals.RESIDUAL_CHANNELS` against
     ``model`` (the onboard model's value of each, solved at the frame's flight condition and
     spool speeds with the health it holds), beyond :data:`CONSISTENCY_BAND` of it."""
+    v = x.tolist()
+    if all(abs(v[i] / m - 1.0) <= b for i, m, b in zip(_GAS_AT, model, _BAND_AT)):    # plain floats, the usual case
+        return None
+    model = np.asarray(model, dtype=float)
     dev = np.abs(x[_GAS] / model - 1.0)
     if not np.any(dev > _BAND):
         return None
@@ -158,7 +168,7 @@ class FrameChecks:
 
     def consistent(self, x: np.ndarray, state) -> None:
         """The frame against the onboard model's ``state`` at its speeds (:func:`consistency_fault`)."""
-        fault = consistency_fault(x, np.array([getattr(state, c) for c in RESIDUAL_CHANNELS]))
+        fault = consistency_fault(x, _GAS_OF(state))
         if fault:
             raise MeasurementError(f"inconsistent measurement: {fault}; frame refused, last estimate kept")
 

@@ -98,13 +98,19 @@ class TrainedRanges:
         lo, hi = np.asarray(model.input_min_, float), np.asarray(model.input_max_, float)
         self._envelope = (lo, hi, hi - lo, np.array([noise_sd(n, 0.0) if n not in RELATIVE else 0.0 for n in in_names]),
                           np.array([noise_sd(n, 1.0) if n in RELATIVE else 0.0 for n in in_names]))
+        self._envelope_rows = tuple(zip(*(a.tolist() for a in self._envelope)))     # the same, a channel a row
 
     def in_envelope(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> bool:
         """Every channel within its training range widened by the larger of ``margin`` x its
         span and ``noise_margin`` standard deviations of its sensor noise (so that ordinary
-        noise on a channel the training held constant, Np at 100 %, is not 'outside')."""
-        xm, lo, hi, widen = self._bounds(x, margin, noise_margin)
-        return bool(np.all((xm >= lo - widen) & (xm <= hi + widen)))
+        noise on a channel the training held constant, Np at 100 %, is not 'outside'). In plain
+        floats, the operations of :meth:`_bounds` in its order (a NaN reading: outside, as there)."""
+        xm = x if self._in_idx is None else x[self._in_idx]
+        for v, (a, b, span, sd_abs, sd_rel) in zip(xm.tolist(), self._envelope_rows):
+            w = max(margin * span, noise_margin * (sd_abs + sd_rel * abs(v)))
+            if not (v >= a - w and v <= b + w):
+                return False
+        return True
 
     def _bounds(self, x: np.ndarray, margin: float, noise_margin: float):
         """(the model's channels of ``x``, training lows, highs, allowance) of the envelope test."""

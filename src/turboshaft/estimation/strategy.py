@@ -31,6 +31,7 @@ hold), which all act on one state that :meth:`TrackingEstimation.state` takes ba
 from __future__ import annotations
 
 import math
+import operator
 import time
 from collections import deque
 from typing import Callable, NamedTuple
@@ -65,6 +66,7 @@ DAY_LOOK_BACK = 10.0
 HOLD_DAY_Z = 4.0
 HOLD_DAY_MIN = 1.0
 _NG, _NP, _T2 = CHANNELS.index("Ng"), CHANNELS.index("Np"), CHANNELS.index("T2")
+_ESTIMATED_OF = operator.attrgetter(*ESTIMATED)      # a Health's D_com, D_gas, D_pow, at once
 
 
 class Estimate(NamedTuple):
@@ -161,6 +163,9 @@ class TrackingEstimation:
         self.quasi_steady = QuasiSteady(frame_period)
         self._hold_min = max(2, int(round(HOLD_DAY_MIN / frame_period)))
         self._day_filter = make_filter(TRACKING_DAY_FILTER, frame_period)
+        channels = tuple(estimator.channels)
+        self._channels_of = (operator.attrgetter(*channels) if len(channels) > 1
+                             else lambda state: (getattr(state, channels[0]),))
         self._learned = deque(maxlen=max(1, int(round(DAY_LOOK_BACK / frame_period))))
         self.reset()
 
@@ -218,10 +223,8 @@ class TrackingEstimation:
         """One weighted least-squares step from the model's health (and ``day`` [K], the day
         it was solved on) on the residuals of ``state``; checked."""
         t0 = time.perf_counter()
-        D_model = np.array([getattr(health, n) for n in ESTIMATED])
-        if self.tracks_day:
-            D_model = np.append(D_model, day)
-        model_values = np.array([getattr(state, c) for c in self.estimator.channels])
+        D_model = np.array((*_ESTIMATED_OF(health), day) if self.tracks_day else _ESTIMATED_OF(health), dtype=float)
+        model_values = np.array(self._channels_of(state), dtype=float)
         y, S = self.estimator.correct_all(x, model_values, D_model)
         dt = time.perf_counter() - t0
         self.check(y[:3])
