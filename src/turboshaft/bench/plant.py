@@ -1,7 +1,7 @@
 """``turboshaft bench plant``: real-time factor of the host plant (simulated seconds per wall
 second, one core), for both engine integrators, on the paper's Fig. 7 case and the
-acceleration manoeuvre. Target (issue): at least 100. Also the share of a frame spent in
-the engine step, measured in the same run."""
+acceleration manoeuvre. Target: at least 2,000 (issue 37; the first plant's issue asked for
+100). Also the share of a frame spent in the engine step, measured in the same run."""
 
 from __future__ import annotations
 
@@ -42,5 +42,5 @@ def format_table(r: dict) -> str:
              f"  {'case':<14}{'RTF':>8}{'ms/frame':>10}{'engine share':>14}"]
     for k, v in r.items():
         lines.append(f"  {k:<14}{v['real_time_factor']:8.0f}{v['frame_ms']:10.3f}{100 * v['engine_share']:13.0f}%   "
-                     f"{target(v['real_time_factor'], 100, 'real-time factor', at_least=True)}")
+                     f"{target(v['real_time_factor'], 2000, 'real-time factor', at_least=True)}")
     return "\n".join(lines)

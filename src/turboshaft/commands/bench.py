@@ -47,6 +47,13 @@ def add_parser(sub) -> None:
                           description="Simulated seconds per wall second of the integrated plant (Heun and Euler).")
     add_json(pp)
     pp.set_defaults(func=_runner("turboshaft.bench.plant", lambda a: {}))
+    ap = which.add_parser("adaptive", help="the slave's whole frame, every method, stage by stage",
+                          description="Median, p99 and mean of AdaptiveModel.update on the Fig. 7 case's frames for "
+                          "every method that needs no trained file, and each stage's share (a second pass, timed "
+                          "stage by stage); mrr-level is the same-run baseline.")
+    add_json(ap)
+    ap.add_argument("--scenario", default="fig7", help="the case or flight whose frames are run (default fig7)")
+    ap.set_defaults(func=_runner("turboshaft.bench.adaptive", lambda a: dict(scenario=a.scenario)))
     rp = which.add_parser("ros", help="node graph: frame-to-estimate latency, lockstep rate, memory",
                           description="Round-trip latency of a frame to its estimate, highest lockstep frame rate "
                           "with no frame lost, resident memory of each node.")

@@ -137,7 +137,8 @@ class ExtendedKalmanFilter(HealthEstimator):
         c0 = self._cond(f[_H], f[_VX], float(x[3]))
         c1 = self._cond(f[_H], f[_VX], float(x[3] + self._steps[3]))
         healths = self._stepped.copy()       # the steps, then x on every row: x + step as before
-        healths[:, _HEALTH] += x[:3]
+        for j, col in enumerate(_HEALTH):    # a column at a time: a fancy index's read-modify-write cost 3 us
+            healths[:, col] += x[j]
         y = np.empty((5, len(MEASURED)))
         y[:, :-1] = trims_at_speed(self.engine, [c0, c0, c0, c0, c1], f[_NG], f[_NP], healths)[:, _RECORD]
         y[:, -1] = (c0.T2,) * 4 + (c1.T2,)
