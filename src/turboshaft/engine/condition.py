@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from turboshaft.thermo.atmosphere import isa, ram_inlet
+from turboshaft.thermo.atmosphere import inlet_conditions
 
 
 @dataclass(frozen=True)
@@ -26,12 +26,9 @@ class FlightCondition:
     p2: float = field(init=False)
 
     def __post_init__(self):
-        atm = isa(self.altitude, self.delta_T)
-        T2, p2 = ram_inlet(atm.T, atm.p, self.speed, self.ram_recovery)
-        object.__setattr__(self, "T0", atm.T)
-        object.__setattr__(self, "p0", atm.p)
-        object.__setattr__(self, "T2", T2)
-        object.__setattr__(self, "p2", p2)
+        T0, p0, T2, p2 = inlet_conditions(self.altitude, self.delta_T, self.speed, self.ram_recovery)
+        d = self.__dict__                 # a frozen dataclass's fields set once, here
+        d["T0"], d["p0"], d["T2"], d["p2"] = T0, p0, T2, p2
 
 
 def condition_key(altitude: float, speed: float) -> tuple[float, float]:

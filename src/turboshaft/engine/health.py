@@ -23,6 +23,7 @@ name           what it scales                                 map               
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -31,6 +32,7 @@ NAMES = ("D_com", "D_com_eff", "D_gas_flow", "D_gas", "D_pow", "D_pow_eff")   # 
 PAPER_NAMES = ("D_com", "D_gas", "D_pow")
 #: A modifier beyond +-20 % is not deterioration any more but a different engine.
 LIMIT = 0.2
+_VALUES_OF = operator.attrgetter(*NAMES)
 
 
 @dataclass(frozen=True)
@@ -45,6 +47,8 @@ class Health:
     D_pow_eff: float = 0.0
 
     def __post_init__(self):
+        if all(isinstance(v, (int, float)) and -LIMIT <= v <= LIMIT for v in _VALUES_OF(self)):
+            return                       # the usual case, in one pass (NaN and inf fail the bounds)
         for name in NAMES:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not math.isfinite(v):

@@ -125,7 +125,7 @@ class DayFilter(FilterState):
         self._since, self._from = (0, 0), (float(self.x[0]),) * 2
 
     def __call__(self, x) -> np.ndarray:
-        z = float(np.asarray(x, float).reshape(-1)[0])
+        z = float(x[0]) if type(x) is np.ndarray and x.shape == (1,) else float(np.asarray(x, float).reshape(-1)[0])
         self.frames += 1
         self.moved = 0.0
         self.started = False
@@ -149,7 +149,7 @@ class DayFilter(FilterState):
             x_p, P_p = self.x, None
             S = self.var * self.w2 + self.var
         sd = math.sqrt(S)
-        e = (z - x_p[0]) / sd
+        e = (z - (float(x_p[0]) if self.moving else level_before)) / sd      # steady: x_p is x, its level level_before
         ec = min(max(e, -self.clip), self.clip)
         self.gp = max(0.0, self.gp + ec - self.k)
         self.gm = max(0.0, self.gm - ec - self.k)

@@ -104,13 +104,43 @@ class Atmosphere:
     speed_of_sound: float  # m/s
 
 
-def isa(altitude: float, delta_T: float = 0.0) -> Atmosphere:
-    """Ambient conditions at ``altitude`` [m] above sea level; ``delta_T`` [K] offsets the
-    temperature (ISA+dT day; pressure stays that of the standard day)."""
+def _check_day(altitude: float, delta_T: float) -> None:
+    """:func:`isa`'s arguments: an altitude [m] within the model's range, a finite offset [K]."""
     if not math.isfinite(altitude) or not H_MIN <= altitude <= H_MAX:
         raise EnvelopeError(f"altitude {altitude!r} m is outside the troposphere model range {H_MIN:.0f}..{H_MAX:.0f} m")
     if not math.isfinite(delta_T):
         raise EnvelopeError(f"temperature offset {delta_T!r} K is not a number")
+
+
+def _check_ram(speed: float, recovery: float) -> None:
+    """:func:`ram_inlet`'s arguments: a finite non-negative speed [m/s], a recovery in [0, 1]."""
+    if not math.isfinite(speed) or speed < 0.0:
+        raise EnvelopeError(f"forward speed {speed!r} m/s must be a finite non-negative number")
+    if not 0.0 <= recovery <= 1.0:
+        raise ValueError(f"ram recovery {recovery!r} must lie in [0, 1]")
+
+
+def inlet_conditions(altitude: float, delta_T: float, speed: float, recovery: float = 1.0) -> tuple:
+    """(T0 [K], p0 [Pa], T2 [K], p2 [Pa]) at ``altitude`` [m] on a day ``delta_T`` [K] off ISA at
+    forward ``speed`` [m/s] with ram ``recovery`` [1]: :func:`isa` then :func:`ram_inlet`, the
+    same numbers and errors in the same order, from their two kernels without the records between
+    (what every :class:`FlightCondition` is made of: several a frame)."""
+    _check_day(altitude, delta_T)
+    T0, p0, _, _, status = isa_kernel(float(altitude), float(delta_T))
+    if status != OK:                 # the checked function names what failed
+        atm = isa(altitude, delta_T)
+        T0, p0 = atm.T, atm.p
+    _check_ram(speed, recovery)
+    T2, p2, status = ram_kernel(T0, p0, float(speed), float(recovery))
+    if status != OK:
+        T2, p2 = ram_inlet(T0, p0, speed, recovery)
+    return T0, p0, T2, p2
+
+
+def isa(altitude: float, delta_T: float = 0.0) -> Atmosphere:
+    """Ambient conditions at ``altitude`` [m] above sea level; ``delta_T`` [K] offsets the
+    temperature (ISA+dT day; pressure stays that of the standard day)."""
+    _check_day(altitude, delta_T)
     T, p, rho, a, status = isa_kernel(float(altitude), float(delta_T))
     if status != OK:
         gas.check_state(T, 0.0)
@@ -137,10 +167,7 @@ def ram_inlet(T0: float, p0: float, speed: float, recovery: float = 1.0) -> tupl
     """Inlet total temperature T2 [K] and total pressure p2 [Pa] for ambient static ``T0`` [K],
     ``p0`` [Pa] and flight speed ``speed`` [m/s]; ``recovery`` [1] is the fraction of the
     isentropic ram pressure rise recovered."""
-    if not math.isfinite(speed) or speed < 0.0:
-        raise EnvelopeError(f"forward speed {speed!r} m/s must be a finite non-negative number")
-    if not 0.0 <= recovery <= 1.0:
-        raise ValueError(f"ram recovery {recovery!r} must lie in [0, 1]")
+    _check_ram(speed, recovery)
     T2, p2, status = ram_kernel(float(T0), float(p0), float(speed), float(recovery))
     if status != OK:
         gas.check_state(T0, 0.0)
