@@ -120,9 +120,10 @@ class Governor:
                 demand_power: float) -> float:
         """Fuel flow [kg/s] for the next frame from the measured speeds [%], T45 (paper's T44) [K],
         T2 [K], Ps3 [Pa] and the demanded power [W]."""
-        for name, v in (("Np", np_pct), ("Ng", ng_pct), ("T45", T44), ("Ps3", ps3), ("power demand", demand_power)):
-            if not math.isfinite(v):
-                raise ValueError(f"governor input {name} is not finite: {v!r}")
+        if not math.isfinite(np_pct + ng_pct + T44 + ps3 + demand_power):    # a finite sum: all finite
+            for name, v in (("Np", np_pct), ("Ng", ng_pct), ("T45", T44), ("Ps3", ps3), ("power demand", demand_power)):
+                if not math.isfinite(v):
+                    raise ValueError(f"governor input {name} is not finite: {v!r}")
         g = self.gains
         e = self.np_ref - np_pct
         a, b = self.anticipation

@@ -283,14 +283,15 @@ class Scenario:
         """The ramps and events of ``q`` in time order, (start [s], Ramp or value): built once per
         quantity and kept while the scenario's lists keep their length (a frame of the plant asks
         for four quantities; the sort cost it 1 us each)."""
-        key = (q, len(self.ramps), len(self.health_events))
-        cache = self.__dict__.setdefault("_step_cache", {})
-        steps = cache.get(key)
+        kept = self.__dict__.get("_step_cache")
+        if kept is None or kept[0] != len(self.ramps) or kept[1] != len(self.health_events):
+            kept = self.__dict__["_step_cache"] = (len(self.ramps), len(self.health_events), {})
+        steps = kept[2].get(q)
         if steps is None:
             steps = [(r.t0, r) for r in self.ramps if r.quantity == q]
             if q in NAMES:
                 steps += [(te, h[q]) for te, h in self.health_events if q in h]
-            steps = cache[key] = sorted(steps, key=lambda e: e[0])
+            steps = kept[2][q] = sorted(steps, key=lambda e: e[0])
         return steps
 
     def _value(self, q: str, t: float) -> tuple[float, float]:

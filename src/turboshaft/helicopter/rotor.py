@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 
 from turboshaft.errors import ConvergenceError, EnvelopeError
 from turboshaft.jit import OK, kernel
-from turboshaft.thermo.atmosphere import isa
+from turboshaft.thermo.atmosphere import density
 
 G0 = 9.80665            # m/s^2
 LBF = 4.4482216152605   # N per lbf
@@ -217,9 +217,10 @@ def power_kernel(W, Om, rho, speed, climb_rate, c):
 def _checked(altitude: float, speed: float, climb_rate: float, weight: float | None, omega: float | None,
              p: RotorcraftParameters) -> tuple[float, float]:
     """(gross weight [N], rotor speed [rad/s]) of :func:`required_power`'s arguments, checked."""
-    for name, v in (("altitude", altitude), ("speed", speed), ("climb rate", climb_rate)):
-        if not math.isfinite(v):
-            raise EnvelopeError(f"{name} must be a finite number, got {v!r}")
+    if not math.isfinite(altitude + speed + climb_rate):      # a finite sum: all three finite
+        for name, v in (("altitude", altitude), ("speed", speed), ("climb rate", climb_rate)):
+            if not math.isfinite(v):
+                raise EnvelopeError(f"{name} must be a finite number, got {v!r}")
     if speed < 0:
         raise EnvelopeError(f"forward speed must be >= 0 m/s, got {speed}")
     W = p.paper_gross_weight if weight is None else weight
@@ -240,7 +241,7 @@ def _sums(altitude: float, speed: float, climb_rate: float, weight: float | None
           p: RotorcraftParameters, delta_T: float) -> tuple:
     """:func:`power_kernel`'s result (status OK) for :func:`required_power`'s arguments, checked."""
     W, Om = _checked(altitude, speed, climb_rate, weight, omega, p)
-    out = power_kernel(float(W), float(Om), isa(altitude, delta_T).rho, float(speed), float(climb_rate),
+    out = power_kernel(float(W), float(Om), density(altitude, delta_T), float(speed), float(climb_rate),
                        _coefficients_of(p))
     if out[0] != OK:
         raise _inflow_error(out[0], out[1], speed, 0.0 if out[0] == NO_TAIL_INFLOW else climb_rate)

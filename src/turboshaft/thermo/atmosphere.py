@@ -137,6 +137,14 @@ def inlet_conditions(altitude: float, delta_T: float, speed: float, recovery: fl
     return T0, p0, T2, p2
 
 
+def density(altitude: float, delta_T: float = 0.0) -> float:
+    """:func:`isa`'s density [kg/m^3] alone (the rotor's, every frame of the plant), the same
+    number and errors."""
+    _check_day(altitude, delta_T)
+    _, _, rho, _, status = isa_kernel(float(altitude), float(delta_T))
+    return rho if status == OK else isa(altitude, delta_T).rho
+
+
 def isa(altitude: float, delta_T: float = 0.0) -> Atmosphere:
     """Ambient conditions at ``altitude`` [m] above sea level; ``delta_T`` [K] offsets the
     temperature (ISA+dT day; pressure stays that of the standard day)."""
