@@ -115,6 +115,21 @@ def _cholesky_solve(L, b):
 
 
 @kernel
+def _product(A, B, b_transposed):
+    """A B, or A B' where ``b_transposed``: plain loops over k in order (the sizes are four to six)."""
+    p, q = A.shape
+    r = B.shape[0] if b_transposed else B.shape[1]
+    out = np.zeros((p, r))
+    for i in range(p):
+        for j in range(r):
+            acc = 0.0
+            for k in range(q):
+                acc += A[i, k] * (B[j, k] if b_transposed else B[k, j])
+            out[i, j] = acc
+    return out
+
+
+@kernel
 def ekf_update(x, P, hx, H, z, sd, relative, x_out, P_out):
     """The EKF's measurement update for state ``x`` (n), covariance ``P`` (n x n), the model's
     measurements ``hx`` (m) and their Jacobian ``H`` (m x n) against the readings ``z`` (m),
@@ -125,25 +140,12 @@ def ekf_update(x, P, hx, H, z, sd, relative, x_out, P_out):
     Returns (nu' S^-1 nu, the last innovation over its standard deviation nu_m / sqrt(S_mm),
     status: 0, or 1 where S is not positive definite — then the outputs are not written)."""
     m, n = H.shape
-    r = np.empty(m)
+    R = np.zeros((m, m))
     for i in range(m):
         s = sd[i] * abs(z[i]) if relative[i] else sd[i]
-        r[i] = s * s
-    HP = np.zeros((m, n))
-    for i in range(m):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += H[i, k] * P[k, j]
-            HP[i, j] = acc
-    S = np.empty((m, m))
-    for i in range(m):
-        for j in range(m):
-            acc = 0.0
-            for k in range(n):
-                acc += HP[i, k] * H[j, k]
-            S[i, j] = acc
-        S[i, i] += r[i]
+        R[i, i] = s * s
+    HP = _product(H, P, False)
+    S = _product(HP, H, True) + R
     L = np.zeros((m, m))
     for j in range(m):
         d = S[j, j]
@@ -157,9 +159,7 @@ def ekf_update(x, P, hx, H, z, sd, relative, x_out, P_out):
             for k in range(j):
                 acc -= L[i, k] * L[j, k]
             L[i, j] = acc / L[j, j]
-    nu = np.empty(m)
-    for i in range(m):
-        nu[i] = z[i] - hx[i]
+    nu = z - hx
     w = _cholesky_solve(L, nu)
     nis = 0.0
     for i in range(m):
@@ -175,26 +175,6 @@ def ekf_update(x, P, hx, H, z, sd, relative, x_out, P_out):
         for i in range(m):
             acc += K[j, i] * nu[i]
         x_out[j] = acc
-    A = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(m):
-                acc += K[i, k] * H[k, j]
-            A[i, j] = (1.0 if i == j else 0.0) - acc
-    AP = np.zeros((n, n))
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += A[i, k] * P[k, j]
-            AP[i, j] = acc
-    for i in range(n):
-        for j in range(n):
-            acc = 0.0
-            for k in range(n):
-                acc += AP[i, k] * A[j, k]
-            for k in range(m):
-                acc += K[i, k] * r[k] * K[j, k]
-            P_out[i, j] = acc
+    A = np.eye(n) - _product(K, H, False)
+    P_out[:, :] = _product(_product(A, P, False), A, True) + _product(_product(K, R, False), K, True)
     return nis, nu[m - 1] / np.sqrt(S[m - 1, m - 1]), 0
