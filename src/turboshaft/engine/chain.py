@@ -91,7 +91,12 @@ def trims_at_speed(engine: TurboshaftEngine, conds: list[FlightCondition], ng_pc
             raise EnvelopeError(f"{name} = {v!r} % is outside 30-130 %")
     m = TRIM_AT_SPEED
     w_g = ng_pct / 100.0 * k.NG_RATED
-    ngcs = np.array([corrected_speed_pct(w_g, c.T2) for c in conds])
+    # the inlet's values of each condition once (the EKF's row: four of one, one of another)
+    inlet: dict[int, tuple] = {}
+    for c in conds:
+        if id(c) not in inlet:
+            inlet[id(c)] = (corrected_speed_pct(w_g, c.T2), c.T2, c.p2, c.p0)
+    ngcs, T2s, p2s, p0s = np.array([inlet[id(c)] for c in conds]).T.copy() if conds else (np.empty(0),) * 4
     sv = engine.solver
     records = np.empty((len(conds), NS))
     done = 0
@@ -101,9 +106,8 @@ def trims_at_speed(engine: TurboshaftEngine, conds: list[FlightCondition], ng_pc
         have_J = sv.speed_jacobian is not None
         J = np.array(sv.speed_jacobian, dtype=float) if have_J else np.zeros((3, 3))
         r = np.zeros(3)
-        done, have_J = chain_kernel(engine.maps.packed, engine.gas.code, healths,
-                                    np.array([c.T2 for c in conds]), np.array([c.p2 for c in conds]),
-                                    np.array([c.p0 for c in conds]), ngcs, m.slots, m.picked, float(np_pct), sv.warm,
+        done, have_J = chain_kernel(engine.maps.packed, engine.gas.code, healths, T2s, p2s, p0s, ngcs, m.slots,
+                                    m.picked, float(np_pct), sv.warm,
                                     x, r, J, have_J, m._typical, float(tol), MAX_ITER, records)
         if done:        # the engine as the last converged trim of the row leaves it
             sv.last_x = np.array([ngcs[done - 1], *x])
