@@ -9,7 +9,7 @@ p99, mean and frames per second of the round with the lowest median: a shared ma
 spells fall on one round, not on one method), then one with a timer around each stage's call
 (the stage medians: what to make faster first; "the rest" is that pass's frame less its stages,
 the loop's own work, the timers' cost with it). The same-run
-baseline is ``mrr-level`` (the paper's direct map: the cheapest frame the loop has); the
+baseline is ``mrr-level`` (the paper's direct map, the earlier default: about the cheapest frame the loop has); the
 targets are issue 37's (mrr <= 80 us, ekf <= 250 us). ``bench ros``'s "slave estimator per
 frame" is the estimator's own share of this frame (``compute_time``), not the frame.
 """
