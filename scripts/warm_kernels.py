@@ -1,6 +1,6 @@
 """Compile the engine's kernels into their on-disk cache (:func:`turboshaft.jit.cache_root`), so that the
 first run after `make venv` does not compile: every solve the engine offers, with both gas
-models, once, and the adaptive model's frame. Prints how long it took (docs/design/compiled-core.md)."""
+models, once, the adaptive model's frame and the host plant's. Prints how long it took (docs/design/compiled-core.md)."""
 
 from __future__ import annotations
 
@@ -38,6 +38,14 @@ def main() -> None:
     mix(3.0, 1100.0, 0.02, 0.2, 600.0)
     # the adaptive model's own (the sensor validation's): through a method that needs no model file
     AdaptiveModel(method="ekf").warm_up()
+    # the host plant's own: the rotor's power, the sensors' readings (and the rotor's inflow errors)
+    from turboshaft.control.scenario import get
+    from turboshaft.plant import Plant
+    from turboshaft.sensors import SensorModel
+
+    plant = Plant(get("fig7"), SensorModel(seed=0))
+    for _ in range(3):
+        plant.step()
     # the change-detecting mean's (the tracking loop's filter, carrying the day)
     health_filter = make_filter(TRACKING_FILTER, 0.05, carry=1)
     for i in range(40):
