@@ -63,6 +63,7 @@ from turboshaft.signals import (
     CHANNELS,
     DEFAULT_NOISE,
     ESTIMATED,
+    ESTIMATED_OF,
     HEALTH_CLIP,
     UNITS,
     noise_levels,
@@ -155,12 +156,6 @@ JUDGED = VCH
 _IDX = {c: i for i, c in enumerate(CHANNELS)}
 _NG, _NP, _T44, _T45 = _IDX["Ng"], _IDX["Np"], _IDX["T44"], _IDX["T45"]
 _VCH_OF = operator.attrgetter(*VCH)              # an engine state's values of the validated channels, at once
-_ESTIMATED_OF = operator.attrgetter(*ESTIMATED)
-
-
-def _norm(v: np.ndarray) -> float:
-    """np.linalg.norm of a vector, as it computes it (sqrt of v.dot(v)), without its wrapper."""
-    return math.sqrt(float(v.dot(v)))
 _CH_IDX = np.array([_IDX[c] for c in VCH])
 _WF = VCH.index("Wf")
 #: the history kept: two long windows (frames); a fault's onset is never further back
@@ -172,6 +167,12 @@ _LINE = 1.0 / SPIKE_BASE + _K * ((SPIKE_BASE + 1) / 2) / float(_K @ _K)
 _LINE_SD = math.sqrt(1.0 + float(_LINE @ _LINE))
 #: where the last SPIKE_BASE readings sit in the ring, by the count of readings modulo its length
 _LINE_AT = (np.arange(NOISE_FRAMES)[:, None] - SPIKE_BASE + np.arange(SPIKE_BASE)[None, :]) % NOISE_FRAMES
+
+
+
+def _norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a vector, as it computes it (sqrt of v.dot(v)), without its wrapper."""
+    return math.sqrt(float(v.dot(v)))
 
 
 @dataclass(frozen=True)
@@ -448,7 +449,7 @@ class SensorValidation:
         if meas[_WF] != meas[_WF]:       # no fuel reading, nor a stand-in (an optional channel): not read
             meas[_WF], fuel_steady = math.log(state.Wf), False
         r = meas - np.log(values)            # ln_gas(state, VCH), from the values read above
-        D = np.array((*_ESTIMATED_OF(health), day), dtype=float)
+        D = np.array((*ESTIMATED_OF(health), day), dtype=float)
         if _norm(self._Linv @ r) > LINEAR or self._Dv is not None:
             # the estimator's model is far off the gas path (a direct estimator off its training):
             # its second-order terms would leak into the parity space. The residuals are taken

@@ -92,6 +92,8 @@ RESIDUAL_CHANNELS = (*GAS_CHANNELS, "T3")
 FRAME_DT = 0.05
 #: the estimated deteriorations, in this order everywhere (the paper's y = [D_com D_gas D_pow])
 ESTIMATED = PAPER_NAMES
+#: a Health's (or any record's) values of :data:`ESTIMATED`, as one tuple
+ESTIMATED_OF = operator.attrgetter(*ESTIMATED)
 #: the training envelope of the paper (section 3.4): H [m], Vx [m/s]
 ENVELOPE = {"H": (0.0, 1000.0), "Vx": (0.0, 50.0)}
 #: how far outside ENVELOPE a flight condition still counts as inside: H [m], Vx [m/s]

@@ -47,8 +47,7 @@ from turboshaft.signals import (
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 
 _H, _VX, _T2 = (CHANNELS.index(c) for c in ("H", "Vx", "T2"))
-_GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])
-_GAS_AT = tuple(_GAS.tolist())
+_GAS_AT = tuple(CHANNELS.index(c) for c in RESIDUAL_CHANNELS)
 _GAS_OF = operator.attrgetter(*RESIDUAL_CHANNELS)        # an engine state's values of them, at once
 #: the days a frame's T2 may read [K of ISA deviation]: the host's (a scenario's range), and the
 #: margin beyond it [K] (five standard deviations of T2's sensor noise)
@@ -61,8 +60,7 @@ DAY_READ_MARGIN = 5.0
 #: deterioration step the model has not learned yet, inside that (the flight suite's worst, clean:
 #: 7, 11, 15, 13, 2.3 % at fig7's step). Each rounded up with room: a frame beyond is a sensor fault.
 CONSISTENCY_BAND = {"p3": 0.45, "p44": 0.7, "T44": 0.9, "T45": 0.75, "T3": 0.15}
-_BAND = np.array([CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS])
-_BAND_AT = tuple(_BAND.tolist())
+_BAND_AT = tuple(CONSISTENCY_BAND[c] for c in RESIDUAL_CHANNELS)
 #: how far [K] the day read from T2 may lie outside the days an estimator was built for before its
 #: estimates are flagged as extrapolated (the filtered reading is within 0.2 K after 2 s)
 DAY_MARGIN = 2.0
@@ -108,17 +106,14 @@ def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
     +-HEALTH_CLIP can explain: each of :data:`~turboshaft.signals.RESIDUAL_CHANNELS` against
     ``model`` (the onboard model's value of each, solved at the frame's flight condition and
     spool speeds with the health it holds), beyond :data:`CONSISTENCY_BAND` of it."""
-    v = x.tolist()
-    if all(abs(v[i] / m - 1.0) <= b for i, m, b in zip(_GAS_AT, model, _BAND_AT)):    # plain floats, the usual case
+    v = x.tolist()              # five numbers: plain floats (numpy's calls cost more than the arithmetic)
+    off = [(c, v[i], m, abs(v[i] / m - 1.0), b)
+           for c, i, m, b in zip(RESIDUAL_CHANNELS, _GAS_AT, model, _BAND_AT) if abs(v[i] / m - 1.0) > b]
+    if not off:
         return None
-    model = np.asarray(model, dtype=float)
-    dev = np.abs(x[_GAS] / model - 1.0)
-    if not np.any(dev > _BAND):
-        return None
-    return "; ".join(f"{c} = {v:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
+    return "; ".join(f"{c} = {a:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
                      f"({100 * d:.0f} % off, beyond the {100 * b:.0f} % any health within +-{HEALTH_CLIP:g} "
-                     "explains)"
-                     for c, v, m, d, b in zip(RESIDUAL_CHANNELS, x[_GAS], model, dev, _BAND) if d > b)
+                     "explains)" for c, a, m, d, b in off)
 
 
 def health_fault(y: np.ndarray) -> str | None:

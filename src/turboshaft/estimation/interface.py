@@ -94,35 +94,33 @@ class TrainedRanges:
     ``self.model`` and ``self._in_idx`` (the model's channels in a frame, None: all, in order)."""
 
     def _init_ranges(self, model, in_names) -> None:
-        # the envelope test runs every frame: its constants once, in the model's input order
-        lo, hi = np.asarray(model.input_min_, float), np.asarray(model.input_max_, float)
-        self._envelope = (lo, hi, hi - lo, np.array([noise_sd(n, 0.0) if n not in RELATIVE else 0.0 for n in in_names]),
-                          np.array([noise_sd(n, 1.0) if n in RELATIVE else 0.0 for n in in_names]))
-        self._envelope_rows = tuple(zip(*(a.tolist() for a in self._envelope)))     # the same, a channel a row
+        # the envelope test runs every frame: its constants once, a row per channel in the model's input
+        # order (its training range, span and noise: absolute, relative)
+        lo, hi = np.asarray(model.input_min_, float).tolist(), np.asarray(model.input_max_, float).tolist()
+        self._envelope_rows = tuple(
+            (a, b, b - a, noise_sd(n, 0.0) if n not in RELATIVE else 0.0, noise_sd(n, 1.0) if n in RELATIVE else 0.0)
+            for n, a, b in zip(in_names, lo, hi))
 
     def in_envelope(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> bool:
         """Every channel within its training range widened by the larger of ``margin`` x its
         span and ``noise_margin`` standard deviations of its sensor noise (so that ordinary
-        noise on a channel the training held constant, Np at 100 %, is not 'outside'). In plain
-        floats, the operations of :meth:`_bounds` in its order (a NaN reading: outside, as there)."""
+        noise on a channel the training held constant, Np at 100 %, is not 'outside')."""
+        return next(self._beyond(x, margin, noise_margin), None) is None
+
+    def _beyond(self, x: np.ndarray, margin: float, noise_margin: float):
+        """(name, reading, training low, high, allowance) of each of the model's channels of ``x``
+        outside its allowed range (a NaN reading is outside), in plain floats: a frame's test on
+        five numbers, where numpy's calls cost more than the arithmetic."""
         xm = x if self._in_idx is None else x[self._in_idx]
-        for v, (a, b, span, sd_abs, sd_rel) in zip(xm.tolist(), self._envelope_rows):
+        names = getattr(self.model, "input_names_", CHANNELS)
+        for n, v, (a, b, span, sd_abs, sd_rel) in zip(names, xm.tolist(), self._envelope_rows):
             w = max(margin * span, noise_margin * (sd_abs + sd_rel * abs(v)))
             if not (v >= a - w and v <= b + w):
-                return False
-        return True
-
-    def _bounds(self, x: np.ndarray, margin: float, noise_margin: float):
-        """(the model's channels of ``x``, training lows, highs, allowance) of the envelope test."""
-        xm = x if self._in_idx is None else x[self._in_idx]
-        lo, hi, span, sd_abs, sd_rel = self._envelope
-        return xm, lo, hi, np.maximum(margin * span, noise_margin * (sd_abs + sd_rel * np.abs(xm)))
+                yield n, v, a, b, w
 
     def outside(self, x: np.ndarray, margin: float = 0.0, noise_margin: float = 4.0) -> list[str]:
-        xm, lo, hi, widen = self._bounds(x, margin, noise_margin)
-        names = list(getattr(self.model, "input_names_", CHANNELS))
         return [f"{n} = {v:.6g} {UNITS.get(n, '')} (trained {a:.6g}..{b:.6g}, allowed {a - w:.6g}..{b + w:.6g})".replace(
-                "  ", " ") for n, v, a, b, w in zip(names, xm, lo, hi, widen) if not a - w <= v <= b + w]
+                "  ", " ") for n, v, a, b, w in self._beyond(x, margin, noise_margin)]
 
 
 class LearnedEstimator(TrainedRanges, HealthEstimator):

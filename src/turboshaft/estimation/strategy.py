@@ -41,7 +41,7 @@ import numpy as np
 from turboshaft.engine.health import Health
 from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.quasi_steady import QuasiSteady
-from turboshaft.signals import CHANNELS, ESTIMATED, HEALTH_CLIP, noise_sd
+from turboshaft.signals import CHANNELS, ESTIMATED, ESTIMATED_OF, HEALTH_CLIP, noise_sd
 
 #: the filter on the ISA deviation the inlet's T2 reads: the mean since the day last moved, up to
 #: 60 s (1 K of sensor noise a frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP),
@@ -66,7 +66,6 @@ DAY_LOOK_BACK = 10.0
 HOLD_DAY_Z = 4.0
 HOLD_DAY_MIN = 1.0
 _NG, _NP, _T2 = CHANNELS.index("Ng"), CHANNELS.index("Np"), CHANNELS.index("T2")
-_ESTIMATED_OF = operator.attrgetter(*ESTIMATED)      # a Health's D_com, D_gas, D_pow, at once
 
 
 class Estimate(NamedTuple):
@@ -223,7 +222,7 @@ class TrackingEstimation:
         """One weighted least-squares step from the model's health (and ``day`` [K], the day
         it was solved on) on the residuals of ``state``; checked."""
         t0 = time.perf_counter()
-        D_model = np.array((*_ESTIMATED_OF(health), day) if self.tracks_day else _ESTIMATED_OF(health), dtype=float)
+        D_model = np.array((*ESTIMATED_OF(health), day) if self.tracks_day else ESTIMATED_OF(health), dtype=float)
         model_values = np.array(self._channels_of(state), dtype=float)
         y, S = self.estimator.correct_all(x, model_values, D_model)
         dt = time.perf_counter() - t0
