@@ -152,3 +152,23 @@ def test_the_sensors_add_their_bias_and_their_noise_level_and_no_noise_where_the
         assert abs(x[:, i].std(ddof=1) / sd - 1.0) < 0.06, c
     off = SensorModel(noise=noise, bias=bias, enabled=False).measure(truth).as_array()
     assert np.array_equal(off, t + np.array([bias.get(c, 0.0) for c in CHANNELS]))
+
+
+def test_each_frame_reads_the_streams_the_sensor_model_documents_across_its_drawn_blocks():
+    """The noise of frame k is the k-th draw of each channel's stream, as drawn one frame at a
+    time straight from numpy (the paper's channels: eight a frame from default_rng(seed); each
+    added channel one a frame from its own default_rng([seed, 1 + i])), over more frames than
+    one block the model draws ahead, so the block's seams change no reading."""
+    from turboshaft.sensors import NOISE_BLOCK, SensorModel
+    from turboshaft.signals import CHANNELS, LEGACY_CHANNELS, Measurements, noise_sds
+
+    truth = Measurements([300.0, 25.0, 95.0, 100.0, 1.1e6, 2.4e5, 880.0, 730.0, 288.0, 640.0, 0.04])
+    n, seed = 2 * NOISE_BLOCK + 37, 11
+    s = SensorModel(seed=seed)
+    got = np.array([s.measure(truth).as_array() for _ in range(n)])
+    legacy = np.random.default_rng(seed)
+    added = [np.random.default_rng([seed, 1 + i]) for i in range(len(CHANNELS) - LEGACY_CHANNELS)]
+    sd = noise_sds(CHANNELS, truth.as_array())
+    for k in range(n):
+        z = np.concatenate([legacy.standard_normal(LEGACY_CHANNELS), [r.standard_normal() for r in added]])
+        np.testing.assert_allclose(got[k], truth.as_array() + z * sd, rtol=1e-14, atol=0, err_msg=f"frame {k}")

@@ -21,6 +21,8 @@ from turboshaft.signals import CHANNELS, DEFAULT_NOISE, LEGACY_CHANNELS, Measure
 
 #: the sensor-noise seeds a run takes (the host node's ``seed`` parameter is an int32 range)
 SEED_RANGE = (0, 2**31 - 1)
+#: frames of noise drawn at once (:meth:`SensorModel._draw`)
+NOISE_BLOCK = 256
 
 
 @dataclass
@@ -50,15 +52,27 @@ class SensorModel:
         # a channel without noise draws, but adds none (its level 0: z 0 = 0, exactly)
         self._levels = noise_levels(CHANNELS, {c: self.noise.get(c, 0.0) for c in CHANNELS})
         self._bias = np.array([self.bias.get(c, 0.0) for c in CHANNELS])
-        self._z = np.empty(len(CHANNELS))
+        self._z = np.empty((0, len(CHANNELS)))      # the draws of the frames to come, one row each
+        self._next = 0
+
+    def _draw(self) -> None:
+        """The noise of the next :data:`NOISE_BLOCK` frames, drawn at once: a stream gives the same
+        numbers drawn one frame at a time or a block at a time (the generator's normals are
+        drawn one after another either way), so a run's noise is what it was when each frame
+        drew its own — in a quarter of the time (four draws a frame were 2.5 us)."""
+        z = np.empty((NOISE_BLOCK, len(CHANNELS)))
+        z[:, :LEGACY_CHANNELS] = self._rng.standard_normal(NOISE_BLOCK * LEGACY_CHANNELS).reshape(NOISE_BLOCK, -1)
+        for i, r in enumerate(self._rng_added, LEGACY_CHANNELS):
+            z[:, i] = r.standard_normal(NOISE_BLOCK)
+        self._z, self._next = z, 0
 
     def measure(self, truth) -> Measurements:
         """The signals for one frame of truth (a Measurements or a mapping of CHANNELS)."""
-        # drawn every frame, so runs stay aligned (into one buffer: the same draws, 2 us less)
-        z = self._z
-        self._rng.standard_normal(out=z[:LEGACY_CHANNELS])
-        for i, r in enumerate(self._rng_added, LEGACY_CHANNELS):
-            z[i] = r.standard_normal()
+        # drawn for every frame, so runs stay aligned
+        if self._next == len(self._z):
+            self._draw()
+        z = self._z[self._next]
+        self._next += 1
         true = Measurements.from_mapping(truth).as_array()
         x = np.empty(len(CHANNELS))
         sd, relative = self._levels

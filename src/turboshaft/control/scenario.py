@@ -296,22 +296,28 @@ class Scenario:
 
     def _value(self, q: str, t: float) -> tuple[float, float]:
         """(value, rate per second) of ``q`` at time ``t`` [s] (health: events included)."""
+        v, rate, _ = self._value_until(q, t)
+        return v, rate
+
+    def _value_until(self, q: str, t: float) -> tuple[float, float, float]:
+        """(value, rate per second, until [s]) of ``q`` at time ``t`` [s]: ``q`` keeps the value
+        at every time from ``t`` to before ``until`` (-inf: it moves at ``t``, in a ramp)."""
         v = self._start(q)
         for t0, what in self._steps(q):
             if not isinstance(what, Ramp):
                 if t0 <= t + 1e-9:                  # an event at t is in force at t (frame clocks round)
                     v = what
                     continue
-                break
+                return v, 0.0, t0 - 2e-9            # (not yet in force before t0 - 1e-9)
             r = what
             if t <= r.t0:
-                break
+                return v, 0.0, r.t0                 # (at r.t0 itself the ramp has not moved it: kept short)
             if t >= r.t0 + r.duration:
                 v = r.target
                 continue
             rate = (r.target - v) / r.duration
-            return v + rate * (t - r.t0), rate
-        return v, 0.0
+            return v + rate * (t - r.t0), rate, -math.inf
+        return v, 0.0, math.inf
 
     def condition(self, t: float) -> tuple[float, float, float]:
         """(altitude [m], forward speed [m/s], climb rate [m/s]) at time ``t`` [s]."""
@@ -320,9 +326,21 @@ class Scenario:
         return H, V, climb
 
     def flight(self, t: float) -> FlightPoint:
-        """The whole flight condition at time ``t`` [s]."""
-        H, V, climb = self.condition(t)
-        return FlightPoint(H, V, climb, self._value("mass", t)[0], self._value("delta_T", t)[0] + self.day.offset(H))
+        """The whole flight condition at time ``t`` [s]. Between ramps, where none of its
+        quantities moves, the point is kept and given again for the times up to the next ramp
+        (a level stretch of the plant's frames: 0.4 us a frame, against 3.3 us to read its four
+        quantities); the scenario's start values and ramps are its key."""
+        key = (len(self.ramps), self.altitude, self.speed, self.mass, self.delta_T, self.day)
+        kept = self.__dict__.get("_kept_flight")
+        if kept is not None and kept[0] <= t < kept[1] and kept[2] == key:
+            return kept[3]
+        H, climb, u_H = self._value_until("altitude", t)
+        V, _, u_V = self._value_until("speed", t)
+        mass, _, u_m = self._value_until("mass", t)
+        dT, _, u_T = self._value_until("delta_T", t)
+        fp = FlightPoint(H, V, climb, mass, dT + self.day.offset(H))
+        self.__dict__["_kept_flight"] = (t, min(u_H, u_V, u_m, u_T), key, fp)
+        return fp
 
     def health_at(self, t: float) -> Health:
         """The health the scenario prescribes at ``t`` [s] (events and ramps)."""

@@ -167,15 +167,20 @@ class EngineTransient:
         self.cond = cond
         n = max(1, math.ceil(dt / self.max_substep - 1e-9))
         h = dt / n
-        times = [self.time]
-        for _ in range(n):
-            times.append(times[-1] + h)
-        t_end = times[-1]
         if callable(wf):
+            times = [self.time]
+            for _ in range(n):
+                times.append(times[-1] + h)
+            t_end = times[-1]
             fuel = np.array([self._fuel(wf(t), t) for t in times], dtype=float)
+            wf_end = float(fuel[-1])
         else:
+            t_end = self.time
+            for _ in range(n):      # the sub-steps' clock, added up as a schedule's times are
+                t_end += h
             fuel = self._fuel_buffer(n)
-            fuel.fill(self._fuel(wf, self.time))
+            wf_end = self._fuel(wf, self.time)
+            fuel.fill(wf_end)
         y, s = self._y, self._s
         y[0], y[1], y[2] = self.w_gg, self.w_pt, self.T_metal if self.heat_sink else 0.0
         status = step_kernel(*self._kernel_args(cond), self.heat_sink, self.hold_np, self.method == "heun", y, n, h,
@@ -185,7 +190,7 @@ class EngineTransient:
         self.time = t_end
         self.w_gg, self.w_pt, T_metal = y.tolist()
         self.T_metal = T_metal if self.heat_sink else None
-        self.Wf = float(fuel[-1])
+        self.Wf = wf_end
         x = self._mem[0]
         self.state = self.engine._state(cond, corrected_speed_pct(self.w_gg, cond.T2), float(x[0]), float(x[1]),
                                         100.0 * self.w_pt / k.NP_RATED, s, self.health)

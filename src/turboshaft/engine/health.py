@@ -70,7 +70,7 @@ class Health:
         return tuple(float(getattr(self, n)) for n in NAMES)
 
     def as_dict(self) -> dict[str, float]:
-        return {n: getattr(self, n) for n in NAMES}   # (dataclasses.asdict deep-copies: 40 us a call)
+        return dict(zip(NAMES, _VALUES_OF(self)))   # (dataclasses.asdict deep-copies: 40 us a call)
 
     def replace(self, **changes) -> "Health":
         return Health.from_mapping({**self.as_dict(), **changes})
