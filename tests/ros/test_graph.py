@@ -347,8 +347,9 @@ def test_offline_replay_reproduces_the_live_estimates(tmp_path, ros_domain_id, r
 def test_bench_ros_reports_latency_rate_and_memory(ros_domain_id):
     from turboshaft.bench.ros import run
 
-    # the test's own domain: a random free one can be taken by another worker's graph after the probe
-    r = run(n_frames=60, log=lambda *a: None, domain_id=ros_domain_id)
+    # the test's own domain: a random free one can be taken by another worker's graph after the probe;
+    # one round of the two slaves (the command alternates two: the same figures, twice the graphs)
+    r = run(n_frames=60, log=lambda *a: None, domain_id=ros_domain_id, rounds=1)
     assert r["frames_lost"] == 0 and r["latency_ms"]["frames"] == 40
     assert 0 < r["latency_ms"]["median"] <= r["latency_ms"]["p99"]
     assert r["lockstep_frames_per_s"] > 0 and r["baseline_frames_per_s"] > 0

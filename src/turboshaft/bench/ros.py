@@ -33,7 +33,11 @@ def _frames(n: int) -> list[dict]:
     return [p.frame.measurements] + [f.measurements for f, _ in zip(p.run(), range(n - 1))]
 
 
-def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
+def run(n_frames: int = 600, log=print, domain_id: int | None = None, rounds: int = ROUNDS) -> dict:
+    """The figures of the module docstring over ``n_frames`` frames of Fig. 7, on ROS domain
+    ``domain_id`` (None: a free one), the slave and its baseline alternated for ``rounds``."""
+    if rounds < 1:
+        raise ValueError(f"rounds must be at least 1, got {rounds!r}")
     from turboshaft.ros.domain import choose_domain
     from turboshaft.ros.latency import lockstep
     from turboshaft.ros.launch import run as launch
@@ -45,8 +49,8 @@ def run(n_frames: int = 600, log=print, domain_id: int | None = None) -> dict:
     echo = lockstep(domain, frames, [sys.executable, "-m", "turboshaft.ros.latency", "echo"])
     slave = [sys.executable, "-m", "turboshaft.ros.slave", "--ros-args", "-p", "wait_subscribers:=1"]
     runs: dict[str, list] = {"default": [], "baseline": []}
-    for r in range(ROUNDS):      # alternated, the best of each kept: a shared machine drifts between runs
-        log(f"lockstep round trips to the slave, round {r + 1} of {ROUNDS} (the first 20 frames warm up and are "
+    for r in range(rounds):      # alternated, the best of each kept: a shared machine drifts between runs
+        log(f"lockstep round trips to the slave, round {r + 1} of {rounds} (the first 20 frames warm up and are "
             "not timed) ...")
         runs["default"].append(lockstep(domain, frames, slave))
         log(f"the same round trips to a slave running {BASELINE_METHOD} (the earlier default) ...")
