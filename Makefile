@@ -8,8 +8,13 @@ STAMP  := $(VENV)/.turboshaft-stamp
 IFACE  := ros_ws/src/turboshaft_interfaces
 IFACE_SOURCES := $(wildcard $(IFACE)/msg/*.msg) $(IFACE)/CMakeLists.txt $(IFACE)/package.xml scripts/build_interfaces.py
 PYTEST_ARGS ?=
-# pytest-xdist workers: the tests' ROS graphs each get private domains per worker (tests/conftest.py)
-PYTEST_WORKERS ?= 2
+# pytest-xdist workers: one more than the cores (at most 8). Much of the suite is ROS graphs
+# waiting on real-time runs and process start-ups, which a spare worker fills: on 2 cores the
+# tests took 424 s with 3 workers, 510-613 s with 2 and 570 s with 4 (2026-12-25). Each worker
+# gets private ROS domains (tests/conftest.py); --dist loadgroup keeps a module whose fixture is
+# long to build (the paper's ten seeds, the colcon install) on one worker, so it is built once.
+PYTEST_WORKERS ?= $(shell n=$$(nproc 2>/dev/null || echo 1); [ "$$n" -gt 7 ] && n=7; echo $$((n + 1)))
+PYTEST_DIST := --dist loadgroup
 # Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.
 export ROS_LOG_DIR ?= $(CURDIR)/build/ros_log
 
@@ -34,12 +39,12 @@ test: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
 	$(VENV)/bin/ruff check src tests examples scripts
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet --site-dir build/site
-	$(PY) -m pytest -n $(PYTEST_WORKERS) $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(PYTEST_WORKERS) $(PYTEST_DIST) $(PYTEST_ARGS)
 
 test-fast: $(STAMP)
 	@mkdir -p "$(ROS_LOG_DIR)"
 	$(VENV)/bin/ruff check src tests examples scripts
-	$(PY) -m pytest -n $(PYTEST_WORKERS) -m "not slow" $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(PYTEST_WORKERS) $(PYTEST_DIST) -m "not slow" $(PYTEST_ARGS)
 
 # the documentation site into build/site (a broken link or a page not in mkdocs.yml's nav fails);
 # `.venv/bin/mkdocs serve` shows it at http://127.0.0.1:8000 while you edit

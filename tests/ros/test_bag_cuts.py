@@ -9,6 +9,9 @@ import pytest
 
 from turboshaft.ros.bag import read_partial, recover
 
+# its module fixtures built once, on one worker (make test runs with --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("bag_cuts")
+
 
 def _bag(path, n=400):
     """A finalized MCAP with ``n`` messages on two channels, in small chunks (so many cut points

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+# its module fixtures built once, on one worker (make test runs with --dist loadgroup)
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.xdist_group("colcon")]
 
 ROOT = Path(__file__).resolve().parents[2]
 LAUNCH_FILE = ROOT / "ros_ws" / "src" / "turboshaft_ros" / "launch" / "turboshaft.launch.py"

@@ -12,7 +12,8 @@ import time
 
 import pytest
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+# its module fixtures built once, on one worker (make test runs with --dist loadgroup)
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.xdist_group("only_roles")]
 
 
 def cli(*args, timeout=300):

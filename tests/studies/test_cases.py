@@ -8,6 +8,9 @@ from turboshaft.control.scenario import get
 from turboshaft.evaluation import paper
 from turboshaft.studies.cases import run_case, run_many, run_seeds, summarize
 
+# its module fixtures built once, on one worker (make test runs with --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("seed_runs")
+
 SEEDS = 10
 
 

@@ -9,6 +9,9 @@ from turboshaft.signals import PAPER_INPUTS
 from turboshaft.training import fit as train
 from turboshaft.training.data import CANDIDATES, grid_data, input_ranges, training_set
 
+# its module fixtures built once, on one worker (make test runs with --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("grid")
+
 
 @pytest.mark.slow
 def test_training_data_is_reproducible_and_drawn_without_replacement(grid):
