@@ -111,3 +111,15 @@ def ctrl_c_reaches_it():
     inherits SIGINT ignored, as the shell's background jobs do, and so would the child (both
     Ctrl-C tests failed so: the child never saw the signal)."""
     return _sigint_default
+
+
+#: the modules whose tests take longest together (a fixture of one to two minutes: the paper's ten
+#: seeds, the colcon install tree), collected first: under pytest-xdist a module kept on one worker
+#: (``--dist loadgroup``) then starts first, and the short tests fill the workers' ends. Collected in
+#: path order, the ten seeds came among the last and the suite waited on them.
+LONG_FIRST = ("tests/studies/test_cases.py", "tests/ros/test_colcon.py")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    rank = {path: i for i, path in enumerate(LONG_FIRST)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::", 1)[0], len(LONG_FIRST)))    # stable: else as collected
