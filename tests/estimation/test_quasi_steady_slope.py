@@ -46,3 +46,30 @@ def test_state_is_taken_back_and_a_bad_degree_refused():
     assert sl(100.0) == before
     with pytest.raises(ValueError, match="degree"):
         TrailingSlope(0.5, 0.05, 3)
+
+
+@pytest.mark.parametrize("ramp_s, settle_s", [(0.8, 2.0), (1.5, 2.0), (3.0, 4.0), (20.0, 4.0)])
+def test_the_estimate_learns_again_after_the_settle_its_manoeuvre_s_length_asks(ramp_s, settle_s):
+    """Ng ramps at 2 %/s for ``ramp_s`` (a governor's answer to a deterioration step is shorter
+    than LONG_BUSY; a level-off is longer) between two steady stretches: the frames are steady
+    again SETTLE (2 s), or after a manoeuvre whose rates were above the limit LONG_BUSY or more,
+    SETTLE_LONG (4 s), after the rates came back below the limit — counted on the rates
+    themselves, numpy's fit of the trailing window."""
+    from turboshaft.estimation.quasi_steady import LONG_BUSY, RATE_LIMIT, SETTLE, SETTLE_LONG, WINDOW, QuasiSteady
+
+    assert (SETTLE, SETTLE_LONG, LONG_BUSY) == (2.0, 4.0, 2.0)
+    dt = 0.05
+    t = np.arange(int(round((10.0 + ramp_s + 12.0) / dt))) * dt
+    ng = 90.0 + 2.0 * np.clip(t - 10.0, 0.0, ramp_s)
+    q = QuasiSteady(dt)
+    steady = np.array([q(v, 100.0) for v in ng])
+    n = int(round(WINDOW / dt)) + 1
+    rate = np.array([np.polyfit(t[k - n + 1:k + 1], ng[k - n + 1:k + 1], 1)[0] if k >= n - 1 else 0.0
+                     for k in range(len(t))])
+    busy = np.abs(rate) > RATE_LIMIT
+    first_busy, last_busy = np.argmax(busy), len(busy) - 1 - np.argmax(busy[::-1])
+    assert (last_busy - first_busy + 1) * dt >= LONG_BUSY if settle_s == SETTLE_LONG else (last_busy - first_busy + 1) * dt < LONG_BUSY
+    assert not steady[first_busy:last_busy + 1].any() and steady[n - 1:first_busy].all()   # (held until a rate)
+    back = last_busy + 1 + np.argmax(steady[last_busy + 1:])       # the first steady frame after it
+    assert (back - last_busy - 1) * dt == pytest.approx(settle_s)     # held through settle_s of calm frames
+    assert steady[back:].all()

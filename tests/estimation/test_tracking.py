@@ -65,7 +65,8 @@ def test_the_loop_converges_to_the_true_health_off_the_level_line(H, Vx, dT, pow
 
 def test_a_manoeuvre_is_held_and_what_its_first_frames_taught_is_taken_back():
     """Ng steady, then a ramp of 2 %/s for 2 s, then steady: the filter learns before, is put back
-    to its state of half a second before the ramp was seen, holds through it and for 2 s after,
+    to its state of half a second before the ramp was seen, holds through it and for 4 s after
+    (its rates were above the limit for 2 s or more: a long manoeuvre's settle, SETTLE_LONG),
     then learns again."""
     q, f = QuasiSteady(), ChangeDetectingMean()
     ng = np.r_[np.full(60, 90.0), 90.0 + 0.1 * np.arange(1, 41), np.full(100, 94.0)]
@@ -83,8 +84,9 @@ def test_a_manoeuvre_is_held_and_what_its_first_frames_taught_is_taken_back():
     assert 61 <= first_held <= 64                          # the ramp seen within a few frames
     resumed = int(np.argmax(learned[first_held:])) + first_held
     assert not learned[first_held:resumed].any() and learned[resumed:].all()
-    settle = q.settle_frames
-    assert 100 + settle <= resumed <= 100 + settle + n     # 2 s after the rates fell, not before
+    settle = q.settle_long_frames
+    assert settle == 80 and resumed - first_held >= q.long_busy_frames
+    assert 100 + settle <= resumed <= 100 + settle + n     # 4 s after the rates fell, not before
     # put back: the mean is what it was before the frames just ahead of the detection, then held
     assert values[first_held] == values[first_held - 1 - q.look_ahead]
     assert all(v == values[first_held] for v in values[first_held:resumed])

@@ -26,6 +26,13 @@ WINDOW = 0.5
 RATE_LIMIT = 0.8
 #: how long [s] the rates must have stayed below the limit
 SETTLE = 2.0
+#: after a manoeuvre whose rates stayed above the limit this long [s] (a level-off, the end of a
+#: climb or a descent; the governor's answer to a deterioration step lasts less), the rates must
+#: stay below it for SETTLE_LONG [s] before the estimate learns again: 2 s after descent_cruise's
+#: level-off the gas path had not settled, and the change detector restarted its mean on a false
+#: alarm 1.0-1.6 s after the hold (docs/design/quasi-steady.md)
+LONG_BUSY = 2.0
+SETTLE_LONG = 4.0
 #: how far back [s] the estimate filter is put when a manoeuvre is seen (the rates are seen
 #: late: a manoeuvre's first frames pass the window before their slope does, and one of them
 #: restarted the change detector on a transient)
@@ -81,20 +88,25 @@ class TrailingSlope:
 class QuasiSteady:
     """Fed one frame's Ng and Np [%] at a time; ``steady`` says whether to learn from it.
 
-    ``dt`` [s]: the frame period; ``window``, ``rate_limit``, ``settle``: see the module.
+    ``dt`` [s]: the frame period; ``window``, ``rate_limit``, ``settle``, ``long_busy``,
+    ``settle_long``: see the module.
     """
 
     def __init__(self, dt: float = FRAME_DT, window: float = WINDOW, rate_limit: float = RATE_LIMIT,
-                 settle: float = SETTLE, look_ahead: float = LOOK_AHEAD):
-        for name, v in (("dt", dt), ("window", window), ("rate_limit", rate_limit)):
+                 settle: float = SETTLE, look_ahead: float = LOOK_AHEAD, long_busy: float = LONG_BUSY,
+                 settle_long: float = SETTLE_LONG):
+        for name, v in (("dt", dt), ("window", window), ("rate_limit", rate_limit), ("long_busy", long_busy)):
             if not (math.isfinite(v) and v > 0):
                 raise ValueError(f"{name} must be > 0, got {v!r}")
-        if not (math.isfinite(settle) and settle >= 0):
-            raise ValueError(f"settle must be >= 0 s, got {settle!r}")
+        for name, v in (("settle", settle), ("settle_long", settle_long)):
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"{name} must be >= 0 s, got {v!r}")
         self._slopes = (TrailingSlope(window, dt), TrailingSlope(window, dt))
         self.n = self._slopes[0].n
         self.rate_limit = float(rate_limit)
         self.settle_frames = int(round(settle / dt))
+        self.long_busy_frames = max(1, int(round(long_busy / dt)))
+        self.settle_long_frames = int(round(settle_long / dt))
         self.look_ahead = max(0, int(round(look_ahead / dt)))
         self.reset()
 
@@ -103,6 +115,8 @@ class QuasiSteady:
             sl.reset()
         self._count = 0
         self._calm = 0
+        self._busy = 0                          # frames of the rates above the limit, in a row
+        self._need = self.settle_frames         # calm frames this calm stretch needs before it is steady
         self.rates = (math.nan, math.nan)
         self.steady = False
         self.held = 0                           # frames held since the last reset
@@ -134,9 +148,16 @@ class QuasiSteady:
         else:
             self.rates = (rg, rp)
             calm = abs(rg) <= self.rate_limit and abs(rp) <= self.rate_limit
-            self._calm = self._calm + 1 if calm else 0
+            if calm:
+                if not self._calm:              # a manoeuvre just ended: how long it was sets the settle
+                    self._need = self.settle_long_frames if self._busy >= self.long_busy_frames else self.settle_frames
+                self._calm += 1
+                self._busy = 0
+            else:
+                self._calm = 0
+                self._busy += 1
             # settled for long enough, or calm ever since the first rate (a run that starts steady)
-            self.steady = self._calm > self.settle_frames or self._calm == self._count - self.n + 1
+            self.steady = self._calm > self._need or self._calm == self._count - self.n + 1
         if not self.steady:
             self.held += 1
         return self.steady
