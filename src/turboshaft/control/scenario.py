@@ -328,7 +328,7 @@ class Scenario:
     def flight(self, t: float) -> FlightPoint:
         """The whole flight condition at time ``t`` [s]. Between ramps, where none of its
         quantities moves, the point is kept and given again for the times up to the next ramp
-        (a level stretch of the plant's frames: 0.4 us a frame, against 3.3 us to read its four
+        (a level stretch of the plant's frames: 0.5 us a frame, against 3.3 us to read its four
         quantities); the scenario's start values and ramps are its key."""
         key = (len(self.ramps), self.altitude, self.speed, self.mass, self.delta_T, self.day)
         kept = self.__dict__.get("_kept_flight")
