@@ -8,11 +8,10 @@ STAMP  := $(VENV)/.turboshaft-stamp
 IFACE  := ros_ws/src/turboshaft_interfaces
 IFACE_SOURCES := $(wildcard $(IFACE)/msg/*.msg) $(IFACE)/CMakeLists.txt $(IFACE)/package.xml scripts/build_interfaces.py
 PYTEST_ARGS ?=
-# pytest-xdist workers: one more than the cores (at most 8). Much of the suite is ROS graphs
-# waiting on real-time runs and process start-ups, which a spare worker fills: on 2 cores the
-# tests took 424 s with 3 workers, 510-613 s with 2 and 570 s with 4 (2026-12-25). Each worker
-# gets private ROS domains (tests/conftest.py); --dist loadgroup keeps a module whose fixture is
-# long to build (the paper's ten seeds, the colcon install) on one worker, so it is built once.
+# pytest-xdist workers: one more than the cores (at most 8): much of the suite is ROS graphs
+# waiting, which a spare worker fills. Each worker gets private ROS domains (tests/conftest.py);
+# --dist loadgroup keeps a module whose fixture is long to build on one worker, so it is built
+# once. Why, and the times measured: docs/development.md ("Tests").
 PYTEST_WORKERS ?= $(shell n=$$(nproc 2>/dev/null || echo 1); [ "$$n" -gt 7 ] && n=7; echo $$((n + 1)))
 PYTEST_DIST := --dist loadgroup
 # Each rclpy process writes a log; keep them out of ~/.ros unless the caller chose a folder.

@@ -169,7 +169,6 @@ _LINE_SD = math.sqrt(1.0 + float(_LINE @ _LINE))
 _LINE_AT = (np.arange(NOISE_FRAMES)[:, None] - SPIKE_BASE + np.arange(SPIKE_BASE)[None, :]) % NOISE_FRAMES
 
 
-
 def _norm(v: np.ndarray) -> float:
     """np.linalg.norm of a vector, as it computes it (sqrt of v.dot(v)), without its wrapper."""
     return math.sqrt(float(v.dot(v)))

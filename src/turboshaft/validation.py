@@ -107,8 +107,8 @@ def consistency_fault(x: np.ndarray, model: np.ndarray) -> str | None:
     ``model`` (the onboard model's value of each, solved at the frame's flight condition and
     spool speeds with the health it holds), beyond :data:`CONSISTENCY_BAND` of it."""
     v = x.tolist()              # five numbers: plain floats (numpy's calls cost more than the arithmetic)
-    off = [(c, v[i], m, abs(v[i] / m - 1.0), b)
-           for c, i, m, b in zip(RESIDUAL_CHANNELS, _GAS_AT, model, _BAND_AT) if abs(v[i] / m - 1.0) > b]
+    off = [(c, v[i], m, d, b)
+           for c, i, m, b in zip(RESIDUAL_CHANNELS, _GAS_AT, model, _BAND_AT) if (d := abs(v[i] / m - 1.0)) > b]
     if not off:
         return None
     return "; ".join(f"{c} = {a:.6g} {UNITS[c]} where the onboard model at these speeds gives {m:.6g} "
