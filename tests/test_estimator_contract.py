@@ -11,7 +11,7 @@ from turboshaft.estimation import ESTIMATED, METHODS, LearnedEstimator
 from turboshaft.estimation.strategy import TrackingEstimation
 from turboshaft.learning import load_model
 from turboshaft.plant import coupled_trim
-from turboshaft.signals import CHANNELS
+from turboshaft.signals import CHANNELS, Measurements
 from turboshaft.training.baselines import build
 
 TRUTH = {"D_com": -0.02, "D_gas": -0.01, "D_pow": 0.03}
@@ -20,7 +20,7 @@ TRUTH = {"D_com": -0.02, "D_gas": -0.01, "D_pow": 0.03}
 @pytest.fixture(scope="module")
 def frame():
     s, _ = coupled_trim(300.0, 25.0, Health(**TRUTH))
-    return np.array([getattr(s, c) for c in CHANNELS])
+    return Measurements.of_state(s).as_array().copy()
 
 
 def _mapping(x):

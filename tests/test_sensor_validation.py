@@ -62,6 +62,12 @@ def test_a_flight_without_a_fault_raises_nothing_and_changes_nothing(clean):
     # the compressor's pressure, which before the metered fuel joined the test took 16-22 s at 5 sigma
     (SensorFault("p3", "bias", sigma=5.0), "p3", "bias", 5.0),
     (SensorFault("Wf", "bias", sigma=-5.0), "Wf", "bias", 2.0),
+    # the speed the onboard model runs at, found against its second pickup and told from it by the
+    # gas path (before Ng2, never: its bias lies in the health's span); and the second pickup itself
+    (SensorFault("Ng", "bias", sigma=5.0), "Ng", "bias", 2.0),
+    (SensorFault("Ng", "bias", sigma=-3.0), "Ng", "bias", 2.0),
+    (SensorFault("Ng2", "bias", sigma=-5.0), "Ng2", "bias", 2.0),
+    (SensorFault("Ng", "stuck"), "Ng", "stuck", 1.0),
 ])
 def test_each_kind_is_isolated_and_the_estimate_stays_right(clean, fault, channel, kind, latency):
     run = _fly(fault)
@@ -78,10 +84,44 @@ def test_each_kind_is_isolated_and_the_estimate_stays_right(clean, fault, channe
     assert sum(r is None for _, r in run) == 0                     # accommodated, not refused
     if kind == "bias":
         from turboshaft.plant import coupled_trim
-        from turboshaft.signals import noise_sd
+        from turboshaft.signals import BY_NAME, noise_sd
 
-        reading = getattr(coupled_trim(300.0, 25.0)[0], channel)      # a new engine's: the size to 1-2 %
+        reading = getattr(coupled_trim(300.0, 25.0)[0], BY_NAME[channel].state_attr)   # a new engine's: the size to 1-2 %
         assert last.sensors[channel].bias == pytest.approx(fault.sigma * noise_sd(channel, reading), rel=0.35)
+
+
+def test_a_biased_ng_is_read_through_its_second_pickup_and_nothing_is_held():
+    """A 5-sigma Ng bias: from its isolation Ng reads Ng2's reading (the frames' Ng, what the
+    onboard model runs at, is within Ng2's noise of the truth), the estimate is not held, and
+    what was learned from the biased speed before the isolation is undone (its health within
+    1e-3 of the truth's, where the bias alone moved it by 0.004-0.005)."""
+    run = _fly(SensorFault("Ng", "bias", sigma=5.0), duration=40.0)
+    t_iso = _found(run, "Ng")[0] + ONSET
+    after = [(t, r) for t, r in run if t > t_iso + 0.2]
+    assert not any(r.held for _, r in after)
+    assert all(r.sensors["Ng"].describe("Ng").startswith("Ng ERROR bias +0.1") for _, r in after[-5:])
+    from turboshaft.engine.health import Health
+    from turboshaft.plant import coupled_trim
+
+    true_ng = coupled_trim(300.0, 25.0, health=Health(**TRUTH))[0].Ng     # the level flight, the engine deteriorated
+    assert abs(np.mean([r.Ng for _, r in after]) - true_ng) < 0.02          # 0.1 % off, were the bias read
+    est = np.mean([[r.health[k] for k in ESTIMATED] for t, r in run if t > t_iso + 6.0], axis=0)
+    assert np.abs(est - np.array([TRUTH[k] for k in ESTIMATED])).max() < 1e-3, est
+
+
+def test_a_recording_without_the_second_pickup_says_so_and_estimates_as_with_it(clean):
+    """Ng2 missing from every frame (a recorder with one Ng pickup): Ng2 is ERROR dropout, no frame
+    is refused nor held, and every estimate is the one the same flight gives with Ng2 (no
+    estimator reads it)."""
+    sc = Scenario(name="level", duration=36.0, altitude=300.0, speed=25.0, health_events=[(2.0, dict(TRUTH))])
+    plant = Plant(sc, SensorModel(seed=1))
+    am = AdaptiveModel(method="mrr")
+    run = [(f.t, am.update({c: v for c, v in f.measurements.items() if c != "Ng2"})) for f in [plant.frame, *plant.run()]]
+    assert all(r.sensors["Ng2"].level == ERROR and r.sensors["Ng2"].kind == "dropout" for _, r in run)
+    assert not any(r.held for _, r in run)
+    assert [c for c, st in run[-1][1].sensors.items() if st.level] == ["Ng2"]
+    np.testing.assert_array_equal([[r.health[k] for k in ESTIMATED] for _, r in run],
+                                  [[r.health[k] for k in ESTIMATED] for _, r in clean])
 
 
 def test_a_thermocouple_dead_from_the_first_frame_is_left_out_and_the_engine_still_read():

@@ -40,7 +40,7 @@ from turboshaft.estimation.onboard import ACCEL_WINDOW, Inlet, OnboardModel
 from turboshaft.estimation.strategy import Estimate
 from turboshaft.sensor_validation import HISTORY as REWIND_FRAMES
 from turboshaft.sensor_validation import SensorValidation
-from turboshaft.signals import CHANNELS, ENVELOPE, ESTIMATED, Measurements, health_outside
+from turboshaft.signals import BY_NAME, CHANNELS, ENVELOPE, ESTIMATED, Measurements, health_outside
 from turboshaft.thermo.atmosphere import delta_T_from_inlet
 from turboshaft.validation import FrameChecks, check_frame
 
@@ -266,7 +266,7 @@ class AdaptiveModel:
             return x                      # refused by the checks, naming the channel
         x = x.copy()
         for i in holes:
-            x[i] = getattr(state, CHANNELS[i])
+            x[i] = getattr(state, BY_NAME[CHANNELS[i]].state_attr)
         return x
 
     def _held_estimate(self) -> Estimate:

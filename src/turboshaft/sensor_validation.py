@@ -59,12 +59,15 @@ from turboshaft.errors import TurboshaftError
 from turboshaft.estimation.parity import CH, SPEEDS, ParitySpace, ln_gas, residual_covariance, sensitivities
 from turboshaft.estimation.quasi_steady import QuasiSteady, TrailingSlope
 from turboshaft.jit import kernel
+from turboshaft.sensor_pairs import PAIR_CALM, PAIR_DETECT, SensorPair, which_moved
 from turboshaft.signals import (
+    BY_NAME,
     CHANNELS,
     DEFAULT_NOISE,
     ESTIMATED,
     ESTIMATED_OF,
     HEALTH_CLIP,
+    SECOND,
     UNITS,
     noise_levels,
     noise_sd,
@@ -158,6 +161,10 @@ _NG, _NP, _T44, _T45 = _IDX["Ng"], _IDX["Np"], _IDX["T44"], _IDX["T45"]
 _VCH_OF = operator.attrgetter(*VCH)              # an engine state's values of the validated channels, at once
 _CH_IDX = np.array([_IDX[c] for c in VCH])
 _WF = VCH.index("Wf")
+#: the channels read by two sensors (:data:`~turboshaft.signals.SECOND`), (first, second, their
+#: indices), and every channel of a pair: those the pair's test follows, not the gas path's
+_PAIRS = tuple((a, b, _IDX[a], _IDX[b]) for a, b in SECOND.items())
+_PAIRED = frozenset((*SECOND, *SECOND.values()))
 #: the history kept: two long windows (frames); a fault's onset is never further back
 HISTORY = _ZRING = 2 * LONG_WINDOW
 #: the least-squares line through SPIKE_BASE readings, evaluated one frame on (weights), and the
@@ -234,6 +241,17 @@ class SensorValidation:
         self._isolated_bias: dict[str, float] = {}
         self._peak: dict[str, float] = {}            # the largest size an isolated bias had [its unit]
         self._followed: dict[str, int] = {}          # frames a left-out bias has been followed
+        self._raw = np.full(m, np.nan)               # this frame's readings as they came
+        self._pairs = [SensorPair(a, b, self._pair_sd(a, b), HISTORY) for a, b, *_ in _PAIRS]
+        self._pair_d = np.full(len(_PAIRS), np.nan)   # this frame's first - second of each pair [unit]
+        self._pair_onset: dict[str, int] = {}        # a pair's disagreement suspected: the frame it began
+        self._pair_ref: np.ndarray | None = None     # the unknowns before it (what is held)
+
+    def _pair_sd(self, a: str, b: str) -> float:
+        """The noise of a pair's difference [unit] (sensors of absolute noise: a speed's)."""
+        if a in BY_NAME and (BY_NAME[a].relative or BY_NAME[b].relative):
+            raise ValueError(f"{a} and {b}: a pair of sensors is compared at absolute noise (theirs is relative)")
+        return math.hypot(noise_sd(a, 1.0, self.noise), noise_sd(b, 1.0, self.noise))
 
     def state(self) -> tuple:
         """What a refused frame's :meth:`accommodate` touched (a refused frame never reaches
@@ -256,10 +274,15 @@ class SensorValidation:
         instead of their own."""
         st = self.status
         self._selfish = np.array([st[c].kind in ("dropout", "stuck") for c in CHANNELS])
-        self._biased: str | None = next((c for c, s in st.items() if s.kind in ("bias", "drift") and s.level == ERROR),
-                                        None)
+        self._biased: str | None = next((c for c, s in st.items() if s.kind in ("bias", "drift") and s.level == ERROR
+                                         and c not in _PAIRED), None)
+        #: the channels found faulty whose second sensor reads in their place (:data:`SECOND`)
+        self.standing_in: frozenset[str] = frozenset(a for a, b, *_ in _PAIRS
+                                                     if st[a].level == ERROR and st[b].level == OK)
+        # a second sensor is read by nothing but this stage: left out of nothing
         self.left_out: frozenset[str] = frozenset(c for c, s in st.items() if s.level == ERROR and (
-            s.kind in ("dropout", "stuck", "noise", "bias", "drift")))
+            s.kind in ("dropout", "stuck", "noise", "bias", "drift")) and c not in self.standing_in
+            and c not in SECOND.values())
 
     @property
     def frame(self) -> int:
@@ -270,12 +293,17 @@ class SensorValidation:
     def hold(self) -> bool:
         """Whether the estimates are to be held: a fault suspected but not isolated, or the flight
         condition or a speed the onboard model runs at not read (isolated there)."""
-        return self._suspected or any(self.status[c].level == ERROR for c in ("H", "Vx", "Ng", "Np"))
+        return self._suspected or bool(self._pair_onset) or any(
+            self.status[c].level == ERROR and c not in self.standing_in for c in ("H", "Vx", "Ng", "Np"))
 
     @property
     def reference(self) -> np.ndarray | None:
         """While a fault is suspected: the health (D_com, D_gas, D_pow) before it, what is held."""
-        return None if self._ref is None or not self._suspected else self._ref[:len(ESTIMATED)]
+        if self._suspected and self._ref is not None:
+            return self._ref[:len(ESTIMATED)]
+        if self._pair_onset and self._pair_ref is not None:
+            return self._pair_ref[:len(ESTIMATED)]
+        return None
 
     @property
     def faulty(self) -> bool:
@@ -289,6 +317,7 @@ class SensorValidation:
         self._n += 1
         self._t = self._n * self.dt if t is None else t
         x = np.array(x, float)
+        self._raw = x
         spike = self._self_tests(x)
         if not self.faulty and not spike.any():
             self._keep(x)
@@ -296,7 +325,9 @@ class SensorValidation:
         out = x.copy()
         for c, st in self.status.items():
             i = _IDX[c]
-            if st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
+            if c in self.standing_in:         # its second sensor reads in its place
+                out[i] = x[_IDX[SECOND[c]]]
+            elif st.level == ERROR and st.kind in ("dropout", "stuck", "noise"):
                 out[i] = self._model.get(c, self._last_good(i))   # NaN before any: the adaptive loop fills it
             elif st.level == ERROR and st.kind in ("bias", "drift"):
                 out[i] = self._model.get(c, x[i] - st.bias)
@@ -411,6 +442,10 @@ class SensorValidation:
         values = _VCH_OF(state)
         self._model = dict(zip(VCH, map(float, values)))
         self._model.update(Ng=float(x[_NG]), Np=float(x[_NP]))
+        for a, b, ia, _ in _PAIRS:          # a second sensor's model: the first's reading
+            self._model[b] = float(x[ia])
+        if _PAIRS:
+            self._pair_tests()
         steady = self._qs(x[_NG], x[_NP])
         # NaN (a window not yet full): not steady
         fuel_steady = (abs(self._ng_slow(x[_NG])) < FUEL_RATE
@@ -476,6 +511,8 @@ class SensorValidation:
             z = z * (Z_CLIP / size)
         self._push(r, z, D)
         self._decide()
+        if self._pair_onset:
+            self._isolate_pairs()
 
     def _push(self, r, z, D) -> None:
         """A quasi-steady frame into the history, and the windows' running sums."""
@@ -486,7 +523,7 @@ class SensorValidation:
             self._zsum[w] += z
         self._zring[k] = z
         self._zn += 1
-        self._frames.append((r, z, D, self._n))
+        self._frames.append((r, z, D, self._n, self._pair_d.copy()))
 
     def _window(self, w: int) -> np.ndarray | None:
         """The mean parity residual of the last ``w`` quasi-steady frames (None: fewer yet)."""
@@ -618,6 +655,87 @@ class SensorValidation:
         self._followed[c] = n = self._followed.get(c, 0) + 1
         bias = self.status[c].bias + (raw - model - self.status[c].bias) / min(n, WINDOW)
         self._new_bias(c, bias, settled=n > 2 * WINDOW)
+
+    # -- a channel read by two sensors (turboshaft.sensor_pairs) ----------------------------
+    def _pair_tests(self) -> None:
+        """Each pair's two readings of this frame against each other: a disagreement beyond
+        their noise is suspected (both WARN, the estimates held at the health before its onset)
+        until the gas path tells which sensor moved (:meth:`_isolate_pairs`); one isolated has
+        its bias followed against the other, which reads in its place if it is the first."""
+        for k, ((a, b, ia, ib), pair) in enumerate(zip(_PAIRS, self._pairs)):
+            d = float(self._raw[ia] - self._raw[ib])
+            self._pair_d[k] = d
+            if d != d:
+                continue
+            sa, sb = self.status[a], self.status[b]
+            if sa.level == ERROR or sb.level == ERROR:
+                for c, st in ((a, sa), (b, sb)):
+                    if st.level == ERROR and st.kind in ("bias", "drift"):
+                        self._follow_left_out(c)
+                        if self.status[c].level == OK:           # it reads right again
+                            pair.reset()
+                continue
+            stat = pair.push(d, self._n)
+            if a not in self._pair_onset and stat > PAIR_DETECT:
+                n0 = pair.onset()
+                self._pair_onset[a] = n0
+                pre = [f[2] for f in self._frames if f[3] < n0][-WINDOW:]
+                self._pair_ref = np.mean(pre, axis=0) if pre else None
+                shift = pair.mean_since(n0)
+                for c in (a, b):
+                    self._set(c, WARN, "bias", bias=shift if c == a else -shift,
+                              message=f"{a} and {b} disagree by {shift:+.3g} {UNITS[a]} since frame {n0}: one of "
+                              "them is faulty (the gas path against the health before it will say which); "
+                              "estimates held at their values before it")
+            elif a in self._pair_onset and stat < PAIR_CALM * PAIR_DETECT:
+                del self._pair_onset[a]
+                for c in (a, b):
+                    if self.status[c].level == WARN:
+                        self._set(c, OK)
+
+    def _isolate_pairs(self) -> None:
+        """A pair's disagreement told apart once :data:`PERSIST` quasi-steady frames since its
+        onset (and as many before) are in the history: the first sensor moved if the gas path's
+        residuals, referred to the health held before it, moved by the model's speed sensitivity
+        times the difference; the second if they did not (:func:`~turboshaft.sensor_pairs.which_moved`,
+        decided as the gas path's test decides, :meth:`_explains`)."""
+        frames = list(self._frames)
+        for k, ((a, b, ia, ib), pair) in enumerate(zip(_PAIRS, self._pairs)):
+            n0 = self._pair_onset.get(a)
+            if n0 is None:
+                continue
+            seen = [f for f in frames if f[4][k] == f[4][k]]
+            post = [f for f in seen if f[3] >= n0]
+            pre = [f for f in seen if f[3] < n0][-LONG_WINDOW:]
+            if len(post) < PERSIST or len(pre) < PERSIST:
+                continue
+            D_ref = np.mean([f[2] for f in pre[-WINDOW:]], axis=0)
+            pre = [f for f in pre if float(np.max(np.abs(f[2][:3] - D_ref[:3]))) <= PRE_HEALTH] or pre[-WINDOW:]
+
+            def referred(fs):
+                return np.array([self._Linv @ (f[0] + self._J @ (f[2] - D_ref)) for f in fs])
+
+            first, second, moved = which_moved(referred(post), referred(pre), np.array([f[4][k] for f in post]),
+                                               np.array([f[4][k] for f in pre]), self._Linv @ self._ps.column(a))
+            fit, other, c = (first, second, a) if first < second else (second, first, b)
+            margin = other - fit
+            if not ((fit < ISOLATE_FIT and margin > ISOLATE_MARGIN)
+                    or (fit <= FIT_SHARE * other and margin > max(ISOLATE_MARGIN, MARGIN_RATIO * fit))):
+                continue
+            del self._pair_onset[a]
+            pair.reset()
+            partner = b if c == a else a
+            self._set(partner, OK)
+            self._set(c, ERROR, "bias", bias=moved if c == a else -moved,
+                      message=f"{c}: biased (isolated against {partner}: the gas path "
+                      + ("moved with it" if c == a else "did not move with it")
+                      + f"; the other answer leaves {margin:.0f} more unexplained)")
+            self._isolated_bias[c] = self.status[c].bias
+            self._followed.pop(c, None)
+            if c == a:          # the model ran on it since the onset: what the estimator learned then was the fault
+                self.rewind = n0 if self.rewind is None else min(self.rewind, n0)
+                self._clear_history()
+                return
 
     def _new_bias(self, c: str, bias: float, settled: bool) -> None:
         """The bias taken off ``c`` is now ``bias`` [its unit]: one that keeps moving once

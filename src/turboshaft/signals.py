@@ -14,7 +14,12 @@ floor of the paper's nine points falls from 1.29 / 2.34 % (mean / worst) to 0.70
 control knows (its HMU meters it; NASA's ProDiMES counts Wf among an engine's gas-path sensors):
 no estimator reads it, the sensor validation does — beside the gas path it gives the parity space
 a third dimension and parts sensors that share a direction without it (issue 35,
-:mod:`turboshaft.studies.detectability`; its 0.5 % of reading is an assumption, as the others').
+:mod:`turboshaft.studies.detectability`; its 0.5 % of reading is an assumption, as the others');
+and a second Ng pickup, Ng2 [%]: an engine control reads its gas-generator speed twice (a
+dual-channel control has a speed sensor per channel), and without the second no test can tell a
+biased Ng from a deterioration — a 5-sigma bias of Ng leaves 0.006-0.08 sigma a frame in the
+parity space, while against its twin it is 3.5 sigma a frame (issue 35). No estimator reads Ng2;
+the sensor validation compares the two, and Ng2 stands in for an Ng found faulty (:data:`SECOND`).
 Each row says its unit, the engine-state attribute it reads (the
 paper's T44 and T45 are the power-turbine inlet and outlet), its sensor noise (standard
 deviation; pressures as a fraction of the reading — of the order of flight-test
@@ -53,6 +58,7 @@ class Channel:
     physical_range: tuple[float, float]  # what a working sensor can read at all (an input fault beyond)
     msg_field: str                       # field of EngineMeasurements
     optional: bool = False               # a recording may lack it: read as no reading (the validation says so)
+    backs: str = ""                      # a second sensor of this channel's quantity (read by the validation only)
 
 
 CHANNEL_TABLE = (
@@ -67,6 +73,7 @@ CHANNEL_TABLE = (
     Channel("T2", "K", "T2", 1.0, False, (150.0, 400.0), "t2"),
     Channel("T3", "K", "T3", 1.0, False, (150.0, 1500.0), "t3"),
     Channel("Wf", "kg/s", "Wf", 0.005, True, (1e-4, 1.0), "wf", optional=True),
+    Channel("Ng2", "%", "Ng", 0.02, False, (1.0, 130.0), "ng2_pct", optional=True, backs="Ng"),
 )
 CHANNELS = tuple(c.name for c in CHANNEL_TABLE)
 #: the paper's eight inputs (its PS choice, section 3.2): what the paper's estimators are trained on
@@ -82,6 +89,9 @@ PHYSICAL_RANGE = {c.name: c.physical_range for c in CHANNEL_TABLE}
 MSG_FIELD = {c.name: c.msg_field for c in CHANNEL_TABLE}
 #: the channels a recorded flight may lack (its frames then carry no reading of them)
 OPTIONAL = tuple(c.name for c in CHANNEL_TABLE if c.optional)
+#: each channel with a second sensor of its quantity: the channel -> its second (the validation
+#: compares the two; no estimator reads the second, which stands in when the first is found faulty)
+SECOND = {c.backs: c.name for c in CHANNEL_TABLE if c.backs}
 #: the gas-path measurements of the paper's eight (the flight condition and the spool speeds are the rest)
 GAS_CHANNELS = ("p3", "p44", "T44", "T45")
 #: the gas-path channels a model-based estimator compares with its onboard model (the tracking

@@ -56,7 +56,7 @@ from turboshaft.engine.engine import TurboshaftEngine
 from turboshaft.engine.health import Health
 from turboshaft.estimation.interface import ESTIMATED
 from turboshaft.evaluation.metrics import e1_components
-from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, RESIDUAL_CHANNELS, noise_sd
+from turboshaft.signals import CHANNELS, DEFAULT_NOISE, GAS_CHANNELS, RESIDUAL_CHANNELS, Measurements, noise_sd
 
 
 def operating_point(H: float, Vx: float, health: dict):
@@ -64,7 +64,7 @@ def operating_point(H: float, Vx: float, health: dict):
     from turboshaft.plant import coupled_trim
 
     st, _ = coupled_trim(H, Vx, Health(**health))
-    return st, np.array([getattr(st, c) for c in CHANNELS])
+    return st, Measurements.of_state(st).as_array().copy()
 
 
 def information_bound(H: float, Vx: float, health: dict) -> np.ndarray:
