@@ -204,3 +204,25 @@ def test_a_drift_isolated_young_stays_isolated_and_the_estimate_right():
     first = next(i for i, (_, level) in enumerate(p3) if level == ERROR)
     assert all(level == ERROR for _, level in p3[first:]), p3
     assert r["channel_right"] and r["E1_pct"] < 1.5, r["E1_pct"]
+
+
+def test_a_ramps_onset_is_the_brute_force_least_squares_change_point():
+    """_ramp_onset against a direct search: for each k, numpy's least squares of a(j) = s (j - k)
+    from k on (0 before); the k whose fit removes the most of the series' sum of squares. And a
+    drift of 0.01 a frame in unit noise is found within 5 % of the frames after it of its start."""
+    from turboshaft.sensor_validation import _ramp_onset
+
+    rng = np.random.default_rng(12)
+    a = rng.normal(size=300)
+    a[180:] += 0.02 * np.arange(120)
+    gain = []
+    for k in range(len(a)):
+        x = np.maximum(np.arange(len(a)) - k, 0.0)[:, None]
+        _, res, *_ = np.linalg.lstsq(x, a, rcond=None) if k < len(a) - 1 else (None, [a @ a])
+        gain.append(a @ a - (res[0] if len(res) else a @ a))
+    k, llr = _ramp_onset(a)
+    assert k == int(np.argmax(gain)) and llr == pytest.approx(max(gain), rel=1e-9)
+    for start in (100, 400):
+        b = rng.normal(size=700)
+        b[start:] += 0.01 * np.arange(700 - start)
+        assert abs(_ramp_onset(b)[0] - start) <= 0.05 * (700 - start)

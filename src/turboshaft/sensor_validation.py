@@ -176,6 +176,27 @@ _LINE_SD = math.sqrt(1.0 + float(_LINE @ _LINE))
 _LINE_AT = (np.arange(NOISE_FRAMES)[:, None] - SPIKE_BASE + np.arange(SPIKE_BASE)[None, :]) % NOISE_FRAMES
 
 
+def _ramp_onset(a: np.ndarray) -> tuple[int, float]:
+    """Where a ramp in the series ``a`` (one value a frame, unit noise) most likely began, and its
+    log-likelihood ratio against no change (times two): the k that maximizes (sum of (j - k) a(j))^2 /
+    sum of (j - k)^2 over j >= k, a(j) = s (j - k) from k on, 0 before (a drift's change point). A
+    CUSUM finds a drift late, where its sum turns: the fault suite's p44 drift (hot and heavy, seed
+    1) began at 40 s, its CUSUM onset was 50.7 s, and the estimate had learned 0.002 of D_gas from
+    it by then (E1 after the isolation 12 %); the ramp's onset, 36.7 s, where the history began."""
+    n = len(a)
+    if n < 3:
+        return 0, 0.0
+    j = np.arange(n, dtype=float)
+    sa = np.cumsum(a[::-1])[::-1]                       # sum of a(j) for j >= k
+    sja = np.cumsum((j * a)[::-1])[::-1]                # sum of j a(j) for j >= k
+    m = n - j - 1                                       # the last frame's distance from k
+    ss = m * (m + 1) * (2 * m + 1) / 6.0                # sum of (j - k)^2 for j >= k
+    num = sja - j * sa
+    llr = np.where(ss > 0, num**2 / np.where(ss > 0, ss, 1.0), 0.0) * (num > 0)
+    k = int(np.argmax(llr))
+    return k, float(llr[k])
+
+
 def _norm(v: np.ndarray) -> float:
     """np.linalg.norm of a vector, as it computes it (sqrt of v.dot(v)), without its wrapper."""
     return math.sqrt(float(v.dot(v)))
@@ -578,7 +599,10 @@ class SensorValidation:
                       message=f"{best}: biased (isolated; the next best, {second}, leaves {margin:.0f} more unexplained)")
             self._isolated_bias[best] = self.status[best].bias
             self._followed.pop(best, None)
-            self.rewind = frames[k0][3]   # what the estimator learned since the fault began was the fault
+            # what the estimator learned since the fault began was the fault: undone from its onset, or from
+            # where a ramp would have begun if that is earlier (a drift's start, which no step test finds:
+            # going back further than a step's onset undoes nothing the fault did not teach)
+            self.rewind = frames[min(k0, _ramp_onset(along)[0])][3]
             self._clear_history()
             return
         self._suspected = True
