@@ -35,6 +35,7 @@ RECORDER = {
     "T44": ("T44_DEGC", lambda v: v - 273.15), "T45": ("MGT_DEGC", lambda v: v - 273.15),
     "T2": ("T2_DEGC", lambda v: v - 273.15), "T3": ("T3_DEGF", lambda v: v * 1.8 - 459.67),
     "Wf": ("WF_PPH", lambda v: v * 3600.0 / 0.45359237), "Ng2": ("NG2_PCT", lambda v: v),
+    "torque": ("TQ_FTLB", lambda v: v / 1.3558179483314004),
 }
 
 

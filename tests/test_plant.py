@@ -44,7 +44,8 @@ def test_same_seed_same_output_and_noise_can_be_switched_off():
     quiet, p = run(7, enabled=False)
     s = p.frame.state
     assert quiet[-1] == {"H": s.H, "Vx": s.Vx, "Ng": s.Ng, "Np": s.Np, "p3": s.p3, "p44": s.p44,
-                         "T44": s.T44, "T45": s.T45, "T2": s.T2, "T3": s.T3, "Wf": s.Wf, "Ng2": s.Ng}
+                         "T44": s.T44, "T45": s.T45, "T2": s.T2, "T3": s.T3, "Wf": s.Wf, "Ng2": s.Ng,
+                         "torque": s.torque}
     assert set(quiet[-1]) == set(CHANNELS)
 
 

@@ -30,7 +30,7 @@ TO_RECORDER = {"H": lambda v: v / 0.3048, "Vx": lambda v: v / 0.514444444444444,
                "Np": lambda v: v, "p3": lambda v: v / 6894.757293168, "p44": lambda v: v / 1000.0,
                "T44": lambda v: v - 273.15, "T45": lambda v: v - 273.15, "T2": lambda v: v - 273.15,
                "T3": lambda v: (v - 273.15) * 9.0 / 5.0 + 32.0, "Wf": lambda v: v * 3600.0 / 0.45359237,
-               "Ng2": lambda v: v}
+               "Ng2": lambda v: v, "torque": lambda v: v / 1.3558179483314004}
 
 
 @pytest.fixture(scope="module")

@@ -59,17 +59,17 @@ def test_a_frame_is_immutable_and_replace_makes_a_new_one():
 
 
 def test_an_optional_channel_left_out_of_a_frame_is_no_reading_and_no_fault():
-    """Wf and Ng2, the optional channels, may be left out of a frame (a host or a recorder without
+    """Wf, Ng2 and the torque, the optional channels, may be left out of a frame (a host or a recorder without
     them): they read NaN, which the physical checks let through (no estimator reads them); any other
     channel missing, or Wf infinite, is refused."""
     from turboshaft.plant import coupled_trim
     from turboshaft.signals import OPTIONAL, physical_fault
     from turboshaft.validation import check_frame
 
-    assert OPTIONAL == ("Wf", "Ng2")
+    assert OPTIONAL == ("Wf", "Ng2", "torque")
     full = Measurements.of_state(coupled_trim(300.0, 25.0)[0]).as_dict()
     m = Measurements.from_mapping({c: v for c, v in full.items() if c not in OPTIONAL})
-    assert math.isnan(m["Wf"]) and math.isnan(m["Ng2"]) and physical_fault(m.as_array()) is None
+    assert math.isnan(m["Wf"]) and math.isnan(m["Ng2"]) and math.isnan(m["torque"]) and physical_fault(m.as_array()) is None
     assert check_frame(m.as_array()) == pytest.approx(check_frame(Measurements.from_mapping(full).as_array()))
     with pytest.raises(MeasurementError, match="Wf is not finite"):
         check_frame(Measurements.from_mapping({**full, "Wf": math.inf}).as_array())
@@ -123,7 +123,7 @@ def test_noise_sds_are_noise_sd_channel_by_channel():
     from turboshaft.signals import CHANNELS, DEFAULT_NOISE, noise_levels, noise_sd, noise_sds
 
     rng = np.random.default_rng(3)
-    x = rng.uniform(0.5, 2.0, len(CHANNELS)) * np.array([300.0, 25.0, 95.0, 100.0, 1e6, 3e5, 900.0, 800.0, 290.0, 600.0, 0.04, 95.0])
+    x = rng.uniform(0.5, 2.0, len(CHANNELS)) * np.array([300.0, 25.0, 95.0, 100.0, 1e6, 3e5, 900.0, 800.0, 290.0, 600.0, 0.04, 95.0, 540.0])
     want = [noise_sd(c, v) for c, v in zip(CHANNELS, x)]
     np.testing.assert_allclose(noise_sds(CHANNELS, x), want, rtol=1e-15)
     louder = {c: 2.0 * v for c, v in DEFAULT_NOISE.items()}
@@ -137,7 +137,7 @@ def test_the_sensors_add_their_bias_and_their_noise_level_and_no_noise_where_the
     from turboshaft.sensors import SensorModel
     from turboshaft.signals import CHANNELS, DEFAULT_NOISE, Measurements, noise_sd
 
-    truth = Measurements([300.0, 25.0, 95.0, 100.0, 1.1e6, 2.4e5, 880.0, 730.0, 288.0, 640.0, 0.04, 95.0])
+    truth = Measurements([300.0, 25.0, 95.0, 100.0, 1.1e6, 2.4e5, 880.0, 730.0, 288.0, 640.0, 0.04, 95.0, 540.0])
     noise = {**DEFAULT_NOISE, "T44": 0.0, "p3": 2e-3}
     bias = {"T45": 5.0, "p44": 300.0}
     s = SensorModel(noise=noise, bias=bias, seed=9)
@@ -162,7 +162,7 @@ def test_each_frame_reads_the_streams_the_sensor_model_documents_across_its_draw
     from turboshaft.sensors import NOISE_BLOCK, SensorModel
     from turboshaft.signals import CHANNELS, LEGACY_CHANNELS, Measurements, noise_sds
 
-    truth = Measurements([300.0, 25.0, 95.0, 100.0, 1.1e6, 2.4e5, 880.0, 730.0, 288.0, 640.0, 0.04, 95.0])
+    truth = Measurements([300.0, 25.0, 95.0, 100.0, 1.1e6, 2.4e5, 880.0, 730.0, 288.0, 640.0, 0.04, 95.0, 540.0])
     n, seed = 2 * NOISE_BLOCK + 37, 11
     s = SensorModel(seed=seed)
     got = np.array([s.measure(truth).as_array() for _ in range(n)])

@@ -68,6 +68,9 @@ UNITS: dict[str, tuple[str, float, float]] = {
     # mass flow (the metered fuel)
     "kg/s": ("kg/s", 1.0, 0.0), "kg/h": ("kg/s", 1.0 / 3600.0, 0.0), "lb/s": ("kg/s", us.LBM, 0.0),
     "lb/h": ("kg/s", us.LB_PER_HR, 0.0), "pph": ("kg/s", us.LB_PER_HR, 0.0),
+    # torque
+    "N m": ("N m", 1.0, 0.0), "kN m": ("N m", 1e3, 0.0), "ft lbf": ("N m", us.FT_LBF, 0.0),
+    "in lbf": ("N m", us.FT_LBF / 12.0, 0.0),
 }
 #: the SI unit of the time column and of each channel (the contract's spelling of percent)
 QUANTITY = {"time": "s", **{c: CHANNEL_UNITS[c] for c in CHANNELS}}

@@ -99,7 +99,7 @@ PERSIST = 20
 #: the channels the model-based test compares with the onboard model: the residual channels and
 #: the metered fuel flow (seven residuals, four unknowns: a parity space of PARITY_DIM dimensions;
 #: without Wf two, in which the channels of p44-T44-T45 and of p3-T3-T2 share a direction each)
-VCH = (*CH, "Wf")
+VCH = (*CH, "torque", "Wf")
 PARITY_DIM = len(VCH) - len(ESTIMATED) - 1
 #: the parity test: window lengths [frames], the chi-square (PARITY_DIM degrees of freedom) it raises
 #: at: the value a clean window passes once in 5e8 (40 with two degrees of freedom, as before Wf)
@@ -494,7 +494,7 @@ class SensorValidation:
             W = np.linalg.inv(cov)
             self._G = np.linalg.solve(s.J.T @ W @ s.J, s.J.T @ W)
             # the Wf residual the gas path's residuals predict (their least-squares unknowns through J)
-            gas, wf = slice(0, len(CH)), len(CH)
+            gas, wf = slice(0, _WF), _WF
             W6 = np.linalg.inv(cov[gas, gas])
             self._wf_of_gas = s.J[wf] @ np.linalg.solve(s.J[gas].T @ W6 @ s.J[gas], s.J[gas].T @ W6)
             self._ps_at = (self._n, float(x[_NG]))
@@ -525,7 +525,7 @@ class SensorValidation:
             if float(np.linalg.norm(self._Linv @ (meas - ln_gas(state, VCH)))) <= LINEAR / 2:
                 self._Dv = None          # the estimator's own model explains the gas path again
         if not fuel_steady:
-            r[_WF] = float(self._wf_of_gas @ r[:len(CH)])
+            r[_WF] = float(self._wf_of_gas @ r[:_WF])
         z = self._pad(self._ps.N.T @ (self._Linv @ r))
         size = _norm(z)
         if size > Z_CLIP:            # one wild frame (a burst the checks let through) weighs as Z_CLIP

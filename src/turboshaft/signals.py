@@ -19,7 +19,13 @@ and a second Ng pickup, Ng2 [%]: an engine control reads its gas-generator speed
 dual-channel control has a speed sensor per channel), and without the second no test can tell a
 biased Ng from a deterioration — a 5-sigma bias of Ng leaves 0.006-0.08 sigma a frame in the
 parity space, while against its twin it is 3.5 sigma a frame (issue 35). No estimator reads Ng2;
-the sensor validation compares the two, and Ng2 stands in for an Ng found faulty (:data:`SECOND`).
+the sensor validation compares the two, and Ng2 stands in for an Ng found faulty (:data:`SECOND`);
+and the power turbine's output torque [N m], which the T700's control measures to share load
+between the engines (TM-100991 pdf p. 19; its load-share torque sensor's lags TL1 = TL2 = 0.010 s,
+Table C.1, far inside a frame): no estimator reads it, the sensor validation does — a fourth
+parity dimension, in which p44 and the power turbine's temperatures part (a 5-sigma p44 bias 0.6-0.7
+sigma a frame without it, 0.9-1.0 with it; :mod:`turboshaft.studies.detectability`; its 1 % of
+reading is an assumption, as the others').
 Each row says its unit, the engine-state attribute it reads (the
 paper's T44 and T45 are the power-turbine inlet and outlet), its sensor noise (standard
 deviation; pressures as a fraction of the reading — of the order of flight-test
@@ -74,6 +80,7 @@ CHANNEL_TABLE = (
     Channel("T3", "K", "T3", 1.0, False, (150.0, 1500.0), "t3"),
     Channel("Wf", "kg/s", "Wf", 0.005, True, (1e-4, 1.0), "wf", optional=True),
     Channel("Ng2", "%", "Ng", 0.02, False, (1.0, 130.0), "ng2_pct", optional=True, backs="Ng"),
+    Channel("torque", "N m", "torque", 0.01, True, (1.0, 5000.0), "torque", optional=True),
 )
 CHANNELS = tuple(c.name for c in CHANNEL_TABLE)
 #: the paper's eight inputs (its PS choice, section 3.2): what the paper's estimators are trained on

@@ -65,13 +65,13 @@ def test_health_ramps_drift_the_plant_and_hold_outside_changes():
     assert frames[-1].state.health["D_gas"] == -0.01 and frames[-1].state.health["D_com"] == pytest.approx(-0.02)
 
 
-def test_an_eight_channel_model_reads_twelve_channel_frames():
+def test_an_eight_channel_model_reads_thirteen_channel_frames():
     """The paper's estimator reads its eight channels by name from a frame of all of them; T2, T3,
-    Wf and Ng2, which it was never trained on, change nothing of its estimate."""
+    Wf, Ng2 and the torque, which it was never trained on, change nothing of its estimate."""
     from turboshaft.estimation.registry import create
 
     est = create("mrr-level")
-    assert list(est.model.input_names_) == list(PAPER_INPUTS) and len(CHANNELS) == 12 and CHANNELS[:8] == PAPER_INPUTS
+    assert list(est.model.input_names_) == list(PAPER_INPUTS) and len(CHANNELS) == 13 and CHANNELS[:8] == PAPER_INPUTS
     from turboshaft.plant import coupled_trim
 
     s, _ = coupled_trim(300.0, 25.0)

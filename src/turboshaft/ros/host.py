@@ -1,6 +1,6 @@
 """Host node ``engine_plant``: the "real" helicopter and engine, stepped in 50 ms frames.
 
-Publishes ``/clock`` (simulated time), ``/engine/measurements`` (the twelve sensors) and
+Publishes ``/clock`` (simulated time), ``/engine/measurements`` (the thirteen sensors) and
 ``/engine/state`` (the truth). Parameters: ``scenario`` (built-in name or TOML file), ``rtf``
 (real-time factor; 1 = wall-clock pace, 0 = lockstep: the next frame waits for the slave's
 estimate of the last one), ``seed`` (sensor noise), ``noise`` (bool), ``wait_subscribers``

@@ -1,4 +1,4 @@
-"""The fault suite (issue 35): every gas-path channel, T2, the metered fuel flow, Ng, its second pickup Ng2 and Np with
+"""The fault suite (issue 35): every gas-path channel, T2, the torque, the metered fuel flow, Ng, its second pickup Ng2 and Np with
 every kind of fault and magnitude, on three flights, with sensor-noise seeds; component faults (a deterioration step at the
 same moment) and the same flights without a fault beside them; and the no-fault flight suite for
 false alarms. Each run is judged by :mod:`turboshaft.evaluation.faults`.
@@ -25,8 +25,9 @@ from turboshaft.studies.cases import custom_scenario, evaluate, simulate
 ONSET, DURATION = 40.0, 120.0
 #: the engine's deterioration from 5 s in every fault flight (within the trained range)
 HEALTH = {"D_com": -0.015, "D_gas": -0.02, "D_pow": 0.015}
-#: the channels faulted: the gas path, the inlet's temperature, the metered fuel and the spool speeds (Ng's two pickups)
-CHANNELS = ("p3", "p44", "T44", "T45", "T3", "T2", "Wf", "Ng", "Ng2", "Np")
+#: the channels faulted: the gas path, the inlet's temperature, the torque, the metered fuel and the spool speeds (Ng's
+#: two pickups)
+CHANNELS = ("p3", "p44", "T44", "T45", "T3", "T2", "torque", "Wf", "Ng", "Ng2", "Np")
 #: the biases, in standard deviations of the channel's noise
 SIGMAS = (-10.0, -5.0, -3.0, 3.0, 5.0, 10.0)
 #: a drift's rate: 10 sigma in 120 s [sigma/s]
