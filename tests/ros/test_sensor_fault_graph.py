@@ -69,6 +69,41 @@ def test_a_biased_thermocouple_is_found_and_reported_per_sensor(tmp_path, ros_do
 
 
 @pytest.mark.slow
+def test_a_biased_ng_pickup_is_told_from_its_twin_through_the_graph(tmp_path, ros_domain_id):
+    """Ng 5 sigma high from 25 s: the host publishes both pickups (``ng_pct``, ``ng2_pct``), the
+    slave names Ng (not Ng2, not deterioration) within 2 s and reads Ng2 in its place: its onboard
+    model's Ng in /adaptive/output stays within Ng2's noise of the host's true Ng."""
+    scenario = tmp_path / "ng.toml"
+    scenario.write_text(LEVEL.format(duration=32.0) + """[[events]]
+t = 25.0
+sensor = { channel = "Ng", kind = "bias", sigma = 5.0 }
+""")
+    bag = tmp_path / "ng.mcap"
+    out = launch(str(scenario), str(bag), 0.0, domain_id=ros_domain_id, log_dir=str(tmp_path), log=lambda *a: None,
+                 timeout=300)
+    assert out["status"] == "ok", out["reason"]
+    found = out["results"]["sensor_faults_found"]
+    assert len(found) == 1 and found[0].startswith("Ng ERROR bias"), found
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([bag]) as reader:
+        conns = {c.topic: c for c in reader.connections}
+
+        def read(topic):
+            return [(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, m)
+                    for conn, _t, raw in reader.messages(connections=[conns[topic]])
+                    for m in [reader.deserialize(raw, conn.msgtype)]]
+
+        meas, state, output = read("/engine/measurements"), read("/engine/state"), read("/adaptive/output")
+    assert all(abs(m.ng2_pct - m.ng_pct) < 0.2 for _, m in meas)                  # both pickups in every frame
+    named = [t for t, m in output if any(f.startswith("Ng ERROR") for f in m.sensor_faults)]
+    assert named and 25.0 <= named[0] <= 27.0, named[:1]
+    true_ng = {round(t, 2): m.ng_pct for t, m in state}
+    late = [m.ng_pct - true_ng[round(t, 2)] for t, m in output if t > named[0] + 0.5 and round(t, 2) in true_ng]
+    assert late and abs(sum(late) / len(late)) < 0.02, late[:5]       # the bias, 0.1 %, not read
+
+
+@pytest.mark.slow
 def test_a_fault_set_at_run_time_by_the_hosts_parameter_is_found_by_the_slave(tmp_path, ros_domain_id):
     """As a ROS user would (``ros2 param set /engine_plant fault.T44.bias 10.0`` while host and slave
     run): the slave names the channel in its output and on /diagnostics, and clears it when the
