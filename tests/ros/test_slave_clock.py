@@ -53,3 +53,21 @@ def test_a_slow_frame_is_not_stale_input_but_silence_is(slave_node, monkeypatch)
     node._last_check = time.monotonic() - 0.1
     node._check_stale()
     assert node.status[1].startswith("stale input"), node.status
+
+
+@pytest.mark.parametrize("validate", [True, False])
+def test_the_validate_sensors_parameter_sets_the_slaves_validation(ros_domain_id, validate):
+    """``validate_sensors:=false``: the slave's adaptive model has no sensor validation (every
+    reading believed); the default has it."""
+    import rclpy
+
+    from turboshaft.ros.slave import AdaptiveModelNode
+
+    args = ["--ros-args", "-p", "method:=mrr-level"] + ([] if validate else ["-p", "validate_sensors:=false"])
+    rclpy.init(args=args, domain_id=ros_domain_id)
+    node = AdaptiveModelNode()
+    try:
+        assert (node.model.sensors is not None) is validate
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

@@ -59,6 +59,9 @@ class AdaptiveModelNode(Node):
         self.declare_parameter("onboard", "", ParameterDescriptor(
             description=f"how the onboard model is solved: {', '.join(ONBOARD)}; '' = the method's default",
             read_only=True))
+        self.declare_parameter("validate_sensors", True, ParameterDescriptor(
+            description="the sensor validation in front of the estimator (false: every reading believed, as "
+            "before it; docs/guide/sensor-faults.md)", read_only=True))
         self.declare_parameter("wait_subscribers", 0, ParameterDescriptor(
             description="subscribe to the measurements only once /adaptive/health has this many subscribers "
             "(up to 10 s)", read_only=True, integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
@@ -67,7 +70,8 @@ class AdaptiveModelNode(Node):
         spec = self.get_parameter("filter").value or None
         onboard = self.get_parameter("onboard").value or None
         estimator = registry.create(self.method, path)     # an EstimatorError says which command makes a file
-        self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec, onboard=onboard)
+        self.model = AdaptiveModel(estimator, method=self.method, estimate_filter=spec, onboard=onboard,
+                                   validate_sensors=bool(self.get_parameter("validate_sensors").value))
         try:
             warm = f"compiled kernels loaded in {self.model.warm_up():.2f} s"   # now, not at the first frame
         except TurboshaftError as exc:     # (a model that cannot take the warm-up frame: at the first one then)
