@@ -15,17 +15,10 @@ control knows (its HMU meters it; NASA's ProDiMES counts Wf among an engine's ga
 no estimator reads it, the sensor validation does — beside the gas path it gives the parity space
 a third dimension and parts sensors that share a direction without it (issue 35,
 :mod:`turboshaft.studies.detectability`; its 0.5 % of reading is an assumption, as the others');
-and a second Ng pickup, Ng2 [%]: an engine control reads its gas-generator speed twice (a
-dual-channel control has a speed sensor per channel), and without the second no test can tell a
-biased Ng from a deterioration — a 5-sigma bias of Ng leaves 0.006-0.08 sigma a frame in the
-parity space, while against its twin it is 3.5 sigma a frame (issue 35). No estimator reads Ng2;
-the sensor validation compares the two, and Ng2 stands in for an Ng found faulty (:data:`SECOND`);
-and the power turbine's output torque [N m], which the T700's control measures to share load
-between the engines (TM-100991 pdf p. 19; its load-share torque sensor's lags TL1 = TL2 = 0.010 s,
-Table C.1, far inside a frame): no estimator reads it, the sensor validation does — a fourth
-parity dimension, in which p44 and the power turbine's temperatures part (a 5-sigma p44 bias 0.6-0.7
-sigma a frame without it, 0.9-1.0 with it; :mod:`turboshaft.studies.detectability`; its 1 % of
-reading is an assumption, as the others').
+a second Ng pickup, Ng2 [%] (a dual-channel control reads its speed twice; without it no test tells a
+biased Ng from a deterioration: :mod:`turboshaft.sensor_pairs`); and the power turbine's torque [N m]
+(the T700's load-share torque sensor, TM-100991 pdf p. 19, lags 0.010 s; 1 % of reading assumed): no
+estimator reads these three, the sensor validation does (``docs/design/sensor-validation.md``).
 Each row says its unit, the engine-state attribute it reads (the
 paper's T44 and T45 are the power-turbine inlet and outlet), its sensor noise (standard
 deviation; pressures as a fraction of the reading — of the order of flight-test
