@@ -8,7 +8,10 @@ onboard model is solved (:meth:`SensorValidation.observe`):
   repeats exactly (``stuck``, :data:`STUCK_FRAMES` frames: a live sensor always has noise);
   a scatter of its second differences far above its noise (``noise``, :data:`NOISE_RATIO`);
   single frames far off the line through the frames before (``spikes``, :data:`SPIKE_Z`).
-- **the gas path and the metered fuel against the onboard model** (``bias``, ``drift``): the
+- **a channel's two sensors against each other** (Ng and its second pickup Ng2: a bias of Ng lies in
+  the health's span, and only its twin finds it; which of the two moved, the gas path says:
+  :mod:`turboshaft.sensor_pairs`); an Ng found faulty reads Ng2 in its place (:attr:`standing_in`).
+- **the gas path, the torque and the metered fuel against the onboard model** (``bias``, ``drift``): the
   parity residual of the residuals r = ln(measured) - ln(model) of :data:`VCH`
   (:class:`turboshaft.estimation.parity.ParitySpace`), what no health and no day explains, in
   quasi-steady frames only (the fuel's only where it is steady: :data:`FUEL_WINDOW`). Clean
@@ -39,7 +42,7 @@ and since when) goes out with each result.
 What the channels allow, what was tried and what each kind of fault measured:
 ``docs/design/sensor-validation.md``.
 
-Why one file of some 560 lines: the self-tests, the model-based test and the accommodation share
+Why one file of some 850 lines: the self-tests, the model-based test and the accommodation share
 each channel's status and the frame's history; apart, each would reach into the others' state.
 """
 
@@ -96,9 +99,10 @@ SPIKE_RUN = 3
 Z_CLIP = 5.0
 #: a change is isolated only once it has lasted PERSIST frames and the last half of them still show it
 PERSIST = 20
-#: the channels the model-based test compares with the onboard model: the residual channels and
-#: the metered fuel flow (seven residuals, four unknowns: a parity space of PARITY_DIM dimensions;
-#: without Wf two, in which the channels of p44-T44-T45 and of p3-T3-T2 share a direction each)
+#: the channels the model-based test compares with the onboard model: the residual channels, the
+#: torque and the metered fuel flow (eight residuals, four unknowns: a parity space of PARITY_DIM
+#: dimensions; without Wf and the torque two, in which the channels of p44-T44-T45 and of p3-T3-T2
+#: share a direction each; the torque parts p44 from T44 and T45)
 VCH = (*CH, "torque", "Wf")
 PARITY_DIM = len(VCH) - len(ESTIMATED) - 1
 #: the parity test: window lengths [frames], the chi-square (PARITY_DIM degrees of freedom) it raises
@@ -270,7 +274,7 @@ class SensorValidation:
 
     def _pair_sd(self, a: str, b: str) -> float:
         """The noise of a pair's difference [unit] (sensors of absolute noise: a speed's)."""
-        if a in BY_NAME and (BY_NAME[a].relative or BY_NAME[b].relative):
+        if BY_NAME[a].relative or BY_NAME[b].relative:
             raise ValueError(f"{a} and {b}: a pair of sensors is compared at absolute noise (theirs is relative)")
         return math.hypot(noise_sd(a, 1.0, self.noise), noise_sd(b, 1.0, self.noise))
 
