@@ -48,30 +48,38 @@ class SensorPair:
         self.reset()
 
     def reset(self) -> None:
-        self._d = np.zeros(self.history)      # the differences, a ring (slot n % history)
-        self._frame = np.full(self.history, -1, dtype=np.int64)
+        # plain lists and floats: a frame's push is a few additions (numpy's scalar indexing cost
+        # 6 us a frame here, more than the rest of the pair's test)
+        self._d = [0.0] * self.history        # the differences, a ring (slot n % history)
+        self._frame = [-1] * self.history
         self._n = 0                           # differences pushed
-        self._sums = dict.fromkeys(PAIR_WINDOWS, 0.0)
+        self._sums = [0.0] * len(PAIR_WINDOWS)
+        self._scale = [1.0 / (w * self.sd ** 2) for w in PAIR_WINDOWS]
 
     def push(self, d: float, frame: int) -> float:
         """One frame's difference ``d`` [unit] (``frame`` its number); returns the largest
         window's chi-square, w mean^2 / sd^2 (0 until a window is full)."""
-        k = self._n % self.history
-        for w in PAIR_WINDOWS:
-            if self._n >= w:
-                self._sums[w] -= self._d[(self._n - w) % self.history]
-            self._sums[w] += d
-        self._d[k], self._frame[k] = d, frame
-        self._n += 1
-        return self.statistic()
+        n, h, ring, sums = self._n, self.history, self._d, self._sums
+        stat = 0.0
+        for i, w in enumerate(PAIR_WINDOWS):
+            s = sums[i]
+            if n >= w:
+                s -= ring[(n - w) % h]
+            s += d
+            sums[i] = s
+            if n + 1 >= w and s * s * self._scale[i] > stat:
+                stat = s * s * self._scale[i]
+        ring[n % h], self._frame[n % h] = d, frame
+        self._n = n + 1
+        return stat
 
     def statistic(self) -> float:
-        return max((self._sums[w] ** 2 / w / self.sd ** 2 for w in PAIR_WINDOWS if self._n >= w), default=0.0)
+        return max((s * s * c for s, c, w in zip(self._sums, self._scale, PAIR_WINDOWS) if self._n >= w), default=0.0)
 
     def _ordered(self) -> tuple[np.ndarray, np.ndarray]:
         n = min(self._n, self.history)
         idx = (self._n - n + np.arange(n)) % self.history
-        return self._d[idx], self._frame[idx]
+        return np.asarray(self._d)[idx], np.asarray(self._frame)[idx]
 
     def onset(self) -> int:
         """The frame the change began: where the cumulative difference, signed as the last short
