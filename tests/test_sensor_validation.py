@@ -177,17 +177,23 @@ def test_a_bias_that_goes_away_leaves_the_channel_ok_and_the_health_right():
 
 
 @pytest.mark.slow
-def test_a_sensor_wrong_from_the_first_frame_is_suspected_not_blamed_on_another():
+@pytest.mark.parametrize("fault, suspects", [
+    (SensorFault("T44", "bias", value=10.0), {"T44"}),
+    # Ng's pickups apart from the first frame: which moved, no past can say (a bias of Ng lies in
+    # the health's span), so both are suspected, whichever it was
+    (SensorFault("Ng2", "bias", sigma=5.0), {"Ng", "Ng2"}),
+])
+def test_a_sensor_wrong_from_the_first_frame_is_suspected_not_blamed_on_another(fault, suspects):
     """No clean past to tell it from (the estimator learned the start with it): the fault is flagged
     and the estimates held, and no other channel is isolated (a T44 bias from the start was once
     isolated as p44)."""
     sc = Scenario(name="level", duration=20.0, altitude=300.0, speed=25.0, health_events=[(2.0, dict(TRUTH))],
-                  sensor_events=[(0.0, SensorFault("T44", "bias", value=10.0))])
+                  sensor_events=[(0.0, fault)])
     plant = Plant(sc, SensorModel(seed=0))
     am = AdaptiveModel(method="mrr")
     results = [am.update(f.measurements) for f in [plant.frame, *plant.run()]]
     assert not any(st.level == ERROR for r in results for st in r.sensors.values())
-    assert results[-1].held and results[-1].sensors["T44"].level == WARN
+    assert results[-1].held and suspects <= {c for c, st in results[-1].sensors.items() if st.level == WARN}
 
 
 @pytest.mark.slow
