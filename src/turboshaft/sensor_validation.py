@@ -754,6 +754,17 @@ class SensorValidation:
             pair.reset()
             partner = b if c == a else a
             self._set(partner, OK)
+            # a noisier sensor parts from its twin too: its scatter since the onset says which kind
+            # (the fault suite's Ng2 noise x5 was named a bias in 6 of 9 runs)
+            ratio = float(self._scatters(min(NOISE_FRAMES, max(WINDOW // 2, self._n - n0 + 1)))[_IDX[c]])
+            if ratio > NOISE_RATIO:
+                self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise (isolated against "
+                          f"{partner})")
+                if c == a:
+                    self._noisy_since(n0)
+                    self._clear_history()
+                    return
+                continue
             self._set(c, ERROR, "bias", bias=moved if c == a else -moved,
                       message=f"{c}: biased (isolated against {partner}: the gas path "
                       + ("moved with it" if c == a else "did not move with it")
