@@ -13,7 +13,7 @@ from turboshaft.plant import Plant
 from turboshaft.sensor_faults import SensorFault
 from turboshaft.sensor_validation import ERROR, OK, WARN
 from turboshaft.sensors import SensorModel
-from turboshaft.signals import ESTIMATED
+from turboshaft.signals import CHANNELS, ESTIMATED
 
 ONSET = 25.0          # after the deterioration at 2 s has settled
 TRUTH = {"D_com": -0.015, "D_gas": -0.02, "D_pow": 0.015}
@@ -109,17 +109,20 @@ def test_a_biased_ng_is_read_through_its_second_pickup_and_nothing_is_held():
     assert np.abs(est - np.array([TRUTH[k] for k in ESTIMATED])).max() < 1e-3, est
 
 
-def test_a_recording_without_the_second_pickup_says_so_and_estimates_as_with_it(clean):
-    """Ng2 missing from every frame (a recorder with one Ng pickup): Ng2 is ERROR dropout, no frame
-    is refused nor held, and every estimate is the one the same flight gives with Ng2 (no
-    estimator reads it)."""
+@pytest.mark.parametrize("missing", [("Ng2",), ("torque",), ("Wf", "Ng2", "torque")])
+def test_a_recording_without_the_validations_own_channels_says_so_and_estimates_as_with_them(clean, missing):
+    """Ng2, the torque or every channel only the validation reads missing from every frame (a
+    recorder with one Ng pickup, no torque, no fuel): each is ERROR dropout, no frame is refused
+    nor held, and every estimate is the one the same flight gives with them (no estimator reads
+    them; the drift line, held while a sensor an estimator reads is left out, is not held)."""
     sc = Scenario(name="level", duration=36.0, altitude=300.0, speed=25.0, health_events=[(2.0, dict(TRUTH))])
     plant = Plant(sc, SensorModel(seed=1))
     am = AdaptiveModel(method="mrr")
-    run = [(f.t, am.update({c: v for c, v in f.measurements.items() if c != "Ng2"})) for f in [plant.frame, *plant.run()]]
-    assert all(r.sensors["Ng2"].level == ERROR and r.sensors["Ng2"].kind == "dropout" for _, r in run)
+    run = [(f.t, am.update({c: v for c, v in f.measurements.items() if c not in missing}))
+           for f in [plant.frame, *plant.run()]]
+    assert all(r.sensors[c].level == ERROR and r.sensors[c].kind == "dropout" for _, r in run for c in missing)
     assert not any(r.held for _, r in run)
-    assert [c for c, st in run[-1][1].sensors.items() if st.level] == ["Ng2"]
+    assert [c for c, st in run[-1][1].sensors.items() if st.level] == [c for c in CHANNELS if c in missing]
     np.testing.assert_array_equal([[r.health[k] for k in ESTIMATED] for _, r in run],
                                   [[r.health[k] for k in ESTIMATED] for _, r in clean])
 
@@ -232,3 +235,20 @@ def test_a_ramps_onset_is_the_brute_force_least_squares_change_point():
         b = rng.normal(size=700)
         b[start:] += 0.01 * np.arange(700 - start)
         assert abs(_ramp_onset(b)[0] - start) <= 0.05 * (700 - start)
+
+
+def test_a_drift_is_followed_alike_without_the_channels_no_estimator_reads():
+    """slow_drift (a deterioration drifting, the estimate's drift line following it) from frames
+    without Wf and the torque: every estimate is the one the full frames give. Before, a left-out
+    channel held the drift line whoever read it: up to 1.2e-3 of health apart, E1 of the last 10 s
+    7.6 % against 6.3 %."""
+    from turboshaft.control.scenario import get
+    from turboshaft.studies.cases import simulate
+
+    run = simulate(get("slow_drift"), 0)
+    got = {}
+    for missing in ((), ("Wf", "torque")):
+        am = AdaptiveModel(method="mrr")
+        results = [am.update({c: v for c, v in m.items() if c not in missing}) for m in run.measurements]
+        got[missing] = [[r.health[k] for k in ESTIMATED] for r in results]
+    np.testing.assert_array_equal(got[()], got[("Wf", "torque")])

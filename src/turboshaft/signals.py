@@ -15,10 +15,9 @@ control knows (its HMU meters it; NASA's ProDiMES counts Wf among an engine's ga
 no estimator reads it, the sensor validation does — beside the gas path it gives the parity space
 a third dimension and parts sensors that share a direction without it (issue 35,
 :mod:`turboshaft.studies.detectability`; its 0.5 % of reading is an assumption, as the others');
-a second Ng pickup, Ng2 [%] (a dual-channel control reads its speed twice; without it no test tells a
-biased Ng from a deterioration: :mod:`turboshaft.sensor_pairs`); and the power turbine's torque [N m]
-(the T700's load-share torque sensor, TM-100991 pdf p. 19, lags 0.010 s; 1 % of reading assumed): no
-estimator reads these three, the sensor validation does (``docs/design/sensor-validation.md``).
+a second Ng pickup, Ng2 [%] (without it no test tells a biased Ng from a deterioration:
+:mod:`turboshaft.sensor_pairs`); and the power turbine's torque [N m] (the T700's load-share torque
+sensor, TM-100991 pdf p. 19; 1 % of reading assumed): the three :data:`VALIDATION_ONLY`.
 Each row says its unit, the engine-state attribute it reads (the
 paper's T44 and T45 are the power-turbine inlet and outlet), its sensor noise (standard
 deviation; pressures as a fraction of the reading — of the order of flight-test
@@ -58,6 +57,7 @@ class Channel:
     msg_field: str                       # field of EngineMeasurements
     optional: bool = False               # a recording may lack it: read as no reading (the validation says so)
     backs: str = ""                      # a second sensor of this channel's quantity (read by the validation only)
+    validation_only: bool = False        # read by the sensor validation alone, by no estimator
 
 
 CHANNEL_TABLE = (
@@ -71,15 +71,14 @@ CHANNEL_TABLE = (
     Channel("T45", "K", "T45", 1.0, False, (150.0, 2000.0), "t45"),
     Channel("T2", "K", "T2", 1.0, False, (150.0, 400.0), "t2"),
     Channel("T3", "K", "T3", 1.0, False, (150.0, 1500.0), "t3"),
-    Channel("Wf", "kg/s", "Wf", 0.005, True, (1e-4, 1.0), "wf", optional=True),
-    Channel("Ng2", "%", "Ng", 0.02, False, (1.0, 130.0), "ng2_pct", optional=True, backs="Ng"),
-    Channel("torque", "N m", "torque", 0.01, True, (1.0, 5000.0), "torque", optional=True),
+    Channel("Wf", "kg/s", "Wf", 0.005, True, (1e-4, 1.0), "wf", optional=True, validation_only=True),
+    Channel("Ng2", "%", "Ng", 0.02, False, (1.0, 130.0), "ng2_pct", optional=True, backs="Ng", validation_only=True),
+    Channel("torque", "N m", "torque", 0.01, True, (1.0, 5000.0), "torque", optional=True, validation_only=True),
 )
 CHANNELS = tuple(c.name for c in CHANNEL_TABLE)
 #: the paper's eight inputs (its PS choice, section 3.2): what the paper's estimators are trained on
 PAPER_INPUTS = ("H", "Vx", "Ng", "Np", "p3", "p44", "T44", "T45")
-#: how many channels a frame had before T2 was added: the sensor model draws their noise from the
-#: seed's stream as it always did, so that runs recorded before reproduce (see sensors.py)
+#: channels a frame had before T2: their noise from the seed's stream as ever (sensors.py)
 LEGACY_CHANNELS = len(PAPER_INPUTS)
 BY_NAME = {c.name: c for c in CHANNEL_TABLE}
 UNITS = {c.name: c.unit for c in CHANNEL_TABLE}
@@ -92,6 +91,7 @@ OPTIONAL = tuple(c.name for c in CHANNEL_TABLE if c.optional)
 #: each channel with a second sensor of its quantity: the channel -> its second (the validation
 #: compares the two; no estimator reads the second, which stands in when the first is found faulty)
 SECOND = {c.backs: c.name for c in CHANNEL_TABLE if c.backs}
+VALIDATION_ONLY = frozenset(c.name for c in CHANNEL_TABLE if c.validation_only)  # one left out: no estimate moves
 #: the gas-path measurements of the paper's eight (the flight condition and the spool speeds are the rest)
 GAS_CHANNELS = ("p3", "p44", "T44", "T45")
 #: the gas-path channels a model-based estimator compares with its onboard model (the tracking

@@ -41,7 +41,7 @@ import numpy as np
 from turboshaft.engine.health import Health
 from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.quasi_steady import QuasiSteady
-from turboshaft.signals import CHANNELS, ESTIMATED, ESTIMATED_OF, HEALTH_CLIP, noise_sd
+from turboshaft.signals import CHANNELS, ESTIMATED, ESTIMATED_OF, HEALTH_CLIP, VALIDATION_ONLY, noise_sd
 
 #: the filter on the ISA deviation the inlet's T2 reads: the mean since the day last moved, up to
 #: 60 s (1 K of sensor noise a frame becomes 0.03 K; a 2 s low-pass left 0.16 K, 0.2 % of HPP),
@@ -236,7 +236,9 @@ class TrackingEstimation:
         D + S (day_best - day_frame), and the filter carries day_best beside it."""
         y, S, dt = self._read
         steady = self.quasi_steady.guard(self.filter, x[_NG], x[_NP])
-        self.filter.hold_trend(bool(self.estimator.left_out))      # a sensor left out: no drift line
+        # a sensor an estimator reads left out: no drift line (one only the validation reads, Wf or the
+        # torque missing from a recording, changes no estimate, and holds nothing)
+        self.filter.hold_trend(bool(self.estimator.left_out - VALIDATION_ONLY))
         if not steady:
             self._learned.clear()       # the guard put the filter back itself
             if self.tracks_day:
