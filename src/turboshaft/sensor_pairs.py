@@ -73,9 +73,6 @@ class SensorPair:
         self._n = n + 1
         return stat
 
-    def statistic(self) -> float:
-        return max((s * s * c for s, c, w in zip(self._sums, self._scale, PAIR_WINDOWS) if self._n >= w), default=0.0)
-
     def _ordered(self) -> tuple[np.ndarray, np.ndarray]:
         n = min(self._n, self.history)
         idx = (self._n - n + np.arange(n)) % self.history

@@ -201,6 +201,22 @@ def _ramp_onset(a: np.ndarray) -> tuple[int, float]:
     return k, float(llr[k])
 
 
+def _at_health(pre: list, D_ref: np.ndarray) -> list:
+    """The frames before a change at the health ``D_ref`` held then, within PRE_HEALTH (an earlier
+    deterioration, still being learned, is another engine: referred through J it would read as a
+    change of its own); the last WINDOW of them if none is."""
+    return [f for f in pre if float(np.max(np.abs(f[2][:3] - D_ref[:3]))) <= PRE_HEALTH] or pre[-WINDOW:]
+
+
+def _decisive(fit: float, margin: float, total: float) -> bool:
+    """Whether an answer leaving ``fit`` of a change unexplained (chi-square), the next ``margin``
+    more, of ``total`` in all, is taken: ISOLATE_FIT and ISOLATE_MARGIN, or for a change seen over
+    many frames FIT_SHARE of it with MARGIN_RATIO times the fit to the next (the constants' comment)."""
+    if fit < ISOLATE_FIT and margin > ISOLATE_MARGIN:
+        return True
+    return fit <= FIT_SHARE * total and margin > max(ISOLATE_MARGIN, MARGIN_RATIO * fit)
+
+
 def _norm(v: np.ndarray) -> float:
     """np.linalg.norm of a vector, as it computes it (sqrt of v.dot(v)), without its wrapper."""
     return math.sqrt(float(v.dot(v)))
@@ -623,9 +639,11 @@ class SensorValidation:
     def _explains(trial) -> bool:
         """Whether the trial's best hypothesis explains the change, every other far behind."""
         _, scores, fit, margin, _, _ = trial
-        if fit < ISOLATE_FIT and margin > ISOLATE_MARGIN:
-            return True
-        return fit <= FIT_SHARE * scores["none"][0] and margin > max(ISOLATE_MARGIN, MARGIN_RATIO * fit)
+        return _decisive(fit, margin, scores["none"][0])
+
+    def _referred(self, frames: list, D_ref: np.ndarray) -> np.ndarray:
+        """The whitened residuals of ``frames`` referred to the unknowns ``D_ref`` through J, one row each."""
+        return np.array([np.linalg.solve(self._ps.L, f[0] + self._J @ (f[2] - D_ref)) for f in frames])
 
     def _lasting(self, frames: list, trial) -> bool:
         """Whether the winner's change has lasted PERSIST frames and is there in the last half of
@@ -645,14 +663,8 @@ class SensorValidation:
         post, pre = frames[k0:], frames[max(0, k0 - LONG_WINDOW):k0]
         ps = self._ps
         D_ref = np.mean([f[2] for f in pre[-WINDOW:]], axis=0) if self._ref is None else self._ref
-        # the frames before the change at the health it held (an earlier deterioration, still being
-        # learned then, is another engine: referred through J it would read as a change of its own)
-        pre = [f for f in pre if float(np.max(np.abs(f[2][:3] - D_ref[:3]))) <= PRE_HEALTH] or pre[-WINDOW:]
-
-        def referred(f):
-            return np.linalg.solve(ps.L, f[0] + self._J @ (f[2] - D_ref))
-
-        d = np.mean([referred(f) for f in post], axis=0) - np.mean([referred(f) for f in pre], axis=0)
+        pre = _at_health(pre, D_ref)
+        d = self._referred(post, D_ref).mean(axis=0) - self._referred(pre, D_ref).mean(axis=0)
         scale = 1.0 / len(post) + 1.0 / len(pre)
         total = float(d @ d) / scale
         scores = {"none": (total, 0.0)}
@@ -738,17 +750,13 @@ class SensorValidation:
             if len(post) < PERSIST or len(pre) < PERSIST:
                 continue
             D_ref = np.mean([f[2] for f in pre[-WINDOW:]], axis=0)
-            pre = [f for f in pre if float(np.max(np.abs(f[2][:3] - D_ref[:3]))) <= PRE_HEALTH] or pre[-WINDOW:]
-
-            def referred(fs):
-                return np.array([self._Linv @ (f[0] + self._J @ (f[2] - D_ref)) for f in fs])
-
-            first, second, moved = which_moved(referred(post), referred(pre), np.array([f[4][k] for f in post]),
-                                               np.array([f[4][k] for f in pre]), self._Linv @ self._ps.column(a))
+            pre = _at_health(pre, D_ref)
+            first, second, moved = which_moved(self._referred(post, D_ref), self._referred(pre, D_ref),
+                                               np.array([f[4][k] for f in post]), np.array([f[4][k] for f in pre]),
+                                               np.linalg.solve(self._ps.L, self._ps.column(a)))
             fit, other, c = (first, second, a) if first < second else (second, first, b)
             margin = other - fit
-            if not ((fit < ISOLATE_FIT and margin > ISOLATE_MARGIN)
-                    or (fit <= FIT_SHARE * other and margin > max(ISOLATE_MARGIN, MARGIN_RATIO * fit))):
+            if not _decisive(fit, margin, other):
                 continue
             del self._pair_onset[a]
             pair.reset()
