@@ -252,3 +252,37 @@ def test_a_drift_is_followed_alike_without_the_channels_no_estimator_reads():
         results = [am.update({c: v for c, v in m.items() if c not in missing}) for m in run.measurements]
         got[missing] = [[r.health[k] for k in ESTIMATED] for r in results]
     np.testing.assert_array_equal(got[()], got[("Wf", "torque")])
+
+
+def test_a_noisy_channel_no_estimator_reads_is_named_and_nothing_is_unlearned(clean):
+    """The torque (read by the validation alone) five times noisier from ONSET: named noisy, and
+    the loop is not taken back to where the noise began — nothing learned read it. Before, the
+    rewind forgot 5 s of good frames (descent_cruise seed 10, a false alarm of the torque's noise
+    5 s into the descent)."""
+    run = _fly(SensorFault("torque", "noise", value=5.0))
+    assert _found(run, "torque")[1:] == (ERROR, "noise")
+    np.testing.assert_array_equal([[r.health[k] for k in ESTIMATED] for _, r in run],
+                                  [[r.health[k] for k in ESTIMATED] for _, r in clean])
+
+
+def test_a_rewind_keeps_the_measured_speeds_slope():
+    """A fault found late takes the learning stages back; the onboard model's slope of the
+    measured Ng (what the gas generator's balance takes as its acceleration) is what the engine
+    did since, and stays: a model rewound 5 s into a descent and one never rewound read the same
+    acceleration in every frame after. Before, the slope was taken 5 s back with them: the fuel
+    match clipped, HPP 29 % off and 2.7 s of frames refused (descent_cruise, seed 10)."""
+    from turboshaft.control.scenario import get
+    from turboshaft.studies.cases import simulate
+
+    run = simulate(get("descent_cruise"), 0)
+    twins = [AdaptiveModel(method="mrr") for _ in range(2)]
+    k = int(round(42.0 / run.dt))           # 2 s into the descent, Ng falling
+    accel = [[], []]
+    for i, m in enumerate(run.measurements[: k + 20]):
+        if i == k:
+            twins[1].sensors.rewind = twins[1].sensors.frame - 100
+        for j, am in enumerate(twins):
+            am.update(m)
+            accel[j].append(am.onboard_model._accel)
+    assert abs(accel[0][k + 5]) > 0.1              # the descent's: %/s
+    np.testing.assert_array_equal(accel[0], accel[1])

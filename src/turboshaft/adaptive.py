@@ -110,8 +110,12 @@ class AdaptiveModel:
         self._validation_engine = TurboshaftEngine()     # its sensitivities: apart from the onboard model's warm start
         self._stages = (self.checks, self.inlet, self.onboard_model, self.estimation) + \
             ((self.sensors,) if self.sensors else ())
-        #: the stages that learn from the readings: what a sensor fault found late taught them is undone
-        self._learners = (self.inlet, self.onboard_model, self.estimation)
+        #: the stages that learn from the readings: what a sensor fault found late taught them is undone.
+        #: Not the onboard model: what it carries (the measured Ng's slope, the heat sink's metal) is
+        #: what the engine did since, which no fault changed — a rewind of 5 s in a descent took the
+        #: slope 5 s back, the fuel match clipped, HPP 29 % off and 2.7 s of frames refused
+        #: (descent_cruise, seed 10)
+        self._learners = (self.inlet, self.estimation)
         self._learner_at = [self._stages.index(st) for st in self._learners]
         self.reset()
 
@@ -235,8 +239,8 @@ class AdaptiveModel:
 
     def _rewind(self) -> bool:
         """A sensor fault isolated now began at an earlier frame: the stages that learn (the inlet's
-        day, the onboard model's fuel match, the estimation) go back to their state before it (what
-        they learned since was the fault), and learn again from the other channels."""
+        day, the estimation) go back to their state before it (what they learned since was the
+        fault), and learn again from the other channels."""
         n0, self.sensors.rewind = self.sensors.rewind, None
         if n0 is None:
             return False

@@ -72,6 +72,7 @@ from turboshaft.signals import (
     HEALTH_CLIP,
     SECOND,
     UNITS,
+    VALIDATION_ONLY,
     noise_levels,
     noise_sd,
     noise_sds,
@@ -432,7 +433,7 @@ class SensorValidation:
                 c, ratio = CHANNELS[i], ratios[i]
                 if ratio > NOISE_RATIO and self.status[c].level == OK:
                     self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
-                    self._noisy_since(self._n - NOISE_FRAMES)       # within the window the test read
+                    self._noisy_since(c, self._n - NOISE_FRAMES)    # within the window the test read
         return spike
 
     def _confirm_spike(self, c: str) -> None:
@@ -445,19 +446,26 @@ class SensorValidation:
             ratio = self._scatters(max(WINDOW // 2, min(WINDOW, self._n - min(recent) + 2)))[i]
             if ratio > NOISE_RATIO:        # outliers everywhere: a noisier sensor, not spikes
                 self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise")
-                self._noisy_since(min(recent))                      # its first outlier
+                self._noisy_since(c, min(recent))                   # its first outlier
                 return
         if len(recent) >= 3 and self.status[c].level == OK:
             self._set(c, ERROR, "spikes", message=f"{c}: {len(recent)} readings over {SPIKE_Z:g} sigma off "
                       f"the line in {NOISE_FRAMES * self.dt:g} s (each replaced by the line)")
 
-    def _noisy_since(self, n0: int) -> None:
-        """A channel found noisy: what the estimator learned from frame ``n0`` on (where the noise
+    def _noisy_since(self, c: str, n0: int) -> None:
+        """Channel ``c`` found noisy: what the estimator learned from frame ``n0`` on (where the noise
         can have begun) read the noisy readings, and is learned again from the others
-        (:attr:`rewind`). Without it, the p44 noise x5 fault's first second, before the test
+        (:meth:`_learned_from`). Without it, the p44 noise x5 fault's first second, before the test
         fired, left 6.5 % E1 to the end of the flight (the fault suite, seed 0, every flight)."""
-        n0 = max(int(n0), self._n - HISTORY + 1, 1)
-        self.rewind = n0 if self.rewind is None else min(self.rewind, n0)
+        self._learned_from(c, max(int(n0), self._n - HISTORY + 1, 1))
+
+    def _learned_from(self, c: str, n0: int) -> None:
+        """A fault of ``c`` found to have begun at frame ``n0``: the adaptive loop's learning stages
+        go back to it (:attr:`rewind`) — unless no estimator reads ``c`` (:data:`VALIDATION_ONLY`:
+        nothing was learned from it, and a rewind would only forget good frames; a torque found
+        noisy 5 s into descent_cruise's descent rewound the loop by those 5 s, seed 10)."""
+        if c not in VALIDATION_ONLY:
+            self.rewind = n0 if self.rewind is None else min(self.rewind, n0)
 
     def _scatters(self, n: int) -> np.ndarray:
         """Each channel's scatter over its last ``n`` accepted readings in its noise's sigma (0
@@ -622,7 +630,7 @@ class SensorValidation:
             # what the estimator learned since the fault began was the fault: undone from its onset, or from
             # where a ramp would have begun if that is earlier (a drift's start, which no step test finds:
             # going back further than a step's onset undoes nothing the fault did not teach)
-            self.rewind = frames[min(k0, _ramp_onset(along)[0])][3]
+            self._learned_from(best, frames[min(k0, _ramp_onset(along)[0])][3])
             self._clear_history()
             return
         self._suspected = True
@@ -769,7 +777,7 @@ class SensorValidation:
                 self._set(c, ERROR, "noise", message=f"{c}: scatter {ratio:.1f} x its noise (isolated against "
                           f"{partner})")
                 if c == a:
-                    self._noisy_since(n0)
+                    self._noisy_since(c, n0)
                     self._clear_history()
                     return
                 continue
@@ -780,7 +788,7 @@ class SensorValidation:
             self._isolated_bias[c] = self.status[c].bias
             self._followed.pop(c, None)
             if c == a:          # the model ran on it since the onset: what the estimator learned then was the fault
-                self.rewind = n0 if self.rewind is None else min(self.rewind, n0)
+                self._learned_from(c, n0)
                 self._clear_history()
                 return
 
