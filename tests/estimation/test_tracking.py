@@ -173,3 +173,24 @@ def test_a_slow_drift_is_followed_and_not_taken_for_noise():
     assert err.max() < 1e-3 and err.mean() < 0.2e-3, (err.max(), err.mean())
     assert np.abs(est[late, 1:]).max() < 1e-3
     assert run.D_r[-1, 0] == pytest.approx(-0.02, abs=1e-4)       # the plant did drift
+
+
+def test_a_step_of_the_engine_is_not_taken_for_a_move_of_the_air():
+    """The paper's table2_1 (a standard day, the step at 5 s), sensor seed 13: the gain reads part
+    of the step as the day until the health's restart; those frames are no move of the air. The
+    day is never found moving, and the estimate is at the new engine from 1 s after the step.
+    Before, the day was found moving 0.5 s after the restart, which took the restart back and held
+    the old health to 12 s (98 % E1 to the end with the onboard heat sink)."""
+    from turboshaft.studies.cases import scenarios, simulate
+
+    run = simulate(scenarios("table2_1")[0], 13)
+    am = AdaptiveModel(method="mrr")
+    moving, est = [], []
+    for m in run.measurements:
+        health = am.update(m).health
+        est.append([health[k] for k in ESTIMATED])
+        moving.append(am.estimation._day_filter.moving)
+    t, est = np.asarray(run.t), np.asarray(est)
+    assert not any(moving)
+    after = (t > 6.0) & (t < 12.0)
+    assert np.abs(est[after] - run.D_r[after]).max() < 2e-3

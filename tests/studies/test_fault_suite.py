@@ -56,8 +56,9 @@ def test_a_noisier_thermocouple_taken_for_a_bias_does_not_pull_the_model_with_it
 def test_a_noisy_pressure_left_out_in_a_climb_leaves_the_health_right(monkeypatch):
     """p44 5x noisier in the climb, seed 1: found noisy a second after the onset; what the noisy
     frames taught is learned again (the going back), and while p44 is left out the health filter
-    follows no drift line: E1 after 0.24 % (measured). With the line followed (``hold_trend`` a
-    no-op) the line, in the direction only p44 pinned, feeds the model that feeds it: 13 %."""
+    follows no drift line: E1 after 0.25 % (measured). With the line followed (``hold_trend`` a
+    no-op) the line, in the direction only p44 pinned, feeds the model that feeds it: 1.96 % (13 %
+    while a rewind also took the measured Ng's slope back: the climb's acceleration a second stale)."""
     from turboshaft.estimation.filters import ChangeDetectingMean
 
     r = study.run_one(study.FLIGHTS["climb"], _fault("p44 noise x5"), seed=1)
@@ -65,7 +66,7 @@ def test_a_noisy_pressure_left_out_in_a_climb_leaves_the_health_right(monkeypatc
     assert r["E1_pct"] <= 1.0 and r["HPP_err_max_pct"] <= 2.0 and r["SMC_err_max_pct"] <= 3.0
     monkeypatch.setattr(ChangeDetectingMean, "hold_trend", lambda self, held: None)
     followed = study.run_one(study.FLIGHTS["climb"], _fault("p44 noise x5"), seed=1)
-    assert followed["E1_pct"] > 5.0, followed["E1_pct"]
+    assert followed["E1_pct"] > 4.0 * r["E1_pct"], (followed["E1_pct"], r["E1_pct"])
 
 
 @pytest.mark.slow

@@ -124,6 +124,15 @@ class DayFilter(FilterState):
         self.gp = self.gm = 0.0
         self._since, self._from = (0, 0), (float(self.x[0]),) * 2
 
+    def rearm(self) -> None:
+        """Forget what the change detector's sums hold (not the level): the readings they summed
+        were read against a model whose health has changed since, and a change of the engine is
+        not the air's (:meth:`turboshaft.estimation.strategy.TrackingEstimation.after`)."""
+        if self.x is None:
+            return
+        self.gp = self.gm = 0.0
+        self._since, self._from = (0, 0), (float(self.x[0]),) * 2
+
     def __call__(self, x) -> np.ndarray:
         z = float(x[0]) if type(x) is np.ndarray and x.shape == (1,) else float(np.asarray(x, float).reshape(-1)[0])
         self.frames += 1

@@ -55,6 +55,10 @@ TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
 #: how far back [s] the health filter can be taken when the day is found moving: to the change's
 #: onset by the day filter's CUSUM (at 0.1 K/s the alarm comes some 5 s after it)
 DAY_LOOK_BACK = 10.0
+#: a rate of the day [K/s] no air reaches (the suite's fronts and valleys: 0.1-0.5 K/s): a restart of
+#: the health faster than a change of the day this fast explains is the engine's (measured on the
+#: suite's and the nine points' restarts: the health steps 2.9-6.8 K/s, the day's changes 0.08-0.3)
+AIR_RATE = 1.0
 #: through a manoeuvre, where the health is held and the gas path is not read for the day, the day
 #: is read from T2 alone: the line through the hold's readings, at its last frame, against the
 #: inlet's level before the hold; taken once the two differ by HOLD_DAY_Z standard deviations
@@ -166,6 +170,7 @@ class TrackingEstimation:
         self._channels_of = (operator.attrgetter(*channels) if len(channels) > 1
                              else lambda state: (getattr(state, channels[0]),))
         self._learned = deque(maxlen=max(1, int(round(DAY_LOOK_BACK / frame_period))))
+        self.dt = float(frame_period)
         self.reset()
 
     def reset(self) -> None:
@@ -273,14 +278,25 @@ class TrackingEstimation:
         if steady:
             if self.tracks_day:                 # what a day found moving takes back
                 self._learned.append((self.filter.state(), self._day - self._moved))
+            alarms, reverts = getattr(self.filter, "alarms", 0), getattr(self.filter, "reverts", 0)
+            tracked_before = self._tracked
             if self.refers_day:
                 self._S = S
-                alarms = getattr(self.filter, "alarms", 0)
                 self.filter(np.append(y[:3] + S * (self._day - y[3]), self._day - self._moved))
                 self._dilute(alarms)
                 self._tracked = self._referred()
             else:
                 self._tracked = self.filter(y[:3])
+            if self.tracks_day and getattr(self.filter, "alarms", 0) != alarms \
+                    and getattr(self.filter, "reverts", 0) == reverts and self._not_the_days(self._tracked - tracked_before):
+                # the engine changed (a restart not undone, faster than the air): the gain's day was
+                # read against the old health since the change began — that is no move of the air
+                # (table2_1, seed 13: the step at 5 s found the day moving 0.5 s after its restart,
+                # which took the restart back and held the old health to 12 s; 98 % E1 to the end
+                # with the onboard heat sink). Not after a slow restart: a day that moves makes the
+                # health drift and restart, and the day's detection must not lose its sums for it
+                # (rearmed at every restart, inversion_descent's E1 over 15 seeds 1.34 -> 1.56 %)
+                getattr(self._day_filter, "rearm", lambda: None)()
         elif self.filter.y is not None:
             # held: time passes for the filter (a drift it follows goes on), nothing is learned
             self.filter.skip()
@@ -288,6 +304,17 @@ class TrackingEstimation:
         self._tracked = np.minimum(np.maximum(self._tracked, -HEALTH_CLIP), HEALTH_CLIP)     # np.clip, without its wrapper
         return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
                         self._sd(None if steady else y[:3] - self._tracked))
+
+    def _not_the_days(self, jump: np.ndarray) -> bool:
+        """Whether a restart's ``jump`` of the health [1] is faster than the air: the change of the
+        day that would explain it (its projection on the sensitivity S, health per kelvin) over the
+        frames since the change began, above :data:`AIR_RATE` [K/s]."""
+        S = self._S
+        ss = float(S @ S)
+        if ss <= 0.0:
+            return True
+        age = max(1, int(getattr(self.filter, "n", 1))) * self.dt
+        return abs(float(jump @ S)) / ss / age > AIR_RATE
 
     def _air_in_hold(self, x: np.ndarray) -> None:
         """A held frame: its own T2 reading onto the line through the hold's, and the change of the
