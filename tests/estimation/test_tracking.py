@@ -180,7 +180,7 @@ def test_a_step_of_the_engine_is_not_taken_for_a_move_of_the_air():
     of the step as the day until the health's restart; those frames are no move of the air. The
     day is never found moving, and the estimate is at the new engine from 1 s after the step.
     Before, the day was found moving 0.5 s after the restart, which took the restart back and held
-    the old health to 12 s (98 % E1 to the end with the onboard heat sink)."""
+    the old health to 14 s (98 % E1 to the end with the onboard heat sink)."""
     from turboshaft.studies.cases import scenarios, simulate
 
     run = simulate(scenarios("table2_1")[0], 13)

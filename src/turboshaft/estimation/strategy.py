@@ -292,7 +292,7 @@ class TrackingEstimation:
                 # the engine changed (a restart not undone, faster than the air): the gain's day was
                 # read against the old health since the change began — that is no move of the air
                 # (table2_1, seed 13: the step at 5 s found the day moving 0.5 s after its restart,
-                # which took the restart back and held the old health to 12 s; 98 % E1 to the end
+                # which took the restart back and held the old health to 14 s; 98 % E1 to the end
                 # with the onboard heat sink). Not after a slow restart: a day that moves makes the
                 # health drift and restart, and the day's detection must not lose its sums for it
                 # (rearmed at every restart, inversion_descent's E1 over 15 seeds 1.34 -> 1.56 %)
