@@ -56,8 +56,10 @@ TRACKING_DAY_FILTER = TRACKING_INLET_FILTER
 #: onset by the day filter's CUSUM (at 0.1 K/s the alarm comes some 5 s after it)
 DAY_LOOK_BACK = 10.0
 #: a rate of the day [K/s] no air reaches (the suite's fronts and valleys: 0.1-0.5 K/s): a restart of
-#: the health faster than a change of the day this fast explains is the engine's (measured on the
-#: suite's and the nine points' restarts: the health steps 2.9-6.8 K/s, the day's changes 0.08-0.3)
+#: the health faster than a change of the day this fast explains is the engine's (measured on every
+#: restart of the suite and the nine points, seed 0: the 52 within 6 s of a step 0.29-19 K/s, the
+#: slow ones its refinements; of the rest, fig7's and table2_2's late refinements 0.7-8.8, a day's
+#: change 0.50 at most, warming_cruise's)
 AIR_RATE = 1.0
 #: through a manoeuvre, where the health is held and the gas path is not read for the day, the day
 #: is read from T2 alone: the line through the hold's readings, at its last frame, against the
