@@ -286,3 +286,20 @@ def test_a_rewind_keeps_the_measured_speeds_slope():
             accel[j].append(am.onboard_model._accel)
     assert abs(accel[0][k + 5]) > 0.1              # the descent's: %/s
     np.testing.assert_array_equal(accel[0], accel[1])
+
+
+@pytest.mark.parametrize("flight", ["descent_cruise", "valley_descent"])
+def test_a_reading_that_falls_fast_is_not_taken_for_noise(flight):
+    """The torque falls 60 % in the descent's first 2 s (its noise a share of its reading): the
+    scatter test takes each second difference in its own reading's sigma, and the flight raises
+    nothing. Before, in the newest reading's sigma, the torque read 2.8 x its noise, named noisy
+    at 42.0 s (sensor seed 10, both descents from 900 m: the only alarms of the suite's 240 runs
+    over 15 seeds)."""
+    from turboshaft.control.scenario import get
+    from turboshaft.studies.cases import simulate
+
+    run = simulate(get(flight), 10)
+    am = AdaptiveModel(method="mrr")
+    for m in run.measurements:
+        r = am.update(m)
+        assert all(st.level == OK for st in r.sensors.values()), (r.warnings, r.sensors)

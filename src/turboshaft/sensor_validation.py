@@ -470,13 +470,17 @@ class SensorValidation:
     def _scatters(self, n: int) -> np.ndarray:
         """Each channel's scatter over its last ``n`` accepted readings in its noise's sigma (0
         where it has none): robust (the median size of their second differences, 0.6745 sqrt(6)
-        sigma for white noise), so that a real step or a manoeuvre's few large ones do not count."""
+        sigma for white noise), so that a real step or a manoeuvre's few large ones do not count.
+        Each second difference is taken in the sigma of its own middle reading: a channel whose
+        noise is a share of its reading (the pressures, the fuel, the torque) and whose reading fell
+        within the window was read, in the newest reading's sigma, as noisier than it is (the
+        torque falling 60 % in a descent's first 2 s: 2.8 x its noise, a false alarm at seed 10)."""
         a = self._ordered()[:, -n:]
-        sd = noise_sds(CHANNELS, a[:, -1], self._levels)
-        med = np.median(np.abs(np.diff(a, 2, axis=1)), axis=1)
+        sd = noise_sds(CHANNELS, a[:, 1:-1].T, self._levels).T
+        has = sd[:, -1] > 0
         out = np.zeros(len(CHANNELS))
-        has = sd > 0
-        out[has] = med[has] / (0.6745 * math.sqrt(6.0) * sd[has])
+        d2 = np.abs(np.diff(a[has], 2, axis=1)) / sd[has]
+        out[has] = np.median(d2, axis=1) / (0.6745 * math.sqrt(6.0))
         return out
 
     def _ordered(self) -> np.ndarray:
