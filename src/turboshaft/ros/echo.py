@@ -57,18 +57,23 @@ def run(topic: str, count: int | None = None, timeout: float | None = None, out=
     ``domain_id``, default $ROS_DOMAIN_ID). 0 when done, 2 on a bad topic, 3 when fewer than
     ``count`` arrived (said on stderr); SIGINT and SIGTERM end it quietly. Only messages sent
     from now on, as ``ros2 topic echo`` shows them (every topic is volatile: :mod:`turboshaft.ros.qos`)."""
+    import signal
+
     import rclpy
-    from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
 
     if topic not in qos.TOPICS:
         print(f"turboshaft echo: unknown topic {topic}; the project's topics: {', '.join(qos.TOPICS)}", file=sys.stderr)
         return 2
     type_name, profile = qos.TOPICS[topic]
     cls = qos.message_class(type_name)
-    if domain_id is None:
-        rclpy.init()
-    else:
-        rclpy.init(domain_id=domain_id)
+    # SIGINT and SIGTERM only ask the loop to stop, and it ends between two spins: rclpy's own
+    # handlers shut the context down wherever the spin was, and rcl then refused the executor's
+    # guard condition ("rcl_shutdown() was called"): a traceback for a quiet end (seen once, in a
+    # fresh clone's make test, 2026-12-25; not in six tries by hand)
+    stop: list[int] = []
+    rclpy.init(domain_id=domain_id, signal_handler_options=SignalHandlerOptions.NO)
+    old = {s: signal.signal(s, lambda signum, frame: stop.append(signum)) for s in (signal.SIGINT, signal.SIGTERM)}
     node = rclpy.create_node("turboshaft_echo")
     seen = [0]
 
@@ -80,11 +85,11 @@ def run(topic: str, count: int | None = None, timeout: float | None = None, out=
     node.create_subscription(cls, topic, on_msg, profile)
     end = None if timeout is None else time.monotonic() + timeout
     try:
-        while rclpy.ok() and (count is None or seen[0] < count) and (end is None or time.monotonic() < end):
+        while not stop and (count is None or seen[0] < count) and (end is None or time.monotonic() < end):
             rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
     finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
         node.destroy_node()
         rclpy.try_shutdown()
     if count is None or seen[0] >= count:
