@@ -289,8 +289,8 @@ class TrackingEstimation:
                 self._tracked = self._referred()
             else:
                 self._tracked = self.filter(y[:3])
-            if self.tracks_day and getattr(self.filter, "alarms", 0) != alarms \
-                    and getattr(self.filter, "reverts", 0) == reverts and self._not_the_days(self._tracked - tracked_before):
+            restarted = getattr(self.filter, "alarms", 0) != alarms and getattr(self.filter, "reverts", 0) == reverts
+            if self.tracks_day and restarted and self._faster_than_air(self._tracked - tracked_before):
                 # the engine changed (a restart not undone, faster than the air): the gain's day was
                 # read against the old health since the change began — that is no move of the air
                 # (table2_1, seed 13: the step at 5 s found the day moving 0.5 s after its restart,
@@ -307,14 +307,16 @@ class TrackingEstimation:
         return Estimate(dict(zip(ESTIMATED, map(float, self._tracked))), dict(zip(ESTIMATED, map(float, y[:3]))), dt,
                         self._sd(None if steady else y[:3] - self._tracked))
 
-    def _not_the_days(self, jump: np.ndarray) -> bool:
+    def _faster_than_air(self, jump: np.ndarray) -> bool:
         """Whether a restart's ``jump`` of the health [1] is faster than the air: the change of the
         day that would explain it (its projection on the sensitivity S, health per kelvin) over the
-        frames since the change began, above :data:`AIR_RATE` [K/s]."""
+        frames since the change began, above :data:`AIR_RATE` [K/s]. False for a gain that gives no
+        S (a file without the day's sensitivity): nothing to tell the two apart by, and a rearm at
+        every restart cost the day's detection (the comment in :meth:`after`)."""
         S = self._S
         ss = float(S @ S)
         if ss <= 0.0:
-            return True
+            return False
         age = max(1, int(getattr(self.filter, "n", 1))) * self.dt
         return abs(float(jump @ S)) / ss / age > AIR_RATE
 
