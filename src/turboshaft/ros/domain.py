@@ -31,9 +31,15 @@ DOMAIN_MAX = 101
 #: where an automatic pick looks, unless $TURBOSHAFT_DOMAIN_RANGE says otherwise (:func:`auto_range`)
 AUTO_RANGE = (10, 99)
 RANGE_ENV = "TURBOSHAFT_DOMAIN_RANGE"
+#: how long the probe of an automatic pick listens [s]: it misses a node sitting on the domain
+#: about one time in four (12 of the 46 below), and a random pick of 90 domains is seldom taken
 PROBE_SECONDS = 1.5
-#: probes of a domain asked for by id (where a second graph is likely): each misses one time in four
-EXPLICIT_PROBES = 3
+#: how long the probe of a domain asked for by id (where a second graph is likely) listens [s]. A
+#: new participant is mostly answered at once, else found at the sitting one's periodic
+#: announcement (Fast DDS: every 3 s). Measured here, 46 probes of a node sitting on a domain: 32
+#: found it within 0.06 s, the other 14 at 0.76-3.04 s. One probe of 3.5 s misses none of them;
+#: the three fresh probes of 1.5 s it replaces took 5.9 s and missed about one time in 60
+EXPLICIT_PROBE_SECONDS = 3.5
 
 
 class DomainError(TurboshaftError, ValueError):
@@ -73,9 +79,9 @@ def auto_range() -> tuple[int, int]:
 
 def nodes_on(domain_id: int, seconds: float = PROBE_SECONDS, probes: int = 1) -> list[str]:
     """Names of the ROS 2 nodes (or, failing their names, the topics) seen on ``domain_id``
-    within ``seconds`` of discovery, by up to ``probes`` fresh probe processes: on this
-    machine one probe misses an existing participant about one time in four (Fast DDS on
-    localhost), so a domain is called free only when every probe found it empty."""
+    within ``seconds`` of discovery, by up to ``probes`` fresh probe processes; a domain is
+    called free only when every probe found it empty (a probe shorter than the participants'
+    announcement period, 3 s, can miss one: :data:`EXPLICIT_PROBE_SECONDS`)."""
     env = ros_child_env(validate(domain_id))
     for _ in range(probes):
         proc = subprocess.run([sys.executable, "-m", "turboshaft.ros.domain", "probe", str(domain_id), str(seconds)],
@@ -88,9 +94,11 @@ def nodes_on(domain_id: int, seconds: float = PROBE_SECONDS, probes: int = 1) ->
     return []
 
 
-def choose_domain(requested: int | None = None, log=print, seconds: float = PROBE_SECONDS, tries: int = 8) -> int:
-    """A free domain: ``requested``, else $ROS_DOMAIN_ID, else a random free one. Raises
-    DomainError when the one asked for is in use (naming its nodes) or none is found."""
+def choose_domain(requested: int | None = None, log=print, seconds: float = PROBE_SECONDS, tries: int = 8,
+                  explicit_seconds: float = EXPLICIT_PROBE_SECONDS) -> int:
+    """A free domain: ``requested`` (probed for ``explicit_seconds``), else $ROS_DOMAIN_ID (the
+    same), else a random free one (each pick probed for ``seconds``). Raises DomainError when
+    the one asked for is in use (naming its nodes) or none is found."""
     if requested is None and os.environ.get("ROS_DOMAIN_ID", "").strip():
         requested = os.environ["ROS_DOMAIN_ID"].strip()
         origin = "ROS_DOMAIN_ID from the environment"
@@ -98,7 +106,7 @@ def choose_domain(requested: int | None = None, log=print, seconds: float = PROB
         origin = "--domain-id"
     if requested is not None:
         d = validate(requested)
-        busy = nodes_on(d, seconds, probes=EXPLICIT_PROBES)
+        busy = nodes_on(d, explicit_seconds)
         if busy:
             raise DomainError(f"ROS_DOMAIN_ID={d} ({origin}) is in use: {', '.join(busy)}; "
                               "another graph there would mix its data with this one — choose another id")
