@@ -4,6 +4,10 @@ The ROS 2 wheels re-execute Python once with ``LD_LIBRARY_PATH`` set, guarded by
 variable ``_ROS_WHEELS_BOOTSTRAP_COMPLETE``. A child that inherits the guard but not the
 library path cannot import rclpy, so children get a clean copy of the environment without
 the guard and let the bootstrapper run again. No rclpy import here.
+
+Children also get the project's Fast DDS profile (:data:`DISCOVERY_PROFILE`: a participant
+announces itself every 0.5 s, not every 3 s, so that a node that missed another's first answer
+finds it within half a second, not three), unless the caller's environment names its own.
 """
 
 from __future__ import annotations
@@ -11,6 +15,7 @@ from __future__ import annotations
 import os
 import tempfile
 from collections.abc import Mapping
+from pathlib import Path
 
 _BOOTSTRAP_GUARD = "_ROS_WHEELS_BOOTSTRAP_COMPLETE"
 # Variables a ROS child process may take from its parent. Everything else is dropped.
@@ -21,6 +26,9 @@ _KEPT = (
     "RCUTILS_CONSOLE_OUTPUT_FORMAT", "PYTHONPATH", "PYTHONUNBUFFERED", "COVERAGE_PROCESS_START",
     "NUMBA_CACHE_DIR",     # where the compiled kernels are (turboshaft.jit): a node must not compile them again
 )
+#: the Fast DDS profile the children run with unless FASTRTPS_DEFAULT_PROFILES_FILE names another
+#: (Fast DDS 2.14 reads that variable, not FASTDDS_DEFAULT_PROFILES_FILE; the file says why)
+DISCOVERY_PROFILE = Path(__file__).with_name("discovery.xml")
 
 
 def ros_child_env(
@@ -47,6 +55,7 @@ def ros_child_env(
         env["ROS_DOMAIN_ID"] = str(int(domain_id))
     if localhost_only:
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(DISCOVERY_PROFILE))
     if extra:
         env.update(extra)
     env.pop(_BOOTSTRAP_GUARD, None)
