@@ -405,22 +405,30 @@ class _Graph:
         return "ok", ""
 
     def _stop(self, status: str) -> None:
-        """The host interrupted if it still runs (else 0.5 s for its last messages to reach the
-        recorder), then the recorder and the slave; each given 10 s before it is killed."""
-        if self.procs["host"].poll() is None:
-            self.procs["host"].send_signal(signal.SIGINT)
+        """The host interrupted if it still runs (else 0.5 s for the recorder to take its last
+        messages, which the host's end waited to be acknowledged: turboshaft.ros.lifecycle),
+        then the recorder and the slaves together; each given 10 s before it is killed (one
+        after the other, the slave's end waited for the recorder's: 0.8 s a run)."""
+        host = self.procs["host"]
+        if host.poll() is None:
+            host.send_signal(signal.SIGINT)
         elif status == "ok":
             time.sleep(0.5)
-        for name in ("host", "recorder", *(n for n in self.procs if n.startswith("slave"))):
-            p = self.procs.get(name)
-            if p is not None and p.poll() is None:
-                if name != "host":
-                    p.send_signal(signal.SIGINT)
-                try:
-                    p.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    p.wait()
+        _ended(host)
+        rest = [p for name, p in self.procs.items() if name != "host" and p.poll() is None]
+        for p in rest:
+            p.send_signal(signal.SIGINT)
+        for p in rest:
+            _ended(p)
+
+
+def _ended(p: subprocess.Popen, timeout: float = 10.0) -> None:
+    """Wait for ``p`` to end, killing it after ``timeout`` [s]."""
+    try:
+        p.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.wait()
 
 
 def _graded(record: str, scenario: str, status: str, reason: str, out: dict, log) -> tuple[str, str]:

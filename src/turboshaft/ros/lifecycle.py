@@ -24,8 +24,8 @@ from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 
 #: the longest a node's end waits for its subscribers' acknowledgements, in s: a reliable
-#: writer repeats unacknowledged data at its heartbeat (Fast DDS: every 3 s), and a subscriber
-#: that died never answers
+#: writer repeats unacknowledged data at its heartbeat (Fast DDS: every 3 s; 0.1 s in the
+#: project's profile, ros/discovery.xml), and a subscriber that died never answers
 ACK_WAIT = 5.0
 
 
