@@ -44,7 +44,7 @@ def test_a_sitting_node_is_found_by_every_short_probe(ros_domain_id, tmp_path):
         deadline = time.monotonic() + 30
         while not nodes_on(ros_domain_id, 1.0, probes=3):        # up and announced
             assert node.poll() is None and time.monotonic() < deadline, node.stderr.read()
-        time.sleep(3.5)         # past its own start-up announcements: only the periodic ones go on
+        time.sleep(1.0)         # past its own start-up announcements (5 at 0.1 s): only the periodic ones go on
         found = [nodes_on(ros_domain_id, 1.2) for _ in range(6)]
         assert all(f == ["/sitting_node"] for f in found), found
     finally:
