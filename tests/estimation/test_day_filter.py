@@ -132,3 +132,60 @@ def test_a_drift_goes_on_through_a_hold():
     for ti in t:
         y = frozen(np.array([rate * ti + rng.normal(0.0, 2e-3)]))
     assert abs(y[0] - rate * (t[-1] + 40.0)) > 3.5e-3
+
+
+def _gaps(values, rng_seed=0, sd=0.1):
+    from turboshaft.estimation.day import AirOrEngine
+
+    w = AirOrEngine(look_back=200, before=200, z=4.0)
+    for v in np.asarray(values, float) + np.random.default_rng(rng_seed).normal(0.0, sd, len(values)):
+        w.push(v)
+    return w
+
+
+def test_a_gap_that_stands_is_the_air_and_one_that_moves_the_engine():
+    """The gap between a gain's day and T2's reading: constant (the air moved both, or nothing
+    moved) -> the air, whatever the window; a step of 0.2 K in its last frames (0.1 K of scatter)
+    -> the engine, found within a window that also holds frames from before the step."""
+    steady = np.zeros(400)
+    for seed in range(20):
+        assert not _gaps(steady, seed).engine(31)
+    stepped = np.r_[np.zeros(394), np.full(6, 0.3)]
+    assert all(_gaps(stepped, seed).engine(31) for seed in range(20))
+    # the same step in a scatter of 1 K (T2's in the contract): not told from the air
+    assert not any(_gaps(stepped, seed, sd=1.0).engine(31) for seed in range(20))
+
+
+def test_the_gap_says_nothing_without_enough_frames_before_and_skips_missing_readings():
+    from turboshaft.estimation.day import AirOrEngine
+
+    w = AirOrEngine(look_back=200, before=200, min_before=40)
+    for v in np.r_[np.zeros(30), np.full(5, 1.0)]:
+        w.push(v)
+    assert not w.engine(5)                       # 30 frames before: too few to judge by
+    w = _gaps(np.r_[np.zeros(394), np.full(6, 0.3)])
+    state = w.state()
+    w.push(math.nan)                             # a frame without T2: counted as nothing
+    assert w.engine(31)
+    w.restore(state)
+    assert w.state()[1] == state[1]
+    with pytest.raises(ValueError):
+        AirOrEngine(look_back=0, before=10)
+
+
+def test_a_gap_that_got_noisier_is_no_change_of_the_engine():
+    """The gap's scatter five times larger in its last 31 frames, its mean unchanged (a sensor
+    the gain reads became noisy): its recent mean leaves the old one by many of the old standard
+    errors, but that is noise, not a step: the air's (rule 1 holds the health), not the engine's.
+    The same frames with the old scatter and a step are the engine's."""
+    from turboshaft.estimation.day import AirOrEngine
+
+    flagged = {"noisier": 0, "stepped": 0}
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        for case, recent in (("noisier", rng.normal(0.0, 0.5, 31)), ("stepped", 0.3 + rng.normal(0.0, 0.1, 31))):
+            w = AirOrEngine(look_back=200, before=200)
+            for v in np.r_[rng.normal(0.0, 0.1, 369), recent]:
+                w.push(v)
+            flagged[case] += w.engine(31)
+    assert flagged == {"noisier": 0, "stepped": 20}

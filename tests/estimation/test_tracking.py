@@ -194,3 +194,22 @@ def test_a_step_of_the_engine_is_not_taken_for_a_move_of_the_air():
     assert not any(moving)
     after = (t > 6.0) & (t < 12.0)
     assert np.abs(est[after] - run.D_r[after]).max() < 2e-3
+
+
+def test_with_precise_sensors_a_step_of_the_engine_is_learned_not_held_as_the_air():
+    """fig7 with the gas path's and T2's noise at a tenth of the contract's (the sensors a
+    better engine might carry): the gain's day is then precise too, and the share of the step it
+    read as the day was found moving before the health restarted; the health was held as through
+    a move of the air, to the end of the flight (E1 102 %). T2 saw no change, and the gap between
+    the gain's day and T2's reading moved (rule 6): the step is learned."""
+    from turboshaft.signals import DEFAULT_NOISE
+    from turboshaft.studies.cases import scenarios, simulate
+
+    noise = {c: DEFAULT_NOISE[c] / 10 for c in ("p3", "p44", "T44", "T45", "T3", "T2")}
+    run = simulate(scenarios("fig7")[0], 0, noise=noise)
+    am = AdaptiveModel(method="mrr")
+    est = np.asarray([[am.update(m).health[k] for k in ESTIMATED] for m in run.measurements])
+    t = np.asarray(run.t)
+    late, last = t > 15.0, t > t[-1] - 5.0
+    assert np.abs(est[late] - run.D_r[late]).max() < 3e-3          # held, it was off by the step: 0.01-0.03
+    assert np.abs(est[last] - run.D_r[last]).mean(axis=0).max() < 5e-4

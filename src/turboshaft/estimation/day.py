@@ -35,6 +35,12 @@ is a refinement of one constant day). A tracking estimator refers each frame's h
 best day known (``docs/design/tracking-gain.md``); it refers frames only by refinements, not
 by the day's changes, or a warming day is read back into the health learned before it
 (``docs/design/day.md``: the 15 K front moved D_com by 0.006 that way).
+
+:class:`AirOrEngine` tells a change of the day the gain reads from the engine's (rule 6 of
+``docs/design/day.md``): the gap between the gain's day and T2's own reading follows no air.
+
+Why one file of some 310 lines: the day's filter and the test of whether what it found moving
+was the air are one question — what the loop may take for the day — and read the same readings.
 """
 
 from __future__ import annotations
@@ -216,3 +222,96 @@ class DayFilter(FilterState):
             self.w2 = (1.0 - a) ** 2 * self.w2 + a * a
         self.y = np.array([float(self.x[0])])
         return self.y
+
+
+#: the fewest frames a step of the gap is judged on: a sensor whose noise grew moves the gap's mean
+#: in its first frames too (T3's five times its own: 4 frames after it began, the day found
+#: moving and the gap's last 3 off by 4 standard errors), and only its scatter tells it from a
+#: step, which takes frames to show
+MIN_STEP = 5
+
+
+class AirOrEngine:
+    """Whether a change of the day a gain found is the air's or the engine's (rule 6 of
+    ``docs/design/day.md``).
+
+    The gain's day (its fourth unknown, read from the gas path and T2) and T2's own reading of the
+    ISA deviation both follow the air; the gap between them does not. A change of the engine the
+    gain has not learned yet reads partly as a change of its day (the model runs on the old
+    health), and moves the gap. Fed each frame's gap [K] (:meth:`push`, the frames the gain's
+    day filter reads, NaN where T2 gave none), :meth:`engine` says whether the gap's mean over the
+    last n frames (any n up to the change's onset) differs from its mean over the ``before``
+    frames ahead of them by more than ``z`` standard errors, the gap's scatter taken from those
+    frames (with fewer than ``min_before`` of them it says nothing: False), and its scatter since
+    no more than ``scatter_ratio`` times its variance before.
+
+    Why: with precise sensors the gain's day is precise too, and a deterioration step's share of
+    it was found moving before the health restarted; the health was then held as through a move of
+    the air, the model stayed wrong, and so did the gain's day, to the end of the flight (fig7 with
+    the gas path's and T2's noise at a tenth of the contract's: E1 102 %). T2 had seen no change.
+    With the contract's noise the gap's scatter is T2's (1 K), and a day found moving is the air's
+    unless T2 contradicts it by z standard errors.
+    """
+
+    def __init__(self, look_back: int, before: int, z: float = 4.0, min_before: int = 40, scatter_ratio: float = 3.0):
+        if look_back < 1 or before < 1 or not (math.isfinite(z) and z > 0) or not scatter_ratio > 0:
+            raise ValueError(f"look_back and before must be >= 1 frame, z and scatter_ratio > 0, got {look_back}, "
+                             f"{before}, {z}, {scatter_ratio}")
+        self.look_back, self.before, self.z, self.min_before = int(look_back), int(before), float(z), int(min_before)
+        self.scatter_ratio = float(scatter_ratio)
+        self.size = self.look_back + self.before
+        self.reset()
+
+    def reset(self) -> None:
+        self._buf = np.full(self.size, np.nan)
+        self._k = 0
+
+    def state(self) -> tuple:
+        return self._buf.copy(), self._k
+
+    def restore(self, state: tuple) -> None:
+        buf, self._k = state
+        self._buf = buf.copy()
+
+    def push(self, gap: float) -> None:
+        """This frame's gap [K]: the gain's day less T2's reading of it (NaN: no reading)."""
+        self._buf[self._k % self.size] = gap
+        self._k += 1
+
+    def engine(self, onset: int) -> bool:
+        """Whether the gap's last n frames left its mean before them, for some n from
+        :data:`MIN_STEP` up to
+        ``onset`` (1 .. look_back): the change detector's onset counts frames of its slow start
+        too, and the engine's share of the gap can be in the last few of them only. A gap that got
+        noisier (the last n frames, or the onset's frames each side of the split about its own
+        mean, more than ``scatter_ratio`` times as scattered as before) moved for no change of the
+        engine but a sensor's noise: False. (A sensor the validation already doubts is the loop's to judge:
+        :attr:`turboshaft.estimation.strategy.TrackingEstimation.in_doubt`.)"""
+        onset = max(1, min(int(onset), self.look_back))
+        m = min(self._k, self.size)
+        if m <= self.min_before:
+            return False
+        gaps = self._buf[np.arange(self._k - m, self._k) % self.size]
+        for n in range(min(MIN_STEP, onset), min(onset, m - 1) + 1):     # a step stays: MIN_STEP frames
+            recent = gaps[m - n:]
+            recent = recent[np.isfinite(recent)]
+            prior = gaps[:m - n]
+            prior = prior[np.isfinite(prior)][-self.before:]
+            if len(recent) < 1 or len(prior) < self.min_before:
+                continue
+            var = float(np.var(prior, ddof=1))
+            se = math.sqrt(var * (1.0 / len(recent) + 1.0 / len(prior)))
+            if not (se > 0.0 and abs(float(np.mean(recent)) - float(np.mean(prior))) > self.z * se):
+                continue
+            # the mean moved: by a step (the onset's frames, each side of the split about its own
+            # mean, as scattered as before), or by more noise
+            ahead = gaps[m - onset:m - n]
+            ahead = ahead[np.isfinite(ahead)]
+            dof = len(recent) + len(ahead) - 1 - (len(ahead) > 0)
+            if dof < 2:
+                return True
+            scatter = (float(((recent - recent.mean()) ** 2).sum())
+                       + (float(((ahead - ahead.mean()) ** 2).sum()) if len(ahead) else 0.0)) / dof
+            if scatter <= self.scatter_ratio * var and float(np.var(recent, ddof=1)) <= self.scatter_ratio * var:
+                return True
+        return False

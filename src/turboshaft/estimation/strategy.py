@@ -39,6 +39,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from turboshaft.engine.health import Health
+from turboshaft.estimation.day import AirOrEngine
 from turboshaft.estimation.filters import make_filter
 from turboshaft.estimation.quasi_steady import QuasiSteady
 from turboshaft.signals import CHANNELS, ESTIMATED, ESTIMATED_OF, HEALTH_CLIP, VALIDATION_ONLY, noise_sd
@@ -71,6 +72,11 @@ AIR_RATE = 1.0
 #: does not change passed the test: docs/design/day.md, rule 5)
 HOLD_DAY_Z = 4.0
 HOLD_DAY_MIN = 1.0
+#: a day found moving is the engine's when the gap between the gain's day and T2's own reading
+#: moved by AIR_GAP_Z standard errors since the change's onset, against the AIR_GAP_BEFORE [s] of
+#: frames ahead of it (:class:`turboshaft.estimation.day.AirOrEngine`; docs/design/day.md, rule 6)
+AIR_GAP_Z = 4.0
+AIR_GAP_BEFORE = 10.0
 _NG, _NP, _T2 = CHANNELS.index("Ng"), CHANNELS.index("Np"), CHANNELS.index("T2")
 
 
@@ -172,7 +178,15 @@ class TrackingEstimation:
         self._channels_of = (operator.attrgetter(*channels) if len(channels) > 1
                              else lambda state: (getattr(state, channels[0]),))
         self._learned = deque(maxlen=max(1, int(round(DAY_LOOK_BACK / frame_period))))
+        self._air_or_engine = AirOrEngine(self._learned.maxlen, max(1, int(round(AIR_GAP_BEFORE / frame_period))),
+                                          AIR_GAP_Z)
         self.dt = float(frame_period)
+        #: the sensor validation doubts a channel this frame (set by the adaptive loop): a gap that
+        #: moves then is the sensor's to explain, and rule 6 does not act (T3's noise five times
+        #: its own, found by the validation 0.3 s after it began: the day found moving 0.65 s
+        #: after, the gap 1.6 times as scattered, its mean off by 4 standard errors, and 13
+        #: frames learned from the noisy T3 before the day was found moving again)
+        self.in_doubt = False
         self.reset()
 
     def reset(self) -> None:
@@ -180,6 +194,8 @@ class TrackingEstimation:
         self.filter.reset()
         self.quasi_steady.reset()
         self._day_filter.reset()
+        self._air_or_engine.reset()
+        self._gap_left_out = frozenset()      # the channels left out when the gap's frames were read
         self._learned.clear()                   # the health filter's states before each frame learned, and the day then
         self._day: float | None = None      # the onboard model's day (a gain that tracks it)
         self._moved = 0.0                   # how far the day's changes (not its refinements) took it [K]
@@ -200,7 +216,8 @@ class TrackingEstimation:
     def state(self) -> tuple:
         return (self.estimator.state(), self.filter.state(), self._day, self._tracked.copy(), self._S.copy(),
                 self._moved, self._w_before, self._not_theirs, self._day_filter.state(),
-                (self._air, self._hold_line, self._inlet, self._inlet_before))
+                (self._air, self._hold_line, self._inlet, self._inlet_before),
+                (self._air_or_engine.state(), self._gap_left_out))
 
     def restore(self, state: tuple) -> None:
         self.estimator.restore(state[0])
@@ -209,6 +226,8 @@ class TrackingEstimation:
         self._w_before, self._not_theirs = state[6], state[7]
         self._day_filter.restore(state[8])      # the day goes back with what was referred to it
         self._air, self._hold_line, self._inlet, self._inlet_before = state[9]
+        self._air_or_engine.restore(state[10][0])
+        self._gap_left_out = state[10][1]
 
     def before(self, x: np.ndarray) -> Health:
         return Health(**dict(zip(ESTIMATED, self._tracked)))
@@ -257,7 +276,23 @@ class TrackingEstimation:
                 self._shift_day()
             df = self._day_filter
             day_before, moved_before = self._day, self._moved
+            kept = df.state()
+            reading = self._reading
+            if self.estimator.left_out != self._gap_left_out:
+                # another set of channels read: another gain's day, a gap not to be compared with
+                # the one before (T3 left out, the gain's day is T2's: rule 6 read the step for the
+                # engine's, and let a noisy T3's frames be learned)
+                self._gap_left_out = frozenset(self.estimator.left_out)
+                self._air_or_engine.reset()
+            self._air_or_engine.push(float(y[3]) - reading if reading is not None else math.nan)
             self._day = float(df(y[3:4])[0])
+            if getattr(df, "started", False) and not self.in_doubt and self._air_or_engine.engine(df.onset):
+                # the day found moving where T2 saw it stand: the engine changed, and the gain read
+                # part of it as the day (rule 6): the day filter as before this frame, its sums
+                # forgotten, and the health learns on
+                df.restore(kept)
+                df.rearm()
+                self._day = day_before
             self._moved += getattr(df, "moved", 0.0)
             # a refinement of the day since it changed concerns the frames learned since, not before
             refined = (self._day - self._moved) - (day_before - moved_before)
