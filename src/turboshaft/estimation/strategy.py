@@ -182,10 +182,10 @@ class TrackingEstimation:
                                           AIR_GAP_Z)
         self.dt = float(frame_period)
         #: the sensor validation doubts a channel this frame (set by the adaptive loop): a gap that
-        #: moves then is the sensor's to explain, and rule 6 does not act (T3's noise five times
-        #: its own, found by the validation 0.3 s after it began: the day found moving 0.65 s
-        #: after, the gap 1.6 times as scattered, its mean off by 4 standard errors, and 13
-        #: frames learned from the noisy T3 before the day was found moving again)
+        #: moves then is the sensor's to explain, and rule 6 does not act (the fault suite's T3
+        #: noise x5, seed 1: found by the validation 0.3 s after it began, the day found moving
+        #: 0.65 s after that and taken for the engine's; 13 frames were learned from the noisy T3
+        #: before the day was found moving again)
         self.in_doubt = False
         self.reset()
 
@@ -280,8 +280,7 @@ class TrackingEstimation:
             reading = self._reading
             if self.estimator.left_out != self._gap_left_out:
                 # another set of channels read: another gain's day, a gap not to be compared with
-                # the one before (T3 left out, the gain's day is T2's: rule 6 read the step for the
-                # engine's, and let a noisy T3's frames be learned)
+                # the one before (T3 left out: the gain's day is then T2's alone)
                 self._gap_left_out = frozenset(self.estimator.left_out)
                 self._air_or_engine.reset()
             self._air_or_engine.push(float(y[3]) - reading if reading is not None else math.nan)
