@@ -220,9 +220,7 @@ class AdaptiveModel:
             out = self.onboard_model.output(x, state, health, day_sd)
             model_time = time.perf_counter() - t0
             if not rewound:
-                if hasattr(self.estimation, "in_doubt"):
-                    self.estimation.in_doubt = self.sensors is not None and any(
-                        st.level for st in self.sensors.status.values())
+                self.estimation.in_doubt = self.sensors is not None and self.sensors.faulty
                 est = self.estimation.after(x) if not hold else self._held_estimate()
         except MeasurementError:
             raise

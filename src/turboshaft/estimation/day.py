@@ -280,12 +280,12 @@ class AirOrEngine:
 
     def engine(self, onset: int) -> bool:
         """Whether the gap's last n frames left its mean before them, for some n from
-        :data:`MIN_STEP` up to
-        ``onset`` (1 .. look_back): the change detector's onset counts frames of its slow start
-        too, and the engine's share of the gap can be in the last few of them only. A gap that got
-        noisier (the last n frames, or the onset's frames each side of the split about its own
-        mean, more than ``scatter_ratio`` times as scattered as before) moved for no change of the
-        engine but a sensor's noise: False. (A sensor the validation already doubts is the loop's to judge:
+        :data:`MIN_STEP` up to ``onset`` (1 .. look_back): the change detector's onset counts
+        frames of its slow start too, and the engine's share of the gap can be in the last few of
+        them only. A gap that got noisier (the last n frames, or the onset's frames each side of
+        the split about its own mean, more than ``scatter_ratio`` times as scattered as before)
+        moved for no change of the engine but a sensor's noise: False. (A sensor the validation
+        already doubts is the loop's to judge:
         :attr:`turboshaft.estimation.strategy.TrackingEstimation.in_doubt`.)"""
         onset = max(1, min(int(onset), self.look_back))
         m = min(self._k, self.size)

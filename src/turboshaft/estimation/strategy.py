@@ -108,6 +108,9 @@ class DirectEstimation:
     #: the inlet's filter (:class:`turboshaft.estimation.onboard.Inlet`) and the decimals of a
     #: kelvin the onboard model's day is kept to (0.1 K is 0.14 % of HPP at fixed speeds)
     inlet_filter = INLET_FILTER
+    #: the sensor validation doubts a channel (set by the adaptive loop; read by the tracking
+    #: estimation only)
+    in_doubt = False
     day_digits = 1
 
     def __init__(self, estimator, filter_spec, frame_period: float, check: Callable[[np.ndarray], None]):
@@ -160,6 +163,12 @@ class TrackingEstimation:
     manoeuvre (:class:`~turboshaft.estimation.quasi_steady.QuasiSteady`) the health is held."""
 
     inlet_filter = TRACKING_INLET_FILTER
+    #: the sensor validation suspects or has isolated a channel this frame (the adaptive loop sets
+    #: it): a gap that moves then is the sensor's to explain, and rule 6 does not act (the fault
+    #: suite's T3 noise x5, seed 1: found by the validation 0.3 s after it began, the day found
+    #: moving 0.65 s after that and taken for the engine's; 13 frames were learned from the noisy
+    #: T3 before the day was found moving again)
+    in_doubt = False
     #: a tracking estimator's health moves 0.0076 per kelvin of the model's day: 0.01 K
     day_digits = 2
 
@@ -181,12 +190,6 @@ class TrackingEstimation:
         self._air_or_engine = AirOrEngine(self._learned.maxlen, max(1, int(round(AIR_GAP_BEFORE / frame_period))),
                                           AIR_GAP_Z)
         self.dt = float(frame_period)
-        #: the sensor validation doubts a channel this frame (set by the adaptive loop): a gap that
-        #: moves then is the sensor's to explain, and rule 6 does not act (the fault suite's T3
-        #: noise x5, seed 1: found by the validation 0.3 s after it began, the day found moving
-        #: 0.65 s after that and taken for the engine's; 13 frames were learned from the noisy T3
-        #: before the day was found moving again)
-        self.in_doubt = False
         self.reset()
 
     def reset(self) -> None:

@@ -12,7 +12,7 @@ publishers sent. A reliable writer destroyed with data still unacknowledged drop
 sample lost on the way, or not yet read, is never sent again. Measured here: a node publishing
 50 messages of 20 kB and ending at once delivered 2-50 of them in five runs; the host's last
 frame (its /clock, measurements and state) went missing from a bag in CI while the slave, which
-had read them, answered it.)"""
+had read them, answered it."""
 
 from __future__ import annotations
 
