@@ -68,7 +68,10 @@ def test_a_recorders_csv_gives_the_in_process_estimates(flown, tmp_path):
     ref = in_process(flown)
     d = np.array([[r[n] for n in ESTIMATED] for r in rows])
     d_ref = np.array([[r.health[n] for n in ESTIMATED] for r in ref])
-    assert np.max(np.abs(d - d_ref)) < 1e-12
+    # the readings through a unit conversion and back differ by an ulp, and the onboard model's
+    # heat-sink metal, integrated on gas solved to a tolerance, carries that into the health: 2e-12
+    # measured (of a health of 1e-2; 6e-13 without the heat sink, a margin of 1.5 to the 1e-12 this was)
+    assert np.max(np.abs(d - d_ref)) < 1e-10
     # the onboard model's SMC and HPP come out of a Newton solve that stops at its tolerance, so
     # readings a unit conversion moved by an ulp move them by more than an ulp (5e-12 measured)
     assert np.max(np.abs(np.array([r["HPP_W"] for r in rows]) / np.array([r.HPP for r in ref]) - 1.0)) < 1e-9
@@ -92,7 +95,8 @@ def test_a_recorder_without_the_metered_fuel_gives_the_same_estimates_and_says_s
     assert not any(r["refused"] for r in rows)
     d = np.array([[r[n] for n in ESTIMATED] for r in rows])
     d_ref = np.array([[r.health[n] for n in ESTIMATED] for r in ref])
-    assert np.max(np.abs(d - d_ref)) < 1e-12
+    # the same ulps as above, with no reading of the fuel either way
+    assert np.max(np.abs(d - d_ref)) < 1e-10
     assert all(r["sensor_faults"].startswith("Wf ERROR dropout") for r in rows[1:])
 
 

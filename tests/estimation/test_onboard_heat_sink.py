@@ -85,3 +85,30 @@ def test_a_refused_frame_takes_the_metal_back():
     ob.solve(COND.altitude, COND.speed, COND.delta_T, s.Ng, s.Np, HEALTH)
     ob.restore(saved)
     assert ob.metal == before and ob.state()[1] == saved[1]
+
+
+def test_a_change_of_the_engine_caught_up_with_puts_the_metal_in_balance():
+    """The engine deteriorates (the paper's table2_2 step) and its fuel rises over 5 s, as a
+    governor's would; the onboard model runs on the new engine's health meanwhile (the loop's
+    health held through the manoeuvre) and then steps to the true one. Its metal, which had
+    followed a gas 300 K too hot, starts again in balance with the new gas: measured, from the
+    step on, within 1.4 K of the engine's metal and T45 within 0.03 K (the lag kept across the step
+    instead: the metal 13 K low, T45 0.31 K, a third of the sensor's noise, for seconds)."""
+    new, worn = Health(), Health(D_com=-0.02, D_gas=-0.01, D_pow=0.03)
+    st0 = TurboshaftEngine().trim(COND, power=700e3, health=new)
+    tr = EngineTransient(TurboshaftEngine(), st0, COND, hold_np=True, health=new)
+    ob = _onboard(True)
+    caught_up = STEP_AT + 130                     # 6.5 s after the change
+    metal, t45 = [], []
+    for i in range(caught_up + 40):
+        if i == STEP_AT:
+            tr.health = worn
+        s = st0 if i == 0 else tr.step(DT, st0.Wf * (1.0 + 0.04 * min(1.0, max(0, i - STEP_AT) / 100)))
+        got = ob.solve(COND.altitude, COND.speed, COND.delta_T, s.Ng, s.Np, new if i < caught_up else worn)
+        if i == caught_up - 1:
+            assert ob.metal - tr.T_metal > 200.0       # the old engine's gas at the new one's speeds
+        if i > caught_up:
+            metal.append(abs(ob.metal - tr.T_metal))
+            t45.append(abs(got.T45 - s.T45))
+    assert max(metal) < 3.0, max(metal)
+    assert max(t45) < 0.1, max(t45)

@@ -14,7 +14,7 @@
   deterioration the estimate has not caught up with (:mod:`turboshaft.estimation.fuel`).
   Either can carry the engine's station-4.1 heat sink (:mod:`turboshaft.engine.heat_sink`, the
   metal temperature the real engine's hot section has, so that the seconds after a change of
-  power are not read as deterioration; :data:`HEAT_SINK`: measured, and off by default).
+  power are not read as deterioration; :data:`HEAT_SINK`, on for ``gas-path``).
 
 The reasoning behind the day's filter, the fuel match and the heat sink: ``docs/design/day.md``
 and ``docs/design/fuel-match.md``.
@@ -49,16 +49,22 @@ ACCEL_DEGREE = 1
 #: for any kind): after a change of power the metal lags the combustor by tau2 = 3-4 s, and the gas
 #: the turbines see (T44, T45) with it. Measured after a +12 % fuel step of the engine's own
 #: transient (noise-free, the true health), 2-10 s after it: T45 0.13 K off with it, 0.39 K
-#: without; on the suite (mrr, 5 seeds) accel_decel's worst window 1.24 -> 0.77 %, the others
-#: within their seeds' spread — but the paper's table2_2 over the ten seeds its test reads
-#: 1.445 -> 1.519 %, past that test's 1.5 % bar (over 40 seeds 1.287 -> 1.238 %: noise, its
-#: standard error 0.11). Off by default until a change of the engine and a refinement of its
-#: estimate can be told apart for the metal (docs/design/fuel-match.md)
-HEAT_SINK = False
+#: without. On since a large step of the model's health puts the metal in balance with the new
+#: gas (:data:`REBALANCE`): mrr, the suite over 5 seeds, accel_decel's worst window 1.24 -> 0.89 %
+#: (its floor 0.76), every other flight within its seeds' spread; the paper's nine points over
+#: seeds 0-9 0.772 / 1.445 -> 0.772 / 1.422 % (mean / worst; docs/design/fuel-match.md)
+HEAT_SINK = True
 #: the metal's sensitivity to the model's health: refreshed every SENS_FRAMES frames or when Ng moved
 #: by SENS_NG [%]; its difference step [1]
 SENS_FRAMES, SENS_NG, SENS_STEP = 100, 2.0, 1e-3
-#: a step of the model's health [1] beyond which the metal is referred to it exactly, not along dT4/dD
+#: a step of the model's health [1] beyond which the metal is not referred along dT4/dD but put in
+#: balance with the new health's gas: a step that large is the loop catching up with a change of
+#: the engine, found after the governor's manoeuvre (the quasi-steady guard holds the health
+#: through it, 5-7 s for the paper's steps): the engine's metal has soaked to its new gas by then
+#: (tau2 3-4 s), while the model's, run on the old health at the new engine's speeds, followed a gas
+#: of the wrong engine (table2_2, seed 0: the model's T41ss 85 K hot, its metal 23 K behind it;
+#: that lag kept across the step left the metal 28 K below the engine's and D_gas 10 % off for the
+#: next seconds, the engine's own lag being 8 K)
 REBALANCE = 2e-3
 _T2 = CHANNELS.index("T2")
 _GAS = np.array([CHANNELS.index(c) for c in RESIDUAL_CHANNELS])   # what the fuel match reads
@@ -160,14 +166,13 @@ class OnboardModel:
         if key != self._key:
             self.condition, self._key = FlightCondition(H, max(Vx, 0.0), key[2]), key
         self._accel = self._accel_of(Ng)
-        lag = None       # a large step of the model's health: the metal's lag behind its gas, kept
         if self.heat_sink:
             self._frames += 1
             D = np.array([health.D_com, health.D_gas, health.D_pow])
             if self._metal is not None and np.any(D != self._health_then):
                 step = D - self._health_then
                 if np.max(np.abs(step)) > REBALANCE:
-                    lag, self._metal = self._T4_then - self._metal, None
+                    self._metal = None          # a change of the engine caught up with: in balance
                 else:
                     self._metal += self._referred(step, health, Ng, Np)
         self.metal = self._metal or 0.0
@@ -178,8 +183,6 @@ class OnboardModel:
             self._metal = None          # no gas to follow: the next solved frame starts in balance
             raise
         if self.heat_sink:
-            if lag is not None:
-                self._metal = float(st.T4) - lag
             self._metal = self._metal_after(st)
             self._health_then, self._T4_then = D, float(st.T4)
         return st
@@ -191,9 +194,9 @@ class OnboardModel:
         its metal by the same, so a change of the estimate is not read as a heat soak (without
         this, the suite's level flights lost 0.05-0.2 points of E1 to the tracking loop's own
         steps). dT4/dD at fixed speeds by differences, refreshed every :data:`SENS_FRAMES` frames
-        or when Ng moved by :data:`SENS_NG` [%]; a step beyond :data:`REBALANCE` (the loop's first
-        frames, from a new engine to the deteriorated one: 137 K where the line said 114) is
-        referred exactly instead, by the lag T41ss - T_m kept across it (:meth:`solve`)."""
+        or when Ng moved by :data:`SENS_NG` [%]; a step beyond :data:`REBALANCE` (the loop catching
+        up with a change of the engine, where the line is also least exact: 137 K where it said 114)
+        is not referred: the metal starts again in balance with the new gas (:meth:`solve`)."""
         if self._dT4 is None or self._frames - self._dT4[1] >= SENS_FRAMES or abs(Ng - self._dT4[2]) > SENS_NG:
             try:
                 self._dT4 = (self._t4_sensitivity(health, Ng, Np), self._frames, Ng)
@@ -217,7 +220,7 @@ class OnboardModel:
     def _metal_after(self, st) -> float:
         """The metal temperature [K] a frame after ``st`` (Eq. 48, one Euler step: the frame, 50 ms,
         is a fortieth of tau1): T_m + dt (T41 - T_m) / tau1, T41 the gas it leaves the turbine; at
-        the first frame, T41ss (in balance)."""
+        the first frame and after a step beyond :data:`REBALANCE`, T41ss (in balance)."""
         if self._metal is None:
             return float(st.T4)
         times = time_constants(self.engine.maps, st.W41, st.NGc, st.T4)
