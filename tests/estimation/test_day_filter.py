@@ -189,3 +189,24 @@ def test_a_gap_that_got_noisier_is_no_change_of_the_engine():
                 w.push(v)
             flagged[case] += w.engine(31)
     assert flagged == {"noisier": 0, "stepped": 20}
+
+
+def test_with_precise_readings_a_model_s_hundredths_of_a_kelvin_are_no_move_of_the_day():
+    """Readings of 0.005 K of scatter (sensors far better than the contract's): a 0.02 K offset for
+    2 s (what a model a trim's tolerance off reads) is not found moving — the detector standardizes
+    by at least DETECT_SD_FLOOR — while a 0.3 K step (a front's second) is, within a second. At the
+    readings' own scatter the offset raised an alarm (the unfloored detector, measured: 4
+    frames after it began)."""
+    rng = np.random.default_rng(4)
+    base = np.full(1200, 2.0) + rng.normal(0.0, 0.005, 1200)
+    offset = base.copy()
+    offset[800:840] += 0.02
+    f = DayFilter(DT, h=12.0, memory=300.0, clip=3.0)
+    run(f, offset)
+    assert f.alarms == 0 and not f.moving
+    step = base.copy()
+    step[800:] += 0.3
+    f = DayFilter(DT, h=12.0, memory=300.0, clip=3.0)
+    levels = run(f, step)
+    assert f.alarms >= 1
+    assert abs(levels[820] - 2.3) < 0.05           # followed within a second

@@ -213,3 +213,19 @@ def test_with_precise_sensors_a_step_of_the_engine_is_learned_not_held_as_the_ai
     late, last = t > 15.0, t > t[-1] - 5.0
     assert np.abs(est[late] - run.D_r[late]).max() < 3e-3          # held, it was off by the step: 0.01-0.03
     assert np.abs(est[last] - run.D_r[last]).mean(axis=0).max() < 5e-4
+
+
+def test_with_sensors_a_hundred_times_the_contract_s_the_step_is_learned():
+    """fig7 with every channel's noise at a hundredth of the contract's: the model's own
+    hundredths of a kelvin in the gain's day were found moving the day (the detector standardized
+    by the readings' 0.01 K), the health's restart was taken back, and the new engine's health was
+    held to the end (E1 100 %). Judged against DETECT_SD_FLOOR instead, the step is learned."""
+    from turboshaft.signals import DEFAULT_NOISE
+    from turboshaft.studies.cases import scenarios, simulate
+
+    run = simulate(scenarios("fig7")[0], 0, noise={c: v / 100 for c, v in DEFAULT_NOISE.items()})
+    am = AdaptiveModel(method="mrr")
+    est = np.asarray([[am.update(m).health[k] for k in ESTIMATED] for m in run.measurements])
+    t = np.asarray(run.t)
+    last = t > t[-1] - 5.0
+    assert np.abs(est[last] - run.D_r[last]).mean(axis=0).max() < 2e-4

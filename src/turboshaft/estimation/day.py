@@ -53,6 +53,19 @@ from turboshaft.estimation.filter_state import FilterState
 from turboshaft.signals import FRAME_DT
 
 
+#: the least scatter [K] the steady day's change detector standardizes its innovations by: the
+#: onboard model's day is solved to 0.01 K (its digits), and a model a trim's tolerance off moves
+#: the gain's day by as much, which no sensor's noise covers once the sensors are some thirty
+#: times the contract's. Measured, fig7 with every channel's noise x0.01 (E1 100 %, the new
+#: engine's health held to the end): the deterioration's share of the gain's day, 0.21 K against
+#: 0.01 K of scatter, was found moving 3 frames after it came, before rule 6 can judge a step (5
+#: frames, :data:`MIN_STEP`); with rule 6 made to judge it, the health restarted and a second
+#: later a 0.012 K move of the gain's day was found moving, and the restart taken back. With the
+#: floor: 0.08 %, x0.03 0.05 % (was 48 %, one seed of two). The contract's sensors leave the day's
+#: readings 0.3-1 K of scatter, x0.1 0.03-0.1 K: their figures are the same
+DETECT_SD_FLOOR = 0.05
+
+
 class DayFilter(FilterState):
     """One value a frame (``x``, a 1-element array of the day's reading [K]); returns the level
     [K] as a 1-element array. Parameters: see the module; ``dt`` [s] the frame period."""
@@ -162,7 +175,8 @@ class DayFilter(FilterState):
             S = P_p[0, 0] + self.var
         else:
             x_p, P_p = self.x, None
-            S = self.var * self.w2 + self.var
+            R = max(self.var, DETECT_SD_FLOOR * DETECT_SD_FLOOR)
+            S = R * self.w2 + R
         sd = math.sqrt(S)
         e = (z - (float(x_p[0]) if self.moving else level_before)) / sd      # steady: x_p is x, its level level_before
         ec = min(max(e, -self.clip), self.clip)
