@@ -52,7 +52,6 @@ import numpy as np
 from turboshaft.estimation.filter_state import FilterState
 from turboshaft.signals import FRAME_DT
 
-
 #: the least scatter [K] the steady day's change detector standardizes its innovations by: the
 #: onboard model's day is solved to 0.01 K (its digits), and a model a trim's tolerance off moves
 #: the gain's day by as much, which no sensor's noise covers once the sensors are some thirty
