@@ -190,3 +190,35 @@ def test_the_worst_window_floor_is_the_expected_worst_window_of_an_estimator_at_
     assert floor > 1.05 * max(r["E1_floor_pct"] for r in rows)
     assert inf.worst_window_floor(rows[:1]) == pytest.approx(rows[0]["E1_floor_pct"], rel=0.02)
     assert np.isnan(inf.worst_window_floor([{**rows[0], "E1_floor_pct": float("nan")}]))
+
+
+def test_the_floor_of_window_means_of_an_estimator_efficient_at_every_frame():
+    """What a flight judges is a window's *mean* of per-frame estimates. Against a direct
+    simulation of the estimator efficient at every frame (the running mean since the change, white
+    frames): the variance of each window's mean (window_mean_moments), and the expected worst
+    window over three windows of one health (worst_window_floor(every_frame=True)), which lies above
+    the end-of-window floor of the same windows."""
+    from turboshaft.evaluation.metrics import e1_components
+
+    rng = np.random.default_rng(11)
+    sd_frame = np.array([4e-3, 3e-3, 2e-3])
+    truth = np.array([-0.01, -0.02, 0.01])
+    windows = ((20, 40), (60, 90), (150, 200))       # frames since the change [from, to)
+    rows = []
+    for a, b in windows:
+        var = np.array([sd_frame**2 / (f + 1) for f in range(a, b)])
+        var_mean, var_avg = inf.window_mean_moments(var)
+        rows.append({"E1_floor_pct": inf.e1_floor(sd_frame, truth, b), "sd": (sd_frame / np.sqrt(b)).tolist(),
+                     "sd_mean": np.sqrt(var_mean).tolist(), "var_avg": var_avg.tolist(),
+                     "D_true": dict(zip(("D_com", "D_gas", "D_pow"), truth)), "health_frames": b, "since": 0})
+    draws = 20000
+    running = np.cumsum(rng.standard_normal((draws, windows[-1][1], 3)) * sd_frame, axis=1)
+    running /= np.arange(1, windows[-1][1] + 1)[None, :, None]
+    means = [running[:, a:b].mean(axis=1) for a, b in windows]
+    for (a, b), m, r in zip(windows, means, rows):
+        np.testing.assert_allclose(m.std(axis=0), r["sd_mean"], rtol=0.03)
+    direct = float(np.max([100 * e1_components(truth + m, np.broadcast_to(truth, (draws, 3))).max(axis=1)
+                           for m in means], axis=0).mean())
+    floor = inf.worst_window_floor(rows, every_frame=True)
+    assert floor == pytest.approx(direct, rel=0.02), (floor, direct)
+    assert floor > 1.05 * inf.worst_window_floor(rows)

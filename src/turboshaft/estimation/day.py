@@ -39,7 +39,7 @@ by the day's changes, or a warming day is read back into the health learned befo
 :class:`AirOrEngine` tells a change of the day the gain reads from the engine's (rule 6 of
 ``docs/design/day.md``): the gap between the gain's day and T2's own reading follows no air.
 
-Why one file of some 310 lines: the day's filter and the test of whether what it found moving
+Why one file of some 330 lines: the day's filter and the test of whether what it found moving
 was the air are one question — what the loop may take for the day — and read the same readings.
 """
 

@@ -71,19 +71,20 @@ def _nine_floors(point: str) -> list[float]:
 def _flight_floors(name: str) -> tuple[list[float], float]:
     """A suite flight's floor [%] (its worst window's) at every T2_LEVELS and without T3, on its
     seed-0 run; and at T2 1 K the floor of the worst window like with like
-    (:func:`~turboshaft.studies.information.worst_window_floor`)."""
+    (:func:`~turboshaft.studies.information.worst_window_floor`), at each window's end and with
+    the estimator at the bound at every frame (``every_frame``)."""
     from turboshaft.control.scenario import get
     from turboshaft.studies import information as inf
     from turboshaft.studies.cases import simulate
 
     run = simulate(get(name), 0)
-    out, worst = [], math.nan
+    out, worst, every = [], math.nan, math.nan
     for v, channels in [*((v, RESIDUAL_CHANNELS) for v in T2_LEVELS), (1.0, GAS_CHANNELS)]:
         rows = inf.flight_floors(run, noise=_noise(v), channels=channels)
         out.append(max((w["E1_floor_pct"] for w in rows if not math.isnan(w["E1_floor_pct"])), default=math.nan))
         if v == 1.0 and channels == RESIDUAL_CHANNELS:
-            worst = inf.worst_window_floor(rows)
-    return out, worst
+            worst, every = inf.worst_window_floor(rows), inf.worst_window_floor(rows, every_frame=True)
+    return out, worst, every
 
 
 def _flown(args) -> float:
@@ -165,6 +166,7 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
                                               unit="flights")))
     suite = {n: f[0] for n, f in floors.items()}
     worst = {n: f[1] for n, f in floors.items()}
+    every = {n: f[2] for n, f in floors.items()}
     for m in ("mrr-level", "mrr"):
         build(m, log=log)
     jobs = ([("point", p, "mrr", s, v) for v in FLOWN_LEVELS for p in points for s in range(seeds)]
@@ -216,11 +218,12 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
               f"## The flight suite (worst window; floor on seed 0's operating points, flown: mean over "
               f"{flight_seeds} seeds)", "",
               f"| flight | {lv} | floor of the worst window, T2 1 K | mrr flown, T2 1 K | flown / floor of the worst "
-              "window | mrr flown, the day known |",
-              "|---|" + "---|" * (len(T2_LEVELS) + 5)]
+              "window | floor of the worst window, every frame at the bound | flown / it | mrr flown, the day known |",
+              "|---|" + "---|" * (len(T2_LEVELS) + 7)]
     for n in names:
         lines.append(f"| {n} | " + " | ".join(f"{v:.2f}" for v in suite[n]) + f" | {worst[n]:.2f} | "
-                     f"{flown_suite[1.0][n]:.2f} | {flown_suite[1.0][n] / worst[n]:.2f} | {flown_suite[0.0][n]:.2f} |")
+                     f"{flown_suite[1.0][n]:.2f} | {flown_suite[1.0][n] / worst[n]:.2f} | {every[n]:.2f} | "
+                     f"{flown_suite[1.0][n] / every[n]:.2f} | {flown_suite[0.0][n]:.2f} |")
     over = [n for n in names if suite[n][0] > SUITE_BAR]
     over4 = [n for n in names if suite[n][-1] > SUITE_BAR]
     lines += ["", f"Flights whose floor at T2 1 K is above the issue's {SUITE_BAR:g} %: "
@@ -229,7 +232,15 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
               "seeds of its worst window, which an estimator at the bound in every window shows above that largest "
               "floor (the mean of a maximum is not the maximum of the means), so the like-with-like floor is the "
               "expected worst window of such an estimator (`worst_window_floor`: the windows of one health nested, "
-              "the later reading every frame the earlier did), and the ratio is taken against it."
+              "the later reading every frame the earlier did), and the ratio is taken against it. That floor is the "
+              "bound on each window's estimate at its end; what is judged is the window's *mean* of the per-frame "
+              "estimates, and an estimator at the end's bound in that mean must undo its earlier frames in its last "
+              "one. An estimator at the bound at every frame (each frame's estimate from the frames up to it) shows "
+              "more: the column 'every frame at the bound' (`worst_window_floor(every_frame=True)`, "
+              "`window_mean_moments`: its errors nested frame by frame), per window 1-37 % above the end's floor on "
+              "seed 0's suite, the most where a window is long against the time since its step or the day's last "
+              "move. The nine points' floor is their last 5 s's end (30-35 s after the step: 2.5 % below the "
+              "every-frame one)."
               " A window whose health drifts gets the floor of an estimator told that the drift is a straight "
               "line and when it began (`drift_bound`: its level and rate unknown, every frame of the drift used): "
               "one that is not told can only do worse.", ""]

@@ -38,9 +38,13 @@ bound's own standard deviation there (7.7e-5).
 **The worst window.** A flight is judged by the mean over seeds of its worst window's E1, which
 an estimator at the bound in every window shows above the largest of the windows' floors (the
 mean of a maximum is not the maximum of the means): :func:`worst_window_floor` is that like-with-
-like floor, 3-9 % above the largest window's on the suite.
+like floor, 3-9 % above the largest window's on the suite. And what is judged is the window's
+*mean* of per-frame estimates: an estimator at the bound at every frame (each frame's estimate from
+the frames up to it; ``every_frame``, :func:`window_mean_moments`) shows 1-37 % more per window
+than the bound on the window's end, which only an estimator undoing its earlier frames in its last
+one reaches (descent_cruise's worst window 1.17 -> 1.29 %, accel_decel's 0.76 -> 0.88 %).
 
-Why one file of some 330 lines: one problem, the Fisher information of the gas path, read from
+Why one file of some 390 lines: one problem, the Fisher information of the gas path, read from
 one frame (:func:`information_bound`, :func:`frame_information`) to a window's health and day
 (:func:`window_bound`, :func:`drift_bound`), a flight's windows (:func:`flight_floors`) and their
 worst (:func:`worst_window_floor`); each reads the one before, and the report and the tests read
@@ -206,7 +210,12 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
             Ng, Np = st.Ng, st.Np
         jacobian = gas_path_jacobian(H, Vx, delta_T, Ng, Np, health, channels=channels)
     M = frame_information(H, Vx, jacobian, noise, channels)
-    n_h, n_o = int(health_frames), int(day_frames) - int(health_frames)
+    return _health_day_bound(M, int(health_frames), int(day_frames))
+
+
+def _health_day_bound(M: np.ndarray, health_frames: int, day_frames: int) -> tuple[np.ndarray, float]:
+    """:func:`window_bound` from one frame's information ``M`` (4 x 4)."""
+    n_h, n_o = health_frames, day_frames - health_frames
     F = np.zeros((7, 7))                           # (D of the window, D before it, the day)
     for rows, n in ((np.r_[0:3, 6], n_h), (np.r_[3:6, 6], n_o)):
         F[np.ix_(rows, rows)] += n * M
@@ -214,6 +223,19 @@ def window_bound(H: float, Vx: float, health: dict, health_frames: int, day_fram
         F[3:6, 3:6] = np.eye(3)
     C = np.linalg.inv(F)
     return np.sqrt(np.diag(C)[:3]), float(np.sqrt(C[6, 6]))
+
+
+def window_mean_moments(var_frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The judged statistic is the *mean* of a window's per-frame estimates, and an estimator
+    efficient at every frame (each frame's estimate at the bound of the frames up to it, ``var_frames``
+    [1], frames x 3, oldest first) has cov(frame s, frame t) = var(frame max(s, t)): its errors are
+    nested, a later estimate's error uncorrelated with what the later frames add. Returns the
+    variance of the window's mean, sum_j (2 j + 1) var_j / W^2 (2 j + 1 pairs have frame j as the later),
+    and the per-frame variance averaged over the window: the covariance of an earlier window's
+    mean with this one's."""
+    v = np.asarray(var_frames, float)
+    W = len(v)
+    return (2.0 * np.arange(W) + 1.0) @ v / (W * W), v.mean(axis=0)
 
 
 def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) -> list[dict]:
@@ -245,13 +267,20 @@ def flight_floors(run, noise: dict | None = None, channels=RESIDUAL_CHANNELS) ->
         changed = np.flatnonzero(np.abs(run.D_r[: k + 1] - run.D_r[k]).max(axis=1) > 1e-12)
         n_h = k - (int(changed[-1]) if len(changed) else -1)
         H, Vx, health, jac = _window_point(run, m, b, D, channels)
-        sd, sd_day = window_bound(H, Vx, health, min(n_h, n_d), n_d, noise=noise, jacobian=jac, channels=channels)
+        M = frame_information(H, Vx, jac, noise, channels)
+        sd, sd_day = _health_day_bound(M, min(n_h, n_d), n_d)
+        # each frame of the window at the bound of the frames up to it (``every_frame``)
+        back = np.arange(int(m.sum()) - 1, -1, -1)
+        var = np.array([_health_day_bound(M, max(1, min(n_h, n_d) - j), max(1, n_d - j))[0] ** 2 for j in back])
+        var_mean, var_avg = window_mean_moments(var)
         out.append({**row, "E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n_h), "day_frames": int(n_d),
-                    "sd": sd.tolist(), "day_sd_K": sd_day, "since": int(k - n_h)})
+                    "sd": sd.tolist(), "day_sd_K": sd_day, "since": int(k - n_h),
+                    "E1_floor_mean_pct": e1_floor(np.sqrt(var_mean), D, 1), "sd_mean": np.sqrt(var_mean).tolist(),
+                    "var_avg": var_avg.tolist()})
     return out
 
 
-def worst_window_floor(rows: list[dict], draws: int = 20000, seed: int = 0) -> float:
+def worst_window_floor(rows: list[dict], draws: int = 20000, seed: int = 0, every_frame: bool = False) -> float:
     """The floor [%] of a flight's *worst* window, like with like: the expected largest E1 over the
     windows of :func:`flight_floors`' ``rows`` that an estimator at the bound in every window
     shows — the mean over seeds of the worst window is what a flight is judged by, and it is
@@ -261,7 +290,14 @@ def worst_window_floor(rows: list[dict], draws: int = 20000, seed: int = 0) -> f
     every frame the earlier one did and more — so the earlier one's error is the later one's plus
     an independent part of the difference of their variances (an efficient estimator's error is
     uncorrelated with what more data add); windows of different healths, and drifting ones, are
-    independent. Windows without a floor (NaN) are left out; NaN when none has one."""
+    independent. Windows without a floor (NaN) are left out; NaN when none has one.
+
+    ``every_frame``: the estimator at the bound at every frame of every window, not only at each
+    window's end, the statistic judged being the window's mean of its frames' estimates
+    (:func:`window_mean_moments`; an estimator at the end's bound in the window's mean must undo its
+    earlier frames in its last one). A window's mean then has ``sd_mean``, and its covariance with
+    a later window's mean is that window's ``var_avg``; the windows of one health are drawn
+    jointly (per deterioration, as above)."""
     rng = np.random.default_rng(seed)
     groups: dict = {}
     for i, w in enumerate(rows):
@@ -272,6 +308,23 @@ def worst_window_floor(rows: list[dict], draws: int = 20000, seed: int = 0) -> f
         return float("nan")
     worst = np.zeros(draws)
     for ws in groups.values():
+        if every_frame:
+            ws = sorted(ws, key=lambda w: w["health_frames"])           # the earliest first
+            n = len(ws)
+            e = np.zeros((draws, n, 3))
+            for c in range(3):
+                cov = np.empty((n, n))
+                for i in range(n):
+                    cov[i, i] = ws[i]["sd_mean"][c] ** 2
+                    for j in range(i + 1, n):
+                        cov[i, j] = cov[j, i] = ws[j]["var_avg"][c]
+                lam, vec = np.linalg.eigh(cov)
+                e[:, :, c] = rng.standard_normal((draws, n)) @ (vec * np.sqrt(np.maximum(lam, 0.0))).T
+            for i, w in enumerate(ws):
+                truth = np.array([w["D_true"][k] for k in ESTIMATED])
+                worst = np.maximum(worst, 100.0 * e1_components(truth + e[:, i], np.broadcast_to(truth, (draws, 3)))
+                                   .max(axis=1))
+            continue
         e, var = np.zeros((draws, 3)), np.zeros(3)
         for w in sorted(ws, key=lambda w: -w["health_frames"]):       # the most frames first
             sd = np.asarray(w["sd"], float)
@@ -312,13 +365,15 @@ def _drift_floor(run, m: np.ndarray, k: int, n_d: int, D: np.ndarray, noise, cha
     first = int(np.flatnonzero(m)[0])
     start = drift_start(run.D_r, k)
     if start is None or first < start:
-        return {"E1_floor_pct": float("nan"), "health_frames": 0, "day_frames": int(n_d)}
+        return {"E1_floor_pct": float("nan"), "E1_floor_mean_pct": float("nan"), "health_frames": 0,
+                "day_frames": int(n_d)}
     n = k - start + 1
     H, Vx, _, jac = _window_point(run, m, float(run.t[k]), D, channels)
     M = frame_information(H, Vx, jac, noise, channels)
     sd = drift_bound(M, n, (first - start, k - start), before_frames=max(0, n_d - n))
-    return {"E1_floor_pct": e1_floor(sd, D, 1), "health_frames": int(n), "day_frames": int(n_d), "sd": sd.tolist(),
-            "drift": True}
+    floor = e1_floor(sd, D, 1)
+    return {"E1_floor_pct": floor, "E1_floor_mean_pct": floor, "health_frames": int(n), "day_frames": int(n_d),
+            "sd": sd.tolist(), "sd_mean": sd.tolist(), "var_avg": (sd * sd).tolist(), "drift": True}
 
 
 def estimator_noise(estimator, x0: np.ndarray) -> np.ndarray:
