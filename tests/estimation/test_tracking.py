@@ -202,17 +202,10 @@ def test_with_precise_sensors_a_step_of_the_engine_is_learned_not_held_as_the_ai
     read as the day was found moving before the health restarted; the health was held as through
     a move of the air, to the end of the flight (E1 102 %). T2 saw no change, and the gap between
     the gain's day and T2's reading moved (rule 6): the step is learned."""
-    from turboshaft.signals import DEFAULT_NOISE
-    from turboshaft.studies.cases import scenarios, simulate
-
-    noise = {c: DEFAULT_NOISE[c] / 10 for c in ("p3", "p44", "T44", "T45", "T3", "T2")}
-    run = simulate(scenarios("fig7")[0], 0, noise=noise)
-    am = AdaptiveModel(method="mrr")
-    est = np.asarray([[am.update(m).health[k] for k in ESTIMATED] for m in run.measurements])
-    t = np.asarray(run.t)
+    t, est, truth = _fig7_with_noise(lambda c, v: v / 10 if c in ("p3", "p44", "T44", "T45", "T3", "T2") else v)
     late, last = t > 15.0, t > t[-1] - 5.0
-    assert np.abs(est[late] - run.D_r[late]).max() < 3e-3          # held, it was off by the step: 0.01-0.03
-    assert np.abs(est[last] - run.D_r[last]).mean(axis=0).max() < 5e-4
+    assert np.abs(est[late] - truth[late]).max() < 3e-3          # held, it was off by the step: 0.01-0.03
+    assert np.abs(est[last] - truth[last]).mean(axis=0).max() < 5e-4
 
 
 def test_with_sensors_a_hundred_times_the_contract_s_the_step_is_learned():
@@ -220,12 +213,18 @@ def test_with_sensors_a_hundred_times_the_contract_s_the_step_is_learned():
     hundredths of a kelvin in the gain's day were found moving the day (the detector standardized
     by the readings' 0.01 K), the health's restart was taken back, and the new engine's health was
     held to the end (E1 100 %). Judged against DETECT_SD_FLOOR instead, the step is learned."""
+    t, est, truth = _fig7_with_noise(lambda c, v: v / 100)
+    last = t > t[-1] - 5.0
+    assert np.abs(est[last] - truth[last]).mean(axis=0).max() < 2e-4
+
+
+def _fig7_with_noise(scaled):
+    """fig7 (seed 0) flown with each channel's noise ``scaled(channel, contract sd)`` and estimated
+    by ``mrr``: the frame times [s], the estimates and the true health (frames x 3)."""
     from turboshaft.signals import DEFAULT_NOISE
     from turboshaft.studies.cases import scenarios, simulate
 
-    run = simulate(scenarios("fig7")[0], 0, noise={c: v / 100 for c, v in DEFAULT_NOISE.items()})
+    run = simulate(scenarios("fig7")[0], 0, noise={c: scaled(c, v) for c, v in DEFAULT_NOISE.items()})
     am = AdaptiveModel(method="mrr")
     est = np.asarray([[am.update(m).health[k] for k in ESTIMATED] for m in run.measurements])
-    t = np.asarray(run.t)
-    last = t > t[-1] - 5.0
-    assert np.abs(est[last] - run.D_r[last]).mean(axis=0).max() < 2e-4
+    return np.asarray(run.t), est, run.D_r

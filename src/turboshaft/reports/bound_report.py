@@ -239,8 +239,8 @@ def run(out_dir: Path = Path("reports"), seeds: int = SEEDS, flight_seeds: int =
               "more: the column 'every frame at the bound' (`worst_window_floor(every_frame=True)`, "
               "`window_mean_moments`: its errors nested frame by frame), per window 1-37 % above the end's floor on "
               "seed 0's suite, the most where a window is long against the time since its step or the day's last "
-              "move. The nine points' floor is their last 5 s's end (30-35 s after the step: 2.5 % below the "
-              "every-frame one)."
+              "move (a drifting window's is its end's in both columns). The nine points' floor is their last 5 s's end "
+              "(30-35 s after the step: 2.5 % below the every-frame one)."
               " A window whose health drifts gets the floor of an estimator told that the drift is a straight "
               "line and when it began (`drift_bound`: its level and rate unknown, every frame of the drift used): "
               "one that is not told can only do worse.", ""]
